@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(swc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Numerical analysis of hybrid periodic orbits of walking robots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(BUILD_TESTING "Build the tests" ON)
+option(SWC_BUILD_APPS "Build the swc command line" ON)
+option(SWC_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+option(SWC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(xtl REQUIRED)  # Debian's xsimd target links the xtl target by name
+find_package(xsimd REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(lib)
+if(SWC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SWC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+# Install rule and package config: another project can find_package(swc) and link swc::swc.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY lib/include/swc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS swc EXPORT swcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT swcTargets NAMESPACE swc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swc)
+configure_package_config_file(cmake/swcConfig.cmake.in ${CMAKE_BINARY_DIR}/swcConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swc)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/swcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/swcConfig.cmake ${CMAKE_BINARY_DIR}/swcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swc)

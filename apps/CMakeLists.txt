@@ -1,0 +1,7 @@
+# The swc command line: apps/swc/main.cc and one small file per subcommand.
+file(GLOB SWC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/swc/*.cc)
+add_executable(swc_cli ${SWC_APP_SOURCES})
+set_target_properties(swc_cli PROPERTIES OUTPUT_NAME swc)
+target_link_libraries(swc_cli PRIVATE swc::swc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(swc_cli PRIVATE -Wall -Wextra)
+install(TARGETS swc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,2 @@
+// Placeholder entry point; replaced by the CLI work.
+int main() { return 0; }

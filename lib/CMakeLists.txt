@@ -1,0 +1,18 @@
+# The swc library: public headers in include/swc/<layer>/, sources in src/<layer>/.
+file(GLOB_RECURSE SWC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(swc ${SWC_SOURCES})
+add_library(swc::swc ALIAS swc)
+target_include_directories(swc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(swc PUBLIC cxx_std_20)
+target_link_libraries(swc
+  PUBLIC Eigen3::Eigen Ceres::ceres xsimd Threads::Threads
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsoldense_shared NLopt::nlopt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+          $<BUILD_INTERFACE:fmt::fmt>)
+target_compile_options(swc PRIVATE -Wall -Wextra -Wpedantic)
+if(SWC_NATIVE)
+  target_compile_options(swc PUBLIC -march=native)
+endif()
+target_compile_definitions(swc PUBLIC SWC_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,22 @@
+// swc/core/validate.h — one way to reject bad user input.
+//
+// Every message has the form
+//   "<name> = <value> is invalid: expected <what>"
+// so that a user can see which parameter, what was given and what is wanted.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace swc {
+
+/// Formats a double so that it round-trips (17 significant digits, "nan"/"inf" spelled out).
+std::string format_double(double v);
+
+/// Throws swc::InvalidArgument("<name> = <value> is invalid: expected <expected>") unless ok.
+void require(bool ok, std::string_view name, double value, std::string_view expected);
+
+/// Throws unless v is finite.
+void require_finite(std::string_view name, double v);
+
+}  // namespace swc

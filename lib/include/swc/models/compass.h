@@ -1,0 +1,214 @@
+// swc/models/compass.h — the compass-like biped of Hyon & Emura, Fig. 2, on a slope.
+//
+// Model. A hip point mass m1 and, on each massless leg of length L, a point mass m2 at distance b
+// below the hip (0 <= b <= L). Gravity g acts along -y. The ground is a straight line through the
+// stance foot, descending by `slope` radians in the walking direction +x (slope = 0: level ground,
+// the paper's case). Units: kg, m, s, rad.
+//
+// Coordinates (radians, measured from the upward vertical, positive towards +x):
+//   q1  absolute angle of the stance leg (the hip is at  L (sin q1, cos q1) from the stance foot),
+//   q2  absolute angle of the swing leg  (the swing foot is at hip - L (sin q2, cos q2)).
+// Two state forms, both as std::array<T, 4>:
+//   x = (q1, q2, qd1, qd2)      velocity form,
+//   z = (q1, q2, p1,  p2)       canonical form, p = M(q) qd.
+//
+// Derived from first principles (docs/derivation.md):
+//   M(q) = [ (m1+m2) L^2 + m2 (L-b)^2     -m2 b L cos(q1-q2) ]
+//          [ -m2 b L cos(q1-q2)            m2 b^2            ]
+//   U(q) = (m1 + 2 m2) g L cos q1 - m2 g b (cos q1 + cos q2)                       (paper eq. 8)
+//   H0   = 1/2 p^T M(q)^-1 p + U(q)                                               (paper eq. 6)
+// The paper prints M11 = (m1+2m2) L^2 + m2 (L-b)^2, which counts the swing mass's m2 L^2 twice;
+// U agrees with eq. (8).
+//
+// Hip torque. tau is the torque the hip actuator applies to the swing leg, positive in the +q
+// direction; its reaction -tau acts on the stance leg. The generalised force is Q = (-tau, +tau),
+// i.e. eq. (5) with u1 = -tau and H1 = q1 - q2. With this sign the PD law of eq. (22),
+// tau = -Kp y - Kd ydot, is stabilising; with the literal sign of eq. (5) it is not (see the doc).
+//
+// Every function is a template on the scalar type T (double, ceres::Jet, xsimd::batch) and
+// branch-free in the state.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "swc/core/scalar.h"
+
+namespace swc {
+
+/// Constant parameters of the compass biped. Mutable workspace never lives here.
+struct CompassParams {
+  double m1 = 2.0;     ///< hip mass [kg], > 0
+  double m2 = 1.2;     ///< mass on each leg [kg], > 0
+  double L = 0.4;      ///< leg length [m], > 0
+  double b = 0.2;      ///< distance of each leg mass below the hip [m], 0 <= b <= L
+  double g = 9.81;     ///< gravity [m/s^2], > 0
+  double slope = 0.0;  ///< ground slope [rad], downhill in +x, |slope| < pi/4
+
+  /// Throws swc::InvalidArgument naming the first offending parameter, its value and the
+  /// expected range. Non-finite values are rejected.
+  void validate() const;
+
+  /// M_c = M11 - M22 = (m1 + 2 m2) L^2 - 2 m2 b L: the constant inertia of the SWC zero
+  /// dynamics (Prop. 3.1; the paper prints (m1 + m2) L^2 - 2 m2 b L).
+  double Mc() const { return (m1 + 2.0 * m2) * L * L - 2.0 * m2 * b * L; }
+  /// G = (m1 + 2 m2) g L: the gravity coefficient of the zero dynamics, U_c(q) = G cos q.
+  double Gc() const { return (m1 + 2.0 * m2) * g * L; }
+};
+
+template <class T>
+using State4 = std::array<T, 4>;
+
+/// The symmetric 2x2 mass matrix, stored by its three distinct entries.
+template <class T>
+struct Mass2 {
+  T m11, m12, m22;
+  T det() const { return m11 * m22 - m12 * m12; }
+  /// Solves M v = r (Cramer's rule; M is symmetric positive definite for b > 0).
+  std::array<T, 2> solve(const T& r1, const T& r2) const {
+    const T d = det();
+    return {(m22 * r1 - m12 * r2) / d, (m11 * r2 - m12 * r1) / d};
+  }
+  std::array<T, 2> mul(const T& v1, const T& v2) const {
+    return {m11 * v1 + m12 * v2, m12 * v1 + m22 * v2};
+  }
+};
+
+namespace compass {
+
+/// M(q). Depends on q only through cos(q1 - q2).
+template <class T>
+Mass2<T> mass_matrix(const CompassParams& P, const T& q1, const T& q2) {
+  using std::cos;
+  const double a = P.L - P.b;
+  return {T((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a), T(-P.m2 * P.b * P.L) * cos(q1 - q2),
+          T(P.m2 * P.b * P.b)};
+}
+
+/// U(q), eq. (8).
+template <class T>
+T potential(const CompassParams& P, const T& q1, const T& q2) {
+  using std::cos;
+  return T((P.m1 + 2.0 * P.m2) * P.g * P.L) * cos(q1) - T(P.m2 * P.g * P.b) * (cos(q1) + cos(q2));
+}
+
+/// dU/dq.
+template <class T>
+std::array<T, 2> potential_gradient(const CompassParams& P, const T& q1, const T& q2) {
+  using std::sin;
+  const double G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
+  return {T(-G1) * sin(q1), T(P.m2 * P.g * P.b) * sin(q2)};
+}
+
+/// Kinetic energy 1/2 qd^T M qd.
+template <class T>
+T kinetic_energy(const CompassParams& P, const State4<T>& x) {
+  const Mass2<T> M = mass_matrix(P, x[0], x[1]);
+  return T(0.5) * (M.m11 * x[2] * x[2] + T(2.0) * M.m12 * x[2] * x[3] + M.m22 * x[3] * x[3]);
+}
+
+/// H0 = T + U (eq. 6), from the velocity form.
+template <class T>
+T energy(const CompassParams& P, const State4<T>& x) {
+  return kinetic_energy(P, x) + potential(P, x[0], x[1]);
+}
+
+/// Velocity form -> canonical form: p = M(q) qd.
+template <class T>
+State4<T> to_canonical(const CompassParams& P, const State4<T>& x) {
+  const auto p = mass_matrix(P, x[0], x[1]).mul(x[2], x[3]);
+  return {x[0], x[1], p[0], p[1]};
+}
+
+/// Canonical form -> velocity form: qd = M(q)^-1 p.
+template <class T>
+State4<T> to_velocity(const CompassParams& P, const State4<T>& z) {
+  const auto v = mass_matrix(P, z[0], z[1]).solve(z[2], z[3]);
+  return {z[0], z[1], v[0], v[1]};
+}
+
+/// The velocity-dependent and gravity terms h(q, qd) of  M qdd + h = Q:
+///   h1 = -k sin(q1-q2) qd2^2 + dU/dq1,   h2 = k sin(q1-q2) qd1^2 + dU/dq2,   k = m2 b L.
+template <class T>
+std::array<T, 2> bias_forces(const CompassParams& P, const State4<T>& x) {
+  using std::sin;
+  const T ks = T(P.m2 * P.b * P.L) * sin(x[0] - x[1]);
+  const auto dU = potential_gradient(P, x[0], x[1]);
+  return {-ks * x[3] * x[3] + dU[0], ks * x[2] * x[2] + dU[1]};
+}
+
+/// Accelerations qdd for hip torque tau (generalised force (-tau, tau)).
+template <class T>
+std::array<T, 2> accelerations(const CompassParams& P, const State4<T>& x, const T& tau) {
+  const Mass2<T> M = mass_matrix(P, x[0], x[1]);
+  const auto h = bias_forces(P, x);
+  return M.solve(-tau - h[0], tau - h[1]);
+}
+
+/// The flow in velocity form: dx/dt = (qd1, qd2, qdd1, qdd2).
+template <class T>
+State4<T> flow(const CompassParams& P, const State4<T>& x, const T& tau) {
+  const auto a = accelerations(P, x, tau);
+  return {x[2], x[3], a[0], a[1]};
+}
+
+/// Hamilton's equations in canonical form (eq. 5): qdot = M^-1 p,
+///   pdot = -dH0/dq + Q,  dH0/dq1 = -k s qd1 qd2 + dU/dq1,  dH0/dq2 = k s qd1 qd2 + dU/dq2.
+template <class T>
+State4<T> flow_canonical(const CompassParams& P, const State4<T>& z, const T& tau) {
+  using std::sin;
+  const Mass2<T> M = mass_matrix(P, z[0], z[1]);
+  const auto v = M.solve(z[2], z[3]);
+  const T ks = T(P.m2 * P.b * P.L) * sin(z[0] - z[1]);
+  const auto dU = potential_gradient(P, z[0], z[1]);
+  return {v[0], v[1], ks * v[0] * v[1] - dU[0] - tau, -ks * v[0] * v[1] - dU[1] + tau};
+}
+
+/// Output of SWC, eq. (11): y = q1 + q2, and its rate.
+template <class T>
+T output_y(const State4<T>& x) {
+  return x[0] + x[1];
+}
+template <class T>
+T output_ydot(const State4<T>& x) {
+  return x[2] + x[3];
+}
+
+/// The momentum of the zero dynamics, p_c = p1 + p2: the angular momentum about the stance foot.
+/// On y = ydot = 0 it equals M_c qd1.
+template <class T>
+T reduced_momentum(const CompassParams& P, const State4<T>& x) {
+  const auto p = mass_matrix(P, x[0], x[1]).mul(x[2], x[3]);
+  return p[0] + p[1];
+}
+
+/// The controlled Hamiltonian of Prop. 3.1 evaluated on the full state:
+///   H_c = p_c^2 / (2 M_c) + G cos q1,  p_c = p1 + p2.
+/// It is constant along the exactly SWC-controlled flow between leg exchanges.
+template <class T>
+T controlled_energy(const CompassParams& P, const State4<T>& x) {
+  using std::cos;
+  const T pc = reduced_momentum(P, x);
+  return pc * pc / T(2.0 * P.Mc()) + T(P.Gc()) * cos(x[0]);
+}
+
+/// Height of the swing foot above the ground line, measured along the ground normal:
+///   h = L (cos(q1 - slope) - cos(q2 - slope)).
+/// Zero at touchdown q1 + q2 = 2 slope and at legs-together q1 = q2.
+template <class T>
+T swing_foot_height(const CompassParams& P, const State4<T>& x) {
+  using std::cos;
+  return T(P.L) * (cos(x[0] - T(P.slope)) - cos(x[1] - T(P.slope)));
+}
+
+/// Height of the hip above the ground line along its normal, L cos(q1 - slope). The robot has
+/// fallen when it reaches 0.
+template <class T>
+T hip_height(const CompassParams& P, const State4<T>& x) {
+  using std::cos;
+  return T(P.L) * cos(x[0] - T(P.slope));
+}
+
+}  // namespace compass
+}  // namespace swc

@@ -1,0 +1,38 @@
+// The physics is written once for every scalar type: instantiate it on double and ceres::Jet.
+#include <gtest/gtest.h>
+
+#include <ceres/jet.h>
+
+#include "swc/hybrid/compass_system.h"
+#include "swc/models/reduced_swc.h"
+
+namespace swc {
+namespace {
+
+using Jet4 = ceres::Jet<double, 4>;
+
+TEST(ScalarTypes, CompassSystemInstantiatesOnDoubleAndJet) {
+  CompassSystemConfig c;
+  c.controller = ControllerKind::SwcExact;
+  const CompassSystem sys(c);
+  const State4<double> x{-0.2, 0.2, 1.0, -1.0};
+  State4<Jet4> xj;
+  for (int i = 0; i < 4; ++i) xj[i] = Jet4(x[i], i);
+  const auto fd = sys.rhs(0.0, x);
+  const auto fj = sys.rhs(Jet4(0.0), xj);
+  const auto gd = sys.guards(0.0, x);
+  const auto gj = sys.guards(Jet4(0.0), xj);
+  const auto rd = sys.reset(0, 0.0, x);
+  const auto rj = sys.reset(0, Jet4(0.0), xj);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(fd[i], fj[i].a);
+    EXPECT_DOUBLE_EQ(rd[i], rj[i].a);
+  }
+  for (int i = 0; i < CompassSystem::kMaxGuards; ++i) EXPECT_DOUBLE_EQ(gd[i], gj[i].a);
+  const reduced::ReducedParams R = reduced::ReducedParams::from(c.model);
+  const auto fr = reduced::flow(R, std::array<Jet4, 2>{xj[0], xj[2]});
+  EXPECT_DOUBLE_EQ(fr[0].a, x[2] / R.Mc);
+}
+
+}  // namespace
+}  // namespace swc
