@@ -1,0 +1,89 @@
+// swc/integrate/event_rules.h — the event semantics shared by every backend.
+//
+// 1. Crossing. Guard i fires in a step [t_a, t_b] at the first t* in (t_a, t_b] where g_i crosses
+//    zero in its direction (guard.h) and sys.admissible(i, t*, x(t*)) holds. Inadmissible
+//    crossings are skipped and the search goes on after them.
+// 2. Segment start. At t0 and right after every reset, a guard whose value is zero to within
+//    kOnGuardTol and whose rate dg/dt = grad g . f points in its firing direction (strictly), and
+//    which is admissible there, fires at once (event time = segment start). This is how a run
+//    that starts on the exchange surface moving outward (the paper's Fig. 5 initial state) gets
+//    its first leg exchange. The rate is computed exactly by a one-direction Jet.
+// 3. Simultaneous events. When several guards fire at the same time (to event_time_tol), the one
+//    with the smallest index is taken; a terminal guard takes precedence over a reset guard.
+// 4. Zeno. When the last IntegratorOptions::zeno_events events span less than zeno_window
+//    seconds the run ends with Termination::Zeno.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include <ceres/jet.h>
+
+#include "swc/hybrid/guard.h"
+#include "swc/integrate/hybrid_run.h"
+
+namespace swc::events {
+
+inline constexpr double kOnGuardTol = 1e-12;
+
+/// True when g moved from the non-firing side to the firing side (or onto zero) between a and b.
+inline bool crosses(Direction d, double ga, double gb) {
+  const bool up = ga < 0.0 && gb >= 0.0;
+  const bool down = ga > 0.0 && gb <= 0.0;
+  switch (d) {
+    case Direction::Rising: return up;
+    case Direction::Falling: return down;
+    case Direction::Either: return up || down;
+  }
+  return false;
+}
+
+/// Rates dg_i/dt = grad g_i . f(t, x) of all guards, by a one-direction Jet.
+template <class Sys>
+std::array<double, Sys::kMaxGuards> guard_rates(const Sys& sys, double t,
+                                                const std::array<double, Sys::kDim>& x) {
+  using J = ceres::Jet<double, 1>;
+  const auto f = sys.rhs(t, x);
+  std::array<J, Sys::kDim> xj;
+  for (int k = 0; k < Sys::kDim; ++k) xj[k] = J(x[k], std::array<double, 1>{f[k]}.data());
+  const auto gj = sys.guards(J(t, std::array<double, 1>{1.0}.data()), xj);
+  std::array<double, Sys::kMaxGuards> r{};
+  for (int i = 0; i < Sys::kMaxGuards; ++i) r[i] = gj[i].v[0];
+  return r;
+}
+
+/// Rule 2: the guard that fires at a segment start, if any (terminal guards first).
+template <class Sys>
+std::optional<int> fires_at_segment_start(const Sys& sys, double t,
+                                          const std::array<double, Sys::kDim>& x) {
+  const auto g = sys.guards(t, x);
+  std::optional<int> rates_ready;
+  std::array<double, Sys::kMaxGuards> r{};
+  std::optional<int> best;
+  for (int i = 0; i < sys.num_guards(); ++i) {
+    if (!(std::abs(g[i]) <= kOnGuardTol)) continue;
+    if (!rates_ready) {
+      r = guard_rates(sys, t, x);
+      rates_ready = 1;
+    }
+    const Direction d = sys.guard(i).direction;
+    const bool outward = (d == Direction::Rising && r[i] > 0.0) ||
+                         (d == Direction::Falling && r[i] < 0.0) ||
+                         (d == Direction::Either && r[i] != 0.0);
+    if (!outward || !sys.admissible(i, t, x)) continue;
+    const bool terminal = sys.guard(i).action == GuardAction::Terminate;
+    if (!best || (terminal && sys.guard(*best).action != GuardAction::Terminate)) best = i;
+  }
+  return best;
+}
+
+/// Rule 4 on the event log.
+template <int N>
+bool is_zeno(const std::vector<EventRecord<N>>& ev, const IntegratorOptions& opt) {
+  const std::size_t n = static_cast<std::size_t>(opt.zeno_events);
+  if (ev.size() < n) return false;
+  return ev.back().t - ev[ev.size() - n].t < opt.zeno_window;
+}
+
+}  // namespace swc::events
