@@ -36,3 +36,23 @@ TEST(ScalarTypes, CompassSystemInstantiatesOnDoubleAndJet) {
 
 }  // namespace
 }  // namespace swc
+
+#include "swc/integrate/event_rules.h"
+
+namespace swc {
+namespace {
+TEST(EventRules, GuardRateIsDirectionalDerivative) {
+  CompassSystemConfig c;
+  c.controller = ControllerKind::SwcPd;
+  const CompassSystem sys(c);
+  const State4<double> x{0.3, -0.3, 1.5, -1.5};
+  const auto r = events::guard_rates(sys, 0.0, x);
+  EXPECT_DOUBLE_EQ(r[0], 1.5);   // d(q1 - qbar)/dt = qd1
+  EXPECT_DOUBLE_EQ(r[1], -1.5);  // d(-q1 - qbar)/dt
+  ASSERT_TRUE(events::fires_at_segment_start(sys, 0.0, x).has_value());
+  EXPECT_EQ(*events::fires_at_segment_start(sys, 0.0, x), 0);
+  const State4<double> inward{0.3, -0.3, -1.5, 1.5};
+  EXPECT_FALSE(events::fires_at_segment_start(sys, 0.0, inward).has_value());
+}
+}  // namespace
+}  // namespace swc

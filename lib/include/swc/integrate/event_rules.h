@@ -46,8 +46,12 @@ std::array<double, Sys::kMaxGuards> guard_rates(const Sys& sys, double t,
   using J = ceres::Jet<double, 1>;
   const auto f = sys.rhs(t, x);
   std::array<J, Sys::kDim> xj;
-  for (int k = 0; k < Sys::kDim; ++k) xj[k] = J(x[k], std::array<double, 1>{f[k]}.data());
-  const auto gj = sys.guards(J(t, std::array<double, 1>{1.0}.data()), xj);
+  for (int k = 0; k < Sys::kDim; ++k) {
+    xj[k].a = x[k];
+    xj[k].v[0] = f[k];
+  }
+  J tj(t, 0);  // dt/dt = 1
+  const auto gj = sys.guards(tj, xj);
   std::array<double, Sys::kMaxGuards> r{};
   for (int i = 0; i < Sys::kMaxGuards; ++i) r[i] = gj[i].v[0];
   return r;
