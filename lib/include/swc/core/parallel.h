@@ -1,0 +1,23 @@
+// swc/core/parallel.h — run independent tasks on all cores.
+//
+//   swc::parallel_for(n_tasks, n_threads, [&](std::size_t task, int thread) { ... });
+//
+// Tasks 0..n_tasks-1 are handed out dynamically (an atomic counter) to n_threads workers; the
+// calling thread is one of them. n_threads <= 0 means std::thread::hardware_concurrency(). Each
+// task must write only its own outputs: results then do not depend on the number of threads or on
+// which thread ran which task. The first exception thrown by a task is rethrown in the caller
+// after all workers have stopped; remaining tasks are skipped.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+namespace swc {
+
+/// Number of worker threads that parallel_for uses for n_threads (resolves n_threads <= 0).
+int resolve_threads(int n_threads);
+
+void parallel_for(std::size_t n_tasks, int n_threads,
+                  const std::function<void(std::size_t task, int thread)>& fn);
+
+}  // namespace swc

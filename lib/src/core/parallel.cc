@@ -1,0 +1,50 @@
+#include "swc/core/parallel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace swc {
+
+int resolve_threads(int n_threads) {
+  if (n_threads > 0) return n_threads;
+  const unsigned hc = std::thread::hardware_concurrency();
+  return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+void parallel_for(std::size_t n_tasks, int n_threads,
+                  const std::function<void(std::size_t, int)>& fn) {
+  if (n_tasks == 0) return;
+  const int nt = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(n_threads)), n_tasks));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&](int thread) {
+    for (;;) {
+      if (failed.load(std::memory_order_relaxed)) return;
+      const std::size_t task = next.fetch_add(1, std::memory_order_relaxed);
+      if (task >= n_tasks) return;
+      try {
+        fn(task, thread);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        failed.store(true, std::memory_order_relaxed);
+        return;
+      }
+    }
+  };
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(nt - 1));
+  for (int t = 1; t < nt; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  pool.clear();  // joins
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace swc
