@@ -419,7 +419,7 @@ void Run::finish(Termination why, double t, const std::vector<double>& x, std::s
 /// Maps a failed CVode() call to a termination at the last accepted state (t, x).
 void Run::fail(int flag, double t, const std::vector<double>& x) {
   double hcur = 0.0, hmin = opt_.h_min * std::max(1.0, std::abs(t));
-  CVodeGetCurrentStep(mem_.get(), &hcur);  // best effort: only refines the diagnosis
+  check_flag(CVodeGetCurrentStep(mem_.get(), &hcur), "CVodeGetCurrentStep");
   const std::string name = flag_name(flag, FlagSource::Cvode);
   std::string detail = cb_.last_error.empty() ? "" : " (" + cb_.last_error + ")";
   Termination why = Termination::SolverFailure;
@@ -476,6 +476,8 @@ RunResult Run::execute(double t0, const double* x0_ptr) {
         fail(flag, t, x);
         break;
       }
+      cb_.non_finite.clear();  // a step retried after a non-finite f has since succeeded
+      cb_.h_underflow = false;
       const double* yp = N_VGetArrayPointer(y_.get());
       if (!all_finite(yp, n_)) {
         finish(Termination::NonFiniteState, t, x, "the state became non-finite after " + at(t));

@@ -21,7 +21,7 @@
 // |t| + |h| < 4.5 s; when it is larger, the bracket is narrowed further by bisection on the same
 // polynomial until it is event_time_tol wide (or one ulp of t). The event time is thus exact to
 // event_time_tol for the computed solution; against the true solution its error is the global
-// error of x divided by |dg/dt| (about 1e-11 at rtol = 1e-12 for the tests' systems).
+// error of x divided by |dg/dt| (5e-11 after 20 events at rtol = 1e-12 in cvodes_test.cc).
 // Inadmissible crossings are skipped and integration goes on. At an accepted event the reset is
 // applied and CVODES is re-initialised at the event time (CVodeReInit; the stop/modify/re-init
 // pattern of SUNDIALS' cvDisc example), after the segment-start rule (rule 2) has been checked on
@@ -40,7 +40,8 @@
 // failure; the message names the SUNDIALS flag, e.g. CV_CONV_FAILURE, and CVODES' own message).
 // CVODES' error printing is redirected into these messages.
 //
-// @throws swc::InvalidArgument  invalid options, t_end <= t0 or a non-finite x0.
+// @throws swc::InvalidArgument  invalid options, t_end <= t0, 0 < h_max < h_min max(1, |t0|),
+//                               or a non-finite t0 or x0.
 // @throws swc::InternalError    a failed SUNDIALS set-up call (names the function and the flag).
 // Exceptions thrown by the system's functions propagate unchanged.
 #pragma once
