@@ -55,6 +55,14 @@ class Case:
                 self.qbar = float(q)
         if self.qbar is None:
             self.qbar = pc.comment_value(self.traj, "qbar")
+        # Zero-dynamics constants (swc/models/compass.h, CompassParams::Mc and ::Gc), if the
+        # summary names the model: M_c = (m1 + 2 m2) L^2 - 2 m2 b L, G = (m1 + 2 m2) g L.
+        self.Mc = self.Gc = None
+        model = pc.find_key(self.summary, "model") if self.summary else None
+        if isinstance(model, dict) and all(k in model for k in ("m1", "m2", "L", "b", "g")):
+            m1, m2, L, b, g = (float(model[k]) for k in ("m1", "m2", "L", "b", "g"))
+            self.Mc = (m1 + 2 * m2) * L * L - 2 * m2 * b * L
+            self.Gc = (m1 + 2 * m2) * g * L
 
     def col(self, name):
         return self.traj[name]
@@ -116,28 +124,44 @@ def figure_trajectory(cases, outdir):
         mark_exchanges(ax, c)
         ax.set_ylabel("angle [rad]")
         ax.set_title(c.title(), fontsize=10)
-        ax.legend(loc="upper right", fontsize=8, ncol=3)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time t [s]")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9)
     fig.suptitle(r"Fig. 5: leg angles under SWC, $\bar q$ = %g rad (dotted: $\pm\bar q$)"
                  % cases[0].qbar)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     pc.savefig(fig, os.path.join(outdir, "fig5_trajectory.png"))
 
 
 def figure_energy(cases, outdir):
-    fig, axes = plt.subplots(len(cases), 1, figsize=(9, 3.2 * len(cases)), sharex=True,
+    """H0 (left) and Hc (right), one row per case, each on its own scale so that the steps of
+    Hc at the exchanges are visible; Hc panels carry the separatrix and L+ levels."""
+    fig, axes = plt.subplots(len(cases), 2, figsize=(11, 3.3 * len(cases)), sharex=True,
                              squeeze=False)
-    for ax, c in zip(axes[:, 0], cases):
-        ax.plot(c.t, c.col("H0"), color="C2", lw=1.2, label="$H_0$ internal (eq. 6)")
-        ax.plot(c.t, c.col("Hc"), color="C4", lw=1.6, label="$H_c$ controlled (eq. 13)")
+    for row, c in zip(axes, cases):
+        ax = row[0]
+        ax.plot(c.t, c.col("H0"), color="C2", lw=1.2, label="$H_0$")
         mark_exchanges(ax, c)
-        ax.set_ylabel("energy [J]")
-        ax.set_title(c.title(), fontsize=10)
-        ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel("internal $H_0$ (eq. 6) [J]")
+        ax.set_title(c.title(), fontsize=9)
+        ax.legend(loc="upper right", fontsize=8)
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time t [s]")
-    fig.suptitle("Fig. 5: internal and controlled Hamiltonians ($H_c$ piecewise constant)")
+        ax = row[1]
+        ax.plot(c.t, c.col("Hc"), color="C4", lw=1.6, label="$H_c$")
+        if c.Gc is not None:
+            ax.axhline(c.Gc, color="k", ls="--", lw=0.8,
+                       label="separatrix $H_c = (m_1+2m_2)gL$")
+            ax.axhline(c.Gc * np.cos(c.qbar), color="r", ls=":", lw=1.2,
+                       label=r"$H_c(L^+) = (m_1+2m_2)gL\cos\bar q$")
+        mark_exchanges(ax, c, label=False)
+        ax.set_ylabel("controlled $H_c$ (eq. 13) [J]")
+        ax.set_title(f"{c.label}: $H_c$ piecewise constant", fontsize=9)
+        ax.legend(loc="best", fontsize=7)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time t [s]")
+    fig.suptitle("Fig. 5: internal and controlled Hamiltonians (grey: leg exchanges)")
     fig.tight_layout()
     pc.savefig(fig, os.path.join(outdir, "fig5_energy.png"))
 
@@ -153,6 +177,12 @@ def figure_phase(cases, outdir):
                  (qd1, bqd1, r"$\dot q_1$ [rad/s]"))):
             ax = axes[i, j]
             ax.plot(bq1, by, color=c.color, lw=1.0)
+            if i == 0 and c.Mc is not None:
+                # Hc = pc^2 / (2 Mc) + G cos q1 = G: the separatrix through the saddle (0, 0).
+                qs = np.linspace(-c.qbar, c.qbar, 201)
+                ps = np.sqrt(2 * c.Mc * c.Gc * (1 - np.cos(qs)))
+                ax.plot(qs, ps, color="0.3", ls="-.", lw=0.9, label="separatrix")
+                ax.plot(qs, -ps, color="0.3", ls="-.", lw=0.9)
             for s in (+1, -1):
                 ax.axvline(s * c.qbar, color="k", ls="--", lw=0.9)
             ax.axhline(0.0, color="0.6", lw=0.6)
@@ -210,6 +240,8 @@ def report(c):
               f"{f', last {values[-1]:.6g}' if len(values) > 8 else ''}")
     print(f"  final state at t = {last['t']:.6g} s: q = ({last['q1']:.6g}, {last['q2']:.6g}), "
           f"p = ({last['p1']:.6g}, {last['p2']:.6g})")
+    if c.Gc is not None:
+        print(f"  reference: separatrix Hc = {c.Gc:.6g} J, Hc(L+) = {c.Gc * np.cos(c.qbar):.6g} J")
 
 
 def main(argv):
