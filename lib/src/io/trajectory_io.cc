@@ -1,6 +1,8 @@
 #include "swc/io/trajectory_io.h"
 
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <limits>
 
 #include "swc/core/error.h"
@@ -21,6 +23,15 @@ const GuardSpec& checked_guard(const CompassSystem& sys, int guard) {
   SWC_CHECK(guard >= 0 && guard < sys.num_guards(),
             "event with guard index " + std::to_string(guard) + " out of range");
   return sys.guard(guard);
+}
+
+/// Shortest text that reads back as v (for comment lines; data rows use 17 digits).
+std::string shortest(double v) {
+  if (!std::isfinite(v)) return format_double(v);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  SWC_CHECK(r.ec == std::errc(), "to_chars failed");
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace
@@ -57,12 +68,11 @@ Provenance run_provenance(const CompassSystem& sys, const IntegratorOptions& opt
   p.extra = {
       std::string("controller: ") + to_string(c.controller),
       std::string("reset: ") + to_string(c.reset),
-      "qbar: " + format_double(c.qbar) + " rad",
-      "kp: " + format_double(c.gains.kp) + " N m/rad, kd: " + format_double(c.gains.kd) +
-          " N m s/rad",
-      std::string("integrator: ") + to_string(opt.backend) + ", rtol " + format_double(opt.rtol) +
-          ", atol " + format_double(opt.atol) + ", t_end " + format_double(opt.t_end) +
-          " s, output_dt " + format_double(opt.output_dt) + " s",
+      "qbar: " + shortest(c.qbar) + " rad",
+      "kp: " + shortest(c.gains.kp) + " N m/rad, kd: " + shortest(c.gains.kd) + " N m s/rad",
+      std::string("integrator: ") + to_string(opt.backend) + ", rtol " + shortest(opt.rtol) +
+          ", atol " + shortest(opt.atol) + ", t_end " + shortest(opt.t_end) + " s, output_dt " +
+          shortest(opt.output_dt) + " s",
   };
   return p;
 }

@@ -1,0 +1,53 @@
+// apps/swc/common.h — what every swc subcommand shares: exit codes, the recorded command line,
+// the model options (--model, --set), state parsing and output-path checks.
+//
+// Exit codes of the swc command line:
+//   0  success: the run ended in a physical outcome (reached_t_end, fell, zeno, stopped_at_L+);
+//      the outcome is in the summary.
+//   1  numerical failure (non-finite state, step-size underflow, step or event budget, solver
+//      failure); the output files are still written, the termination is recorded in them.
+//   2  bad input: an invalid parameter, file or option. One line "swc: error: <message>" on
+//      stderr and no output file.
+//   3  internal error (a broken invariant, a failed write).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <array>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "swc/models/compass.h"
+
+namespace swc::cli {
+
+enum ExitCode : int { kExitOk = 0, kExitNumerical = 1, kExitBadInput = 2, kExitInternal = 3 };
+
+/// Shared by all subcommands of one invocation.
+struct Context {
+  std::string command_line;  ///< argv joined and shell-quoted, for provenance
+};
+
+/// argv as one line that a POSIX shell would split back into the same words.
+std::string join_command_line(int argc, const char* const* argv);
+
+struct ModelArgs {
+  std::string file;
+  std::vector<std::string> sets;
+};
+/// Adds --model FILE (required) and --set KEY=VALUE (repeatable) to cmd.
+void add_model_options(CLI::App& cmd, ModelArgs& args);
+/// Reads the model file, applies the overrides and validates (throws swc::InvalidArgument).
+CompassParams load_model(const ModelArgs& args);
+
+/// Parses "a,b,c,d" into 4 finite numbers. `option` (e.g. "--x0") and `names` (e.g.
+/// {"q1", "q2", "qd1", "qd2"}) appear in the messages of swc::InvalidArgument.
+std::array<double, 4> parse_state4(const std::string& text, std::string_view option,
+                                   const std::array<const char*, 4>& names);
+
+/// Checks every (option, path) with a non-empty path: its directory exists and is writable, and
+/// no two options name the same file. Throws swc::InvalidArgument; writes nothing.
+void require_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+
+}  // namespace swc::cli

@@ -1,0 +1,16 @@
+# CLI tests: bash scripts that run the swc executable. Each gets the binary and the source
+# directory as arguments and works in a fresh temporary directory.
+find_program(BASH_PROGRAM bash REQUIRED)
+
+function(swc_cli_test name script)
+  add_test(NAME cli.${name}
+           COMMAND ${BASH_PROGRAM} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:swc_cli>
+                   ${PROJECT_SOURCE_DIR} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300 LABELS cli)
+endfunction()
+
+swc_cli_test(help help_test.sh)
+swc_cli_test(simulate_fig5_dop853 simulate_test.sh dop853)
+swc_cli_test(simulate_fig5_cvodes simulate_test.sh cvodes)
+swc_cli_test(numerical_failure numerical_failure_test.sh)
+swc_cli_test(bad_input bad_input_test.sh)
