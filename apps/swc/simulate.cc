@@ -142,7 +142,6 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->footer(
       "State: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
       "forward; qd = dq/dt [rad/s]; p = M(q) qd [kg m^2/s].\n"
-      "Values starting with '-' need '=': --x0=-0.2,0.2,-1,1.\n"
       "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
       "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
       "Exit codes: 0 physical outcome (reached_t_end, fell, zeno); 1 numerical failure (files "
