@@ -14,10 +14,9 @@
 //   terminal one at l1.
 //
 // A note on rule 2 of integrate/event_rules.h: right after a reset a guard that is zero and whose
-// rate points in its firing direction fires at once. A reset that leaves the state on the guard
-// moving outward (e.g. the identity on the oscillator's wall) therefore fires again and again, and
-// the run ends in Zeno at the first event time; the resets here move the state off the guard or
-// reverse the rate, except WallOscillator::Reset::Identity, which exists to test exactly that.
+// rate points in its firing direction fires at once, except the guard whose reset it was. A reset
+// that leaves the state on its own guard moving outward (the identity on the oscillator's wall,
+// WallOscillator::Reset::Identity) therefore lets the motion pass through the guard.
 #pragma once
 
 #include <array>

@@ -490,14 +490,16 @@ TEST(Dop853Hybrid, SegmentStartRule) {
   const auto s = integrate_dop853(WallOscillator{}, 0.0, {0.0, 1.0}, tight(4.0));
   ASSERT_EQ(s.events.size(), 1u);
   EXPECT_NEAR(s.events[0].t, kPi, 1e-11);
-  // A reset that leaves the state on the guard moving outward fires again at once, so the
-  // identity reset ends in Zeno at the first crossing (see canonical_systems.h).
+  // A reset that leaves the state on its own guard moving outward does not fire that guard again
+  // at the same instant (rule 2 excludes the guard that just fired): the identity reset at the
+  // wall lets x = cos t pass through it, and the next falling crossing is at 5 pi / 2 > 4.
   WallOscillator identity;
   identity.reset_kind = WallOscillator::Reset::Identity;
   const auto z = integrate_dop853(identity, 0.0, {1.0, 0.0}, tight(4.0));
-  EXPECT_EQ(z.termination, Termination::Zeno) << z.message;
-  EXPECT_EQ(z.events.size(), 64u);
-  EXPECT_NEAR(z.t_final, 0.5 * kPi, 1e-11);
+  EXPECT_EQ(z.termination, Termination::ReachedTEnd) << z.message;
+  ASSERT_EQ(z.events.size(), 1u);
+  EXPECT_NEAR(z.events[0].t, 0.5 * kPi, 1e-11);
+  EXPECT_NEAR(z.x_final[0], std::cos(4.0), 1e-10);
 }
 
 TEST(Dop853Hybrid, BadInputThrowsInvalidArgument) {

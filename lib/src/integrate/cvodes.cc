@@ -452,10 +452,12 @@ RunResult Run::execute(double t0, const double* x0_ptr) {
   bool initialised_at_x = true;  // CVODES holds (t, x) as its initial state
   const double t_end = opt_.t_end;
 
+  int just_fired = -1;  // the guard whose reset produced x (excluded from rule 2)
   while (!done_) {
     // Rule 2: a guard that fires at once at the segment start.
-    if (const int i = sys_.segment_start(t, x.data()); i >= 0) {
+    if (const int i = sys_.segment_start(t, x.data(), just_fired); i >= 0) {
       if (fire(i, t, x, x_next) == Next::Stop) break;
+      just_fired = i;
       x.swap(x_next);
       initialised_at_x = false;
       continue;
@@ -491,6 +493,7 @@ RunResult Run::execute(double t0, const double* x0_ptr) {
         const double te = refine(i, tret, xm);
         sample_until(te, false);
         if (fire(i, te, xm, x_next) == Next::Stop) break;
+        just_fired = i;
         t = te;
         x.swap(x_next);
         initialised_at_x = false;

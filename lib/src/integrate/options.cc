@@ -26,7 +26,8 @@ std::string IntegratorOptions::invalid_reason() const {
   if (max_events <= 0) return bad("max_events", max_events, "max_events > 0");
   if (!(event_time_tol > 0.0 && event_time_tol < 1e-3))
     return bad("event_time_tol", event_time_tol, "0 < event_time_tol < 1e-3 [s]");
-  if (zeno_events < 2) return bad("zeno_events", zeno_events, "zeno_events >= 2");
+  if (zeno_events < 2 || zeno_events > kMaxZenoEvents)
+    return bad("zeno_events", zeno_events, "2 <= zeno_events <= 1024");
   if (!(zeno_window > 0.0 && std::isfinite(zeno_window)))
     return bad("zeno_window", zeno_window, "zeno_window > 0 [s]");
   if (!(output_dt >= 0.0 && std::isfinite(output_dt)))

@@ -99,11 +99,10 @@ HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
                                             const std::array<double, Sys::kDim>& x0,
                                             const IntegratorOptions& opt) {
   constexpr int n = Sys::kDim;
-  std::vector<EventRecord<n>> recent;  // the last zeno_events events, as events::is_zeno reads
-  const auto zeno = [&recent, &opt](double t, int guard) {
-    recent.push_back({t, guard, {}, {}});
-    if (recent.size() > static_cast<std::size_t>(opt.zeno_events)) recent.erase(recent.begin());
-    return events::is_zeno(recent, opt);
+  events::RecentEvents recent;  // rule 4
+  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
+    recent.push(t);
+    return recent.is_zeno(opt);
   };
   cvodes_detail::RunResult d = cvodes_detail::run(erase(sys), t0, x0.data(), opt, zeno);
 

@@ -38,7 +38,7 @@ struct ErasedSystem {
   std::function<void(double t, const double* x, double* g)> guards;
   std::function<bool(int i, double t, const double* x)> admissible;
   std::function<void(int i, double t, const double* x, double* y)> reset;
-  std::function<int(double t, const double* x)> segment_start;
+  std::function<int(double t, const double* x, int just_fired)> segment_start;
 
   int num_guards() const { return static_cast<int>(specs.size()); }
 };
@@ -79,8 +79,9 @@ ErasedSystem erase(const Sys& sys) {
     const State r = sys.reset(i, t, load(x));
     for (int k = 0; k < n; ++k) y[k] = r[k];
   };
-  e.segment_start = [&sys, load](double t, const double* x) {
-    const auto i = events::fires_at_segment_start(sys, t, load(x));
+  e.segment_start = [&sys, load](double t, const double* x, int just_fired) {
+    const auto i = events::fires_at_segment_start(
+        sys, t, load(x), just_fired >= 0 ? std::optional<int>(just_fired) : std::nullopt);
     return i ? *i : -1;
   };
   return e;

@@ -7,7 +7,9 @@
 //    kOnGuardTol and whose rate dg/dt = grad g . f points in its firing direction (strictly), and
 //    which is admissible there, fires at once (event time = segment start). This is how a run
 //    that starts on the exchange surface moving outward (the paper's Fig. 5 initial state) gets
-//    its first leg exchange. The rate is computed exactly by a one-direction Jet.
+//    its first leg exchange. The rate is computed exactly by a one-direction Jet. Right after a
+//    reset, the guard whose reset it was is excluded (a reset that leaves the state on its own
+//    guard, such as a velocity reversal at a wall, must not fire again at the same instant).
 // 3. Simultaneous events. When several guards fire at the same time (to event_time_tol), the one
 //    with the smallest index is taken; a terminal guard takes precedence over a reset guard.
 // 4. Zeno. When the last IntegratorOptions::zeno_events events span less than zeno_window
@@ -17,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include <ceres/jet.h>
 
@@ -57,15 +60,18 @@ std::array<double, Sys::kMaxGuards> guard_rates(const Sys& sys, double t,
   return r;
 }
 
-/// Rule 2: the guard that fires at a segment start, if any (terminal guards first).
+/// Rule 2: the guard that fires at a segment start, if any (terminal guards first). just_fired is
+/// the guard whose reset produced x (excluded), or none at t0.
 template <class Sys>
 std::optional<int> fires_at_segment_start(const Sys& sys, double t,
-                                          const std::array<double, Sys::kDim>& x) {
+                                          const std::array<double, Sys::kDim>& x,
+                                          std::optional<int> just_fired = std::nullopt) {
   const auto g = sys.guards(t, x);
   std::optional<int> rates_ready;
   std::array<double, Sys::kMaxGuards> r{};
   std::optional<int> best;
   for (int i = 0; i < sys.num_guards(); ++i) {
+    if (just_fired && *just_fired == i) continue;
     if (!(std::abs(g[i]) <= kOnGuardTol)) continue;
     if (!rates_ready) {
       r = guard_rates(sys, t, x);
@@ -82,12 +88,31 @@ std::optional<int> fires_at_segment_start(const Sys& sys, double t,
   return best;
 }
 
-/// Rule 4 on the event log.
-template <int N>
-bool is_zeno(const std::vector<EventRecord<N>>& ev, const IntegratorOptions& opt) {
-  const std::size_t n = static_cast<std::size_t>(opt.zeno_events);
-  if (ev.size() < n) return false;
-  return ev.back().t - ev[ev.size() - n].t < opt.zeno_window;
-}
+/// Rule 4: the times of the last zeno_events applied events, in a ring.
+class RecentEvents {
+ public:
+  void push(double t) {
+    if (times_.size() < kCapacity) {
+      times_.push_back(t);
+    } else {
+      times_[next_] = t;
+    }
+    next_ = (next_ + 1) % kCapacity;
+    ++count_;
+  }
+  /// True when the last opt.zeno_events events span less than opt.zeno_window.
+  bool is_zeno(const IntegratorOptions& opt) const {
+    const std::size_t n = static_cast<std::size_t>(opt.zeno_events);  // <= kMaxZenoEvents
+    if (count_ < n) return false;
+    const double newest = times_[(next_ + kCapacity - 1) % kCapacity];
+    const double oldest = times_[(next_ + kCapacity - n) % kCapacity];
+    return newest - oldest < opt.zeno_window;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = IntegratorOptions::kMaxZenoEvents;
+  std::vector<double> times_;
+  std::size_t next_ = 0, count_ = 0;
+};
 
 }  // namespace swc::events

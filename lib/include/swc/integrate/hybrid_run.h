@@ -31,7 +31,8 @@ struct IntegratorOptions {
   int max_events = 100'000;
   double event_time_tol = 1e-13;  ///< event times are located to this absolute accuracy [s]
   /// Zeno guard: a run in which zeno_events consecutive events fall inside a time window of
-  /// zeno_window seconds ends with Termination::Zeno.
+  /// zeno_window seconds ends with Termination::Zeno. 2 <= zeno_events <= kMaxZenoEvents.
+  static constexpr int kMaxZenoEvents = 1024;
   int zeno_events = 64;
   double zeno_window = 1e-2;
   /// Output: 0 records every accepted step; > 0 records samples every output_dt seconds (dense
