@@ -207,13 +207,23 @@ struct ControllerParams {
 ///   fac = err^(1/8 - beta/5) / err_old^beta / safety,  h_new / h = 1 / clamp(fac, 1/facmax,
 ///   1/facmin).
 /// After a rejected step the caller must not let the next accepted step grow h (min with 1).
+/// err^(1/8 - beta/5). For beta = 0 (the default) as three square roots: correctly rounded, so
+/// the step sequence is the same bit for bit on every SIMD width (xsimd's pow is not).
+template <class R>
+R controller_power(const R& err, const ControllerParams& p) {
+  using std::pow;
+  using std::sqrt;
+  if (p.beta == 0.0) return sqrt(sqrt(sqrt(err)));
+  return pow(err, R(0.125 - 0.2 * p.beta));
+}
+
 template <class R>
 R accept_factor(const R& err, const R& err_old, const ControllerParams& p) {
   using std::max;
   using std::min;
   using std::pow;
-  const R fac11 = pow(err, R(0.125 - 0.2 * p.beta));
-  const R fac = fac11 / pow(err_old, R(p.beta)) / R(p.safety);
+  const R fac11 = controller_power(err, p);
+  const R fac = (p.beta == 0.0 ? fac11 : fac11 / pow(err_old, R(p.beta))) / R(p.safety);
   return R(1.0) / max(R(1.0 / p.facmax), min(R(1.0 / p.facmin), fac));
 }
 
@@ -221,8 +231,7 @@ R accept_factor(const R& err, const R& err_old, const ControllerParams& p) {
 template <class R>
 R reject_factor(const R& err, const ControllerParams& p) {
   using std::min;
-  using std::pow;
-  const R fac11 = pow(err, R(0.125 - 0.2 * p.beta));
+  const R fac11 = controller_power(err, p);
   return R(1.0) / min(R(1.0 / p.facmin), fac11 / R(p.safety));
 }
 

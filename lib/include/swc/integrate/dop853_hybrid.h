@@ -84,6 +84,9 @@ void compute_step(const Sys& sys, const IntegratorOptions& opt, const StepReques
   trial_step(f, rq.t, rq.h, rq.x, w);
   out.err = error_norm(rq.x, w.y1, w.err5, w.err3, opt.rtol, opt.atol);
   out.finite = std::isfinite(out.err) && all_finite(w.y1);
+  const ControllerParams ctrl;
+  if (out.finite)
+    out.h_factor = out.err <= 1.0 ? accept_factor(out.err, rq.err_old, ctrl) : reject_factor(out.err, ctrl);
   if (out.finite && out.err <= 1.0) {
     w.k[12] = f(rq.t_new, w.y1);
     out.finite = all_finite(w.k[12]);

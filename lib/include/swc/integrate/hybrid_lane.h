@@ -106,6 +106,7 @@ double locate_crossing(const G& g, Direction d, double a, double ga, double b, d
 template <int N>
 struct StepRequest {
   double t = 0.0, h = 0.0, t_new = 0.0;
+  double err_old = 1e-4;  ///< the controller's memory: max(err, 1e-4) of the last accepted step
   bool last = false;
   std::array<double, N> x{}, k0{};
 };
@@ -115,6 +116,9 @@ template <int N, int G>
 struct StepOutcome {
   double err = 0.0;
   bool finite = true;
+  /// h_new / h: accept_factor(err, rq.err_old) when err <= 1, else reject_factor(err), with
+  /// Hairer's default ControllerParams (the driver computes it, vectorised where it can).
+  double h_factor = 1.0;
   std::array<double, N> y1{}, k12{};
   DenseOutput<double, N> dense;
   std::array<std::array<double, G>, kGuardSubintervals> g;  ///< g[j-1]: at theta = j / M
@@ -173,6 +177,7 @@ class HybridLane {
     rq.h = h;
     rq.last = last;
     rq.t_new = last ? t_end : t_ + h;
+    rq.err_old = err_old_;
     rq.x = x_;
     rq.k0 = k0_;
     return true;
@@ -190,12 +195,12 @@ class HybridLane {
     }
     if (out.err > 1.0) {
       ++r_.rejected_steps;
-      h_ = h * reject_factor(out.err, ctrl_);
+      h_ = h * out.h_factor;
       last_rejected_ = true;
       non_finite_ = false;
       return;
     }
-    double h_next = h * accept_factor(out.err, err_old_, ctrl_);
+    double h_next = h * out.h_factor;
     if (last_rejected_) h_next = std::min(h_next, h);
     err_old_ = std::max(out.err, 1e-4);
     last_rejected_ = non_finite_ = false;
@@ -423,7 +428,6 @@ class HybridLane {
 
   const Sys* sys_;
   const IntegratorOptions* opt_;
-  const ControllerParams ctrl_{};
   double t0_;
   double t_;
   State x_;

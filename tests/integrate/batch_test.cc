@@ -1,0 +1,175 @@
+// The batched integrator against the scalar path, across widths and thread counts, and on a
+// batch whose lanes end in different ways at different times.
+#include "swc/integrate/batch.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "common/canonical_systems.h"
+#include "swc/hybrid/compass_system.h"
+#include "swc/integrate/dop853_hybrid.h"
+
+namespace swc {
+namespace {
+
+/// The standard workload of issue 3: the SWC-PD compass, Fig. 3 parameters, qbar = 0.3,
+/// Kp = 400, Kd = 40, physical impact, from states on the constraint manifold.
+CompassSystem StandardSystem() {
+  CompassSystemConfig c;
+  c.model = {2.0, 1.2, 0.4, 0.2, 9.81, 0.0};
+  c.controller = ControllerKind::SwcPd;
+  c.reset = ResetKind::Impact;
+  c.qbar = 0.3;
+  c.gains = {400.0, 40.0};
+  return CompassSystem(c);
+}
+
+std::vector<std::array<double, 4>> ManifoldStates(int n, double v_lo, double v_hi) {
+  std::vector<std::array<double, 4>> x0;
+  for (int i = 0; i < n; ++i) {
+    const double v = v_lo + (v_hi - v_lo) * i / std::max(1, n - 1);
+    x0.push_back({-0.3, 0.3, v, -v});
+  }
+  return x0;
+}
+
+BatchOptions Tight(double t_end, int width, int threads) {
+  BatchOptions bo;
+  bo.integrator.t_end = t_end;
+  bo.integrator.rtol = 1e-12;
+  bo.integrator.atol = 1e-12;
+  bo.integrator.record_events = true;
+  bo.width = width;
+  bo.threads = threads;
+  bo.chunk = 7;  // small chunks: lanes are refilled often and tasks spread over threads
+  return bo;
+}
+
+std::vector<int> Widths() {
+  std::vector<int> w{1};
+  if (kMaxBatchWidth >= 4) w.push_back(4);
+  if (kMaxBatchWidth >= 8) w.push_back(8);
+  return w;
+}
+
+TEST(Batch, AgreesWithTheScalarPathPerTrajectory) {
+  const CompassSystem sys = StandardSystem();
+  const auto x0 = ManifoldStates(40, 0.5, 3.5);
+  const BatchOptions bo = Tight(2.0, 0, 2);
+  const auto r = integrate_batch(sys, 0.0, std::span(x0), bo);
+  ASSERT_EQ(r.runs.size(), x0.size());
+  double worst_x = 0.0, worst_t = 0.0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const auto s = integrate_dop853(sys, 0.0, x0[i], bo.integrator);
+    const auto& b = r.runs[i];
+    ASSERT_EQ(b.termination, s.termination) << i << ": " << b.message << " / " << s.message;
+    ASSERT_EQ(b.events.size(), s.events.size()) << i;
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      EXPECT_EQ(b.events[k].guard, s.events[k].guard);
+      worst_t = std::max(worst_t, std::abs(b.events[k].t - s.events[k].t));
+    }
+    EXPECT_NEAR(b.t_final, s.t_final, 1e-9);
+    for (int k = 0; k < 4; ++k) worst_x = std::max(worst_x, std::abs(b.x_final[k] - s.x_final[k]));
+  }
+  EXPECT_LE(worst_x, 1e-9) << "final states";
+  EXPECT_LE(worst_t, 1e-9) << "event times";
+  std::printf("batch (width %d) vs scalar: max |dx_final| = %.3g, max |dt_event| = %.3g\n",
+              r.width, worst_x, worst_t);
+}
+
+TEST(Batch, BitwiseIdenticalAcrossWidthsAndThreadCounts) {
+  const CompassSystem sys = StandardSystem();
+  const auto x0 = ManifoldStates(37, 0.5, 3.5);
+  std::vector<HybridRunResult<4>> ref;
+  for (int width : Widths()) {
+    if (width == 1) continue;  // the scalar path uses libm's sin/cos: agreement, not identity
+    for (int threads : {1, 2, 3}) {
+      const auto r = integrate_batch(sys, 0.0, std::span(x0), Tight(1.5, width, threads));
+      if (ref.empty()) {
+        ref = r.runs;
+        continue;
+      }
+      for (std::size_t i = 0; i < x0.size(); ++i) {
+        ASSERT_EQ(r.runs[i].termination, ref[i].termination);
+        ASSERT_EQ(r.runs[i].steps, ref[i].steps) << "width " << width << " threads " << threads;
+        ASSERT_EQ(r.runs[i].x_final, ref[i].x_final) << "width " << width << " threads " << threads;
+        ASSERT_EQ(r.runs[i].events.size(), ref[i].events.size());
+        for (std::size_t k = 0; k < ref[i].events.size(); ++k)
+          ASSERT_EQ(r.runs[i].events[k].t, ref[i].events[k].t);
+      }
+    }
+  }
+  if (ref.empty()) GTEST_SKIP() << "no SIMD width in this build";
+}
+
+TEST(Batch, LanesEndDifferentlyAtDifferentTimes) {
+  // Passive compass (no controller): slow starts fall, fast ones walk a few steps and fall
+  // later, states near the upright balance survive to t_end. Mixed with Zeno bouncing balls it
+  // would need two systems; instead the same batch mixes falls, walks and t_end on one system.
+  CompassSystemConfig c;
+  c.model = {2.0, 1.2, 0.4, 0.2, 9.81, 0.0};
+  const CompassSystem sys(c);
+  std::vector<std::array<double, 4>> x0;
+  for (int i = 0; i < 24; ++i) {
+    const double v = -1.0 + 0.12 * i;
+    x0.push_back({-0.2 + 0.01 * i, 0.2, v, -0.5 * v});
+  }
+  BatchOptions bo = Tight(3.0, 0, 2);
+  bo.chunk = 24;  // one engine: lanes finish at different times and are refilled
+  const auto r = integrate_batch(sys, 0.0, std::span(x0), bo,
+                                 [](std::size_t, const HybridRunResult<4>& run) {
+                                   return static_cast<int>(run.events.size());
+                                 });
+  std::map<Termination, int> kinds;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const auto s = integrate_dop853(sys, 0.0, x0[i], bo.integrator);
+    EXPECT_EQ(r.runs[i].termination, s.termination) << i;
+    EXPECT_EQ(r.classes[i], static_cast<int>(s.events.size())) << i;
+    EXPECT_NEAR(r.runs[i].t_final, s.t_final, 1e-8) << i;
+    kinds[r.runs[i].termination] += 1;
+  }
+  EXPECT_GE(kinds.size(), 2u) << "the batch should end in more than one way";
+}
+
+TEST(Batch, ZenoLanesBesideContinuingLanes) {
+  // Bouncing balls: lanes whose Zeno time is before t_end end in Zeno, the others reach t_end.
+  testing::BouncingBall ball;
+  std::vector<std::array<double, 2>> x0;
+  for (int i = 0; i < 19; ++i) x0.push_back({0.05 + 0.3 * i, 0.0});
+  BatchOptions bo;
+  bo.integrator.t_end = 2.0;
+  bo.integrator.rtol = 1e-12;
+  bo.integrator.atol = 1e-12;
+  bo.chunk = 19;
+  const auto r = integrate_batch(ball, 0.0, std::span(x0), bo);
+  int zeno = 0, reached = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const auto s = integrate_dop853(ball, 0.0, x0[i], bo.integrator);
+    EXPECT_EQ(r.runs[i].termination, s.termination) << i;
+    EXPECT_NEAR(r.runs[i].t_final, s.t_final, 1e-9) << i;
+    zeno += r.runs[i].termination == Termination::Zeno;
+    reached += r.runs[i].termination == Termination::ReachedTEnd;
+  }
+  EXPECT_GT(zeno, 0);
+  EXPECT_GT(reached, 0);
+}
+
+TEST(Batch, RejectsBadOptions) {
+  const CompassSystem sys = StandardSystem();
+  const auto x0 = ManifoldStates(3, 1.0, 2.0);
+  BatchOptions bo;
+  bo.width = 3;
+  EXPECT_THROW(integrate_batch(sys, 0.0, std::span(x0), bo), InvalidArgument);
+  bo.width = 0;
+  bo.chunk = 0;
+  EXPECT_THROW(integrate_batch(sys, 0.0, std::span(x0), bo), InvalidArgument);
+  bo.chunk = 8;
+  std::vector<std::array<double, 4>> bad{{0.0, 0.0, std::nan(""), 0.0}};
+  EXPECT_THROW(integrate_batch(sys, 0.0, std::span(bad), bo), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace swc
