@@ -1,7 +1,7 @@
 #include "swc/core/validate.h"
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 
 #include "swc/core/error.h"
 
@@ -11,8 +11,8 @@ std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that round-trips
+  return std::string(buf, r.ptr);
 }
 
 void require(bool ok, std::string_view name, double value, std::string_view expected) {

@@ -527,8 +527,8 @@ RunResult run(const ErasedSystem& sys, double t0, const double* x0, const Integr
   require_finite("t0", t0);
   require(opt.t_end > t0, "t_end", opt.t_end, "t_end > t0 = " + format_double(t0));
   const double h_min = opt.h_min * std::max(1.0, std::abs(t0));
-  require(opt.h_max == 0.0 || opt.h_max >= h_min, "hmax", opt.h_max,
-          "0 (unbounded) or hmax >= hmin max(1, |t0|) = " + format_double(h_min) + " [s]");
+  require(opt.h_max == 0.0 || opt.h_max >= h_min, "h_max", opt.h_max,
+          "0 (unbounded) or h_max >= h_min max(1, |t0|) = " + format_double(h_min) + " [s]");
   for (int k = 0; k < sys.dim; ++k) require_finite("x0[" + std::to_string(k) + "]", x0[k]);
   SWC_CHECK(sys.dim > 0 && sys.rhs && sys.guards && sys.admissible && sys.reset &&
                 sys.segment_start && zeno,

@@ -10,7 +10,8 @@
 
 namespace swc {
 
-/// Formats a double so that it round-trips (17 significant digits, "nan"/"inf" spelled out).
+/// Formats a double in the shortest form that round-trips ("0.1", not "0.10000000000000001";
+/// "nan"/"inf" spelled out).
 std::string format_double(double v);
 
 /// Throws swc::InvalidArgument("<name> = <value> is invalid: expected <expected>") unless ok.

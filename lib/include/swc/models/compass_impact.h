@@ -60,7 +60,10 @@ struct ImpactReport {
   T impulse_normal;      ///< ground impulse at the new contact along the ground normal [N s]; > 0 required
   T impulse_tangent;     ///< along the ground, +x-downhill direction [N s]
   T trailing_foot_vn;    ///< normal velocity of the old stance foot after impact [m/s]; > 0: it lifts off
-  T energy_loss;         ///< H0- - H0+ >= 0 [J]
+  /// Energy dissipated by the impact, T- - T+ >= 0 [J]: the positions do not jump, so this is the
+  /// kinetic-energy jump. (H0- - H0+ is not: U is measured from the stance foot, which changes; on
+  /// a slope the new one lies lower by the height of the swing foot.)
+  T energy_loss;
 };
 
 /// Impulse and lift-off check of R1 at pre-impact state xm. The impulse is the jump of the total
@@ -87,7 +90,7 @@ ImpactReport<T> impact_report(const CompassParams& P, const State4<T>& xm) {
   }
   const T sg = T(std::sin(P.slope)), cg = T(std::cos(P.slope));
   return {lam[0] * sg + lam[1] * cg, lam[0] * cg - lam[1] * sg, foot[0] * sg + foot[1] * cg,
-          energy(P, xm) - energy(P, xp)};
+          kinetic_energy(P, xm) - kinetic_energy(P, xp)};
 }
 
 }  // namespace swc::compass
