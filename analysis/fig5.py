@@ -24,8 +24,9 @@ import plot_common as pc  # noqa: E402
 from plot_common import plt  # noqa: E402
 
 CASES = [
-    ("ideal", "ideal reset R (conservative)", "C0"),
-    ("impact", "impact reset R1 (dissipative)", "C3"),
+    ("ideal", "exact SWC, ideal reset R (conservative)", "C0"),
+    ("impact", "exact SWC, impact R1 (dissipative)", "C3"),
+    ("pd_impact", "PD (22) Kp=400 Kd=40, impact R1", "C2"),
 ]
 DEFAULT_QBAR = 0.2
 

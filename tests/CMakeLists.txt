@@ -10,3 +10,7 @@ gtest_discover_tests(swc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()
+# The find_package(swc) consumer: installs this build into a temporary prefix and builds against it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/package/CMakeLists.txt)
+  add_subdirectory(package)
+endif()
