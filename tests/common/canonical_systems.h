@@ -208,4 +208,29 @@ struct TwoLevels {
                          {"level1", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
 };
 
+/// dx/dt = 1, except that f is NaN once x > x_nan (a test-only branch on the value;
+/// x_nan = -inf: everywhere).
+struct NanFlow {
+  static constexpr int kDim = 1;
+  static constexpr int kMaxGuards = 1;
+  double x_nan = 0.5;
+  GuardSpec spec{"never", Direction::Rising, GuardAction::Reset, Termination::Fell};
+  int num_guards() const { return 0; }
+  const GuardSpec& guard(int) const { return spec; }
+  template <class T>
+  std::array<T, 1> rhs(const T&, const std::array<T, 1>& x) const {
+    if (x[0] > T(x_nan)) return {T(std::numeric_limits<double>::quiet_NaN())};
+    return {T(1.0)};
+  }
+  template <class T>
+  std::array<T, 1> guards(const T&, const std::array<T, 1>&) const {
+    return {T(-1.0)};
+  }
+  bool admissible(int, double, const std::array<double, 1>&) const { return true; }
+  template <class T>
+  std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
+    return x;
+  }
+};
+
 }  // namespace swc::testing

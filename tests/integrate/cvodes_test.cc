@@ -14,6 +14,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/canonical_systems.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/compass_system.h"
 
@@ -27,82 +28,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-/// x'' = -x with an elastic wall at x = 0: guard g = x (Falling), reset v -> -v. From (1, 0)
-/// the solution is x = |cos t|, with events at t_k = pi/2 + k pi where x_minus = (0, -1).
-/// Optionally the crossing counts only after t_admissible, and a terminal guard "stop"
-/// (g = t - t_stop, Rising) ends the run.
-struct WallOscillator {
-  static constexpr int kDim = 2;
-  static constexpr int kMaxGuards = 2;
-  double t_admissible = -std::numeric_limits<double>::infinity();
-  double t_stop = std::numeric_limits<double>::infinity();
-  GuardSpec specs[2] = {{"wall", Direction::Falling, GuardAction::Reset, Termination::Fell},
-                        {"stop", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
+using testing::NanFlow;
+using testing::WallOscillator;
 
-  int num_guards() const { return std::isfinite(t_stop) ? 2 : 1; }
-  const GuardSpec& guard(int i) const { return specs[i]; }
-  template <class T>
-  std::array<T, 2> rhs(const T& /*t*/, const std::array<T, 2>& x) const {
-    return {x[1], -x[0]};
-  }
-  template <class T>
-  std::array<T, 2> guards(const T& t, const std::array<T, 2>& x) const {
-    return {x[0], std::isfinite(t_stop) ? t - T(t_stop) : T(-1.0)};
-  }
-  bool admissible(int i, double t, const std::array<double, 2>& /*x*/) const {
-    return i != 0 || t > t_admissible;
-  }
-  template <class T>
-  std::array<T, 2> reset(int /*i*/, const T& /*t*/, const std::array<T, 2>& x) const {
-    return {x[0], -x[1]};
-  }
-};
-
-/// A ball x'' = -g bouncing with restitution e: the bounces accumulate (Zeno) at a finite time.
-struct BouncingBall {
-  static constexpr int kDim = 2;
-  static constexpr int kMaxGuards = 1;
-  double e = 0.5;
-  GuardSpec spec{"floor", Direction::Falling, GuardAction::Reset, Termination::Fell};
-  int num_guards() const { return 1; }
-  const GuardSpec& guard(int) const { return spec; }
-  template <class T>
-  std::array<T, 2> rhs(const T&, const std::array<T, 2>& x) const {
-    return {x[1], T(-9.81)};
-  }
-  template <class T>
-  std::array<T, 1> guards(const T&, const std::array<T, 2>& x) const {
-    return {x[0]};
-  }
-  bool admissible(int, double, const std::array<double, 2>&) const { return true; }
-  template <class T>
-  std::array<T, 2> reset(int, const T&, const std::array<T, 2>& x) const {
-    return {x[0], T(-e) * x[1]};
-  }
-};
-
-/// dx/dt = 1, except that f is NaN once x > x_nan (or everywhere when x_nan = -inf).
-struct NanFlow {
-  static constexpr int kDim = 1;
-  static constexpr int kMaxGuards = 1;
-  double x_nan = 0.5;
-  GuardSpec spec{"never", Direction::Rising, GuardAction::Reset, Termination::Fell};
-  int num_guards() const { return 0; }
-  const GuardSpec& guard(int) const { return spec; }
-  template <class T>
-  std::array<T, 1> rhs(const T&, const std::array<T, 1>& x) const {
-    if (x[0] > T(x_nan)) return {T(std::numeric_limits<double>::quiet_NaN())};
-    return {T(1.0)};
-  }
-  template <class T>
-  std::array<T, 1> guards(const T&, const std::array<T, 1>&) const {
-    return {T(-1.0)};
-  }
-  bool admissible(int, double, const std::array<double, 1>&) const { return true; }
-  template <class T>
-  std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
-    return x;
-  }
+/// The ball of these tests bounces with restitution 0.5.
+struct BouncingBall : testing::BouncingBall {
+  BouncingBall() { e = 0.5; }
 };
 
 IntegratorOptions tight(double t_end) {
