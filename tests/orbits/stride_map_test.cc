@@ -1,0 +1,167 @@
+// Stride map F (eq. 10) and F∘R: derivatives from Jets against central differences, including
+// the event time's dependence on the initial state; involution structure; failure statuses.
+#include "swc/orbits/stride_map.h"
+
+#include <gtest/gtest.h>
+
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace swc::orbits {
+namespace {
+
+using J = ceres::Jet<double, 4>;
+
+CompassParams fig3() { return CompassParams{}; }  // m1 2, m2 1.2, L 0.4, b 0.2, g 9.81, level
+
+// A point of Fix(F∘R) near q1* = 0.5 (from the Fix(R) route; used only as a base point).
+State4<double> symmetric_guess(const CompassParams& P) {
+  const StrideOptions o;
+  const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 0.75, -5.5});
+  return stride_F(P, w, o).z;
+}
+
+std::string matrix_diff(const double a[4][4], const double b[4][4]) {
+  std::ostringstream s;
+  s.precision(6);
+  s << std::scientific << "row: jet | central difference | diff (columns d/dz1..d/dz4)\n";
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) s << a[i][j] << " ";
+    s << "| ";
+    for (int j = 0; j < 4; ++j) s << b[i][j] << " ";
+    s << "| ";
+    for (int j = 0; j < 4; ++j) s << a[i][j] - b[i][j] << " ";
+    s << "\n";
+  }
+  return s.str();
+}
+
+// Jacobian of (z, T) -> (S(z), T(z)) by Jets and by central differences with step h.
+void check_derivatives(const CompassParams& P, const State4<double>& z0, StrideReset pre,
+                       double tol) {
+  const StrideOptions o;
+  State4<J> zj;
+  for (int k = 0; k < 4; ++k) zj[k] = J(z0[k], k);
+  const StrideResult<J> rj = stride_map(P, zj, pre, o);
+  ASSERT_TRUE(rj.ok()) << rj.message;
+  const StrideResult<double> rd = stride_map(P, z0, pre, o);
+  ASSERT_TRUE(rd.ok()) << rd.message;
+  double jet[4][4], fd[4][4];
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(rj.z[k].a, rd.z[k], 1e-13) << "value part differs from the double run";
+  }
+  const double h = 1e-6;
+  for (int j = 0; j < 4; ++j) {
+    State4<double> zp = z0, zm = z0;
+    zp[j] += h;
+    zm[j] -= h;
+    const auto a = stride_map(P, zp, pre, o), b = stride_map(P, zm, pre, o);
+    ASSERT_TRUE(a.ok() && b.ok());
+    for (int i = 0; i < 4; ++i) {
+      jet[i][j] = rj.z[i].v[j];
+      fd[i][j] = (a.z[i] - b.z[i]) / (2 * h);
+    }
+    const double dT_fd = (a.period - b.period) / (2 * h);
+    EXPECT_NEAR(rj.period.v[j], dT_fd, tol * std::max(1.0, std::abs(dT_fd)))
+        << "dT/dz" << j + 1 << ": jet " << rj.period.v[j] << " vs central difference " << dT_fd;
+  }
+  double worst = 0.0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      worst = std::max(worst, std::abs(jet[i][j] - fd[i][j]) / std::max(1.0, std::abs(fd[i][j])));
+  EXPECT_LE(worst, tol) << matrix_diff(jet, fd);
+  // The event time matters: without dT/dz the Jacobian would be off by f dT/dz, which is large.
+  double dT = 0.0;
+  for (int j = 0; j < 4; ++j) dT = std::max(dT, std::abs(rj.period.v[j]));
+  EXPECT_GT(dT, 1e-2) << "the event time should depend on the initial state";
+}
+
+TEST(StrideMap, JetDerivativesOfFRMatchCentralDifferences) {
+  const CompassParams P = fig3();
+  State4<double> z = symmetric_guess(P);
+  z[2] += 0.01;  // off the fixed point: a generic state on the touchdown surface
+  check_derivatives(P, z, StrideReset::Mirror, 2e-6);
+}
+
+TEST(StrideMap, JetDerivativesOfFMatchCentralDifferencesOffTheSurface) {
+  const CompassParams P = fig3();
+  // A generic state off the touchdown surface: R(z*) of a symmetric orbit with q shifted.
+  const State4<double> zs = symmetric_guess(P);
+  const State4<double> z{-zs[0] + 0.02, -zs[1] + 0.01, zs[2] + 0.01, zs[3] - 0.01};
+  check_derivatives(P, z, StrideReset::None, 2e-6);
+}
+
+TEST(StrideMap, JetDerivativesOfFR1MatchCentralDifferences) {
+  const CompassParams P = fig3();
+  // R1 removes energy: start from fast symmetric gaits until one still touches down after it.
+  for (const auto& qd : {std::array<double, 2>{0.4, -1.1}, {0.85, -1.2}, {2.6, -2.7}, {3.85, -3.9}, {4.0, -4.8}}) {
+    const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, qd[0], qd[1]});
+    const State4<double> z = stride_F(P, w, StrideOptions{}).z;
+    if (!stride_FR1(P, z, StrideOptions{}).ok()) continue;
+    check_derivatives(P, z, StrideReset::Impact, 2e-6);
+    return;
+  }
+  FAIL() << "no test state touches down after R1";
+}
+
+TEST(StrideMap, EndsOnTheTouchdownSurfaceWithSwingFootAhead) {
+  const CompassParams P = fig3();
+  const State4<double> z = symmetric_guess(P);
+  const StrideResult<double> r = stride_FR(P, z, StrideOptions{});
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r.z[0] + r.z[1], 0.0, 1e-14);
+  EXPECT_GT(r.z[0] - r.z[1], 0.0);
+  EXPECT_GT(r.period, 0.0);
+  // The start after R is a rising crossing with the swing foot behind: skipped, not fired.
+  EXPECT_EQ(r.skipped_crossings, 0);  // it starts on the surface moving up: not a crossing
+}
+
+TEST(StrideMap, FixRRouteLandsInFixFR) {
+  // Flowing from q = 0 (Fix(R)) to touchdown gives z with F(R(z)) = z (Sec. II).
+  const CompassParams P = fig3();
+  const StrideOptions o;
+  for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {1.75, -4.5}, {-1.0, -12.0}}) {
+    const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, qd[0], qd[1]});
+    const StrideResult<double> a = stride_F(P, w, o);
+    ASSERT_TRUE(a.ok()) << a.message;
+    const StrideResult<double> b = stride_FR(P, a.z, o);
+    ASSERT_TRUE(b.ok()) << b.message;
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(b.z[k], a.z[k], 1e-10) << "component " << k;
+    EXPECT_NEAR(b.period, 2.0 * a.period, 1e-10);
+    // Energy is conserved by the flow and by R.
+    EXPECT_NEAR(compass::energy(P, compass::to_velocity(P, b.z)),
+                compass::energy(P, compass::to_velocity(P, w)), 1e-10);
+  }
+}
+
+TEST(StrideMap, KFoldCompositionAddsPeriods) {
+  const CompassParams P = fig3();
+  const StrideOptions o;
+  const State4<double> z = symmetric_guess(P);
+  const auto one = stride_FR(P, z, o);
+  const auto two = stride_FR(P, z, o, 2);
+  ASSERT_TRUE(one.ok() && two.ok());
+  const auto again = stride_FR(P, one.z, o);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(two.z[k], again.z[k], 1e-12);
+  EXPECT_NEAR(two.period, one.period + again.period, 1e-12);
+}
+
+TEST(StrideMap, ReportsFallingAndBadOptions) {
+  const CompassParams P = fig3();
+  // Far too little momentum to swing over: the robot falls back.
+  const StrideResult<double> r = stride_FR(P, State4<double>{0.5, -0.5, 0.3, 0.0}, StrideOptions{});
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status, StrideStatus::Ok);
+  EXPECT_FALSE(r.message.empty());
+  StrideOptions bad;
+  bad.rtol = 0.0;
+  EXPECT_THROW(stride_FR(P, State4<double>{0.5, -0.5, 1.7, 0.0}, bad), std::invalid_argument);
+  EXPECT_THROW(stride_FR(P, State4<double>{0.5, -0.5, 1.7, 0.0}, StrideOptions{}, 0),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swc::orbits
