@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -52,6 +53,72 @@ void add_model_options(CLI::App& cmd, ModelArgs& args) {
 
 CompassParams load_model(const ModelArgs& args) {
   return io::load_model(args.file, args.sets);
+}
+
+void add_loop_options(CLI::App& cmd, LoopArgs& a) {
+  add_model_options(cmd, a.model);
+  cmd.add_option("--controller", a.controller,
+                 "Hip controller: none (passive), swc-exact (model-based output zeroing of "
+                 "y = q1 + q2), swc-pd (PD of eq. 22, tau = -kp y - kd ydot)")
+      ->check(CLI::IsMember({"none", "swc-exact", "swc-pd"}))
+      ->capture_default_str();
+  cmd.add_option("--kp", a.gains.kp, "Proportional gain [N m/rad]")->capture_default_str();
+  cmd.add_option("--kd", a.gains.kd, "Derivative gain [N m s/rad]")->capture_default_str();
+  cmd.add_option("--reset", a.reset,
+                 "Reset at leg exchange: ideal (mirror R, eq. 9) or impact (heel strike R1, "
+                 "eq. 16)")
+      ->check(CLI::IsMember({"ideal", "impact"}))
+      ->capture_default_str();
+  cmd.add_option("--qbar", a.qbar, "Switching angle of SWC, 0 < qbar < pi/2 [rad]")
+      ->capture_default_str();
+}
+
+CompassSystemConfig loop_config(const LoopArgs& a) {
+  CompassSystemConfig c;
+  c.model = load_model(a.model);
+  c.controller = a.controller == "none"        ? ControllerKind::None
+                 : a.controller == "swc-exact" ? ControllerKind::SwcExact
+                                               : ControllerKind::SwcPd;
+  c.reset = a.reset == "ideal" ? ResetKind::Ideal : ResetKind::Impact;
+  c.qbar = a.qbar;
+  c.gains = a.gains;
+  // qbar and the gains are recorded even when --controller none ignores them: keep them sane.
+  require(a.qbar > 0.0 && a.qbar < std::numbers::pi / 2, "qbar", a.qbar, "0 < qbar < pi/2 [rad]");
+  require_finite("kp", a.gains.kp);
+  require_finite("kd", a.gains.kd);
+  c.validate();
+  return c;
+}
+
+void add_integration_options(CLI::App& cmd, IntegrationArgs& a, bool with_integrator,
+                             const std::function<void()>& options_after_tolerances) {
+  cmd.add_option("--tmax", a.tmax, "End time [s] (the run starts at t = 0)")
+      ->capture_default_str();
+  if (with_integrator)
+    cmd.add_option("--integrator", a.integrator,
+                   "dop853 (explicit Dormand-Prince 8(5,3)) or cvodes (SUNDIALS BDF, for stiff "
+                   "loops)")
+        ->check(CLI::IsMember({"dop853", "cvodes"}))
+        ->capture_default_str();
+  cmd.add_option("--rtol", a.rtol, "Relative tolerance, 0 < rtol < 1")->capture_default_str();
+  cmd.add_option("--atol", a.atol, "Absolute tolerance, > 0 [state units]")
+      ->capture_default_str();
+  if (options_after_tolerances) options_after_tolerances();
+  cmd.add_option("--max-events", a.max_events,
+                 "Event budget; the run ends with max_events (exit 1) when it is used up")
+      ->capture_default_str();
+}
+
+IntegratorOptions integration_options(const IntegrationArgs& a) {
+  IntegratorOptions o;
+  o.backend = a.integrator == "cvodes" ? Backend::Cvodes : Backend::Dop853;
+  require(std::isfinite(a.tmax) && a.tmax > 0.0, "tmax", a.tmax, "tmax > 0 [s]");
+  require(a.max_events > 0, "max-events", a.max_events, "max-events > 0");
+  o.t_end = a.tmax;
+  o.rtol = a.rtol;
+  o.atol = a.atol;
+  o.max_events = a.max_events;
+  return o;
 }
 
 std::array<double, 4> parse_state4(const std::string& text, std::string_view option,

@@ -13,11 +13,14 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "swc/hybrid/compass_system.h"
+#include "swc/integrate/hybrid_run.h"
 #include "swc/models/compass.h"
 
 namespace swc::cli {
@@ -40,6 +43,38 @@ struct ModelArgs {
 void add_model_options(CLI::App& cmd, ModelArgs& args);
 /// Reads the model file, applies the overrides and validates (throws swc::InvalidArgument).
 CompassParams load_model(const ModelArgs& args);
+
+/// The closed loop of one run: model, controller, gains, reset, switching angle.
+struct LoopArgs {
+  ModelArgs model;
+  std::string controller = "swc-pd";
+  SwcGains gains;  // kp 400, kd 40
+  std::string reset = "impact";
+  double qbar = 0.3;
+};
+/// Adds --model, --set, --controller, --kp, --kd, --reset, --qbar to cmd.
+void add_loop_options(CLI::App& cmd, LoopArgs& args);
+/// The validated configuration (throws swc::InvalidArgument naming the parameter).
+CompassSystemConfig loop_config(const LoopArgs& args);
+
+/// End time, integrator, tolerances and event budget of a run.
+struct IntegrationArgs {
+  double tmax = 5.0;
+  std::string integrator = "dop853";
+  IntegratorOptions defaults;  // the source of the rtol, atol, max-events defaults
+  double rtol = defaults.rtol;
+  double atol = defaults.atol;
+  int max_events = defaults.max_events;
+};
+/// Adds --tmax, --integrator (only if with_integrator), --rtol, --atol and --max-events to cmd;
+/// options_after_tolerances (may be null) is called between --atol and --max-events so that a
+/// subcommand can place its own options there.
+void add_integration_options(CLI::App& cmd, IntegrationArgs& args, bool with_integrator,
+                             const std::function<void()>& options_after_tolerances = {});
+/// IntegratorOptions with backend, t_end, rtol, atol and max_events from args (the rest at their
+/// defaults); validates tmax and max-events (throws swc::InvalidArgument). The caller sets the
+/// recording options and calls validate().
+IntegratorOptions integration_options(const IntegrationArgs& args);
 
 /// Parses "a,b,c,d" into 4 finite numbers. `option` (e.g. "--x0") and `names` (e.g.
 /// {"q1", "q2", "qd1", "qd2"}) appear in the messages of swc::InvalidArgument.

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "common.h"
+#include "batch.h"
+#include "bench.h"
 #include "simulate.h"
 #include "swc/core/error.h"
 
@@ -28,11 +30,13 @@ int main(int argc, char** argv) {
   const Context ctx{join_command_line(argc, argv)};
   int exit_code = kExitOk;
   add_simulate_command(app, ctx, &exit_code);
+  add_batch_command(app, ctx, &exit_code);
+  add_bench_command(app, ctx, &exit_code);
 
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
-      fmt::print(stderr, "swc: error: a subcommand is required: simulate (see swc --help)\n");
+      fmt::print(stderr, "swc: error: a subcommand is required: simulate, batch or bench (see swc --help)\n");
       return kExitBadInput;
     }
     return exit_code;

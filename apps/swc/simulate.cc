@@ -22,27 +22,12 @@ namespace swc::cli {
 namespace {
 
 struct SimulateArgs {
-  ModelArgs model;
-  std::string controller = "swc-pd";
-  SwcGains gains;  // kp 400, kd 40
-  std::string reset = "impact";
-  double qbar = 0.3;
+  LoopArgs loop;
   std::string x0, z0;
-  double tmax = 5.0;
-  std::string integrator = "dop853";
-  IntegratorOptions defaults;  // the source of the rtol, atol, max-events defaults
-  double rtol = defaults.rtol;
-  double atol = defaults.atol;
+  IntegrationArgs run;
   double dt = 0.0;
-  int max_events = defaults.max_events;
   std::string out, events_out, summary_out;
 };
-
-ControllerKind controller_kind(const std::string& s) {
-  if (s == "none") return ControllerKind::None;
-  if (s == "swc-exact") return ControllerKind::SwcExact;
-  return ControllerKind::SwcPd;
-}
 
 /// Everything the run needs, validated.
 struct Plan {
@@ -54,16 +39,7 @@ struct Plan {
 
 Plan plan(const SimulateArgs& a) {
   Plan p;
-  p.config.model = load_model(a.model);
-  p.config.controller = controller_kind(a.controller);
-  p.config.reset = a.reset == "ideal" ? ResetKind::Ideal : ResetKind::Impact;
-  p.config.qbar = a.qbar;
-  p.config.gains = a.gains;
-  // qbar and the gains are recorded even when --controller none ignores them: keep them sane.
-  require(a.qbar > 0.0 && a.qbar < std::numbers::pi / 2, "qbar", a.qbar, "0 < qbar < pi/2 [rad]");
-  require_finite("kp", a.gains.kp);
-  require_finite("kd", a.gains.kd);
-  p.config.validate();
+  p.config = loop_config(a.loop);
 
   if (a.x0.empty() == a.z0.empty())
     throw InvalidArgument(a.x0.empty() ? "missing initial state: give --x0 q1,q2,qd1,qd2 or "
@@ -76,16 +52,10 @@ Plan plan(const SimulateArgs& a) {
     p.x0 = compass::to_velocity(p.config.model, z);
   }
 
+  p.options = integration_options(a.run);
   IntegratorOptions& o = p.options;
-  o.backend = a.integrator == "cvodes" ? Backend::Cvodes : Backend::Dop853;
-  require(std::isfinite(a.tmax) && a.tmax > 0.0, "tmax", a.tmax, "tmax > 0 [s]");
   require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
-  require(a.max_events > 0, "max-events", a.max_events, "max-events > 0");
-  o.t_end = a.tmax;
-  o.rtol = a.rtol;
-  o.atol = a.atol;
   o.output_dt = a.dt;
-  o.max_events = a.max_events;
   o.record_trajectory = !a.out.empty();
   o.record_events = true;  // the summary counts them
   o.validate();
@@ -147,21 +117,7 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Exit codes: 0 physical outcome (reached_t_end, fell, zeno); 1 numerical failure (files "
       "still written); 2 bad input (nothing written); 3 internal error.");
 
-  add_model_options(*cmd, a->model);
-  cmd->add_option("--controller", a->controller,
-                  "Hip controller: none (passive), swc-exact (model-based output zeroing of "
-                  "y = q1 + q2), swc-pd (PD of eq. 22, tau = -kp y - kd ydot)")
-      ->check(CLI::IsMember({"none", "swc-exact", "swc-pd"}))
-      ->capture_default_str();
-  cmd->add_option("--kp", a->gains.kp, "Proportional gain [N m/rad]")->capture_default_str();
-  cmd->add_option("--kd", a->gains.kd, "Derivative gain [N m s/rad]")->capture_default_str();
-  cmd->add_option("--reset", a->reset,
-                  "Reset at leg exchange: ideal (mirror R, eq. 9) or impact (heel strike R1, "
-                  "eq. 16)")
-      ->check(CLI::IsMember({"ideal", "impact"}))
-      ->capture_default_str();
-  cmd->add_option("--qbar", a->qbar, "Switching angle of SWC, 0 < qbar < pi/2 [rad]")
-      ->capture_default_str();
+  add_loop_options(*cmd, a->loop);
   auto* x0 = cmd->add_option("--x0", a->x0,
                              "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "
                              "rad/s]; exactly one of --x0, --z0")
@@ -171,23 +127,12 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
                              "kg m^2/s]")
                  ->type_name("Q1,Q2,P1,P2");
   x0->excludes(z0);
-  cmd->add_option("--tmax", a->tmax, "End time [s] (the run starts at t = 0)")
-      ->capture_default_str();
-  cmd->add_option("--integrator", a->integrator,
-                  "dop853 (explicit Dormand-Prince 8(5,3)) or cvodes (SUNDIALS BDF, for stiff "
-                  "loops)")
-      ->check(CLI::IsMember({"dop853", "cvodes"}))
-      ->capture_default_str();
-  cmd->add_option("--rtol", a->rtol, "Relative tolerance, 0 < rtol < 1")->capture_default_str();
-  cmd->add_option("--atol", a->atol, "Absolute tolerance, > 0 [state units]")
-      ->capture_default_str();
-  cmd->add_option("--dt", a->dt,
-                  "Output sample interval [s]; 0 = every accepted step (event states are always "
-                  "recorded)")
-      ->capture_default_str();
-  cmd->add_option("--max-events", a->max_events,
-                  "Event budget; the run ends with max_events (exit 1) when it is used up")
-      ->capture_default_str();
+  add_integration_options(*cmd, a->run, /*with_integrator=*/true, [&] {
+    cmd->add_option("--dt", a->dt,
+                    "Output sample interval [s]; 0 = every accepted step (event states are "
+                    "always recorded)")
+        ->capture_default_str();
+  });
   cmd->add_option("--out", a->out,
                   "Trajectory CSV: t,q1,q2,p1,p2,qd1,qd2,H0,Hc,y,tau [s, rad, kg m^2/s, rad/s, J, "
                   "J, rad, N m]")

@@ -1,0 +1,297 @@
+#include "batch.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/hybrid/compass_system.h"
+#include "swc/integrate/batch.h"
+#include "swc/io/csv_writer.h"
+#include "swc/io/trajectory_io.h"
+
+namespace swc::cli {
+namespace {
+
+constexpr std::array<const char*, 4> kNames = {"q1", "q2", "qd1", "qd2"};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> parts;
+  for (;;) {
+    const auto p = s.find(sep);
+    parts.push_back(trim(s.substr(0, p)));
+    if (p == std::string_view::npos) return parts;
+    s.remove_prefix(p + 1);
+  }
+}
+
+/// A finite double spelled exactly by s (a leading '+' allowed), else nullopt.
+bool parse_double(std::string_view s, double& x) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return false;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(x);
+}
+
+int coordinate(std::string_view name) {
+  for (int k = 0; k < 4; ++k)
+    if (name == kNames[k]) return k;
+  return -1;
+}
+
+struct BatchArgs {
+  LoopArgs loop;
+  IntegrationArgs run;
+  std::string x0_csv, grid, x0;
+  bool manifold = false;
+  int threads = 0;
+  int width = 0;
+  std::string out;
+};
+
+/// Everything the run needs, validated.
+struct Plan {
+  CompassSystemConfig config;
+  BatchOptions options;
+  std::vector<std::array<double, 4>> x0;
+};
+
+Plan plan(const BatchArgs& a) {
+  Plan p;
+  p.config = loop_config(a.loop);
+  if (a.x0_csv.empty() == a.grid.empty())
+    throw InvalidArgument(a.grid.empty()
+                              ? "missing initial states: give --x0-csv FILE or --grid "
+                                "q1=A:B:N,..."
+                              : "--x0-csv and --grid given: expected exactly one of them");
+  if (!a.x0_csv.empty()) {
+    if (!a.x0.empty() || a.manifold)
+      throw InvalidArgument(std::string(a.manifold ? "--manifold" : "--x0") +
+                            " applies to --grid only, not to --x0-csv");
+    p.x0 = read_states_csv(a.x0_csv);
+  } else {
+    std::array<double, 4> base{};
+    if (!a.x0.empty()) base = parse_state4(a.x0, "--x0", kNames);
+    p.x0 = grid_states(a.grid, base, a.manifold);
+  }
+
+  BatchOptions& bo = p.options;
+  bo.integrator = integration_options(a.run);
+  bo.integrator.record_trajectory = false;
+  bo.integrator.record_events = true;  // the events column counts them
+  bo.threads = a.threads;
+  bo.width = a.width;
+  bo.keep_messages = false;
+  bo.validate();  // threads, width, integrator options
+  require_outputs({{"--out", a.out}});
+  return p;
+}
+
+int run(const BatchArgs& a, const Context& ctx) {
+  const Plan p = plan(a);  // throws on bad input before anything is computed or written
+  const CompassSystem sys(p.config);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r =
+      integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(p.x0), p.options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const CompassParams& P = sys.model();
+  io::CsvWriter w(a.out, io::run_provenance(sys, p.options.integrator, ctx.command_line));
+  w.header({"index", "termination", "t_final", "q1", "q2", "qd1", "qd2", "events", "steps", "H0",
+            "Hc"});
+  std::map<std::string, long> counts;
+  bool all_physical = true;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const HybridRunResult<4>& run = r.runs[i];
+    const auto& x = run.x_final;
+    w.row({static_cast<long>(i), to_string(run.termination), run.t_final, x[0], x[1], x[2], x[3],
+           static_cast<long>(run.events.size()), run.steps, compass::energy(P, x),
+           compass::controlled_energy(P, x)});
+    ++counts[to_string(run.termination)];
+    all_physical = all_physical && run.physical();
+  }
+  w.commit();
+
+  std::vector<std::string> parts;
+  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
+  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
+             r.runs.size(), r.width, r.threads, seconds, fmt::join(parts, ", "), a.out);
+  return all_physical ? kExitOk : kExitNumerical;
+}
+
+}  // namespace
+
+std::vector<std::array<double, 4>> read_states_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidArgument("--x0-csv '" + path + "' cannot be read");
+  std::string line;
+  long line_no = 0;
+  std::vector<std::string> header;
+  std::array<int, 4> col{-1, -1, -1, -1};
+  std::vector<std::array<double, 4>> states;
+  const auto where = [&] { return "--x0-csv " + path + " line " + std::to_string(line_no); };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string_view s = trim(line);
+    if (s.empty() || s.front() == '#') continue;
+    const auto cells = split(s, ',');
+    if (header.empty()) {
+      for (const auto c : cells) header.emplace_back(c);
+      for (int j = 0; j < static_cast<int>(cells.size()); ++j) {
+        const int k = coordinate(cells[j]);
+        if (k < 0) continue;
+        if (col[k] >= 0)
+          throw InvalidArgument(where() + ": column " + kNames[k] + " appears twice in the header");
+        col[k] = j;
+      }
+      for (int k = 0; k < 4; ++k)
+        if (col[k] < 0)
+          throw InvalidArgument(where() + ": the header '" + std::string(s) + "' has no column " +
+                                kNames[k] + ": expected columns q1,q2,qd1,qd2 (any order)");
+      continue;
+    }
+    if (cells.size() != header.size())
+      throw InvalidArgument(where() + " has " + std::to_string(cells.size()) +
+                            " fields: expected " + std::to_string(header.size()) +
+                            " as in the header");
+    std::array<double, 4> x{};
+    for (int k = 0; k < 4; ++k)
+      if (!parse_double(cells[col[k]], x[k]))
+        throw InvalidArgument(where() + ": " + kNames[k] + " = '" + std::string(cells[col[k]]) +
+                              "' is invalid: expected a finite number");
+    states.push_back(x);
+  }
+  if (header.empty()) throw InvalidArgument("--x0-csv " + path + " has no header row");
+  if (states.empty()) throw InvalidArgument("--x0-csv " + path + " has no data rows");
+  return states;
+}
+
+std::vector<std::array<double, 4>> grid_states(const std::string& spec,
+                                               const std::array<double, 4>& base,
+                                               bool on_manifold) {
+  struct Axis {
+    int k;
+    double a, b;
+    long n;
+  };
+  std::vector<Axis> axes;
+  double total = 1.0;
+  for (const auto item : split(spec, ',')) {
+    const std::string it(item);
+    const auto eq = item.find('=');
+    const int k = eq == std::string_view::npos ? -1 : coordinate(trim(item.substr(0, eq)));
+    if (k < 0)
+      throw InvalidArgument("--grid '" + it +
+                            "' is invalid: expected NAME=A:B:N with NAME one of q1,q2,qd1,qd2");
+    for (const auto& ax : axes)
+      if (ax.k == k) throw InvalidArgument(std::string("--grid lists ") + kNames[k] + " twice");
+    if (on_manifold && (k == 1 || k == 3))
+      throw InvalidArgument(std::string("--grid lists ") + kNames[k] +
+                            " with --manifold, which sets q2 = -q1 and qd2 = -qd1: list q1 and "
+                            "qd1 only");
+    const auto r = split(item.substr(eq + 1), ':');
+    Axis ax{k, 0, 0, 0};
+    double n = 0;
+    if (r.size() != 3 || !parse_double(r[0], ax.a) || !parse_double(r[1], ax.b) ||
+        !parse_double(r[2], n) || n < 1 || n != std::floor(n) || n > 1e8)
+      throw InvalidArgument("--grid '" + it + "' is invalid: expected " + kNames[k] +
+                            "=A:B:N with finite A, B and an integer N >= 1");
+    ax.n = static_cast<long>(n);
+    total *= n;
+    axes.push_back(ax);
+  }
+  require(total <= 1e8, "grid size", total, "at most 1e8 states");
+  std::vector<std::array<double, 4>> states;
+  states.reserve(static_cast<std::size_t>(total));
+  std::vector<long> i(axes.size(), 0);
+  for (;;) {
+    std::array<double, 4> x = base;
+    for (std::size_t d = 0; d < axes.size(); ++d) {
+      const Axis& ax = axes[d];
+      x[ax.k] = ax.n == 1 ? ax.a
+                          : ax.a + (ax.b - ax.a) * static_cast<double>(i[d]) /
+                                       static_cast<double>(ax.n - 1);
+    }
+    if (on_manifold) {
+      x[1] = -x[0];
+      x[3] = -x[2];
+    }
+    states.push_back(x);
+    // Odometer: the last listed axis varies fastest.
+    std::size_t d = axes.size();
+    while (d > 0) {
+      --d;
+      if (++i[d] < axes[d].n) break;
+      i[d] = 0;
+      if (d == 0) return states;
+    }
+    if (axes.empty()) return states;
+  }
+}
+
+void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
+  auto a = std::make_shared<BatchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch",
+      "Integrate the compass biped from many initial states at once (SIMD lanes, all cores) and "
+      "write one row per trajectory: its termination and final state.");
+  cmd->footer(
+      "State: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
+      "forward; qd = dq/dt [rad/s].\n"
+      "Example: swc batch --model data/models/fig5.json --qbar 0.2 --grid "
+      "q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold --out final.csv\n"
+      "Integrator: DOP853 (the batched integrator; width 1 is exactly swc simulate's dop853 "
+      "path, widths 4/8 agree with it to about the tolerance).\n"
+      "Exit codes: 0 every run physical (reached_t_end, fell, zeno); 1 some run failed "
+      "numerically (the table is still written, its rows carry the termination); 2 bad input "
+      "(nothing written); 3 internal error.");
+  add_loop_options(*cmd, a->loop);
+  auto* csv = cmd->add_option("--x0-csv", a->x0_csv,
+                              "Initial states: CSV with columns q1,q2,qd1,qd2 (by header name, "
+                              "any order, other columns ignored; '#' lines skipped) [rad, rad/s]")
+                  ->type_name("FILE");
+  auto* grid = cmd->add_option("--grid", a->grid,
+                               "Initial states on a grid, e.g. q1=-0.3:-0.1:5,qd1=0.5:2:31 (NAME "
+                               "one of q1,q2,qd1,qd2; N values from A to B; the first listed "
+                               "varies slowest)")
+                   ->type_name("NAME=A:B:N,...");
+  csv->excludes(grid);
+  cmd->add_option("--x0", a->x0,
+                  "Base state q1,q2,qd1,qd2 for the coordinates --grid does not list (default "
+                  "0,0,0,0) [rad, rad, rad/s, rad/s]")
+      ->type_name("Q1,Q2,QD1,QD2");
+  cmd->add_flag("--manifold", a->manifold,
+                "With --grid: put every state on y = ydot = 0 (q2 = -q1, qd2 = -qd1)");
+  add_integration_options(*cmd, a->run, /*with_integrator=*/false);
+  cmd->add_option("--threads", a->threads, "Worker threads; 0 = all cores")->capture_default_str();
+  cmd->add_option("--width", a->width,
+                  "SIMD lanes: 0 widest available, 1 scalar (= swc simulate), 4 AVX2, 8 AVX-512")
+      ->check(CLI::IsMember({0, 1, 4, 8}))
+      ->capture_default_str();
+  cmd->add_option("--out", a->out,
+                  "Result CSV: index,termination,t_final,q1,q2,qd1,qd2,events,steps,H0,Hc (final "
+                  "state) [-, -, s, rad, rad, rad/s, rad/s, -, -, J, J]")
+      ->required()
+      ->type_name("FILE");
+  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+}
+
+}  // namespace swc::cli

@@ -1,0 +1,27 @@
+// apps/swc/bench.h — `swc bench`: the standard throughput workload of issue 3, every method side
+// by side in one run.
+//
+// Workload: the SWC-PD compass of paper Fig. 3 (m1 = 2, m2 = 1.2, L = 0.4, b = 0.2, g = 9.81),
+// qbar = 0.3, Kp = 400, Kd = 40, impact reset; initial states x0_i = (-qbar, qbar, v_i, -v_i)
+// with v_i evenly spaced over [0.5, 3.5] (i = 0..n-1); t in [0, 5] s.
+//
+// Methods: integrate_batch on all cores and on one core (widest SIMD), the scalar DOP853 path
+// (integrate_batch width 1 = integrate_dop853, one core) and CVODES one trajectory at a time
+// (one core, on a deterministic subset). For each: wall time, trajectories/s, accepted steps/s,
+// final-state error against a tight reference (scalar DOP853, rtol 1e-13, atol 1e-15) on 64
+// trajectories spread over the range. CVODES' tolerance is chosen in the run so that its error
+// matches the batched one (matched accuracy). Then memory per trajectory, peak RSS, and the
+// fraction of the machine's SIMD peak (see bench.cc and README "Performance" for the formula).
+// Output goes to stdout (the report) and optionally a CSV of the figures (--out).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "common.h"
+
+namespace swc::cli {
+
+/// Adds the `bench` subcommand to app; its callback stores the exit code in *exit_code.
+void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code);
+
+}  // namespace swc::cli
