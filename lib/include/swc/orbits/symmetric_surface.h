@@ -1,0 +1,109 @@
+// swc/orbits/symmetric_surface.h — the surface Fix(F∘R) of symmetric orbits of the passive
+// compass (Sec. III-A, Fig. 3(a)) by two independent routes.
+//
+// Structure (Sec. II, eq. 2 and 4). R (eq. 9) is a reversing symmetry of the passive flow on level
+// ground, so F∘R is an involution's composition with R∘F = F^-1∘R. Fix(R) = {q = 0} (legs
+// vertical and together, any p) is 2-D, and flowing a point w of Fix(R) forward to touchdown
+// lands in Fix(F∘R): if z = phi_t(w) then R(z) = phi_-t(w), so F(R(z)) = phi_2t(R(z)) = z provided
+// the first admissible touchdown after R(z) is z itself. Fix(F∘R) is therefore a 2-D surface,
+// 1-D for each q1*, with q2* = -q1*.
+//
+// Route 1 (Fix(R)): w = (0, 0, p) with dg/dt = qd1 + qd2 < 0 at w (so that the crossing at w is
+// the excluded falling one), flowed to touchdown by the batched hybrid integrator
+// (integrate/batch.h: CompassSystem, controller None, ideal reset R, guard 0 "touchdown"). The run
+// continues through R for one more stride; the point is kept only when that stride ends at the
+// same touchdown state after 2 t (so no admissible touchdown lies on the backward half). Its
+// residual |F(R(z)) - z| is then recomputed with the stride map (orbits/stride_map.h).
+//
+// Route 2 (shooting, orbits/shooting.h): for fixed q1* and family parameter p2* solve
+// F(R(z)) = z for p1*. The family parameter is p2*, the swing leg's momentum at touchdown: along
+// every family of fixed q1* it changes monotonically (measured over the Fix(R) scan), whereas H0
+// and p1* have a minimum inside the family (a fold: two solutions or none for given H0), which
+// would make the one-unknown problem ill posed there.
+//
+// The grid. The Fix(R) route over a box of velocities qd(0) at q = 0 gives the q1* range where the
+// surface exists (the scan's extent) and, for each q1* column, the range of p2* (the scan's points
+// with q1* within half a column of it). Each column holds n_family points evenly spaced inside
+// that range (edge_margin of the range left out at each end). Guesses: a least-squares plane
+// p1 = a + b (q1 - q1*) + c (p2 - p2*) through the nearest Fix(R) points, then along each column
+// the linear extrapolation of the two previous converged points; on failure the plane guess is
+// retried. Every grid point keeps its row; a failed one carries its status.
+//
+// Cross-checks: n_cross_checks Fix(R) points spread over the scan are solved again by shooting
+// (from a perturbed p1 guess) at their own (q1*, p2*); route_difference is |z_shoot - z_fixR|_2.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "swc/models/compass.h"
+#include "swc/orbits/shooting.h"
+
+namespace swc::orbits {
+
+struct SurfaceOptions {
+  // Fix(R) scan: velocities at q = 0 on an n1 x n2 grid [rad/s] (only qd1 + qd2 < 0 is flowed).
+  double scan_qd1_min = -4.0, scan_qd1_max = 8.0;
+  double scan_qd2_min = -24.0, scan_qd2_max = 0.0;
+  int scan_n1 = 121, scan_n2 = 241;
+  // The grid: n_q1 columns of q1* over [q1_min, q1_max] (both 0: the scan's q1* range, cell
+  // centres), n_family points of p2* in each column.
+  int n_q1 = 50, n_family = 45;
+  double q1_min = 0.0, q1_max = 0.0;
+  double edge_margin = 0.02;  ///< fraction of each column's p2* range left out at each end
+  int n_cross_checks = 200;   ///< Fix(R) points re-solved by shooting
+  int threads = 0;            ///< 0: all cores
+  ShootingOptions shooting;   ///< its stride options are also used by the Fix(R) route
+  std::string invalid_reason() const;
+  void validate() const;  ///< throws swc::InvalidArgument
+};
+
+/// One point of Fix(F∘R) (or a failed attempt at one).
+struct SurfacePoint {
+  State4<double> z{};      ///< z* canonical (q1, q2, p1, p2); the last iterate when not converged
+  double period = 0.0;     ///< from R(z*) back to z* [s]
+  double H0 = 0.0;         ///< energy (eq. 6) [J]
+  double family = 0.0;     ///< the family parameter p2* [kg m^2/s] (the target for shooting)
+  double residual = 0.0;   ///< |F(R(z*)) - z*|_2
+  std::string method;      ///< "shooting" or "fixR"
+  std::string status;      ///< "converged" or why not
+  bool converged = false;
+  int iterations = 0;      ///< Ceres iterations (shooting)
+  int column = -1;         ///< grid column (shooting grid points), -1 otherwise
+  double route_difference = -1.0;  ///< cross-checks: |z_shoot - z_fixR|_2, else -1
+  std::array<double, 2> w_p{};     ///< fixR: the momenta p at the Fix(R) start point
+};
+
+struct SurfaceResult {
+  std::vector<SurfacePoint> grid;          ///< n_q1 * n_family rows, column by column
+  std::vector<SurfacePoint> fixr;          ///< the cross-checked Fix(R) points
+  std::vector<SurfacePoint> cross_shoot;   ///< their shooting counterparts
+  int scan_points = 0;                     ///< Fix(R) starts flowed
+  int scan_valid = 0;                      ///< of which landed in Fix(F∘R)
+  double scan_q1_min = 0.0, scan_q1_max = 0.0;  ///< q1* range reached by the scan
+  int grid_converged = 0;
+  double grid_q1_min = 0.0, grid_q1_max = 0.0;  ///< q1* range of converged grid points
+  double max_residual = 0.0;               ///< over converged grid points
+  double max_route_difference = 0.0;       ///< over converged cross-checks
+  int cross_converged = 0;
+  double seconds_scan = 0.0, seconds_grid = 0.0;
+  int threads = 1;
+};
+
+/// Route 1 for given start momenta p (at q = 0). Scalar, one point; status "converged" when the
+/// point passes the checks above and its residual is <= opt.shooting.residual_tol.
+SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
+                        const StrideOptions& stride, double residual_tol);
+
+/// Route 1 batched over many start momenta (all cores): one SurfacePoint per start, in order.
+std::vector<SurfacePoint> fixr_points(const CompassParams& P,
+                                      const std::vector<std::array<double, 2>>& p,
+                                      const StrideOptions& stride, double residual_tol,
+                                      int threads);
+
+/// The whole surface (see the top of this header). Throws swc::InvalidArgument for bad options
+/// or a sloped model (R is a reversing symmetry only on level ground).
+SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& opt);
+
+}  // namespace swc::orbits

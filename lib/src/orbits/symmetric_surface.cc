@@ -1,0 +1,383 @@
+#include "swc/orbits/symmetric_surface.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "swc/core/error.h"
+#include "swc/core/parallel.h"
+#include "swc/core/validate.h"
+#include "swc/hybrid/compass_system.h"
+#include "swc/integrate/batch.h"
+
+namespace swc::orbits {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double norm2(const State4<double>& a, const State4<double>& b) {
+  double s = 0.0;
+  for (int k = 0; k < 4; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s);
+}
+
+double energy_of(const CompassParams& P, const State4<double>& z) {
+  return compass::energy(P, compass::to_velocity(P, z));
+}
+
+/// Fills a fixR point from its touchdown state z (canonical) and half time: residual by the
+/// stride map, status.
+void finish_fixr(const CompassParams& P, const StrideOptions& stride, double residual_tol,
+                 SurfacePoint& pt) {
+  const StrideResult<double> r = stride_FR(P, pt.z, stride);
+  if (!r.ok()) {
+    pt.status = std::string("fixR_stride_") + to_string(r.status);
+    pt.residual = std::numeric_limits<double>::infinity();
+    return;
+  }
+  pt.residual = norm2(r.z, pt.z);
+  pt.period = r.period;
+  pt.H0 = energy_of(P, pt.z);
+  pt.family = pt.z[3];
+  pt.converged = pt.residual <= residual_tol;
+  pt.status = pt.converged ? "converged" : "residual_above_tol";
+}
+
+SurfacePoint failed_point(const char* method, const std::string& status) {
+  SurfacePoint p;
+  p.method = method;
+  p.status = status;
+  p.z = {kNaN, kNaN, kNaN, kNaN};
+  p.residual = p.period = p.H0 = kNaN;
+  return p;
+}
+
+/// Nearest Fix(R) points to (q1, p2) and a least-squares plane p1(q1, p2) through them.
+struct GuessModel {
+  std::vector<const SurfacePoint*> pts;
+  double sq = 1.0, sp = 1.0;  // distance scales
+
+  double plane(double q1, double p2) const {
+    constexpr int K = 10;
+    std::vector<std::pair<double, const SurfacePoint*>> d;
+    d.reserve(pts.size());
+    for (const SurfacePoint* p : pts) {
+      const double a = (p->z[0] - q1) / sq, b = (p->z[3] - p2) / sp;
+      d.emplace_back(a * a + b * b, p);
+    }
+    if (d.empty()) return kNaN;
+    const std::size_t k = std::min<std::size_t>(K, d.size());
+    std::partial_sort(d.begin(), d.begin() + static_cast<long>(k), d.end(),
+                      [](const auto& x, const auto& y) { return x.first < y.first; });
+    if (k < 3) return d[0].second->z[2];
+    Eigen::MatrixXd A(static_cast<long>(k), 3);
+    Eigen::VectorXd y(static_cast<long>(k));
+    for (std::size_t i = 0; i < k; ++i) {
+      const SurfacePoint* p = d[i].second;
+      A(static_cast<long>(i), 0) = 1.0;
+      A(static_cast<long>(i), 1) = (p->z[0] - q1) / sq;
+      A(static_cast<long>(i), 2) = (p->z[3] - p2) / sp;
+      y(static_cast<long>(i)) = p->z[2];
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const auto& s = svd.singularValues();
+    if (!(s[2] > 1e-6 * s[0])) return d[0].second->z[2];
+    const Eigen::VectorXd c = svd.solve(y);
+    return std::isfinite(c[0]) ? c[0] : d[0].second->z[2];
+  }
+};
+
+SurfacePoint shoot(const CompassParams& P, double q1, double p2, double guess,
+                   const ShootingOptions& o) {
+  const ShootingSummary s = symmetric_fixed_point(P, q1, p2, guess, o);
+  SurfacePoint pt;
+  pt.method = "shooting";
+  pt.z = s.z;
+  pt.period = s.period;
+  pt.H0 = std::isfinite(s.residual) ? energy_of(P, s.z) : kNaN;
+  pt.family = p2;
+  pt.residual = s.residual;
+  pt.status = s.status;
+  pt.converged = s.converged;
+  pt.iterations = s.iterations;
+  return pt;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::string SurfaceOptions::invalid_reason() const {
+  const auto bad = [](const char* name, double v, const char* expected) {
+    return std::string(name) + " = " + format_double(v) + ": expected " + expected;
+  };
+  if (!(scan_qd1_min < scan_qd1_max) || !std::isfinite(scan_qd1_min) || !std::isfinite(scan_qd1_max))
+    return bad("scan_qd1_max", scan_qd1_max, "finite, > scan_qd1_min");
+  if (!(scan_qd2_min < scan_qd2_max) || !std::isfinite(scan_qd2_min) || !std::isfinite(scan_qd2_max))
+    return bad("scan_qd2_max", scan_qd2_max, "finite, > scan_qd2_min");
+  if (scan_n1 < 2) return bad("scan_n1", scan_n1, ">= 2");
+  if (scan_n2 < 2) return bad("scan_n2", scan_n2, ">= 2");
+  if (n_q1 < 1) return bad("n_q1", n_q1, ">= 1");
+  if (n_family < 1) return bad("n_family", n_family, ">= 1");
+  if (!std::isfinite(q1_min) || !std::isfinite(q1_max) || q1_min < 0.0 || q1_max < q1_min ||
+      q1_max >= std::numbers::pi / 2)
+    return bad("q1_max", q1_max, "0 <= q1_min <= q1_max < pi/2 (both 0: automatic)");
+  if (!(edge_margin >= 0.0 && edge_margin < 0.5)) return bad("edge_margin", edge_margin, "0 <= edge_margin < 0.5");
+  if (n_cross_checks < 0) return bad("n_cross_checks", n_cross_checks, ">= 0");
+  const std::string s = shooting.invalid_reason();
+  if (!s.empty()) return "shooting." + s;
+  return {};
+}
+
+void SurfaceOptions::validate() const {
+  const std::string why = invalid_reason();
+  if (!why.empty()) throw InvalidArgument("SurfaceOptions: " + why);
+}
+
+SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
+                        const StrideOptions& stride, double residual_tol) {
+  const State4<double> w{0.0, 0.0, p[0], p[1]};
+  const State4<double> xw = compass::to_velocity(P, w);
+  if (!(xw[2] + xw[3] < 0.0)) return failed_point("fixR", "fixR_start_rising");
+  const StrideResult<double> a = stride_F(P, w, stride);
+  if (!a.ok()) return failed_point("fixR", std::string("fixR_stride_") + to_string(a.status));
+  SurfacePoint pt;
+  pt.method = "fixR";
+  pt.w_p = p;
+  pt.z = a.z;
+  finish_fixr(P, stride, residual_tol, pt);
+  if (std::isfinite(pt.period) && std::abs(pt.period - 2.0 * a.period) > 1e-8) {
+    pt.converged = false;
+    pt.status = "fixR_not_symmetric";
+  }
+  return pt;
+}
+
+std::vector<SurfacePoint> fixr_points(const CompassParams& P,
+                                      const std::vector<std::array<double, 2>>& p,
+                                      const StrideOptions& stride, double residual_tol,
+                                      int threads) {
+  CompassSystemConfig cfg;
+  cfg.model = P;
+  cfg.controller = ControllerKind::None;
+  cfg.reset = ResetKind::Ideal;
+  const CompassSystem sys(cfg);
+  BatchOptions bo;
+  bo.threads = threads;
+  bo.keep_messages = false;
+  bo.chunk = 128;
+  IntegratorOptions& io = bo.integrator;
+  io.t_end = std::min(3.0 * stride.t_max, 8.0);
+  io.rtol = stride.rtol;
+  io.atol = stride.atol;
+  io.max_events = 1;  // the touchdown, R, and one more stride: ends at the second touchdown
+  io.record_trajectory = false;
+  io.record_events = true;
+  io.event_time_tol = 1e-13;
+
+  std::vector<SurfacePoint> out(p.size());
+  std::vector<std::array<double, 4>> x0;
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const State4<double> xw = compass::to_velocity(P, State4<double>{0.0, 0.0, p[i][0], p[i][1]});
+    if (!(xw[2] + xw[3] < 0.0)) {
+      out[i] = failed_point("fixR", "fixR_start_rising");
+      out[i].w_p = p[i];
+      continue;
+    }
+    x0.push_back(xw);
+    idx.push_back(i);
+  }
+  struct Landing {
+    bool ok = false;
+    const char* why = "";
+    State4<double> x{};
+    double t = 0.0;
+  };
+  const auto classify = [](std::size_t, const HybridRunResult<4>& r) {
+    Landing l;
+    if (r.events.size() != 1 || r.events[0].guard != 0) {
+      l.why = r.termination == Termination::Fell ? "fixR_fell" : "fixR_no_touchdown";
+      return l;
+    }
+    if (r.termination != Termination::MaxEvents) {
+      l.why = "fixR_not_symmetric";  // no second touchdown after R
+      return l;
+    }
+    const auto& e = r.events[0];
+    double d = std::abs(r.t_final - 3.0 * e.t);
+    for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(r.x_final[k] - e.x_minus[k]));
+    if (!(d <= 1e-7)) {
+      l.why = "fixR_not_symmetric";  // the stride after R ends elsewhere
+      return l;
+    }
+    l.ok = true;
+    l.x = e.x_minus;
+    l.t = e.t;
+    return l;
+  };
+  const auto res = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo,
+                                   classify);
+  parallel_for(idx.size(), threads, [&](std::size_t j, int) {
+    const std::size_t i = idx[j];
+    const Landing& l = res.classes[j];
+    if (!l.ok) {
+      out[i] = failed_point("fixR", l.why);
+      out[i].w_p = p[i];
+      return;
+    }
+    SurfacePoint pt;
+    pt.method = "fixR";
+    pt.w_p = p[i];
+    pt.z = compass::to_canonical(P, l.x);
+    finish_fixr(P, stride, residual_tol, pt);
+    if (pt.converged && std::abs(pt.period - 2.0 * l.t) > 1e-8) {
+      pt.converged = false;
+      pt.status = "fixR_not_symmetric";
+    }
+    out[i] = pt;
+  });
+  return out;
+}
+
+SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& opt) {
+  P.validate();
+  opt.validate();
+  if (P.slope != 0.0)
+    throw InvalidArgument("slope = " + format_double(P.slope) +
+                          ": expected 0 (R is a reversing symmetry only on level ground)");
+  SurfaceResult out;
+  out.threads = resolve_threads(opt.threads);
+  const double tol = opt.shooting.residual_tol;
+  const StrideOptions& stride = opt.shooting.stride;
+
+  // 1. The Fix(R) scan.
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::array<double, 2>> starts;
+  for (int i = 0; i < opt.scan_n1; ++i)
+    for (int j = 0; j < opt.scan_n2; ++j) {
+      const double qd1 = opt.scan_qd1_min + (opt.scan_qd1_max - opt.scan_qd1_min) * i / (opt.scan_n1 - 1);
+      const double qd2 = opt.scan_qd2_min + (opt.scan_qd2_max - opt.scan_qd2_min) * j / (opt.scan_n2 - 1);
+      if (!(qd1 + qd2 < 0.0)) continue;
+      const State4<double> z = compass::to_canonical(P, State4<double>{0.0, 0.0, qd1, qd2});
+      starts.push_back({z[2], z[3]});
+    }
+  const std::vector<SurfacePoint> scan = fixr_points(P, starts, stride, tol, opt.threads);
+  out.scan_points = static_cast<int>(scan.size());
+  GuessModel gm;
+  double q_lo = std::numeric_limits<double>::infinity(), q_hi = -q_lo;
+  double p_lo = q_lo, p_hi = -q_lo;
+  for (const SurfacePoint& s : scan) {
+    if (!s.converged) continue;
+    gm.pts.push_back(&s);
+    q_lo = std::min(q_lo, s.z[0]);
+    q_hi = std::max(q_hi, s.z[0]);
+    p_lo = std::min(p_lo, s.z[3]);
+    p_hi = std::max(p_hi, s.z[3]);
+  }
+  out.scan_valid = static_cast<int>(gm.pts.size());
+  out.seconds_scan = seconds_since(t0);
+  if (gm.pts.empty()) {
+    out.scan_q1_min = out.scan_q1_max = kNaN;
+    for (int c = 0; c < opt.n_q1; ++c)
+      for (int i = 0; i < opt.n_family; ++i) {
+        out.grid.push_back(failed_point("shooting", "no_fixR_samples"));
+        out.grid.back().column = c;
+      }
+    return out;
+  }
+  out.scan_q1_min = q_lo;
+  out.scan_q1_max = q_hi;
+  gm.sq = std::max(q_hi - q_lo, 1e-3);
+  gm.sp = std::max(p_hi - p_lo, 1e-3);
+
+  // 2. The grid, one task per column.
+  t0 = std::chrono::steady_clock::now();
+  const bool automatic = opt.q1_min == 0.0 && opt.q1_max == 0.0;
+  const double g_lo = automatic ? q_lo : opt.q1_min, g_hi = automatic ? q_hi : opt.q1_max;
+  const double dq = (g_hi - g_lo) / opt.n_q1;
+  out.grid.assign(static_cast<std::size_t>(opt.n_q1) * opt.n_family, SurfacePoint{});
+  parallel_for(static_cast<std::size_t>(opt.n_q1), opt.threads, [&](std::size_t c, int) {
+    const double q1 = automatic ? g_lo + (static_cast<double>(c) + 0.5) * dq
+                                : (opt.n_q1 == 1 ? g_lo : g_lo + (g_hi - g_lo) * c / (opt.n_q1 - 1));
+    SurfacePoint* col = &out.grid[c * opt.n_family];
+    // The column's family range from the scan points near q1.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double width : {0.5, 1.0, 2.0}) {
+      const double half = std::max(width * std::abs(dq), 1e-3);
+      int n = 0;
+      for (const SurfacePoint* s : gm.pts)
+        if (std::abs(s->z[0] - q1) <= half) {
+          lo = std::min(lo, s->z[3]);
+          hi = std::max(hi, s->z[3]);
+          ++n;
+        }
+      if (n >= 3) break;
+    }
+    if (!(hi >= lo)) {
+      for (int i = 0; i < opt.n_family; ++i) {
+        col[i] = failed_point("shooting", "no_fixR_samples_near_q1");
+        col[i].z[0] = q1;
+        col[i].z[1] = -q1;
+        col[i].column = static_cast<int>(c);
+      }
+      return;
+    }
+    const double a = lo + opt.edge_margin * (hi - lo), b = hi - opt.edge_margin * (hi - lo);
+    for (int i = 0; i < opt.n_family; ++i) {
+      const double p2 = opt.n_family == 1 ? 0.5 * (a + b) : a + (b - a) * i / (opt.n_family - 1);
+      const double plane = gm.plane(q1, p2);
+      double guess = plane;
+      if (i >= 2 && col[i - 1].converged && col[i - 2].converged) {
+        guess = 2.0 * col[i - 1].z[2] - col[i - 2].z[2];
+      } else if (i >= 1 && col[i - 1].converged) {
+        guess = col[i - 1].z[2] + (plane - gm.plane(q1, col[i - 1].family));
+      }
+      SurfacePoint pt = shoot(P, q1, p2, guess, opt.shooting);
+      if (!pt.converged && guess != plane) {
+        SurfacePoint retry = shoot(P, q1, p2, plane, opt.shooting);
+        if (retry.converged || !(retry.residual >= pt.residual)) pt = retry;
+      }
+      pt.column = static_cast<int>(c);
+      col[i] = pt;
+    }
+  });
+  out.seconds_grid = seconds_since(t0);
+  out.grid_q1_min = std::numeric_limits<double>::infinity();
+  out.grid_q1_max = -out.grid_q1_min;
+  for (const SurfacePoint& s : out.grid) {
+    if (!s.converged) continue;
+    ++out.grid_converged;
+    out.max_residual = std::max(out.max_residual, s.residual);
+    out.grid_q1_min = std::min(out.grid_q1_min, s.z[0]);
+    out.grid_q1_max = std::max(out.grid_q1_max, s.z[0]);
+  }
+  if (out.grid_converged == 0) out.grid_q1_min = out.grid_q1_max = kNaN;
+
+  // 3. Cross-checks: Fix(R) points solved again by shooting.
+  const std::size_t n_cc = std::min<std::size_t>(static_cast<std::size_t>(opt.n_cross_checks), gm.pts.size());
+  out.fixr.resize(n_cc);
+  out.cross_shoot.resize(n_cc);
+  parallel_for(n_cc, opt.threads, [&](std::size_t k, int) {
+    const std::size_t j = n_cc == 1 ? 0 : k * (gm.pts.size() - 1) / (n_cc - 1);
+    const SurfacePoint& f = *gm.pts[j];
+    SurfacePoint s = shoot(P, f.z[0], f.z[3], f.z[2] + 1e-3, opt.shooting);
+    s.route_difference = s.converged ? norm2(s.z, f.z) : -1.0;
+    out.fixr[k] = f;
+    out.fixr[k].route_difference = s.route_difference;
+    out.cross_shoot[k] = s;
+  });
+  for (const SurfacePoint& s : out.cross_shoot)
+    if (s.converged) {
+      ++out.cross_converged;
+      out.max_route_difference = std::max(out.max_route_difference, s.route_difference);
+    }
+  return out;
+}
+
+}  // namespace swc::orbits

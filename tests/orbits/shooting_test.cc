@@ -1,0 +1,148 @@
+// Shooting for Fix(F∘R) with Ceres: residuals of converged points, rank of the fixed-point
+// Jacobian, agreement with the Fix(R) route, and non-convergent cases reported with a status.
+#include "swc/orbits/shooting.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swc/orbits/symmetric_surface.h"
+
+namespace swc::orbits {
+namespace {
+
+const CompassParams kFig3{};  // m1 2, m2 1.2, L 0.4, b 0.2, g 9.81, level ground
+
+double dist(const State4<double>& a, const State4<double>& b) {
+  double s = 0.0;
+  for (int k = 0; k < 4; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s);
+}
+
+TEST(Shooting, ConvergedSymmetricPointHasTinyResidualAndRankOne) {
+  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
+  ASSERT_TRUE(s.converged) << s.status << ": " << s.message;
+  EXPECT_EQ(s.status, "converged");
+  EXPECT_LE(s.residual, 1e-10);
+  EXPECT_NEAR(s.z[0], 0.5, 0.0);
+  EXPECT_NEAR(s.z[1], -0.5, 0.0);
+  EXPECT_NEAR(s.z[3], -0.047015, 0.0);
+  EXPECT_GT(s.period, 0.0);
+  EXPECT_EQ(s.jacobian_rank, 1);
+  EXPECT_GE(s.iterations, 1);
+  // Independent check of the residual with the stride map.
+  const StrideResult<double> r = stride_FR(kFig3, s.z, StrideOptions{});
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(dist(r.z, s.z), 1e-10);
+}
+
+TEST(Shooting, FamilyIsOneDimensionalForFixedQ1) {
+  // With p1 and p2 both free the residual's Jacobian has rank 1 at a fixed point: the solutions
+  // for fixed q1* form a curve, so one family parameter must be fixed.
+  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, 0.1, 1.62, ShootingOptions{});
+  ASSERT_TRUE(s.converged) << s.status;
+  ShootingOptions o;
+  o.free = {false, false, true, true};
+  const ShootingSummary both = solve_fixed_point(kFig3, s.z, o);
+  EXPECT_TRUE(both.converged) << both.status;
+  EXPECT_EQ(both.jacobian_rank, 1);
+}
+
+TEST(Shooting, AgreesWithTheFixRRoute) {
+  const StrideOptions so;
+  for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0},
+                         {0.3, -1.5}}) {
+    const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
+    const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, so, 1e-10);
+    ASSERT_TRUE(f.converged) << f.status;
+    EXPECT_LE(f.residual, 1e-10);
+    const ShootingSummary s =
+        symmetric_fixed_point(kFig3, f.z[0], f.z[3], f.z[2] + 0.01, ShootingOptions{});
+    ASSERT_TRUE(s.converged) << s.status;
+    EXPECT_LE(dist(s.z, f.z), 1e-8) << "q1* = " << f.z[0];
+    EXPECT_NEAR(s.period, f.period, 1e-8);
+  }
+}
+
+TEST(Shooting, BatchedFixRRouteMatchesScalar) {
+  std::vector<std::array<double, 2>> p;
+  for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {1.75, -4.5}, {5.0, 1.0}, {9.0, -30.0}}) {
+    const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
+    p.push_back({w[2], w[3]});
+  }
+  const auto pts = fixr_points(kFig3, p, StrideOptions{}, 1e-10, 1);
+  ASSERT_EQ(pts.size(), 4u);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(pts[i].converged) << pts[i].status;
+    const SurfacePoint f = fixr_point(kFig3, p[i], StrideOptions{}, 1e-10);
+    EXPECT_LE(dist(pts[i].z, f.z), 1e-9);
+  }
+  EXPECT_EQ(pts[2].status, "fixR_start_rising");  // qd1 + qd2 > 0: kept, flagged
+  EXPECT_FALSE(pts[3].converged);                 // falls: kept, flagged
+  EXPECT_EQ(pts[3].method, "fixR");
+}
+
+TEST(Shooting, IterationBudgetOfOneIsReportedNotDropped) {
+  ShootingOptions o;
+  o.max_iterations = 1;
+  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, o);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.status, "no_convergence");
+  EXPECT_EQ(s.termination, "NO_CONVERGENCE");
+  EXPECT_GT(s.residual, 1e-10);
+  EXPECT_TRUE(std::isfinite(s.residual));
+}
+
+TEST(Shooting, Q1OutsideTheSurfaceIsReported) {
+  // q1* = 1.6 > pi/2: after R the hip is already below the ground.
+  const ShootingSummary s = symmetric_fixed_point(kFig3, 1.6, 0.5, 4.0, ShootingOptions{});
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.status, "stride_fell");
+  EXPECT_FALSE(s.message.empty());
+}
+
+TEST(Shooting, RejectsBadOptions) {
+  ShootingOptions o;
+  o.free = {false, false, false, false};
+  EXPECT_THROW(solve_fixed_point(kFig3, {0.5, -0.5, 1.7, 0.0}, o), std::invalid_argument);
+  o = ShootingOptions{};
+  o.residual_tol = 0.0;
+  EXPECT_THROW(symmetric_fixed_point(kFig3, 0.5, 0.0, 1.7, o), std::invalid_argument);
+  EXPECT_THROW(symmetric_fixed_point(kFig3, std::nan(""), 0.0, 1.7, ShootingOptions{}),
+               std::invalid_argument);
+}
+
+TEST(SymmetricSurface, SmallGridConvergesAndRoutesAgree) {
+  SurfaceOptions o;
+  o.scan_n1 = 41;
+  o.scan_n2 = 81;
+  o.n_q1 = 4;
+  o.n_family = 5;
+  o.n_cross_checks = 6;
+  const SurfaceResult r = symmetric_surface(kFig3, o);
+  ASSERT_EQ(r.grid.size(), 20u);  // every grid point keeps its row
+  EXPECT_GT(r.scan_valid, 10);
+  EXPECT_GE(r.grid_converged, 10);
+  for (const SurfacePoint& p : r.grid) {
+    EXPECT_EQ(p.method, "shooting");
+    EXPECT_FALSE(p.status.empty());
+    if (!p.converged) continue;
+    EXPECT_LE(p.residual, 1e-10);
+    EXPECT_NEAR(p.z[1], -p.z[0], 1e-15);
+  }
+  EXPECT_GT(r.cross_converged, 3);
+  EXPECT_LE(r.max_route_difference, 1e-8);
+  EXPECT_LE(r.max_residual, 1e-10);
+}
+
+TEST(SymmetricSurface, RejectsSlopeAndBadOptions) {
+  CompassParams P;
+  P.slope = 0.05;
+  EXPECT_THROW(symmetric_surface(P, SurfaceOptions{}), std::invalid_argument);
+  SurfaceOptions o;
+  o.n_family = 0;
+  EXPECT_THROW(symmetric_surface(kFig3, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swc::orbits
