@@ -7,6 +7,8 @@
 #include <string>
 
 #include "common.h"
+#include "fix_surface.h"
+#include "orbit.h"
 #include "batch.h"
 #include "bench.h"
 #include "simulate.h"
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
   const Context ctx{join_command_line(argc, argv)};
   int exit_code = kExitOk;
   add_simulate_command(app, ctx, &exit_code);
+  add_fix_surface_command(app, ctx, &exit_code);
+  add_orbit_command(app, ctx, &exit_code);
   add_batch_command(app, ctx, &exit_code);
   add_bench_command(app, ctx, &exit_code);
 

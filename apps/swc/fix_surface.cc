@@ -1,0 +1,108 @@
+#include "fix_surface.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swc/core/validate.h"
+#include "swc/io/csv_writer.h"
+#include "swc/io/model_file.h"
+#include "swc/orbits/symmetric_surface.h"
+
+namespace swc::cli {
+namespace {
+
+struct FixSurfaceArgs {
+  ModelArgs model;
+  orbits::SurfaceOptions opt;
+  std::string out;
+};
+
+void write_point(io::CsvWriter& w, const CompassParams& P, const orbits::SurfacePoint& s) {
+  const State4<double> x = std::isfinite(s.z[0]) && std::isfinite(s.z[2])
+                               ? compass::to_velocity(P, s.z)
+                               : State4<double>{s.z[0], s.z[1], NAN, NAN};
+  w.row({s.z[0], s.z[1], s.z[2], s.z[3], x[2], x[3], s.period, s.H0, s.family, s.residual,
+         s.method, s.status});
+}
+
+int run(const FixSurfaceArgs& a, const Context& ctx) {
+  const CompassParams P = load_model(a.model);
+  a.opt.validate();
+  require_outputs({{"--out", a.out}});
+  const orbits::SurfaceResult r = orbits::symmetric_surface(P, a.opt);
+
+  const std::size_t n = r.grid.size();
+  const double frac = n > 0 ? 100.0 * r.grid_converged / static_cast<double>(n) : 0.0;
+  const double secs = r.seconds_scan + r.seconds_grid;
+  std::vector<std::string> notes = {
+      "Fix(F∘R) of the passive compass, mirror R (eq. 9); family parameter p2* (column family)",
+      fmt::format("grid: {} x {} points (q1* x p2*), {} converged ({:.1f} %), q1* in [{:.6g}, "
+                  "{:.6g}], max residual {:.3e}",
+                  a.opt.n_q1, a.opt.n_family, r.grid_converged, frac, r.grid_q1_min,
+                  r.grid_q1_max, r.max_residual),
+      fmt::format("Fix(R) scan: {} starts, {} in Fix(F∘R), q1* in [{:.6g}, {:.6g}]", r.scan_points,
+                  r.scan_valid, r.scan_q1_min, r.scan_q1_max),
+      fmt::format("cross-checks: {} Fix(R) points re-solved by shooting, {} converged, max "
+                  "|z_shoot - z_fixR| = {:.3e}",
+                  r.fixr.size(), r.cross_converged, r.max_route_difference),
+      fmt::format("rows: {} grid rows, then {} pairs (fixR, shooting)", n, r.fixr.size()),
+      fmt::format("time: scan {:.2f} s, grid {:.2f} s on {} threads", r.seconds_scan,
+                  r.seconds_grid, r.threads)};
+  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
+  w.header({"q1", "q2", "p1", "p2", "qd1", "qd2", "T", "H0", "family", "residual", "method",
+            "status"});
+  for (const auto& s : r.grid) write_point(w, P, s);
+  for (std::size_t k = 0; k < r.fixr.size(); ++k) {
+    write_point(w, P, r.fixr[k]);
+    write_point(w, P, r.cross_shoot[k]);
+  }
+  w.commit();
+  fmt::print(stderr,
+             "swc fix-surface: {} of {} grid points converged ({:.1f} %), q1* in [{:.4g}, "
+             "{:.4g}], max residual {:.2e}; routes agree to {:.2e} on {} shared points; "
+             "{:.0f} points/s on {} threads; wrote {}\n",
+             r.grid_converged, n, frac, r.grid_q1_min, r.grid_q1_max, r.max_residual,
+             r.max_route_difference, r.cross_converged,
+             secs > 0 ? static_cast<double>(n + r.fixr.size()) / secs : 0.0, r.threads, a.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_fix_surface_command(CLI::App& app, const Context& ctx, int* exit_code) {
+  auto a = std::make_shared<FixSurfaceArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fix-surface",
+      "Compute the surface Fix(F∘R) of symmetric orbits of the passive compass (paper Fig. 3(a)) "
+      "by shooting over a grid of q1* and the family parameter p2*, with Fix(R) cross-checks.");
+  cmd->footer(
+      "Example (paper Fig. 3): swc fix-surface --model data/models/fig3.json --out fix.csv\n"
+      "Columns: q1,q2,p1,p2 [rad, kg m^2/s],qd1,qd2 [rad/s],T [s],H0 [J],family (= p2*),"
+      "residual (|F(R(z*)) - z*|),method (shooting|fixR),status (converged or why not).\n"
+      "Exit codes: 0 the run completed (non-converged points are rows with a status); 2 bad "
+      "input; 3 internal error.");
+  add_model_options(*cmd, a->model);
+  orbits::SurfaceOptions& o = a->opt;
+  cmd->add_option("--n-q1", o.n_q1, "Grid columns of q1*")->capture_default_str();
+  cmd->add_option("--n-family", o.n_family, "Grid points of p2* per column")->capture_default_str();
+  cmd->add_option("--q1-min", o.q1_min, "Smallest q1* [rad] (0 with --q1-max 0: the range found)")
+      ->capture_default_str();
+  cmd->add_option("--q1-max", o.q1_max, "Largest q1* [rad], < pi/2")->capture_default_str();
+  cmd->add_option("--scan-n1", o.scan_n1, "Fix(R) scan points in qd1(0)")->capture_default_str();
+  cmd->add_option("--scan-n2", o.scan_n2, "Fix(R) scan points in qd2(0)")->capture_default_str();
+  cmd->add_option("--cross-checks", o.n_cross_checks, "Fix(R) points re-solved by shooting")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", o.shooting.max_iterations, "Ceres iterations per point")
+      ->capture_default_str();
+  cmd->add_option("--tol", o.shooting.residual_tol, "Converged when |F(R(z)) - z| <= tol")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--out", a->out, "Output CSV")->required()->type_name("FILE");
+  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+}
+
+}  // namespace swc::cli
