@@ -41,9 +41,10 @@ int run(const FixSurfaceArgs& a, const Context& ctx) {
   std::vector<std::string> notes = {
       "Fix(F∘R) of the passive compass, mirror R (eq. 9); family parameter p2* (column family)",
       fmt::format("grid: {} x {} points (q1* x p2*), {} converged ({:.1f} %), q1* in [{:.6g}, "
-                  "{:.6g}], max residual {:.3e}",
+                  "{:.6g}], max residual {:.3e}; {} of them with a rank-1 Jacobian "
+                  "d(F(R(z)) - z)/dp1",
                   a.opt.n_q1, a.opt.n_family, r.grid_converged, frac, r.grid_q1_min,
-                  r.grid_q1_max, r.max_residual),
+                  r.grid_q1_max, r.max_residual, r.grid_rank_one),
       fmt::format("Fix(R) scan: {} starts, {} in Fix(F∘R), q1* in [{:.6g}, {:.6g}]", r.scan_points,
                   r.scan_valid, r.scan_q1_min, r.scan_q1_max),
       fmt::format("cross-checks: {} Fix(R) points re-solved by shooting, {} converged, max "

@@ -129,6 +129,7 @@ TEST(SymmetricSurface, SmallGridConvergesAndRoutesAgree) {
     if (!p.converged) continue;
     EXPECT_LE(p.residual, 1e-10);
     EXPECT_NEAR(p.z[1], -p.z[0], 1e-15);
+    EXPECT_EQ(p.jacobian_rank, 1);
   }
   EXPECT_GT(r.cross_converged, 3);
   EXPECT_LE(r.max_route_difference, 1e-8);

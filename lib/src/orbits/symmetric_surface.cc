@@ -103,6 +103,7 @@ SurfacePoint shoot(const CompassParams& P, double q1, double p2, double guess,
   pt.status = s.status;
   pt.converged = s.converged;
   pt.iterations = s.iterations;
+  pt.jacobian_rank = s.jacobian_rank;
   return pt;
 }
 
@@ -353,6 +354,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   for (const SurfacePoint& s : out.grid) {
     if (!s.converged) continue;
     ++out.grid_converged;
+    if (s.jacobian_rank == 1) ++out.grid_rank_one;
     out.max_residual = std::max(out.max_residual, s.residual);
     out.grid_q1_min = std::min(out.grid_q1_min, s.z[0]);
     out.grid_q1_max = std::max(out.grid_q1_max, s.z[0]);

@@ -70,6 +70,7 @@ struct SurfacePoint {
   std::string status;      ///< "converged" or why not
   bool converged = false;
   int iterations = 0;      ///< Ceres iterations (shooting)
+  int jacobian_rank = -1;  ///< shooting: rank of d(F(R(z)) - z)/dp1 at z (1: well posed)
   int column = -1;         ///< grid column (shooting grid points), -1 otherwise
   double route_difference = -1.0;  ///< cross-checks: |z_shoot - z_fixR|_2, else -1
   std::array<double, 2> w_p{};     ///< fixR: the momenta p at the Fix(R) start point
@@ -83,6 +84,7 @@ struct SurfaceResult {
   int scan_valid = 0;                      ///< of which landed in Fix(F∘R)
   double scan_q1_min = 0.0, scan_q1_max = 0.0;  ///< q1* range reached by the scan
   int grid_converged = 0;
+  int grid_rank_one = 0;                   ///< converged grid points whose Jacobian has rank 1
   double grid_q1_min = 0.0, grid_q1_max = 0.0;  ///< q1* range of converged grid points
   double max_residual = 0.0;               ///< over converged grid points
   double max_route_difference = 0.0;       ///< over converged cross-checks
