@@ -15,4 +15,9 @@ target_compile_options(swc PRIVATE -Wall -Wextra -Wpedantic)
 if(SWC_NATIVE)
   target_compile_options(swc PUBLIC -march=native)
 endif()
+# Arithmetic as written: GCC contracts a*b+c into fused multiply-adds wherever its inliner
+# happens to see both (the C++ default is -ffp-contract=fast), which makes a trajectory's bits
+# depend on the SIMD width and the translation unit. The kernels that want FMA call it
+# explicitly (xsimd's sin/cos), so results are reproducible across widths and builds.
+target_compile_options(swc PUBLIC -ffp-contract=off)
 target_compile_definitions(swc PUBLIC SWC_VERSION="${PROJECT_VERSION}")

@@ -81,11 +81,13 @@ TEST(Batch, AgreesWithTheScalarPathPerTrajectory) {
 }
 
 TEST(Batch, BitwiseIdenticalAcrossWidthsAndThreadCounts) {
+  // Width 1 is the scalar path (integrate_dop853). Every width runs the same lane logic and the
+  // same kernels (core/math.h), with arithmetic as written (-ffp-contract=off), so all agree to
+  // the last bit.
   const CompassSystem sys = StandardSystem();
   const auto x0 = ManifoldStates(37, 0.5, 3.5);
   std::vector<HybridRunResult<4>> ref;
   for (int width : Widths()) {
-    if (width == 1) continue;  // the scalar path uses libm's sin/cos: agreement, not identity
     for (int threads : {1, 2, 3}) {
       const auto r = integrate_batch(sys, 0.0, std::span(x0), Tight(1.5, width, threads));
       if (ref.empty()) {
@@ -102,7 +104,7 @@ TEST(Batch, BitwiseIdenticalAcrossWidthsAndThreadCounts) {
       }
     }
   }
-  if (ref.empty()) GTEST_SKIP() << "no SIMD width in this build";
+  if (Widths().size() < 2) GTEST_SKIP() << "no SIMD width in this build";
 }
 
 TEST(Batch, LanesEndDifferentlyAtDifferentTimes) {
@@ -155,6 +157,54 @@ TEST(Batch, ZenoLanesBesideContinuingLanes) {
   }
   EXPECT_GT(zeno, 0);
   EXPECT_GT(reached, 0);
+}
+
+TEST(Batch, CompassLanesStopAtLPlusBesideLanesStillWalking) {
+  // Exact SWC with impacts (Theorem 3.2): slow lanes come to rest at L+ by Zeno exchanges
+  // within t_end, fast lanes are still walking at t_end; each lane matches its scalar run.
+  // Conditioning: near the accumulation point the intervals between exchanges shrink
+  // geometrically and the velocities fall below the absolute tolerance, so the late event times
+  // are determined only to about atol / |qdd|. Event times are compared at 1e-9 while the interval
+  // before them is >= 1e-5 s; a Zeno lane's end time (the last event of the detection window) is
+  // compared to within the width of that window, the precision the accumulation point has.
+  CompassSystemConfig c;
+  c.model = {2.0, 1.2, 0.4, 0.2, 9.81, 0.0};
+  c.controller = ControllerKind::SwcExact;
+  c.reset = ResetKind::Impact;
+  c.qbar = 0.3;
+  const CompassSystem sys(c);
+  const auto x0 = ManifoldStates(16, 0.2, 4.0);
+  BatchOptions bo = Tight(4.0, 0, 2);  // rtol 1e-12
+  bo.chunk = 16;
+  const auto r = integrate_batch(sys, 0.0, std::span(x0), bo);
+  int zeno = 0, walking = 0, compared = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const auto s = integrate_dop853(sys, 0.0, x0[i], bo.integrator);
+    const auto& b = r.runs[i];
+    ASSERT_EQ(b.termination, s.termination) << i;
+    ASSERT_EQ(b.events.size(), s.events.size()) << i;
+    for (std::size_t k = 1; k < s.events.size(); ++k) {
+      if (s.events[k].t - s.events[k - 1].t < 1e-5) break;
+      EXPECT_NEAR(b.events[k].t, s.events[k].t, 1e-9) << "lane " << i << " event " << k;
+      ++compared;
+    }
+    if (b.termination == Termination::Zeno) {
+      ++zeno;
+      const std::size_t n = s.events.size(), w = bo.integrator.zeno_events;
+      const double window = s.events[n - 1].t - s.events[n - w].t;
+      EXPECT_NEAR(b.t_final, s.t_final, window) << i;
+      EXPECT_NEAR(std::abs(b.x_final[0]), 0.3, 1e-9) << i;  // at L+ = (+-qbar, -+qbar, 0, 0)
+      EXPECT_NEAR(b.x_final[0] + b.x_final[1], 0.0, 1e-9) << i;
+      EXPECT_LT(std::abs(b.x_final[2]), 1e-3) << i;
+    } else {
+      EXPECT_NEAR(b.t_final, s.t_final, 1e-12) << i;
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(b.x_final[k], s.x_final[k], 1e-9) << i;
+    }
+    walking += b.termination == Termination::ReachedTEnd;
+  }
+  EXPECT_GT(zeno, 0);
+  EXPECT_GT(walking, 0);
+  EXPECT_GT(compared, 100);
 }
 
 TEST(Batch, RejectsBadOptions) {

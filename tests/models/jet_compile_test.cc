@@ -3,6 +3,9 @@
 
 #include <ceres/jet.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "swc/hybrid/compass_system.h"
 #include "swc/models/reduced_swc.h"
 
@@ -24,9 +27,11 @@ TEST(ScalarTypes, CompassSystemInstantiatesOnDoubleAndJet) {
   const auto gj = sys.guards(Jet4(0.0), xj);
   const auto rd = sys.reset(0, 0.0, x);
   const auto rj = sys.reset(0, Jet4(0.0), xj);
+  // The value parts agree to rounding: sin/cos are the same kernel (core/math.h), but ceres
+  // divides a Jet by multiplying with the reciprocal, a few ulps from double's division.
   for (int i = 0; i < 4; ++i) {
-    EXPECT_DOUBLE_EQ(fd[i], fj[i].a);
-    EXPECT_DOUBLE_EQ(rd[i], rj[i].a);
+    EXPECT_NEAR(fd[i], fj[i].a, 1e-14 * std::max(1.0, std::abs(fd[i])));
+    EXPECT_NEAR(rd[i], rj[i].a, 1e-14 * std::max(1.0, std::abs(rd[i])));
   }
   for (int i = 0; i < CompassSystem::kMaxGuards; ++i) EXPECT_DOUBLE_EQ(gd[i], gj[i].a);
   const reduced::ReducedParams R = reduced::ReducedParams::from(c.model);

@@ -81,8 +81,7 @@ class CompassSystem {
 
   template <class T>
   std::array<T, kMaxGuards> guards(const T& /*t*/, const State4<T>& x) const {
-    using std::cos;
-    const T fall = -cos(x[0] - T(cfg_.model.slope));
+    const T fall = -math::cos(x[0] - T(cfg_.model.slope));
     if (!is_swc()) return {x[0] + x[1] - T(2.0 * cfg_.model.slope), fall, T(-1.0)};
     return {x[0] - T(cfg_.qbar), -x[0] - T(cfg_.qbar), fall};
   }

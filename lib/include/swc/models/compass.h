@@ -26,13 +26,14 @@
 // tau = -Kp y - Kd ydot, is stabilising; with the literal sign of eq. (5) it is not (see the doc).
 //
 // Every function is a template on the scalar type T (double, ceres::Jet, xsimd::batch) and
-// branch-free in the state.
+// branch-free in the state; sin and cos go through swc::math (core/math.h).
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <string>
 
+#include "swc/core/math.h"
 #include "swc/core/scalar.h"
 
 namespace swc {
@@ -80,25 +81,23 @@ namespace compass {
 /// M(q). Depends on q only through cos(q1 - q2).
 template <class T>
 Mass2<T> mass_matrix(const CompassParams& P, const T& q1, const T& q2) {
-  using std::cos;
   const double a = P.L - P.b;
-  return {T((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a), T(-P.m2 * P.b * P.L) * cos(q1 - q2),
+  return {T((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a), T(-P.m2 * P.b * P.L) * math::cos(q1 - q2),
           T(P.m2 * P.b * P.b)};
 }
 
 /// U(q), eq. (8).
 template <class T>
 T potential(const CompassParams& P, const T& q1, const T& q2) {
-  using std::cos;
-  return T((P.m1 + 2.0 * P.m2) * P.g * P.L) * cos(q1) - T(P.m2 * P.g * P.b) * (cos(q1) + cos(q2));
+  return T((P.m1 + 2.0 * P.m2) * P.g * P.L) * math::cos(q1) -
+         T(P.m2 * P.g * P.b) * (math::cos(q1) + math::cos(q2));
 }
 
 /// dU/dq.
 template <class T>
 std::array<T, 2> potential_gradient(const CompassParams& P, const T& q1, const T& q2) {
-  using std::sin;
   const double G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
-  return {T(-G1) * sin(q1), T(P.m2 * P.g * P.b) * sin(q2)};
+  return {T(-G1) * math::sin(q1), T(P.m2 * P.g * P.b) * math::sin(q2)};
 }
 
 /// Kinetic energy 1/2 qd^T M qd.
@@ -132,8 +131,7 @@ State4<T> to_velocity(const CompassParams& P, const State4<T>& z) {
 ///   h1 = -k sin(q1-q2) qd2^2 + dU/dq1,   h2 = k sin(q1-q2) qd1^2 + dU/dq2,   k = m2 b L.
 template <class T>
 std::array<T, 2> bias_forces(const CompassParams& P, const State4<T>& x) {
-  using std::sin;
-  const T ks = T(P.m2 * P.b * P.L) * sin(x[0] - x[1]);
+  const T ks = T(P.m2 * P.b * P.L) * math::sin(x[0] - x[1]);
   const auto dU = potential_gradient(P, x[0], x[1]);
   return {-ks * x[3] * x[3] + dU[0], ks * x[2] * x[2] + dU[1]};
 }
@@ -157,10 +155,9 @@ State4<T> flow(const CompassParams& P, const State4<T>& x, const T& tau) {
 ///   pdot = -dH0/dq + Q,  dH0/dq1 = -k s qd1 qd2 + dU/dq1,  dH0/dq2 = k s qd1 qd2 + dU/dq2.
 template <class T>
 State4<T> flow_canonical(const CompassParams& P, const State4<T>& z, const T& tau) {
-  using std::sin;
   const Mass2<T> M = mass_matrix(P, z[0], z[1]);
   const auto v = M.solve(z[2], z[3]);
-  const T ks = T(P.m2 * P.b * P.L) * sin(z[0] - z[1]);
+  const T ks = T(P.m2 * P.b * P.L) * math::sin(z[0] - z[1]);
   const auto dU = potential_gradient(P, z[0], z[1]);
   return {v[0], v[1], ks * v[0] * v[1] - dU[0] - tau, -ks * v[0] * v[1] - dU[1] + tau};
 }
@@ -188,9 +185,8 @@ T reduced_momentum(const CompassParams& P, const State4<T>& x) {
 /// It is constant along the exactly SWC-controlled flow between leg exchanges.
 template <class T>
 T controlled_energy(const CompassParams& P, const State4<T>& x) {
-  using std::cos;
   const T pc = reduced_momentum(P, x);
-  return pc * pc / T(2.0 * P.Mc()) + T(P.Gc()) * cos(x[0]);
+  return pc * pc / T(2.0 * P.Mc()) + T(P.Gc()) * math::cos(x[0]);
 }
 
 /// Height of the swing foot above the ground line, measured along the ground normal:
@@ -198,16 +194,14 @@ T controlled_energy(const CompassParams& P, const State4<T>& x) {
 /// Zero at touchdown q1 + q2 = 2 slope and at legs-together q1 = q2.
 template <class T>
 T swing_foot_height(const CompassParams& P, const State4<T>& x) {
-  using std::cos;
-  return T(P.L) * (cos(x[0] - T(P.slope)) - cos(x[1] - T(P.slope)));
+  return T(P.L) * (math::cos(x[0] - T(P.slope)) - math::cos(x[1] - T(P.slope)));
 }
 
 /// Height of the hip above the ground line along its normal, L cos(q1 - slope). The robot has
 /// fallen when it reaches 0.
 template <class T>
 T hip_height(const CompassParams& P, const State4<T>& x) {
-  using std::cos;
-  return T(P.L) * cos(x[0] - T(P.slope));
+  return T(P.L) * math::cos(x[0] - T(P.slope));
 }
 
 }  // namespace compass

@@ -36,9 +36,8 @@ State4<T> mirror_reset(const CompassParams& P, const State4<T>& x) {
 /// The post-impact canonical momenta p+ = (p1+, p2+) of R1, from (i) and (ii) above.
 template <class T>
 std::array<T, 2> impact_momenta(const CompassParams& P, const State4<T>& xm) {
-  using std::cos;
   const double a = P.L - P.b;
-  const T c = cos(xm[0] - xm[1]);
+  const T c = math::cos(xm[0] - xm[1]);
   const T p2 = T(-P.m2 * P.b * a) * xm[2];
   const T A = (T(P.m1 * P.L * P.L) * c + T(P.m2 * a) * (T(2.0 * P.L) * c - T(P.b))) * xm[2] -
               T(P.m2 * P.b * a) * xm[3];
@@ -57,9 +56,11 @@ State4<T> impact_reset(const CompassParams& P, const State4<T>& xm) {
 /// What the impact does at the contacts, for checking its assumptions.
 template <class T>
 struct ImpactReport {
-  T impulse_normal;      ///< ground impulse at the new contact along the ground normal [N s]; > 0 required
-  T impulse_tangent;     ///< along the ground, +x-downhill direction [N s]
-  T trailing_foot_vn;    ///< normal velocity of the old stance foot after impact [m/s]; > 0: it lifts off
+  T impulse_normal;    ///< ground impulse at the new contact along the ground normal [N s]; > 0
+                       ///< required
+  T impulse_tangent;   ///< along the ground, +x-downhill direction [N s]
+  T trailing_foot_vn;  ///< normal velocity of the old stance foot after impact [m/s]; > 0: it lifts
+                       ///< off
   /// Energy dissipated by the impact, T- - T+ >= 0 [J]: the positions do not jump, so this is the
   /// kinetic-energy jump. (H0- - H0+ is not: U is measured from the stance foot, which changes; on
   /// a slope the new one lies lower by the height of the swing foot.)
@@ -70,21 +71,21 @@ struct ImpactReport {
 /// linear momentum (gravity is finite and the old stance foot carries none by assumption).
 template <class T>
 ImpactReport<T> impact_report(const CompassParams& P, const State4<T>& xm) {
-  using std::cos;
-  using std::sin;
   const State4<T> xp = impact_reset(P, xm);
-  auto ed = [](const T& q) { return std::array<T, 2>{cos(q), -sin(q)}; };  // d/dq (sin q, cos q)
+  auto ed = [](const T& q) {
+    return std::array<T, 2>{math::cos(q), -math::sin(q)};
+  };  // d/dq (sin q, cos q)
   const auto e1m = ed(xm[0]), e2m = ed(xm[1]), e1p = ed(xp[0]), e2p = ed(xp[1]);
   const T L = T(P.L), b = T(P.b), a = T(P.L - P.b);
   std::array<T, 2> lam{};
   std::array<T, 2> foot{};
   for (int k = 0; k < 2; ++k) {
     const T vh_m = L * e1m[k] * xm[2];
-    const T vs_m = a * e1m[k] * xm[2];                          // old stance-leg mass, before
-    const T vw_m = L * e1m[k] * xm[2] - b * e2m[k] * xm[3];     // old swing-leg mass, before
+    const T vs_m = a * e1m[k] * xm[2];                       // old stance-leg mass, before
+    const T vw_m = L * e1m[k] * xm[2] - b * e2m[k] * xm[3];  // old swing-leg mass, before
     const T vh_p = L * e1p[k] * xp[2];
-    const T vs_p = L * e1p[k] * xp[2] - b * e2p[k] * xp[3];     // old stance-leg mass, after
-    const T vw_p = a * e1p[k] * xp[2];                          // old swing-leg mass, after
+    const T vs_p = L * e1p[k] * xp[2] - b * e2p[k] * xp[3];  // old stance-leg mass, after
+    const T vw_p = a * e1p[k] * xp[2];                       // old swing-leg mass, after
     lam[k] = T(P.m1) * (vh_p - vh_m) + T(P.m2) * (vs_p - vs_m) + T(P.m2) * (vw_p - vw_m);
     foot[k] = L * e1p[k] * xp[2] - L * e2p[k] * xp[3];
   }

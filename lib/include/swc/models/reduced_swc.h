@@ -32,15 +32,13 @@ struct ReducedParams {
 
 template <class T>
 T hamiltonian(const ReducedParams& R, const T& q, const T& p) {
-  using std::cos;
-  return p * p / T(2.0 * R.Mc) + T(R.G) * cos(q);
+  return p * p / T(2.0 * R.Mc) + T(R.G) * math::cos(q);
 }
 
 /// d(q, p)/dt.
 template <class T>
 std::array<T, 2> flow(const ReducedParams& R, const std::array<T, 2>& s) {
-  using std::sin;
-  return {s[1] / T(R.Mc), T(R.G) * sin(s[0])};
+  return {s[1] / T(R.Mc), T(R.G) * math::sin(s[0])};
 }
 
 /// |p| on the separatrix through the saddle at the origin: sqrt(2 M_c G (1 - cos q)).
@@ -55,8 +53,7 @@ std::array<T, 2> ideal_reset(const std::array<T, 2>& s) {
 
 template <class T>
 std::array<T, 2> impact_reset(const std::array<T, 2>& s) {
-  using std::cos;
-  return {-s[0], cos(T(2.0) * s[0]) * s[1]};
+  return {-s[0], math::cos(T(2.0) * s[0]) * s[1]};
 }
 
 /// The full state on the zero-dynamics manifold with q1 = q, reduced momentum p.

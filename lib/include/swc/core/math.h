@@ -1,0 +1,162 @@
+// swc/core/math.h — the one overload set for sin and cos that the physics calls.
+//
+//   math::sin(x), math::cos(x)   for x of type double, ceres::Jet<double, N> or swc::Batch<W>.
+//
+// Jets take their value from the double kernel and their derivative from the chain rule; other
+// scalar types use their own sin/cos. double and SIMD batches share one kernel, written
+// once below with every multiply-add fused explicitly, so that it rounds identically in every
+// lane of every width and in the scalar path: a trajectory's bits do not depend on how it was
+// batched. (xsimd's own sin/cos do not have this property: their AVX2 and AVX-512 variants
+// differ in the last bit unless the compiler happens to contract the same expressions.)
+//
+// Kernel. k = nearest integer to x 2/pi; r = x - k pi/2 by a two-term Cody–Waite reduction with
+// fused multiply-adds (pi/2 = P1 + P2, P1 the double nearest pi/2); sin r and cos r on
+// |r| <= pi/4 by the minimax polynomials of fdlibm's __kernel_sin and __kernel_cos (Sun
+// Microsystems, 1993; coefficients are the published ones); the quadrant k mod 4 selects and
+// signs them. Accuracy: within 2 ulp of the correctly rounded result for |x| <= 1e5 (tested
+// against libm in tests/core/math_test.cc); beyond that the reduction loses accuracy (not used:
+// swc's angles are a few radians).
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <type_traits>
+
+#include "swc/core/simd.h"
+
+namespace swc::math {
+
+namespace detail {
+
+/// a b + c rounded once. (xsimd 8.1 has no AVX-512 fma kernel and falls back to a * b + c, two
+/// roundings; the intrinsic is called directly there.)
+inline double fma(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+template <class A>
+xsimd::batch<double, A> fma(const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b,
+                            const xsimd::batch<double, A>& c) {
+#if XSIMD_WITH_AVX512F
+  if constexpr (std::is_same_v<A, xsimd::avx512f>) {
+    return xsimd::batch<double, A>(_mm512_fmadd_pd(a, b, c));
+  }
+#endif
+  return xsimd::fma(a, b, c);
+}
+inline double nearest(double x) {
+  return std::nearbyint(x);
+}
+template <class A>
+xsimd::batch<double, A> nearest(const xsimd::batch<double, A>& x) {
+  return xsimd::nearbyint(x);
+}
+inline double floor(double x) {
+  return std::floor(x);
+}
+template <class A>
+xsimd::batch<double, A> floor(const xsimd::batch<double, A>& x) {
+  return xsimd::floor(x);
+}
+
+/// sin and cos of x for T = double or a batch.
+template <class T>
+void sincos_kernel(const T& x, T& s, T& c) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kP1 = 1.57079632679489655800e+00;  // the double nearest pi/2
+  constexpr double kP2 = 6.12323399573676603587e-17;  // pi/2 - kP1
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const T k = nearest(x * T(kTwoOverPi));
+  T r = fma(-k, T(kP1), x);
+  r = fma(-k, T(kP2), r);
+  const T z = r * r;
+  T ps = fma(T(S6), z, T(S5));
+  ps = fma(ps, z, T(S4));
+  ps = fma(ps, z, T(S3));
+  ps = fma(ps, z, T(S2));
+  ps = fma(ps, z, T(S1));
+  const T sr = fma(r * z, ps, r);
+  T pc = fma(T(C6), z, T(C5));
+  pc = fma(pc, z, T(C4));
+  pc = fma(pc, z, T(C3));
+  pc = fma(pc, z, T(C2));
+  pc = fma(pc, z, T(C1));
+  const T hz = T(0.5) * z;
+  const T w = T(1.0) - hz;
+  const T cr = w + (((T(1.0) - w) - hz) + (z * z) * pc);
+  // Quadrant n = k mod 4 in {0, 1, 2, 3}, exactly, in floating point.
+  const T n = k - T(4.0) * floor(k * T(0.25));
+  const auto odd = (n == T(1.0)) | (n == T(3.0));
+  const auto sin_negative = n >= T(2.0);
+  const auto cos_negative = (n == T(1.0)) | (n == T(2.0));
+  const T s0 = swc::select(odd, cr, sr);
+  const T c0 = swc::select(odd, sr, cr);
+  s = swc::select(sin_negative, -s0, s0);
+  c = swc::select(cos_negative, -c0, c0);
+}
+
+}  // namespace detail
+
+inline double sin(double x) {
+  double s, c;
+  detail::sincos_kernel(x, s, c);
+  return s;
+}
+inline double cos(double x) {
+  double s, c;
+  detail::sincos_kernel(x, s, c);
+  return c;
+}
+template <class A>
+xsimd::batch<double, A> sin(const xsimd::batch<double, A>& x) {
+  xsimd::batch<double, A> s, c;
+  detail::sincos_kernel(x, s, c);
+  return s;
+}
+template <class A>
+xsimd::batch<double, A> cos(const xsimd::batch<double, A>& x) {
+  xsimd::batch<double, A> s, c;
+  detail::sincos_kernel(x, s, c);
+  return c;
+}
+/// Jets: the value from the same kernel as double (so a Jet's value part equals the double
+/// path's bit for bit), the derivative by the chain rule. Nested Jets go through ceres.
+template <int N>
+ceres::Jet<double, N> sin(const ceres::Jet<double, N>& x) {
+  double s, c;
+  detail::sincos_kernel(x.a, s, c);
+  return ceres::Jet<double, N>(s, c * x.v);
+}
+template <int N>
+ceres::Jet<double, N> cos(const ceres::Jet<double, N>& x) {
+  double s, c;
+  detail::sincos_kernel(x.a, s, c);
+  return ceres::Jet<double, N>(c, -s * x.v);
+}
+template <class S, int N>
+ceres::Jet<S, N> sin(const ceres::Jet<S, N>& x) {
+  return ceres::sin(x);
+}
+template <class S, int N>
+ceres::Jet<S, N> cos(const ceres::Jet<S, N>& x) {
+  return ceres::cos(x);
+}
+
+/// Any other scalar type (e.g. an operation counter): its own sin/cos, found by lookup.
+template <class T>
+T sin(const T& x) {
+  using std::sin;
+  return sin(x);
+}
+template <class T>
+T cos(const T& x) {
+  using std::cos;
+  return cos(x);
+}
+
+}  // namespace swc::math
