@@ -551,7 +551,14 @@ int run(const BenchArgs& a, const Context& ctx) {
                              "machine: " + cpu_model() + ", " + std::to_string(cores) +
                                  " cores, SIMD width " + std::to_string(width)}});
     w.header({"figure", "method", "n", "value", "unit"});
-    for (const auto& m : methods) {
+    const auto id = [](std::string s) {  // a CSV-safe method name
+      for (char& c : s)
+        if (c == ',' || c == ' ') c = '_';
+      return s;
+    };
+    for (const auto& mm : methods) {
+      Method m = mm;
+      m.name = id(m.name);
       w.row({"wall", m.name, m.n, m.seconds, "s"});
       w.row({"cpu", m.name, m.n, m.cpu_seconds, "s"});
       w.row({"per_trajectory", m.name, m.n, m.per_traj(), "s"});
@@ -577,8 +584,8 @@ int run(const BenchArgs& a, const Context& ctx) {
     w.row({"cpu_fraction_of_peak_arithmetic", "", a.n, cfrac_arith, ""});
     w.row({"cpu_fraction_of_peak_trig_weighted", "", a.n, cfrac_trig, ""});
     for (const auto& s : scale) {
-      w.row({"scaling_wall", "batched, all cores", s.n, s.seconds, "s"});
-      w.row({"scaling_per_trajectory", "batched, all cores", s.n, s.seconds / s.n, "s"});
+      w.row({"scaling_wall", "batched_all_cores", s.n, s.seconds, "s"});
+      w.row({"scaling_per_trajectory", "batched_all_cores", s.n, s.seconds / s.n, "s"});
     }
     w.commit();
     std::printf("wrote %s\n", a.out.c_str());

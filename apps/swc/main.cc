@@ -6,11 +6,11 @@
 #include <exception>
 #include <string>
 
+#include "batch.h"
+#include "bench.h"
 #include "common.h"
 #include "fix_surface.h"
 #include "orbit.h"
-#include "batch.h"
-#include "bench.h"
 #include "simulate.h"
 #include "swc/core/error.h"
 
@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
-      fmt::print(stderr, "swc: error: a subcommand is required: simulate, batch or bench (see swc --help)\n");
+      fmt::print(stderr,
+                 "swc: error: a subcommand is required: simulate, batch or bench (see swc "
+                 "--help)\n");
       return kExitBadInput;
     }
     return exit_code;
