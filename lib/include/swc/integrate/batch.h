@@ -61,7 +61,7 @@ struct BatchOptions {
   }();
   int threads = 0;          ///< worker threads; 0 = all cores
   int width = 0;            ///< lanes per batch: 0 = widest available, 1 = scalar, 4 or 8
-  std::size_t chunk = 512;  ///< trajectories per task, >= 1
+  std::size_t chunk = 512;  ///< at most this many trajectories per task, >= 1
   bool keep_messages = true;  ///< false drops each run's message (memory for huge batches)
 
   /// The width that will be used (resolves 0; throws swc::InvalidArgument for an unsupported
@@ -244,11 +244,17 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
   res.runs.resize(x0.size());
   res.classes.resize(x0.size());
   res.width = bo.resolved_width();
-  const std::size_t n_tasks = (x0.size() + bo.chunk - 1) / bo.chunk;
+  // At most bo.chunk trajectories per task, and at least one task per thread when there are
+  // enough trajectories (a small batch would otherwise be one task on one thread). Results do not
+  // depend on the chunking.
+  const std::size_t workers = static_cast<std::size_t>(resolve_threads(bo.threads));
+  const std::size_t chunk =
+      std::max<std::size_t>(1, std::min(bo.chunk, (x0.size() + workers - 1) / workers));
+  const std::size_t n_tasks = (x0.size() + chunk - 1) / chunk;
   res.threads = static_cast<int>(std::min<std::size_t>(
       static_cast<std::size_t>(resolve_threads(bo.threads)), std::max<std::size_t>(n_tasks, 1)));
   parallel_for(n_tasks, bo.threads, [&](std::size_t task, int) {
-    const std::size_t b = task * bo.chunk, e = std::min(x0.size(), b + bo.chunk);
+    const std::size_t b = task * chunk, e = std::min(x0.size(), b + chunk);
     switch (res.width) {
 #if XSIMD_WITH_AVX512F
       case 8:
