@@ -108,15 +108,14 @@ int run(const BatchArgs& a, const Context& ctx) {
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r =
-      integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(p.x0), p.options);
+  const auto r = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(p.x0), p.options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const CompassParams& P = sys.model();
   io::CsvWriter w(a.out, io::run_provenance(sys, p.options.integrator, ctx.command_line));
-  w.header({"index", "termination", "t_final", "q1", "q2", "qd1", "qd2", "events", "steps", "H0",
-            "Hc"});
+  w.header(
+      {"index", "termination", "t_final", "q1", "q2", "qd1", "qd2", "events", "steps", "H0", "Hc"});
   std::map<std::string, long> counts;
   bool all_physical = true;
   for (std::size_t i = 0; i < r.runs.size(); ++i) {

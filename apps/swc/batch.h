@@ -31,7 +31,6 @@ std::vector<std::array<double, 4>> read_states_csv(const std::string& path);
 /// The states of a grid specification "q1=A:B:N,qd1=C:D:M" around base (see the top of this
 /// header); with on_manifold, q2 = -q1 and qd2 = -qd1 (q2, qd2 may then not be listed).
 std::vector<std::array<double, 4>> grid_states(const std::string& spec,
-                                               const std::array<double, 4>& base,
-                                               bool on_manifold);
+                                               const std::array<double, 4>& base, bool on_manifold);
 
 }  // namespace swc::cli

@@ -48,14 +48,30 @@ struct Counted {
   Counted() = default;
   Counted(double x) : v(x) {}  // NOLINT: T(c) constants
 };
-Counted operator+(Counted a, Counted b) { return ++g_ops.add, Counted(a.v + b.v); }
-Counted operator-(Counted a, Counted b) { return ++g_ops.add, Counted(a.v - b.v); }
-Counted operator*(Counted a, Counted b) { return ++g_ops.mul, Counted(a.v * b.v); }
-Counted operator/(Counted a, Counted b) { return ++g_ops.div, Counted(a.v / b.v); }
-Counted operator-(Counted a) { return Counted(-a.v); }
-Counted sin(Counted a) { return ++g_ops.trig, Counted(std::sin(a.v)); }
-Counted cos(Counted a) { return ++g_ops.trig, Counted(std::cos(a.v)); }
-[[maybe_unused]] Counted sqrt(Counted a) { return ++g_ops.sqrt, Counted(std::sqrt(a.v)); }
+Counted operator+(Counted a, Counted b) {
+  return ++g_ops.add, Counted(a.v + b.v);
+}
+Counted operator-(Counted a, Counted b) {
+  return ++g_ops.add, Counted(a.v - b.v);
+}
+Counted operator*(Counted a, Counted b) {
+  return ++g_ops.mul, Counted(a.v * b.v);
+}
+Counted operator/(Counted a, Counted b) {
+  return ++g_ops.div, Counted(a.v / b.v);
+}
+Counted operator-(Counted a) {
+  return Counted(-a.v);
+}
+Counted sin(Counted a) {
+  return ++g_ops.trig, Counted(std::sin(a.v));
+}
+Counted cos(Counted a) {
+  return ++g_ops.trig, Counted(std::cos(a.v));
+}
+[[maybe_unused]] Counted sqrt(Counted a) {
+  return ++g_ops.sqrt, Counted(std::sqrt(a.v));
+}
 
 OpCounts count_rhs(const CompassSystem& sys, const std::array<double, 4>& x) {
   g_ops = {};
@@ -231,8 +247,8 @@ struct Method {
   double cpu_seconds = 0;  // process CPU time, all threads
   long steps = 0;
   long rhs = 0;
-  double err = NAN;       // max |x_final - x_ref| over the reference set
-  long mismatched = 0;    // reference trajectories whose termination differs
+  double err = NAN;     // max |x_final - x_ref| over the reference set
+  long mismatched = 0;  // reference trajectories whose termination differs
   double per_traj() const { return seconds / static_cast<double>(n); }
   double cpu_per_traj() const { return cpu_seconds / static_cast<double>(n); }
   double traj_per_s() const { return static_cast<double>(n) / seconds; }
@@ -319,12 +335,16 @@ int run(const BenchArgs& a, const Context& ctx) {
   BatchOptions probe;
   const int width = probe.resolved_width();
 
-  std::printf("swc bench: SWC-PD compass (Fig. 3: m1=2 m2=1.2 L=0.4 b=0.2 g=9.81), qbar=0.3, "
-              "Kp=400 Kd=40, impact reset,\n  x0 = (-qbar, qbar, v, -v), v evenly spaced over "
-              "[0.5, 3.5], t in [0, 5] s; n = %ld; DOP853 rtol=%g atol=%g\n",
-              a.n, a.rtol, a.atol);
+  std::printf(
+      "swc bench: SWC-PD compass (Fig. 3: m1=2 m2=1.2 L=0.4 b=0.2 g=9.81), qbar=0.3, "
+      "Kp=400 Kd=40, impact reset,\n  x0 = (-qbar, qbar, v, -v), v evenly spaced over "
+      "[0.5, 3.5], t in [0, 5] s; n = %ld; DOP853 rtol=%g atol=%g\n",
+      a.n, a.rtol, a.atol);
   std::printf("machine: %s, %d cores, SIMD width %d (%s); load average at start %s\n",
-              cpu_model().c_str(), cores, width, width == 8 ? "AVX-512" : width == 4 ? "AVX2" : "none",
+              cpu_model().c_str(), cores, width,
+              width == 8   ? "AVX-512"
+              : width == 4 ? "AVX2"
+                           : "none",
               load_average().c_str());
   std::fflush(stdout);
 
@@ -333,7 +353,8 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::vector<std::array<double, 4>> ref_x0;
   for (auto i : ref_idx) ref_x0.push_back(x0[i]);
   std::vector<HybridRunResult<4>> ref;
-  for (const auto& x : ref_x0) ref.push_back(integrate_dop853(sys, 0.0, x, run_options(1e-13, 1e-15)));
+  for (const auto& x : ref_x0)
+    ref.push_back(integrate_dop853(sys, 0.0, x, run_options(1e-13, 1e-15)));
   const auto pick = [&](const std::vector<HybridRunResult<4>>& runs) {
     std::vector<HybridRunResult<4>> s;
     for (auto i : ref_idx) s.push_back(runs[i]);
@@ -406,7 +427,8 @@ int run(const BenchArgs& a, const Context& ctx) {
     const auto t0 = Clock::now();
     const double c0 = process_cpu_seconds();
     for (auto i : idx)
-      runs.push_back(integrate_cvodes(sys, 0.0, x0[i], run_options(cv_rtol, cv_atol, Backend::Cvodes)));
+      runs.push_back(
+          integrate_cvodes(sys, 0.0, x0[i], run_options(cv_rtol, cv_atol, Backend::Cvodes)));
     cvodes.seconds = seconds_since(t0);
     cvodes.cpu_seconds = process_cpu_seconds() - c0;
     cvodes.name = "CVODES one at a time, 1 core";
@@ -431,16 +453,19 @@ int run(const BenchArgs& a, const Context& ctx) {
     bytes += result_bytes(r);
   }
 
-  std::printf("workload: %ld reached_t_end, %ld fell, %ld zeno, %ld other; %.1f events and %.0f "
-              "accepted steps per trajectory\n",
-              n_end, n_fell, n_zeno, n_other, static_cast<double>(events) / a.n,
-              static_cast<double>(all_cores.steps) / a.n);
-  std::printf("\naccuracy: final-state error = max over %d reference trajectories (v spread over "
-              "[0.5, 3.5]) of max(|x_final - x_ref|, |t_final - t_ref|); reference = scalar "
-              "DOP853 at rtol 1e-13, atol 1e-15\n",
-              a.ref_n);
-  std::printf("  CVODES tolerance for matched accuracy (%s):\n",
-              a.cvodes_rtol > 0 ? "given by --cvodes-rtol" : "loosest rtol whose error <= batched error");
+  std::printf(
+      "workload: %ld reached_t_end, %ld fell, %ld zeno, %ld other; %.1f events and %.0f "
+      "accepted steps per trajectory\n",
+      n_end, n_fell, n_zeno, n_other, static_cast<double>(events) / a.n,
+      static_cast<double>(all_cores.steps) / a.n);
+  std::printf(
+      "\naccuracy: final-state error = max over %d reference trajectories (v spread over "
+      "[0.5, 3.5]) of max(|x_final - x_ref|, |t_final - t_ref|); reference = scalar "
+      "DOP853 at rtol 1e-13, atol 1e-15\n",
+      a.ref_n);
+  std::printf(
+      "  CVODES tolerance for matched accuracy (%s):\n",
+      a.cvodes_rtol > 0 ? "given by --cvodes-rtol" : "loosest rtol whose error <= batched error");
   for (const auto& t : trials)
     std::printf("    rtol %-7g atol %-7g error %.3g%s\n", t.rtol, t.atol, t.err,
                 t.mismatched ? fmt::format(" ({} terminations differ)", t.mismatched).c_str() : "");
@@ -451,12 +476,13 @@ int run(const BenchArgs& a, const Context& ctx) {
               "wall [s]", "wall/traj", "CPU/traj", "traj/s", "steps/s", "error");
   for (const auto& m : methods)
     std::printf("%-30s %7ld %3d %2d %9.3f %11.3e %11.3e %10.4g %11.4g %9.2g%s\n", m.name.c_str(),
-                m.n, m.threads, m.width, m.seconds, m.per_traj(), m.cpu_per_traj(),
-                m.traj_per_s(), m.steps_per_s(), m.err, m.mismatched ? "*" : "");
-  std::printf("(wall/traj and traj/s, steps/s from wall time; CPU/traj = process CPU time of all "
-              "threads / n. CVODES runs on a deterministic subset of %ld trajectories spread over "
-              "v, one at a time: compare per-trajectory figures)\n",
-              cvodes.n);
+                m.n, m.threads, m.width, m.seconds, m.per_traj(), m.cpu_per_traj(), m.traj_per_s(),
+                m.steps_per_s(), m.err, m.mismatched ? "*" : "");
+  std::printf(
+      "(wall/traj and traj/s, steps/s from wall time; CPU/traj = process CPU time of all "
+      "threads / n. CVODES runs on a deterministic subset of %ld trajectories spread over "
+      "v, one at a time: compare per-trajectory figures)\n",
+      cvodes.n);
   const double r_cv = cvodes.per_traj() / all_cores.per_traj();
   const double r_sc = scalar.per_traj() / all_cores.per_traj();
   const double r_1c = scalar.per_traj() / one_core.per_traj();
@@ -465,21 +491,23 @@ int run(const BenchArgs& a, const Context& ctx) {
   const double c_cv = cvodes.cpu_per_traj() / all_cores.cpu_per_traj() * all_cores.threads;
   const double c_sc = scalar.cpu_per_traj() / all_cores.cpu_per_traj() * all_cores.threads;
   const double c_1c = scalar.cpu_per_traj() / one_core.cpu_per_traj();
-  std::printf("\nratios of per-trajectory time        wall     CPU-time x threads (idle-machine "
-              "estimate)\n"
-              "  batched all cores / CVODES    %8.1fx  %8.1fx   (target >= 100x)\n"
-              "  batched all cores / scalar    %8.2fx  %8.2fx   (target >= 8x)\n"
-              "  batched 1 core / scalar       %8.2fx  %8.2fx   (SIMD gain)\n"
-              "  batched all cores / 1 core    %8.2fx         -    (thread gain, %d cores)\n",
-              r_cv, c_cv, r_sc, c_sc, r_1c, c_1c, r_th, cores);
+  std::printf(
+      "\nratios of per-trajectory time        wall     CPU-time x threads (idle-machine "
+      "estimate)\n"
+      "  batched all cores / CVODES    %8.1fx  %8.1fx   (target >= 100x)\n"
+      "  batched all cores / scalar    %8.2fx  %8.2fx   (target >= 8x)\n"
+      "  batched 1 core / scalar       %8.2fx  %8.2fx   (SIMD gain)\n"
+      "  batched all cores / 1 core    %8.2fx         -    (thread gain, %d cores)\n",
+      r_cv, c_cv, r_sc, c_sc, r_1c, c_1c, r_th, cores);
 
   const double mem_per_traj = static_cast<double>(bytes) / a.n;
   const long rss = peak_rss_kib();
-  std::printf("\nmemory per trajectory (batched, all cores; record_trajectory off, events kept): "
-              "%.0f bytes = sizeof(HybridRunResult<4>) %zu + heap of message and %.1f events "
-              "(%zu bytes each); process peak RSS %.1f MiB\n",
-              mem_per_traj, sizeof(HybridRunResult<4>), static_cast<double>(events) / a.n,
-              sizeof(EventRecord<4>), rss / 1024.0);
+  std::printf(
+      "\nmemory per trajectory (batched, all cores; record_trajectory off, events kept): "
+      "%.0f bytes = sizeof(HybridRunResult<4>) %zu + heap of message and %.1f events "
+      "(%zu bytes each); process peak RSS %.1f MiB\n",
+      mem_per_traj, sizeof(HybridRunResult<4>), static_cast<double>(events) / a.n,
+      sizeof(EventRecord<4>), rss / 1024.0);
 
   // Fraction of peak.
   const OpCounts ops = count_rhs(sys, x0[0]);
@@ -494,25 +522,25 @@ int run(const BenchArgs& a, const Context& ctx) {
   const double frac_trig = (F * E / peak.flops.per_wall_s + S * E / peak.sin.per_wall_s) / T;
   const double cfrac_arith = F * E / (C * peak.flops.per_cpu_s);
   const double cfrac_trig = (F * E / peak.flops.per_cpu_s + S * E / peak.sin.per_cpu_s) / C;
-  std::printf("\nfraction of peak (batched, all cores):\n"
-              "  one rhs evaluation: F = %ld flops (%ld add/sub, %ld mul, %ld div, %ld sqrt), S = "
-              "%ld sin/cos  [counted on a counting scalar type]\n"
-              "  rhs evaluations E = %.4g (sum of HybridRunResult::rhs_evaluations), wall T = "
-              "%.4f s, CPU C = %.4f s\n"
-              "  measured peak on Batch<%d>, %d threads: %.4g FMA lanes/s = %.4g flop/s (FMA = 2 "
-              "flops; per CPU second %.4g), xsimd::sin %.4g lanes/s (per CPU second %.4g)\n"
-              "                                      wall       CPU-time\n"
-              "  arithmetic  F*E / (T * peak_flops)  %8.4f   %8.4f\n"
-              "  trig-weighted (F*E/peak_flops + S*E/peak_sin) / T\n"
-              "                                      %8.4f   %8.4f\n"
-              "  trig-weighted = the time the counted rhs work would take at the measured peak "
-              "rates (each sin/cos\n  at xsimd::sin's throughput), over the run's time. Counts "
-              "the rhs only: the Runge-Kutta combinations,\n  error norm, dense output, guard "
-              "samples and the per-lane control logic are not counted.\n",
-              ops.flops(), ops.add, ops.mul, ops.div, ops.sqrt, ops.trig, E, T, C, width, cores,
-              peak.fma.per_wall_s, peak.flops.per_wall_s, peak.flops.per_cpu_s,
-              peak.sin.per_wall_s, peak.sin.per_cpu_s, frac_arith, cfrac_arith, frac_trig,
-              cfrac_trig);
+  std::printf(
+      "\nfraction of peak (batched, all cores):\n"
+      "  one rhs evaluation: F = %ld flops (%ld add/sub, %ld mul, %ld div, %ld sqrt), S = "
+      "%ld sin/cos  [counted on a counting scalar type]\n"
+      "  rhs evaluations E = %.4g (sum of HybridRunResult::rhs_evaluations), wall T = "
+      "%.4f s, CPU C = %.4f s\n"
+      "  measured peak on Batch<%d>, %d threads: %.4g FMA lanes/s = %.4g flop/s (FMA = 2 "
+      "flops; per CPU second %.4g), xsimd::sin %.4g lanes/s (per CPU second %.4g)\n"
+      "                                      wall       CPU-time\n"
+      "  arithmetic  F*E / (T * peak_flops)  %8.4f   %8.4f\n"
+      "  trig-weighted (F*E/peak_flops + S*E/peak_sin) / T\n"
+      "                                      %8.4f   %8.4f\n"
+      "  trig-weighted = the time the counted rhs work would take at the measured peak "
+      "rates (each sin/cos\n  at xsimd::sin's throughput), over the run's time. Counts "
+      "the rhs only: the Runge-Kutta combinations,\n  error norm, dense output, guard "
+      "samples and the per-lane control logic are not counted.\n",
+      ops.flops(), ops.add, ops.mul, ops.div, ops.sqrt, ops.trig, E, T, C, width, cores,
+      peak.fma.per_wall_s, peak.flops.per_wall_s, peak.flops.per_cpu_s, peak.sin.per_wall_s,
+      peak.sin.per_cpu_s, frac_arith, cfrac_arith, frac_trig, cfrac_trig);
   std::fflush(stdout);
 
   struct Scale {
@@ -521,10 +549,11 @@ int run(const BenchArgs& a, const Context& ctx) {
   };
   std::vector<Scale> scale;
   if (a.scaling) {
-    std::printf("\nscaling (batched, all cores, same tolerances; events not recorded and "
-                "messages dropped, so that 10^6 results fit in memory):\n%10s %12s %16s %12s "
-                "%12s\n",
-                "n", "wall [s]", "per traj [s]", "traj/s", "bytes/traj");
+    std::printf(
+        "\nscaling (batched, all cores, same tolerances; events not recorded and "
+        "messages dropped, so that 10^6 results fit in memory):\n%10s %12s %16s %12s "
+        "%12s\n",
+        "n", "wall [s]", "per traj [s]", "traj/s", "bytes/traj");
     for (long n = 100; n <= 1'000'000; n *= 10) {
       const auto xs = workload(n, qbar);
       BatchOptions bo;
@@ -546,7 +575,8 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::printf("\nload average at end %s\n", load_average().c_str());
 
   if (!a.out.empty()) {
-    io::CsvWriter w(a.out, {ctx.command_line, io::to_json(sys.model()),
+    io::CsvWriter w(a.out, {ctx.command_line,
+                            io::to_json(sys.model()),
                             {"bench: swc-pd qbar=0.3 kp=400 kd=40 impact, t_end=5",
                              "machine: " + cpu_model() + ", " + std::to_string(cores) +
                                  " cores, SIMD width " + std::to_string(width)}});

@@ -92,8 +92,7 @@ CompassSystemConfig loop_config(const LoopArgs& a) {
 
 void add_integration_options(CLI::App& cmd, IntegrationArgs& a, bool with_integrator,
                              const std::function<void()>& options_after_tolerances) {
-  cmd.add_option("--tmax", a.tmax, "End time [s] (the run starts at t = 0)")
-      ->capture_default_str();
+  cmd.add_option("--tmax", a.tmax, "End time [s] (the run starts at t = 0)")->capture_default_str();
   if (with_integrator)
     cmd.add_option("--integrator", a.integrator,
                    "dop853 (explicit Dormand-Prince 8(5,3)) or cvodes (SUNDIALS BDF, for stiff "
@@ -101,8 +100,7 @@ void add_integration_options(CLI::App& cmd, IntegrationArgs& a, bool with_integr
         ->check(CLI::IsMember({"dop853", "cvodes"}))
         ->capture_default_str();
   cmd.add_option("--rtol", a.rtol, "Relative tolerance, 0 < rtol < 1")->capture_default_str();
-  cmd.add_option("--atol", a.atol, "Absolute tolerance, > 0 [state units]")
-      ->capture_default_str();
+  cmd.add_option("--atol", a.atol, "Absolute tolerance, > 0 [state units]")->capture_default_str();
   if (options_after_tolerances) options_after_tolerances();
   cmd.add_option("--max-events", a.max_events,
                  "Event budget; the run ends with max_events (exit 1) when it is used up")

@@ -25,8 +25,8 @@ void write_point(io::CsvWriter& w, const CompassParams& P, const orbits::Surface
   const State4<double> x = std::isfinite(s.z[0]) && std::isfinite(s.z[2])
                                ? compass::to_velocity(P, s.z)
                                : State4<double>{s.z[0], s.z[1], NAN, NAN};
-  w.row({s.z[0], s.z[1], s.z[2], s.z[3], x[2], x[3], s.period, s.H0, s.family, s.residual,
-         s.method, s.status});
+  w.row({s.z[0], s.z[1], s.z[2], s.z[3], x[2], x[3], s.period, s.H0, s.family, s.residual, s.method,
+         s.status});
 }
 
 int run(const FixSurfaceArgs& a, const Context& ctx) {
@@ -43,8 +43,8 @@ int run(const FixSurfaceArgs& a, const Context& ctx) {
       fmt::format("grid: {} x {} points (q1* x p2*), {} converged ({:.1f} %), q1* in [{:.6g}, "
                   "{:.6g}], max residual {:.3e}; {} of them with a rank-1 Jacobian "
                   "d(F(R(z)) - z)/dp1",
-                  a.opt.n_q1, a.opt.n_family, r.grid_converged, frac, r.grid_q1_min,
-                  r.grid_q1_max, r.max_residual, r.grid_rank_one),
+                  a.opt.n_q1, a.opt.n_family, r.grid_converged, frac, r.grid_q1_min, r.grid_q1_max,
+                  r.max_residual, r.grid_rank_one),
       fmt::format("Fix(R) scan: {} starts, {} in Fix(F∘R), q1* in [{:.6g}, {:.6g}]", r.scan_points,
                   r.scan_valid, r.scan_q1_min, r.scan_q1_max),
       fmt::format("cross-checks: {} Fix(R) points re-solved by shooting, {} converged, max "
@@ -54,8 +54,8 @@ int run(const FixSurfaceArgs& a, const Context& ctx) {
       fmt::format("time: scan {:.2f} s, grid {:.2f} s on {} threads", r.seconds_scan,
                   r.seconds_grid, r.threads)};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
-  w.header({"q1", "q2", "p1", "p2", "qd1", "qd2", "T", "H0", "family", "residual", "method",
-            "status"});
+  w.header(
+      {"q1", "q2", "p1", "p2", "qd1", "qd2", "T", "H0", "family", "residual", "method", "status"});
   for (const auto& s : r.grid) write_point(w, P, s);
   for (std::size_t k = 0; k < r.fixr.size(); ++k) {
     write_point(w, P, r.fixr[k]);

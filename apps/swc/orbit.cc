@@ -145,7 +145,8 @@ void add_orbit_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Compute one symmetric orbit of the passive compass (paper Fig. 3(b)) and write its time "
       "series over one period.");
   cmd->footer(
-      "Example (paper Fig. 3(b)): swc orbit --model data/models/fig3.json --q1 0.5 --out orbit.csv\n"
+      "Example (paper Fig. 3(b)): swc orbit --model data/models/fig3.json --q1 0.5 --out "
+      "orbit.csv\n"
       "Columns: t [s],q1,q2 [rad],p1,p2 [kg m^2/s],qd1,qd2 [rad/s],H0 [J].\n"
       "Exit codes: 0 converged; 1 not converged (status in the file's comments); 2 bad input; 3 "
       "internal error.");

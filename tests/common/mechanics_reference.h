@@ -1,8 +1,8 @@
 // tests/common/mechanics_reference.h — an independent reference for the compass biped, built from
 // the Cartesian positions of its three point masses and nothing else.
 //
-// Nothing here calls swc::compass; the tests compare the two. Geometry (docs/derivation.md §1), with
-// e(q) = (sin q, cos q) and the stance foot at the origin:
+// Nothing here calls swc::compass; the tests compare the two. Geometry (docs/derivation.md §1),
+// with e(q) = (sin q, cos q) and the stance foot at the origin:
 //   hip          r_h = L e(q1)                 mass m1
 //   stance mass  r_s = (L - b) e(q1)           mass m2
 //   swing mass   r_w = L e(q1) - b e(q2)       mass m2
@@ -15,6 +15,9 @@
 // M>), so constants are made with ref::k<T>(c), which also works where T(c) would not compile.
 #pragma once
 
+#include <ceres/jet.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -23,9 +26,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Dense>
-#include <ceres/jet.h>
 
 #include "swc/models/compass.h"  // CompassParams only: plain data (m1, m2, L, b, g, slope)
 
@@ -49,7 +49,9 @@ T k(double c) {
 }
 
 /// The double value of a (nested) Jet.
-inline double val(double x) { return x; }
+inline double val(double x) {
+  return x;
+}
 template <class S, int N>
 double val(const ceres::Jet<S, N>& x) {
   return val(x.a);
@@ -123,7 +125,8 @@ Points<T> velocities(const CompassParams& P, const T& q1, const T& q2, const T& 
 template <class T>
 T kinetic(const CompassParams& P, const T& q1, const T& q2, const T& qd1, const T& qd2) {
   const Points<T> v = velocities(P, q1, q2, qd1, qd2);
-  return k<T>(0.5 * P.m1) * dot(v.hip, v.hip) + k<T>(0.5 * P.m2) * dot(v.stance_mass, v.stance_mass) +
+  return k<T>(0.5 * P.m1) * dot(v.hip, v.hip) +
+         k<T>(0.5 * P.m2) * dot(v.stance_mass, v.stance_mass) +
          k<T>(0.5 * P.m2) * dot(v.swing_mass, v.swing_mass);
 }
 
@@ -140,7 +143,9 @@ T lagrangian(const CompassParams& P, const T& q1, const T& q2, const T& qd1, con
 }
 
 /// Total mass.
-inline double total_mass(const CompassParams& P) { return P.m1 + 2.0 * P.m2; }
+inline double total_mass(const CompassParams& P) {
+  return P.m1 + 2.0 * P.m2;
+}
 
 /// Angular momentum (counter-clockwise positive) of all three masses about the point o, all in
 /// the frame of the current stance foot.
@@ -210,8 +215,10 @@ V2<S> momenta(const CompassParams& P, const S& q1, const S& q2, const S& qd1, co
 /// Euler–Lagrange residual  E = d/dt (dL/dqd) - dL/dq - Q  at (q, qd, qdd), with Q = (Q1, Q2).
 /// d/dt is taken by the chain rule with a Jet<double, 1> carrying the time direction
 /// (q, qd) -> (qd, qdd); dL/dqd and dL/dq by an inner Jet<., 2>.
-inline Eigen::Vector2d euler_lagrange_residual(const CompassParams& P, const std::array<double, 4>& x,
-                                               const Eigen::Vector2d& qdd, const Eigen::Vector2d& Q) {
+inline Eigen::Vector2d euler_lagrange_residual(const CompassParams& P,
+                                               const std::array<double, 4>& x,
+                                               const Eigen::Vector2d& qdd,
+                                               const Eigen::Vector2d& Q) {
   using Jt = ceres::Jet<double, 1>;
   const Jt q1(x[0]), q2(x[1]), qd1(x[2]), qd2(x[3]);
   Jt tq1 = q1, tq2 = q2, tqd1 = qd1, tqd2 = qd2;
@@ -236,9 +243,9 @@ inline Eigen::Vector2d accelerations(const CompassParams& P, const std::array<do
 }
 
 /// Generalised force of the hip torque tau, derived from force couples (virtual work): tau on the
-/// swing leg is a pair of forces +-F, |F| = tau / b, perpendicular to the leg, at the swing mass and
-/// at the hip; its reaction on the stance leg is the opposite couple at the stance mass and the hip.
-/// Q_j = sum_k F_k . d r_k / d q_j, the partials from Jets of the positions.
+/// swing leg is a pair of forces +-F, |F| = tau / b, perpendicular to the leg, at the swing mass
+/// and at the hip; its reaction on the stance leg is the opposite couple at the stance mass and the
+/// hip. Q_j = sum_k F_k . d r_k / d q_j, the partials from Jets of the positions.
 inline Eigen::Vector2d hip_torque_generalised_force(const CompassParams& P, double q1, double q2,
                                                     double tau) {
   using J = ceres::Jet<double, 2>;
@@ -301,7 +308,8 @@ inline ExtendedImpact extended_impact(const CompassParams& P, const std::array<d
   Eigen::Matrix<W, 6, 1> rhs = Eigen::Matrix<W, 6, 1>::Zero();
   rhs.template head<4>() = De * qdm;
   const Eigen::Matrix<W, 6, 1> sol = A.fullPivLu().solve(rhs);
-  return {sol.template head<4>().template cast<double>(), sol.template tail<2>().template cast<double>()};
+  return {sol.template head<4>().template cast<double>(),
+          sol.template tail<2>().template cast<double>()};
 }
 
 // ---------------------------------------------------------------------------------------------

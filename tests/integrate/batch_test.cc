@@ -76,8 +76,8 @@ TEST(Batch, AgreesWithTheScalarPathPerTrajectory) {
   }
   EXPECT_LE(worst_x, 1e-9) << "final states";
   EXPECT_LE(worst_t, 1e-9) << "event times";
-  std::printf("batch (width %d) vs scalar: max |dx_final| = %.3g, max |dt_event| = %.3g\n",
-              r.width, worst_x, worst_t);
+  std::printf("batch (width %d) vs scalar: max |dx_final| = %.3g, max |dt_event| = %.3g\n", r.width,
+              worst_x, worst_t);
 }
 
 TEST(Batch, BitwiseIdenticalAcrossWidthsAndThreadCounts) {
@@ -121,10 +121,10 @@ TEST(Batch, LanesEndDifferentlyAtDifferentTimes) {
   }
   BatchOptions bo = Tight(3.0, 0, 2);
   bo.chunk = 24;  // one engine: lanes finish at different times and are refilled
-  const auto r = integrate_batch(sys, 0.0, std::span(x0), bo,
-                                 [](std::size_t, const HybridRunResult<4>& run) {
-                                   return static_cast<int>(run.events.size());
-                                 });
+  const auto r =
+      integrate_batch(sys, 0.0, std::span(x0), bo, [](std::size_t, const HybridRunResult<4>& run) {
+        return static_cast<int>(run.events.size());
+      });
   std::map<Termination, int> kinds;
   for (std::size_t i = 0; i < x0.size(); ++i) {
     const auto s = integrate_dop853(sys, 0.0, x0[i], bo.integrator);

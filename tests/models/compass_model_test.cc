@@ -4,6 +4,7 @@
 //
 // Tolerances are relative to the natural scale of each quantity (stated per test); the measured
 // maxima are printed so that a regression in accuracy is visible before it fails.
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,8 +12,6 @@
 #include <iostream>
 #include <limits>
 #include <string>
-
-#include <ceres/jet.h>
 
 #include "common/mechanics_reference.h"
 #include "swc/core/error.h"
@@ -48,10 +47,10 @@ TEST(CompassReference, HandJacobiansMatchJetsOfPositions) {
     q2.v[0] = x[3];
     const auto r = ref::positions(P, q1, q2);
     const auto v = ref::velocities(P, x[0], x[1], x[2], x[3]);
-    const std::array<double, 8> jet{r.hip[0].v[0],        r.hip[1].v[0],        r.stance_mass[0].v[0],
-                                    r.stance_mass[1].v[0], r.swing_mass[0].v[0], r.swing_mass[1].v[0],
-                                    r.swing_foot[0].v[0],  r.swing_foot[1].v[0]};
-    const std::array<double, 8> hand{v.hip[0],        v.hip[1],        v.stance_mass[0],
+    const std::array<double, 8> jet{
+        r.hip[0].v[0],        r.hip[1].v[0],        r.stance_mass[0].v[0], r.stance_mass[1].v[0],
+        r.swing_mass[0].v[0], r.swing_mass[1].v[0], r.swing_foot[0].v[0],  r.swing_foot[1].v[0]};
+    const std::array<double, 8> hand{v.hip[0],         v.hip[1],        v.stance_mass[0],
                                      v.stance_mass[1], v.swing_mass[0], v.swing_mass[1],
                                      v.swing_foot[0],  v.swing_foot[1]};
     const double scale = P.L * (std::abs(x[2]) + std::abs(x[3])) + 1e-300;
@@ -79,8 +78,8 @@ TEST(CompassModel, MassMatrixIsHessianOfCartesianKineticEnergy) {
     const double scale = H.cwiseAbs().maxCoeff();
     const double err = (Mm - H).cwiseAbs().maxCoeff() / scale;
     worst = std::max(worst, err);
-    ASSERT_LE(err, 1e-14) << "swc M:" << show(Eigen::MatrixXd(Mm)) << "\nHessian of T:"
-                          << show(Eigen::MatrixXd(H));
+    ASSERT_LE(err, 1e-14) << "swc M:" << show(Eigen::MatrixXd(Mm))
+                          << "\nHessian of T:" << show(Eigen::MatrixXd(H));
     ASSERT_LE((Jm - H).cwiseAbs().maxCoeff() / scale, 1e-14) << "the two reference routes differ";
     // Kinetic energy itself.
     const double T = ref::kinetic(P, x[0], x[1], x[2], x[3]);
@@ -142,7 +141,8 @@ TEST(CompassModel, CanonicalMomentaAreDerivativeOfCartesianLagrangian) {
     EXPECT_EQ(z[0], x[0]);
     EXPECT_EQ(z[1], x[1]);
     const State4<double> back = compass::to_velocity(P, z);
-    ASSERT_LE(ref::max_abs_diff(back, x) / ref::max_abs(x), 1e-13) << show(back) << " vs " << show(x);
+    ASSERT_LE(ref::max_abs_diff(back, x) / ref::max_abs(x), 1e-13)
+        << show(back) << " vs " << show(x);
   }
 }
 
@@ -196,8 +196,8 @@ TEST(CompassModel, HipTorqueGeneralisedForceFromForceCouples) {
     const Eigen::Vector2d dQ =
         ref::mass_matrix_hessian(P, a[0], a[1]) * Eigen::Vector2d(f1[2] - f0[2], f1[3] - f0[3]);
     const double scale = std::max({std::abs(tau), ref::max_abs(f0) * P.m2 * P.L * P.L, 1e-300});
-    ASSERT_LE((dQ - Q).cwiseAbs().maxCoeff() / scale, 1e-12) << dQ.transpose() << " vs "
-                                                              << Q.transpose();
+    ASSERT_LE((dQ - Q).cwiseAbs().maxCoeff() / scale, 1e-12)
+        << dQ.transpose() << " vs " << Q.transpose();
   }
 }
 
@@ -222,8 +222,8 @@ TEST(CompassModel, CanonicalFlowMatchesVelocityFlow) {
     const State4<double> g = compass::flow_canonical(P, z, tau);
     const State4<double> expect{x[2], x[3], p[0].v[0], p[1].v[0]};
     // Scale: the size of the momentum rates, or the gravity torque m g L if these are small.
-    const double scale = std::max(
-        {ref::max_abs(expect), ref::total_mass(P) * P.g * P.L, std::abs(tau)});
+    const double scale =
+        std::max({ref::max_abs(expect), ref::total_mass(P) * P.g * P.L, std::abs(tau)});
     const double err = ref::max_abs_diff(g, expect) / scale;
     worst = std::max(worst, err);
     ASSERT_LE(err, 1e-12) << "z " << show(z) << " tau " << tau << "\nflow_canonical " << show(g)
@@ -263,7 +263,8 @@ TEST(CompassModel, EnergyRateIsHipTorquePower) {
       EXPECT_GT(std::abs(rate + power), 1e-6 * scale);
     }
     // swc's own energy() has the same gradient along f.
-    const J4 Em = compass::energy(P, State4<J4>{J4(x[0], 0), J4(x[1], 1), J4(x[2], 2), J4(x[3], 3)});
+    const J4 Em =
+        compass::energy(P, State4<J4>{J4(x[0], 0), J4(x[1], 1), J4(x[2], 2), J4(x[3], 3)});
     double rate_m = 0.0;
     for (int i = 0; i < 4; ++i) rate_m += Em.v[i] * f[i];
     ASSERT_LE(std::abs(rate_m - power) / scale, 1e-12);
@@ -273,9 +274,10 @@ TEST(CompassModel, EnergyRateIsHipTorquePower) {
     const State4<J4> zj{J4(z[0], 0), J4(z[1], 1), J4(z[2], 2), J4(z[3], 3)};
     const Eigen::Matrix<J4, 2, 2> M = ref::mass_matrix_jacobian(P, zj[0], zj[1]);
     const J4 det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-    const J4 Tc = J4(0.5) *
-                  (M(1, 1) * zj[2] * zj[2] - J4(2.0) * M(0, 1) * zj[2] * zj[3] + M(0, 0) * zj[3] * zj[3]) /
-                  det;
+    const J4 Tc =
+        J4(0.5) *
+        (M(1, 1) * zj[2] * zj[2] - J4(2.0) * M(0, 1) * zj[2] * zj[3] + M(0, 0) * zj[3] * zj[3]) /
+        det;
     const J4 Hc = Tc + ref::potential(P, zj[0], zj[1]);
     const State4<double> g = compass::flow_canonical(P, z, tau);
     double rate_c = 0.0, scale_c = 0.0;
@@ -331,11 +333,13 @@ TEST(CompassModel, VectorFieldIsReversibleUnderMirrorOnLevelGround) {
     // Canonical form, same identity.
     const State4<double> z = compass::to_canonical(P, x);
     const State4<double> Rz{-z[0], -z[1], z[2], z[3]};
-    const State4<double> g = compass::flow_canonical(P, z, 0.0), gR = compass::flow_canonical(P, Rz, 0.0);
+    const State4<double> g = compass::flow_canonical(P, z, 0.0),
+                         gR = compass::flow_canonical(P, Rz, 0.0);
     State4<double> expect_c;
     for (int i = 0; i < 4; ++i) expect_c[i] = -DR[i] * g[i];
-    ASSERT_LE(ref::max_abs_diff(gR, expect_c) / std::max(ref::max_abs(g), ref::total_mass(P) * P.g * P.L),
-              1e-13)
+    ASSERT_LE(
+        ref::max_abs_diff(gR, expect_c) / std::max(ref::max_abs(g), ref::total_mass(P) * P.g * P.L),
+        1e-13)
         << "F(Rz) " << show(gR) << "\n-DR F(z) " << show(expect_c);
     // A torque odd under R keeps the identity (Lemma 3.1's controllers with Kd = 0 are of this
     // kind); tau = -Kp (q1 + q2) is one.
@@ -384,13 +388,15 @@ TEST(CompassModel, ReducedMomentumIsAngularMomentumAboutStanceFoot) {
     // Angles grow clockwise (towards +x from the upward vertical); the cross product is
     // counter-clockwise positive, hence the sign.
     const double A = -ref::angular_momentum(P, x[0], x[1], x[2], x[3], ref::V2<double>{0.0, 0.0});
-    const double scale = ref::total_mass(P) * P.L * P.L * (std::abs(x[2]) + std::abs(x[3])) + 1e-300;
+    const double scale =
+        ref::total_mass(P) * P.L * P.L * (std::abs(x[2]) + std::abs(x[3])) + 1e-300;
     ASSERT_NEAR(compass::reduced_momentum(P, x), A, 1e-14 * scale);
     // H_c = p_c^2 / (2 M_c) + G cos q1 on any state, with M_c = M11 - M22 (Hessian of T) and G
     // from the gravity torque on q2 = -q1, both from Cartesian data.
     const Eigen::Matrix2d M = ref::mass_matrix_hessian(P, x[0], x[1]);
     const auto r = ref::positions(P, 0.5, -0.5);
-    const double G = P.g * (P.m1 * r.hip[0] + P.m2 * (r.stance_mass[0] + r.swing_mass[0])) / std::sin(0.5);
+    const double G =
+        P.g * (P.m1 * r.hip[0] + P.m2 * (r.stance_mass[0] + r.swing_mass[0])) / std::sin(0.5);
     const double Hc = A * A / (2.0 * (M(0, 0) - M(1, 1))) + G * std::cos(x[0]);
     ASSERT_NEAR(compass::controlled_energy(P, x), Hc, 1e-13 * (std::abs(Hc) + G)) << show(x);
     EXPECT_EQ(compass::output_y(x), x[0] + x[1]);

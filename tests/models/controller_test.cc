@@ -2,6 +2,7 @@
 // (tests/common/mechanics_reference.h): exact output zeroing, the sign of the PD law of eq. (22)
 // against the literal input of eq. (5), the impulsive zeroing projection; and the validation of
 // CompassSystemConfig.
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,8 +11,6 @@
 #include <limits>
 #include <numbers>
 #include <string>
-
-#include <ceres/jet.h>
 
 #include "common/mechanics_reference.h"
 #include "swc/control/swc_controller.h"
@@ -78,7 +77,8 @@ TEST(SwcController, HipTorqueDispatchesToTheConfiguredLaw) {
     EXPECT_EQ(control::hip_torque(ControllerKind::None, P, K, x), 0.0);
     EXPECT_EQ(control::hip_torque(ControllerKind::SwcPd, P, K, x),
               -K.kp * (x[0] + x[1]) - K.kd * (x[2] + x[3]));
-    EXPECT_EQ(control::hip_torque(ControllerKind::SwcExact, P, K, x), control::swc_exact_torque(P, K, x));
+    EXPECT_EQ(control::hip_torque(ControllerKind::SwcExact, P, K, x),
+              control::swc_exact_torque(P, K, x));
   }
 }
 
@@ -105,7 +105,8 @@ TEST(SwcController, PdLawIsStabilisingWithSwcSignAndDestabilisingWithLiteralEq5S
     const double d_swc = ydd_ref(P, x, Eigen::Vector2d(-tau, tau)) - a0;
     const double d_literal = ydd_ref(P, x, Eigen::Vector2d(tau, -tau)) - a0;
     ASSERT_LT(d_swc, 0.0) << "the PD torque's contribution to ydd, swc sign, at " << show(x);
-    ASSERT_GT(d_literal, 0.0) << "the PD torque's contribution to ydd, literal eq. (5), at " << show(x);
+    ASSERT_GT(d_literal, 0.0) << "the PD torque's contribution to ydd, literal eq. (5), at "
+                              << show(x);
     ASSERT_NEAR(d_swc, -d_literal, 1e-12 * std::abs(d_swc));
     // And swc's flow applies the swc sign.
     const auto f1 = compass::flow(P, x, tau), f0 = compass::flow(P, x, 0.0);
@@ -114,8 +115,9 @@ TEST(SwcController, PdLawIsStabilisingWithSwcSignAndDestabilisingWithLiteralEq5S
   // Whole ydd, near rest with Fig. 3's parameters and the default gains: the torque dominates.
   const CompassParams P;
   const SwcGains K;
-  for (const State4<double>& x : {State4<double>{0.05, -0.03, 0.0, 0.0}, State4<double>{-0.1, 0.15, 0.3, -0.3},
-                                  State4<double>{0.2, -0.1, 1.0, -1.0}}) {
+  for (const State4<double>& x :
+       {State4<double>{0.05, -0.03, 0.0, 0.0}, State4<double>{-0.1, 0.15, 0.3, -0.3},
+        State4<double>{0.2, -0.1, 1.0, -1.0}}) {
     const double tau = control::swc_pd_torque(K, x);
     const State4<double> f = compass::flow(P, x, tau);
     EXPECT_LT(f[2] + f[3], 0.0) << "swc: stabilising at " << show(x);
@@ -193,8 +195,8 @@ TEST(SwcController, ExactZeroingProjectionKeepsReducedMomentumAndZeroesYdot) {
     const double scale = std::abs(pm[0]) + std::abs(pm[1]) + 1e-300;
     const double err = std::abs((pp[0] + pp[1]) - (pm[0] + pm[1])) / scale;
     worst = std::max(worst, err);
-    ASSERT_LE(err, 1e-14 * 4) << "x " << show(x) << " -> " << show(y) << ": p " << show(pm) << " -> "
-                              << show(pp);
+    ASSERT_LE(err, 1e-14 * 4) << "x " << show(x) << " -> " << show(y) << ": p " << show(pm)
+                              << " -> " << show(pp);
     // The same as the Cartesian angular momentum about the stance foot.
     const ref::V2<double> o{0.0, 0.0};
     ASSERT_NEAR(ref::angular_momentum(P, y[0], y[1], y[2], y[3], o),
@@ -226,7 +228,8 @@ void expect_rejected(const CompassSystemConfig& c, const std::string& name_eq_va
 TEST(CompassValidation, SystemConfigRejectsOutOfRangeWithNameValueAndExpected) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (const ControllerKind kind : {ControllerKind::None, ControllerKind::SwcExact, ControllerKind::SwcPd}) {
+  for (const ControllerKind kind :
+       {ControllerKind::None, ControllerKind::SwcExact, ControllerKind::SwcPd}) {
     auto with = [kind](auto f) {
       CompassSystemConfig c;
       c.controller = kind;

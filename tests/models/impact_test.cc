@@ -70,8 +70,8 @@ void check_conservation(bool slope, std::uint64_t seed) {
     const double Ap = ang_mom_cw(P, xp, V2{0.0, 0.0});
     const double sa = ang_mom_scale(P, xm, C);
     worst_a = std::max(worst_a, std::abs(Ap - Am) / sa);
-    ASSERT_LE(std::abs(Ap - Am) / sa, 1e-12) << "pre " << show(xm) << " post " << show(xp)
-                                              << "\nH_C- " << Am << " H_C+ " << Ap;
+    ASSERT_LE(std::abs(Ap - Am) / sa, 1e-12)
+        << "pre " << show(xm) << " post " << show(xp) << "\nH_C- " << Am << " H_C+ " << Ap;
     // (b) The trailing (old stance) leg about the hip, absolute velocities. Before it is the
     // stance-leg mass; after, relabelled, it is the swing-leg mass.
     const auto vm = ref::velocities(P, xm[0], xm[1], xm[2], xm[3]);
@@ -79,12 +79,13 @@ void check_conservation(bool slope, std::uint64_t seed) {
     const auto vp = ref::velocities(P, xp[0], xp[1], xp[2], xp[3]);
     const double Lm = -P.m2 * ref::cross(ref::sub(rm.stance_mass, rm.hip), vm.stance_mass);
     const double Lp = -P.m2 * ref::cross(ref::sub(rp.swing_mass, rp.hip), vp.swing_mass);
-    const double sb = P.m2 * P.b * (std::hypot(vm.stance_mass[0], vm.stance_mass[1]) +
-                                    std::hypot(vp.swing_mass[0], vp.swing_mass[1])) +
+    const double sb = P.m2 * P.b *
+                          (std::hypot(vm.stance_mass[0], vm.stance_mass[1]) +
+                           std::hypot(vp.swing_mass[0], vp.swing_mass[1])) +
                       1e-300;
     worst_b = std::max(worst_b, std::abs(Lp - Lm) / sb);
     ASSERT_LE(std::abs(Lp - Lm) / sb, 1e-12) << "pre " << show(xm) << " post " << show(xp)
-                                              << "\ntrailing leg about hip: " << Lm << " -> " << Lp;
+                                             << "\ntrailing leg about hip: " << Lm << " -> " << Lp;
     // The configuration is continuous: the hip does not jump (post positions + C = pre ones).
     ASSERT_LE(ref::max_abs_diff(ref::add(rp.hip, C), rm.hip), 1e-14 * P.L);
     ASSERT_LE(ref::max_abs_diff(ref::add(rp.swing_mass, C), rm.stance_mass), 1e-14 * P.L);
@@ -145,14 +146,20 @@ void check_extended(bool slope, std::uint64_t seed) {
     const V2 pp = ref::linear_momentum(P, xp[0], xp[1], xp[2], xp[3]);
     ASSERT_LE(ref::max_abs_diff(ref::sub(pp, pm), lam) / sl, 1e-12);
   }
-  report(slope ? "slope: qd+ vs extended solve, rel" : "level: qd+ vs extended solve, rel", worst_v);
+  report(slope ? "slope: qd+ vs extended solve, rel" : "level: qd+ vs extended solve, rel",
+         worst_v);
   report(slope ? "slope: impulse vs extended, rel" : "level: impulse vs extended, rel", worst_l);
-  report(slope ? "slope: trailing foot vn vs extended, rel" : "level: trailing foot vn vs extended, rel",
+  report(slope ? "slope: trailing foot vn vs extended, rel"
+               : "level: trailing foot vn vs extended, rel",
          worst_f);
 }
 
-TEST(Impact, MatchesExtendedCoordinateImpulseSolve) { check_extended(false, 23); }
-TEST(ImpactSlope, MatchesExtendedCoordinateImpulseSolve) { check_extended(true, 24); }
+TEST(Impact, MatchesExtendedCoordinateImpulseSolve) {
+  check_extended(false, 23);
+}
+TEST(ImpactSlope, MatchesExtendedCoordinateImpulseSolve) {
+  check_extended(true, 24);
+}
 
 // ------------------------------------------------------------------------------------------
 // (d) Energy. A plastic impact dissipates kinetic energy (Carnot): T+ <= T- with
@@ -170,8 +177,8 @@ TEST(Impact, NeverIncreasesEnergyOnLevelGround) {
     const double Hp = ref::kinetic(P, xp[0], xp[1], xp[2], xp[3]) + ref::potential(P, xp[0], xp[1]);
     const double Tm = ref::kinetic(P, xm[0], xm[1], xm[2], xm[3]);
     const double scale = Tm + ref::total_mass(P) * P.g * P.L;
-    ASSERT_LE(Hp, Hm + 1e-14 * scale) << "pre " << show(xm) << " post " << show(xp) << "\nH0- " << Hm
-                                      << " H0+ " << Hp;
+    ASSERT_LE(Hp, Hm + 1e-14 * scale)
+        << "pre " << show(xm) << " post " << show(xp) << "\nH0- " << Hm << " H0+ " << Hp;
     const auto rep = compass::impact_report(P, xm);
     ASSERT_NEAR(rep.energy_loss, Hm - Hp, 1e-13 * scale);
     ASSERT_GE(rep.energy_loss, -1e-14 * scale);
@@ -220,15 +227,16 @@ TEST(ImpactSlope, EnergyLossIsTheDissipatedEnergyAndNonNegative) {
         std::ostringstream os;
         os << std::setprecision(17) << "slope " << P.slope << " pre " << show(xm)
            << ": energy_loss " << rep.energy_loss << ", dissipated T- - T+ " << Tm - Tp
-           << ", datum shift (m1 + 2 m2) g y_C " << ref::total_mass(P) * P.g * yC
-           << " (sum " << Tm - Tp + ref::total_mass(P) * P.g * yC << ")";
+           << ", datum shift (m1 + 2 m2) g y_C " << ref::total_mass(P) * P.g * yC << " (sum "
+           << Tm - Tp + ref::total_mass(P) * P.g * yC << ")";
         example = os.str();
       }
     }
   }
-  EXPECT_EQ(violations, 0) << violations << " of 2000 slope impacts report an energy_loss that is not "
-                           << "the dissipated energy (" << negative << " of them negative); first: "
-                           << example;
+  EXPECT_EQ(violations, 0) << violations
+                           << " of 2000 slope impacts report an energy_loss that is not "
+                           << "the dissipated energy (" << negative
+                           << " of them negative); first: " << example;
   EXPECT_EQ(negative, 0);
 }
 
@@ -283,7 +291,8 @@ TEST(Impact, LiftOffFailureIsReportedOnWideSwcSteps) {
     EXPECT_LT(xp[2] + xp[3], 0.0);
   }
   // A narrower step lifts off.
-  const auto ok = compass::impact_report(P, State4<double>{alpha_fail - 0.05, 0.05 - alpha_fail, 1.0, -1.0});
+  const auto ok =
+      compass::impact_report(P, State4<double>{alpha_fail - 0.05, 0.05 - alpha_fail, 1.0, -1.0});
   EXPECT_GT(ok.trailing_foot_vn, 0.0);
   // A contact that would pull the robot down (negative normal impulse) is also reported: the
   // stance leg rotating backwards at touchdown.
@@ -334,7 +343,8 @@ TEST(ImpactMirror, IsAnInvolutionAndRelabelsTheLegsOnTheTouchdownSurface) {
     const auto a = S.state();
     const State4<double> x{a[0], a[1], a[2], a[3]};
     const State4<double> RRx = compass::mirror_reset(P, compass::mirror_reset(P, x));
-    ASSERT_LE(ref::max_abs_diff(RRx, x), 4e-16 * (1.0 + ref::max_abs(x))) << show(RRx) << " " << show(x);
+    ASSERT_LE(ref::max_abs_diff(RRx, x), 4e-16 * (1.0 + ref::max_abs(x)))
+        << show(RRx) << " " << show(x);
     // M(2 s - q) = M(q): p unchanged <=> qd unchanged.
     const State4<double> Rx = compass::mirror_reset(P, x);
     const auto pm = ref::momenta(P, x[0], x[1], x[2], x[3]);
@@ -370,7 +380,8 @@ TEST(ImpactMirror, PreservesH0OnLevelGroundButNotOnSlopes) {
     const State4<double> Rx = compass::mirror_reset(P, x);
     const double H = ref::kinetic(P, x[0], x[1], x[2], x[3]) + ref::potential(P, x[0], x[1]);
     const double HR = ref::kinetic(P, Rx[0], Rx[1], Rx[2], Rx[3]) + ref::potential(P, Rx[0], Rx[1]);
-    const double scale = std::abs(ref::kinetic(P, x[0], x[1], x[2], x[3])) + ref::total_mass(P) * P.g * P.L;
+    const double scale =
+        std::abs(ref::kinetic(P, x[0], x[1], x[2], x[3])) + ref::total_mass(P) * P.g * P.L;
     worst = std::max(worst, std::abs(HR - H) / scale);
     ASSERT_LE(std::abs(HR - H) / scale, 1e-15 * 4) << show(x);
   }

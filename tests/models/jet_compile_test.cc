@@ -1,7 +1,6 @@
 // The physics is written once for every scalar type: instantiate it on double and ceres::Jet.
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,9 @@
 // The reduced SWC model (swc/models/reduced_swc.h, Proposition 3.1) against the full model under
 // exact output zeroing, with the reduced momentum p_c taken as the Cartesian angular momentum about
 // the stance foot (tests/common/mechanics_reference.h).
+#include "swc/models/reduced_swc.h"
+
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,13 +11,10 @@
 #include <iostream>
 #include <numbers>
 
-#include <ceres/jet.h>
-
 #include "common/mechanics_reference.h"
 #include "swc/control/swc_controller.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
-#include "swc/models/reduced_swc.h"
 
 namespace swc {
 namespace {
@@ -49,7 +49,9 @@ State4<double> manifold_state(const CompassParams& P, double q, double p) {
   return {q, -q, p / Mc, -p / Mc};
 }
 
-SwcGains gains(ref::Sampler& S) { return {S.uniform(0.0, 800.0), S.uniform(0.0, 80.0)}; }
+SwcGains gains(ref::Sampler& S) {
+  return {S.uniform(0.0, 800.0), S.uniform(0.0, 80.0)};
+}
 
 // ------------------------------------------------------------------------------------------
 // M_c and G.
@@ -108,7 +110,8 @@ TEST(ReducedSwc, HipTorqueIsInternalToTheReducedMomentum) {
     const double scale = ref::total_mass(P) * P.g * P.L + std::abs(tau);
     worst = std::max(worst, std::abs(rate - expect) / scale);
     ASSERT_LE(std::abs(rate - expect) / scale, 1e-12)
-        << "x " << show(x) << " tau " << tau << ": dp_c/dt " << rate << " gravity torque " << expect;
+        << "x " << show(x) << " tau " << tau << ": dp_c/dt " << rate << " gravity torque "
+        << expect;
   }
   report("dp_c/dt - gravity torque (any tau), rel", worst);
 }
@@ -153,13 +156,15 @@ TEST(ReducedSwc, FullExactSwcFlowProjectsOntoReducedFlow) {
     const std::array<double, 2> full{f[0], pc_cartesian(P, xt).v[0]};
     const auto red = reduced::flow(reduced::ReducedParams::from(P), std::array<double, 2>{q, p});
     const std::array<double, 2> scale{std::abs(x[2]) + 1e-300, P.Gc()};
-    const double err = std::max(std::abs(full[0] - red[0]) / scale[0], std::abs(full[1] - red[1]) / scale[1]);
+    const double err =
+        std::max(std::abs(full[0] - red[0]) / scale[0], std::abs(full[1] - red[1]) / scale[1]);
     worst = std::max(worst, err);
     ASSERT_LE(err, 1e-12) << "(q, p) = (" << q << ", " << p << ")\nfull (q1', p_c') " << show(full)
                           << "\nreduced " << show(red);
     ASSERT_EQ(f[0] + f[1], 0.0);  // ydot' = qd1 + qd2 = 0 exactly
     const double ydd = f[2] + f[3];
-    ASSERT_LE(std::abs(ydd), 1e-12 * (std::abs(f[2]) + std::abs(f[3]) + P.g / P.L)) << "ydd " << ydd;
+    ASSERT_LE(std::abs(ydd), 1e-12 * (std::abs(f[2]) + std::abs(f[3]) + P.g / P.L))
+        << "ydd " << ydd;
   }
   report("full exact-SWC (q1, p_c)' vs reduced::flow, rel", worst);
 }
@@ -187,7 +192,8 @@ TEST(ReducedSwc, ControlledEnergyIsConservedAlongExactSwcFlowOnTheManifold) {
       return std::array<double, 2>{rate, scale + 1e-300};
     };
     const State4<double> x = manifold_state(P, q, p);
-    const auto r = rate_of(x, [&](const State4<J4>& xj) { return compass::controlled_energy(P, xj); });
+    const auto r =
+        rate_of(x, [&](const State4<J4>& xj) { return compass::controlled_energy(P, xj); });
     worst = std::max(worst, std::abs(r[0]) / r[1]);
     ASSERT_LE(std::abs(r[0]) / r[1], 1e-12) << "x " << show(x) << " dH_c/dt " << r[0];
     // H_c from Cartesian data: p_c = angular momentum, M_c = M11 - M22 of the Hessian, G from the
@@ -205,7 +211,8 @@ TEST(ReducedSwc, ControlledEnergyIsConservedAlongExactSwcFlowOnTheManifold) {
     // Off the manifold (qd2 != -qd1) the same controller does not conserve H_c.
     State4<double> off = x;
     off[3] += S.uniform(0.5, 2.0);
-    const auto ro = rate_of(off, [&](const State4<J4>& xj) { return compass::controlled_energy(P, xj); });
+    const auto ro =
+        rate_of(off, [&](const State4<J4>& xj) { return compass::controlled_energy(P, xj); });
     if (std::abs(ro[0]) > 1e-6 * ro[1]) ++off_manifold_changes;
   }
   EXPECT_GT(h0_changes, kSamples * 9 / 10);
@@ -238,8 +245,9 @@ TEST(ReducedSwc, OriginIsASaddleAndTheSeparatrixHasItsEnergy) {
       // The same with the Cartesian H_c on the lifted state.
       const State4<double> x = manifold_state(P, q, ps);
       const double pc = pc_cartesian(P, x);
-      ASSERT_NEAR(pc * pc / (2.0 * P.Mc()) + gravity_torque(P, 0.5, -0.5) / std::sin(0.5) * std::cos(q),
-                  G0, 1e-13 * R.G);
+      ASSERT_NEAR(
+          pc * pc / (2.0 * P.Mc()) + gravity_torque(P, 0.5, -0.5) / std::sin(0.5) * std::cos(q), G0,
+          1e-13 * R.G);
     }
     EXPECT_EQ(reduced::separatrix_momentum(R, 0.0), 0.0);
   }
@@ -258,7 +266,8 @@ TEST(ReducedSwc, PaperPrintedBoundaryMissesTheSaddle) {
     const reduced::ReducedParams R{M, G};
     // H_c along the printed curve is G (1 + 2 cos q): 3G at q = 0, not the saddle's G.
     EXPECT_NEAR(reduced::hamiltonian(R, 0.0, paper(0.0)), 3.0 * G, 1e-12 * G);
-    EXPECT_GT(std::abs(reduced::hamiltonian(R, 0.3, paper(0.3)) - reduced::hamiltonian(R, 0.0, paper(0.0))),
+    EXPECT_GT(std::abs(reduced::hamiltonian(R, 0.3, paper(0.3)) -
+                       reduced::hamiltonian(R, 0.0, paper(0.0))),
               0.01 * G);
   }
 }
@@ -279,7 +288,8 @@ TEST(ReducedSwc, Fig5InitialStateIsBelowTheSeparatrixWithDerivedMc) {
   EXPECT_LT(pc, sep);
   EXPECT_GT(pc, sep_paper);
   std::cout << std::setprecision(6) << "[ measured ] Fig. 5: p_c " << pc << ", separatrix " << sep
-            << " (paper M_c: " << sep_paper << "), qd1 " << x[2] << ", ydot " << x[2] + x[3] << "\n";
+            << " (paper M_c: " << sep_paper << "), qd1 " << x[2] << ", ydot " << x[2] + x[3]
+            << "\n";
 }
 
 // ------------------------------------------------------------------------------------------
@@ -300,7 +310,8 @@ TEST(ReducedSwc, ResetsAreTheFullResetsOnTheManifold) {
     const double err = std::abs(full[1] - red[1]) / (std::abs(p) + 1e-300);
     worst = std::max(worst, err);
     ASSERT_EQ(full[0], red[0]);
-    ASSERT_LE(err, 1e-13) << "q " << q << " p " << p << ": full " << show(full) << " reduced " << show(red);
+    ASSERT_LE(err, 1e-13) << "q " << q << " p " << p << ": full " << show(full) << " reduced "
+                          << show(red);
     ASSERT_NEAR(red[1], std::cos(2.0 * qbar) * p, 1e-15 * std::abs(p) + 1e-300);
     // The ideal mirror.
     const State4<double> m = compass::mirror_reset(P, x);
@@ -320,7 +331,8 @@ TEST(ReducedSwc, FlowIsReversibleUnderTheIdealReset) {
     const auto f = reduced::flow(R, s), fR = reduced::flow(R, reduced::ideal_reset(s));
     ASSERT_EQ(fR[0], f[0]);
     ASSERT_EQ(fR[1], -f[1]);
-    ASSERT_NEAR(reduced::hamiltonian(R, -s[0], s[1]), reduced::hamiltonian(R, s[0], s[1]), 1e-15 * R.G);
+    ASSERT_NEAR(reduced::hamiltonian(R, -s[0], s[1]), reduced::hamiltonian(R, s[0], s[1]),
+                1e-15 * R.G);
   }
 }
 

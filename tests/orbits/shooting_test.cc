@@ -50,8 +50,8 @@ TEST(Shooting, FamilyIsOneDimensionalForFixedQ1) {
 
 TEST(Shooting, AgreesWithTheFixRRoute) {
   const StrideOptions so;
-  for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0},
-                         {0.3, -1.5}}) {
+  for (const auto& qd :
+       {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0}, {0.3, -1.5}}) {
     const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
     const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, so, 1e-10);
     ASSERT_TRUE(f.converged) << f.status;
@@ -66,7 +66,8 @@ TEST(Shooting, AgreesWithTheFixRRoute) {
 
 TEST(Shooting, BatchedFixRRouteMatchesScalar) {
   std::vector<std::array<double, 2>> p;
-  for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {1.75, -4.5}, {5.0, 1.0}, {9.0, -30.0}}) {
+  for (const auto& qd :
+       {std::array<double, 2>{0.75, -5.5}, {1.75, -4.5}, {5.0, 1.0}, {9.0, -30.0}}) {
     const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
     p.push_back({w[2], w[3]});
   }

@@ -2,9 +2,8 @@
 // the event time's dependence on the initial state; involution structure; failure statuses.
 #include "swc/orbits/stride_map.h"
 
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
@@ -15,7 +14,9 @@ namespace {
 
 using J = ceres::Jet<double, 4>;
 
-CompassParams fig3() { return CompassParams{}; }  // m1 2, m2 1.2, L 0.4, b 0.2, g 9.81, level
+CompassParams fig3() {
+  return CompassParams{};
+}  // m1 2, m2 1.2, L 0.4, b 0.2, g 9.81, level
 
 // A point of Fix(F∘R) near q1* = 0.5 (from the Fix(R) route; used only as a base point).
 State4<double> symmetric_guess(const CompassParams& P) {
@@ -97,7 +98,8 @@ TEST(StrideMap, JetDerivativesOfFMatchCentralDifferencesOffTheSurface) {
 TEST(StrideMap, JetDerivativesOfFR1MatchCentralDifferences) {
   const CompassParams P = fig3();
   // R1 removes energy: start from fast symmetric gaits until one still touches down after it.
-  for (const auto& qd : {std::array<double, 2>{0.4, -1.1}, {0.85, -1.2}, {2.6, -2.7}, {3.85, -3.9}, {4.0, -4.8}}) {
+  for (const auto& qd :
+       {std::array<double, 2>{0.4, -1.1}, {0.85, -1.2}, {2.6, -2.7}, {3.85, -3.9}, {4.0, -4.8}}) {
     const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, qd[0], qd[1]});
     const State4<double> z = stride_F(P, w, StrideOptions{}).z;
     if (!stride_FR1(P, z, StrideOptions{}).ok()) continue;

@@ -15,7 +15,9 @@ const char* to_string(ControllerKind k) {
   return "unknown";
 }
 
-const char* to_string(ResetKind k) { return k == ResetKind::Ideal ? "ideal" : "impact"; }
+const char* to_string(ResetKind k) {
+  return k == ResetKind::Ideal ? "ideal" : "impact";
+}
 
 void CompassSystemConfig::validate() const {
   model.validate();

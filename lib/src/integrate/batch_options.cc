@@ -22,11 +22,10 @@ std::string supported_widths() {
 
 int BatchOptions::resolved_width() const {
   if (width == 0) return kMaxBatchWidth >= 4 ? kMaxBatchWidth : 1;
-  const bool ok = width == 1 || (width == 4 && XSIMD_WITH_FMA3_AVX2) ||
-                  (width == 8 && XSIMD_WITH_AVX512F);
+  const bool ok =
+      width == 1 || (width == 4 && XSIMD_WITH_FMA3_AVX2) || (width == 8 && XSIMD_WITH_AVX512F);
   require(ok, "width", width,
-          "0 (widest available) or one of the widths this build supports: " +
-              supported_widths());
+          "0 (widest available) or one of the widths this build supports: " + supported_widths());
   return width;
 }
 

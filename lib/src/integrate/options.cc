@@ -7,7 +7,9 @@
 
 namespace swc {
 
-const char* to_string(Backend b) { return b == Backend::Dop853 ? "dop853" : "cvodes"; }
+const char* to_string(Backend b) {
+  return b == Backend::Dop853 ? "dop853" : "cvodes";
+}
 
 namespace {
 std::string bad(const char* name, double v, const char* expected) {
@@ -19,8 +21,10 @@ std::string IntegratorOptions::invalid_reason() const {
   if (!std::isfinite(t_end)) return bad("t_end", t_end, "a finite number of seconds");
   if (!(rtol > 0.0 && rtol < 1.0)) return bad("rtol", rtol, "0 < rtol < 1");
   if (!(atol > 0.0 && std::isfinite(atol))) return bad("atol", atol, "atol > 0");
-  if (!(h_initial >= 0.0 && std::isfinite(h_initial))) return bad("h_initial", h_initial, "h_initial >= 0 [s] (0 = automatic)");
-  if (!(h_max >= 0.0 && std::isfinite(h_max))) return bad("h_max", h_max, "h_max >= 0 [s] (0 = unbounded)");
+  if (!(h_initial >= 0.0 && std::isfinite(h_initial)))
+    return bad("h_initial", h_initial, "h_initial >= 0 [s] (0 = automatic)");
+  if (!(h_max >= 0.0 && std::isfinite(h_max)))
+    return bad("h_max", h_max, "h_max >= 0 [s] (0 = unbounded)");
   if (!(h_min > 0.0 && h_min < 1e-3)) return bad("h_min", h_min, "0 < h_min < 1e-3");
   if (max_steps <= 0) return bad("max_steps", double(max_steps), "max_steps > 0");
   if (max_events <= 0) return bad("max_events", max_events, "max_events > 0");

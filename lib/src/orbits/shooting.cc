@@ -102,8 +102,8 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  auto* cost = new ceres::AutoDiffCostFunction<FixedPointResidual, 4, 4>(
-      new FixedPointResidual{&P, &opt});
+  auto* cost =
+      new ceres::AutoDiffCostFunction<FixedPointResidual, 4, 4>(new FixedPointResidual{&P, &opt});
   problem.AddResidualBlock(cost, nullptr, z.data());
   std::vector<int> fixed;
   for (int k = 0; k < 4; ++k)
@@ -177,8 +177,8 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   return out;
 }
 
-ShootingSummary symmetric_fixed_point(const CompassParams& P, double q1, double p2,
-                                      double p1_guess, const ShootingOptions& opt) {
+ShootingSummary symmetric_fixed_point(const CompassParams& P, double q1, double p2, double p1_guess,
+                                      const ShootingOptions& opt) {
   require_finite("q1", q1);
   require_finite("p2", p2);
   require_finite("p1_guess", p1_guess);

@@ -117,9 +117,11 @@ std::string SurfaceOptions::invalid_reason() const {
   const auto bad = [](const char* name, double v, const char* expected) {
     return std::string(name) + " = " + format_double(v) + ": expected " + expected;
   };
-  if (!(scan_qd1_min < scan_qd1_max) || !std::isfinite(scan_qd1_min) || !std::isfinite(scan_qd1_max))
+  if (!(scan_qd1_min < scan_qd1_max) || !std::isfinite(scan_qd1_min) ||
+      !std::isfinite(scan_qd1_max))
     return bad("scan_qd1_max", scan_qd1_max, "finite, > scan_qd1_min");
-  if (!(scan_qd2_min < scan_qd2_max) || !std::isfinite(scan_qd2_min) || !std::isfinite(scan_qd2_max))
+  if (!(scan_qd2_min < scan_qd2_max) || !std::isfinite(scan_qd2_min) ||
+      !std::isfinite(scan_qd2_max))
     return bad("scan_qd2_max", scan_qd2_max, "finite, > scan_qd2_min");
   if (scan_n1 < 2) return bad("scan_n1", scan_n1, ">= 2");
   if (scan_n2 < 2) return bad("scan_n2", scan_n2, ">= 2");
@@ -128,7 +130,8 @@ std::string SurfaceOptions::invalid_reason() const {
   if (!std::isfinite(q1_min) || !std::isfinite(q1_max) || q1_min < 0.0 || q1_max < q1_min ||
       q1_max >= std::numbers::pi / 2)
     return bad("q1_max", q1_max, "0 <= q1_min <= q1_max < pi/2 (both 0: automatic)");
-  if (!(edge_margin >= 0.0 && edge_margin < 0.5)) return bad("edge_margin", edge_margin, "0 <= edge_margin < 0.5");
+  if (!(edge_margin >= 0.0 && edge_margin < 0.5))
+    return bad("edge_margin", edge_margin, "0 <= edge_margin < 0.5");
   if (n_cross_checks < 0) return bad("n_cross_checks", n_cross_checks, ">= 0");
   const std::string s = shooting.invalid_reason();
   if (!s.empty()) return "shooting." + s;
@@ -222,8 +225,8 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
     l.t = e.t;
     return l;
   };
-  const auto res = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo,
-                                   classify);
+  const auto res =
+      integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo, classify);
   parallel_for(idx.size(), threads, [&](std::size_t j, int) {
     const std::size_t i = idx[j];
     const Landing& l = res.classes[j];
@@ -262,8 +265,10 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   std::vector<std::array<double, 2>> starts;
   for (int i = 0; i < opt.scan_n1; ++i)
     for (int j = 0; j < opt.scan_n2; ++j) {
-      const double qd1 = opt.scan_qd1_min + (opt.scan_qd1_max - opt.scan_qd1_min) * i / (opt.scan_n1 - 1);
-      const double qd2 = opt.scan_qd2_min + (opt.scan_qd2_max - opt.scan_qd2_min) * j / (opt.scan_n2 - 1);
+      const double qd1 =
+          opt.scan_qd1_min + (opt.scan_qd1_max - opt.scan_qd1_min) * i / (opt.scan_n1 - 1);
+      const double qd2 =
+          opt.scan_qd2_min + (opt.scan_qd2_max - opt.scan_qd2_min) * j / (opt.scan_n2 - 1);
       if (!(qd1 + qd2 < 0.0)) continue;
       const State4<double> z = compass::to_canonical(P, State4<double>{0.0, 0.0, qd1, qd2});
       starts.push_back({z[2], z[3]});
@@ -304,8 +309,9 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   const double dq = (g_hi - g_lo) / opt.n_q1;
   out.grid.assign(static_cast<std::size_t>(opt.n_q1) * opt.n_family, SurfacePoint{});
   parallel_for(static_cast<std::size_t>(opt.n_q1), opt.threads, [&](std::size_t c, int) {
-    const double q1 = automatic ? g_lo + (static_cast<double>(c) + 0.5) * dq
-                                : (opt.n_q1 == 1 ? g_lo : g_lo + (g_hi - g_lo) * c / (opt.n_q1 - 1));
+    const double q1 = automatic
+                          ? g_lo + (static_cast<double>(c) + 0.5) * dq
+                          : (opt.n_q1 == 1 ? g_lo : g_lo + (g_hi - g_lo) * c / (opt.n_q1 - 1));
     SurfacePoint* col = &out.grid[c * opt.n_family];
     // The column's family range from the scan points near q1.
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -362,7 +368,8 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   if (out.grid_converged == 0) out.grid_q1_min = out.grid_q1_max = kNaN;
 
   // 3. Cross-checks: Fix(R) points solved again by shooting.
-  const std::size_t n_cc = std::min<std::size_t>(static_cast<std::size_t>(opt.n_cross_checks), gm.pts.size());
+  const std::size_t n_cc =
+      std::min<std::size_t>(static_cast<std::size_t>(opt.n_cross_checks), gm.pts.size());
   out.fixr.resize(n_cc);
   out.cross_shoot.resize(n_cc);
   parallel_for(n_cc, opt.threads, [&](std::size_t k, int) {

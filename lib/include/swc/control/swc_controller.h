@@ -9,8 +9,8 @@
 //             zeroing (v = 0); the Kp, Kd terms only remove numerical drift.
 //             At every leg exchange the exact controller also applies an impulsive hip torque that
 //             restores ydot = 0 (exact_zeroing_projection): an internal impulse, so it keeps the
-//             angular momentum about the stance foot p_c = p1 + p2. The pair (R1, projection) is the
-//             reset of the reduced model, p_c -> cos(2 qbar) p_c.
+//             angular momentum about the stance foot p_c = p1 + p2. The pair (R1, projection) is
+//             the reset of the reduced model, p_c -> cos(2 qbar) p_c.
 //
 // The switching logic (eq. 12) lives in hybrid/compass_system.h.
 #pragma once
@@ -42,9 +42,9 @@ template <class T>
 T swc_exact_torque(const CompassParams& P, const SwcGains& K, const State4<T>& x) {
   const Mass2<T> M = compass::mass_matrix(P, x[0], x[1]);
   const auto h = compass::bias_forces(P, x);
-  const auto a = M.solve(-h[0], -h[1]);           // accelerations with tau = 0
+  const auto a = M.solve(-h[0], -h[1]);  // accelerations with tau = 0
   const T a0 = a[0] + a[1];
-  const T c = (M.m11 - M.m22) / M.det();          // d(ydd)/d(tau)
+  const T c = (M.m11 - M.m22) / M.det();  // d(ydd)/d(tau)
   const T v = T(-K.kp) * compass::output_y(x) - T(K.kd) * compass::output_ydot(x);
   return (v - a0) / c;
 }

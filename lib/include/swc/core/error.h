@@ -1,8 +1,9 @@
 // swc/core/error.h — the three tiers of checks.
 //
 //   SWC_ASSERT(cond)           debug-only check of an internal invariant (compiled out in Release).
-//   SWC_CHECK(cond, msg)       always-on check of what must never happen; throws swc::InternalError.
-//   throw swc::InvalidArgument bad user input. The message names the parameter, the value given
+//   SWC_CHECK(cond, msg)       always-on check of what must never happen; throws
+//   swc::InternalError. throw swc::InvalidArgument bad user input. The message names the parameter,
+//   the value given
 //                              and the value expected, e.g.
 //                                "b = 0.5 is invalid: expected 0 <= b <= L = 0.4".
 // The command line maps InvalidArgument to exit code 2 and InternalError to exit code 3.
@@ -30,9 +31,9 @@ class InternalError : public std::runtime_error {
 
 #define SWC_ASSERT(cond) assert(cond)
 
-#define SWC_CHECK(cond, msg)                                                         \
-  do {                                                                               \
-    if (!(cond))                                                                     \
+#define SWC_CHECK(cond, msg)                                                              \
+  do {                                                                                    \
+    if (!(cond))                                                                          \
       throw ::swc::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
-                                 ": check failed: " #cond ": " + (msg));             \
+                                 ": check failed: " #cond ": " + (msg));                  \
   } while (false)

@@ -15,10 +15,10 @@
 //   is_jet_v<T>      true for ceres::Jet
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <cmath>
 #include <type_traits>
-
-#include <ceres/jet.h>
 
 namespace swc {
 
@@ -30,7 +30,9 @@ template <class T>
 inline constexpr bool is_jet_v = is_jet<T>::value;
 
 /// The double value of a scalar (the real part of a Jet).
-inline double value_of(double x) { return x; }
+inline double value_of(double x) {
+  return x;
+}
 template <class S, int N>
 double value_of(const ceres::Jet<S, N>& x) {
   return value_of(x.a);

@@ -49,8 +49,7 @@ inline constexpr int kMaxBatchWidth = 0;
 /// Elementwise c ? a : b.
 template <class A>
 xsimd::batch<double, A> select(const xsimd::batch_bool<double, A>& c,
-                               const xsimd::batch<double, A>& a,
-                               const xsimd::batch<double, A>& b) {
+                               const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b) {
   return xsimd::select(c, a, b);
 }
 

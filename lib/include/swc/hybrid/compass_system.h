@@ -6,9 +6,9 @@
 //   int num_guards() const;                         // <= kMaxGuards
 //   const GuardSpec& guard(int i) const;
 //   template <class T> std::array<T, kDim> rhs(const T& t, const std::array<T, kDim>& x) const;
-//   template <class T> std::array<T, kMaxGuards> guards(const T& t, const std::array<T, kDim>& x) const;
-//   bool admissible(int i, double t, const std::array<double, kDim>& x) const;
-//   template <class T> std::array<T, kDim> reset(int i, const T& t, const std::array<T, kDim>& x) const;
+//   template <class T> std::array<T, kMaxGuards> guards(const T& t, const std::array<T, kDim>& x)
+//   const; bool admissible(int i, double t, const std::array<double, kDim>& x) const; template
+//   <class T> std::array<T, kDim> reset(int i, const T& t, const std::array<T, kDim>& x) const;
 // rhs and guards are branch-free in the state (uniform branches on the configuration only), so
 // they run on Jets and SIMD batches unchanged.
 //

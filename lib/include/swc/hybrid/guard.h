@@ -35,7 +35,7 @@ const char* to_string(Termination t);
 enum class GuardAction { Reset, Terminate };
 
 struct GuardSpec {
-  std::string name;            ///< e.g. "touchdown", "exchange+", "fall"; printed in event logs
+  std::string name;  ///< e.g. "touchdown", "exchange+", "fall"; printed in event logs
   Direction direction = Direction::Rising;
   GuardAction action = GuardAction::Reset;
   Termination termination = Termination::Fell;  ///< used when action == Terminate

@@ -59,9 +59,9 @@ struct BatchOptions {
     o.record_trajectory = false;
     return o;
   }();
-  int threads = 0;          ///< worker threads; 0 = all cores
-  int width = 0;            ///< lanes per batch: 0 = widest available, 1 = scalar, 4 or 8
-  std::size_t chunk = 512;  ///< at most this many trajectories per task, >= 1
+  int threads = 0;            ///< worker threads; 0 = all cores
+  int width = 0;              ///< lanes per batch: 0 = widest available, 1 = scalar, 4 or 8
+  std::size_t chunk = 512;    ///< at most this many trajectories per task, >= 1
   bool keep_messages = true;  ///< false drops each run's message (memory for huge batches)
 
   /// The width that will be used (resolves 0; throws swc::InvalidArgument for an unsupported
@@ -230,7 +230,8 @@ template <class Sys, class Classify = NoClassification>
 auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<double, Sys::kDim>> x0,
                      const BatchOptions& bo, const Classify& classify = {}) {
   constexpr int N = Sys::kDim;
-  using C = std::decay_t<decltype(classify(std::size_t{0}, std::declval<const HybridRunResult<N>&>()))>;
+  using C =
+      std::decay_t<decltype(classify(std::size_t{0}, std::declval<const HybridRunResult<N>&>()))>;
   bo.validate();
   const IntegratorOptions& opt = bo.integrator;
   opt.validate();
@@ -269,8 +270,8 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
         return;
 #endif
       default:
-        batch_detail::run_chunk_scalar<Sys, C>(sys, opt, t0, x0, b, e, bo.keep_messages,
-                                               classify, res.runs, res.classes);
+        batch_detail::run_chunk_scalar<Sys, C>(sys, opt, t0, x0, b, e, bo.keep_messages, classify,
+                                               res.runs, res.classes);
     }
   });
   return res;

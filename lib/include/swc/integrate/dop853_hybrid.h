@@ -72,8 +72,7 @@ namespace dop853 {
 /// acceptable one k12, the dense output and the guard samples (hybrid_lane.h, StepOutcome).
 template <class Sys>
 void compute_step(const Sys& sys, const IntegratorOptions& opt, const StepRequest<Sys::kDim>& rq,
-                  Workspace<double, Sys::kDim>& w,
-                  StepOutcome<Sys::kDim, Sys::kMaxGuards>& out) {
+                  Workspace<double, Sys::kDim>& w, StepOutcome<Sys::kDim, Sys::kMaxGuards>& out) {
   constexpr int M = kGuardSubintervals;
   long evals = 0;
   const auto f = [&](double t, const std::array<double, Sys::kDim>& x) {
@@ -86,7 +85,8 @@ void compute_step(const Sys& sys, const IntegratorOptions& opt, const StepReques
   out.finite = std::isfinite(out.err) && all_finite(w.y1);
   const ControllerParams ctrl;
   if (out.finite)
-    out.h_factor = out.err <= 1.0 ? accept_factor(out.err, rq.err_old, ctrl) : reject_factor(out.err, ctrl);
+    out.h_factor =
+        out.err <= 1.0 ? accept_factor(out.err, rq.err_old, ctrl) : reject_factor(out.err, ctrl);
   if (out.finite && out.err <= 1.0) {
     w.k[12] = f(rq.t_new, w.y1);
     out.finite = all_finite(w.k[12]);

@@ -16,12 +16,12 @@
 //    seconds the run ends with Termination::Zeno.
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
-
-#include <ceres/jet.h>
 
 #include "swc/hybrid/guard.h"
 #include "swc/integrate/hybrid_run.h"

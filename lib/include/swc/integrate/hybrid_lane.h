@@ -212,8 +212,7 @@ class HybridLane {
       if (const std::optional<Found> ev = find_event(rq, out)) {
         if (opt_->output_dt > 0.0) {
           sample_until(ev->t, false, t_new, out.y1);
-          while (t0_ + static_cast<double>(next_sample_) * opt_->output_dt <= ev->t)
-            ++next_sample_;
+          while (t0_ + static_cast<double>(next_sample_) * opt_->output_dt <= ev->t) ++next_sample_;
         }
         if (fire(ev->guard, ev->t, ev->x)) start_segment(false, ev->guard);
         dense_ = nullptr;
@@ -313,9 +312,9 @@ class HybridLane {
     x_ = x_plus;
     if (recent_.is_zeno(*opt_)) {
       finish(Termination::Zeno, t, x_plus,
-             std::to_string(opt_->zeno_events) + " events within zeno_window = " +
-                 format_double(opt_->zeno_window) + " s, the last (guard '" + g.name + "') at " +
-                 at(t));
+             std::to_string(opt_->zeno_events) +
+                 " events within zeno_window = " + format_double(opt_->zeno_window) +
+                 " s, the last (guard '" + g.name + "') at " + at(t));
       return false;
     }
     return true;
@@ -324,8 +323,7 @@ class HybridLane {
   /// Rule 2 at (t_, x_), then f, the guards and a first step. just_fired is the guard whose reset
   /// produced x_ (excluded from rule 2), or none at t0.
   void start_segment(bool first, std::optional<int> just_fired) {
-    while (const std::optional<int> i =
-               events::fires_at_segment_start(*sys_, t_, x_, just_fired)) {
+    while (const std::optional<int> i = events::fires_at_segment_start(*sys_, t_, x_, just_fired)) {
       if (!fire(*i, t_, x_)) return;
       just_fired = *i;
     }
@@ -366,8 +364,8 @@ class HybridLane {
     for (int i = 0; i < sys_->num_guards(); ++i) {
       if (!(std::abs(g_[i]) <= events::kOnGuardTol)) continue;
       const Direction d = sys_->guard(i).direction;
-      departing_[i] = (d == Direction::Rising && rate[i] < 0.0) ||
-                      (d == Direction::Falling && rate[i] > 0.0);
+      departing_[i] =
+          (d == Direction::Rising && rate[i] < 0.0) || (d == Direction::Falling && rate[i] > 0.0);
     }
   }
 
@@ -431,9 +429,9 @@ class HybridLane {
   double t0_;
   double t_;
   State x_;
-  State k0_{};                 ///< f(t_, x_)
-  std::array<double, G> g_{};  ///< guard values at (t_, x_)
-  std::array<bool, G> departing_{};  ///< see mark_departing_guards
+  State k0_{};                                     ///< f(t_, x_)
+  std::array<double, G> g_{};                      ///< guard values at (t_, x_)
+  std::array<bool, G> departing_{};                ///< see mark_departing_guards
   const DenseOutput<double, N>* dense_ = nullptr;  ///< the current step's, inside end_step
   double h_ = 0.0, h_max_ = 0.0, err_old_ = 1e-4;
   bool last_rejected_ = false, non_finite_ = false, done_ = false;

@@ -21,12 +21,12 @@ const char* to_string(Backend b);  ///< "dop853", "cvodes"
 
 struct IntegratorOptions {
   Backend backend = Backend::Dop853;
-  double t_end = 10.0;       ///< [s], > t0
-  double rtol = 1e-10;       ///< relative tolerance, > 0
-  double atol = 1e-12;       ///< absolute tolerance, > 0
-  double h_initial = 0.0;    ///< first step [s]; 0 = chosen automatically
-  double h_max = 0.0;        ///< largest step [s]; 0 = unbounded
-  double h_min = 1e-14;      ///< a step below this (relative to max(1,|t|)) ends the run
+  double t_end = 10.0;     ///< [s], > t0
+  double rtol = 1e-10;     ///< relative tolerance, > 0
+  double atol = 1e-12;     ///< absolute tolerance, > 0
+  double h_initial = 0.0;  ///< first step [s]; 0 = chosen automatically
+  double h_max = 0.0;      ///< largest step [s]; 0 = unbounded
+  double h_min = 1e-14;    ///< a step below this (relative to max(1,|t|)) ends the run
   long max_steps = 10'000'000;
   int max_events = 100'000;
   double event_time_tol = 1e-13;  ///< event times are located to this absolute accuracy [s]
@@ -49,8 +49,8 @@ struct IntegratorOptions {
 
 template <int N>
 struct EventRecord {
-  double t;                   ///< located crossing time
-  int guard;                  ///< index into the system's guards
+  double t;   ///< located crossing time
+  int guard;  ///< index into the system's guards
   std::array<double, N> x_minus;
   std::array<double, N> x_plus;  ///< equal to x_minus for terminal guards
 };
@@ -58,13 +58,13 @@ struct EventRecord {
 template <int N>
 struct HybridRunResult {
   Termination termination = Termination::ReachedTEnd;
-  std::string message;        ///< human-readable detail (why it stopped, where)
+  std::string message;  ///< human-readable detail (why it stopped, where)
   double t_final = 0.0;
   std::array<double, N> x_final{};
-  std::vector<double> t;                   ///< recorded times (see IntegratorOptions::output_dt)
-  std::vector<std::array<double, N>> x;    ///< recorded states
+  std::vector<double> t;                 ///< recorded times (see IntegratorOptions::output_dt)
+  std::vector<std::array<double, N>> x;  ///< recorded states
   std::vector<EventRecord<N>> events;
-  long steps = 0;           ///< accepted steps
+  long steps = 0;  ///< accepted steps
   long rejected_steps = 0;
   long rhs_evaluations = 0;
   /// True when the run ended at t_end or at a terminal guard: the result describes the

@@ -38,30 +38,29 @@ struct ShootingOptions {
   StrideReset reset = StrideReset::Mirror;  ///< the reset before each flow (Mirror: F∘R)
   int strides = 1;                          ///< k of (F∘pre)^k, >= 1
   std::array<bool, 4> free{false, false, true, false};  ///< unknown components of z (>= 1)
-  int max_iterations = 30;                  ///< Ceres iterations, >= 1
-  double residual_tol = 1e-10;              ///< converged when |S(z) - z|_2 <= this, > 0
-  double rank_tol = 1e-8;                   ///< singular values below rank_tol * max are zero
-  StrideOptions stride;                     ///< the integrator of the stride map
+  int max_iterations = 30;                              ///< Ceres iterations, >= 1
+  double residual_tol = 1e-10;  ///< converged when |S(z) - z|_2 <= this, > 0
+  double rank_tol = 1e-8;       ///< singular values below rank_tol * max are zero
+  StrideOptions stride;         ///< the integrator of the stride map
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument
 };
 
 struct ShootingSummary {
   bool converged = false;
-  std::string status;        ///< "converged" or why not (no commas; a CSV cell)
-  std::string termination;   ///< Ceres' termination type ("CONVERGENCE", ...)
-  std::string message;       ///< Ceres' message, or the stride failure
-  State4<double> z{};        ///< the final iterate (canonical form)
-  double residual = 0.0;     ///< |S(z) - z|_2 at z (inf when the stride fails there)
-  double period = 0.0;       ///< flow time of S from z [s]
-  int iterations = 0;        ///< Ceres iterations (successful + unsuccessful)
-  int jacobian_rank = -1;    ///< numerical rank of d(S(z) - z)/d(free) at z; -1 when unknown
+  std::string status;       ///< "converged" or why not (no commas; a CSV cell)
+  std::string termination;  ///< Ceres' termination type ("CONVERGENCE", ...)
+  std::string message;      ///< Ceres' message, or the stride failure
+  State4<double> z{};       ///< the final iterate (canonical form)
+  double residual = 0.0;    ///< |S(z) - z|_2 at z (inf when the stride fails there)
+  double period = 0.0;      ///< flow time of S from z [s]
+  int iterations = 0;       ///< Ceres iterations (successful + unsuccessful)
+  int jacobian_rank = -1;   ///< numerical rank of d(S(z) - z)/d(free) at z; -1 when unknown
 };
 
 /// The residual S(z) - z and its flow time at z in double (status in the result).
 StrideResult<double> fixed_point_residual(const CompassParams& P, const State4<double>& z,
-                                          const ShootingOptions& opt,
-                                          State4<double>* residual);
+                                          const ShootingOptions& opt, State4<double>* residual);
 
 /// Solves S(z) = z from z0 over the free components of opt (see the top of this header).
 /// @throws swc::InvalidArgument for invalid options, model or a non-finite z0.
@@ -70,7 +69,7 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
 
 /// The symmetric fixed point z* = (q1, -q1, p1*, p2) of F∘R from the guess p1_guess
 /// (opt.reset, opt.strides and opt.free are overridden: Mirror, 1, {p1}).
-ShootingSummary symmetric_fixed_point(const CompassParams& P, double q1, double p2,
-                                      double p1_guess, const ShootingOptions& opt);
+ShootingSummary symmetric_fixed_point(const CompassParams& P, double q1, double p2, double p1_guess,
+                                      const ShootingOptions& opt);
 
 }  // namespace swc::orbits

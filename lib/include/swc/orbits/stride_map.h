@@ -77,17 +77,19 @@ struct StrideOptions {
 template <class T>
 struct StrideResult {
   StrideStatus status = StrideStatus::Ok;
-  State4<T> z{};        ///< end state, canonical form (the last state reached on failure)
-  T period = T(0.0);    ///< total flow time [s] (sum over the k strides)
-  long steps = 0;       ///< accepted steps
+  State4<T> z{};              ///< end state, canonical form (the last state reached on failure)
+  T period = T(0.0);          ///< total flow time [s] (sum over the k strides)
+  long steps = 0;             ///< accepted steps
   int skipped_crossings = 0;  ///< rising crossings with q1 - q2 <= 0 that were skipped
-  std::string message;  ///< empty when ok
+  std::string message;        ///< empty when ok
   bool ok() const { return status == StrideStatus::Ok; }
 };
 
 namespace detail {
 
-inline bool touchdown_admissible(double q1, double q2) { return q1 - q2 > 0.0; }
+inline bool touchdown_admissible(double q1, double q2) {
+  return q1 - q2 > 0.0;
+}
 
 /// F on the velocity form x = (q1, q2, qd1, qd2): flow to the first admissible rising crossing.
 template <class T>
@@ -98,9 +100,7 @@ StrideResult<T> flow_to_touchdown(const CompassParams& P, const State4<T>& x0,
   using dop853::Vec;
   StrideResult<T> res;
   const auto f = [&](const T& /*t*/, const Vec<T, N>& x) { return compass::flow(P, x, T(0.0)); };
-  const auto fd = [&](double /*t*/, const Vec<double, N>& x) {
-    return compass::flow(P, x, 0.0);
-  };
+  const auto fd = [&](double /*t*/, const Vec<double, N>& x) { return compass::flow(P, x, 0.0); };
   const double s2 = 2.0 * P.slope;
   const auto gval = [&](const Vec<double, N>& x) { return x[0] + x[1] - s2; };
   const auto fallen = [&](const Vec<double, N>& x) { return std::cos(x[0] - P.slope) <= 0.0; };
@@ -138,9 +138,9 @@ StrideResult<T> flow_to_touchdown(const CompassParams& P, const State4<T>& x0,
     if (h < 1e-14 * std::max(1.0, t))
       return fail(StrideStatus::StepFailure, "step size underflow", t);
     dop853::trial_step(f, t, h, x, w);
-    const double err = dop853::error_norm(dop853::values(x), dop853::values(w.y1),
-                                          dop853::values(w.err5), dop853::values(w.err3),
-                                          opt.rtol, opt.atol);
+    const double err =
+        dop853::error_norm(dop853::values(x), dop853::values(w.y1), dop853::values(w.err5),
+                           dop853::values(w.err3), opt.rtol, opt.atol);
     bool finite = std::isfinite(err) && dop853::all_finite(w.y1);
     if (finite && err <= 1.0) {
       w.k[12] = f(T(t + h), w.y1);

@@ -61,33 +61,33 @@ struct SurfaceOptions {
 
 /// One point of Fix(F∘R) (or a failed attempt at one).
 struct SurfacePoint {
-  State4<double> z{};      ///< z* canonical (q1, q2, p1, p2); the last iterate when not converged
-  double period = 0.0;     ///< from R(z*) back to z* [s]
-  double H0 = 0.0;         ///< energy (eq. 6) [J]
-  double family = 0.0;     ///< the family parameter p2* [kg m^2/s] (the target for shooting)
-  double residual = 0.0;   ///< |F(R(z*)) - z*|_2
-  std::string method;      ///< "shooting" or "fixR"
-  std::string status;      ///< "converged" or why not
+  State4<double> z{};     ///< z* canonical (q1, q2, p1, p2); the last iterate when not converged
+  double period = 0.0;    ///< from R(z*) back to z* [s]
+  double H0 = 0.0;        ///< energy (eq. 6) [J]
+  double family = 0.0;    ///< the family parameter p2* [kg m^2/s] (the target for shooting)
+  double residual = 0.0;  ///< |F(R(z*)) - z*|_2
+  std::string method;     ///< "shooting" or "fixR"
+  std::string status;     ///< "converged" or why not
   bool converged = false;
-  int iterations = 0;      ///< Ceres iterations (shooting)
-  int jacobian_rank = -1;  ///< shooting: rank of d(F(R(z)) - z)/dp1 at z (1: well posed)
-  int column = -1;         ///< grid column (shooting grid points), -1 otherwise
+  int iterations = 0;              ///< Ceres iterations (shooting)
+  int jacobian_rank = -1;          ///< shooting: rank of d(F(R(z)) - z)/dp1 at z (1: well posed)
+  int column = -1;                 ///< grid column (shooting grid points), -1 otherwise
   double route_difference = -1.0;  ///< cross-checks: |z_shoot - z_fixR|_2, else -1
   std::array<double, 2> w_p{};     ///< fixR: the momenta p at the Fix(R) start point
 };
 
 struct SurfaceResult {
-  std::vector<SurfacePoint> grid;          ///< n_q1 * n_family rows, column by column
-  std::vector<SurfacePoint> fixr;          ///< the cross-checked Fix(R) points
-  std::vector<SurfacePoint> cross_shoot;   ///< their shooting counterparts
-  int scan_points = 0;                     ///< Fix(R) starts flowed
-  int scan_valid = 0;                      ///< of which landed in Fix(F∘R)
+  std::vector<SurfacePoint> grid;               ///< n_q1 * n_family rows, column by column
+  std::vector<SurfacePoint> fixr;               ///< the cross-checked Fix(R) points
+  std::vector<SurfacePoint> cross_shoot;        ///< their shooting counterparts
+  int scan_points = 0;                          ///< Fix(R) starts flowed
+  int scan_valid = 0;                           ///< of which landed in Fix(F∘R)
   double scan_q1_min = 0.0, scan_q1_max = 0.0;  ///< q1* range reached by the scan
   int grid_converged = 0;
-  int grid_rank_one = 0;                   ///< converged grid points whose Jacobian has rank 1
+  int grid_rank_one = 0;                        ///< converged grid points whose Jacobian has rank 1
   double grid_q1_min = 0.0, grid_q1_max = 0.0;  ///< q1* range of converged grid points
-  double max_residual = 0.0;               ///< over converged grid points
-  double max_route_difference = 0.0;       ///< over converged cross-checks
+  double max_residual = 0.0;                    ///< over converged grid points
+  double max_route_difference = 0.0;            ///< over converged cross-checks
   int cross_converged = 0;
   double seconds_scan = 0.0, seconds_grid = 0.0;
   int threads = 1;
