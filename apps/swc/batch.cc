@@ -257,8 +257,8 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "forward; qd = dq/dt [rad/s].\n"
       "Example: swc batch --model data/models/fig5.json --qbar 0.2 --grid "
       "q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold --out final.csv\n"
-      "Integrator: DOP853 (the batched integrator; width 1 is exactly swc simulate's dop853 "
-      "path, widths 4/8 agree with it to about the tolerance).\n"
+      "Integrator: DOP853 (the batched integrator; every width, 1 = swc simulate's dop853 path, "
+      "4 and 8, gives the same results bit for bit).\n"
       "Exit codes: 0 every run physical (reached_t_end, fell, zeno); 1 some run failed "
       "numerically (the table is still written, its rows carry the termination); 2 bad input "
       "(nothing written); 3 internal error.");

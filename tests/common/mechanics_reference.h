@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
+#include <iostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -30,6 +31,14 @@
 #include "swc/models/compass.h"  // CompassParams only: plain data (m1, m2, L, b, g, slope)
 
 namespace swc::ref {
+
+/// Random states per property test in the model suites.
+inline constexpr int kSamples = 400;
+
+/// Prints a measured figure beside the test output ("[ measured ] what = err").
+inline void report(const char* what, double err) {
+  std::cout << "[ measured ] " << what << " = " << std::setprecision(3) << err << "\n";
+}
 
 // ---------------------------------------------------------------------------------------------
 // Scalars.

@@ -65,7 +65,7 @@ TEST(Cvodes, WallOscillatorEventTimesMatchTheAnalyticAnswer) {
   for (std::size_t k = 0; k < r.events.size(); ++k) {
     const auto& e = r.events[k];
     EXPECT_EQ(e.guard, 0);
-    worst_t = std::max(worst_t, std::abs(e.t - (kPi / 2 + static_cast<double>(k) * kPi)));
+    worst_t = std::max(worst_t, std::abs(e.t - WallOscillator::reflect_event_time(int(k))));
     // Located to event_time_tol on the computed solution: |g(x_minus)| <= |dg/dt| tol + roundoff.
     worst_g = std::max(worst_g, std::abs(e.x_minus[0]));
     EXPECT_LE(e.x_minus[0], 0.0);           // on the firing side of the Falling guard (rule 1)

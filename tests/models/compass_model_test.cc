@@ -26,11 +26,8 @@ using J1 = ceres::Jet<double, 1>;
 using J2 = ceres::Jet<double, 2>;
 using J4 = ceres::Jet<double, 4>;
 
-constexpr int kSamples = 400;
-
-void report(const char* what, double err) {
-  std::cout << "[ measured ] " << what << " = " << std::setprecision(3) << err << "\n";
-}
+using ref::kSamples;
+using ref::report;
 
 // ------------------------------------------------------------------------------------------
 // The reference itself: its hand-written Jacobians against Jets of its positions.

@@ -24,11 +24,8 @@ namespace {
 using ref::show;
 using J4 = ceres::Jet<double, 4>;
 
-constexpr int kSamples = 400;
-
-void report(const char* what, double err) {
-  std::cout << "[ measured ] " << what << " = " << std::setprecision(3) << err << "\n";
-}
+using ref::kSamples;
+using ref::report;
 
 /// ydd from the reference Euler–Lagrange accelerations with generalised force Q.
 double ydd_ref(const CompassParams& P, const State4<double>& x, const Eigen::Vector2d& Q) {

@@ -22,11 +22,8 @@ namespace {
 using ref::show;
 using V2 = ref::V2<double>;
 
-constexpr int kSamples = 400;
-
-void report(const char* what, double err) {
-  std::cout << "[ measured ] " << what << " = " << std::setprecision(3) << err << "\n";
-}
+using ref::kSamples;
+using ref::report;
 
 /// A pre-impact state on q1 + q2 = 2 s with q1 - q2 = 2 alpha, alpha in (0.02, 1.2).
 State4<double> touchdown_state(ref::Sampler& S, const CompassParams& P) {

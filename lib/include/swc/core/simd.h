@@ -1,11 +1,10 @@
 // swc/core/simd.h — SIMD batches as a scalar type of the physics: one trajectory per lane.
 //
-// swc::Batch<W> is an xsimd batch of W doubles on an architecture that has fused multiply-add for
-// every width (W = 4: fma3<avx2>, W = 8: avx512f), so that the transcendental
-// kernels and the arithmetic round the same way lane by lane whatever the width: a trajectory's
-// result does not depend on which batch width or which lane computed it. The physics templates
-// (models/, control/, hybrid/) run on Batch<W> unchanged: sin and cos resolve to xsimd::sin/cos by
-// argument-dependent lookup, constants are broadcast by T(c).
+// swc::Batch<W> is an xsimd batch of W doubles on an architecture with fused multiply-add
+// (W = 4: fma3<avx2>, W = 8: avx512f). The physics templates (models/, control/, hybrid/) run on
+// Batch<W> unchanged: sin and cos go through swc::math (core/math.h), whose kernel rounds every
+// lane exactly as the double path does, and constants are broadcast by T(c). With the library's
+// -ffp-contract=off, a trajectory's result does not depend on which width or lane computed it.
 //
 // Which widths this build can run is a property of the compiler flags (-march): kMaxBatchWidth.
 #pragma once

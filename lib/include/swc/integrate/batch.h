@@ -17,11 +17,10 @@
 // own events (in double, on its own dense output), applies its own resets. A lane whose
 // trajectory has ended is refilled from the queue at once.
 //
-// Agreement and determinism. A lane's arithmetic does not depend on its neighbours, on W (4 or 8:
-// both fuse multiply-adds, core/simd.h) or on the thread that ran it, so results are bitwise
-// identical for every width >= 4 and every thread count. Against the scalar path (width 1, which
-// is exactly integrate_dop853) they differ by the rounding of xsimd's sin/cos against libm's,
-// amplified by the dynamics: about the integration tolerance.
+// Agreement and determinism. A lane's arithmetic does not depend on its neighbours, on W or on
+// the thread that ran it: sin and cos are one kernel for double and batches (core/math.h) and the
+// library is compiled with -ffp-contract=off, so results are bitwise identical for every width,
+// including width 1 (exactly integrate_dop853), and every thread count.
 //
 // Parallelism. The inputs are cut into chunks of BatchOptions::chunk trajectories; the chunks are
 // tasks for swc::parallel_for on BatchOptions::threads threads. Each chunk is one lane engine.
