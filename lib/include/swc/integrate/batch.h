@@ -251,8 +251,7 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
   const std::size_t chunk =
       std::max<std::size_t>(1, std::min(bo.chunk, (x0.size() + workers - 1) / workers));
   const std::size_t n_tasks = (x0.size() + chunk - 1) / chunk;
-  res.threads = static_cast<int>(std::min<std::size_t>(
-      static_cast<std::size_t>(resolve_threads(bo.threads)), std::max<std::size_t>(n_tasks, 1)));
+  res.threads = static_cast<int>(std::min(workers, std::max<std::size_t>(n_tasks, 1)));
   parallel_for(n_tasks, bo.threads, [&](std::size_t task, int) {
     const std::size_t b = task * chunk, e = std::min(x0.size(), b + chunk);
     switch (res.width) {
