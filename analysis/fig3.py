@@ -12,6 +12,7 @@ and writes into OUTDIR:
   fig3a_surface_H0.png  H0 and the period T against q1*, coloured by p2*
   fig3b_orbit.png    the phase portrait of the symmetric orbit for q1* = 0.5: (q1, p1) and (q2, p2),
                      and (q, qd), from R(z*) to z*; the mirror R maps it onto itself (Fig. 3(b))
+  report_fig3.md     the report section (scripts/demo assembles report.md)
 It prints the counts (converged / total, q1* range, max residual).
 """
 
@@ -33,6 +34,9 @@ def surface(outdir):
     fixr = ok & (method == "fixR")
     bad = ~ok & (method == "shooting")
     n_shoot = int(np.sum(method == "shooting"))
+    summary = (f"{int(np.sum(grid))} of {n_shoot} shooting rows (grid and cross-checks) converged; "
+               f"q1* in [{t['q1'][grid].min():.4g}, {t['q1'][grid].max():.4g}]; "
+               f"max residual {t['residual'][grid].max():.2e}; {int(np.sum(fixr))} Fix(R) points")
     print(f"fig3: {int(np.sum(grid))} of {n_shoot} shooting rows (grid and cross-checks) converged; "
           f"q1* in [{t['q1'][grid].min():.4g}, {t['q1'][grid].max():.4g}]; "
           f"max residual {t['residual'][grid].max():.2e}; {int(np.sum(fixr))} Fix(R) points")
@@ -67,6 +71,7 @@ def surface(outdir):
     fig.colorbar(sc, ax=axes, label=r"family parameter $p_2^*$ [kg m$^2$/s]")
     fig.savefig(os.path.join(outdir, "fig3a_surface_H0.png"), dpi=150)
     plt.close(fig)
+    return summary
 
 
 def orbit(outdir):
@@ -100,8 +105,19 @@ def main():
     if len(sys.argv) != 2:
         pc.fail("usage: fig3.py OUTDIR")
     outdir = sys.argv[1]
-    surface(outdir)
+    summary = surface(outdir)
     orbit(outdir)
+    lines = ["## Fig. 3: symmetric orbits Fix(F∘R) of the passive compass", "",
+             "Model m1 = 2 kg, m2 = 1.2 kg, L = 0.4 m, b = 0.2 m (`data/models/fig3.json`), mirror "
+             "reset R on level ground; `swc fix-surface` (shooting over (q1*, p2*), Fix(R) "
+             "cross-checks) and `swc orbit --q1 0.5`.", "", f"Measured: {summary}.", "",
+             "![surface](fig3a_surface.png)", "", "![energy and period](fig3a_surface_H0.png)", "",
+             "![orbit](fig3b_orbit.png)", ""]
+    path = os.path.join(outdir, "report_fig3.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines))
+    os.replace(path + ".tmp", path)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":

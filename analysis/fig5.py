@@ -11,6 +11,7 @@ and writes into OUTDIR:
   fig5_energy.png      H0 (eq. 6) and Hc (eq. 13) vs t: Hc is piecewise constant
   fig5_phase.png       q1 vs p_c = p1 + p2 and q1 vs qd1, with the switching borders |q1| = qbar
   fig5_torque.png      hip torque tau and output y = q1 + q2 (eq. 11) vs t
+  report_fig5.md       the report section (scripts/demo assembles report.md)
 It also prints a short numerical account of each case (exchanges, Hc spread, final state).
 """
 
@@ -245,6 +246,34 @@ def report(c):
         print(f"  reference: separatrix Hc = {c.Gc:.6g} J, Hc(L+) = {c.Gc * np.cos(c.qbar):.6g} J")
 
 
+def write_fragment(cases, outdir):
+    """The Fig. 5 section of the analysis report, with the figures measured above."""
+    lines = ["## Fig. 5: the SWC-controlled compass from the paper's initial state", "",
+             "Model m1 = 5 kg, m2 = 1.2 kg, L = 0.4 m, b = 0.2 m, qbar = %g rad, z0 = (0.2, -0.2, 1.2, "
+             "-0.2) (`data/models/fig5.json`)." % cases[0].qbar, ""]
+    c0 = cases[0]
+    if c0.Mc is not None:
+        p_sep = np.sqrt(2.0 * c0.Mc * c0.Gc * (1.0 - np.cos(0.2)))
+        lines += [f"With the derived M_c = {c0.Mc:.4g} kg m^2 the separatrix at q = 0.2 is "
+                  f"p_c = {p_sep:.4f} kg m^2/s; the paper's state has p_c = 1.0, below it, so "
+                  "the robot rocks instead of walking (docs/derivation.md).", ""]
+    lines += ["| run | exchanges | termination | H_c spread within a segment [J] | "
+              "final H_c [J] | H_c at L+ = G cos qbar [J] |", "|---|---|---|---|---|---|"]
+    for c in cases:
+        spread, values = segment_spread(c, "Hc")
+        final = values[-1] if values else float("nan")
+        ref = c.Gc * np.cos(c.qbar) if c.Gc is not None else float("nan")
+        lines.append(f"| {c.label} | {len(c.exchange_t)} | {c.termination} | {spread:.2e} | "
+                     f"{final:.6g} | {ref:.6g} |")
+    lines += ["", "![trajectory](fig5_trajectory.png)", "", "![energy](fig5_energy.png)", "",
+              "![phase](fig5_phase.png)", "", "![torque](fig5_torque.png)", ""]
+    path = os.path.join(outdir, "report_fig5.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines))
+    os.replace(path + ".tmp", path)
+    print(f"wrote {path}")
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
@@ -261,6 +290,7 @@ def main(argv):
     figure_energy(cases, outdir)
     figure_phase(cases, outdir)
     figure_torque(cases, outdir)
+    write_fragment(cases, outdir)
     return 0
 
 
