@@ -1,0 +1,253 @@
+// swc/orbits/monodromy.h — the monodromy of a hybrid periodic orbit by variational equations and
+// saltation matrices, kept as per-segment factors, for any hybrid system.
+//
+// Hybrid-system concept: hybrid/compass_system.h (autonomous: rhs, guards and resets must not
+// depend on t). The orbit starts at x0 on guard `guard` BEFORE its reset (event 0), applies the
+// reset, flows to the next firing of the same guard (event 1), ..., k times (orbits/section_map.h
+// for the event rules). N = Sys::kDim.
+//
+// Smooth segments. Along segment j (from x_plus of event j-1 to x_minus of event j) the state and
+// the fundamental matrix are integrated together by DOP853 (integrate/dop853.h),
+//   dx/dt = f(x),   dPhi/dt = Df(x) Phi,   Phi(start) = I,
+// an augmented system of dimension N + N^2 whose error is controlled on every component (so Phi
+// is as accurate as x). Df(x) comes from one ceres::Jet<double, N> evaluation of the templated
+// rhs. The event is located on the dense output of x; Phi_j is the augmented dense output there.
+//
+// Saltation at an event with pre-event state x-, guard g (grad n = dg/dx), reset R (Jacobian DR),
+// f- = f(x-), f+ = f(R(x-)), gdot = n . f- (the crossing must be transversal, gdot != 0):
+//   a perturbation dx- of the pre-event state reaches the guard after dt = -(n . dx-) / gdot, is
+//   reset there and flows on; to first order the post-event perturbation at the nominal event time
+//   is  dx+ = DR (dx- + f- dt) - f+ dt, i.e.
+//     S = DR (I - f- n^T / gdot) + f+ n^T / gdot  =  DR + (f+ - DR f-) n^T / gdot.
+//   The first-return (Poincaré) map onto the guard surface has, at the end of a segment, the
+//   projection along the flow onto the guard's tangent plane
+//     Pi = I - f- n^T / gdot       (n^T Pi = 0, Pi f- = 0).
+//
+// Products (factors in order of application):
+//   full state, based at x0-:  M = Phi_k S_{k-1} Phi_{k-1} ... S_1 Phi_1 S_0        (2k factors)
+//   section map (the Jacobian of x0 -> x_minus of event k, the stride map's):
+//                              J = Pi_k Phi_k DR_{k-1} Pi_{k-1} ... Pi_1 Phi_1 DR_0  (3k factors)
+// For a periodic orbit (x_minus of event k = x0) M f(x0-) = f(x0-) (trivial multiplier 1) and
+// n^T J = 0 (trivial multiplier 0, left eigenvector n); the other N - 1 eigenvalues of M and J
+// coincide (M - J = (f- n^T / gdot) at x0, and both act alike on the guard's tangent plane modulo
+// f-). Eigenvalues of the products without forming them: orbits/periodic_schur.h.
+//
+//   auto m = hybrid_monodromy(sys, x0, 0, 1, StrideOptions{});
+//   if (m.ok) { auto J = m.section(); auto fac = m.full_factors(); m.closure; m.period; }
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swc/integrate/event_rules.h"
+#include "swc/orbits/section_map.h"
+#include "swc/orbits/stride_map.h"
+
+namespace swc::orbits {
+
+template <int N>
+using MatN = Eigen::Matrix<double, N, N>;
+template <int N>
+using VecN = Eigen::Matrix<double, N, 1>;
+
+/// One event of the orbit and its linearisation.
+template <int N>
+struct HybridEvent {
+  double t = 0.0;
+  std::array<double, N> x_minus{}, x_plus{};
+  VecN<N> f_minus = VecN<N>::Zero(), f_plus = VecN<N>::Zero(), grad_g = VecN<N>::Zero();
+  double gdot = 0.0;             ///< n . f-
+  MatN<N> DR = MatN<N>::Zero();  ///< Jacobian of the reset at x-
+  MatN<N> S = MatN<N>::Zero();   ///< saltation matrix
+  MatN<N> Pi = MatN<N>::Zero();  ///< projection onto the guard's tangent plane along f-
+};
+
+template <int N>
+struct MonodromyResult {
+  bool ok = false;
+  std::string status;  ///< "ok" or why not: "not_on_guard", "grazing", "<section status>"
+  std::string message;
+  std::vector<HybridEvent<N>> events;  ///< events[0] at x0, events[j] the j-th firing (j = 1..k)
+  std::vector<MatN<N>> flows;          ///< flows[j-1] = Phi_j, segment j
+  double period = 0.0;                 ///< t of event k [s]
+  double closure = 0.0;                ///< |x_minus(event k) - x0|_2
+  long steps = 0;
+
+  /// S_0, Phi_1, S_1, Phi_2, ..., S_{k-1}, Phi_k.
+  std::vector<MatN<N>> full_factors() const {
+    std::vector<MatN<N>> f;
+    for (std::size_t j = 0; j < flows.size(); ++j) {
+      f.push_back(events[j].S);
+      f.push_back(flows[j]);
+    }
+    return f;
+  }
+  /// DR_0, Phi_1, Pi_1, DR_1, Phi_2, Pi_2, ..., DR_{k-1}, Phi_k, Pi_k.
+  std::vector<MatN<N>> section_factors() const {
+    std::vector<MatN<N>> f;
+    for (std::size_t j = 0; j < flows.size(); ++j) {
+      f.push_back(events[j].DR);
+      f.push_back(flows[j]);
+      f.push_back(events[j + 1].Pi);
+    }
+    return f;
+  }
+  static MatN<N> product(const std::vector<MatN<N>>& f) {
+    MatN<N> P = MatN<N>::Identity();
+    for (const auto& F : f) P = (F * P).eval();
+    return P;
+  }
+  MatN<N> full() const { return product(full_factors()); }
+  MatN<N> section() const { return product(section_factors()); }
+};
+
+namespace detail {
+
+/// x' = f(x), Phi' = Df(x) Phi, Phi stored column-major after x; guards, admissibility and names
+/// are those of the underlying system on the x part. Only rhs on double is used for the flow;
+/// guards run on any scalar (event rates).
+template <class Sys>
+struct Variational {
+  static constexpr int kN = Sys::kDim;
+  static constexpr int kDim = kN + kN * kN;
+  static constexpr int kMaxGuards = Sys::kMaxGuards;
+  const Sys* sys;
+
+  int num_guards() const { return sys->num_guards(); }
+  const GuardSpec& guard(int i) const { return sys->guard(i); }
+  template <class T>
+  static std::array<T, kN> head(const std::array<T, kDim>& y) {
+    std::array<T, kN> x;
+    for (int n = 0; n < kN; ++n) x[n] = y[n];
+    return x;
+  }
+  std::array<double, kDim> rhs(double t, const std::array<double, kDim>& y) const {
+    using J = ceres::Jet<double, kN>;
+    std::array<J, kN> xj;
+    for (int n = 0; n < kN; ++n) xj[n] = J(y[n], n);
+    const std::array<J, kN> fj = sys->rhs(J(t), xj);
+    std::array<double, kDim> out;
+    for (int i = 0; i < kN; ++i) out[i] = fj[i].a;
+    for (int c = 0; c < kN; ++c)
+      for (int i = 0; i < kN; ++i) {
+        double s = 0.0;
+        for (int l = 0; l < kN; ++l) s += fj[i].v[l] * y[kN + l + kN * c];
+        out[kN + i + kN * c] = s;
+      }
+    return out;
+  }
+  template <class T>
+  std::array<T, kMaxGuards> guards(const T& t, const std::array<T, kDim>& y) const {
+    return sys->guards(t, head(y));
+  }
+  bool admissible(int i, double t, const std::array<double, kDim>& y) const {
+    return sys->admissible(i, t, head(y));
+  }
+};
+
+/// Fills the linearisation of event e at e.x_minus (guard i); false when not transversal.
+template <class Sys>
+bool linearise_event(const Sys& sys, int i, HybridEvent<Sys::kDim>& e) {
+  constexpr int N = Sys::kDim;
+  using J = ceres::Jet<double, N>;
+  std::array<J, N> xj;
+  for (int n = 0; n < N; ++n) xj[n] = J(e.x_minus[n], n);
+  const auto rj = sys.reset(i, J(e.t), xj);
+  const auto gj = sys.guards(J(e.t), xj)[i];
+  for (int r = 0; r < N; ++r) {
+    e.x_plus[r] = rj[r].a;
+    for (int c = 0; c < N; ++c) e.DR(r, c) = rj[r].v[c];
+    e.grad_g[r] = gj.v[r];
+  }
+  const auto fm = sys.rhs(e.t, e.x_minus);
+  const auto fp = sys.rhs(e.t, e.x_plus);
+  for (int r = 0; r < N; ++r) {
+    e.f_minus[r] = fm[r];
+    e.f_plus[r] = fp[r];
+  }
+  e.gdot = e.grad_g.dot(e.f_minus);
+  if (!(std::abs(e.gdot) > 1e-12 * e.grad_g.norm() * e.f_minus.norm())) return false;
+  const MatN<N> fn = e.f_minus * e.grad_g.transpose() / e.gdot;
+  e.Pi = MatN<N>::Identity() - fn;
+  e.S = e.DR + (e.f_plus - e.DR * e.f_minus) * e.grad_g.transpose() / e.gdot;
+  return true;
+}
+
+}  // namespace detail
+
+/// See the top of this header. Throws swc::InvalidArgument for bad options, k < 1, a guard that
+/// is not a reset guard or a non-finite x0; a failing orbit is reported in the status.
+template <class Sys>
+MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<double, Sys::kDim>& x0,
+                                            int guard, int k, const StrideOptions& opt) {
+  constexpr int N = Sys::kDim;
+  opt.validate();
+  require(k >= 1, "k", k, "k >= 1 events");
+  require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
+  require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
+  for (int n = 0; n < N; ++n) require_finite("x0[" + std::to_string(n) + "]", x0[n]);
+  MonodromyResult<N> out;
+  HybridEvent<N> e0;
+  e0.x_minus = x0;
+  const double g0 = sys.guards(0.0, x0)[guard];
+  if (!(std::abs(g0) <= 1e-8)) {
+    out.status = "not_on_guard";
+    out.message = "monodromy: x0 is not on guard " + sys.guard(guard).name +
+                  " (g = " + format_double(g0) + ", expected |g| <= 1e-8)";
+    return out;
+  }
+  if (!detail::linearise_event(sys, guard, e0)) {
+    out.status = "grazing";
+    out.message = "monodromy: the orbit grazes guard " + sys.guard(guard).name + " at x0";
+    return out;
+  }
+  out.events.push_back(e0);
+  const detail::Variational<Sys> var{&sys};
+  constexpr int NA = detail::Variational<Sys>::kDim;
+  for (int j = 1; j <= k; ++j) {
+    const HybridEvent<N>& prev = out.events.back();
+    std::array<double, NA> y{};
+    for (int n = 0; n < N; ++n) {
+      y[n] = prev.x_plus[n];
+      y[N + n + N * n] = 1.0;
+    }
+    const auto ev = flow_to_event(var, prev.t, y, std::optional<int>(guard), opt);
+    out.steps += ev.steps;
+    if (!ev.ok() || ev.guard != guard) {
+      out.status = ev.ok() ? "other_guard" : to_string(ev.status);
+      out.message = ev.ok() ? "monodromy: guard " + sys.guard(ev.guard).name +
+                                  " fired instead of " + sys.guard(guard).name
+                            : ev.message;
+      out.message += " (segment " + std::to_string(j) + " of " + std::to_string(k) + ")";
+      return out;
+    }
+    MatN<N> Phi;
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r < N; ++r) Phi(r, c) = ev.x[N + r + N * c];
+    out.flows.push_back(Phi);
+    HybridEvent<N> e;
+    e.t = ev.t;
+    for (int n = 0; n < N; ++n) e.x_minus[n] = ev.x[n];
+    if (!detail::linearise_event(sys, guard, e)) {
+      out.status = "grazing";
+      out.message = "monodromy: the orbit grazes guard " + sys.guard(guard).name + " at event " +
+                    std::to_string(j);
+      return out;
+    }
+    out.events.push_back(e);
+  }
+  out.period = out.events.back().t;
+  double c2 = 0.0;
+  for (int n = 0; n < N; ++n) c2 += square(out.events.back().x_minus[n] - x0[n]);
+  out.closure = std::sqrt(c2);
+  out.ok = true;
+  out.status = "ok";
+  return out;
+}
+
+}  // namespace swc::orbits

@@ -1,0 +1,433 @@
+#include "swc/orbits/floquet.h"
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/orbits/monodromy.h"
+#include "swc/orbits/periodic_schur.h"
+#include "swc/orbits/section_map.h"
+
+namespace swc::orbits {
+
+const char* to_string(FloquetClass c) {
+  switch (c) {
+    case FloquetClass::Elliptic: return "elliptic";
+    case FloquetClass::Hyperbolic: return "hyperbolic";
+    case FloquetClass::Parabolic: return "parabolic";
+    case FloquetClass::Stable: return "stable";
+    case FloquetClass::Unstable: return "unstable";
+    case FloquetClass::Undetermined: return "undetermined";
+  }
+  return "unknown";
+}
+
+const char* to_string(FloquetMethod m) {
+  switch (m) {
+    case FloquetMethod::Saltation: return "saltation";
+    case FloquetMethod::Jet: return "jet";
+    case FloquetMethod::CentralDifference: return "central_difference";
+  }
+  return "unknown";
+}
+
+std::string FloquetOptions::invalid_reason() const {
+  const auto bad = [](const char* name, double v, const char* expected) {
+    return std::string(name) + " = " + format_double(v) + ": expected " + expected;
+  };
+  if (!(unit_tol > 0.0 && unit_tol < 1.0)) return bad("unit_tol", unit_tol, "0 < unit_tol < 1");
+  if (!(fd_step > 0.0 && fd_step < 0.1)) return bad("fd_step", fd_step, "0 < fd_step < 0.1");
+  if (!(closure_tol > 0.0 && std::isfinite(closure_tol)))
+    return bad("closure_tol", closure_tol, "closure_tol > 0");
+  const std::string s = stride.invalid_reason();
+  if (!s.empty()) return "stride." + s;
+  return {};
+}
+
+void FloquetOptions::validate() const {
+  const std::string why = invalid_reason();
+  if (!why.empty()) throw InvalidArgument("FloquetOptions: " + why);
+}
+
+namespace {
+
+bool precedes(const std::complex<double>& a, const std::complex<double>& b) {
+  const double ma = std::abs(a), mb = std::abs(b);
+  if (ma != mb) return ma > mb;
+  if (a.real() != b.real()) return a.real() > b.real();
+  return a.imag() > b.imag();
+}
+
+}  // namespace
+
+void sort_by_modulus(std::vector<std::complex<double>>& lambda, Eigen::MatrixXcd* vectors) {
+  std::vector<int> idx(lambda.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(),
+                   [&](int a, int b) { return precedes(lambda[a], lambda[b]); });
+  std::vector<std::complex<double>> l(lambda.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) l[i] = lambda[idx[i]];
+  lambda = l;
+  if (vectors != nullptr && vectors->cols() == static_cast<int>(idx.size())) {
+    Eigen::MatrixXcd V(vectors->rows(), vectors->cols());
+    for (std::size_t i = 0; i < idx.size(); ++i) V.col(i) = vectors->col(idx[i]);
+    *vectors = V;
+  }
+}
+
+std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A) {
+  require(A.rows() == A.cols(), "matrix rows", static_cast<double>(A.rows()), "a square matrix");
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  std::vector<std::complex<double>> l(es.eigenvalues().data(),
+                                      es.eigenvalues().data() + es.eigenvalues().size());
+  sort_by_modulus(l, nullptr);
+  return l;
+}
+
+FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool conservative,
+                      double unit_tol) {
+  if (nontrivial.empty()) return FloquetClass::Undetermined;
+  double dev = 0.0, max_mod = 0.0;
+  bool near_one = false;
+  for (const auto& l : nontrivial) {
+    const double m = std::abs(l);
+    dev = std::max(dev, std::abs(m - 1.0));
+    max_mod = std::max(max_mod, m);
+    if (std::abs(l - 1.0) <= unit_tol || std::abs(l + 1.0) <= unit_tol) near_one = true;
+  }
+  if (conservative) {
+    if (dev > unit_tol) return FloquetClass::Hyperbolic;
+    return near_one ? FloquetClass::Parabolic : FloquetClass::Elliptic;
+  }
+  if (max_mod < 1.0 - unit_tol) return FloquetClass::Stable;
+  if (max_mod > 1.0 + unit_tol) return FloquetClass::Unstable;
+  return FloquetClass::Undetermined;
+}
+
+namespace {
+
+using Jet4 = ceres::Jet<double, 4>;
+using Mat4 = Eigen::Matrix4d;
+
+/// The passive compass with the reset `pre` at touchdown: the system whose section map is the
+/// stride map (F∘pre) of orbits/stride_map.h.
+struct PassiveStride {
+  static constexpr int kDim = 4;
+  static constexpr int kMaxGuards = 2;
+  CompassParams P;
+  StrideReset pre = StrideReset::Mirror;
+  GuardSpec specs[2] = {{"touchdown", Direction::Rising, GuardAction::Reset, Termination::Fell},
+                        {"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
+  int num_guards() const { return 2; }
+  const GuardSpec& guard(int i) const { return specs[i]; }
+  template <class T>
+  State4<T> rhs(const T& /*t*/, const State4<T>& x) const {
+    return compass::flow(P, x, T(0.0));
+  }
+  template <class T>
+  std::array<T, 2> guards(const T& /*t*/, const State4<T>& x) const {
+    return {x[0] + x[1] - T(2.0 * P.slope), -math::cos(x[0] - T(P.slope))};
+  }
+  bool admissible(int i, double /*t*/, const State4<double>& x) const {
+    return i != 0 || detail::touchdown_admissible(x[0], x[1]);
+  }
+  template <class T>
+  State4<T> reset(int /*i*/, const T& /*t*/, const State4<T>& x) const {
+    if (pre == StrideReset::Mirror) return compass::mirror_reset(P, x);
+    if (pre == StrideReset::Impact) return compass::impact_reset(P, x);
+    return x;
+  }
+};
+
+double norm2(const State4<double>& a, const State4<double>& b) {
+  double s = 0.0;
+  for (int k = 0; k < 4; ++k) s += square(a[k] - b[k]);
+  return std::sqrt(s);
+}
+
+/// A map z -> S(z) on double and Jet4, with a status.
+template <class MapD, class MapJ>
+bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, const MapD& mapd,
+              const MapJ& mapj, Mat4& J, std::string& why) {
+  if (method == FloquetMethod::Jet) {
+    State4<Jet4> zj;
+    for (int k = 0; k < 4; ++k) zj[k] = Jet4(z[k], k);
+    State4<Jet4> out;
+    if (!mapj(zj, out, why)) return false;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) J(i, j) = out[i].v[j];
+    return true;
+  }
+  for (int j = 0; j < 4; ++j) {
+    const double h = fd_step * std::max(1.0, std::abs(z[j]));
+    State4<double> zp = z, zm = z, sp, sm;
+    zp[j] += h;
+    zm[j] -= h;
+    if (!mapd(zp, sp, why) || !mapd(zm, sm, why)) return false;
+    for (int i = 0; i < 4; ++i) J(i, j) = (sp[i] - sm[i]) / ((zp[j] - zm[j]));
+  }
+  return true;
+}
+
+/// Fills multipliers, eigenvectors, certificates and the class from the section Jacobian J (in
+/// the coordinates of n and w) and, when given, more accurate eigenvalues of the same matrix.
+void analyse(const Mat4& J, const std::vector<std::complex<double>>* accurate,
+             const Eigen::Vector4d& n, const Eigen::Vector4d* w_energy, bool anti_symplectic_pair,
+             const FloquetOptions& opt, FloquetResult& r) {
+  const Eigen::EigenSolver<Mat4> es(J, true);
+  std::vector<std::complex<double>> lam(4);
+  Eigen::MatrixXcd V = es.eigenvectors();
+  for (int i = 0; i < 4; ++i) lam[i] = es.eigenvalues()[i];
+  if (accurate != nullptr && accurate->size() == 4) {
+    // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
+    std::vector<bool> used(4, false);
+    std::vector<std::complex<double>> l2(4);
+    Eigen::MatrixXcd V2(4, 4);
+    for (int a = 0; a < 4; ++a) {
+      int best = -1;
+      for (int b = 0; b < 4; ++b)
+        if (!used[b] &&
+            (best < 0 || std::abs(lam[b] - (*accurate)[a]) < std::abs(lam[best] - (*accurate)[a])))
+          best = b;
+      used[best] = true;
+      l2[a] = (*accurate)[a];
+      V2.col(a) = V.col(best);
+    }
+    lam = l2;
+    V = V2;
+  }
+  sort_by_modulus(lam, &V);
+  for (int i = 0; i < 4; ++i) V.col(i).normalize();
+  r.multipliers = lam;
+  r.eigenvectors = V;
+  r.jacobian = J;
+  r.exponents.clear();
+  for (const auto& l : lam)
+    r.exponents.push_back(l == 0.0
+                              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
+                              : std::log(l) / r.period);
+  // Trivial 0: the eigenvector off the guard's tangent plane.
+  double best = -1.0;
+  for (int i = 0; i < 4; ++i) {
+    const double a = std::abs(n.cast<std::complex<double>>().dot(V.col(i))) / n.norm();
+    if (a > best) {
+      best = a;
+      r.trivial_index = i;
+    }
+  }
+  r.section_trivial = std::abs(lam[r.trivial_index]);
+  std::vector<int> rest;
+  for (int i = 0; i < 4; ++i)
+    if (i != r.trivial_index) rest.push_back(i);
+  std::vector<std::complex<double>> nontrivial;
+  if (w_energy != nullptr) {
+    // Left eigenvectors: rows of V^-1; lambda_E has the one closest to dH0.
+    const Eigen::MatrixXcd U = V.inverse();
+    double ab = -1.0;
+    for (int i : rest) {
+      const double a = std::abs(U.row(i).dot(w_energy->cast<std::complex<double>>())) /
+                       (U.row(i).norm() * w_energy->norm());
+      if (a > ab) {
+        ab = a;
+        r.energy_index = i;
+      }
+    }
+    r.energy_trivial = std::abs(lam[r.energy_index] - 1.0);
+    std::vector<std::complex<double>> pair;
+    for (int i : rest)
+      if (i != r.energy_index) pair.push_back(lam[i]);
+    const double target = anti_symplectic_pair ? -1.0 : 1.0;
+    r.pair_defect = std::abs(pair[0] * pair[1] - target);
+    nontrivial = pair;
+    r.certificate = std::max({r.section_trivial, r.energy_trivial, r.pair_defect});
+  } else {
+    for (int i : rest) nontrivial.push_back(lam[i]);
+    r.certificate = r.section_trivial;
+  }
+  r.classification = classify(nontrivial, r.conservative, opt.unit_tol);
+}
+
+FloquetResult failed(const std::string& status, const std::string& message, FloquetMethod m) {
+  FloquetResult r;
+  r.ok = false;
+  r.status = status;
+  r.message = message;
+  r.method = m;
+  return r;
+}
+
+/// Eigenvalues of a product of factors: periodic QR or the formed product.
+std::vector<std::complex<double>> product_eigenvalues(const std::vector<Mat4>& f, bool pqr) {
+  if (!pqr) return sorted_eigenvalues(MonodromyResult<4>::product(f));
+  std::vector<Eigen::MatrixXd> fx(f.begin(), f.end());
+  const PeriodicQrResult q = periodic_eigenvalues(fx);
+  std::vector<std::complex<double>> l = q.eigenvalues;
+  sort_by_modulus(l, nullptr);
+  return l;
+}
+
+/// Saltation-route fields shared by both entry points: the full-state monodromy and det.
+void fill_full(const MonodromyResult<4>& m, bool pqr, FloquetResult& r) {
+  r.monodromy_full = m.full();
+  r.full_multipliers = product_eigenvalues(m.full_factors(), pqr);
+  double d = 1.0;
+  for (const auto& F : m.full_factors()) d *= F.determinant();
+  r.det_full = d;
+  double ft = std::numeric_limits<double>::infinity();
+  for (const auto& l : r.full_multipliers) ft = std::min(ft, std::abs(l - 1.0));
+  r.full_trivial = ft;
+}
+
+}  // namespace
+
+FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, StrideReset pre,
+                             int k, const FloquetOptions& opt) {
+  P.validate();
+  opt.validate();
+  require(k >= 1, "k", k, "k >= 1 strides");
+  for (int i = 0; i < 4; ++i) require_finite("z[" + std::to_string(i) + "]", z[i]);
+  const StrideResult<double> s = stride_map(P, z, pre, opt.stride, k);
+  if (!s.ok()) return failed(std::string("stride_") + to_string(s.status), s.message, opt.method);
+  FloquetResult r;
+  r.method = opt.method;
+  r.period = s.period;
+  r.closure = norm2(s.z, z);
+  r.conservative = pre == StrideReset::Mirror && P.slope == 0.0;
+  r.det_full = std::numeric_limits<double>::quiet_NaN();
+  if (!(r.closure <= opt.closure_tol)) {
+    FloquetResult f = failed("not_closed",
+                             "|S(z) - z| = " + format_double(r.closure) +
+                                 " > closure_tol = " + format_double(opt.closure_tol),
+                             opt.method);
+    f.period = r.period;
+    f.closure = r.closure;
+    return f;
+  }
+  const Eigen::Vector4d n(1.0, 1.0, 0.0, 0.0);  // grad g in canonical and velocity form
+  // dH0/dz in canonical coordinates.
+  Eigen::Vector4d w;
+  {
+    State4<Jet4> zj;
+    for (int i = 0; i < 4; ++i) zj[i] = Jet4(z[i], i);
+    const Jet4 H = compass::energy(P, compass::to_velocity(P, zj));
+    for (int i = 0; i < 4; ++i) w[i] = H.v[i];
+  }
+  Mat4 J;
+  std::vector<std::complex<double>> accurate;
+  if (opt.method == FloquetMethod::Saltation) {
+    const PassiveStride sys{P, pre};
+    const State4<double> x = compass::to_velocity(P, z);
+    const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, k, opt.stride);
+    if (!m.ok) return failed("monodromy_" + m.status, m.message, opt.method);
+    // C = d(to_canonical)/dx at x (the orbit starts and ends there).
+    State4<Jet4> xj;
+    for (int i = 0; i < 4; ++i) xj[i] = Jet4(x[i], i);
+    const State4<Jet4> cj = compass::to_canonical(P, xj);
+    Mat4 C;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) C(i, j) = cj[i].v[j];
+    J = C * m.section() * C.inverse();
+    std::vector<Mat4> fac = m.section_factors();
+    accurate = product_eigenvalues(fac, opt.periodic_qr);
+    fill_full(m, opt.periodic_qr, r);
+  } else {
+    const auto mapd = [&](const State4<double>& zz, State4<double>& out, std::string& why) {
+      const StrideResult<double> sd = stride_map(P, zz, pre, opt.stride, k);
+      why = sd.message;
+      out = sd.z;
+      return sd.ok();
+    };
+    const auto mapj = [&](const State4<Jet4>& zz, State4<Jet4>& out, std::string& why) {
+      const StrideResult<Jet4> sj = stride_map(P, zz, pre, opt.stride, k);
+      why = sj.message;
+      out = sj.z;
+      return sj.ok();
+    };
+    std::string why;
+    if (!jacobian(opt.method, z, opt.fd_step, mapd, mapj, J, why))
+      return failed("stride_failure_in_derivative", why, opt.method);
+  }
+  if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
+  analyse(J, accurate.empty() ? nullptr : &accurate, n, r.conservative ? &w : nullptr,
+          pre == StrideReset::Mirror, opt, r);
+  r.ok = true;
+  r.status = "ok";
+  return r;
+}
+
+FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, int guard, int k,
+                             const FloquetOptions& opt) {
+  opt.validate();
+  require(k >= 1, "k", k, "k >= 1 events");
+  require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
+  require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
+  for (int i = 0; i < 4; ++i) require_finite("x[" + std::to_string(i) + "]", x[i]);
+  const auto s = section_map(sys, x, guard, k, opt.stride);
+  if (!s.ok()) return failed(std::string("section_") + to_string(s.status), s.message, opt.method);
+  FloquetResult r;
+  r.method = opt.method;
+  r.period = s.period;
+  r.closure = norm2(s.x, x);
+  const auto& cfg = sys.config();
+  r.conservative = cfg.controller == ControllerKind::None && cfg.reset == ResetKind::Ideal &&
+                   cfg.model.slope == 0.0;
+  r.det_full = std::numeric_limits<double>::quiet_NaN();
+  if (!(r.closure <= opt.closure_tol)) {
+    FloquetResult f = failed("not_closed",
+                             "|P(x) - x| = " + format_double(r.closure) +
+                                 " > closure_tol = " + format_double(opt.closure_tol),
+                             opt.method);
+    f.period = r.period;
+    f.closure = r.closure;
+    return f;
+  }
+  Eigen::Vector4d n, w;
+  {
+    State4<Jet4> xj;
+    for (int i = 0; i < 4; ++i) xj[i] = Jet4(x[i], i);
+    const Jet4 g = sys.guards(Jet4(0.0), xj)[guard];
+    const Jet4 H = compass::energy(cfg.model, xj);
+    for (int i = 0; i < 4; ++i) {
+      n[i] = g.v[i];
+      w[i] = H.v[i];
+    }
+  }
+  Mat4 J;
+  std::vector<std::complex<double>> accurate;
+  if (opt.method == FloquetMethod::Saltation) {
+    const MonodromyResult<4> m = hybrid_monodromy(sys, x, guard, k, opt.stride);
+    if (!m.ok) return failed("monodromy_" + m.status, m.message, opt.method);
+    J = m.section();
+    accurate = product_eigenvalues(m.section_factors(), opt.periodic_qr);
+    fill_full(m, opt.periodic_qr, r);
+  } else {
+    const auto mapd = [&](const State4<double>& xx, State4<double>& out, std::string& why) {
+      const auto sd = section_map(sys, xx, guard, k, opt.stride);
+      why = sd.message;
+      out = sd.x;
+      return sd.ok();
+    };
+    const auto mapj = [&](const State4<Jet4>& xx, State4<Jet4>& out, std::string& why) {
+      const auto sj = section_map(sys, xx, guard, k, opt.stride);
+      why = sj.message;
+      out = sj.x;
+      return sj.ok();
+    };
+    std::string why;
+    if (!jacobian(opt.method, x, opt.fd_step, mapd, mapj, J, why))
+      return failed("section_failure_in_derivative", why, opt.method);
+  }
+  if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
+  analyse(J, accurate.empty() ? nullptr : &accurate, n, r.conservative ? &w : nullptr,
+          cfg.reset == ResetKind::Ideal, opt, r);
+  r.ok = true;
+  r.status = "ok";
+  return r;
+}
+
+}  // namespace swc::orbits
