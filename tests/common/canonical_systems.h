@@ -24,6 +24,7 @@
 #include <limits>
 #include <numbers>
 
+#include "swc/core/math.h"
 #include "swc/hybrid/guard.h"
 
 namespace swc::testing {
@@ -230,6 +231,47 @@ struct NanFlow {
   template <class T>
   std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
     return x;
+  }
+};
+
+/// A ball on a table that oscillates vertically, s(t) = A sin(omega t), autonomous with the time
+/// as a state: x = (y, v, theta), y' = v, v' = -g, theta' = 1. Guard 0 "table":
+/// g = y - A sin(omega theta), Falling; reset (impact with restitution e, table much heavier):
+///   v+ = (1 + e) s'(theta) - e v-,   s'(theta) = A omega cos(omega theta).
+/// Closed form (derived in tests/orbits/bifurcation_test.cc): the period-1 orbits with one impact
+/// every n table periods, T = 2 pi n / omega, leave at phase phi = omega theta* with
+/// cos phi = A_fold / A and v+ = g T / 2; they exist for A >= A_fold (a fold, multiplier 1) and
+/// the branch with sin phi > 0 is stable up to its period doubling at A_pd (multiplier -1).
+struct VibratingTableBall {
+  static constexpr int kDim = 3;
+  static constexpr int kMaxGuards = 1;
+  double g = 9.81, e = 0.5, omega = 2.0 * std::numbers::pi, A = 0.3;
+  GuardSpec spec{"table", Direction::Falling, GuardAction::Reset, Termination::Fell};
+  int num_guards() const { return 1; }
+  const GuardSpec& guard(int) const { return spec; }
+  template <class T>
+  std::array<T, 3> rhs(const T&, const std::array<T, 3>& x) const {
+    return {x[1], T(-g), T(1.0)};
+  }
+  template <class T>
+  std::array<T, 1> guards(const T&, const std::array<T, 3>& x) const {
+    return {x[0] - T(A) * swc::math::sin(T(omega) * x[2])};
+  }
+  bool admissible(int, double, const std::array<double, 3>&) const { return true; }
+  template <class T>
+  std::array<T, 3> reset(int, const T&, const std::array<T, 3>& x) const {
+    const T sdot = T(A * omega) * swc::math::cos(T(omega) * x[2]);
+    return {x[0], T(1.0 + e) * sdot - T(e) * x[1], x[2]};
+  }
+  double flight_time(int n) const { return 2.0 * std::numbers::pi * n / omega; }
+  /// A_fold = g T (1 - e) / (2 omega (1 + e)).
+  double amplitude_fold(int n) const {
+    return g * flight_time(n) * (1.0 - e) / (2.0 * omega * (1.0 + e));
+  }
+  /// A_pd = sqrt(A_fold^2 + (2 g (1 + e^2) / (omega^2 (1 + e)^2))^2).
+  double amplitude_period_doubling(int n) const {
+    const double c = 2.0 * g * (1.0 + e * e) / (omega * omega * (1.0 + e) * (1.0 + e));
+    return std::hypot(amplitude_fold(n), c);
   }
 };
 

@@ -1,0 +1,181 @@
+// Bifurcations of hybrid return maps located by orbits/continuation.h, against closed forms.
+//
+// The bouncing ball on a vibrating table (tests/common/canonical_systems.h, VibratingTableBall):
+// table s(t) = A sin(omega t), restitution e. Section: just after an impact, x = (theta, v)
+// (impact time, ball velocity); S maps it to the next impact, with theta shifted back by n table
+// periods. A period-1 orbit with flight time T = 2 pi n / omega leaves at phase phi with
+//   v+ = g T / 2            (it lands at the same table height after T),
+//   v- = -g T / 2,  v+ = (1 + e) s' - e v-   =>   s'(phi) = A omega cos phi = g T (1 - e) / (2 (1 +
+//   e)),
+// so it exists iff A >= A_fold = g T (1 - e) / (2 omega (1 + e)) (the fold, phi = 0).
+// Linearising the impact condition Phi = s(t_k) + v_k tau - g tau^2 / 2 - s(t_k+1) = 0 and the
+// impact law at the orbit (c = s'(t*), a = s''(t*) = -A omega^2 sin phi, D = c + g T / 2):
+//   dt_k+1 = dt_k + (T / D) dv_k,
+//   dv_k+1 = (1 + e) a dt_k + (((1 + e) a + e g) T / D - e) dv_k,
+// so det DS = e (g T / 2 - c) / D = e^2 (using g T / 2 - c = e D), and with D = g T / (1 + e) the
+// period doubling 1 + tr + det = 0 is at a = -2 g (1 + e^2) / (1 + e)^2, i.e.
+//   A_pd = sqrt(A_fold^2 + (2 g (1 + e^2) / (omega^2 (1 + e)^2))^2)      (sin phi > 0 branch).
+// At the fold the multipliers are 1 and e^2. (The exact map, no high-bounce approximation; it is
+// the classical result of Holmes 1982 / Luck & Mehta 1993 in Gamma = A omega^2 / g.)
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/canonical_systems.h"
+#include "swc/orbits/continuation.h"
+#include "swc/orbits/event_map.h"
+#include "swc/orbits/parametrised_map.h"
+
+namespace swc::orbits {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::VibratingTableBall;
+
+/// S^k of the impact map, in fixed-point form, parameter A. n_periods: table periods per cycle.
+ContinuationProblem ball_problem(const VibratingTableBall& base, int n_periods, int k) {
+  ContinuationProblem p;
+  p.n = 2;
+  p.param_name = "A";
+  p.fixed_point_form = true;
+  p.period = k;
+  p.eval = [base, n_periods, k](const VectorXd& x, double A) {
+    ContinuationEval e;
+    VibratingTableBall sys = base;
+    sys.A = A;
+    const double shift = 2.0 * std::numbers::pi * n_periods / sys.omega;
+    EventMapOptions o;
+    using J2 = ceres::Jet<double, 2>;
+    std::array<J2, 3> s{J2(0.0), J2(x[1], 1), J2(x[0], 0)};
+    for (int i = 0; i < k; ++i) {
+      s[0] = J2(A) * math::sin(J2(sys.omega) * s[2]);
+      const auto r = first_event_map(sys, s, 0, o);
+      if (!r.ok) {
+        e.failure = "event_map_failed";
+        return e;
+      }
+      s = r.x;
+      s[2] = s[2] - J2(shift);
+    }
+    e.DS.resize(2, 2);
+    for (int j = 0; j < 2; ++j) {
+      e.DS(0, j) = s[2].v[j];
+      e.DS(1, j) = s[1].v[j];
+    }
+    e.G = Eigen::Vector2d(s[2].a - x[0], s[1].a - x[1]);
+    e.Gx = e.DS - MatrixXd::Identity(2, 2);
+    // dG/dA by central differences of the double map.
+    const auto G_at = [&](double a) {
+      VibratingTableBall q = base;
+      q.A = a;
+      std::array<double, 3> d{0.0, x[1], x[0]};
+      for (int i = 0; i < k; ++i) {
+        d[0] = a * std::sin(q.omega * d[2]);
+        const auto r = first_event_map(q, d, 0, o);
+        d = r.x;
+        d[2] -= shift;
+      }
+      return Eigen::Vector2d(d[2] - x[0], d[1] - x[1]);
+    };
+    const double h = 1e-6;
+    e.Gmu = (G_at(A + h) - G_at(A - h)) / (2.0 * h);
+    return e;
+  };
+  return p;
+}
+
+const SpecialPoint* find(const ContinuationResult& r, const std::string& type) {
+  for (const auto& s : r.special)
+    if (s.type == type) return &s;
+  return nullptr;
+}
+
+struct BallStart {
+  VectorXd x;
+  double A;
+};
+BallStart ball_start(const VibratingTableBall& b, double A, double sign) {
+  const double T = b.flight_time(1);
+  const double phi = sign * std::acos(b.amplitude_fold(1) / A);
+  return {Eigen::Vector2d(phi / b.omega, 0.5 * b.g * T), A};
+}
+
+TEST(Bifurcation, BouncingBallFoldAndPeriodDoublingMatchClosedForm) {
+  const VibratingTableBall ball;  // g 9.81, e 0.5, omega 2 pi
+  const double A_fold = ball.amplitude_fold(1), A_pd = ball.amplitude_period_doubling(1);
+  ASSERT_NEAR(A_fold, 9.81 * 0.5 / (2.0 * 2.0 * std::numbers::pi * 1.5), 1e-15);
+  const ContinuationProblem p = ball_problem(ball, 1, 1);
+  ContinuationOptions o;
+  o.mu_min = 0.2;
+  o.mu_max = 0.45;
+  o.ds_initial = 0.01;
+  o.ds_max = 0.03;
+  const BallStart st = ball_start(ball, 0.3, +1.0);
+  // The closed-form start is a fixed point already (to the integration error).
+  const ContinuationEval e0 = p.eval(st.x, st.A);
+  EXPECT_LE(e0.G.norm(), 1e-11);
+  // det DS = e^2 along the branch (closed form above).
+  EXPECT_NEAR(e0.DS.determinant(), 0.25, 1e-10);
+
+  const ContinuationResult up = continue_branch(p, st.x, st.A, o);
+  EXPECT_EQ(up.status, "reached_bound");
+  const SpecialPoint* pd = find(up, "period_doubling");
+  ASSERT_NE(pd, nullptr);
+  EXPECT_TRUE(pd->located);
+  EXPECT_NEAR(pd->point.mu, A_pd, 1e-8);
+  EXPECT_NEAR(pd->crossing.at(0).real(), -1.0, 1e-7);
+  EXPECT_EQ(find(up, "fold"), nullptr);
+  EXPECT_EQ(up.points.front().stability, "stable");
+  EXPECT_EQ(up.points.back().stability, "unstable");
+  for (const auto& q : up.points) {
+    if (!q.converged()) continue;
+    // every point is the closed-form orbit: v = g T / 2, cos(omega theta) = A_fold / A
+    EXPECT_NEAR(q.x[1], 0.5 * ball.g, 1e-9);
+    EXPECT_NEAR(std::cos(ball.omega * q.x[0]), A_fold / q.mu, 1e-9);
+    EXPECT_NEAR(std::abs(q.multipliers[0] * q.multipliers[1]), 0.25, 1e-9);
+  }
+
+  o.direction = -1;
+  const ContinuationResult down = continue_branch(p, st.x, st.A, o);
+  const SpecialPoint* lp = find(down, "fold");
+  ASSERT_NE(lp, nullptr);
+  EXPECT_NEAR(lp->point.mu, A_fold, 1e-8);
+  EXPECT_NEAR(lp->crossing.at(0).real(), 1.0, 1e-4);
+  // Past the fold: the phi < 0 branch, a saddle (one multiplier > 1), going up in A.
+  EXPECT_EQ(down.points.back().stability, "unstable");
+  EXPECT_LT(down.points.back().x[0], 0.0);
+}
+
+TEST(Bifurcation, BouncingBallPeriodTwoOrbitFromTheSwitch) {
+  const VibratingTableBall ball;
+  const ContinuationProblem p1 = ball_problem(ball, 1, 1), p2 = ball_problem(ball, 1, 2);
+  ContinuationOptions o;
+  o.mu_min = 0.3;
+  o.mu_max = 0.42;
+  o.ds_initial = 0.01;
+  o.ds_max = 0.02;
+  const BallStart st = ball_start(ball, 0.35, +1.0);
+  const ContinuationResult r = continue_branch(p1, st.x, st.A, o);
+  const SpecialPoint* pd = find(r, "period_doubling");
+  ASSERT_NE(pd, nullptr);
+  const SwitchResult sw = switch_at_period_doubling(p2, *pd, o);
+  ASSERT_TRUE(sw.ok) << sw.status;
+  EXPECT_LE(p2.eval(sw.start.x, sw.start.mu).G.norm(), 1e-10);
+  const double gap = p1.eval(sw.start.x, sw.start.mu).G.norm();  // |z2 - z1|
+  EXPECT_GT(gap, 1e-4);
+  o.max_points = 12;
+  const ContinuationResult r2 = continue_from_point(p2, sw.start, sw.tangent, o);
+  int genuine = 0;
+  for (const auto& q : r2.points) {
+    if (!q.converged()) continue;
+    EXPECT_LE(q.residual, 1e-10);
+    if (p1.eval(q.x, q.mu).G.norm() > 1e-4) ++genuine;
+  }
+  EXPECT_GE(genuine, 5);
+}
+
+}  // namespace
+}  // namespace swc::orbits
