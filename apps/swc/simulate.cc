@@ -95,6 +95,12 @@ int run(const SimulateArgs& a, const Context& ctx) {
   if (n.impacts_without_liftoff > 0)
     line +=
         fmt::format("; {} of {} impacts without lift-off", n.impacts_without_liftoff, n.impacts);
+  if (r.termination == Termination::StoppedAtLimitSet)
+    line += fmt::format(
+        "; accumulation at t_inf={:.12g} (interval ratio {:.9g}), x_inf=({:.9g}, "
+        "{:.9g}, {:.3g}, {:.3g})",
+        r.accumulation_time, r.accumulation_ratio, r.accumulation_state[0], r.accumulation_state[1],
+        r.accumulation_state[2], r.accumulation_state[3]);
   if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
   if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
   fmt::print(stderr, "{}\n", line);
@@ -114,8 +120,8 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "forward; qd = dq/dt [rad/s]; p = M(q) qd [kg m^2/s].\n"
       "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
       "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
-      "Exit codes: 0 physical outcome (reached_t_end, fell, zeno); 1 numerical failure (files "
-      "still written); 2 bad input (nothing written); 3 internal error.");
+      "Exit codes: 0 physical outcome (reached_t_end, fell, zeno, stopped_at_L+); 1 numerical "
+      "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
   add_loop_options(*cmd, a->loop);
   auto* x0 = cmd->add_option("--x0", a->x0,

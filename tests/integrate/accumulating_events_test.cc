@@ -30,6 +30,8 @@ void CheckStopsAtLimitSet(Backend backend) {
   opt.t_end = 20.0;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
+  opt.accumulation_events = 0;  // rule 4 alone, deep into the accumulation (rule 5:
+                                // zeno_accumulation_test.cc)
   const auto r = integrate(sys, 0.0, x0, opt);
   ASSERT_EQ(r.termination, Termination::Zeno) << to_string(backend) << ": " << r.message;
   double max_q1 = 0.0;

@@ -145,6 +145,7 @@ TEST(Batch, ZenoLanesBesideContinuingLanes) {
   bo.integrator.t_end = 2.0;
   bo.integrator.rtol = 1e-12;
   bo.integrator.atol = 1e-12;
+  bo.integrator.accumulation_events = 0;  // rule 4 alone (rule 5: zeno_accumulation_test.cc)
   bo.chunk = 19;
   const auto r = integrate_batch(ball, 0.0, std::span(x0), bo);
   int zeno = 0, reached = 0;
@@ -174,7 +175,8 @@ TEST(Batch, CompassLanesStopAtLPlusBesideLanesStillWalking) {
   c.qbar = 0.3;
   const CompassSystem sys(c);
   const auto x0 = ManifoldStates(16, 0.2, 4.0);
-  BatchOptions bo = Tight(4.0, 0, 2);  // rtol 1e-12
+  BatchOptions bo = Tight(4.0, 0, 2);     // rtol 1e-12
+  bo.integrator.accumulation_events = 0;  // rule 4 alone (rule 5: zeno_accumulation_test.cc)
   bo.chunk = 16;
   const auto r = integrate_batch(sys, 0.0, std::span(x0), bo);
   int zeno = 0, walking = 0, compared = 0;

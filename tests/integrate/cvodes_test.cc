@@ -144,6 +144,7 @@ TEST(Cvodes, MaxEventsAndZeno) {
 
   IntegratorOptions z = tight(5.0);
   z.zeno_events = 8;
+  z.accumulation_events = 0;  // rule 4 alone (rule 5: zeno_accumulation_test.cc)
   const auto b = integrate_cvodes(BouncingBall{}, 0.0, {1.0, 0.0}, z);
   EXPECT_EQ(b.termination, Termination::Zeno) << b.message;
   const double t_inf = std::sqrt(2.0 / 9.81) * 3.0;  // (1 + e) / (1 - e) times the first fall

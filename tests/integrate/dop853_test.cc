@@ -287,6 +287,7 @@ TEST(Dop853Hybrid, BouncingBallEndsInZenoBeforeTheAccumulationTime) {
   const double t_inf = ball.zeno_time(1.0, 0.0);
   IntegratorOptions o = tight(10.0);
   o.event_time_tol = 1e-15;
+  o.accumulation_events = 0;  // rule 4 alone (rule 5: zeno_accumulation_test.cc)
   const auto r = integrate_dop853(ball, 0.0, {1.0, 0.0}, o);
   ASSERT_EQ(r.termination, Termination::Zeno) << r.message;
   EXPECT_TRUE(r.physical());

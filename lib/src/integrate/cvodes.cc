@@ -23,6 +23,7 @@
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/integrate/zeno_accumulation.h"
 
 namespace swc::cvodes_detail {
 namespace {
@@ -207,6 +208,7 @@ class Run {
   const IntegratorOptions& opt_;
   const ZenoRule& zeno_;
   const int n_, m_;
+  events::AccumulationDetector accumulation_{n_};  // rule 5
 
   // Declaration order is destruction order in reverse: CVODES memory goes first, the context last.
   Context ctx_;
@@ -398,6 +400,18 @@ Run::Next Run::fire(int i, double t, const std::vector<double>& x_minus,
   if (opt_.record_events) r_.events.push_back({t, i, x_minus, x_plus});
   record(t, x_minus);
   record(t, x_plus);
+  if (accumulation_.push(t, x_plus.data(), opt_)) {
+    r_.accumulation_time = accumulation_.time();
+    r_.accumulation_ratio = accumulation_.ratio();
+    r_.accumulation_state = accumulation_.state();
+    finish(Termination::StoppedAtLimitSet, t, x_plus,
+           "the events accumulate (rule 5): interval ratio " +
+               format_double(accumulation_.ratio()) +
+               ", accumulation at t_inf = " + format_double(accumulation_.time()) + " s, " +
+               format_double(accumulation_.remaining()) + " s after the last event (guard '" +
+               g.name + "') at " + at(t));
+    return Next::Stop;
+  }
   if (zeno_(t, i)) {
     finish(Termination::Zeno, t, x_plus,
            std::to_string(opt_.zeno_events) +

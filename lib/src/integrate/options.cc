@@ -34,6 +34,13 @@ std::string IntegratorOptions::invalid_reason() const {
     return bad("zeno_events", zeno_events, "2 <= zeno_events <= 1024");
   if (!(zeno_window > 0.0 && std::isfinite(zeno_window)))
     return bad("zeno_window", zeno_window, "zeno_window > 0 [s]");
+  if (accumulation_events != 0 && (accumulation_events < 9 || accumulation_events > kMaxZenoEvents))
+    return bad("accumulation_events", accumulation_events,
+               "0 (off) or 9 <= accumulation_events <= 1024");
+  if (!(accumulation_ratio_tol > 0.0 && accumulation_ratio_tol < 1.0))
+    return bad("accumulation_ratio_tol", accumulation_ratio_tol, "0 < accumulation_ratio_tol < 1");
+  if (!(accumulation_window > 0.0 && std::isfinite(accumulation_window)))
+    return bad("accumulation_window", accumulation_window, "accumulation_window > 0 [s]");
   if (!(output_dt >= 0.0 && std::isfinite(output_dt)))
     return bad("output_dt", output_dt, "output_dt >= 0 [s]");
   return {};

@@ -42,6 +42,11 @@ std::string run_summary_json(const CompassSystem& sys, const IntegratorOptions& 
   j["z_final"] = vec(compass::to_canonical(P, r.x_final));
   j["x0"] = vec(ctx.x0);
   j["z0"] = vec(compass::to_canonical(P, ctx.x0));
+  // Rule 5 (integrate/zeno_accumulation.h): null unless termination is stopped_at_L+.
+  j["accumulation"] = {{"time", number(r.accumulation_time)},
+                       {"ratio", number(r.accumulation_ratio)},
+                       {"state", vec(r.accumulation_state)},
+                       {"Hc", number(compass::controlled_energy(P, r.accumulation_state))}};
 
   Json by_kind = Json::object();
   for (int i = 0; i < sys.num_guards(); ++i) by_kind[sys.guard(i).name] = 0;

@@ -33,7 +33,8 @@
 // steps, rejected_steps = error-test failures + nonlinear-solver failures, rhs_evaluations =
 // calls of f (none are spent on the Jacobian, which is exact).
 //
-// Terminations: ReachedTEnd, the terminal guard's reason (e.g. Fell), Zeno, MaxEvents (an event
+// Terminations: ReachedTEnd, the terminal guard's reason (e.g. Fell), StoppedAtLimitSet (rule 5,
+// the accumulation detector of zeno_accumulation.h, checked before Zeno), Zeno, MaxEvents (an event
 // beyond max_events is not applied), MaxSteps, StepSizeUnderflow (CVODES failed with |h| at h_min
 // or warned t + h = t), NonFiniteState (f, g, a reset or x was NaN or infinite; CVODES first
 // retries a step whose f is non-finite with a smaller step), SolverFailure (any other CVODES
@@ -49,6 +50,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -81,6 +83,9 @@ struct RunResult {
   long steps = 0;
   long rejected_steps = 0;
   long rhs_evaluations = 0;
+  double accumulation_time = std::numeric_limits<double>::quiet_NaN();  ///< see HybridRunResult
+  double accumulation_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> accumulation_state;  ///< empty unless StoppedAtLimitSet
 };
 
 /// Rule 4, supplied by the typed caller: told of every accepted event (time, guard), it returns
@@ -125,6 +130,10 @@ HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
   r.steps = d.steps;
   r.rejected_steps = d.rejected_steps;
   r.rhs_evaluations = d.rhs_evaluations;
+  r.accumulation_time = d.accumulation_time;
+  r.accumulation_ratio = d.accumulation_ratio;
+  if (d.accumulation_state.size() == static_cast<std::size_t>(n))
+    r.accumulation_state = to_array(d.accumulation_state.data());
   return r;
 }
 

@@ -28,7 +28,9 @@
 // checked there and at t0, then a new first step is chosen.
 //
 // Terminations: ReachedTEnd; a terminal guard's termination (the event is recorded with
-// x_plus = x_minus); Zeno (rule 4, on the applied resets, after the reset); MaxEvents (when
+// x_plus = x_minus); StoppedAtLimitSet (rule 5, the accumulation detector of
+// zeno_accumulation.h, after the reset, with accumulation_time/state in the result); Zeno (rule 4,
+// on the applied resets, after the reset); MaxEvents (when
 // max_events resets have been applied and another guard fires: that event is not applied and the
 // run ends at its time with x_final = x_minus); MaxSteps (accepted + rejected steps reach
 // max_steps); StepSizeUnderflow (the controller asks for h < h_min max(1, |t|) short of t_end);

@@ -14,6 +14,11 @@
 //    with the smallest index is taken; a terminal guard takes precedence over a reset guard.
 // 4. Zeno. When the last IntegratorOptions::zeno_events events span less than zeno_window
 //    seconds the run ends with Termination::Zeno.
+// 5. Zeno accumulation (checked before rule 4, after every applied reset). When the last
+//    IntegratorOptions::accumulation_events event times form a converged geometric sequence
+//    whose remaining sum is at most accumulation_window, the run ends with
+//    Termination::StoppedAtLimitSet, with the accumulation time and state estimated
+//    (integrate/zeno_accumulation.h).
 #pragma once
 
 #include <ceres/jet.h>

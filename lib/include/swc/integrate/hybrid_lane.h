@@ -31,8 +31,9 @@
 // its length before t_end); a non-finite trial retried with h / 10; guards sampled at the step's
 // ends and kGuardSubintervals - 1 interior points; crossings located by Anderson–Björck false
 // position to event_time_tol; inadmissible crossings skipped; simultaneous crossings resolved by
-// rule 3; resets, rule 2 at segment starts (the guard that just fired excluded), Zeno (rule 4),
-// max_events, max_steps, step-size underflow, non-finite states.
+// rule 3; resets, rule 2 at segment starts (the guard that just fired excluded), the Zeno
+// accumulation detector (rule 5, zeno_accumulation.h), Zeno (rule 4), max_events, max_steps,
+// step-size underflow, non-finite states.
 #pragma once
 
 #include <algorithm>
@@ -49,6 +50,7 @@
 #include "swc/integrate/dop853_flow.h"
 #include "swc/integrate/event_rules.h"
 #include "swc/integrate/hybrid_run.h"
+#include "swc/integrate/zeno_accumulation.h"
 
 namespace swc::dop853 {
 
@@ -310,6 +312,18 @@ class HybridLane {
     record(t, x_plus);
     t_ = t;
     x_ = x_plus;
+    if (accumulation_.push(t, x_plus.data(), *opt_)) {
+      r_.accumulation_time = accumulation_.time();
+      r_.accumulation_ratio = accumulation_.ratio();
+      for (int k = 0; k < N; ++k) r_.accumulation_state[k] = accumulation_.state()[k];
+      finish(Termination::StoppedAtLimitSet, t, x_plus,
+             "the events accumulate (rule 5): interval ratio " +
+                 format_double(accumulation_.ratio()) +
+                 ", accumulation at t_inf = " + format_double(accumulation_.time()) + " s, " +
+                 format_double(accumulation_.remaining()) + " s after the last event (guard '" +
+                 g.name + "') at " + at(t));
+      return false;
+    }
     if (recent_.is_zeno(*opt_)) {
       finish(Termination::Zeno, t, x_plus,
              std::to_string(opt_->zeno_events) +
@@ -437,7 +451,8 @@ class HybridLane {
   bool last_rejected_ = false, non_finite_ = false, done_ = false;
   int applied_ = 0;
   long next_sample_ = 1;
-  events::RecentEvents recent_;  ///< times of the last applied events (rule 4)
+  events::RecentEvents recent_;                   ///< times of the last applied events (rule 4)
+  events::AccumulationDetector accumulation_{N};  ///< rule 5
   HybridRunResult<N> r_;
 };
 

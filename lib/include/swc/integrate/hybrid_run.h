@@ -35,6 +35,15 @@ struct IntegratorOptions {
   static constexpr int kMaxZenoEvents = 1024;
   int zeno_events = 64;
   double zeno_window = 1e-2;
+  /// Zeno accumulation detector (integrate/zeno_accumulation.h, rule 5 of event_rules.h): when
+  /// the last accumulation_events event times shrink geometrically (stride-2 interval ratios in
+  /// (0, 1) agreeing to accumulation_ratio_tol) and the geometric series has at most
+  /// accumulation_window seconds left, the run ends with Termination::StoppedAtLimitSet and
+  /// reports the accumulation time and state. It is checked before rule 4. On by default for
+  /// every system; 0 switches it off (9 <= accumulation_events <= kMaxZenoEvents otherwise).
+  int accumulation_events = 12;
+  double accumulation_ratio_tol = 1e-3;
+  double accumulation_window = 1e-2;
   /// Output: 0 records every accepted step; > 0 records samples every output_dt seconds (dense
   /// output) plus the states just before and after every event.
   double output_dt = 0.0;
@@ -67,6 +76,17 @@ struct HybridRunResult {
   long steps = 0;  ///< accepted steps
   long rejected_steps = 0;
   long rhs_evaluations = 0;
+  /// Termination::StoppedAtLimitSet only (else NaN): the estimated accumulation time t_inf, the
+  /// estimated accumulation point x_inf and the per-event ratio r of the inter-event intervals
+  /// (integrate/zeno_accumulation.h). t_final and x_final are the last event's, where the
+  /// integration stopped.
+  double accumulation_time = std::numeric_limits<double>::quiet_NaN();
+  double accumulation_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, N> accumulation_state = [] {
+    std::array<double, N> a;
+    a.fill(std::numeric_limits<double>::quiet_NaN());
+    return a;
+  }();
   /// True when the run ended at t_end or at a terminal guard: the result describes the
   /// system's behaviour. False for numerical failures (underflow, non-finite, budgets, solver).
   bool physical() const {
