@@ -32,9 +32,9 @@
 namespace swc::analysis {
 
 struct DesignOptions {
-  std::array<double, 3> lower{0.1, 5.0, 0.2};    ///< (qbar [rad], Kp [N m/rad], Kd [N m s/rad])
+  std::array<double, 3> lower{0.1, 5.0, 0.2};     ///< (qbar [rad], Kp [N m/rad], Kd [N m s/rad])
   std::array<double, 3> upper{0.5, 800.0, 80.0};  ///< upper > lower; qbar < pi/4; Kp, Kd > 0
-  std::array<double, 3> start{0.3, 100.0, 4.0};  ///< inside the box
+  std::array<double, 3> start{0.3, 100.0, 4.0};   ///< inside the box
   double tau_max = 40.0;                          ///< torque bound [N m], > 0
   std::string algorithm = "cobyla";               ///< cobyla, bobyqa or sbplx
   int max_evaluations = 20;                       ///< >= 1
