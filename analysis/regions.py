@@ -95,7 +95,7 @@ def main():
     m1, m2, L, b = (model[k] for k in ("m1", "m2", "L", "b"))
 
     s = pc.read_csv(os.path.join(out, "regions_sweep.csv"))
-    fig, axs = plt.subplots(1, 3, figsize=(14, 4.2))
+    fig, axs = plt.subplots(1, 3, figsize=(16, 4.2), gridspec_kw={"wspace": 0.55})
     qb = s["qbar"]
     axs[0].plot(qb, s["contraction_closed_form"], "k-", label="cos(2 qbar)")
     axs[0].plot(qb, s["contraction_exact"], "bo", mfc="none", label="exact zeroing")
@@ -112,7 +112,7 @@ def main():
             bottom += v
     axs[1].set_xlabel("qbar [rad]")
     axs[1].set_ylabel("class fraction of the grid")
-    axs[1].legend(fontsize=7)
+    axs[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     axs[2].plot(qb, s["dpc_plus"], "o-", label="+Δp_c")
     axs[2].plot(qb, s["dpc_minus"], "s-", label="−Δp_c")
     axs[2].plot(qb, s["dy_plus"], "^-", label="+Δy")
@@ -120,7 +120,7 @@ def main():
     axs[2].set_xlabel("qbar [rad]")
     axs[2].set_ylabel("largest safe disturbance [kg m²/s] / [rad]")
     axs[2].legend(fontsize=8)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.05, right=0.98, bottom=0.13, top=0.95)
     pc.savefig(fig, os.path.join(out, "regions_sweep.png"))
 
     d = pc.read_csv(os.path.join(out, "regions_design.csv"))
