@@ -471,7 +471,11 @@ BranchPoint correct_at_fixed_parameter(const ContinuationProblem& p, const Eigen
   }
   VectorXd t;
   if (!tangent_of(r.e, nullptr, &t)) {
+    b.x = r.y.head(p.n);
+    b.mu = mu;
+    b.state = r.e.state.size() > 0 ? r.e.state : b.x;
     b.status = "no_tangent";
+    b.type = "start";
     return b;
   }
   if ((direction > 0 && t[p.n] < 0.0) || (direction < 0 && t[p.n] > 0.0) ||

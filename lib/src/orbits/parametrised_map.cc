@@ -235,8 +235,11 @@ ContinuationProblem symmetric_family_problem(const CompassParams& P, SymmetricFa
     const Eigen::Vector3d r = drop_q2(jr.Sz) - xs;
     Eigen::JacobiSVD<MatrixXd> svd(M, Eigen::ComputeFullU);
     Eigen::Vector3d u = svd.matrixU().col(0);
+    // Continuous sign: against the previous evaluation's u (evaluations along a branch and in
+    // a corrector are close to each other).
     if (n_ref->squaredNorm() == 0.0) *n_ref = u;
     if (u.dot(*n_ref) < 0.0) u = -u;
+    *n_ref = u;
     // The energy and its gradient in (q1, p1, p2).
     using J3 = ceres::Jet<double, 3>;
     const State4<J3> zj{J3(q1, 0), -J3(q1, 0), J3(x[0], 1), J3(x[1], 2)};

@@ -25,10 +25,11 @@
 //      AlongEnergy: mu = H0  at fixed q1* = `fixed`,   x = (p1, p2), z = (q1*, -q1*, p1, p2)
 //    with G = (n(z) . (P S(z) - P z),  H0(z) - H) (H = fixed or mu). S(z) - z has rank 1 near
 //    the surface, so one scalar equation along its range suffices: n(z) is the unit dominant
-//    left singular vector of P DS_z E - I at z (sign fixed by a reference), smooth where the rank
-//    is 1; its derivative multiplies S(z) - z and so vanishes on the solution set. All of G_x and
-//    G_mu come from the Jet run (exact). The residual reported is the full |S(z) - z|_2.
-//    The reversor is none (x = p is R-invariant; R acts on the section as q -> -q).
+//    left singular vector of P DS_z E - I at z (its sign continued from the previous evaluation:
+//    the problem is stateful, one branch at a time, not thread-safe), smooth where the rank is 1;
+//    its derivative multiplies S(z) - z and so vanishes on the solution set. All of G_x and G_mu
+//    come from the Jet run (exact). The residual reported is the full |S(z) - z|_2. The reversor is
+//    none (x = p is R-invariant; R acts on the section as q -> -q).
 //
 //   CompassMapOptions o;  o.reset = StrideReset::Impact;
 //   ContinuationProblem pr = compass_fixed_point_problem(P, CompassParam::Slope, o);

@@ -1,0 +1,31 @@
+// apps/swc/continue.h — `swc continue`: pseudo-arclength continuation of periodic gaits of the
+// passive compass in one parameter (orbits/continuation.h, orbits/parametrised_map.h), with the
+// special points (fold, branch point, period doubling, Neimark–Sacker) located and optionally
+// branch switching onto the period-2 branch at period doublings and along the second branch at
+// branch points.
+//
+//   --param m1|m2|L|b|g|slope   fixed points of (F∘pre)^k, pre = R1 (--reset impact) or R
+//                               (--reset mirror), section (q1, p1, p2) at touchdown;
+//   --param q1|H0               the symmetric families of F∘R on level ground (mirror reset):
+//                               along q1* at fixed H0 (--fixed, default H0 of the start) or
+//                               along H0 at fixed q1* (--fixed, default q1 of the start).
+// The start is --x0 q1,q2,qd1,qd2 (a guess, corrected at mu = --from) or --start FILE (the first
+// converged row of a fixed-point CSV with columns q1,q2,p1,p2 or q1,q2,qd1,qd2).
+//
+// Output --out: one row per branch point (branch, index, param, q1, q2, p1, p2, strides, T,
+// residual, map_residual, iterations, stability, type, status, lambda<i>_re/_im for the section
+// multipliers); --bifurcations-out: one row per special point (branch, param, type, state,
+// strides, T, the crossing multiplier(s), symmetry, symmetry_breaking, accuracy, located).
+// Exit codes: 0 at least one point converged on every branch started (a branch that ends in a
+// corrector failure keeps its failure row); 1 no point converged; 2 bad input; 3 internal.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "common.h"
+
+namespace swc::cli {
+
+void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code);
+
+}  // namespace swc::cli
