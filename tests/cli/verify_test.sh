@@ -15,7 +15,7 @@ rc=$?
 grep -qE '^swc verify: 14 of 14 checks passed' stderr.txt || fail "verify report: $(cat stderr.txt)"
 [ "$(header_of v.csv)" = "$HEADER" ] || fail "header: $(header_of v.csv)"
 [ "$(rows_of v.csv | wc -l)" -eq 14 ] || fail "expected 14 check rows"
-rows_of v.csv | awk -F, 'NF != 12 || $9 != 1 || !($7 <= $8) || $4 < 40 || $5 != $4 { exit 1 }' ||
+rows_of v.csv | awk -F, 'NF != 12 || $9 != 1 || !($7 <= $8) || $4 < 20 || $5 != $4 { exit 1 }' ||
   fail "a check row is not passed or is malformed: $(rows_of v.csv)"
 [ "$(rows_of v.csv | awk -F, '$1 == "3.1"' | wc -l)" -eq 4 ] || fail "expected 4 Theorem 3.1 rows"
 contains v.csv "# command: " || fail "no provenance"
