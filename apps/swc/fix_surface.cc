@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
@@ -18,6 +19,7 @@ namespace {
 struct FixSurfaceArgs {
   ModelArgs model;
   orbits::SurfaceOptions opt;
+  std::string floquet_method = "jet";
   std::string out;
 };
 
@@ -25,11 +27,42 @@ void write_point(io::CsvWriter& w, const CompassParams& P, const orbits::Surface
   const State4<double> x = std::isfinite(s.z[0]) && std::isfinite(s.z[2])
                                ? compass::to_velocity(P, s.z)
                                : State4<double>{s.z[0], s.z[1], NAN, NAN};
-  w.row({s.z[0], s.z[1], s.z[2], s.z[3], x[2], x[3], s.period, s.H0, s.family, s.residual, s.method,
-         s.status});
+  const bool fl = s.floquet_status == "ok";
+  const std::string fs = s.floquet_status.empty() ? "not_computed" : s.floquet_status;
+  w.row({s.z[0],
+         s.z[1],
+         s.z[2],
+         s.z[3],
+         x[2],
+         x[3],
+         s.period,
+         s.H0,
+         s.family,
+         s.residual,
+         s.method,
+         s.status,
+         s.lambda[0].real(),
+         s.lambda[0].imag(),
+         s.lambda[1].real(),
+         s.lambda[1].imag(),
+         s.lambda[2].real(),
+         s.lambda[2].imag(),
+         fl ? s.classification : std::string("none"),
+         fl ? s.certificate : NAN,
+         fs});
 }
 
-int run(const FixSurfaceArgs& a, const Context& ctx) {
+int run(const FixSurfaceArgs& args, const Context& ctx) {
+  FixSurfaceArgs a = args;
+  if (a.floquet_method == "jet")
+    a.opt.floquet.method = orbits::FloquetMethod::Jet;
+  else if (a.floquet_method == "saltation")
+    a.opt.floquet.method = orbits::FloquetMethod::Saltation;
+  else if (a.floquet_method == "fd")
+    a.opt.floquet.method = orbits::FloquetMethod::CentralDifference;
+  else
+    throw InvalidArgument("--floquet-method = " + a.floquet_method +
+                          ": expected jet, saltation or fd");
   const CompassParams P = load_model(a.model);
   a.opt.validate();
   require_outputs({{"--out", a.out}});
@@ -51,11 +84,40 @@ int run(const FixSurfaceArgs& a, const Context& ctx) {
                   "|z_shoot - z_fixR| = {:.3e}",
                   r.fixr.size(), r.cross_converged, r.max_route_difference),
       fmt::format("rows: {} grid rows, then {} pairs (fixR, shooting)", n, r.fixr.size()),
+      a.opt.multipliers
+          ? fmt::format("multipliers of F∘R on the section (trivial 0 left out, decreasing "
+                        "modulus, route {}) at the converged grid points: {} analysed, {} "
+                        "elliptic, {} parabolic, {} hyperbolic, {} other; {} with |lambda| < 1 - "
+                        "{:g}; max ||lambda| - 1| = {:.3e}, max certificate {:.3e}; {:.2f} s",
+                        orbits::to_string(a.opt.floquet.method), r.floquet_ok, r.n_elliptic,
+                        r.n_parabolic, r.n_hyperbolic, r.n_other_class, r.n_inside,
+                        a.opt.floquet.unit_tol, r.max_unit_defect, r.max_certificate,
+                        r.seconds_floquet)
+          : std::string("multipliers: not computed (--no-multipliers)"),
       fmt::format("time: scan {:.2f} s, grid {:.2f} s on {} threads", r.seconds_scan,
                   r.seconds_grid, r.threads)};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
-  w.header(
-      {"q1", "q2", "p1", "p2", "qd1", "qd2", "T", "H0", "family", "residual", "method", "status"});
+  w.header({"q1",
+            "q2",
+            "p1",
+            "p2",
+            "qd1",
+            "qd2",
+            "T",
+            "H0",
+            "family",
+            "residual",
+            "method",
+            "status",
+            "lambda1_re",
+            "lambda1_im",
+            "lambda2_re",
+            "lambda2_im",
+            "lambda3_re",
+            "lambda3_im",
+            "classification",
+            "certificate",
+            "floquet_status"});
   for (const auto& s : r.grid) write_point(w, P, s);
   for (std::size_t k = 0; k < r.fixr.size(); ++k) {
     write_point(w, P, r.fixr[k]);
@@ -69,6 +131,14 @@ int run(const FixSurfaceArgs& a, const Context& ctx) {
              r.grid_converged, n, frac, r.grid_q1_min, r.grid_q1_max, r.max_residual,
              r.max_route_difference, r.cross_converged,
              secs > 0 ? static_cast<double>(n + r.fixr.size()) / secs : 0.0, r.threads, a.out);
+  if (a.opt.multipliers)
+    fmt::print(stderr,
+               "swc fix-surface: multipliers at {} converged points: {} elliptic, {} parabolic, "
+               "{} hyperbolic, {} other, {} with |lambda| < 1 - {:g}; max ||lambda| - 1| = "
+               "{:.2e}, max certificate {:.2e} ({:.2f} s)\n",
+               r.floquet_ok, r.n_elliptic, r.n_parabolic, r.n_hyperbolic, r.n_other_class,
+               r.n_inside, a.opt.floquet.unit_tol, r.max_unit_defect, r.max_certificate,
+               r.seconds_floquet);
   return kExitOk;
 }
 
@@ -83,7 +153,10 @@ void add_fix_surface_command(CLI::App& app, const Context& ctx, int* exit_code) 
   cmd->footer(
       "Example (paper Fig. 3): swc fix-surface --model data/models/fig3.json --out fix.csv\n"
       "Columns: q1,q2,p1,p2 [rad, kg m^2/s],qd1,qd2 [rad/s],T [s],H0 [J],family (= p2*),"
-      "residual (|F(R(z*)) - z*|),method (shooting|fixR),status (converged or why not).\n"
+      "residual (|F(R(z*)) - z*|),method (shooting|fixR),status (converged or why not),"
+      "lambda{1,2,3}_{re,im} (multipliers of F∘R on the section, decreasing modulus; NaN where "
+      "not computed),classification,certificate,floquet_status (ok, why not, or not_computed: "
+      "non-converged and cross-check rows).\n"
       "Exit codes: 0 the run completed (non-converged points are rows with a status); 2 bad "
       "input; 3 internal error.");
   add_model_options(*cmd, a->model);
@@ -102,6 +175,11 @@ void add_fix_surface_command(CLI::App& app, const Context& ctx, int* exit_code) 
   cmd->add_option("--tol", o.shooting.residual_tol, "Converged when |F(R(z)) - z| <= tol")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_flag("!--no-multipliers", o.multipliers,
+                "Skip the Floquet multipliers of the converged grid points");
+  cmd->add_option("--floquet-method", a->floquet_method,
+                  "Route of the multipliers: jet (default), saltation or fd")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "Output CSV")->required()->type_name("FILE");
   cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
 }

@@ -4,7 +4,7 @@
 # (exit 2, no file) and a non-converged orbit (exit 1, status in the file).
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
-HEADER="q1,q2,p1,p2,qd1,qd2,T,H0,family,residual,method,status"
+HEADER="q1,q2,p1,p2,qd1,qd2,T,H0,family,residual,method,status,lambda1_re,lambda1_im,lambda2_re,lambda2_im,lambda3_re,lambda3_im,classification,certificate,floquet_status"
 header_of() { awk '!/^#/ { print; exit }' "$1"; }
 rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 SMALL=(--n-q1 4 --n-family 5 --scan-n1 41 --scan-n2 81 --cross-checks 5)
@@ -16,10 +16,20 @@ grep -qE '^swc fix-surface: [0-9]+ of 20 grid points converged' stderr.txt ||
   fail "fix-surface report: $(cat stderr.txt)"
 [ "$(header_of fix.csv)" = "$HEADER" ] || fail "header: $(header_of fix.csv)"
 [ "$(rows_of fix.csv | wc -l)" -eq 30 ] || fail "expected 20 grid + 10 cross-check rows"
-rows_of fix.csv | awk -F, 'NF != 12 { exit 1 } $12 == "converged" && !($10 <= 1e-10) { exit 1 }' ||
+rows_of fix.csv | awk -F, 'NF != 21 { exit 1 } $12 == "converged" && !($10 <= 1e-10) { exit 1 }' ||
   fail "a converged row has residual > 1e-10 or a row has the wrong width"
 [ "$(rows_of fix.csv | head -20 | awk -F, '$12 == "converged"' | wc -l)" -ge 10 ] ||
   fail "fewer than 10 of 20 grid points converged"
+# Multipliers: every converged grid row has them (on the unit circle to 1e-6, a class, a
+# certificate <= 1e-6); the others have NaN and not_computed.
+rows_of fix.csv | head -20 | awk -F, '
+  $12 == "converged" { if ($21 != "ok" || $19 == "none" || !($20 <= 1e-6)) exit 1
+    for (k = 13; k <= 17; k += 2) { m = sqrt($k * $k + $(k + 1) * $(k + 1))
+      if (m - 1 > 1e-6 || 1 - m > 1e-6) exit 1 } }
+  $12 != "converged" { if ($13 != "nan" || $21 != "not_computed") exit 1 }' ||
+  fail "multiplier columns wrong on the grid rows"
+rows_of fix.csv | tail -10 | awk -F, '$21 != "not_computed" || $13 != "nan" { exit 1 }' ||
+  fail "cross-check rows should have no multipliers"
 # Cross-check pairs: a fixR row followed by its shooting row; converged pairs agree to 1e-8.
 rows_of fix.csv | tail -10 | awk -F, '
   NR % 2 == 1 { if ($11 != "fixR") exit 1; for (k = 1; k <= 4; ++k) f[k] = $k; s = $12; next }

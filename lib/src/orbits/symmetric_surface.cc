@@ -135,6 +135,10 @@ std::string SurfaceOptions::invalid_reason() const {
   if (n_cross_checks < 0) return bad("n_cross_checks", n_cross_checks, ">= 0");
   const std::string s = shooting.invalid_reason();
   if (!s.empty()) return "shooting." + s;
+  if (multipliers) {
+    const std::string f = floquet.invalid_reason();
+    if (!f.empty()) return "floquet." + f;
+  }
   return {};
 }
 
@@ -366,6 +370,46 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
     out.grid_q1_max = std::max(out.grid_q1_max, s.z[0]);
   }
   if (out.grid_converged == 0) out.grid_q1_min = out.grid_q1_max = kNaN;
+
+  // 2b. Multipliers of the converged grid points.
+  if (opt.multipliers) {
+    const auto t1 = std::chrono::steady_clock::now();
+    FloquetOptions fo = opt.floquet;
+    fo.stride = opt.shooting.stride;
+    fo.closure_tol = std::max(fo.closure_tol, 10.0 * opt.shooting.residual_tol);
+    parallel_for(out.grid.size(), opt.threads, [&](std::size_t j, int) {
+      SurfacePoint& s = out.grid[j];
+      if (!s.converged) return;
+      const FloquetResult f = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
+      s.floquet_status = f.status;
+      if (!f.ok) return;
+      int k = 0;
+      for (int i = 0; i < static_cast<int>(f.multipliers.size()) && k < 3; ++i)
+        if (i != f.trivial_index) s.lambda[k++] = f.multipliers[i];
+      s.classification = to_string(f.classification);
+      s.certificate = f.certificate;
+    });
+    for (const SurfacePoint& s : out.grid) {
+      if (s.floquet_status != "ok") continue;
+      ++out.floquet_ok;
+      if (s.classification == "elliptic")
+        ++out.n_elliptic;
+      else if (s.classification == "parabolic")
+        ++out.n_parabolic;
+      else if (s.classification == "hyperbolic")
+        ++out.n_hyperbolic;
+      else
+        ++out.n_other_class;
+      bool inside = false;
+      for (const auto& l : s.lambda) {
+        out.max_unit_defect = std::max(out.max_unit_defect, std::abs(std::abs(l) - 1.0));
+        if (std::abs(l) < 1.0 - fo.unit_tol) inside = true;
+      }
+      if (inside) ++out.n_inside;
+      out.max_certificate = std::max(out.max_certificate, s.certificate);
+    }
+    out.seconds_floquet = seconds_since(t1);
+  }
 
   // 3. Cross-checks: Fix(R) points solved again by shooting.
   const std::size_t n_cc =

@@ -31,13 +31,25 @@
 //
 // Cross-checks: n_cross_checks Fix(R) points spread over the scan are solved again by shooting
 // (from a perturbed p1 guess) at their own (q1*, p2*); route_difference is |z_shoot - z_fixR|_2.
+//
+// Multipliers (SurfaceOptions::multipliers): for every converged grid point, the Floquet analysis
+// of F∘R at z* (orbits/floquet.h, route SurfaceOptions::floquet.method, Jet by default: one Jet
+// run of the stride map per point): the three section multipliers (the trivial 0 left out),
+// decreasing modulus, the certificate and the class. Since R∘F = F^-1∘R, F∘R is an involution
+// near a symmetric fixed point ((F∘R)^2 = id), so its multipliers can only be +1 or -1: the
+// energy and family directions give +1, +1 and the anti-area-preserving pair gives (+1, -1);
+// the class is Parabolic. SurfaceResult counts the classes and the points with a multiplier
+// strictly inside the unit circle (|lambda| < 1 - unit_tol), which claim (1) of the paper
+// excludes.
 #pragma once
 
 #include <array>
+#include <complex>
 #include <string>
 #include <vector>
 
 #include "swc/models/compass.h"
+#include "swc/orbits/floquet.h"
 #include "swc/orbits/shooting.h"
 
 namespace swc::orbits {
@@ -55,6 +67,13 @@ struct SurfaceOptions {
   int n_cross_checks = 200;   ///< Fix(R) points re-solved by shooting
   int threads = 0;            ///< 0: all cores
   ShootingOptions shooting;   ///< its stride options are also used by the Fix(R) route
+  bool multipliers = true;    ///< Floquet analysis of every converged grid point
+  FloquetOptions floquet = jet_floquet();  ///< its route and tolerances (stride: shooting's)
+  static FloquetOptions jet_floquet() {
+    FloquetOptions f;
+    f.method = FloquetMethod::Jet;
+    return f;
+  }
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument
 };
@@ -74,6 +93,12 @@ struct SurfacePoint {
   int column = -1;                 ///< grid column (shooting grid points), -1 otherwise
   double route_difference = -1.0;  ///< cross-checks: |z_shoot - z_fixR|_2, else -1
   std::array<double, 2> w_p{};     ///< fixR: the momenta p at the Fix(R) start point
+  // Floquet analysis (converged grid points with SurfaceOptions::multipliers; else NaN / empty).
+  std::string floquet_status;  ///< "ok", why not, or empty when not computed
+  std::array<std::complex<double>, 3> lambda{
+      {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}};  ///< section multipliers, decreasing modulus
+  std::string classification;                 ///< floquet.h's class, empty when not computed
+  double certificate = NAN;                   ///< floquet.h's certificate
 };
 
 struct SurfaceResult {
@@ -91,6 +116,14 @@ struct SurfaceResult {
   int cross_converged = 0;
   double seconds_scan = 0.0, seconds_grid = 0.0;
   int threads = 1;
+  // Multipliers of the converged grid points (when computed).
+  int floquet_ok = 0;                                     ///< analyses that succeeded
+  int n_elliptic = 0, n_parabolic = 0, n_hyperbolic = 0;  ///< by class (others: n_other_class)
+  int n_other_class = 0;
+  int n_inside = 0;              ///< points with a multiplier |lambda| < 1 - unit_tol
+  double max_certificate = 0.0;  ///< over the successful analyses
+  double max_unit_defect = 0.0;  ///< max | |lambda| - 1 | over their section multipliers
+  double seconds_floquet = 0.0;
 };
 
 /// Route 1 for given start momenta p (at q = 0). Scalar, one point; status "converged" when the

@@ -1,0 +1,266 @@
+#include "fixed_point.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/io/csv_writer.h"
+#include "swc/io/model_file.h"
+
+namespace swc::cli {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a, bool x0_required) {
+  add_model_options(cmd, a.model);
+  auto* x0 = cmd.add_option("--x0", a.x0,
+                            "Guess: the state just after the reset, q1,q2,qd1,qd2 [rad, rad/s]")
+                 ->type_name("Q1,Q2,QD1,QD2");
+  if (x0_required) x0->required();
+  cmd.add_option("--reset", a.reset,
+                 "Reset before each flow: impact (heel strike R1, eq. 16), mirror (R, eq. 9) or "
+                 "none")
+      ->capture_default_str();
+  cmd.add_option("--period", a.period, "Strides k of the period-k orbit, 1..16")
+      ->capture_default_str();
+  cmd.add_option("--max-iterations", a.max_iterations, "Ceres iterations, >= 1")
+      ->capture_default_str();
+  cmd.add_option("--tol", a.tol, "Converged when |S(z) - z|_2 <= tol")->capture_default_str();
+  cmd.add_option("--rtol", a.rtol, "DOP853 tolerance of the stride map (rtol = atol)")
+      ->capture_default_str();
+  cmd.add_option("--method", a.method,
+                 "Multipliers by: saltation (variational equations + saltation, periodic QR), "
+                 "jet (Ceres Jets of the stride map), fd (central differences) or cvodes (CVODES "
+                 "forward sensitivities)")
+      ->capture_default_str();
+}
+
+orbits::StrideReset parse_reset(const std::string& name) {
+  if (name == "impact") return orbits::StrideReset::Impact;
+  if (name == "mirror") return orbits::StrideReset::Mirror;
+  if (name == "none") return orbits::StrideReset::None;
+  throw InvalidArgument("--reset = " + name + ": expected impact, mirror or none");
+}
+
+OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
+  OrbitSetup s;
+  s.P = load_model(a.model);
+  s.reset = parse_reset(a.reset);
+  if (!(a.period >= 1 && a.period <= 16))
+    throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
+  if (!(a.max_iterations >= 1))
+    throw InvalidArgument("--max-iterations = " + std::to_string(a.max_iterations) +
+                          ": expected >= 1");
+  if (!(std::isfinite(a.tol) && a.tol > 0.0 && a.tol < 1.0))
+    throw InvalidArgument("--tol = " + format_double(a.tol) + ": expected 0 < tol < 1");
+  if (!(std::isfinite(a.rtol) && a.rtol >= 1e-15 && a.rtol <= 1e-6))
+    throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
+  if (a.method != "saltation" && a.method != "jet" && a.method != "fd" && a.method != "cvodes")
+    throw InvalidArgument("--method = " + a.method + ": expected saltation, jet, fd or cvodes");
+  s.period = a.period;
+  s.shooting.reset = s.reset;
+  s.shooting.strides = a.period;
+  s.shooting.free = {true, true, true, true};
+  s.shooting.max_iterations = a.max_iterations;
+  s.shooting.residual_tol = a.tol;
+  s.shooting.stride.rtol = a.rtol;
+  s.shooting.stride.atol = a.rtol;
+  s.shooting.validate();
+  s.floquet.stride = s.shooting.stride;
+  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
+  s.floquet.validate();
+  s.sensitivity.validate();
+  return s;
+}
+
+orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post) {
+  return orbits::stride_map(s.P, compass::to_canonical(s.P, x_post), orbits::StrideReset::None,
+                            s.shooting.stride, 1);
+}
+
+SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
+  SolvedOrbit o;
+  o.x_post = {kNaN, kNaN, kNaN, kNaN};
+  o.z_post = o.x_post;
+  State4<double> z0 = compass::to_canonical(s.P, x0_post);
+  if (s.reset != orbits::StrideReset::None) {
+    const orbits::StrideResult<double> f = touchdown_of(s, x0_post);
+    if (!f.ok()) {
+      o.status = std::string("guess_stride_") + orbits::to_string(f.status);
+      o.shooting.message = f.message;
+      o.shooting.residual = std::numeric_limits<double>::infinity();
+      o.x_post = x0_post;
+      o.z_post = z0;
+      return o;
+    }
+    z0 = f.z;
+  }
+  o.shooting = orbits::solve_fixed_point(s.P, z0, s.shooting);
+  o.z_pre = o.shooting.z;
+  o.converged = o.shooting.converged;
+  o.status = o.shooting.status;
+  State4<double> x = compass::to_velocity(s.P, o.z_pre);
+  if (s.reset == orbits::StrideReset::Mirror) x = compass::mirror_reset(s.P, x);
+  if (s.reset == orbits::StrideReset::Impact) x = compass::impact_reset(s.P, x);
+  o.x_post = x;
+  o.z_post = compass::to_canonical(s.P, x);
+  return o;
+}
+
+orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pre,
+                                 const std::string& method) {
+  if (method == "cvodes")
+    return orbits::stride_floquet_cvodes(s.P, z_pre, s.reset, s.period, s.floquet, s.sensitivity);
+  orbits::FloquetOptions fo = s.floquet;
+  fo.method = method == "jet"  ? orbits::FloquetMethod::Jet
+              : method == "fd" ? orbits::FloquetMethod::CentralDifference
+                               : orbits::FloquetMethod::Saltation;
+  return orbits::stride_floquet(s.P, z_pre, s.reset, s.period, fo);
+}
+
+std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f) {
+  std::vector<std::complex<double>> l;
+  for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
+    if (i != f.trivial_index) l.push_back(f.multipliers[i]);
+  return l;
+}
+
+namespace {
+
+struct FixedPointArgs {
+  OrbitSolveArgs orbit;
+  std::string out;
+};
+
+int run(const FixedPointArgs& a, const Context& ctx) {
+  const OrbitSetup s = orbit_setup(a.orbit);
+  const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  require_outputs({{"--out", a.out}});
+
+  const SolvedOrbit o = solve_orbit(s, x0);
+  orbits::FloquetResult f;
+  f.status = "not_computed";
+  if (o.converged) f = floquet_by(s, o.z_pre, a.orbit.method);
+  const auto lam = section_multipliers(f);
+
+  std::vector<std::string> notes = {
+      fmt::format("fixed point of the stride map x -> {}(F(x)), k = {}; state just after the "
+                  "reset; Ceres LM on all 4 components of the touchdown state",
+                  a.orbit.reset, s.period),
+      fmt::format("multipliers of the section map by {} (the trivial 0 of the 4x4 Jacobian left "
+                  "out), decreasing modulus; certificate: see orbits/floquet.h",
+                  a.orbit.method)};
+  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
+  w.header({"q1",
+            "q2",
+            "qd1",
+            "qd2",
+            "p1",
+            "p2",
+            "T",
+            "residual",
+            "status",
+            "lambda1_re",
+            "lambda1_im",
+            "lambda2_re",
+            "lambda2_im",
+            "lambda3_re",
+            "lambda3_im",
+            "modulus1",
+            "modulus2",
+            "modulus3",
+            "classification",
+            "certificate",
+            "section_trivial",
+            "floquet_status",
+            "iterations",
+            "rank",
+            "method"});
+  std::array<std::complex<double>, 3> l3;
+  for (int i = 0; i < 3; ++i) l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : kNaN;
+  const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
+  w.row({o.x_post[0],
+         o.x_post[1],
+         o.x_post[2],
+         o.x_post[3],
+         o.z_post[2],
+         o.z_post[3],
+         o.shooting.period,
+         o.shooting.residual,
+         o.status,
+         l3[0].real(),
+         l3[0].imag(),
+         l3[1].real(),
+         l3[1].imag(),
+         l3[2].real(),
+         l3[2].imag(),
+         std::abs(l3[0]),
+         std::abs(l3[1]),
+         std::abs(l3[2]),
+         cls,
+         f.ok ? f.certificate : kNaN,
+         f.ok ? f.section_trivial : kNaN,
+         f.status,
+         o.shooting.iterations,
+         o.shooting.jacobian_rank,
+         a.orbit.method});
+  w.commit();
+
+  if (!o.converged) {
+    fmt::print(stderr,
+               "swc fixed-point: not converged ({}): |S(z) - z| = {:.3e} after {} "
+               "iterations{}{}; wrote {}\n",
+               o.status, o.shooting.residual, o.shooting.iterations,
+               o.shooting.message.empty() ? "" : ": ", o.shooting.message, a.out);
+    return kExitNumerical;
+  }
+  fmt::print(stderr,
+             "swc fixed-point: converged, x* = ({:.10f}, {:.10f}, {:.10f}, {:.10f}), T = {:.10f} "
+             "s, |S(z) - z| = {:.2e}, rank {} of 4, {} iterations\n",
+             o.x_post[0], o.x_post[1], o.x_post[2], o.x_post[3], o.shooting.period,
+             o.shooting.residual, o.shooting.jacobian_rank, o.shooting.iterations);
+  if (!f.ok) {
+    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f.status,
+               f.message, a.out);
+    return kExitNumerical;
+  }
+  std::string ls;
+  for (const auto& l : lam)
+    ls += fmt::format(" {:.10f}{:+.10f}i (|.| {:.10f})", l.real(), l.imag(), std::abs(l));
+  fmt::print(stderr, "swc fixed-point: multipliers ({}):{}; {}, certificate {:.2e}; wrote {}\n",
+             a.orbit.method, ls, cls, f.certificate, a.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) {
+  auto a = std::make_shared<FixedPointArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fixed-point",
+      "Find a period-k fixed point of the passive stride map from a guess --x0 (the state just "
+      "after the reset), with its Floquet multipliers.");
+  cmd->footer(
+      "Example (passive compass gait on a 3 degree slope):\n"
+      "  swc fixed-point --model data/models/compass_slope.json --reset impact "
+      "--x0=-0.2,0.3,1.1,0.3 --out gait.csv\n"
+      "Columns: q1,q2,qd1,qd2 (just after the reset) [rad, rad/s],p1,p2 [kg m^2/s],T [s],"
+      "residual (|S(z*) - z*| on the touchdown state),status,lambda{1,2,3}_{re,im} (section "
+      "multipliers, decreasing modulus),modulus{1,2,3},classification,certificate,"
+      "section_trivial,floquet_status,iterations,rank (of d(S(z) - z)/dz, 4 = isolated),method.\n"
+      "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
+      "its status); 2 bad input (nothing written); 3 internal error.");
+  add_orbit_solve_options(*cmd, a->orbit, true);
+  cmd->add_option("--out", a->out, "Output CSV (one row)")->required()->type_name("FILE");
+  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+}
+
+}  // namespace swc::cli

@@ -1,0 +1,88 @@
+// apps/swc/fixed_point.h — `swc fixed-point`: a period-k fixed point of the passive stride map
+// from a guess, with its Floquet multipliers; and the orbit options `swc floquet` shares.
+//
+// The map. With the reset pre (--reset impact: R1 of eq. 16, the physical heel strike; mirror: R
+// of eq. 9; none) and the passive flow F to touchdown (eq. 10), the user's state x is the one
+// just AFTER the reset (velocity form (q1, q2, qd1, qd2)); the stride map on it is
+// x -> pre(F(x)), k times. The solve works on the conjugate map S = (F∘pre)^k of
+// orbits/stride_map.h on the touchdown state z = F(x) (canonical, BEFORE the reset): the guess is
+// z0 = F(x0) (one flow from --x0), the solution z* gives x* = pre(z*) in velocity form. Both maps
+// have the same multipliers.
+//
+// The solve (orbits/shooting.h): Ceres Levenberg–Marquardt on r(z) = S(z) - z over all four
+// components of z. Since S maps into the section q1 + q2 = 2 slope, r1 + r2 = 2 slope - (z1 + z2)
+// enforces the section; the rank of dr/dz = J - I at z* is 4 minus the number of multipliers
+// equal to 1: 4 for an isolated (dissipative) gait, 2 on the conservative Fix(F∘R) surface (the
+// energy and the family directions), where LM's minimum-norm steps converge to a nearby point of
+// the family. The rank is reported.
+//
+// Multipliers: orbits/floquet.h (saltation | jet | fd) or orbits/stride_sensitivity.h (cvodes) at
+// z*; the three of the section map (the trivial 0 of the 4x4 Jacobian is left out, its modulus is
+// part of the certificate), decreasing modulus.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "common.h"
+#include "swc/orbits/floquet.h"
+#include "swc/orbits/shooting.h"
+#include "swc/orbits/stride_sensitivity.h"
+
+namespace swc::cli {
+
+/// The flags of one passive orbit: model, reset, period, guess and solver options.
+struct OrbitSolveArgs {
+  ModelArgs model;
+  std::string x0;  ///< "q1,q2,qd1,qd2" just after the reset
+  std::string reset = "impact";
+  int period = 1;
+  int max_iterations = 50;
+  double tol = 1e-10;
+  double rtol = 1e-13;  ///< DOP853 tolerances of the stride map (rtol = atol)
+  std::string method = "saltation";
+};
+
+/// Adds --model, --set, --reset, --period, --max-iterations, --tol, --rtol, --method, and --x0
+/// (required when x0_required).
+void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a, bool x0_required);
+
+orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
+
+/// A validated set of options (throws swc::InvalidArgument naming the flag).
+struct OrbitSetup {
+  CompassParams P;
+  orbits::StrideReset reset = orbits::StrideReset::Impact;
+  int period = 1;
+  orbits::ShootingOptions shooting;
+  orbits::FloquetOptions floquet;
+  orbits::SensitivityOptions sensitivity;
+};
+OrbitSetup orbit_setup(const OrbitSolveArgs& a);
+
+/// The outcome of a solve from a post-reset guess.
+struct SolvedOrbit {
+  bool converged = false;
+  std::string status;  ///< "converged" or why not
+  orbits::ShootingSummary shooting;
+  State4<double> z_pre{};   ///< z* (canonical, before the reset), the last iterate if failed
+  State4<double> x_post{};  ///< pre(z*) in velocity form (NaN when unknown)
+  State4<double> z_post{};  ///< the same in canonical form
+};
+SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post);
+
+/// The touchdown state z = F(x) (canonical) of a post-reset state x, for an orbit given by its
+/// post-reset state; ok = false with a status when the flow fails.
+orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post);
+
+/// The Floquet analysis by one route: "saltation", "jet", "fd" or "cvodes".
+orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pre,
+                                 const std::string& method);
+
+/// The section map's nontrivial multipliers (the trivial 0 removed), in order.
+std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f);
+
+void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code);
+
+}  // namespace swc::cli

@@ -1,0 +1,262 @@
+#include "floquet.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fixed_point.h"
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/io/csv_writer.h"
+#include "swc/io/model_file.h"
+
+namespace swc::cli {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct FloquetArgs {
+  OrbitSolveArgs orbit;
+  std::string from;
+  int row = 0;
+  bool compare = false;
+  std::string out;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> c;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) c.push_back(cell);
+  if (!line.empty() && line.back() == ',') c.emplace_back();
+  return c;
+}
+
+/// The post-reset state (q1, q2, qd1, qd2) of data row `row` (0-based) of a fixed-point CSV.
+State4<double> read_state(const std::string& path, int row) {
+  std::ifstream in(path);
+  if (!in) throw InvalidArgument("--from = " + path + ": cannot open the file");
+  std::string line;
+  std::vector<std::string> header;
+  int data = -1;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = split(line);
+      continue;
+    }
+    if (++data != row) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size())
+      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has " +
+                            std::to_string(cells.size()) + " cells: expected " +
+                            std::to_string(header.size()) + " (the header's)");
+    const auto col = [&](const std::string& name) -> int {
+      for (std::size_t i = 0; i < header.size(); ++i)
+        if (header[i] == name) return static_cast<int>(i);
+      return -1;
+    };
+    const int st = col("status");
+    if (st >= 0 && cells[st] != "converged")
+      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has status " +
+                            cells[st] + ": expected a converged point");
+    State4<double> x{};
+    const char* names[4] = {"q1", "q2", "qd1", "qd2"};
+    for (int k = 0; k < 4; ++k) {
+      const int c = col(names[k]);
+      if (c < 0)
+        throw InvalidArgument("--from = " + path + ": no column " + names[k] +
+                              ": expected a swc fixed-point CSV (q1,q2,qd1,qd2,...)");
+      char* end = nullptr;
+      x[k] = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || *end != '\0' || !std::isfinite(x[k]))
+        throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " column " +
+                              names[k] + " = '" + cells[c] + "': expected a finite number");
+    }
+    return x;
+  }
+  if (header.empty()) throw InvalidArgument("--from = " + path + ": no header row");
+  throw InvalidArgument("--row = " + std::to_string(row) + ": expected 0 <= row < " +
+                        std::to_string(data + 1) + " (the data rows of " + path + ")");
+}
+
+/// Largest |a_i - b_(matched)|, nearest-neighbour matching (greedy).
+double max_difference(const std::vector<std::complex<double>>& a,
+                      const std::vector<std::complex<double>>& b) {
+  if (a.size() != b.size() || a.empty()) return kNaN;
+  std::vector<bool> used(b.size(), false);
+  double worst = 0.0;
+  for (const auto& x : a) {
+    int best = -1;
+    for (std::size_t j = 0; j < b.size(); ++j)
+      if (!used[j] && (best < 0 || std::abs(b[j] - x) < std::abs(b[best] - x)))
+        best = static_cast<int>(j);
+    used[best] = true;
+    worst = std::max(worst, std::abs(b[best] - x));
+  }
+  return worst;
+}
+
+int run(const FloquetArgs& a, const Context& ctx) {
+  const OrbitSetup s = orbit_setup(a.orbit);
+  if (a.from.empty() == a.orbit.x0.empty())
+    throw InvalidArgument(
+        "--from / --x0: expected exactly one of them (an orbit from a file, or "
+        "a guess to solve from)");
+  if (!a.from.empty() && a.row < 0)
+    throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+  State4<double> x_given{};
+  if (!a.from.empty())
+    x_given = read_state(a.from, a.row);
+  else
+    x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  require_outputs({{"--out", a.out}});
+
+  // The orbit's touchdown state z (before the reset).
+  std::string orbit_status = "ok", orbit_message;
+  State4<double> z{kNaN, kNaN, kNaN, kNaN};
+  State4<double> x_post = x_given;
+  if (!a.from.empty()) {
+    if (s.reset == orbits::StrideReset::None) {
+      z = compass::to_canonical(s.P, x_given);
+    } else {
+      const auto f = touchdown_of(s, x_given);
+      if (f.ok())
+        z = f.z;
+      else {
+        orbit_status = std::string("stride_") + orbits::to_string(f.status);
+        orbit_message = f.message;
+      }
+    }
+  } else {
+    const SolvedOrbit o = solve_orbit(s, x_given);
+    x_post = o.x_post;
+    if (o.converged)
+      z = o.z_pre;
+    else {
+      orbit_status = o.status;
+      orbit_message = fmt::format("|S(z) - z| = {:.3e} after {} iterations {}", o.shooting.residual,
+                                  o.shooting.iterations, o.shooting.message);
+    }
+  }
+
+  std::vector<std::string> methods;
+  if (a.compare)
+    methods = {"saltation", "jet", "fd", "cvodes"};
+  else
+    methods = {a.orbit.method};
+  std::vector<orbits::FloquetResult> res;
+  if (orbit_status == "ok")
+    for (const auto& m : methods) res.push_back(floquet_by(s, z, m));
+
+  int code = orbit_status == "ok" ? kExitOk : kExitNumerical;
+  if (!a.out.empty()) {
+    std::vector<std::string> notes = {
+        fmt::format("Floquet multipliers of x -> {}(F(x)), k = {}, orbit through x = ({}, {}, {}, "
+                    "{}) just after the reset{}",
+                    a.orbit.reset, s.period, x_post[0], x_post[1], x_post[2], x_post[3],
+                    a.from.empty() ? " (solved from --x0)" : " (from " + a.from + ")"),
+        "section multipliers (the trivial 0 left out), decreasing modulus; exponents "
+        "log(lambda)/T"};
+    io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
+    w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
+              "classification", "certificate", "period", "status"});
+    if (orbit_status != "ok")
+      w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status});
+    for (std::size_t r = 0; r < res.size(); ++r) {
+      const auto& f = res[r];
+      if (!f.ok) {
+        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status});
+        continue;
+      }
+      int idx = 0;
+      for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i) {
+        if (i == f.trivial_index) continue;
+        const auto& l = f.multipliers[i];
+        const auto& e = f.exponents[i];
+        w.row({++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag(), methods[r],
+               orbits::to_string(f.classification), f.certificate, f.period, f.status});
+      }
+    }
+    w.commit();
+  }
+
+  if (orbit_status != "ok") {
+    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
+    return kExitNumerical;
+  }
+  fmt::print(
+      "orbit: x* = ({:.12g}, {:.12g}, {:.12g}, {:.12g}) just after the reset ({}), k = {}, "
+      "T = {:.12g} s, closure |S(z) - z| = {:.2e}\n",
+      x_post[0], x_post[1], x_post[2], x_post[3], a.orbit.reset, s.period,
+      res.empty() ? kNaN : res[0].period, res.empty() ? kNaN : res[0].closure);
+  std::vector<std::complex<double>> ref;
+  for (std::size_t r = 0; r < res.size(); ++r) {
+    const auto& f = res[r];
+    if (!f.ok) {
+      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status, f.message);
+      code = kExitNumerical;
+      continue;
+    }
+    const auto lam = section_multipliers(f);
+    if (r == 0) ref = lam;
+    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0| {:.2e}", methods[r],
+               orbits::to_string(f.classification), f.certificate, f.section_trivial);
+    if (f.conservative)
+      fmt::print(", |lambda_E - 1| {:.2e}, |lambda_a lambda_b + 1| {:.2e}", f.energy_trivial,
+                 f.pair_defect);
+    fmt::print(")");
+    if (a.compare && r > 0)
+      fmt::print(", max |lambda - lambda_saltation| = {:.2e}", max_difference(lam, ref));
+    fmt::print("\n");
+    int idx = 0;
+    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i) {
+      if (i == f.trivial_index) continue;
+      const auto& l = f.multipliers[i];
+      const auto& e = f.exponents[i];
+      fmt::print(
+          "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
+          "{:+.6e} {:+.6e}i [1/s]\n",
+          ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
+    }
+  }
+  return code;
+}
+
+}  // namespace
+
+void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
+  auto a = std::make_shared<FloquetArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "floquet",
+      "Floquet multipliers, exponents, certificate and class of one passive periodic orbit, from "
+      "a swc fixed-point CSV row or solved from a guess; --compare runs every route.");
+  cmd->footer(
+      "Examples:\n"
+      "  swc floquet --model data/models/compass_slope.json --from gait.csv --compare\n"
+      "  swc floquet --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --method cvodes\n"
+      "The model, --reset and --period must be those the file was made with.\n"
+      "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
+      "certificate,period,status; one row per section multiplier and route.\n"
+      "Exit codes: 0 success; 1 no orbit (not converged / not closed) or a route failed (the "
+      "CSV is still written); 2 bad input (nothing written); 3 internal error.");
+  add_orbit_solve_options(*cmd, a->orbit, false);
+  cmd->add_option("--from", a->from, "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2)")
+      ->type_name("FILE");
+  cmd->add_option("--row", a->row, "Data row of --from (0-based)")->capture_default_str();
+  cmd->add_flag("--compare", a->compare,
+                "Run all routes (saltation, jet, fd, cvodes) and print their differences");
+  cmd->add_option("--out", a->out, "Output CSV (optional)")->type_name("FILE");
+  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+}
+
+}  // namespace swc::cli
