@@ -183,7 +183,8 @@ TEST(MultipleShooting, MirrorFamilyMakesTheFullyFreeJacobianRankDeficient) {
   const int r_minus = rank(A - I), r_plus = rank(A + I);
   EXPECT_EQ(ms.jacobian_rank, r_minus + r_plus)
       << "rank(A - I) = " << r_minus << ", rank(A + I) = " << r_plus;
-  EXPECT_LE(r_minus, 2);  // at least the energy and the family direction are lost
+  EXPECT_LE(r_minus, 2);  // Fix(F∘R) is a surface: at least two directions are lost
+  EXPECT_LE(r_plus, 3);   // F∘R is anti-symplectic on the energy level: a multiplier -1
   EXPECT_LT(ms.jacobian_rank, 8);
   RecordProperty("rank", ms.jacobian_rank);
 }

@@ -22,10 +22,15 @@
 // touchdown guard puts every S(z_i) on q1 + q2 = 2 slope, so at a solution every z_i lies there;
 // the residual's (q1 + q2) component is 2 slope - (q1 + q2)(z_{i+1}) and does not make the
 // Jacobian singular. What does:
-//   * conservative maps (Mirror on level ground, or any map with a first integral): the energy H0
-//     is conserved by every stride, so the orbits come in a one-parameter family and the Jacobian
-//     has rank (number of free components) - 1 when every component is free; fix one family
-//     parameter of z_0 (e.g. p2, or q1 as in symmetric_fixed_point) to make it full rank;
+//   * conservative maps (Mirror on level ground): H0 is conserved by every stride and the
+//     symmetric fixed points of F∘R form the 2-D surface Fix(F∘R) (orbits/symmetric_surface.h),
+//     so at such a point A = dS/dz has the multipliers {1, 1, -1, 0}: 1 twice (the surface), and
+//     -1 because R is anti-symplectic (F∘R reverses orientation on the energy level, so its
+//     in-level multipliers are l and -1/l). Measured at the Fig. 3 orbit (q1 = 0.5,
+//     p2 = -0.047015): all 4 free, k = 1: rank 2; k = 2 (the orbit twice): rank 5 of 8
+//     (= rank(A - I) + rank(A + I) = 2 + 3). Fix family parameters of z_0 (e.g. q1, q2, p2 as
+//     symmetric_fixed_point does) to make it full rank at k = 1; a symmetric orbit taken an
+//     even number of times is further degenerate through the -1 multiplier (the 3 above);
 //   * the phase along a period-k orbit is fixed by which point is z_0; the k points are distinct
 //     only for a genuine period-k orbit (a repeated period-d orbit, d | k, is also a solution).
 // Levenberg–Marquardt tolerates the deficiency; MultipleShootingSummary::jacobian_rank is the
