@@ -26,6 +26,7 @@
 #include "common/canonical_systems.h"
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/event_map.h"
+#include "swc/orbits/floquet.h"
 #include "swc/orbits/parametrised_map.h"
 
 namespace swc::orbits {
@@ -175,6 +176,123 @@ TEST(Bifurcation, BouncingBallPeriodTwoOrbitFromTheSwitch) {
     if (p1.eval(q.x, q.mu).G.norm() > 1e-4) ++genuine;
   }
   EXPECT_GE(genuine, 5);
+}
+
+// The passive compass gait (m1 = 10, m2 = 5, L = 1, b = 0.5, g = 9.81, impact R1) continued in the
+// slope from 3 deg: its first period doubling (about 4.39 deg), cross-checked by an independent
+// route (stride_floquet, variational equations with saltation matrices: the multiplier there is
+// -1 to 1e-6), by a second integration tolerance (the location moves by < 1e-7), and the
+// switch onto the period-2 branch (residual <= 1e-10 on S^2, two distinct touchdown states).
+TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
+  CompassParams P;
+  P.m1 = 10.0;
+  P.m2 = 5.0;
+  P.L = 1.0;
+  P.b = 0.5;
+  P.g = 9.81;
+  P.slope = 3.0 * std::numbers::pi / 180.0;
+  const StrideOptions so;
+  State4<double> z = compass::to_canonical(P, State4<double>{-0.2, 0.3, 1.1, 0.3});
+  z = stride_map(P, z, StrideReset::None, so).z;
+  for (int i = 0; i < 40; ++i) z = stride_map(P, z, StrideReset::Impact, so).z;
+  CompassMapOptions mo;
+  mo.reset = StrideReset::Impact;
+  ContinuationOptions o;
+  o.mu_min = P.slope;
+  o.mu_max = 4.6 * std::numbers::pi / 180.0;
+  o.ds_initial = 0.02;
+  o.ds_max = 0.2;
+  const auto pr = compass_fixed_point_problem(P, CompassParam::Slope, mo);
+  const ContinuationResult r = continue_branch(pr, section_of(z), P.slope, o);
+  EXPECT_EQ(r.status, "reached_bound");
+  ASSERT_EQ(r.special.size(), 1u);
+  const SpecialPoint& pd = r.special[0];
+  ASSERT_EQ(pd.type, "period_doubling");
+  EXPECT_LE(pd.accuracy, 1e-8);
+  EXPECT_GT(pd.point.mu * 180.0 / std::numbers::pi, 4.0);  // Goswami et al.: between 4 and 5 deg
+  EXPECT_LT(pd.point.mu * 180.0 / std::numbers::pi, 5.0);
+  // Independent multipliers at the located point.
+  CompassParams Q = P;
+  Q.slope = pd.point.mu;
+  const State4<double> zpd = state_of(Q, pd.point.x);
+  FloquetOptions fo;
+  const FloquetResult f = stride_floquet(Q, zpd, StrideReset::Impact, 1, fo);
+  ASSERT_TRUE(f.ok) << f.status;
+  double nearest = 1e9;
+  for (const auto& l : f.multipliers) nearest = std::min(nearest, std::abs(l + 1.0));
+  EXPECT_LE(nearest, 1e-6);
+  // A second tolerance (1e-12 instead of 1e-13): the located slope is that of the computed map;
+  // the shift between the two tolerances estimates its integration error.
+  CompassMapOptions mo12 = mo;
+  mo12.stride.rtol = mo12.stride.atol = 1e-12;
+  const ContinuationResult r12 = continue_branch(
+      compass_fixed_point_problem(P, CompassParam::Slope, mo12), section_of(z), P.slope, o);
+  ASSERT_EQ(r12.special.size(), 1u);
+  EXPECT_LE(std::abs(r12.special[0].point.mu - pd.point.mu), 1e-7);
+  // The period-2 branch.
+  CompassMapOptions m2 = mo;
+  m2.strides = 2;
+  const auto p2 = compass_fixed_point_problem(P, CompassParam::Slope, m2);
+  const SwitchResult sw = switch_at_period_doubling(p2, pd, o);
+  ASSERT_TRUE(sw.ok) << sw.status;
+  EXPECT_LE(p2.eval(sw.start.x, sw.start.mu).G.norm(), 1e-10);
+  EXPECT_GT(pr.eval(sw.start.x, sw.start.mu).G.norm(), 1e-4);  // |z2 - z1|
+  EXPECT_GT(sw.start.mu, pd.point.mu);  // supercritical: the period-2 gait exists above the PD
+}
+
+// Symmetric orbits of F∘R on level ground: F∘R is an involution of the section (R∘F∘R = F^-1),
+// so (F∘R)^2 = id even away from its fixed points, and at a fixed point the multipliers are
+// {1, 1, -1}; along the family of fixed q1* the energy has a minimum (a fold in H0).
+TEST(Bifurcation, SymmetricOrbitsOfTheMirrorMapAreInvolutionFixedPoints) {
+  CompassParams P;  // Fig. 3: m1 2, m2 1.2, L 0.4, b 0.2, level ground
+  const StrideOptions so;
+  // A section point from Fix(R): w = (0, 0, p) flowed to touchdown is a fixed point of F∘R.
+  const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 1.2, -5.0});
+  const State4<double> z = stride_map(P, w, StrideReset::None, so).z;
+  const auto S = [&](const State4<double>& a) { return stride_map(P, a, StrideReset::Mirror, so); };
+  // Off the fixed set: F∘R moves the point, (F∘R)^2 brings it back.
+  State4<double> y = z;
+  y[2] += 0.05;
+  const auto s1 = S(y);
+  ASSERT_TRUE(s1.ok());
+  const auto s2 = S(s1.z);
+  ASSERT_TRUE(s2.ok());
+  double d1 = 0.0, d2 = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    d1 += std::pow(s1.z[i] - y[i], 2);
+    d2 += std::pow(s2.z[i] - y[i], 2);
+  }
+  EXPECT_GT(std::sqrt(d1), 1e-3);
+  EXPECT_LE(std::sqrt(d2), 1e-10);
+  // The family along H0 at this q1*: multipliers {1, 1, -1} and one fold (the minimum of H0).
+  const double H = energy_of(P, z);
+  const auto pe = symmetric_family_problem(P, SymmetricFamily::AlongEnergy, z[0], so);
+  ContinuationOptions o;
+  o.mu_min = H - 2.0;
+  o.mu_max = H + 1.0;
+  o.direction = -1;
+  o.ds_initial = 0.05;
+  o.ds_max = 0.3;
+  o.max_points = 60;
+  const ContinuationResult r = continue_branch(pe, Eigen::Vector2d(z[2], z[3]), H, o);
+  ASSERT_TRUE(r.any_converged());
+  int folds = 0;
+  for (const auto& s : r.special) {
+    EXPECT_EQ(s.type, "fold");
+    ++folds;
+  }
+  EXPECT_EQ(folds, 1);
+  for (const auto& q : r.points) {
+    if (!q.converged() || q.period > 1.0) continue;
+    ASSERT_EQ(q.multipliers.size(), 3u);
+    const auto nt = nontrivial_multipliers(q.multipliers, {1.0, 1.0, -1.0});
+    EXPECT_TRUE(nt.empty());
+    EXPECT_NEAR(std::abs(q.multipliers[0]), 1.0, 1e-7);
+    EXPECT_NEAR(std::abs(q.multipliers[2]), 1.0, 1e-7);
+    std::complex<double> prod = q.multipliers[0] * q.multipliers[1] * q.multipliers[2];
+    EXPECT_NEAR(prod.real(), -1.0, 1e-7);
+    EXPECT_LE(q.map_residual, 1e-9);
+  }
 }
 
 }  // namespace
