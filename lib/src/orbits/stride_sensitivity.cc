@@ -201,16 +201,43 @@ Stride flow_stride(const CompassParams& P, const State4<double>& x0, const Sensi
   check_flag(CVodeSensInit1(m, 4, CV_STAGGERED, sens_cb, yS.get()), "CVodeSensInit1");
   check_flag(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
   check_flag(CVodeSetSensErrCon(m, SUNTRUE), "CVodeSetSensErrCon");
+
+  long steps0 = 0, nfe0 = 0, nfse0 = 0;  // of the first step (CVodeReInit zeroes the counters)
+  const auto counters = [&] {
+    check_flag(CVodeGetNumSteps(m, &r.steps), "CVodeGetNumSteps");
+    check_flag(CVodeGetNumRhsEvals(m, &r.nfe), "CVodeGetNumRhsEvals");
+    check_flag(CVodeGetSensNumRhsEvals(m, &r.nfse), "CVodeGetSensNumRhsEvals");
+    r.steps += steps0;
+    r.nfe += nfe0;
+    r.nfse += nfse0;
+  };
+  // After a reset the start lies on the guard (|g| ~ 1e-17, either sign), where CVODES'
+  // rootfinding stops with CV_ILL_INPUT. So take one internal step without rootfinding (that
+  // crossing is the start of the stride and never admissible: q1 - q2 < 0 after R and R1), then
+  // restart at t1 with the state and sensitivities reached and switch rootfinding on.
+  {
+    double t1 = 0.0;
+    const int flag = CVode(m, o.t_max, y.get(), &t1, CV_ONE_STEP);
+    if (flag < 0) {
+      r.x = load(y.get());
+      r.status = StrideStatus::StepFailure;
+      r.message = "stride (cvodes): CVode returned " + cv_flag_name(flag) + " on the first step";
+      counters();
+      return r;
+    }
+    check_flag(CVodeGetSens(m, &t1, yS.get()), "CVodeGetSens");
+    counters();
+    steps0 = r.steps;
+    nfe0 = r.nfe;
+    nfse0 = r.nfse;
+    check_flag(CVodeReInit(m, t1, y.get()), "CVodeReInit");
+    check_flag(CVodeSensReInit(m, CV_STAGGERED, yS.get()), "CVodeSensReInit");
+  }
   check_flag(CVodeRootInit(m, 2, roots_cb), "CVodeRootInit");
   int dir[2] = {1, -1};
   check_flag(CVodeSetRootDirection(m, dir), "CVodeSetRootDirection");
   check_flag(CVodeSetNoInactiveRootWarn(m), "CVodeSetNoInactiveRootWarn");
 
-  const auto counters = [&] {
-    check_flag(CVodeGetNumSteps(m, &r.steps), "CVodeGetNumSteps");
-    check_flag(CVodeGetNumRhsEvals(m, &r.nfe), "CVodeGetNumRhsEvals");
-    check_flag(CVodeGetSensNumRhsEvals(m, &r.nfse), "CVodeGetSensNumRhsEvals");
-  };
   for (;;) {
     double t = 0.0;
     const int flag = CVode(m, o.t_max, y.get(), &t, CV_NORMAL);

@@ -10,7 +10,8 @@
 //                                   error test; Df(x) from a ceres::Jet<double, 4> run of f),
 // integrated by CVODES (Adams, Newton with the dense Jet Jacobian) with rootfinding on the
 // touchdown guard g(x) = q1 + q2 - 2 slope (Rising; crossings with q1 - q2 <= 0 are skipped, as
-// in stride_map) and on the hip height cos(q1 - slope) (reaching 0: Fell). At the crossing t* the
+// in stride_map) and on the hip height cos(q1 - slope) (reaching 0: Fell), switched on after the
+// first internal step (the start lies on the guard after a reset). At the crossing t* the
 // event-time correction (the saltation of the guard; d t*/dx0 = -(grad g . S) / (grad g . f))
 //   dx*/dx0 = S - f (grad g . S) / (grad g . f),   grad g = (1, 1, 0, 0),
 // and the stride's Jacobian in canonical form is
