@@ -95,6 +95,10 @@ def family_diagram(outdir):
         b = pc.read_csv(os.path.join(outdir, name + "_bif.csv"))
         ok = converged(t)
         ax.plot(t["p2"][ok], t["param"][ok], "-", color="tab:blue", lw=1.6)
+        extra = os.path.join(outdir, name + "_up.csv")
+        if os.path.isfile(extra):  # the same family continued the other way from the start
+            u = pc.read_csv(extra)
+            ax.plot(u["p2"][converged(u)], u["param"][converged(u)], "-", color="tab:blue", lw=1.6)
         for i in range(len(b)):
             mk, c = MARK.get(b["type"][i], ("x", "k"))
             ax.plot(b["p2"][i], b["param"][i], mk, color=c, ms=8,
