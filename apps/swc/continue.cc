@@ -393,11 +393,12 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "locate folds, branch points, period doublings and Neimark-Sacker points, and switch "
       "branches.");
   cmd->footer(
-      "Examples:\n"
-      "  swc continue --model data/models/compass_slope.json --param slope --from 0.01 --to 0.1 "
-      "--x0 ... --out branch.csv --bifurcations-out bif.csv --switch\n"
-      "  swc continue --model data/models/fig3.json --reset mirror --param H0 --from E --to E2 "
-      "--x0 ... --out fam.csv\n"
+      "Examples (the first period doubling of the passive compass gait, from the 3 deg gait):\n"
+      "  swc continue --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 "
+      "--after-reset --relax 40 --param slope --from 0.05235987755982988 --to 0.09 --ds 0.02 "
+      "--ds-max 0.2 --switch --out branch.csv --bifurcations-out bif.csv\n"
+      "  swc continue --model data/models/fig3.json --reset mirror --param H0 --x0=Q1,Q2,QD1,QD2 "
+      "--from H --to H2 --out fam.csv   (a symmetric orbit from swc orbit as the start)\n"
       "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of "
       "(F∘pre)^k on the touchdown section; q1 [rad], H0 [J]: symmetric families of F∘R (level "
       "ground, --reset mirror), the other family parameter fixed by --fixed.\n"
