@@ -9,10 +9,18 @@
 #include "batch.h"
 #include "bench.h"
 #include "common.h"
+#include "continue.h"
 #include "fix_surface.h"
+#include "fixed_point.h"
+#include "floquet.h"
+#include "optimize.h"
 #include "orbit.h"
+#include "reduced.h"
+#include "region.h"
 #include "simulate.h"
 #include "swc/core/error.h"
+#include "sweep.h"
+#include "verify.h"
 
 int main(int argc, char** argv) {
   using namespace swc::cli;
@@ -36,12 +44,21 @@ int main(int argc, char** argv) {
   add_orbit_command(app, ctx, &exit_code);
   add_batch_command(app, ctx, &exit_code);
   add_bench_command(app, ctx, &exit_code);
+  add_region_command(app, ctx, &exit_code);
+  add_sweep_command(app, ctx, &exit_code);
+  add_optimize_command(app, ctx, &exit_code);
+  add_continue_command(app, ctx, &exit_code);
+  add_verify_command(app, ctx, &exit_code);
+  add_reduced_command(app, ctx, &exit_code);
+  add_fixed_point_command(app, ctx, &exit_code);
+  add_floquet_command(app, ctx, &exit_code);
 
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
       fmt::print(stderr,
-                 "swc: error: a subcommand is required: simulate, batch or bench (see swc "
+                 "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
+                 "verify, reduced, continue, fixed-point, floquet or bench (see swc "
                  "--help)\n");
       return kExitBadInput;
     }
