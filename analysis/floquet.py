@@ -176,7 +176,7 @@ def main():
     for m, lam, cl, cert, st in slope_cmp:
         lines.append(f"| {m} | {cl} | {cert:.2e} | {max_diff(lam, ref):.2e} |")
     lines += ["", "A symmetric orbit of the Fig. 3 model (`swc floquet --model data/models/fig3.json "
-              "--reset mirror --x0=-0.5,0.5,2.0,-1.5 --compare`):", "",
+              "--reset mirror --x0=-0.5,0.5,3.3,1.8 --compare`):", "",
               "| route | multipliers | class | certificate | max diff vs saltation |",
               "|---|---|---|---|---|"]
     ref = sym_cmp[0][1]

@@ -25,8 +25,8 @@ study_floquet() {
     --from "$OUT/floquet_slope_gait.csv" --compare --out "$OUT/floquet_slope_compare.csv" \
     >"$OUT/floquet_slope_compare.txt" || die "floquet --compare (slope gait): exit code $?"
   cat "$OUT/floquet_slope_compare.txt"
-  log "floquet_symmetric_compare: swc floquet --reset mirror --x0=-0.5,0.5,2.0,-1.5 --compare"
-  "$SWC" floquet --model data/models/fig3.json --reset mirror --x0=-0.5,0.5,2.0,-1.5 \
+  log "floquet_symmetric_compare: swc floquet --reset mirror --x0=-0.5,0.5,3.3,1.8 --compare"
+  "$SWC" floquet --model data/models/fig3.json --reset mirror --x0=-0.5,0.5,3.3,1.8 \
     --compare --out "$OUT/floquet_symmetric_compare.csv" \
     >"$OUT/floquet_symmetric_compare.txt" || die "floquet --compare (symmetric): exit code $?"
   cat "$OUT/floquet_symmetric_compare.txt"

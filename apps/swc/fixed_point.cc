@@ -185,7 +185,8 @@ int run(const FixedPointArgs& a, const Context& ctx) {
             "rank",
             "method"});
   std::array<std::complex<double>, 3> l3;
-  for (int i = 0; i < 3; ++i) l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : kNaN;
+  for (int i = 0; i < 3; ++i)
+    l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : std::complex<double>(kNaN, kNaN);
   const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
   w.row({o.x_post[0],
          o.x_post[1],

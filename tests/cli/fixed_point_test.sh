@@ -36,10 +36,11 @@ paste -d, <(rows_of gait.csv) <(rows_of gait_cv.csv) | awk -F, '
     for (k = 10; k <= 15; ++k) { e = $k - $(k + n); if (e < 0) e = -e; if (e > d) d = e }
     if (!(d <= 1e-7)) exit 1 }' || fail "cvodes and saltation multipliers differ by > 1e-7"
 
-# A symmetric orbit of the Fig. 3 model with the mirror reset (level ground): conservative,
+# A symmetric orbit of the Fig. 3 model with the mirror reset (level ground; guess near the
+# q1* = 0.5 orbit of `swc orbit`, x = (-0.5, 0.5, 3.380, 1.747)): conservative,
 # multipliers on the unit circle, rank 2 (the energy and family directions).
 "$SWC" fixed-point --model "$SRC/data/models/fig3.json" --reset mirror \
-  --x0=-0.5,0.5,2.0,-1.5 --out sym.csv 2>stderr.txt
+  --x0=-0.5,0.5,3.3,1.8 --out sym.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "symmetric orbit: exit code $rc: $(cat stderr.txt)"
 rows_of sym.csv | awk -F, '
