@@ -163,13 +163,18 @@ bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, con
       for (int j = 0; j < 4; ++j) J(i, j) = out[i].v[j];
     return true;
   }
+  // Fourth-order central stencil: (8 (S(z + h) - S(z - h)) - (S(z + 2h) - S(z - 2h))) / (12 h).
   for (int j = 0; j < 4; ++j) {
     const double h = fd_step * std::max(1.0, std::abs(z[j]));
-    State4<double> zp = z, zm = z, sp, sm;
-    zp[j] += h;
-    zm[j] -= h;
-    if (!mapd(zp, sp, why) || !mapd(zm, sm, why)) return false;
-    for (int i = 0; i < 4; ++i) J(i, j) = (sp[i] - sm[i]) / ((zp[j] - zm[j]));
+    std::array<State4<double>, 4> s;
+    const double off[4] = {h, -h, 2.0 * h, -2.0 * h};
+    for (int q = 0; q < 4; ++q) {
+      State4<double> zq = z;
+      zq[j] += off[q];
+      if (!mapd(zq, s[q], why)) return false;
+    }
+    for (int i = 0; i < 4; ++i)
+      J(i, j) = (8.0 * (s[0][i] - s[1][i]) - (s[2][i] - s[3][i])) / (12.0 * h);
   }
   return true;
 }
@@ -226,12 +231,14 @@ void analyse(const Mat4& J, const std::vector<std::complex<double>>* accurate,
     if (i != r.trivial_index) rest.push_back(i);
   std::vector<std::complex<double>> nontrivial;
   if (w_energy != nullptr) {
-    // Left eigenvectors: rows of V^-1; lambda_E has the one closest to dH0.
+    // dH0^T = sum_i c_i u_i^T in the left eigenvectors u_i (rows of V^-1), c_i = dH0 . v_i.
+    // H0 conserved (dH0^T J = dH0^T) puts dH0 in the left eigenspace of 1: c_i = 0 for every
+    // lambda_i != 1. lambda_E is the multiplier with the largest contribution |c_i| |u_i|.
     const Eigen::MatrixXcd U = V.inverse();
     double ab = -1.0;
     for (int i : rest) {
-      const double a = std::abs(U.row(i).dot(w_energy->cast<std::complex<double>>())) /
-                       (U.row(i).norm() * w_energy->norm());
+      const double a =
+          std::abs(w_energy->cast<std::complex<double>>().dot(V.col(i))) * U.row(i).norm();
       if (a > ab) {
         ab = a;
         r.energy_index = i;

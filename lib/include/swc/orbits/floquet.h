@@ -21,7 +21,8 @@
 //   Jet                J = d S / dz from stride_map<ceres::Jet<double, 4>> (the derivative of the
 //                      computed map through the integrator and the event time); eigenvalues by
 //                      Eigen on the formed 4x4 matrix.
-//   CentralDifference  J from central differences of stride_map<double>, step
+//   CentralDifference  J from fourth-order central differences of stride_map<double>,
+//                      (8 (S(z+h) - S(z-h)) - (S(z+2h) - S(z-2h))) / 12h, step
 //                      h_j = fd_step max(1, |z_j|); eigenvalues by Eigen.
 //
 // Exponents: log(lambda) / T with the principal complex log (T = the sum of the k flow times);
@@ -29,20 +30,22 @@
 //
 // Certificate (FloquetResult):
 //   section_trivial  |lambda_0|, the trivial multiplier of J (every route);
-//   full_trivial     |lambda_1 - 1|, the full-state monodromy's flow multiplier (Saltation only,
-//                    else -1). On a family of periodic orbits whose period varies along the family
-//                    (every conservative case here) the eigenvalue 1 of the full-state monodromy
-//                    is defective (a Jordan block: M v = v + c f), so it is computed only to about
-//                    sqrt(eps |M|) ~ 1e-8; the section map has no such block.
-//   energy_trivial   conservative orbits: |lambda_E - 1| for the multiplier whose left
-//                    eigenvector is closest to dH0/dz (H0 is conserved by the flow and by the
-//                    mirror on level ground), else -1;
+//   full_trivial     min_i |lambda_i(M) - 1| over the full-state monodromy's multipliers (its
+//                    flow multiplier; Saltation only, else -1). On a family of periodic orbits
+//                    whose period varies along the family (every conservative case here) the
+//                    eigenvalue 1 of the full-state monodromy is defective (a Jordan block: M v = v
+//                    + c f), so it is computed only to about sqrt(eps |M|) ~ 1e-8; the section map
+//                    has no such block.
+//   energy_trivial   conservative orbits: |lambda_E - 1|, lambda_E the multiplier carrying the
+//                    largest part of dH0 in the left eigenbasis (|dH0 . v_i| |u_i|; H0 is conserved
+//                    by the flow and by the mirror on level ground, so dH0 lies in the left
+//                    eigenspace of 1), else -1;
 //   pair_defect      conservative orbits: the nontrivial multipliers other than lambda_E come
 //                    in a pair (lambda_a, lambda_b). For the mirror reset R (anti-symplectic:
 //                    R^T J R = -J) the return map restricted to an energy level and the section is
 //                    anti-area-preserving, so lambda_a lambda_b = -1; pair_defect is
-//                    |lambda_a lambda_b + 1|. (A symplectic reset would give +1; see
-//                    docs/derivation.md, section "Floquet".) -1 when not conservative.
+//                    |lambda_a lambda_b + 1|. (A symplectic reset would give +1.) -1 when not
+//                    conservative.
 //   certificate      max(section_trivial, energy_trivial, pair_defect) over those that apply.
 //   det_full         det of the full-state monodromy (Saltation only; NaN otherwise).
 //
@@ -55,9 +58,17 @@
 //   dissipative:   Stable      max |lambda| < 1 - unit_tol;
 //                  Unstable    max |lambda| > 1 + unit_tol;
 //                  Undetermined  otherwise (within the tolerance of the unit circle).
-// `nontrivial` excludes the section's trivial 0 (and for conservative orbits nothing else: the
-// energy multiplier 1 counts as on the circle at +1, so conservative orbits here are Parabolic or
-// Hyperbolic; Elliptic applies to the reduced multipliers when the caller removes lambda_E).
+// stride_floquet and system_floquet classify the nontrivial multipliers: for dissipative orbits
+// the three besides the section's trivial 0; for conservative ones the pair (lambda_a, lambda_b)
+// left after removing the trivial 0 and lambda_E.
+//
+// Measured (tests/orbits/floquet_test.cc): every symmetric orbit of the passive compass tested
+// (Fig. 3 parameters, mirror reset, level ground) has section multipliers {-1, 1, 1, 0}: lambda_E
+// = 1, and the pair (1, -1), 1 along the 1-D curve of fixed points in each energy level
+// (Fix(F∘R) is a 2-D surface) and -1 its anti-symplectic partner: Parabolic, on S^1 (claim (1)
+// of the paper). The full-state monodromy has {1, 1, 1, -1} with det = -1 and a Jordan block at
+// 1 (the period varies along the family), so full_trivial for these orbits is the distance of
+// the nearest computed eigenvalue to 1.
 //
 // Conservative: pre == Mirror with slope == 0 (stride_floquet), or a CompassSystem with controller
 // None and reset Ideal on level ground (system_floquet).
@@ -100,7 +111,7 @@ const char* to_string(FloquetMethod m);
 struct FloquetOptions {
   FloquetMethod method = FloquetMethod::Saltation;
   double unit_tol = 1e-6;     ///< classification: distance from |lambda| = 1 (and from +-1), > 0
-  double fd_step = 1e-5;      ///< CentralDifference: relative step, 0 < fd_step < 0.1
+  double fd_step = 1e-4;      ///< CentralDifference: relative step, 0 < fd_step < 0.1
   double closure_tol = 1e-7;  ///< |S(z) - z|_2 above this: status "not_closed", > 0
   bool periodic_qr = true;    ///< Saltation: eigenvalues from the factors (false: formed product)
   StrideOptions stride;       ///< integrator (rtol, atol, t_max, max_steps, event_time_tol)
