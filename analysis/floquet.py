@@ -19,8 +19,10 @@ UNIT_TOL = 1e-6  # the classification tolerance of orbits/floquet.h (FloquetOpti
 
 def surface(path, outdir):
     t = pc.read_csv(path)
-    grid = t["method"] == "shooting"
     # Grid rows come first; the cross-check pairs (fixR, shooting) follow and carry no multipliers.
+    fixr = np.where(t["method"] == "fixR")[0]
+    n_grid = int(fixr[0]) if len(fixr) else len(t)
+    grid = (np.arange(len(t)) < n_grid) & (t["method"] == "shooting")
     conv = grid & (t["status"] == "converged")
     ok = conv & (t["floquet_status"] == "ok")
     lam = np.stack([t[f"lambda{k}_re"] + 1j * t[f"lambda{k}_im"] for k in (1, 2, 3)], axis=1)
