@@ -16,6 +16,7 @@
 #include "swc/core/error.h"
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/shooting.h"
+#include "swc/orbits/symmetric_surface.h"
 
 namespace swc::orbits {
 namespace {
@@ -196,6 +197,60 @@ TEST(StrideSensitivity, BadInputThrows) {
   CompassParams Q = P;
   Q.m1 = -1.0;
   EXPECT_THROW(stride_jacobian_cvodes(Q, z, StrideReset::Impact, 1, {}), InvalidArgument);
+}
+
+// F∘R is an involution near a symmetric fixed point (R∘F = F^-1∘R, symmetric_surface.h): on the
+// guard's tangent space its Jacobian squares to the identity, so its multipliers are +-1. Checked
+// with the Jet and the CVODES Jacobians.
+TEST(SymmetricMultipliers, FRIsAnInvolution) {
+  const CompassParams P{};
+  const State4<double> z = symmetric_point(P);
+  Eigen::Matrix<double, 4, 3> E;  // a basis of the guard's tangent space (dq1 + dq2 = 0)
+  E << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 1;
+  const Eigen::Matrix4d Jj = jet_jacobian(P, z, StrideReset::Mirror, 1);
+  const SensitivityResult c = stride_jacobian_cvodes(P, z, StrideReset::Mirror, 1, {});
+  ASSERT_TRUE(c.ok()) << c.message;
+  const double dj = (Jj * Jj * E - E).cwiseAbs().maxCoeff();
+  const double dc = (c.jacobian * c.jacobian * E - E).cwiseAbs().maxCoeff();
+  std::printf("  max |J^2 E - E|: jet %.3e, cvodes %.3e (|J| = %.3g)\n", dj, dc, max_abs(Jj));
+  EXPECT_LT(dj, 1e-9);
+  EXPECT_LT(dc, 1e-9);
+}
+
+// The surface's multiplier columns: every converged grid point of a small Fig. 3 surface has its
+// three section multipliers at +1, +1, -1 (to 1e-8), class parabolic; none inside the circle.
+TEST(SymmetricMultipliers, SurfacePointsAreParabolic) {
+  SurfaceOptions o;
+  o.scan_n1 = 41;
+  o.scan_n2 = 81;
+  o.n_q1 = 4;
+  o.n_family = 5;
+  o.n_cross_checks = 2;
+  o.threads = 1;
+  const SurfaceResult r = symmetric_surface(CompassParams{}, o);
+  ASSERT_GE(r.grid_converged, 8);  // of 20 (the CLI test: >= 10)
+  EXPECT_EQ(r.floquet_ok, r.grid_converged);
+  EXPECT_EQ(r.n_parabolic, r.grid_converged);
+  EXPECT_EQ(r.n_inside, 0);
+  EXPECT_LT(r.max_unit_defect, 1e-8);
+  for (const SurfacePoint& s : r.grid) {
+    if (!s.converged) {
+      EXPECT_TRUE(s.floquet_status.empty());
+      EXPECT_TRUE(std::isnan(s.lambda[0].real()));
+      continue;
+    }
+    ASSERT_EQ(s.floquet_status, "ok");
+    int minus = 0, plus = 0;
+    for (const auto& l : s.lambda) {
+      if (std::abs(l + 1.0) < 1e-8) ++minus;
+      if (std::abs(l - 1.0) < 1e-8) ++plus;
+    }
+    EXPECT_EQ(minus, 1) << s.lambda[0] << s.lambda[1] << s.lambda[2];
+    EXPECT_EQ(plus, 2);
+    EXPECT_EQ(s.classification, "parabolic");
+    EXPECT_LT(s.certificate, 1e-8);
+  }
+  for (const SurfacePoint& s : r.cross_shoot) EXPECT_TRUE(s.floquet_status.empty());
 }
 
 }  // namespace
