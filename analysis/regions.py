@@ -176,9 +176,8 @@ def main():
               f"({'within' if d['feasible'][0] == 1 else 'NOT within'} the bound). The safe fraction "
               "is a grid count, piecewise constant in the parameters, so the local derivative-free "
               "search stops on a plateau: the design is the best evaluated point, not a proven "
-              f"optimum. Its classes on the design grid: {best_classes}. did_not_finish counts as "
-              "safe (no fall, feet kept, within tmax): a weak hip that neither falls nor stops "
-              "scores as well as one that stops.", ""]
+              f"optimum. Its classes on the design grid: {best_classes}. did_not_finish does not "
+              "count as safe (a run still going at tmax has shown nothing).", ""]
     path = os.path.join(out, "report_regions.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines))

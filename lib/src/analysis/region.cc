@@ -29,7 +29,7 @@ const char* to_string(RegionClass c) {
 
 bool is_safe(RegionClass c) {
   return c == RegionClass::StoppedAfterSteps || c == RegionClass::StoppedAfterRocking ||
-         c == RegionClass::WalksBackward || c == RegionClass::DidNotFinish;
+         c == RegionClass::WalksBackward;
 }
 
 std::string RegionOptions::invalid_reason() const {

@@ -85,7 +85,8 @@ inline constexpr int kNumRegionClasses = 8;
 const char* to_string(RegionClass c);
 
 /// True for the classes in which the robot keeps its feet and does not fall: stopped_after_steps,
-/// stopped_after_rocking, walks_backward, did_not_finish.
+/// stopped_after_rocking, walks_backward. did_not_finish is not safe: a run still going at tmax
+/// has shown nothing (counting it would let a hip too weak to stop the robot score as safe).
 bool is_safe(RegionClass c);
 
 struct RegionOptions {
