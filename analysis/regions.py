@@ -153,11 +153,18 @@ def main():
                       "jump, the derivative term answers with Kd |ẏ+|, and the reaction needs the "
                       "new stance foot to pull on the ground (contact lost) or exceeds the friction "
                       "cone (slips), mostly at the first exchange.", ""]
+    sw_controller = "unknown"
+    for c in s.comments:
+        if c.startswith("controller:"):
+            sw_controller = c.split(":", 1)[1].split("(")[0].strip()
     err_exact = np.max(np.abs(s["contraction_exact"] - s["contraction_closed_form"]))
     err_pd = np.max(np.abs(s["contraction_pd"] - s["contraction_closed_form"]))
     lines += [f"**qbar sweep** ({len(qb)} values, {qb[0]:g} to {qb[-1]:g} rad): the contraction "
               f"p_c+/p_c- per exchange agrees with cos(2 qbar) to {err_exact:.1e} under exact zeroing "
-              f"and to {err_pd:.1e} under the PD (its tracking offset at the exchange).", "",
+              f"and to {err_pd:.1e} under the PD (its tracking offset at the exchange). The columns "
+              "from 'ref. steps' on (class and steps from the reference state, time to stop, safe "
+              "fraction of the grid, largest safe disturbances) are under the sweep's controller, "
+              f"{sw_controller}.", "",
               "| qbar | cos 2qbar | PD | ΔH_c PD [J] | ΔH_c closed form [J] | ref. steps | stop time [s] "
               "| safe fraction | +Δp_c | −Δp_c | +Δy | −Δy |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
