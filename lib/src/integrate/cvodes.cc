@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "sundials_handles.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/zeno_accumulation.h"
@@ -73,28 +74,11 @@ class Context {
   SUNContext ctx_ = nullptr;
 };
 
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-struct MatrixFree {
-  void operator()(SUNMatrix a) const { SUNMatDestroy(a); }
-};
-struct LinearSolverFree {
-  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
-};
-struct CvodeFree {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-using Vector = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
-using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
-using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverFree>;
-using CvodeMemory = std::unique_ptr<void, CvodeFree>;
-
-bool all_finite(const double* p, int n) {
-  for (int k = 0; k < n; ++k)
-    if (!std::isfinite(p[k])) return false;
-  return true;
-}
+using sundials::all_finite;
+using sundials::CvodeMemory;
+using sundials::LinearSolver;
+using sundials::Matrix;
+using sundials::Vector;
 
 std::string at(double t) {
   return "t = " + format_double(t);

@@ -259,6 +259,21 @@ void analyse(const Mat4& J, const std::vector<std::complex<double>>* accurate,
   r.classification = classify(nontrivial, r.conservative, opt.unit_tol);
 }
 
+/// grad g of the touchdown guard q1 + q2 - 2 slope, in canonical and velocity form.
+Eigen::Vector4d touchdown_normal() {
+  return Eigen::Vector4d(1.0, 1.0, 0.0, 0.0);
+}
+
+/// dH0/dz in canonical coordinates at z.
+Eigen::Vector4d energy_gradient(const CompassParams& P, const State4<double>& z) {
+  State4<Jet4> zj;
+  for (int i = 0; i < 4; ++i) zj[i] = Jet4(z[i], i);
+  const Jet4 H = compass::energy(P, compass::to_velocity(P, zj));
+  Eigen::Vector4d w;
+  for (int i = 0; i < 4; ++i) w[i] = H.v[i];
+  return w;
+}
+
 FloquetResult failed(const std::string& status, const std::string& message, FloquetMethod m) {
   FloquetResult r;
   r.ok = false;
@@ -315,15 +330,8 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     f.closure = r.closure;
     return f;
   }
-  const Eigen::Vector4d n(1.0, 1.0, 0.0, 0.0);  // grad g in canonical and velocity form
-  // dH0/dz in canonical coordinates.
-  Eigen::Vector4d w;
-  {
-    State4<Jet4> zj;
-    for (int i = 0; i < 4; ++i) zj[i] = Jet4(z[i], i);
-    const Jet4 H = compass::energy(P, compass::to_velocity(P, zj));
-    for (int i = 0; i < 4; ++i) w[i] = H.v[i];
-  }
+  const Eigen::Vector4d n = touchdown_normal();
+  const Eigen::Vector4d w = energy_gradient(P, z);
   Mat4 J;
   std::vector<std::complex<double>> accurate;
   if (opt.method == FloquetMethod::Saltation) {
@@ -365,6 +373,14 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   r.ok = true;
   r.status = "ok";
   return r;
+}
+
+void analyse_stride_jacobian(const CompassParams& P, const State4<double>& z, StrideReset pre,
+                             const Eigen::Matrix4d& J, const FloquetOptions& opt,
+                             FloquetResult& r) {
+  const Eigen::Vector4d w = energy_gradient(P, z);
+  analyse(J, nullptr, touchdown_normal(), r.conservative ? &w : nullptr, pre == StrideReset::Mirror,
+          opt, r);
 }
 
 FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, int guard, int k,

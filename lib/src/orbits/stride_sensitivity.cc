@@ -21,6 +21,7 @@
 #include <string>
 #include <type_traits>
 
+#include "../integrate/sundials_handles.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/models/compass_impact.h"
@@ -52,23 +53,12 @@ P check_created(P p, const char* function) {
 struct ContextFree {
   void operator()(SUNContext c) const { SUNContext_Free(&c); }
 };
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-struct MatrixFree {
-  void operator()(SUNMatrix a) const { SUNMatDestroy(a); }
-};
-struct LinearSolverFree {
-  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
-};
-struct CvodeFree {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
 using Context = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextFree>;
-using Vector = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
-using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
-using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverFree>;
-using CvodeMemory = std::unique_ptr<void, CvodeFree>;
+using sundials::all_finite;
+using sundials::CvodeMemory;
+using sundials::LinearSolver;
+using sundials::Matrix;
+using sundials::Vector;
 
 /// N_Vector arrays from N_VCloneVectorArray.
 class VectorArray {
@@ -86,12 +76,6 @@ class VectorArray {
   int n_;
   N_Vector* v_;
 };
-
-bool all_finite(const double* p, int n) {
-  for (int k = 0; k < n; ++k)
-    if (!std::isfinite(p[k])) return false;
-  return true;
-}
 
 /// The 4 x 4 Jacobian of a map State4 -> State4 at x, from one Jet run.
 template <class Fn>
@@ -385,59 +369,7 @@ FloquetResult stride_floquet_cvodes(const CompassParams& P, const State4<double>
     r.message = "the CVODES Jacobian is not finite";
     return r;
   }
-  const Eigen::EigenSolver<Eigen::Matrix4d> es(J, true);
-  std::vector<std::complex<double>> lam(4);
-  Eigen::MatrixXcd V = es.eigenvectors();
-  for (int i = 0; i < 4; ++i) lam[i] = es.eigenvalues()[i];
-  sort_by_modulus(lam, &V);
-  for (int i = 0; i < 4; ++i) V.col(i).normalize();
-  r.multipliers = lam;
-  r.eigenvectors = V;
-  r.jacobian = J;
-  for (const auto& l : lam)
-    r.exponents.push_back(l == 0.0
-                              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
-                              : std::log(l) / r.period);
-  const Eigen::Vector4cd n(1.0, 1.0, 0.0, 0.0);  // grad g
-  double best = -1.0;
-  for (int i = 0; i < 4; ++i) {
-    const double a = std::abs(n.dot(V.col(i)));
-    if (a > best) {
-      best = a;
-      r.trivial_index = i;
-    }
-  }
-  r.section_trivial = std::abs(lam[r.trivial_index]);
-  std::vector<int> rest;
-  for (int i = 0; i < 4; ++i)
-    if (i != r.trivial_index) rest.push_back(i);
-  std::vector<std::complex<double>> nontrivial;
-  if (r.conservative) {
-    State4<Jet4> zj;
-    for (int i = 0; i < 4; ++i) zj[i] = Jet4(z[i], i);
-    const Jet4 H = compass::energy(P, compass::to_velocity(P, zj));
-    Eigen::Vector4cd w;
-    for (int i = 0; i < 4; ++i) w[i] = H.v[i];
-    const Eigen::MatrixXcd U = V.inverse();  // rows: left eigenvectors
-    double ab = -1.0;
-    for (int i : rest) {
-      // The part of dH0 along u_i in the left eigenbasis: |dH0 . v_i| |u_i| (as floquet.cc).
-      const double a = std::abs(w.dot(V.col(i))) * U.row(i).norm();
-      if (a > ab) {
-        ab = a;
-        r.energy_index = i;
-      }
-    }
-    r.energy_trivial = std::abs(lam[r.energy_index] - 1.0);
-    for (int i : rest)
-      if (i != r.energy_index) nontrivial.push_back(lam[i]);
-    r.pair_defect = std::abs(nontrivial[0] * nontrivial[1] + 1.0);  // anti-symplectic R
-    r.certificate = std::max({r.section_trivial, r.energy_trivial, r.pair_defect});
-  } else {
-    for (int i : rest) nontrivial.push_back(lam[i]);
-    r.certificate = r.section_trivial;
-  }
-  r.classification = classify(nontrivial, r.conservative, fo.unit_tol);
+  analyse_stride_jacobian(P, z, pre, J, fo, r);
   r.ok = true;
   r.status = "ok";
   return r;

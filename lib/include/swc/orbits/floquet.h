@@ -147,6 +147,13 @@ struct FloquetResult {
 FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, StrideReset pre,
                              int k, const FloquetOptions& opt);
 
+/// The analysis stride_floquet applies to its section Jacobian, for J = d(F∘pre)^k/dz at the
+/// fixed point z obtained by another route (e.g. CVODES sensitivities, stride_sensitivity.h):
+/// fills r's multipliers (sorted), eigenvectors, exponents, the trivial-multiplier certificates
+/// and the class. Reads r.period and r.conservative, which the caller sets.
+void analyse_stride_jacobian(const CompassParams& P, const State4<double>& z, StrideReset pre,
+                             const Eigen::Matrix4d& J, const FloquetOptions& opt, FloquetResult& r);
+
 /// The same for a CompassSystem orbit through x (velocity form, on guard `guard`, before its
 /// reset), over k firings of that guard.
 /// @throws swc::InvalidArgument  bad options, guard not a reset guard, k < 1 or non-finite x.
