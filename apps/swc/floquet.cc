@@ -166,16 +166,23 @@ int run(const FloquetArgs& a, const Context& ctx) {
                     a.orbit.reset, s.period, x_post[0], x_post[1], x_post[2], x_post[3],
                     a.from.empty() ? " (solved from --x0)" : " (from " + a.from + ")"),
         "section multipliers (the trivial 0 left out), decreasing modulus; exponents "
-        "log(lambda)/T"};
+        "log(lambda)/T; v_*: the unit right eigenvector in canonical coordinates (q1, q2, p1, p2)"};
     io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
     w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
-              "classification", "certificate", "period", "status"});
+              "classification", "certificate", "period", "status", "v_q1_re", "v_q1_im", "v_q2_re",
+              "v_q2_im", "v_p1_re", "v_p1_im", "v_p2_re", "v_p2_im"});
+    const auto no_vector = [](std::vector<io::CsvCell> cells) {
+      for (int c = 0; c < 8; ++c) cells.emplace_back(kNaN);
+      return cells;
+    };
     if (orbit_status != "ok")
-      w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status});
+      w.row(no_vector(
+          {0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status}));
     for (std::size_t r = 0; r < res.size(); ++r) {
       const auto& f = res[r];
       if (!f.ok) {
-        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status});
+        w.row(no_vector(
+            {0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status}));
         continue;
       }
       int idx = 0;
@@ -183,8 +190,16 @@ int run(const FloquetArgs& a, const Context& ctx) {
         if (i == f.trivial_index) continue;
         const auto& l = f.multipliers[i];
         const auto& e = f.exponents[i];
-        w.row({++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag(), methods[r],
-               orbits::to_string(f.classification), f.certificate, f.period, f.status});
+        std::vector<io::CsvCell> cells{
+            ++idx,         l.real(), l.imag(),   std::abs(l),
+            e.real(),      e.imag(), methods[r], orbits::to_string(f.classification),
+            f.certificate, f.period, f.status};
+        for (int c = 0; c < 4; ++c) {
+          const bool have = f.eigenvectors.rows() == 4 && f.eigenvectors.cols() > i;
+          cells.emplace_back(have ? f.eigenvectors(c, i).real() : kNaN);
+          cells.emplace_back(have ? f.eigenvectors(c, i).imag() : kNaN);
+        }
+        w.row(cells);
       }
     }
     w.commit();
@@ -246,7 +261,8 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "  swc floquet --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --method cvodes\n"
       "The model, --reset and --period must be those the file was made with.\n"
       "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
-      "certificate,period,status; one row per section multiplier and route.\n"
+      "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
+      "p1, p2)); one row per section multiplier and route.\n"
       "Exit codes: 0 success; 1 no orbit (not converged / not closed) or a route failed (the "
       "CSV is still written); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit, false);

@@ -13,7 +13,7 @@ rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 "$SWC" floquet --model "$MODEL" --from gait.csv --compare --out cmp.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "floquet --compare: exit code $rc: $(cat stderr.txt)"
-[ "$(header_of cmp.csv)" = "index,re,im,modulus,exponent_re,exponent_im,method,classification,certificate,period,status" ] ||
+[ "$(header_of cmp.csv)" = "index,re,im,modulus,exponent_re,exponent_im,method,classification,certificate,period,status,v_q1_re,v_q1_im,v_q2_re,v_q2_im,v_p1_re,v_p1_im,v_p2_re,v_p2_im" ] ||
   fail "header: $(header_of cmp.csv)"
 [ "$(rows_of cmp.csv | wc -l)" -eq 12 ] || fail "expected 3 multipliers x 4 routes"
 for m in saltation jet fd cvodes; do
@@ -30,6 +30,9 @@ rows_of cmp.csv | awk -F, '
 # The exponents are log(lambda) / T: real part log|lambda| / T < 0 for a stable gait.
 rows_of cmp.csv | awk -F, '{ if (!($5 < 0) || ($5 - log($4) / $10) ^ 2 > 1e-20) exit 1 }' ||
   fail "exponents are not log(lambda)/T"
+# Each row carries its unit eigenvector (q1, q2, p1, p2), re/im interleaved in columns 12..19.
+rows_of cmp.csv | awk -F, '{ n = 0; for (c = 12; c <= 19; ++c) n += $c * $c; if ((n - 1) ^ 2 > 1e-20) exit 1 }' ||
+  fail "eigenvector columns are not unit vectors"
 grep -q 'max |lambda - lambda_saltation|' stdout.txt || fail "no differences printed"
 
 # Solved on the spot, one route.
