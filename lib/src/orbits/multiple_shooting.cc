@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "ceres_lm.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 
@@ -71,17 +72,6 @@ class FixedPointBlock final : public ceres::SizedCostFunction<4, 4> {
 
 /// Stops as soon as the cost is far below the tolerance (as in shooting.cc), rather than letting
 /// the trust region shrink against the rounding floor of the stride map.
-class StopWhenSmall : public ceres::IterationCallback {
- public:
-  explicit StopWhenSmall(double r_stop) : cost_stop_(0.5 * r_stop * r_stop) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    return s.cost <= cost_stop_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double cost_stop_;
-};
-
 const std::array<bool, 4>& free_mask(const MultipleShootingOptions& opt, int i) {
   return i == 0 ? opt.free_first : opt.free_rest;
 }
@@ -283,16 +273,8 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
     }
   }
 
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.max_num_iterations = opt.max_iterations;
-  so.function_tolerance = 1e-30;
-  so.gradient_tolerance = 1e-30;
-  so.parameter_tolerance = 1e-15;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  StopWhenSmall stop(1e-2 * opt.residual_tol);
+  detail::set_lm_options(opt.max_iterations, so);
+  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "ceres_lm.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 
@@ -29,17 +30,6 @@ struct FixedPointResidual {
 
 /// Stops the solve as soon as |r| is two orders of magnitude below the tolerance, rather than
 /// letting the trust region shrink against the rounding floor of the stride map.
-class StopWhenSmall : public ceres::IterationCallback {
- public:
-  explicit StopWhenSmall(double r_stop) : cost_stop_(0.5 * r_stop * r_stop) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    return s.cost <= cost_stop_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double cost_stop_;
-};
-
 double norm2(const State4<double>& v) {
   return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
 }
@@ -111,17 +101,9 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   if (!fixed.empty()) problem.SetManifold(z.data(), new ceres::SubsetManifold(4, fixed));
 
   ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  detail::set_lm_options(opt.max_iterations, so);
   so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = opt.max_iterations;
-  so.function_tolerance = 1e-30;
-  so.gradient_tolerance = 1e-30;
-  so.parameter_tolerance = 1e-15;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  StopWhenSmall stop(1e-2 * opt.residual_tol);
+  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);

@@ -1,0 +1,41 @@
+// lib/src/orbits/ceres_lm.h (private) — the Levenberg–Marquardt set-up that single shooting
+// (shooting.cc) and multiple shooting (multiple_shooting.cc) share.
+//
+// The solves run to a residual target rather than to Ceres' relative tolerances: the function and
+// gradient tolerances are switched off (1e-30), and StopWhenSmall ends the solve successfully as
+// soon as the cost 0.5 |r|^2 is below 0.5 r_stop^2. The callers pass r_stop = 1e-2 residual_tol,
+// so a converged solve has a residual well inside its tolerance, which the caller recomputes.
+#pragma once
+
+#include <ceres/ceres.h>
+
+namespace swc::orbits::detail {
+
+/// Terminates successfully once |r|_2 <= r_stop.
+class StopWhenSmall : public ceres::IterationCallback {
+ public:
+  explicit StopWhenSmall(double r_stop) : cost_stop_(0.5 * r_stop * r_stop) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    return s.cost <= cost_stop_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double cost_stop_;
+};
+
+/// Trust-region LM, silent, one thread, at most max_iterations, with the tolerances above. The
+/// caller chooses the linear solver and adds the StopWhenSmall callback (which must outlive the
+/// solve).
+inline void set_lm_options(int max_iterations, ceres::Solver::Options& so) {
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = 1e-30;
+  so.gradient_tolerance = 1e-30;
+  so.parameter_tolerance = 1e-15;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+}
+
+}  // namespace swc::orbits::detail
