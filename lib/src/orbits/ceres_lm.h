@@ -38,4 +38,16 @@ inline void set_lm_options(int max_iterations, ceres::Solver::Options& so) {
   so.minimizer_progress_to_stdout = false;
 }
 
+/// The status of a solve that ended with Ceres termination t at a point whose recomputed
+/// residual is `residual` (the stride map having succeeded there): "converged" only for a
+/// successful termination with residual <= tol; else "no_convergence" (iteration budget),
+/// "residual_above_tol" (Ceres stopped at a point that is not a fixed point) or "solver_failure".
+inline const char* solve_status(ceres::TerminationType t, double residual, double tol) {
+  if (t == ceres::NO_CONVERGENCE) return "no_convergence";
+  if (t == ceres::FAILURE) return "solver_failure";
+  if (!(residual <= tol)) return "residual_above_tol";
+  if (t == ceres::CONVERGENCE || t == ceres::USER_SUCCESS) return "converged";
+  return "solver_failure";
+}
+
 }  // namespace swc::orbits::detail

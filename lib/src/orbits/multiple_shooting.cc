@@ -295,18 +295,9 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
   if (failed >= 0) {
     out.status = std::string("stride_") + to_string(st) + "_at_solution";
     out.message = msg;
-  } else if (cs.termination_type == ceres::NO_CONVERGENCE) {
-    out.status = "no_convergence";
-  } else if (cs.termination_type == ceres::FAILURE) {
-    out.status = "solver_failure";
-  } else if (!(out.residual <= opt.residual_tol)) {
-    out.status = "residual_above_tol";
-  } else if (cs.termination_type == ceres::CONVERGENCE ||
-             cs.termination_type == ceres::USER_SUCCESS) {
-    out.status = "converged";
-    out.converged = true;
   } else {
-    out.status = "solver_failure";
+    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.converged = out.status == "converged";
   }
   return out;
 }

@@ -143,18 +143,9 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   if (!s.ok()) {
     out.status = std::string("stride_") + to_string(s.status) + "_at_solution";
     out.message = s.message;
-  } else if (cs.termination_type == ceres::NO_CONVERGENCE) {
-    out.status = "no_convergence";
-  } else if (cs.termination_type == ceres::FAILURE) {
-    out.status = "solver_failure";
-  } else if (!(out.residual <= opt.residual_tol)) {
-    out.status = "residual_above_tol";
-  } else if (cs.termination_type == ceres::CONVERGENCE ||
-             cs.termination_type == ceres::USER_SUCCESS) {
-    out.status = "converged";
-    out.converged = true;
   } else {
-    out.status = "solver_failure";
+    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.converged = out.status == "converged";
   }
   return out;
 }
