@@ -11,7 +11,8 @@
 
 namespace swc::orbits::detail {
 
-/// Terminates successfully once |r|_2 <= r_stop.
+/// Terminates successfully once |r|_2 <= r_stop, rather than letting the trust region shrink
+/// against the rounding floor of the stride map.
 class StopWhenSmall : public ceres::IterationCallback {
  public:
   explicit StopWhenSmall(double r_stop) : cost_stop_(0.5 * r_stop * r_stop) {}

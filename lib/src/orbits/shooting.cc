@@ -28,8 +28,6 @@ struct FixedPointResidual {
   }
 };
 
-/// Stops the solve as soon as |r| is two orders of magnitude below the tolerance, rather than
-/// letting the trust region shrink against the rounding floor of the stride map.
 double norm2(const State4<double>& v) {
   return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
 }
