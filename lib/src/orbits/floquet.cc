@@ -150,15 +150,16 @@ double norm2(const State4<double>& a, const State4<double>& b) {
   return std::sqrt(s);
 }
 
-/// A map z -> S(z) on double and Jet4, with a status.
-template <class MapD, class MapJ>
-bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, const MapD& mapd,
-              const MapJ& mapj, Mat4& J, std::string& why) {
+/// The Jacobian of a map z -> S(z), given as one generic callable map(z, out, why) -> ok on
+/// double (central differences) and Jet4 (the Jet route).
+template <class Map>
+bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, const Map& map,
+              Mat4& J, std::string& why) {
   if (method == FloquetMethod::Jet) {
     State4<Jet4> zj;
     for (int k = 0; k < 4; ++k) zj[k] = Jet4(z[k], k);
     State4<Jet4> out;
-    if (!mapj(zj, out, why)) return false;
+    if (!map(zj, out, why)) return false;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) J(i, j) = out[i].v[j];
     return true;
@@ -171,7 +172,7 @@ bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, con
     for (int q = 0; q < 4; ++q) {
       State4<double> zq = z;
       zq[j] += off[q];
-      if (!mapd(zq, s[q], why)) return false;
+      if (!map(zq, s[q], why)) return false;
     }
     for (int i = 0; i < 4; ++i)
       J(i, j) = (8.0 * (s[0][i] - s[1][i]) - (s[2][i] - s[3][i])) / (12.0 * h);
@@ -351,20 +352,14 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     accurate = product_eigenvalues(fac, opt.periodic_qr);
     fill_full(m, opt.periodic_qr, r);
   } else {
-    const auto mapd = [&](const State4<double>& zz, State4<double>& out, std::string& why) {
-      const StrideResult<double> sd = stride_map(P, zz, pre, opt.stride, k);
-      why = sd.message;
-      out = sd.z;
-      return sd.ok();
-    };
-    const auto mapj = [&](const State4<Jet4>& zz, State4<Jet4>& out, std::string& why) {
-      const StrideResult<Jet4> sj = stride_map(P, zz, pre, opt.stride, k);
-      why = sj.message;
-      out = sj.z;
-      return sj.ok();
+    const auto map = [&](const auto& zz, auto& out, std::string& why) {
+      const auto sz = stride_map(P, zz, pre, opt.stride, k);
+      why = sz.message;
+      out = sz.z;
+      return sz.ok();
     };
     std::string why;
-    if (!jacobian(opt.method, z, opt.fd_step, mapd, mapj, J, why))
+    if (!jacobian(opt.method, z, opt.fd_step, map, J, why))
       return failed("stride_failure_in_derivative", why, opt.method);
   }
   if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
@@ -429,20 +424,14 @@ FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, 
     accurate = product_eigenvalues(m.section_factors(), opt.periodic_qr);
     fill_full(m, opt.periodic_qr, r);
   } else {
-    const auto mapd = [&](const State4<double>& xx, State4<double>& out, std::string& why) {
-      const auto sd = section_map(sys, xx, guard, k, opt.stride);
-      why = sd.message;
-      out = sd.x;
-      return sd.ok();
-    };
-    const auto mapj = [&](const State4<Jet4>& xx, State4<Jet4>& out, std::string& why) {
-      const auto sj = section_map(sys, xx, guard, k, opt.stride);
-      why = sj.message;
-      out = sj.x;
-      return sj.ok();
+    const auto map = [&](const auto& xx, auto& out, std::string& why) {
+      const auto sx = section_map(sys, xx, guard, k, opt.stride);
+      why = sx.message;
+      out = sx.x;
+      return sx.ok();
     };
     std::string why;
-    if (!jacobian(opt.method, x, opt.fd_step, mapd, mapj, J, why))
+    if (!jacobian(opt.method, x, opt.fd_step, map, J, why))
       return failed("section_failure_in_derivative", why, opt.method);
   }
   if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
