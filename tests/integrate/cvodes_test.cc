@@ -17,11 +17,7 @@
 #include "common/canonical_systems.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/compass_system.h"
-
-#if __has_include("swc/integrate/dop853_hybrid.h")
 #include "swc/integrate/dop853_hybrid.h"
-#define SWC_HAVE_DOP853 1
-#endif
 
 namespace swc {
 namespace {
@@ -167,9 +163,6 @@ TEST(Cvodes, DenseOutputSamples) {
 
 // (2) CVODES and DOP853 on the SWC-PD closed loop with impacts.
 TEST(Cvodes, AgreesWithDop853OnTheSwcPdCompass) {
-#ifndef SWC_HAVE_DOP853
-  GTEST_SKIP() << "swc/integrate/dop853_hybrid.h is not there yet";
-#else
   const CompassSystem sys(swc_pd(400.0, 40.0));
   const std::array<double, 4> x0{-0.3, 0.3, 2.0, -2.0};
   IntegratorOptions o = tight(3.0);
@@ -193,7 +186,6 @@ TEST(Cvodes, AgreesWithDop853OnTheSwcPdCompass) {
   // rtol 1e-14, DOP853 at rtol 1e-12 is off by 6e-13 (event times), CVODES by 2.6e-10.
   EXPECT_LT(dt, 2e-9);
   EXPECT_LT(dx, 2e-8);
-#endif
 }
 
 // (3) A stiff closed loop. With Kp = 1e5, Kd = 1e4 the output loop y = q1 + q2 has eigenvalues
@@ -230,7 +222,6 @@ TEST(Cvodes, StiffHighGainLoopCompletesWithFewSteps) {
       lambda_max, r.events.size(), r.steps, r.rhs_evaluations, o.t_end, explicit_steps);
   EXPECT_GT(lambda_max, 1e5);
   EXPECT_LT(static_cast<double>(r.steps), explicit_steps / 20.0);
-#ifdef SWC_HAVE_DOP853
   const auto d = integrate_dop853(sys, 0.0, x0, o);  // the explicit method, for the record
   ASSERT_EQ(d.termination, Termination::ReachedTEnd) << d.message;
   ASSERT_EQ(d.events.size(), r.events.size());
@@ -245,7 +236,6 @@ TEST(Cvodes, StiffHighGainLoopCompletesWithFewSteps) {
       d.steps, d.rhs_evaluations, dt);
   EXPECT_LT(10 * r.steps, d.steps);
   EXPECT_LT(dt, 1e-5);
-#endif
 }
 
 // (4) A non-finite right-hand side ends the run with NonFiniteState and a message.
