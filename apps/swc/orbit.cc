@@ -13,6 +13,7 @@
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_flow.h"
+#include "swc/integrate/flow_map.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/symmetric_surface.h"

@@ -14,6 +14,7 @@
 #include "common/canonical_systems.h"
 #include "swc/core/simd.h"
 #include "swc/integrate/dop853_hybrid.h"
+#include "swc/integrate/flow_map.h"
 
 namespace swc {
 namespace {

@@ -13,6 +13,7 @@
 
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
+#include "swc/integrate/flow_map.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
 #include "swc/models/reduced_swc.h"

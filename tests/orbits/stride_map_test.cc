@@ -116,9 +116,9 @@ TEST(StrideMap, EndsOnTheTouchdownSurfaceWithSwingFootAhead) {
   ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.z[0] + r.z[1], 0.0, 1e-14);
   EXPECT_GT(r.z[0] - r.z[1], 0.0);
-  EXPECT_GT(r.period, 0.0);
-  // The start after R is a rising crossing with the swing foot behind: skipped, not fired.
-  EXPECT_EQ(r.skipped_crossings, 0);  // it starts on the surface moving up: not a crossing
+  // The start after R lies on the touchdown surface (the guard just reset): it never fires, so
+  // the stride is a whole step, not an event at t = 0.
+  EXPECT_GT(r.period, 1e-3);
 }
 
 TEST(StrideMap, FixRRouteLandsInFixFR) {

@@ -13,6 +13,7 @@ const char* to_string(Termination t) {
     case Termination::NonFiniteState: return "non_finite_state";
     case Termination::SolverFailure: return "solver_failure";
     case Termination::StoppedAtLimitSet: return "stopped_at_L+";
+    case Termination::EventTimeFailure: return "event_time_failure";
   }
   return "unknown";
 }

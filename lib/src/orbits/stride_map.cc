@@ -10,6 +10,7 @@ const char* to_string(StrideStatus s) {
     case StrideStatus::Fell: return "fell";
     case StrideStatus::NoTouchdown: return "no_touchdown";
     case StrideStatus::StepFailure: return "step_failure";
+    case StrideStatus::EventTimeFailure: return "event_time_failure";
   }
   return "unknown";
 }
@@ -24,6 +25,7 @@ std::string StrideOptions::invalid_reason() const {
   if (!(max_steps > 0)) return bad("max_steps", static_cast<double>(max_steps), "max_steps > 0");
   if (!(event_time_tol > 0.0 && std::isfinite(event_time_tol)))
     return bad("event_time_tol", event_time_tol, "event_time_tol > 0 [s]");
+  if (!(h_min > 0.0 && h_min < 1.0)) return bad("h_min", h_min, "0 < h_min < 1");
   return {};
 }
 

@@ -1,16 +1,9 @@
 // swc/hybrid/compass_system.h — the compass biped as a hybrid system: one mode (single support),
 // its flow, guards and resets, for the passive robot and for SWC.
 //
-// The hybrid-system concept that every swc integrator accepts (see also tests/common/):
-//   static constexpr int kDim, kMaxGuards;
-//   int num_guards() const;                         // <= kMaxGuards
-//   const GuardSpec& guard(int i) const;
-//   template <class T> std::array<T, kDim> rhs(const T& t, const std::array<T, kDim>& x) const;
-//   template <class T> std::array<T, kMaxGuards> guards(const T& t, const std::array<T, kDim>& x)
-//   const; bool admissible(int i, double t, const std::array<double, kDim>& x) const; template
-//   <class T> std::array<T, kDim> reset(int i, const T& t, const std::array<T, kDim>& x) const;
-// rhs and guards are branch-free in the state (uniform branches on the configuration only), so
-// they run on Jets and SIMD batches unchanged.
+// It satisfies the hybrid-system concepts of hybrid/hybrid_system.h (DifferentiableSystem, and
+// BatchableSystem on SIMD batches): rhs and guards are branch-free in the state (uniform branches
+// on the configuration only), so they run on Jets and SIMD batches unchanged.
 //
 // Guards by controller (state x = (q1, q2, qd1, qd2), s = slope):
 //   controller None (passive / uncontrolled walking):
@@ -32,6 +25,7 @@
 
 #include "swc/control/swc_controller.h"
 #include "swc/hybrid/guard.h"
+#include "swc/hybrid/hybrid_system.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
 

@@ -27,6 +27,8 @@ enum class Termination {
   NonFiniteState,     ///< the state or its derivative became NaN or infinite
   SolverFailure,      ///< a backend (e.g. CVODES) reported an error; see the message
   StoppedAtLimitSet,  ///< reserved for the Zeno accumulation detector (stopped_at_L+)
+  EventTimeFailure,   ///< the refined event time failed its checks (non-transversal crossing,
+                      ///< a Newton step outside the bracket, or a non-finite value)
 };
 
 /// snake_case name used in CSV and JSON ("reached_t_end", "fell", "zeno", ...).

@@ -52,7 +52,8 @@ template <class S>
 concept HasDimensions = requires {
   { S::kDim } -> std::convertible_to<int>;
   { S::kMaxGuards } -> std::convertible_to<int>;
-} && (S::kDim >= 1) && (S::kMaxGuards >= 0);
+}
+&&(S::kDim >= 1) && (S::kMaxGuards >= 0);
 
 template <class S>
 concept HasGuardSpecs = requires(const S& s, int i) {
@@ -76,24 +77,23 @@ concept HasResetsOn = requires(const S& s, int i, const T& t, const std::array<T
 };
 
 template <class S>
-concept HasAdmissibility =
-    requires(const S& s, int i, double t, const std::array<double, S::kDim>& x) {
-      { s.admissible(i, t, x) } -> std::convertible_to<bool>;
-    };
+concept HasAdmissibility = requires(const S& s, int i, double t,
+                                    const std::array<double, S::kDim>& x) {
+  { s.admissible(i, t, x) } -> std::convertible_to<bool>;
+};
 
 }  // namespace concept_detail
 
 /// A hybrid system on double (see the top of this header).
 template <class S>
-concept HybridSystem =
-    concept_detail::HasDimensions<S> && concept_detail::HasGuardSpecs<S> &&
+concept HybridSystem = concept_detail::HasDimensions<S> && concept_detail::HasGuardSpecs<S> &&
     concept_detail::HasFlowOn<S, double> && concept_detail::HasGuardsOn<S, double> &&
     concept_detail::HasResetsOn<S, double> && concept_detail::HasAdmissibility<S>;
 
 /// A hybrid system whose flow, guards and resets also run on the scalar T.
 template <class S, class T>
 concept HybridSystemOn = HybridSystem<S> && concept_detail::HasFlowOn<S, T> &&
-                         concept_detail::HasGuardsOn<S, T> && concept_detail::HasResetsOn<S, T>;
+    concept_detail::HasGuardsOn<S, T> && concept_detail::HasResetsOn<S, T>;
 
 /// A hybrid system with exact first derivatives (ceres::Jet of the state's size).
 template <class S>
@@ -106,18 +106,17 @@ concept BatchableSystem =
 
 /// A hybrid system that declares a reversing involution R (reverse(x), on double and Jets).
 template <class S>
-concept ReversibleSystem =
-    DifferentiableSystem<S> &&
+concept ReversibleSystem = DifferentiableSystem<S> &&
     requires(const S& s, const std::array<double, S::kDim>& x,
              const std::array<ceres::Jet<double, S::kDim>, S::kDim>& xj) {
-      { s.reverse(x) } -> std::same_as<std::array<double, S::kDim>>;
-      { s.reverse(xj) } -> std::same_as<std::array<ceres::Jet<double, S::kDim>, S::kDim>>;
-    };
+  { s.reverse(x) } -> std::same_as<std::array<double, S::kDim>>;
+  { s.reverse(xj) } -> std::same_as<std::array<ceres::Jet<double, S::kDim>, S::kDim>>;
+};
 
 /// A hybrid system with named real parameters (continuation, sweeps).
 template <class S>
-concept ParametrisedSystem = HybridSystem<S> && requires(const S& s, const std::string& name,
-                                                         double v) {
+concept ParametrisedSystem = HybridSystem<S> &&
+    requires(const S& s, const std::string& name, double v) {
   { s.parameter_names() } -> std::convertible_to<std::vector<std::string>>;
   { s.parameter(name) } -> std::convertible_to<double>;
   { s.with_parameter(name, v) } -> std::same_as<S>;

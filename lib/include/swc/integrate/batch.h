@@ -25,10 +25,10 @@
 // Parallelism. The inputs are cut into chunks of BatchOptions::chunk trajectories; the chunks are
 // tasks for swc::parallel_for on BatchOptions::threads threads. Each chunk is one lane engine.
 //
-// Sys must satisfy the hybrid-system concept (hybrid/compass_system.h) with rhs and guards
-// instantiable on Batch<W>. The classifier is called once per trajectory, in a worker thread,
-// as classify(index, const HybridRunResult<N>&) and must be thread-safe (it may not write shared
-// state); its result is stored in BatchResult::classes.
+// Sys must satisfy the hybrid-system concept (hybrid/hybrid_system.h) with rhs and guards
+// instantiable on Batch<W> (BatchableSystem). The classifier is called once per trajectory, in a
+// worker thread, as classify(index, const HybridRunResult<N>&) and must be thread-safe (it may not
+// write shared state); its result is stored in BatchResult::classes.
 #pragma once
 
 #include <algorithm>
@@ -44,6 +44,7 @@
 #include "swc/core/parallel.h"
 #include "swc/core/simd.h"
 #include "swc/core/validate.h"
+#include "swc/hybrid/hybrid_system.h"
 #include "swc/integrate/dop853.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/integrate/hybrid_lane.h"
@@ -225,7 +226,7 @@ void run_chunk_scalar(const Sys& sys, const IntegratorOptions& opt, double t0,
 }  // namespace batch_detail
 
 /// The hybrid runs of sys from (t0, x0[i]) for every i (see the top of this header).
-template <class Sys, class Classify = NoClassification>
+template <HybridSystem Sys, class Classify = NoClassification>
 auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<double, Sys::kDim>> x0,
                      const BatchOptions& bo, const Classify& classify = {}) {
   constexpr int N = Sys::kDim;

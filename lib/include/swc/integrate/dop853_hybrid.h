@@ -55,11 +55,13 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/guard.h"
+#include "swc/hybrid/hybrid_system.h"
 #include "swc/integrate/dop853.h"
 #include "swc/integrate/dop853_flow.h"
 #include "swc/integrate/event_rules.h"
@@ -71,45 +73,84 @@ namespace swc {
 namespace dop853 {
 
 /// The scalar driver's arithmetic for one StepRequest of a HybridLane: the trial step, and for an
-/// acceptable one k12, the dense output and the guard samples (hybrid_lane.h, StepOutcome).
-template <class Sys>
-void compute_step(const Sys& sys, const IntegratorOptions& opt, const StepRequest<Sys::kDim>& rq,
-                  Workspace<double, Sys::kDim>& w, StepOutcome<Sys::kDim, Sys::kMaxGuards>& out) {
+/// acceptable one k12, the dense output and the guard samples (hybrid_lane.h, StepOutcome). T is
+/// the lane's scalar: double, or a ceres::Jet (the decisions then use the value part: error norm
+/// and guard samples on values; f is evaluated at t + shift, the segment's derivative-carrying
+/// time, see LaneControl::time_shift).
+template <class Sys, class T>
+void compute_step(const Sys& sys, const IntegratorOptions& opt, const StepRequest<Sys::kDim, T>& rq,
+                  const T& shift, Workspace<T, Sys::kDim>& w,
+                  StepOutcome<Sys::kDim, Sys::kMaxGuards, T>& out) {
   constexpr int M = kGuardSubintervals;
+  constexpr bool kIsDouble = std::is_same_v<T, double>;
   long evals = 0;
-  const auto f = [&](double t, const std::array<double, Sys::kDim>& x) {
+  const auto f = [&](const T& t, const std::array<T, Sys::kDim>& x) {
     ++evals;
-    return sys.rhs(t, x);
+    if constexpr (kIsDouble)
+      return sys.rhs(t, x);
+    else
+      return sys.rhs(t + shift, x);
   };
   w.k[0] = rq.k0;
   trial_step(f, rq.t, rq.h, rq.x, w);
-  out.err = error_norm(rq.x, w.y1, w.err5, w.err3, opt.rtol, opt.atol);
+  if constexpr (kIsDouble)
+    out.err = error_norm(rq.x, w.y1, w.err5, w.err3, opt.rtol, opt.atol);
+  else
+    out.err =
+        error_norm(values(rq.x), values(w.y1), values(w.err5), values(w.err3), opt.rtol, opt.atol);
   out.finite = std::isfinite(out.err) && all_finite(w.y1);
   const ControllerParams ctrl;
   if (out.finite)
     out.h_factor =
         out.err <= 1.0 ? accept_factor(out.err, rq.err_old, ctrl) : reject_factor(out.err, ctrl);
   if (out.finite && out.err <= 1.0) {
-    w.k[12] = f(rq.t_new, w.y1);
+    w.k[12] = f(T(rq.t_new), w.y1);
     out.finite = all_finite(w.k[12]);
     if (out.finite) {
       out.y1 = w.y1;
       out.k12 = w.k[12];
+      // The dense output serves the guard samples, event location and output samples only.
+      if (Sys::kMaxGuards == 0 && opt.output_dt <= 0.0) {
+        out.rhs_evaluations = evals;
+        return;
+      }
       build_dense(f, rq.t, rq.h, rq.x, w, out.dense);
+      if constexpr (!kIsDouble) {
+        out.dense_value.t0 = out.dense.t0;
+        out.dense_value.h = out.dense.h;
+        for (int i = 0; i < 8; ++i) out.dense_value.r[i] = values(out.dense.r[i]);
+      }
+      const DenseOutput<double, Sys::kDim>& dv = out.value_dense();
       for (int j = 1; j < M; ++j) {
         const double th = static_cast<double>(j) / M;
-        out.g[j - 1] = sys.guards(rq.t + rq.h * th, out.dense.at_theta(th));
+        out.g[j - 1] = sys.guards(rq.t + rq.h * th, dv.at_theta(th));
       }
-      out.g[M - 1] = sys.guards(rq.t_new, w.y1);
+      if constexpr (kIsDouble)
+        out.g[M - 1] = sys.guards(rq.t_new, w.y1);
+      else
+        out.g[M - 1] = sys.guards(rq.t_new, values(w.y1));
     }
   }
   out.rhs_evaluations = evals;
 }
 
+/// Drives a lane to its end with the scalar arithmetic of compute_step: the one loop of every
+/// scalar hybrid run (integrate_dop853) and of every orbit map (orbits/section_map.h).
+template <class Sys, class T>
+void run_lane(HybridLane<Sys, T>& lane, const Sys& sys, const IntegratorOptions& opt) {
+  StepRequest<Sys::kDim, T> rq;
+  Workspace<T, Sys::kDim> w{};
+  StepOutcome<Sys::kDim, Sys::kMaxGuards, T> out;
+  while (lane.begin_step(rq)) {
+    compute_step(sys, opt, rq, lane.time_shift(), w, out);
+    lane.end_step(rq, out);
+  }
+}
+
 }  // namespace dop853
 
 /// A hybrid run of sys from (t0, x0) to opt.t_end with DOP853 (see the top of this header).
-template <class Sys>
+template <HybridSystem Sys>
 HybridRunResult<Sys::kDim> integrate_dop853(const Sys& sys, double t0,
                                             const std::array<double, Sys::kDim>& x0,
                                             const IntegratorOptions& opt) {
@@ -118,13 +159,7 @@ HybridRunResult<Sys::kDim> integrate_dop853(const Sys& sys, double t0,
   require(opt.t_end > t0, "t_end", opt.t_end, "t_end > t0 = " + format_double(t0));
   for (int k = 0; k < Sys::kDim; ++k) require_finite("x0[" + std::to_string(k) + "]", x0[k]);
   dop853::HybridLane<Sys> lane(sys, opt, t0, x0);
-  dop853::StepRequest<Sys::kDim> rq;
-  dop853::Workspace<double, Sys::kDim> w{};
-  dop853::StepOutcome<Sys::kDim, Sys::kMaxGuards> out;
-  while (lane.begin_step(rq)) {
-    dop853::compute_step(sys, opt, rq, w, out);
-    lane.end_step(rq, out);
-  }
+  dop853::run_lane(lane, sys, opt);
   return lane.take_result();
 }
 

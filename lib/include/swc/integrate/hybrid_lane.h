@@ -1,5 +1,10 @@
-// swc/integrate/hybrid_lane.h — the control logic of one DOP853 hybrid run, apart from the
-// arithmetic of its steps.
+// swc/integrate/hybrid_lane.h — THE event driver of swc: the control logic of one DOP853 hybrid
+// run, apart from the arithmetic of its steps. Every DOP853 run goes through it: the scalar
+// integrator (integrate_dop853), every lane of the batched integrator (integrate_batch), and the
+// stride, section and first-event maps of the orbit tools on double and on ceres::Jet
+// (orbits/section_map.h: flow_to_event runs a HybridLane<Sys, Jet> with stop_at_first_event and
+// refine_event_time). One rule set for all of them: event_rules.h, with the segment-start sides
+// of mark_start_sides, h_min and max_steps from IntegratorOptions, the last step clipped at t_end.
 //
 // A HybridLane is one trajectory's state machine: step-size control, the clipping of the last
 // step, guard crossings, their location on the dense output, resets, the event rules of
@@ -14,10 +19,11 @@
 //   }
 //   HybridRunResult<N> r = lane.take_result();
 //
-// The scalar driver (dop853_hybrid.h) computes the outcome with double arithmetic; the batched
-// driver (batch.h) computes the outcomes of W lanes at once on SIMD batches and hands each lane
-// its own. Both run this same logic, so a trajectory's result differs between them only by the
-// rounding of the arithmetic kernels, and not at all between batch widths or thread counts.
+// The scalar driver (dop853_hybrid.h: compute_step, run_lane) computes the outcome with double or
+// Jet arithmetic; the batched driver (batch.h) computes the outcomes of W lanes at once on SIMD
+// batches and hands each lane its own. Both run this same logic, so a trajectory's result differs
+// between them only by the rounding of the arithmetic kernels, and not at all between batch widths
+// or thread counts.
 //
 // The outcome of a step (StepOutcome) must hold: err, Hairer's error norm of the trial (any value
 // when !finite); finite, whether the trial solution y1 and, when err <= 1, k12 = f(t_new, y1) are
@@ -42,6 +48,8 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "swc/core/validate.h"
@@ -65,7 +73,7 @@ inline constexpr int kGuardSubintervals = 4;
 /// closes the bracket), and bisection is used whenever two iterations have not halved it.
 template <class G>
 double locate_crossing(const G& g, Direction d, double a, double ga, double b, double gb,
-                       double tol) {
+                       double tol, double* a_out = nullptr) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double g_left = ga;
   double fa = ga, fb = gb;
@@ -100,55 +108,110 @@ double locate_crossing(const G& g, Direction d, double a, double ga, double b, d
     w2 = w1;
     w1 = width;
   }
+  if (a_out != nullptr) *a_out = a;
   return b;
 }
 
 /// The step a lane asks for: length h from (t, x) with k0 = f(t, x); t_new is where it ends
-/// (t + h, or exactly t_end for the last step).
-template <int N>
+/// (t + h, or exactly t_end for the last step). T is the lane's state scalar (double, or a
+/// ceres::Jet for the derivative routes); times and step sizes are always double.
+template <int N, class T = double>
 struct StepRequest {
   double t = 0.0, h = 0.0, t_new = 0.0;
   double err_old = 1e-4;  ///< the controller's memory: max(err, 1e-4) of the last accepted step
   bool last = false;
-  std::array<double, N> x{}, k0{};
+  std::array<T, N> x{}, k0{};
 };
 
+namespace lane_detail {
+struct NoValueDense {};
+}  // namespace lane_detail
+
 /// What a driver computed for a StepRequest (see the top of this header).
-template <int N, int G>
+template <int N, int G, class T = double>
 struct StepOutcome {
   double err = 0.0;
   bool finite = true;
   /// h_new / h: accept_factor(err, rq.err_old) when err <= 1, else reject_factor(err), with
   /// Hairer's default ControllerParams (the driver computes it, vectorised where it can).
   double h_factor = 1.0;
-  std::array<double, N> y1{}, k12{};
-  DenseOutput<double, N> dense;
+  std::array<T, N> y1{}, k12{};
+  DenseOutput<T, N> dense;
+  /// The value part of `dense` (T a Jet only; for double, `dense` itself is the value part).
+  [[no_unique_address]] std::conditional_t<std::is_same_v<T, double>, lane_detail::NoValueDense,
+                                           DenseOutput<double, N>>
+      dense_value;
   std::array<std::array<double, G>, kGuardSubintervals> g;  ///< g[j-1]: at theta = j / M
   long rhs_evaluations = 0;  ///< evaluations of f the driver spent on this step
+
+  const DenseOutput<double, N>& value_dense() const {
+    if constexpr (std::is_same_v<T, double>)
+      return dense;
+    else
+      return dense_value;
+  }
 };
 
-/// One hybrid run's control logic (see the top of this header).
-template <class Sys>
+/// How a lane treats events beyond the rules every run follows.
+template <class T = double>
+struct LaneControl {
+  /// End the run at the first event (the reset is NOT applied; a terminal guard ends the run as
+  /// always). The event is then in HybridLane::first_event(). The orbit maps use this.
+  bool stop_at_first_event = false;
+  /// Refine the located event time by one Newton step in T arithmetic on the step's dense output
+  /// (the implicit-function step that gives a Jet the derivative of the event time, and puts a
+  /// double event on the guard to rounding); see HybridLane::refine_event.
+  bool refine_event_time = false;
+  /// The guard whose reset produced x0 (excluded from rule 2 at the start), if any.
+  std::optional<int> just_fired;
+  /// The derivative part of the start time t0 (a Jet with zero value; 0 for double): the
+  /// event time of the reset that produced x0 when that carries derivatives.
+  T time_shift = T(0.0);
+};
+
+/// The first event of a run with LaneControl::stop_at_first_event.
+template <int N, class T = double>
+struct FirstEvent {
+  int guard = -1;
+  T t = T(0.0);           ///< event time (refined when LaneControl::refine_event_time)
+  std::array<T, N> x{};   ///< the state just before the event
+  bool at_start = false;  ///< fired by rule 2 at the segment start
+};
+
+/// One hybrid run's control logic (see the top of this header). T is the state scalar: double
+/// (every integrator), or ceres::Jet (the derivative routes; every decision is taken on the value
+/// part, so the Jet carries the derivative of the computed map with the steps frozen).
+template <class Sys, class T = double>
 class HybridLane {
  public:
   static constexpr int N = Sys::kDim;
   static constexpr int G = Sys::kMaxGuards;
   static constexpr int M = kGuardSubintervals;
-  using State = std::array<double, N>;
+  static constexpr bool kIsDouble = std::is_same_v<T, double>;
+  using State = std::array<T, N>;
+  using Values = std::array<double, N>;
 
   /// Starts the run at (t0, x0): records x0 and applies rule 2. The options must outlive the lane.
-  HybridLane(const Sys& sys, const IntegratorOptions& opt, double t0, const State& x0)
-      : sys_(&sys), opt_(&opt), t0_(t0), t_(t0), x_(x0) {
-    record(t_, x_);
-    start_segment(true, std::nullopt);
+  HybridLane(const Sys& sys, const IntegratorOptions& opt, double t0, const State& x0,
+             LaneControl<T> control = {})
+      : sys_(&sys), opt_(&opt), ctl_(std::move(control)), t0_(t0), t_(t0), x_(x0) {
+    shift_ = ctl_.time_shift;
+    record(t_, values(x_));
+    start_segment(true, ctl_.just_fired);
   }
 
   bool done() const { return done_; }
   double t() const { return t_; }
   const State& x() const { return x_; }
+  /// The derivative part of the current segment's start time (zero value; see LaneControl).
+  const T& time_shift() const { return shift_; }
+  /// The event that ended a run with stop_at_first_event (none if it ended otherwise).
+  const std::optional<FirstEvent<N, T>>& first_event() const { return first_; }
+  /// The state where the run ended, in T (x_final of the result is its value).
+  const State& final_state() const { return x_final_; }
 
   /// Fills rq with the next step, or ends the run (budgets, underflow) and returns false.
-  bool begin_step(StepRequest<N>& rq) {
+  bool begin_step(StepRequest<N, T>& rq) {
     if (done_) return false;
     if (r_.steps + r_.rejected_steps >= opt_->max_steps) {
       finish(Termination::MaxSteps, t_, x_,
@@ -186,7 +249,7 @@ class HybridLane {
   }
 
   /// Consumes the outcome of the step rq (see StepOutcome).
-  void end_step(const StepRequest<N>& rq, const StepOutcome<N, G>& out) {
+  void end_step(const StepRequest<N, T>& rq, const StepOutcome<N, G, T>& out) {
     r_.rhs_evaluations += out.rhs_evaluations;
     const double h = rq.h;
     if (!out.finite) {
@@ -208,24 +271,31 @@ class HybridLane {
     last_rejected_ = non_finite_ = false;
     ++r_.steps;
     h_ = h_next;
-    dense_ = &out.dense;
+    dense_ = &out.value_dense();
     const double t_new = rq.t_new;
     if (sys_->num_guards() > 0) {
       if (const std::optional<Found> ev = find_event(rq, out)) {
         if (opt_->output_dt > 0.0) {
-          sample_until(ev->t, false, t_new, out.y1);
+          sample_until(ev->t, false, t_new, values(out.y1));
           while (t0_ + static_cast<double>(next_sample_) * opt_->output_dt <= ev->t) ++next_sample_;
         }
-        if (fire(ev->guard, ev->t, ev->x)) start_segment(false, ev->guard);
+        T t_event = T(ev->t);
+        State x_minus;
+        if (!event_state(rq, out, *ev, t_event, x_minus)) {
+          dense_ = nullptr;
+          return;
+        }
+        if (fire(ev->guard, value_of(t_event), t_event, x_minus, false))
+          start_segment(false, ev->guard);
         dense_ = nullptr;
         return;
       }
       departing_.fill(false);
     }
     if (opt_->output_dt > 0.0)
-      sample_until(t_new, true, t_new, out.y1);
+      sample_until(t_new, true, t_new, values(out.y1));
     else if (!rq.last)
-      record(t_new, out.y1);
+      record(t_new, values(out.y1));
     dense_ = nullptr;
     t_ = t_new;
     x_ = out.y1;
@@ -245,9 +315,17 @@ class HybridLane {
  private:
   struct Found {
     int guard;
-    double t;
-    State x;
+    double t;       ///< located time: the bracket's end on the firing side
+    double t_left;  ///< the bracket's end on the non-firing side (t_left <= t)
+    Values x;       ///< the value state at t
   };
+
+  static Values values(const State& x) {
+    if constexpr (kIsDouble)
+      return x;
+    else
+      return dop853::values(x);
+  }
 
   std::string at(double t) const { return "t = " + format_double(t); }
 
@@ -260,11 +338,12 @@ class HybridLane {
     r_.termination = why;
     r_.message = std::move(message);
     r_.t_final = t;
-    r_.x_final = x;
+    r_.x_final = values(x);
+    x_final_ = x;
     done_ = true;
   }
 
-  void record(double t, const State& x) {
+  void record(double t, const Values& x) {
     if (!opt_->record_trajectory) return;
     r_.t.push_back(t);
     r_.x.push_back(x);
@@ -272,7 +351,7 @@ class HybridLane {
 
   /// Output samples t0 + k output_dt inside (t_a, t] (or (t_a, t) when !inclusive); none within
   /// 1e-12 max(1, |t_end|) of t_end, whose state is recorded at the end of the run.
-  void sample_until(double t, bool inclusive, double t_b, const State& x_b) {
+  void sample_until(double t, bool inclusive, double t_b, const Values& x_b) {
     if (!opt_->record_trajectory || opt_->output_dt <= 0.0) return;
     const double t_last = opt_->t_end - 1e-12 * std::max(1.0, std::abs(opt_->t_end));
     for (;; ++next_sample_) {
@@ -282,9 +361,85 @@ class HybridLane {
     }
   }
 
-  /// Applies the event of guard i at (t, x_minus). Returns false when the run ends.
-  bool fire(int i, double t, const State& x_minus) {
+  /// The state just before the located event ev (and, refined, its time): the dense output at the
+  /// located time (y1 at the step's end), or refine_event's Newton step. False (the run ended
+  /// with EventTimeFailure) when the refinement fails its checks.
+  bool event_state(const StepRequest<N, T>& rq, const StepOutcome<N, G, T>& out, const Found& ev,
+                   T& t_event, State& x_minus) {
+    if (ctl_.refine_event_time) return refine_event(rq, out, ev, t_event, x_minus);
+    if constexpr (kIsDouble) {
+      x_minus = ev.x;
+    } else {
+      x_minus = ev.t == rq.t_new ? out.y1 : out.dense.at_time(ev.t);
+    }
+    t_event = T(ev.t) + shift_;
+    return true;
+  }
+
+  /// refine_event's transversality threshold (see there).
+  static constexpr double kTransversality = 1e-8;
+
+  /// The implicit-function step for the event time. With theta_r = (t_r - t_a) / h the located
+  /// point on the step's dense output x(theta) and the value rate r = dg/dtheta at theta_r
+  /// (event_rules.h, guard_rates, times h), one Newton correction in T arithmetic
+  ///   theta* = theta_r - g(t(theta_r), x(theta_r)) / r,    t* = t_a + theta* h,
+  ///   x_minus = x(theta*)   (dense output at the T-valued theta*),
+  /// which for a Jet gives dt*/dx0 = -(dg/dx . dx/dx0 + dg/dt dt_a/dx0) / gdot and
+  /// dx_minus/dx0 = dx/dx0 + f dt*/dx0, first-order exact. Checked: the crossing transversal
+  /// (|r| > kTransversality max_j |g(theta_j)|, the largest guard sample of the step), g
+  /// finite, theta* finite and t* inside the located bracket widened by
+  /// max(event_time_tol, 1e-10 |h|) on each side (a larger step means a grazing or
+  /// ill-conditioned crossing). A failed check ends the run with Termination::EventTimeFailure.
+  bool refine_event(const StepRequest<N, T>& rq, const StepOutcome<N, G, T>& out, const Found& ev,
+                    T& t_event, State& x_minus) {
+    const double h = rq.h;
+    const double theta_r = (ev.t - rq.t) / h;
+    const double rate = events::guard_rates(*sys_, ev.t, ev.x)[ev.guard] * h;
+    const std::array<T, N> xr = out.dense.at_theta(theta_r);
+    const T gr = sys_->guards(T(ev.t) + shift_, xr)[ev.guard];
+    const GuardSpec& spec = sys_->guard(ev.guard);
+    const auto failed = [&](const std::string& why) {
+      finish(Termination::EventTimeFailure, ev.t, xr,
+             "the event time of guard '" + spec.name + "' located at " + at(ev.t) +
+                 " could not be refined: " + why + " (after " + counts() + ")");
+      return false;
+    };
+    // Transversality: over the step the guard varies by about its samples' size; a crossing
+    // whose rate (per unit theta) is below kTransversality of that is tangential to rounding.
+    double scale = std::abs(g_[ev.guard]);
+    for (int j = 0; j < M; ++j) scale = std::max(scale, std::abs(out.g[j][ev.guard]));
+    if (!(std::isfinite(rate) && std::abs(rate) > kTransversality * scale))
+      return failed("the crossing is not transversal: dg/dt = " + format_double(rate / h) +
+                    " (|dg/dtheta| = " + format_double(std::abs(rate)) +
+                    " <= " + format_double(kTransversality) + " x the guard's size " +
+                    format_double(scale) + " over the step)");
+    if (!std::isfinite(value_of(gr))) return failed("g is not finite at the located time");
+    const T theta = T(theta_r) - gr / T(rate);
+    const double t_star = rq.t + value_of(theta) * h;
+    const double slack = std::max(opt_->event_time_tol, 1e-10 * std::abs(h));
+    if (!std::isfinite(t_star) || t_star < ev.t_left - slack || t_star > ev.t + slack)
+      return failed("the Newton step to t = " + format_double(t_star) + " leaves the bracket [" +
+                    format_double(ev.t_left) + ", " + format_double(ev.t) +
+                    "] (a grazing or ill-conditioned crossing)");
+    x_minus = out.dense.at_theta(theta);
+    t_event = T(rq.t) + theta * T(h) + shift_;
+    return true;
+  }
+
+  /// Applies the event of guard i at time t (t_event in T) with the state x_minus just before
+  /// it. Returns false when the run ends.
+  bool fire(int i, double t, const T& t_event, const State& x_minus, bool at_start) {
     const GuardSpec& g = sys_->guard(i);
+    if (ctl_.stop_at_first_event) {
+      first_ = FirstEvent<N, T>{i, t_event, x_minus, at_start};
+      if (opt_->record_events) r_.events.push_back({t, i, values(x_minus), values(x_minus)});
+      record(t, values(x_minus));
+      const bool terminal = g.action == GuardAction::Terminate;
+      finish(terminal ? g.termination : Termination::ReachedTEnd, t, x_minus,
+             "guard '" + g.name + "' fired at " + at(t) + (at_start ? " (segment start)" : "") +
+                 " after " + counts() + (terminal ? "" : "; stopped before its reset"));
+      return false;
+    }
     if (applied_ >= opt_->max_events) {
       finish(Termination::MaxEvents, t, x_minus,
              "max_events = " + std::to_string(opt_->max_events) + " used up: guard '" + g.name +
@@ -292,27 +447,28 @@ class HybridLane {
       return false;
     }
     if (g.action == GuardAction::Terminate) {
-      if (opt_->record_events) r_.events.push_back({t, i, x_minus, x_minus});
-      record(t, x_minus);
+      if (opt_->record_events) r_.events.push_back({t, i, values(x_minus), values(x_minus)});
+      record(t, values(x_minus));
       finish(g.termination, t, x_minus,
              "guard '" + g.name + "' fired at " + at(t) + " after " + counts());
       return false;
     }
-    const State x_plus = sys_->reset(i, t, x_minus);
-    if (!all_finite(x_plus)) {
+    const State x_plus = sys_->reset(i, t_event, x_minus);
+    const Values xm = values(x_minus), xp = values(x_plus);
+    if (!all_finite(xp)) {
       finish(Termination::NonFiniteState, t, x_minus,
              "the reset of guard '" + g.name + "' gave a state that is not finite at " + at(t));
       return false;
     }
     ++applied_;
-    const EventRecord<N> ev{t, i, x_minus, x_plus};
-    if (opt_->record_events) r_.events.push_back(ev);
+    if (opt_->record_events) r_.events.push_back(EventRecord<N>{t, i, xm, xp});
     recent_.push(t);
-    record(t, x_minus);
-    record(t, x_plus);
+    record(t, xm);
+    record(t, xp);
     t_ = t;
     x_ = x_plus;
-    if (accumulation_.push(t, x_plus.data(), *opt_)) {
+    if constexpr (!kIsDouble) shift_ = t_event - T(t);
+    if (accumulation_.push(t, xp.data(), *opt_)) {
       r_.accumulation_time = accumulation_.time();
       r_.accumulation_ratio = accumulation_.ratio();
       for (int k = 0; k < N; ++k) r_.accumulation_state[k] = accumulation_.state()[k];
@@ -334,52 +490,76 @@ class HybridLane {
     return true;
   }
 
+  /// f(t, x) in the lane's scalar, at the segment's (possibly derivative-carrying) time.
+  State rhs_at(double t, const State& x) {
+    ++r_.rhs_evaluations;
+    if constexpr (kIsDouble)
+      return sys_->rhs(t, x);
+    else
+      return sys_->rhs(T(t) + shift_, x);
+  }
+
   /// Rule 2 at (t_, x_), then f, the guards and a first step. just_fired is the guard whose reset
   /// produced x_ (excluded from rule 2), or none at t0.
   void start_segment(bool first, std::optional<int> just_fired) {
-    while (const std::optional<int> i = events::fires_at_segment_start(*sys_, t_, x_, just_fired)) {
-      if (!fire(*i, t_, x_)) return;
+    while (const std::optional<int> i =
+               events::fires_at_segment_start(*sys_, t_, values(x_), just_fired)) {
+      if (!fire(*i, t_, T(t_) + shift_, x_, true)) return;
       just_fired = *i;
     }
-    const auto f = [this](double t, const State& x) {
-      ++r_.rhs_evaluations;
-      return sys_->rhs(t, x);
-    };
-    k0_ = f(t_, x_);
-    if (!all_finite(k0_)) {
+    k0_ = rhs_at(t_, x_);
+    const Values xv = values(x_), k0v = values(k0_);
+    if (!all_finite(k0v)) {
       finish(Termination::NonFiniteState, t_, x_,
              "the derivative f(t, x) is not finite at " + at(t_) + " after " + counts());
       return;
     }
-    g_ = sys_->guards(t_, x_);
-    mark_departing_guards();
+    g_ = sys_->guards(t_, xv);
+    mark_start_sides(xv);
     h_max_ = opt_->h_max > 0.0 ? opt_->h_max : opt_->t_end - t0_;
     if (first && opt_->h_initial > 0.0) {
       h_ = opt_->h_initial;
     } else if (t_ < opt_->t_end) {
-      h_ = initial_step(f, t_, x_, k0_, h_max_, opt_->rtol, opt_->atol, 1.0);
+      const auto f = [this](double t, const Values& x) {
+        ++r_.rhs_evaluations;
+        return sys_->rhs(t, x);
+      };
+      h_ = initial_step(f, t_, xv, k0v, h_max_, opt_->rtol, opt_->atol, 1.0);
     }
     err_old_ = 1e-4;
     last_rejected_ = non_finite_ = false;
     if (t_ >= opt_->t_end) finish_at_end();
   }
 
-  /// A guard that is on its surface (|g| <= kOnGuardTol) at a segment start with its rate strictly
-  /// towards its non-firing side is departing: just after the start it is on the non-firing side,
-  /// whatever the sign of its rounded value. In the first accepted step its start counts as that
-  /// side, so that a return to the surface inside the first subinterval (a short excursion, as in
-  /// the accumulating leg exchanges near L+) is seen as a crossing (see find_event).
-  void mark_departing_guards() {
+  /// A guard on its surface (|g| <= kOnGuardTol) at a segment start counts as being on the side
+  /// its rate dg/dt points to (Either guards included), whatever the sign of its rounded value:
+  ///  * towards the firing side (Rising: up, Falling: down): its start value is set on the firing
+  ///    side, so the start itself is never a crossing (rule 2 has already fired such a guard when
+  ///    it could: it is the guard just reset, or inadmissible there);
+  ///  * towards a non-firing side (Rising: down, Falling: up, Either: either way) it is departing:
+  ///    in the first accepted step the start counts as that side, so that a return to the
+  ///    surface inside the first subinterval (a short excursion, as in the accumulating leg
+  ///    exchanges near L+) is seen as a crossing (see find_event).
+  /// A zero rate (grazing start) leaves the rounded value as it is.
+  void mark_start_sides(const Values& xv) {
     departing_.fill(false);
+    start_side_.fill(0.0);
     bool any = false;
     for (int i = 0; i < sys_->num_guards(); ++i) any |= std::abs(g_[i]) <= events::kOnGuardTol;
     if (!any) return;
-    const auto rate = events::guard_rates(*sys_, t_, x_);
+    const auto rate = events::guard_rates(*sys_, t_, xv);
     for (int i = 0; i < sys_->num_guards(); ++i) {
-      if (!(std::abs(g_[i]) <= events::kOnGuardTol)) continue;
+      if (!(std::abs(g_[i]) <= events::kOnGuardTol) || rate[i] == 0.0) continue;
+      const double side = rate[i] > 0.0 ? 1.0 : -1.0;
       const Direction d = sys_->guard(i).direction;
-      departing_[i] =
-          (d == Direction::Rising && rate[i] < 0.0) || (d == Direction::Falling && rate[i] > 0.0);
+      const bool firing_side =
+          (d == Direction::Rising && side > 0.0) || (d == Direction::Falling && side < 0.0);
+      if (firing_side) {
+        g_[i] = side * std::max(std::abs(g_[i]), std::numeric_limits<double>::min());
+      } else {
+        departing_[i] = true;
+        start_side_[i] = side;
+      }
     }
   }
 
@@ -388,8 +568,10 @@ class HybridLane {
            "reached t_end = " + format_double(opt_->t_end) + " after " + counts());
   }
 
-  /// Earliest admissible crossing in the accepted step (rules 1 and 3).
-  std::optional<Found> find_event(const StepRequest<N>& rq, const StepOutcome<N, G>& out) const {
+  /// Earliest admissible crossing in the accepted step (rules 1 and 3), on the value part.
+  std::optional<Found> find_event(const StepRequest<N, T>& rq,
+                                  const StepOutcome<N, G, T>& out) const {
+    const DenseOutput<double, N>& dense = out.value_dense();
     std::array<double, M + 1> ts;
     ts[0] = rq.t;
     for (int j = 1; j < M; ++j) ts[j] = rq.t + rq.h * (static_cast<double>(j) / M);
@@ -400,15 +582,15 @@ class HybridLane {
     for (int i = 0; i < sys_->num_guards(); ++i) {
       const Direction d = sys_->guard(i).direction;
       const bool terminal = sys_->guard(i).action == GuardAction::Terminate;
-      const auto gi = [&](double t) { return sys_->guards(t, out.dense.at_time(t))[i]; };
+      const auto gi = [&](double t) { return sys_->guards(t, dense.at_time(t))[i]; };
       for (int j = 0; j < M; ++j) {
         if (best && ts[j] > best->t + tol) break;  // cannot be earlier or simultaneous
         double a = ts[j], ga = g_at(j, i);
         if (j == 0 && departing_[i]) {
-          // The start counts as the non-firing side; find a sampled point that really is on it
-          // by halving towards the start (within 60 halvings it is, unless the excursion is
+          // The start counts as the side it departs to; find a sampled point that really is on
+          // it by halving towards the start (within 60 halvings it is, unless the excursion is
           // below the rounding of g, in which case the guard fires at once).
-          const double side = d == Direction::Rising ? -1.0 : 1.0;
+          const double side = start_side_[i];
           if (!events::crosses(d, side, g_at(1, i))) continue;
           double tau = ts[1] - ts[0];
           for (int k = 0; k < 60; ++k) {
@@ -418,20 +600,22 @@ class HybridLane {
             if (!events::crosses(d, side, ga)) break;
           }
           if (events::crosses(d, side, ga)) {
-            const State xr = out.dense.at_time(a);
-            if (sys_->admissible(i, a, xr) && (!best || a < best->t - tol)) best = Found{i, a, xr};
+            const Values xr = dense.at_time(a);
+            if (sys_->admissible(i, a, xr) && (!best || a < best->t - tol))
+              best = Found{i, a, ts[0], xr};
             break;
           }
         } else if (!events::crosses(d, ga, g_at(j + 1, i))) {
           continue;
         }
-        const double tr = locate_crossing(gi, d, a, ga, ts[j + 1], g_at(j + 1, i), tol);
-        const State xr = tr == rq.t_new ? out.y1 : out.dense.at_time(tr);
+        double t_left = a;
+        const double tr = locate_crossing(gi, d, a, ga, ts[j + 1], g_at(j + 1, i), tol, &t_left);
+        const Values xr = tr == rq.t_new ? values(out.y1) : dense.at_time(tr);
         if (!sys_->admissible(i, tr, xr)) continue;
         bool take = !best || tr < best->t - tol;
         if (best && std::abs(tr - best->t) <= tol)
           take = terminal && sys_->guard(best->guard).action != GuardAction::Terminate;
-        if (take) best = Found{i, tr, xr};
+        if (take) best = Found{i, tr, t_left, xr};
         break;
       }
     }
@@ -440,12 +624,15 @@ class HybridLane {
 
   const Sys* sys_;
   const IntegratorOptions* opt_;
+  LaneControl<T> ctl_;
   double t0_;
   double t_;
   State x_;
+  T shift_ = T(0.0);                               ///< derivative part of the segment start time
   State k0_{};                                     ///< f(t_, x_)
   std::array<double, G> g_{};                      ///< guard values at (t_, x_)
-  std::array<bool, G> departing_{};                ///< see mark_departing_guards
+  std::array<bool, G> departing_{};                ///< see mark_start_sides
+  std::array<double, G> start_side_{};             ///< the side a departing guard moves to
   const DenseOutput<double, N>* dense_ = nullptr;  ///< the current step's, inside end_step
   double h_ = 0.0, h_max_ = 0.0, err_old_ = 1e-4;
   bool last_rejected_ = false, non_finite_ = false, done_ = false;
@@ -453,6 +640,8 @@ class HybridLane {
   long next_sample_ = 1;
   events::RecentEvents recent_;                   ///< times of the last applied events (rule 4)
   events::AccumulationDetector accumulation_{N};  ///< rule 5
+  std::optional<FirstEvent<N, T>> first_;
+  State x_final_{};
   HybridRunResult<N> r_;
 };
 

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "swc/integrate/event_rules.h"
+#include "swc/orbits/map_options.h"
 #include "swc/orbits/section_map.h"
 #include "swc/orbits/stride_map.h"
 
@@ -147,6 +148,24 @@ struct Variational {
   }
   bool admissible(int i, double t, const std::array<double, kDim>& y) const {
     return sys->admissible(i, t, head(y));
+  }
+  /// The reset of (x, Phi): (R(x), DR(x) Phi), the linearisation of the reset alone (without the
+  /// event-time term of the saltation matrix, which hybrid_monodromy adds per event; the
+  /// monodromy only flows this system to its first event and never applies it).
+  std::array<double, kDim> reset(int i, double t, const std::array<double, kDim>& y) const {
+    using J = ceres::Jet<double, kN>;
+    std::array<J, kN> xj;
+    for (int n = 0; n < kN; ++n) xj[n] = J(y[n], n);
+    const std::array<J, kN> rj = sys->reset(i, J(t), xj);
+    std::array<double, kDim> out;
+    for (int r = 0; r < kN; ++r) out[r] = rj[r].a;
+    for (int c = 0; c < kN; ++c)
+      for (int r = 0; r < kN; ++r) {
+        double v = 0.0;
+        for (int l = 0; l < kN; ++l) v += rj[r].v[l] * y[kN + l + kN * c];
+        out[kN + r + kN * c] = v;
+      }
+    return out;
   }
 };
 
