@@ -8,9 +8,9 @@
 #include <limits>
 #include <memory>
 
-#include "ceres_lm.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/orbits/detail/ceres_lm.h"
 
 namespace swc::orbits {
 namespace {
@@ -296,7 +296,8 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
     out.status = std::string("stride_") + to_string(st) + "_at_solution";
     out.message = msg;
   } else {
-    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.status =
+        to_string(detail::solve_status(cs.termination_type, out.residual, opt.residual_tol));
     out.converged = out.status == "converged";
   }
   return out;

@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
-#include "ceres_lm.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/orbits/detail/ceres_lm.h"
 
 namespace swc::orbits {
 namespace {
@@ -142,7 +142,8 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
     out.status = std::string("stride_") + to_string(s.status) + "_at_solution";
     out.message = s.message;
   } else {
-    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.status =
+        to_string(detail::solve_status(cs.termination_type, out.residual, opt.residual_tol));
     out.converged = out.status == "converged";
   }
   return out;

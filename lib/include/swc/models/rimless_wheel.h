@@ -42,7 +42,10 @@
 
 #include <array>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "swc/core/error.h"
 #include "swc/core/math.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/guard.h"
@@ -69,6 +72,21 @@ class RimlessWheel {
 
   explicit RimlessWheel(const RimlessWheelParams& p) : p_(p) { p_.validate(); }
   const RimlessWheelParams& params() const { return p_; }
+
+  /// Named parameters (swc::ParametrisedSystem): "l", "alpha", "gamma", "g".
+  std::vector<std::string> parameter_names() const { return {"l", "alpha", "gamma", "g"}; }
+  /// @throws swc::InvalidArgument for a name not in parameter_names().
+  double parameter(const std::string& name) const {
+    RimlessWheelParams q = p_;
+    return *slot(q, name);
+  }
+  /// A copy with parameter `name` set to v, validated.
+  /// @throws swc::InvalidArgument naming the parameter (unknown name or value out of range).
+  RimlessWheel with_parameter(const std::string& name, double v) const {
+    RimlessWheelParams q = p_;
+    *slot(q, name) = v;
+    return RimlessWheel(q);
+  }
 
   int num_guards() const { return 2; }
   const GuardSpec& guard(int i) const { return specs_[i]; }
@@ -103,6 +121,14 @@ class RimlessWheel {
 
  private:
   static double square_(double v) { return v * v; }
+  static double* slot(RimlessWheelParams& q, const std::string& name) {
+    if (name == "l") return &q.l;
+    if (name == "alpha") return &q.alpha;
+    if (name == "gamma") return &q.gamma;
+    if (name == "g") return &q.g;
+    throw InvalidArgument("parameter = \"" + name +
+                          "\" is invalid: expected one of l, alpha, gamma, g (rimless wheel)");
+  }
   RimlessWheelParams p_;
   GuardSpec specs_[2] = {
       {"heelstrike", Direction::Rising, GuardAction::Reset, Termination::Fell},

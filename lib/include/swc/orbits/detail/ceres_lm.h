@@ -1,5 +1,6 @@
-// lib/src/orbits/ceres_lm.h (private) — the Levenberg–Marquardt set-up that single shooting
-// (shooting.cc) and multiple shooting (multiple_shooting.cc) share.
+// swc/orbits/detail/ceres_lm.h (implementation detail) — the Levenberg–Marquardt set-up that
+// every shooting solve shares: the compass solves (shooting.cc, multiple_shooting.cc) and the
+// generic return-map solve (orbits/periodic_orbit.h, header-only, hence a public detail header).
 //
 // The solves run to a residual target rather than to Ceres' relative tolerances: the function and
 // gradient tolerances are switched off (1e-30), and StopWhenSmall ends the solve successfully as
@@ -8,6 +9,8 @@
 #pragma once
 
 #include <ceres/ceres.h>
+
+#include "swc/orbits/fixed_point_status.h"
 
 namespace swc::orbits::detail {
 
@@ -40,15 +43,15 @@ inline void set_lm_options(int max_iterations, ceres::Solver::Options& so) {
 }
 
 /// The status of a solve that ended with Ceres termination t at a point whose recomputed
-/// residual is `residual` (the stride map having succeeded there): "converged" only for a
-/// successful termination with residual <= tol; else "no_convergence" (iteration budget),
-/// "residual_above_tol" (Ceres stopped at a point that is not a fixed point) or "solver_failure".
-inline const char* solve_status(ceres::TerminationType t, double residual, double tol) {
-  if (t == ceres::NO_CONVERGENCE) return "no_convergence";
-  if (t == ceres::FAILURE) return "solver_failure";
-  if (!(residual <= tol)) return "residual_above_tol";
-  if (t == ceres::CONVERGENCE || t == ceres::USER_SUCCESS) return "converged";
-  return "solver_failure";
+/// residual is `residual` (the map having succeeded there): Converged only for a successful
+/// termination with residual <= tol; else NoConvergence (iteration budget), ResidualAboveTol
+/// (Ceres stopped at a point that is not a fixed point) or SolverFailure.
+inline FixedPointStatus solve_status(ceres::TerminationType t, double residual, double tol) {
+  if (t == ceres::NO_CONVERGENCE) return FixedPointStatus::NoConvergence;
+  if (t == ceres::FAILURE) return FixedPointStatus::SolverFailure;
+  if (!(residual <= tol)) return FixedPointStatus::ResidualAboveTol;
+  if (t == ceres::CONVERGENCE || t == ceres::USER_SUCCESS) return FixedPointStatus::Converged;
+  return FixedPointStatus::SolverFailure;
 }
 
 }  // namespace swc::orbits::detail
