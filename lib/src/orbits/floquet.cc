@@ -150,36 +150,6 @@ double norm2(const State4<double>& a, const State4<double>& b) {
   return std::sqrt(s);
 }
 
-/// The Jacobian of a map z -> S(z), given as one generic callable map(z, out, why) -> ok on
-/// double (central differences) and Jet4 (the Jet route).
-template <class Map>
-bool jacobian(FloquetMethod method, const State4<double>& z, double fd_step, const Map& map,
-              Mat4& J, std::string& why) {
-  if (method == FloquetMethod::Jet) {
-    State4<Jet4> zj;
-    for (int k = 0; k < 4; ++k) zj[k] = Jet4(z[k], k);
-    State4<Jet4> out;
-    if (!map(zj, out, why)) return false;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) J(i, j) = out[i].v[j];
-    return true;
-  }
-  // Fourth-order central stencil: (8 (S(z + h) - S(z - h)) - (S(z + 2h) - S(z - 2h))) / (12 h).
-  for (int j = 0; j < 4; ++j) {
-    const double h = fd_step * std::max(1.0, std::abs(z[j]));
-    std::array<State4<double>, 4> s;
-    const double off[4] = {h, -h, 2.0 * h, -2.0 * h};
-    for (int q = 0; q < 4; ++q) {
-      State4<double> zq = z;
-      zq[j] += off[q];
-      if (!map(zq, s[q], why)) return false;
-    }
-    for (int i = 0; i < 4; ++i)
-      J(i, j) = (8.0 * (s[0][i] - s[1][i]) - (s[2][i] - s[3][i])) / (12.0 * h);
-  }
-  return true;
-}
-
 /// Fills multipliers, eigenvectors, certificates and the class from the section Jacobian J (in
 /// the coordinates of n and w) and, when given, more accurate eigenvalues of the same matrix.
 void analyse(const Mat4& J, const std::vector<std::complex<double>>* accurate,
@@ -284,20 +254,10 @@ FloquetResult failed(const std::string& status, const std::string& message, Floq
   return r;
 }
 
-/// Eigenvalues of a product of factors: periodic QR or the formed product.
-std::vector<std::complex<double>> product_eigenvalues(const std::vector<Mat4>& f, bool pqr) {
-  if (!pqr) return sorted_eigenvalues(MonodromyResult<4>::product(f));
-  std::vector<Eigen::MatrixXd> fx(f.begin(), f.end());
-  const PeriodicQrResult q = periodic_eigenvalues(fx);
-  std::vector<std::complex<double>> l = q.eigenvalues;
-  sort_by_modulus(l, nullptr);
-  return l;
-}
-
 /// Saltation-route fields shared by both entry points: the full-state monodromy and det.
 void fill_full(const MonodromyResult<4>& m, bool pqr, FloquetResult& r) {
   r.monodromy_full = m.full();
-  r.full_multipliers = product_eigenvalues(m.full_factors(), pqr);
+  r.full_multipliers = detail::product_eigenvalues<4>(m.full_factors(), pqr);
   double d = 1.0;
   for (const auto& F : m.full_factors()) d *= F.determinant();
   r.det_full = d;
@@ -349,7 +309,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
       for (int j = 0; j < 4; ++j) C(i, j) = cj[i].v[j];
     J = C * m.section() * C.inverse();
     std::vector<Mat4> fac = m.section_factors();
-    accurate = product_eigenvalues(fac, opt.periodic_qr);
+    accurate = detail::product_eigenvalues<4>(fac, opt.periodic_qr);
     fill_full(m, opt.periodic_qr, r);
   } else {
     const auto map = [&](const auto& zz, auto& out, std::string& why) {
@@ -359,7 +319,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
       return sz.ok();
     };
     std::string why;
-    if (!jacobian(opt.method, z, opt.fd_step, map, J, why))
+    if (!detail::floquet_jacobian<4>(opt.method, z, opt.fd_step, map, J, why))
       return failed("stride_failure_in_derivative", why, opt.method);
   }
   if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
@@ -380,62 +340,38 @@ void analyse_stride_jacobian(const CompassParams& P, const State4<double>& z, St
 
 FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, int guard, int k,
                              const FloquetOptions& opt) {
-  opt.validate();
-  require(k >= 1, "k", k, "k >= 1 events");
-  require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
-  require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
-  for (int i = 0; i < 4; ++i) require_finite("x[" + std::to_string(i) + "]", x[i]);
-  const auto s = section_map(sys, x, guard, k, opt.stride);
-  if (!s.ok()) return failed(std::string("section_") + to_string(s.status), s.message, opt.method);
+  // The generic computation (floquet.h, return_map_floquet), then the compass's certificates.
+  const detail::FloquetCore<4> c = detail::floquet_core(sys, x, guard, k, opt);
+  if (!c.ok) {
+    FloquetResult f = failed(c.status, c.message, opt.method);
+    if (c.status == "not_closed") {
+      f.period = c.period;
+      f.closure = c.closure;
+    }
+    return f;
+  }
   FloquetResult r;
   r.method = opt.method;
-  r.period = s.period;
-  r.closure = norm2(s.x, x);
+  r.period = c.period;
+  r.closure = c.closure;
   const auto& cfg = sys.config();
   r.conservative = cfg.controller == ControllerKind::None && cfg.reset == ResetKind::Ideal &&
                    cfg.model.slope == 0.0;
-  r.det_full = std::numeric_limits<double>::quiet_NaN();
-  if (!(r.closure <= opt.closure_tol)) {
-    FloquetResult f = failed("not_closed",
-                             "|P(x) - x| = " + format_double(r.closure) +
-                                 " > closure_tol = " + format_double(opt.closure_tol),
-                             opt.method);
-    f.period = r.period;
-    f.closure = r.closure;
-    return f;
+  r.det_full = c.det_full;
+  if (opt.method == FloquetMethod::Saltation) {
+    r.monodromy_full = c.full;
+    r.full_multipliers = c.full_multipliers;
+    r.full_trivial = c.full_trivial;
   }
-  Eigen::Vector4d n, w;
+  Eigen::Vector4d w;
   {
     State4<Jet4> xj;
     for (int i = 0; i < 4; ++i) xj[i] = Jet4(x[i], i);
-    const Jet4 g = sys.guards(Jet4(0.0), xj)[guard];
     const Jet4 H = compass::energy(cfg.model, xj);
-    for (int i = 0; i < 4; ++i) {
-      n[i] = g.v[i];
-      w[i] = H.v[i];
-    }
+    for (int i = 0; i < 4; ++i) w[i] = H.v[i];
   }
-  Mat4 J;
-  std::vector<std::complex<double>> accurate;
-  if (opt.method == FloquetMethod::Saltation) {
-    const MonodromyResult<4> m = hybrid_monodromy(sys, x, guard, k, opt.stride);
-    if (!m.ok) return failed("monodromy_" + m.status, m.message, opt.method);
-    J = m.section();
-    accurate = product_eigenvalues(m.section_factors(), opt.periodic_qr);
-    fill_full(m, opt.periodic_qr, r);
-  } else {
-    const auto map = [&](const auto& xx, auto& out, std::string& why) {
-      const auto sx = section_map(sys, xx, guard, k, opt.stride);
-      why = sx.message;
-      out = sx.x;
-      return sx.ok();
-    };
-    std::string why;
-    if (!jacobian(opt.method, x, opt.fd_step, map, J, why))
-      return failed("section_failure_in_derivative", why, opt.method);
-  }
-  if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
-  analyse(J, accurate.empty() ? nullptr : &accurate, n, r.conservative ? &w : nullptr,
+  const Eigen::Vector4d n = c.grad_g;
+  analyse(c.J, c.accurate.empty() ? nullptr : &c.accurate, n, r.conservative ? &w : nullptr,
           cfg.reset == ResetKind::Ideal, opt, r);
   r.ok = true;
   r.status = "ok";

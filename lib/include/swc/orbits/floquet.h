@@ -89,13 +89,25 @@
 //   if (r.ok) for (auto l : r.multipliers) ...;  r.certificate; to_string(r.classification);
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <complex>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/hybrid_system.h"
 #include "swc/models/compass.h"
+#include "swc/orbits/monodromy.h"
+#include "swc/orbits/periodic_schur.h"
+#include "swc/orbits/section_map.h"
 #include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
@@ -169,5 +181,244 @@ void sort_by_modulus(std::vector<std::complex<double>>& lambda, Eigen::MatrixXcd
 /// The class of a list of nontrivial multipliers (see the top of this header).
 FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool conservative,
                       double unit_tol);
+
+// ---------------------------------------------------------------------------------------------
+// Any differentiable hybrid system (hybrid/hybrid_system.h): return_map_floquet.
+//
+// For a periodic orbit of a DifferentiableSystem sys through x (N = Sys::kDim, on reset guard
+// `guard` BEFORE its reset, k firings per period: the x that section_map(sys, x, guard, k) and
+// hybrid_monodromy take), the multipliers are the eigenvalues of J = dP/dx, P the k-fold return
+// map, by the three routes above (Saltation: hybrid_monodromy + periodic QR of its section
+// factors, with the full-state monodromy; Jet: section_map on ceres::Jet<double, N>;
+// CentralDifference: the fourth-order stencil on section_map<double>). The section's trivial 0
+// is the eigenvalue whose right eigenvector leans most on grad g (trivial_index); section_trivial
+// = its modulus = the certificate. No conservation law is assumed: the class is Stable, Unstable
+// or Undetermined from the multipliers other than the trivial 0 (a system with a family of orbits
+// shows a multiplier 1, hence Undetermined). The CompassSystem overload system_floquet above runs
+// the same computation and adds the compass's energy certificate. Statuses as above with
+// "section_" for the map: "section_<status>", "not_closed", "monodromy_<status>",
+// "section_failure_in_derivative", "non_finite". (A CVODES sensitivity route would be a fourth
+// case of detail::floquet_jacobian.)
+//
+//   HybridFloquetResult<3> f = return_map_floquet(ball, x_star, 0, 1, FloquetOptions{});
+//   if (f.ok) for (auto l : f.multipliers) ...;
+
+template <int N>
+struct HybridFloquetResult {
+  bool ok = false;
+  std::string status;   ///< "ok" or why not (no commas; a CSV cell)
+  std::string message;  ///< detail on failure
+  FloquetMethod method = FloquetMethod::Saltation;
+  std::vector<std::complex<double>> multipliers;  ///< eigenvalues of J, decreasing modulus
+  std::vector<std::complex<double>> exponents;    ///< log(lambda) / T, same order
+  Eigen::MatrixXcd eigenvectors;                  ///< right eigenvectors (columns), same order
+  int trivial_index = -1;                         ///< index of the section's trivial 0
+  double period = 0.0;                            ///< T, sum over the k flows [s]
+  double closure = 0.0;                           ///< |P(x) - x|_2
+  double section_trivial = -1.0;                  ///< |lambda_trivial| (the certificate)
+  double full_trivial = -1.0;  ///< min |lambda(M) - 1| of the full-state monodromy (Saltation)
+  double det_full = std::numeric_limits<double>::quiet_NaN();  ///< det M (Saltation only)
+  FloquetClass classification = FloquetClass::Undetermined;
+  Eigen::Matrix<double, N, N> jacobian = Eigen::Matrix<double, N, N>::Zero();        ///< J
+  Eigen::Matrix<double, N, N> monodromy_full = Eigen::Matrix<double, N, N>::Zero();  ///< M
+  std::vector<std::complex<double>> full_multipliers;  ///< eig(M) (Saltation), sorted
+};
+
+namespace detail {
+
+/// The Jacobian of a map z -> S(z), given as one generic callable map(z, out, why) -> ok on
+/// double (central differences) and ceres::Jet<double, N> (the Jet route).
+template <int N, class Map>
+bool floquet_jacobian(FloquetMethod method, const std::array<double, N>& z, double fd_step,
+                      const Map& map, Eigen::Matrix<double, N, N>& J, std::string& why) {
+  if (method == FloquetMethod::Jet) {
+    using Jet = ceres::Jet<double, N>;
+    std::array<Jet, N> zj;
+    for (int k = 0; k < N; ++k) zj[k] = Jet(z[k], k);
+    std::array<Jet, N> out;
+    if (!map(zj, out, why)) return false;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) J(i, j) = out[i].v[j];
+    return true;
+  }
+  // Fourth-order central stencil: (8 (S(z + h) - S(z - h)) - (S(z + 2h) - S(z - 2h))) / (12 h).
+  for (int j = 0; j < N; ++j) {
+    const double h = fd_step * std::max(1.0, std::abs(z[j]));
+    std::array<std::array<double, N>, 4> s;
+    const double off[4] = {h, -h, 2.0 * h, -2.0 * h};
+    for (int q = 0; q < 4; ++q) {
+      std::array<double, N> zq = z;
+      zq[j] += off[q];
+      if (!map(zq, s[q], why)) return false;
+    }
+    for (int i = 0; i < N; ++i)
+      J(i, j) = (8.0 * (s[0][i] - s[1][i]) - (s[2][i] - s[3][i])) / (12.0 * h);
+  }
+  return true;
+}
+
+/// Eigenvalues of a product of factors (first applied first): periodic QR or the formed product.
+template <int N>
+std::vector<std::complex<double>> product_eigenvalues(const std::vector<MatN<N>>& f, bool pqr) {
+  if (!pqr) return sorted_eigenvalues(MonodromyResult<N>::product(f));
+  std::vector<Eigen::MatrixXd> fx(f.begin(), f.end());
+  const PeriodicQrResult q = periodic_eigenvalues(fx);
+  std::vector<std::complex<double>> l = q.eigenvalues;
+  sort_by_modulus(l, nullptr);
+  return l;
+}
+
+/// What every route gives before the system-specific analysis.
+template <int N>
+struct FloquetCore {
+  bool ok = false;
+  std::string status, message;
+  double period = 0.0, closure = 0.0;
+  MatN<N> J = MatN<N>::Zero();                 ///< dP/dx
+  std::vector<std::complex<double>> accurate;  ///< Saltation: eig(J) from the factors
+  MatN<N> full = MatN<N>::Zero();              ///< Saltation: full-state monodromy
+  std::vector<std::complex<double>> full_multipliers;
+  double det_full = std::numeric_limits<double>::quiet_NaN(), full_trivial = -1.0;
+  VecN<N> grad_g = VecN<N>::Zero();  ///< grad of the guard at x
+};
+
+/// The return map at x, its closure, and J by opt.method (see return_map_floquet).
+template <class Sys>
+FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys::kDim>& x,
+                                    int guard, int k, const FloquetOptions& opt) {
+  constexpr int N = Sys::kDim;
+  opt.validate();
+  require(k >= 1, "k", k, "k >= 1 events");
+  require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
+  require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
+  for (int i = 0; i < N; ++i) require_finite("x[" + std::to_string(i) + "]", x[i]);
+  FloquetCore<N> c;
+  const auto fail = [&](const std::string& status, const std::string& message) {
+    c.ok = false;
+    c.status = status;
+    c.message = message;
+    return c;
+  };
+  const auto s = section_map(sys, x, guard, k, opt.stride);
+  if (!s.ok()) return fail(std::string("section_") + to_string(s.status), s.message);
+  c.period = s.period;
+  double c2 = 0.0;
+  for (int i = 0; i < N; ++i) c2 += (s.x[i] - x[i]) * (s.x[i] - x[i]);
+  c.closure = std::sqrt(c2);
+  if (!(c.closure <= opt.closure_tol)) {
+    fail("not_closed", "|P(x) - x| = " + format_double(c.closure) +
+                           " > closure_tol = " + format_double(opt.closure_tol));
+    return c;
+  }
+  {
+    using Jet = ceres::Jet<double, N>;
+    std::array<Jet, N> xj;
+    for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
+    const Jet g = sys.guards(Jet(0.0), xj)[guard];
+    for (int i = 0; i < N; ++i) c.grad_g[i] = g.v[i];
+  }
+  switch (opt.method) {
+    case FloquetMethod::Saltation: {
+      const MonodromyResult<N> m = hybrid_monodromy(sys, x, guard, k, opt.stride);
+      if (!m.ok) return fail("monodromy_" + m.status, m.message);
+      c.J = m.section();
+      c.accurate = product_eigenvalues<N>(m.section_factors(), opt.periodic_qr);
+      c.full = m.full();
+      c.full_multipliers = product_eigenvalues<N>(m.full_factors(), opt.periodic_qr);
+      double d = 1.0;
+      for (const auto& F : m.full_factors()) d *= F.determinant();
+      c.det_full = d;
+      double ft = std::numeric_limits<double>::infinity();
+      for (const auto& l : c.full_multipliers) ft = std::min(ft, std::abs(l - 1.0));
+      c.full_trivial = ft;
+      break;
+    }
+    case FloquetMethod::Jet:
+    case FloquetMethod::CentralDifference: {
+      const auto map = [&](const auto& xx, auto& out, std::string& why) {
+        const auto sx = section_map(sys, xx, guard, k, opt.stride);
+        why = sx.message;
+        out = sx.x;
+        return sx.ok();
+      };
+      std::string why;
+      if (!floquet_jacobian<N>(opt.method, x, opt.fd_step, map, c.J, why))
+        return fail("section_failure_in_derivative", why);
+      break;
+    }
+  }
+  if (!c.J.allFinite()) return fail("non_finite", "the Jacobian is not finite");
+  c.ok = true;
+  c.status = "ok";
+  return c;
+}
+
+}  // namespace detail
+
+/// See "Any differentiable hybrid system" above.
+/// @throws swc::InvalidArgument  bad options, guard not a reset guard, k < 1 or non-finite x.
+template <DifferentiableSystem Sys>
+HybridFloquetResult<Sys::kDim> return_map_floquet(const Sys& sys,
+                                                  const std::array<double, Sys::kDim>& x, int guard,
+                                                  int k, const FloquetOptions& opt) {
+  constexpr int N = Sys::kDim;
+  const detail::FloquetCore<N> c = detail::floquet_core(sys, x, guard, k, opt);
+  HybridFloquetResult<N> r;
+  r.method = opt.method;
+  r.status = c.status;
+  r.message = c.message;
+  r.period = c.period;
+  r.closure = c.closure;
+  if (!c.ok) return r;
+  r.jacobian = c.J;
+  r.monodromy_full = c.full;
+  r.full_multipliers = c.full_multipliers;
+  r.det_full = c.det_full;
+  r.full_trivial = c.full_trivial;
+  const Eigen::EigenSolver<MatN<N>> es(c.J, true);
+  std::vector<std::complex<double>> lam(N);
+  Eigen::MatrixXcd V = es.eigenvectors();
+  for (int i = 0; i < N; ++i) lam[i] = es.eigenvalues()[i];
+  if (c.accurate.size() == static_cast<std::size_t>(N)) {
+    // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
+    std::vector<bool> used(N, false);
+    Eigen::MatrixXcd V2(N, N);
+    for (int a = 0; a < N; ++a) {
+      int best = -1;
+      for (int b = 0; b < N; ++b)
+        if (!used[b] &&
+            (best < 0 || std::abs(lam[b] - c.accurate[a]) < std::abs(lam[best] - c.accurate[a])))
+          best = b;
+      used[best] = true;
+      V2.col(a) = V.col(best);
+    }
+    lam = c.accurate;
+    V = V2;
+  }
+  sort_by_modulus(lam, &V);
+  for (int i = 0; i < N; ++i) V.col(i).normalize();
+  r.multipliers = lam;
+  r.eigenvectors = V;
+  for (const auto& l : lam)
+    r.exponents.push_back(l == 0.0
+                              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
+                              : std::log(l) / r.period);
+  double best = -1.0;
+  const Eigen::VectorXcd n = c.grad_g.template cast<std::complex<double>>();
+  for (int i = 0; i < N; ++i) {
+    const double a = std::abs(n.dot(V.col(i))) / std::max(c.grad_g.norm(), 1e-300);
+    if (a > best) {
+      best = a;
+      r.trivial_index = i;
+    }
+  }
+  r.section_trivial = std::abs(lam[r.trivial_index]);
+  std::vector<std::complex<double>> nontrivial;
+  for (int i = 0; i < N; ++i)
+    if (i != r.trivial_index) nontrivial.push_back(lam[i]);
+  r.classification = classify(nontrivial, false, opt.unit_tol);
+  r.ok = true;
+  return r;
+}
 
 }  // namespace swc::orbits
