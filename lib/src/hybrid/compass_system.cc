@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "swc/core/error.h"
 #include "swc/core/validate.h"
 
 namespace swc {
@@ -46,6 +47,47 @@ CompassSystem::CompassSystem(const CompassSystemConfig& config) : cfg_(config) {
   } else {
     specs_ = {{"touchdown", Direction::Rising, GuardAction::Reset, Termination::Fell}, fall};
   }
+}
+
+namespace {
+
+double* parameter_slot(CompassSystemConfig& c, const std::string& name) {
+  if (name == "m1") return &c.model.m1;
+  if (name == "m2") return &c.model.m2;
+  if (name == "L") return &c.model.L;
+  if (name == "b") return &c.model.b;
+  if (name == "g") return &c.model.g;
+  if (name == "slope") return &c.model.slope;
+  if (name == "qbar") return &c.qbar;
+  if (name == "kp") return &c.gains.kp;
+  if (name == "kd") return &c.gains.kd;
+  throw InvalidArgument("parameter = \"" + name +
+                        "\" is invalid: expected one of m1, m2, L, b, g, slope, qbar, kp, kd "
+                        "(compass)");
+}
+
+}  // namespace
+
+std::vector<std::string> CompassSystem::parameter_names() const {
+  return {"m1", "m2", "L", "b", "g", "slope", "qbar", "kp", "kd"};
+}
+
+double CompassSystem::parameter(const std::string& name) const {
+  CompassSystemConfig c = cfg_;
+  return *parameter_slot(c, name);
+}
+
+CompassSystem CompassSystem::with_parameter(const std::string& name, double v) const {
+  CompassSystemConfig c = cfg_;
+  *parameter_slot(c, name) = v;
+  if (name == "qbar") {
+    require_finite("qbar", v);
+    require(v > 0.0 && v < std::numbers::pi / 2, "qbar", v, "0 < qbar < pi/2 [rad]");
+  } else if (name == "kp" || name == "kd") {
+    require_finite(name, v);
+    require(v >= 0.0, name, v, name + " >= 0");
+  }
+  return CompassSystem(c);
 }
 
 }  // namespace swc

@@ -28,6 +28,7 @@
 
 #include <array>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "swc/control/swc_controller.h"
@@ -63,6 +64,17 @@ class CompassSystem {
   explicit CompassSystem(const CompassSystemConfig& config);
 
   const CompassSystemConfig& config() const { return cfg_; }
+
+  /// Named parameters (swc::ParametrisedSystem): the model's "m1", "m2", "L", "b", "g", "slope"
+  /// and the controller's "qbar", "kp", "kd" (listed for every controller; they act only under
+  /// SWC).
+  std::vector<std::string> parameter_names() const;
+  /// @throws swc::InvalidArgument for a name not in parameter_names().
+  double parameter(const std::string& name) const;
+  /// A copy with parameter `name` set to v, validated as the constructor does (qbar, kp and kd
+  /// are range-checked for every controller).
+  /// @throws swc::InvalidArgument naming the parameter (unknown name or value out of range).
+  CompassSystem with_parameter(const std::string& name, double v) const;
   const CompassParams& model() const { return cfg_.model; }
   int num_guards() const { return static_cast<int>(specs_.size()); }
   const GuardSpec& guard(int i) const { return specs_[i]; }
@@ -89,6 +101,15 @@ class CompassSystem {
   bool admissible(int i, double /*t*/, const State4<double>& x) const {
     if (!is_swc() && i == 0) return x[0] - x[1] > 0.0;
     return true;
+  }
+
+  /// The involution R(q, qd) = (2 slope - q, qd), the mirror of eq. (9) (swc::ReversibleSystem,
+  /// orbits/symmetric_orbit.h). A reversing symmetry of the flow (R∘phi_t = phi_-t∘R) only for
+  /// the passive robot (controller None) on level ground; there it is also the reset when
+  /// reset = Ideal, and the symmetric gaits are Fix(F∘R).
+  template <class T>
+  State4<T> reverse(const State4<T>& x) const {
+    return compass::mirror_reset(cfg_.model, x);
   }
 
   /// The reset of guard i (only for guards whose action is Reset).

@@ -1,0 +1,194 @@
+// swc/orbits/return_map_problem.h — continuation problems (orbits/continuation.h) for periodic
+// orbits of any parametrised, differentiable hybrid system, in any of its named parameters.
+//
+// Problem. sys satisfies ParametrisedSystem and DifferentiableSystem (hybrid/hybrid_system.h),
+// mu is its parameter `param`, and P(x; mu) = section_map(sys.with_parameter(param, mu), x,
+// guard, k) is the k-fold return map on a reset guard (orbits/section_map.h: x on the guard BEFORE
+// its reset, in the system's own state coordinates, N = Sys::kDim). The unknowns are the
+// components of x not in `fixed` (n = N - fixed.size()); the others keep the values of `base`:
+//   z(x) = base with the free components replaced by x,
+//   G(x, mu) = F (P(z(x); mu) - z(x))      (F keeps the rows of the free components),
+//   G_x = F (DP - I) F^T,  DP = dP/dz from one ceres::Jet<double, N> run (exact through the
+//                          integrator and the event time),
+//   G_mu                   CENTRAL DIFFERENCES of the double map, step fd_step max(1, |mu|)
+//                          (one-sided where one side fails). Exact Jet parameter derivatives are
+//                          future work; G_mu enters only the predictor, the tangent and the
+//                          corrector's rate, not the converged points, and the fold and
+//                          period-doubling tests use G_x and DP only.
+// DS is the full N x N DP at z(x): its eigenvalues are the Floquet multipliers of the orbit,
+// including the section's 0 (P maps onto the guard surface), which is always listed as trivial;
+// `trivial_multipliers` adds the problem's other structural ones (e.g. 1 for a family of orbits
+// whose direction is fixed by `fixed`). With no fixed component the problem is in fixed-point form
+// (x = z, G = P - x), so branch switching at a period doubling works (continuation.h).
+//
+// Why the guard needs no elimination: P(x) lies on the guard for any x, so the row of G normal to
+// the guard forces x onto it (for a guard that moves with mu, e.g. qbar, it follows). Fixed
+// components drop their rows: at a point where the dropped rows vanish (a conserved quantity, a
+// family parameter) G = 0 is equivalent to P(z) = z; map_residual reports the full |P(z) - z|_2 so
+// a dropped row that does not vanish shows.
+//
+// Failures: a parameter value with_parameter rejects (status "invalid_parameter"), a failing map
+// ("map_<section status>") or derivative ("parameter_derivative_failed") make that evaluation
+// fail, which halves the continuation step.
+//
+//   ReturnMapProblemOptions o;                              // k = 1, all components free
+//   ContinuationProblem p = return_map_problem(wheel, "gamma", 0, wheel.fixed_point(), o);
+//   ContinuationResult r = continue_branch(p, x0, wheel.params().gamma, copt);
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/hybrid/hybrid_system.h"
+#include "swc/orbits/continuation.h"
+#include "swc/orbits/section_map.h"
+
+namespace swc::orbits {
+
+struct ReturnMapProblemOptions {
+  int k = 1;                                ///< firings of the guard per period, >= 1
+  std::vector<int> fixed;                   ///< components held at base (distinct, < N - 1 of them)
+  std::vector<double> trivial_multipliers;  ///< structural multipliers besides the section's 0
+  double fd_step = 1e-6;  ///< relative central-difference step of G_mu, in (0, 0.1)
+  StrideOptions map;      ///< the integrator of the return map
+
+  /// Empty when valid, else what is wrong (names the option, the value and the expectation).
+  std::string invalid_reason(int dim) const {
+    const auto bad = [](const std::string& name, double v, const std::string& expected) {
+      return name + " = " + format_double(v) + " is invalid: expected " + expected;
+    };
+    if (k < 1) return bad("k", k, "k >= 1 firings of the guard");
+    if (!(fd_step > 0.0 && fd_step < 0.1)) return bad("fd_step", fd_step, "0 < fd_step < 0.1");
+    std::vector<bool> seen(static_cast<std::size_t>(dim), false);
+    for (std::size_t j = 0; j < fixed.size(); ++j) {
+      const std::string name = "fixed[" + std::to_string(j) + "]";
+      if (fixed[j] < 0 || fixed[j] >= dim)
+        return bad(name, fixed[j], "a state index 0 <= i < N = " + std::to_string(dim));
+      if (seen[fixed[j]]) return bad(name, fixed[j], "distinct indices");
+      seen[fixed[j]] = true;
+    }
+    if (static_cast<int>(fixed.size()) >= dim)
+      return bad("fixed.size()", static_cast<double>(fixed.size()),
+                 "fewer than N = " + std::to_string(dim) + " fixed components");
+    for (std::size_t j = 0; j < trivial_multipliers.size(); ++j)
+      if (!std::isfinite(trivial_multipliers[j]))
+        return bad("trivial_multipliers[" + std::to_string(j) + "]", trivial_multipliers[j],
+                   "a finite value");
+    const std::string s = map.invalid_reason();
+    if (!s.empty()) return "map." + s;
+    return {};
+  }
+  /// Throws swc::InvalidArgument("ReturnMapProblemOptions: " + invalid_reason(dim)).
+  void validate(int dim) const {
+    const std::string why = invalid_reason(dim);
+    if (!why.empty()) throw InvalidArgument("ReturnMapProblemOptions: " + why);
+  }
+};
+
+/// The problem of the top of this header.
+/// @throws swc::InvalidArgument for invalid options, an unknown parameter name, a guard that is
+///         not a reset guard, or a non-finite component of base.
+template <class Sys>
+requires ParametrisedSystem<Sys> && DifferentiableSystem<Sys> ContinuationProblem
+return_map_problem(const Sys& sys, const std::string& param, int guard,
+                   const std::array<double, Sys::kDim>& base, const ReturnMapProblemOptions& opt) {
+  constexpr int N = Sys::kDim;
+  opt.validate(N);
+  const std::vector<std::string> names = sys.parameter_names();
+  if (std::find(names.begin(), names.end(), param) == names.end()) {
+    std::string list;
+    for (const auto& s : names) list += (list.empty() ? "" : ", ") + s;
+    throw InvalidArgument("param = \"" + param + "\" is invalid: expected one of " + list);
+  }
+  require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
+  require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
+  for (int i = 0; i < N; ++i) require_finite("base[" + std::to_string(i) + "]", base[i]);
+  std::vector<int> freec;
+  for (int j = 0; j < N; ++j)
+    if (std::find(opt.fixed.begin(), opt.fixed.end(), j) == opt.fixed.end()) freec.push_back(j);
+  const int n = static_cast<int>(freec.size());
+
+  ContinuationProblem pr;
+  pr.n = n;
+  pr.param_name = param;
+  for (int j = 0; j < N; ++j) pr.state_names.push_back("x" + std::to_string(j));
+  pr.fixed_point_form = opt.fixed.empty();
+  pr.period = opt.k;
+  pr.trivial_multipliers = opt.trivial_multipliers;
+  pr.trivial_multipliers.insert(pr.trivial_multipliers.begin(), 0.0);
+  pr.eval = [sys, param, guard, base, opt, freec, n](const Eigen::VectorXd& x, double mu) {
+    ContinuationEval e;
+    std::array<double, N> z = base;
+    for (int c = 0; c < n; ++c) z[freec[c]] = x[c];
+    // The system at mu, or why not (a value with_parameter rejects).
+    const auto at = [&](double m, Sys* out) {
+      try {
+        *out = sys.with_parameter(param, m);
+        return true;
+      } catch (const InvalidArgument&) {
+        return false;
+      }
+    };
+    Sys s = sys;
+    if (!at(mu, &s)) {
+      e.failure = "invalid_parameter";
+      return e;
+    }
+    using J = ceres::Jet<double, N>;
+    std::array<J, N> zj;
+    for (int i = 0; i < N; ++i) zj[i] = J(z[i], i);
+    const auto r = section_map(s, zj, guard, opt.k, opt.map);
+    if (!r.ok()) {
+      e.failure = std::string("map_") + to_string(r.status);
+      return e;
+    }
+    e.DS.resize(N, N);
+    double full2 = 0.0;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) e.DS(i, j) = r.x[i].v[j];
+      full2 += (r.x[i].a - z[i]) * (r.x[i].a - z[i]);
+    }
+    e.map_residual = std::sqrt(full2);
+    e.G.resize(n);
+    e.Gx.resize(n, n);
+    for (int a = 0; a < n; ++a) {
+      e.G[a] = r.x[freec[a]].a - z[freec[a]];
+      for (int b = 0; b < n; ++b) e.Gx(a, b) = e.DS(freec[a], freec[b]) - (a == b ? 1.0 : 0.0);
+    }
+    e.state = Eigen::Map<const Eigen::VectorXd>(z.data(), N);
+    e.period = value_of(r.period);
+    // G_mu by central differences (see the top of this header).
+    const double h = opt.fd_step * std::max(1.0, std::abs(mu));
+    const auto G_at = [&](double m, Eigen::VectorXd* g) {
+      Sys q = sys;
+      if (!at(m, &q)) return false;
+      const auto rd = section_map(q, z, guard, opt.k, opt.map);
+      if (!rd.ok()) return false;
+      g->resize(n);
+      for (int a = 0; a < n; ++a) (*g)[a] = rd.x[freec[a]] - z[freec[a]];
+      return g->allFinite();
+    };
+    Eigen::VectorXd gp, gm;
+    const bool okp = G_at(mu + h, &gp), okm = G_at(mu - h, &gm);
+    if (okp && okm)
+      e.Gmu = (gp - gm) / (2.0 * h);
+    else if (okp)
+      e.Gmu = (gp - e.G) / h;
+    else if (okm)
+      e.Gmu = (e.G - gm) / h;
+    else
+      e.failure = "parameter_derivative_failed";
+    return e;
+  };
+  return pr;
+}
+
+}  // namespace swc::orbits
