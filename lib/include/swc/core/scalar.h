@@ -38,6 +38,20 @@ double value_of(const ceres::Jet<S, N>& x) {
   return value_of(x.a);
 }
 
+/// A model parameter of scalar type S as the computation's scalar T: the parameter itself when T
+/// is S (a Jet parameter in a Jet run of the same type carries its derivative), its value when S
+/// is a Jet and T is not (double evaluations and one-direction rate Jets decide on values), else
+/// T(p) (double parameters in any computation, SIMD batches included).
+template <class T, class S>
+T param_cast(const S& p) {
+  if constexpr (std::is_same_v<T, S>)
+    return p;
+  else if constexpr (is_jet_v<S>)
+    return T(value_of(p));
+  else
+    return T(p);
+}
+
 /// c ? a : b. For double and Jet the condition is a bool; batch overloads live in
 /// swc/core/simd.h, where xsimd::select is used with a batch_bool condition.
 template <class T>

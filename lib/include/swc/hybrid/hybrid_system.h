@@ -29,7 +29,11 @@
 //                             R∘phi_t = phi_{-t}∘R), for symmetric orbits Fix(F∘R);
 //   ParametrisedSystem<S>     named real parameters: parameter_names(), parameter(name),
 //                             with_parameter(name, value) -> S (a validated copy), for
-//                             continuation and sweeps in any parameter.
+//                             continuation and sweeps in any parameter;
+//   JetParametrisedSystem<S>  and with_parameter_as(name, v) for a ceres::Jet v: the same system
+//                             with its parameters on that Jet type (a system of another type,
+//                             HybridSystemOn the Jet), so that one Jet run gives the derivatives
+//                             in the state and in the parameter (exact G_mu in continuation).
 //
 //   static_assert(swc::DifferentiableSystem<MyRobot>);
 //   template <swc::HybridSystem Sys> void study(const Sys& sys);
@@ -120,6 +124,17 @@ concept ParametrisedSystem = HybridSystem<S> &&
   { s.parameter_names() } -> std::convertible_to<std::vector<std::string>>;
   { s.parameter(name) } -> std::convertible_to<double>;
   { s.with_parameter(name, v) } -> std::same_as<S>;
+};
+
+/// The Jet type of an exact parameter derivative: the state's kDim directions and the parameter.
+template <class S>
+using ParameterJet = ceres::Jet<double, S::kDim + 1>;
+
+/// A parametrised system whose parameters can be Jets (see the top of this header).
+template <class S>
+concept JetParametrisedSystem = ParametrisedSystem<S> &&
+    requires(const S& s, const std::string& name, const ParameterJet<S>& v) {
+  { s.with_parameter_as(name, v) } -> HybridSystemOn<ParameterJet<S>>;
 };
 
 }  // namespace swc

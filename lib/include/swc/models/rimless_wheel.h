@@ -43,85 +43,122 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "swc/core/error.h"
 #include "swc/core/math.h"
+#include "swc/core/scalar.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/guard.h"
 
 namespace swc {
 
-struct RimlessWheelParams {
-  double l = 1.0;         ///< spoke length [m], > 0
-  double alpha = 0.3927;  ///< half the angle between spokes [rad], 0 < alpha < pi/2
-  double gamma = 0.08;    ///< slope [rad], 0 <= gamma < pi/2
-  double g = 9.81;        ///< gravity [m/s^2], > 0
+/// The parameters, on the scalar S: double, or a ceres::Jet when a parameter carries derivatives
+/// (BasicRimlessWheel::with_parameter_as).
+template <class S = double>
+struct BasicRimlessWheelParams {
+  S l = S(1.0);         ///< spoke length [m], > 0
+  S alpha = S(0.3927);  ///< half the angle between spokes [rad], 0 < alpha < pi/2
+  S gamma = S(0.08);    ///< slope [rad], 0 <= gamma < pi/2
+  S g = S(9.81);        ///< gravity [m/s^2], > 0
+  /// Checks the values (the value part of a Jet); throws swc::InvalidArgument naming the first bad
+  /// one.
   void validate() const {
-    require(l > 0.0 && std::isfinite(l), "l", l, "l > 0 [m]");
-    require(alpha > 0.0 && alpha < 1.5707963267948966, "alpha", alpha, "0 < alpha < pi/2 [rad]");
-    require(gamma >= 0.0 && gamma < 1.5707963267948966, "gamma", gamma, "0 <= gamma < pi/2 [rad]");
-    require(g > 0.0 && std::isfinite(g), "g", g, "g > 0 [m/s^2]");
+    const double lv = value_of(l), av = value_of(alpha), gv = value_of(gamma), gg = value_of(g);
+    require(lv > 0.0 && std::isfinite(lv), "l", lv, "l > 0 [m]");
+    require(av > 0.0 && av < 1.5707963267948966, "alpha", av, "0 < alpha < pi/2 [rad]");
+    require(gv >= 0.0 && gv < 1.5707963267948966, "gamma", gv, "0 <= gamma < pi/2 [rad]");
+    require(gg > 0.0 && std::isfinite(gg), "g", gg, "g > 0 [m/s^2]");
   }
 };
+using RimlessWheelParams = BasicRimlessWheelParams<double>;
 
-class RimlessWheel {
+/// The rimless wheel with parameters on S (see the top of this header); RimlessWheel is S =
+/// double. The physics is written once: constants enter as param_cast<T>(p) (core/scalar.h), so
+/// a Jet parameter's derivative flows into a Jet run of the same Jet type and only its value
+/// into double (or other) evaluations.
+template <class S = double>
+class BasicRimlessWheel {
  public:
   static constexpr int kDim = 2;
   static constexpr int kMaxGuards = 2;
+  using Params = BasicRimlessWheelParams<S>;
 
-  explicit RimlessWheel(const RimlessWheelParams& p) : p_(p) { p_.validate(); }
-  const RimlessWheelParams& params() const { return p_; }
+  explicit BasicRimlessWheel(const Params& p) : p_(p) { p_.validate(); }
+  const Params& params() const { return p_; }
 
   /// Named parameters (swc::ParametrisedSystem): "l", "alpha", "gamma", "g".
   std::vector<std::string> parameter_names() const { return {"l", "alpha", "gamma", "g"}; }
   /// @throws swc::InvalidArgument for a name not in parameter_names().
-  double parameter(const std::string& name) const {
-    RimlessWheelParams q = p_;
+  S parameter(const std::string& name) const {
+    Params q = p_;
     return *slot(q, name);
   }
   /// A copy with parameter `name` set to v, validated.
   /// @throws swc::InvalidArgument naming the parameter (unknown name or value out of range).
-  RimlessWheel with_parameter(const std::string& name, double v) const {
-    RimlessWheelParams q = p_;
+  BasicRimlessWheel with_parameter(const std::string& name, const S& v) const {
+    Params q = p_;
     *slot(q, name) = v;
-    return RimlessWheel(q);
+    return BasicRimlessWheel(q);
+  }
+  /// The same wheel with its parameters on T and parameter `name` = v (swc::JetParametrisedSystem):
+  /// with T a Jet whose last direction is the parameter, one Jet run gives the derivatives in
+  /// the state and in the parameter at once.
+  template <class T>
+  requires std::is_same_v<S, double> BasicRimlessWheel<T> with_parameter_as(const std::string& name,
+                                                                            const T& v)
+  const {
+    BasicRimlessWheelParams<T> q{T(p_.l), T(p_.alpha), T(p_.gamma), T(p_.g)};
+    *BasicRimlessWheel<T>::slot(q, name) = v;
+    return BasicRimlessWheel<T>(q);
   }
 
   int num_guards() const { return 2; }
   const GuardSpec& guard(int i) const { return specs_[i]; }
   template <class T>
   std::array<T, 2> rhs(const T& /*t*/, const std::array<T, 2>& x) const {
-    return {x[1], T(p_.g / p_.l) * math::sin(x[0])};
+    return {x[1], param_cast<T>(p_.g / p_.l) * math::sin(x[0])};
   }
   template <class T>
   std::array<T, 2> guards(const T& /*t*/, const std::array<T, 2>& x) const {
-    return {x[0] - T(p_.gamma + p_.alpha), T(p_.gamma - p_.alpha) - x[0]};
+    return {x[0] - param_cast<T>(p_.gamma + p_.alpha), param_cast<T>(p_.gamma - p_.alpha) - x[0]};
   }
   bool admissible(int, double, const std::array<double, 2>&) const { return true; }
   template <class T>
   std::array<T, 2> reset(int /*i*/, const T& /*t*/, const std::array<T, 2>& x) const {
-    return {x[0] - T(2.0 * p_.alpha), T(std::cos(2.0 * p_.alpha)) * x[1]};
+    using std::cos;
+    return {x[0] - param_cast<T>(S(2.0) * p_.alpha), param_cast<T>(cos(S(2.0) * p_.alpha)) * x[1]};
   }
 
   /// K = (4 g / l) sin gamma sin alpha.
-  double energy_gain() const { return 4.0 * p_.g / p_.l * std::sin(p_.gamma) * std::sin(p_.alpha); }
+  double energy_gain() const requires std::is_same_v<S, double> {
+    return 4.0 * p_.g / p_.l * std::sin(p_.gamma) * std::sin(p_.alpha);
+  }
   /// omega* = sqrt(K) / sin(2 alpha), the pre-impact rate of the period-one gait.
-  double fixed_point_omega() const { return std::sqrt(energy_gain()) / std::sin(2.0 * p_.alpha); }
+  double fixed_point_omega() const requires std::is_same_v<S, double> {
+    return std::sqrt(energy_gain()) / std::sin(2.0 * p_.alpha);
+  }
   /// The pre-impact state (gamma + alpha, omega*) of the period-one gait.
-  std::array<double, 2> fixed_point() const { return {p_.gamma + p_.alpha, fixed_point_omega()}; }
+  std::array<double, 2> fixed_point() const requires std::is_same_v<S, double> {
+    return {p_.gamma + p_.alpha, fixed_point_omega()};
+  }
   /// cos^2(2 alpha): the nontrivial multiplier.
-  double multiplier() const { return square_(std::cos(2.0 * p_.alpha)); }
+  double multiplier() const requires std::is_same_v<S, double> {
+    return square_(std::cos(2.0 * p_.alpha));
+  }
   /// True when the gait passes the vertical after impact (see the top of this header).
-  bool gait_exists() const {
+  bool gait_exists() const requires std::is_same_v<S, double> {
     const double c = std::cos(2.0 * p_.alpha), w = fixed_point_omega();
     return p_.gamma >= p_.alpha ||
            c * c * w * w > 2.0 * p_.g / p_.l * (1.0 - std::cos(p_.gamma - p_.alpha));
   }
 
  private:
+  template <class>
+  friend class BasicRimlessWheel;
   static double square_(double v) { return v * v; }
-  static double* slot(RimlessWheelParams& q, const std::string& name) {
+  static S* slot(Params& q, const std::string& name) {
     if (name == "l") return &q.l;
     if (name == "alpha") return &q.alpha;
     if (name == "gamma") return &q.gamma;
@@ -129,10 +166,11 @@ class RimlessWheel {
     throw InvalidArgument("parameter = \"" + name +
                           "\" is invalid: expected one of l, alpha, gamma, g (rimless wheel)");
   }
-  RimlessWheelParams p_;
+  Params p_;
   GuardSpec specs_[2] = {
       {"heelstrike", Direction::Rising, GuardAction::Reset, Termination::Fell},
       {"rollback", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
 };
+using RimlessWheel = BasicRimlessWheel<double>;
 
 }  // namespace swc

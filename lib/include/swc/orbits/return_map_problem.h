@@ -10,11 +10,14 @@
 //   G(x, mu) = F (P(z(x); mu) - z(x))      (F keeps the rows of the free components),
 //   G_x = F (DP - I) F^T,  DP = dP/dz from one ceres::Jet<double, N> run (exact through the
 //                          integrator and the event time),
-//   G_mu                   CENTRAL DIFFERENCES of the double map, step fd_step max(1, |mu|)
-//                          (one-sided where one side fails). Exact Jet parameter derivatives are
-//                          future work; G_mu enters only the predictor, the tangent and the
-//                          corrector's rate, not the converged points, and the fold and
-//                          period-doubling tests use G_x and DP only.
+//   G_mu                   exact for a JetParametrisedSystem (hybrid/hybrid_system.h): the same
+//                          Jet run, on ceres::Jet<double, N + 1> with the parameter as the last
+//                          direction (sys.with_parameter_as), gives DP and dP/dmu at once;
+//                          otherwise CENTRAL DIFFERENCES of the double map, step
+//                          fd_step max(1, |mu|) (one-sided where one side fails). G_mu enters
+//                          only the predictor, the tangent and the corrector's rate, not the
+//                          converged points, and the fold and period-doubling tests use G_x and
+//                          DP only.
 // DS is the full N x N DP at z(x): its eigenvalues are the Floquet multipliers of the orbit,
 // including the section's 0 (P maps onto the guard surface), which is always listed as trivial;
 // `trivial_multipliers` adds the problem's other structural ones (e.g. 1 for a family of orbits
@@ -43,6 +46,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "swc/core/error.h"
@@ -142,10 +146,18 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
       e.failure = "invalid_parameter";
       return e;
     }
-    using J = ceres::Jet<double, N>;
+    // One Jet run: the state's N directions, and the parameter's when the system takes Jet
+    // parameters (then G_mu is exact).
+    constexpr bool kExactMu = JetParametrisedSystem<Sys>;
+    using J = std::conditional_t<kExactMu, ParameterJet<Sys>, ceres::Jet<double, N>>;
     std::array<J, N> zj;
     for (int i = 0; i < N; ++i) zj[i] = J(z[i], i);
-    const auto r = section_map(s, zj, guard, opt.k, opt.map);
+    const auto r = [&] {
+      if constexpr (kExactMu)
+        return section_map(s.with_parameter_as(param, J(mu, N)), zj, guard, opt.k, opt.map);
+      else
+        return section_map(s, zj, guard, opt.k, opt.map);
+    }();
     if (!r.ok()) {
       e.failure = std::string("map_") + to_string(r.status);
       return e;
@@ -165,6 +177,12 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
     }
     e.state = Eigen::Map<const Eigen::VectorXd>(z.data(), N);
     e.period = value_of(r.period);
+    if constexpr (kExactMu) {
+      e.Gmu.resize(n);
+      for (int a = 0; a < n; ++a) e.Gmu[a] = r.x[freec[a]].v[N];
+      if (!e.Gmu.allFinite()) e.failure = "parameter_derivative_failed";
+      return e;
+    }
     // G_mu by central differences (see the top of this header).
     const double h = opt.fd_step * std::max(1.0, std::abs(mu));
     const auto G_at = [&](double m, Eigen::VectorXd* g) {

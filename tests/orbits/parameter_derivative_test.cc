@@ -1,0 +1,61 @@
+// Exact parameter derivatives (hybrid/hybrid_system.h, JetParametrisedSystem): a system whose
+// parameters can be Jets gives the continuation problem's G_mu from the same Jet run as G_x
+// (orbits/return_map_problem.h). Checked against the closed form of the rimless wheel's return
+// map and against central differences of the double map (the route for other systems).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/hybrid_system.h"
+#include "swc/models/rimless_wheel.h"
+#include "swc/orbits/return_map_problem.h"
+#include "swc/orbits/section_map.h"
+
+namespace swc::orbits {
+namespace {
+
+static_assert(JetParametrisedSystem<RimlessWheel>);
+static_assert(DifferentiableSystem<BasicRimlessWheel<ParameterJet<RimlessWheel>>>);
+static_assert(!JetParametrisedSystem<CompassSystem>);  // its G_mu is a central difference
+
+// The heel-strike return map from x = (phi, omega) before the reset: the reset gives
+// (phi - 2 alpha, c omega), c = cos 2 alpha, and the stance phase conserves
+// omega^2 / 2 + (g / l) cos phi up to the guard phi = gamma + alpha, so
+//   P_phi = gamma + alpha,
+//   P_omega = sqrt(c^2 omega^2 + (2 g / l)(cos(phi - 2 alpha) - cos(gamma + alpha))),
+// and dP/dgamma = (1, (g / l) sin(gamma + alpha) / P_omega) at fixed x.
+TEST(ParameterDerivative, RimlessWheelGmuIsTheClosedFormAndMatchesCentralDifferences) {
+  const RimlessWheel w{RimlessWheelParams{}};  // l 1, alpha 0.3927, gamma 0.08, g 9.81
+  const auto& p = w.params();
+  const std::array<double, 2> base = w.fixed_point();
+  const ContinuationProblem pr = return_map_problem(w, "gamma", 0, base, {});
+  // Off the fixed point: G_mu does not depend on being at a solution.
+  const Eigen::Vector2d x(base[0] + 0.01, 1.2 * base[1]);
+  const double mu = p.gamma;
+  const ContinuationEval e = pr.eval(x, mu);
+  ASSERT_TRUE(e.ok()) << e.failure;
+  const double c = std::cos(2.0 * p.alpha);
+  const double Pw =
+      std::sqrt(c * c * x[1] * x[1] +
+                2.0 * p.g / p.l * (std::cos(x[0] - 2.0 * p.alpha) - std::cos(mu + p.alpha)));
+  EXPECT_NEAR(e.G[1], Pw - x[1], 1e-11);
+  EXPECT_NEAR(e.Gmu[0], 1.0, 1e-10);
+  EXPECT_NEAR(e.Gmu[1], p.g / p.l * std::sin(mu + p.alpha) / Pw, 1e-9);
+  // Central differences of the double map at the same point (4th order).
+  const auto P_at = [&](double m) {
+    const RimlessWheel q = w.with_parameter("gamma", m);
+    const auto r = section_map(q, std::array<double, 2>{x[0], x[1]}, 0, 1, StrideOptions{});
+    EXPECT_TRUE(r.ok()) << r.message;
+    return r.x;
+  };
+  const double h = 1e-4;
+  const auto a = P_at(mu + h), b = P_at(mu - h), a2 = P_at(mu + 2 * h), b2 = P_at(mu - 2 * h);
+  for (int i = 0; i < 2; ++i) {
+    const double cd = (8.0 * (a[i] - b[i]) - (a2[i] - b2[i])) / (12.0 * h);
+    EXPECT_NEAR(e.Gmu[i], cd, 1e-8) << "component " << i;
+  }
+}
+
+}  // namespace
+}  // namespace swc::orbits
