@@ -4,7 +4,10 @@
 // map and against central differences of the double map (the route for other systems).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/hybrid_system.h"
@@ -17,7 +20,7 @@ namespace {
 
 static_assert(JetParametrisedSystem<RimlessWheel>);
 static_assert(DifferentiableSystem<BasicRimlessWheel<ParameterJet<RimlessWheel>>>);
-static_assert(!JetParametrisedSystem<CompassSystem>);  // its G_mu is a central difference
+static_assert(JetParametrisedSystem<CompassSystem>);
 
 // The heel-strike return map from x = (phi, omega) before the reset: the reset gives
 // (phi - 2 alpha, c omega), c = cos 2 alpha, and the stance phase conserves
@@ -54,6 +57,56 @@ TEST(ParameterDerivative, RimlessWheelGmuIsTheClosedFormAndMatchesCentralDiffere
   for (int i = 0; i < 2; ++i) {
     const double cd = (8.0 * (a[i] - b[i]) - (a2[i] - b2[i])) / (12.0 * h);
     EXPECT_NEAR(e.Gmu[i], cd, 1e-8) << "component " << i;
+  }
+}
+
+/// G_mu of return_map_problem (exact, from the Jet run) against 4th-order central differences of
+/// the double return map at the same (x, mu); returns the largest difference.
+template <class Sys>
+double gmu_vs_central_differences(const Sys& sys, const std::string& param, int guard,
+                                  const std::array<double, Sys::kDim>& x, double h) {
+  const ContinuationProblem pr = return_map_problem(sys, param, guard, x, {});
+  const double mu = sys.parameter(param);
+  const ContinuationEval e = pr.eval(Eigen::Map<const Eigen::VectorXd>(x.data(), Sys::kDim), mu);
+  EXPECT_TRUE(e.ok()) << e.failure;
+  if (!e.ok()) return 1.0;
+  const auto P_at = [&](double m) {
+    const auto r = section_map(sys.with_parameter(param, m), x, guard, 1, StrideOptions{});
+    EXPECT_TRUE(r.ok()) << r.message;
+    return r.x;
+  };
+  const auto a = P_at(mu + h), b = P_at(mu - h), a2 = P_at(mu + 2 * h), b2 = P_at(mu - 2 * h);
+  double worst = 0.0;
+  for (int i = 0; i < Sys::kDim; ++i) {
+    const double cd = (8.0 * (a[i] - b[i]) - (a2[i] - b2[i])) / (12.0 * h);
+    worst = std::max(worst, std::abs(e.Gmu[i] - cd) / std::max(1.0, std::abs(cd)));
+  }
+  return worst;
+}
+
+TEST(ParameterDerivative, CompassModelAndControllerParametersAreExact) {
+  // The passive compass on a 3 degree slope (impact reset), from a touchdown state: every model
+  // parameter.
+  CompassSystemConfig passive;
+  passive.model = CompassParams{10.0, 5.0, 1.0, 0.5, 9.81, 0.05235987755982988};
+  const CompassSystem walker(passive);
+  const std::array<double, 4> post{-0.2186688029, 0.3233885581, 1.0923835899, 0.3773739489};
+  const auto pre = flow_to_event(walker, 0.0, post, std::optional<int>(0), StrideOptions{});
+  ASSERT_EQ(pre.status, SectionStatus::Ok) << pre.message;
+  for (const char* p : {"m1", "m2", "L", "b", "g", "slope"}) {
+    const double d = gmu_vs_central_differences(walker, p, 0, pre.x, 1e-4);
+    EXPECT_LE(d, 1e-7) << p;
+  }
+  // The SWC closed loop (exact zeroing, ideal reset) on its exchange surface: qbar moves the
+  // guard itself, kp and kd act through the torque.
+  CompassSystemConfig swc;
+  swc.controller = ControllerKind::SwcExact;
+  swc.reset = ResetKind::Ideal;
+  const CompassSystem loop(swc);
+  const std::array<double, 4> x{0.3, -0.3, 2.5, -2.4};  // ydot != 0: the torque acts
+  for (const char* p : {"qbar", "kp", "kd", "m1"}) {
+    const double d = gmu_vs_central_differences(loop, p, 0, x, p[0] == 'k' ? 1e-2 : 1e-4);
+    EXPECT_LE(d, 1e-7) << p;
   }
 }
 

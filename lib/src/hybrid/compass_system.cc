@@ -20,7 +20,8 @@ const char* to_string(ResetKind k) {
   return k == ResetKind::Ideal ? "ideal" : "impact";
 }
 
-void CompassSystemConfig::validate() const {
+template <>
+void BasicCompassSystemConfig<double>::validate() const {
   model.validate();
   require(model.b > 0.0, "b", model.b,
           "b > 0 for the dynamics (b = 0 makes the swing leg massless and M(q) singular)");
@@ -37,49 +38,26 @@ void CompassSystemConfig::validate() const {
   }
 }
 
-CompassSystem::CompassSystem(const CompassSystemConfig& config) : cfg_(config) {
-  cfg_.validate();
-  const GuardSpec fall{"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell};
-  if (is_swc()) {
-    specs_ = {{"exchange+", Direction::Rising, GuardAction::Reset, Termination::Fell},
-              {"exchange-", Direction::Rising, GuardAction::Reset, Termination::Fell},
-              fall};
-  } else {
-    specs_ = {{"touchdown", Direction::Rising, GuardAction::Reset, Termination::Fell}, fall};
-  }
+namespace compass_detail {
+
+const std::vector<GuardSpec>& guard_specs(ControllerKind controller) {
+  static const GuardSpec fall{"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell};
+  static const std::vector<GuardSpec> swc = {
+      {"exchange+", Direction::Rising, GuardAction::Reset, Termination::Fell},
+      {"exchange-", Direction::Rising, GuardAction::Reset, Termination::Fell},
+      fall};
+  static const std::vector<GuardSpec> passive = {
+      {"touchdown", Direction::Rising, GuardAction::Reset, Termination::Fell}, fall};
+  return controller == ControllerKind::None ? passive : swc;
 }
 
-namespace {
-
-double* parameter_slot(CompassSystemConfig& c, const std::string& name) {
-  if (name == "m1") return &c.model.m1;
-  if (name == "m2") return &c.model.m2;
-  if (name == "L") return &c.model.L;
-  if (name == "b") return &c.model.b;
-  if (name == "g") return &c.model.g;
-  if (name == "slope") return &c.model.slope;
-  if (name == "qbar") return &c.qbar;
-  if (name == "kp") return &c.gains.kp;
-  if (name == "kd") return &c.gains.kd;
-  throw InvalidArgument("parameter = \"" + name +
-                        "\" is invalid: expected one of m1, m2, L, b, g, slope, qbar, kp, kd "
-                        "(compass)");
+const std::vector<std::string>& parameter_names() {
+  static const std::vector<std::string> names = {"m1",    "m2",   "L",  "b", "g",
+                                                 "slope", "qbar", "kp", "kd"};
+  return names;
 }
 
-}  // namespace
-
-std::vector<std::string> CompassSystem::parameter_names() const {
-  return {"m1", "m2", "L", "b", "g", "slope", "qbar", "kp", "kd"};
-}
-
-double CompassSystem::parameter(const std::string& name) const {
-  CompassSystemConfig c = cfg_;
-  return *parameter_slot(c, name);
-}
-
-CompassSystem CompassSystem::with_parameter(const std::string& name, double v) const {
-  CompassSystemConfig c = cfg_;
-  *parameter_slot(c, name) = v;
+void check_controller_parameter(const std::string& name, double v) {
   if (name == "qbar") {
     require_finite("qbar", v);
     require(v > 0.0 && v < std::numbers::pi / 2, "qbar", v, "0 < qbar < pi/2 [rad]");
@@ -87,7 +65,8 @@ CompassSystem CompassSystem::with_parameter(const std::string& name, double v) c
     require_finite(name, v);
     require(v >= 0.0, name, v, name + " >= 0");
   }
-  return CompassSystem(c);
 }
+
+}  // namespace compass_detail
 
 }  // namespace swc

@@ -9,7 +9,8 @@
 
 namespace swc {
 
-void CompassParams::validate() const {
+template <>
+void BasicCompassParams<double>::validate() const {
   require_finite("m1", m1);
   require_finite("m2", m2);
   require_finite("L", L);

@@ -22,9 +22,12 @@
 #include <array>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "swc/control/swc_controller.h"
+#include "swc/core/error.h"
+#include "swc/core/scalar.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/compass.h"
@@ -37,41 +40,113 @@ enum class ResetKind { Ideal, Impact };
 const char* to_string(ControllerKind k);  ///< "none", "swc-exact", "swc-pd"
 const char* to_string(ResetKind k);       ///< "ideal", "impact"
 
-/// Everything that defines one closed loop. Constant during a run.
-struct CompassSystemConfig {
-  CompassParams model;
+/// Everything that defines one closed loop. Constant during a run. S as for BasicCompassParams
+/// (double; a Jet for exact derivatives in a model or controller parameter).
+template <class S = double>
+struct BasicCompassSystemConfig {
+  BasicCompassParams<S> model;
   ControllerKind controller = ControllerKind::None;
   ResetKind reset = ResetKind::Impact;
-  double qbar = 0.3;  ///< switching angle [rad], 0 < qbar < pi/2 (used by the SWC controllers)
-  SwcGains gains;
+  S qbar = S(0.3);  ///< switching angle [rad], 0 < qbar < pi/2 (used by the SWC controllers)
+  BasicSwcGains<S> gains;
 
   /// Throws swc::InvalidArgument naming the parameter (model parameters, qbar, kp, kd).
   void validate() const;
+  /// The value parts.
+  BasicCompassSystemConfig<double> values() const {
+    return {model.values(), controller, reset, value_of(qbar),
+            BasicSwcGains<double>{value_of(gains.kp), value_of(gains.kd)}};
+  }
+  /// The same configuration on another scalar.
+  template <class R>
+  BasicCompassSystemConfig<R> as() const {
+    return {model.template as<R>(), controller, reset, R(qbar),
+            BasicSwcGains<R>{R(gains.kp), R(gains.kd)}};
+  }
 };
+using CompassSystemConfig = BasicCompassSystemConfig<double>;
 
-class CompassSystem {
+template <>
+void BasicCompassSystemConfig<double>::validate() const;  // lib/src/hybrid/compass_system.cc
+template <class S>
+void BasicCompassSystemConfig<S>::validate() const {
+  values().validate();
+}
+
+namespace compass_detail {
+/// The guards of a closed loop with this controller (names, directions, actions).
+const std::vector<GuardSpec>& guard_specs(ControllerKind controller);
+/// The names of CompassSystem's parameters, in order.
+const std::vector<std::string>& parameter_names();
+/// The field of parameter `name` in c. @throws swc::InvalidArgument for an unknown name.
+template <class S>
+S* parameter_slot(BasicCompassSystemConfig<S>& c, const std::string& name) {
+  if (name == "m1") return &c.model.m1;
+  if (name == "m2") return &c.model.m2;
+  if (name == "L") return &c.model.L;
+  if (name == "b") return &c.model.b;
+  if (name == "g") return &c.model.g;
+  if (name == "slope") return &c.model.slope;
+  if (name == "qbar") return &c.qbar;
+  if (name == "kp") return &c.gains.kp;
+  if (name == "kd") return &c.gains.kd;
+  throw InvalidArgument("parameter = \"" + name +
+                        "\" is invalid: expected one of m1, m2, L, b, g, slope, qbar, kp, kd "
+                        "(compass)");
+}
+/// with_parameter's extra range checks of the controller parameters (on the value v).
+void check_controller_parameter(const std::string& name, double v);
+}  // namespace compass_detail
+
+/// The compass closed loop with its parameters on S; CompassSystem is S = double.
+template <class S = double>
+class BasicCompassSystem {
  public:
   static constexpr int kDim = 4;
   static constexpr int kMaxGuards = 3;
+  using Config = BasicCompassSystemConfig<S>;
 
-  /// Validates the configuration (throws swc::InvalidArgument).
-  explicit CompassSystem(const CompassSystemConfig& config);
+  /// Validates the configuration (the value parts; throws swc::InvalidArgument).
+  explicit BasicCompassSystem(const Config& config)
+      : cfg_(config), specs_(&compass_detail::guard_specs(config.controller)) {
+    cfg_.validate();
+  }
 
-  const CompassSystemConfig& config() const { return cfg_; }
+  const Config& config() const { return cfg_; }
 
   /// Named parameters (swc::ParametrisedSystem): the model's "m1", "m2", "L", "b", "g", "slope"
   /// and the controller's "qbar", "kp", "kd" (listed for every controller; they act only under
   /// SWC).
-  std::vector<std::string> parameter_names() const;
+  std::vector<std::string> parameter_names() const { return compass_detail::parameter_names(); }
   /// @throws swc::InvalidArgument for a name not in parameter_names().
-  double parameter(const std::string& name) const;
+  S parameter(const std::string& name) const {
+    Config c = cfg_;
+    return *compass_detail::parameter_slot(c, name);
+  }
   /// A copy with parameter `name` set to v, validated as the constructor does (qbar, kp and kd
   /// are range-checked for every controller).
   /// @throws swc::InvalidArgument naming the parameter (unknown name or value out of range).
-  CompassSystem with_parameter(const std::string& name, double v) const;
-  const CompassParams& model() const { return cfg_.model; }
-  int num_guards() const { return static_cast<int>(specs_.size()); }
-  const GuardSpec& guard(int i) const { return specs_[i]; }
+  BasicCompassSystem with_parameter(const std::string& name, const S& v) const {
+    Config c = cfg_;
+    *compass_detail::parameter_slot(c, name) = v;
+    compass_detail::check_controller_parameter(name, value_of(v));
+    return BasicCompassSystem(c);
+  }
+  /// The same loop with its parameters on T and parameter `name` = v (swc::JetParametrisedSystem):
+  /// with T a Jet whose last direction is the parameter, one Jet run differentiates in the state
+  /// and in the parameter at once. Validated as with_parameter.
+  template <class T>
+  requires std::is_same_v<S, double> BasicCompassSystem<T> with_parameter_as(
+      const std::string& name, const T& v)
+  const {
+    BasicCompassSystemConfig<T> c = cfg_.template as<T>();
+    *compass_detail::parameter_slot(c, name) = v;
+    compass_detail::check_controller_parameter(name, value_of(v));
+    return BasicCompassSystem<T>(c);
+  }
+  const BasicCompassParams<S>& model() const { return cfg_.model; }
+  int num_guards() const { return static_cast<int>(specs_->size()); }
+  const GuardSpec& guard(int i) const { return (*specs_)[i]; }
   bool is_swc() const { return cfg_.controller != ControllerKind::None; }
 
   /// Hip torque tau(x) of the configured controller [N m].
@@ -87,9 +162,9 @@ class CompassSystem {
 
   template <class T>
   std::array<T, kMaxGuards> guards(const T& /*t*/, const State4<T>& x) const {
-    const T fall = -math::cos(x[0] - T(cfg_.model.slope));
-    if (!is_swc()) return {x[0] + x[1] - T(2.0 * cfg_.model.slope), fall, T(-1.0)};
-    return {x[0] - T(cfg_.qbar), -x[0] - T(cfg_.qbar), fall};
+    const T fall = -math::cos(x[0] - param_cast<T>(cfg_.model.slope));
+    if (!is_swc()) return {x[0] + x[1] - param_cast<T>(2.0 * cfg_.model.slope), fall, T(-1.0)};
+    return {x[0] - param_cast<T>(cfg_.qbar), -x[0] - param_cast<T>(cfg_.qbar), fall};
   }
 
   bool admissible(int i, double /*t*/, const State4<double>& x) const {
@@ -117,8 +192,9 @@ class CompassSystem {
   }
 
  private:
-  CompassSystemConfig cfg_;
-  std::vector<GuardSpec> specs_;
+  Config cfg_;
+  const std::vector<GuardSpec>* specs_;  ///< static, per controller (compass_detail::guard_specs)
 };
+using CompassSystem = BasicCompassSystem<double>;
 
 }  // namespace swc

@@ -38,25 +38,46 @@
 
 namespace swc {
 
-/// Constant parameters of the compass biped. Mutable workspace never lives here.
-struct CompassParams {
-  double m1 = 2.0;     ///< hip mass [kg], > 0
-  double m2 = 1.2;     ///< mass on each leg [kg], > 0
-  double L = 0.4;      ///< leg length [m], > 0
-  double b = 0.2;      ///< distance of each leg mass below the hip [m], 0 <= b <= L
-  double g = 9.81;     ///< gravity [m/s^2], > 0
-  double slope = 0.0;  ///< ground slope [rad], downhill in +x, |slope| < pi/4
+/// Constant parameters of the compass biped. Mutable workspace never lives here. The scalar S is
+/// double, or a ceres::Jet when a parameter carries derivatives (exact parameter derivatives in
+/// continuation: CompassSystem::with_parameter_as); the physics takes them through param_cast.
+template <class S = double>
+struct BasicCompassParams {
+  S m1 = S(2.0);     ///< hip mass [kg], > 0
+  S m2 = S(1.2);     ///< mass on each leg [kg], > 0
+  S L = S(0.4);      ///< leg length [m], > 0
+  S b = S(0.2);      ///< distance of each leg mass below the hip [m], 0 <= b <= L
+  S g = S(9.81);     ///< gravity [m/s^2], > 0
+  S slope = S(0.0);  ///< ground slope [rad], downhill in +x, |slope| < pi/4
 
   /// Throws swc::InvalidArgument naming the first offending parameter, its value and the
-  /// expected range. Non-finite values are rejected.
+  /// expected range. Non-finite values are rejected. (A Jet's value part is checked.)
   void validate() const;
+
+  /// The value parts (the parameters themselves for S = double).
+  BasicCompassParams<double> values() const {
+    return {value_of(m1), value_of(m2), value_of(L), value_of(b), value_of(g), value_of(slope)};
+  }
+  /// The same parameters on another scalar (a Jet with zero derivative, for S = double).
+  template <class R>
+  BasicCompassParams<R> as() const {
+    return {R(m1), R(m2), R(L), R(b), R(g), R(slope)};
+  }
 
   /// M_c = M11 - M22 = (m1 + 2 m2) L^2 - 2 m2 b L: the constant inertia of the SWC zero
   /// dynamics (Prop. 3.1; the paper prints (m1 + m2) L^2 - 2 m2 b L).
-  double Mc() const { return (m1 + 2.0 * m2) * L * L - 2.0 * m2 * b * L; }
+  S Mc() const { return (m1 + 2.0 * m2) * L * L - 2.0 * m2 * b * L; }
   /// G = (m1 + 2 m2) g L: the gravity coefficient of the zero dynamics, U_c(q) = G cos q.
-  double Gc() const { return (m1 + 2.0 * m2) * g * L; }
+  S Gc() const { return (m1 + 2.0 * m2) * g * L; }
 };
+using CompassParams = BasicCompassParams<double>;
+
+template <>
+void BasicCompassParams<double>::validate() const;  // lib/src/models/compass.cc
+template <class S>
+void BasicCompassParams<S>::validate() const {
+  values().validate();
+}
 
 template <class T>
 using State4 = std::array<T, 4>;
@@ -79,85 +100,85 @@ struct Mass2 {
 namespace compass {
 
 /// M(q). Depends on q only through cos(q1 - q2).
-template <class T>
-Mass2<T> mass_matrix(const CompassParams& P, const T& q1, const T& q2) {
-  const double a = P.L - P.b;
-  return {T((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a), T(-P.m2 * P.b * P.L) * math::cos(q1 - q2),
-          T(P.m2 * P.b * P.b)};
+template <class T, class S>
+Mass2<T> mass_matrix(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
+  const S a = P.L - P.b;
+  return {param_cast<T>((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a),
+          param_cast<T>(-P.m2 * P.b * P.L) * math::cos(q1 - q2), param_cast<T>(P.m2 * P.b * P.b)};
 }
 
 /// U(q), eq. (8).
-template <class T>
-T potential(const CompassParams& P, const T& q1, const T& q2) {
-  return T((P.m1 + 2.0 * P.m2) * P.g * P.L) * math::cos(q1) -
-         T(P.m2 * P.g * P.b) * (math::cos(q1) + math::cos(q2));
+template <class T, class S>
+T potential(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
+  return param_cast<T>((P.m1 + 2.0 * P.m2) * P.g * P.L) * math::cos(q1) -
+         param_cast<T>(P.m2 * P.g * P.b) * (math::cos(q1) + math::cos(q2));
 }
 
 /// dU/dq.
-template <class T>
-std::array<T, 2> potential_gradient(const CompassParams& P, const T& q1, const T& q2) {
-  const double G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
-  return {T(-G1) * math::sin(q1), T(P.m2 * P.g * P.b) * math::sin(q2)};
+template <class T, class S>
+std::array<T, 2> potential_gradient(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
+  const S G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
+  return {param_cast<T>(-G1) * math::sin(q1), param_cast<T>(P.m2 * P.g * P.b) * math::sin(q2)};
 }
 
 /// Kinetic energy 1/2 qd^T M qd.
-template <class T>
-T kinetic_energy(const CompassParams& P, const State4<T>& x) {
+template <class T, class S>
+T kinetic_energy(const BasicCompassParams<S>& P, const State4<T>& x) {
   const Mass2<T> M = mass_matrix(P, x[0], x[1]);
   return T(0.5) * (M.m11 * x[2] * x[2] + T(2.0) * M.m12 * x[2] * x[3] + M.m22 * x[3] * x[3]);
 }
 
 /// H0 = T + U (eq. 6), from the velocity form.
-template <class T>
-T energy(const CompassParams& P, const State4<T>& x) {
+template <class T, class S>
+T energy(const BasicCompassParams<S>& P, const State4<T>& x) {
   return kinetic_energy(P, x) + potential(P, x[0], x[1]);
 }
 
 /// Velocity form -> canonical form: p = M(q) qd.
-template <class T>
-State4<T> to_canonical(const CompassParams& P, const State4<T>& x) {
+template <class T, class S>
+State4<T> to_canonical(const BasicCompassParams<S>& P, const State4<T>& x) {
   const auto p = mass_matrix(P, x[0], x[1]).mul(x[2], x[3]);
   return {x[0], x[1], p[0], p[1]};
 }
 
 /// Canonical form -> velocity form: qd = M(q)^-1 p.
-template <class T>
-State4<T> to_velocity(const CompassParams& P, const State4<T>& z) {
+template <class T, class S>
+State4<T> to_velocity(const BasicCompassParams<S>& P, const State4<T>& z) {
   const auto v = mass_matrix(P, z[0], z[1]).solve(z[2], z[3]);
   return {z[0], z[1], v[0], v[1]};
 }
 
 /// The velocity-dependent and gravity terms h(q, qd) of  M qdd + h = Q:
 ///   h1 = -k sin(q1-q2) qd2^2 + dU/dq1,   h2 = k sin(q1-q2) qd1^2 + dU/dq2,   k = m2 b L.
-template <class T>
-std::array<T, 2> bias_forces(const CompassParams& P, const State4<T>& x) {
-  const T ks = T(P.m2 * P.b * P.L) * math::sin(x[0] - x[1]);
+template <class T, class S>
+std::array<T, 2> bias_forces(const BasicCompassParams<S>& P, const State4<T>& x) {
+  const T ks = param_cast<T>(P.m2 * P.b * P.L) * math::sin(x[0] - x[1]);
   const auto dU = potential_gradient(P, x[0], x[1]);
   return {-ks * x[3] * x[3] + dU[0], ks * x[2] * x[2] + dU[1]};
 }
 
 /// Accelerations qdd for hip torque tau (generalised force (-tau, tau)).
-template <class T>
-std::array<T, 2> accelerations(const CompassParams& P, const State4<T>& x, const T& tau) {
+template <class T, class S>
+std::array<T, 2> accelerations(const BasicCompassParams<S>& P, const State4<T>& x, const T& tau) {
   const Mass2<T> M = mass_matrix(P, x[0], x[1]);
   const auto h = bias_forces(P, x);
   return M.solve(-tau - h[0], tau - h[1]);
 }
 
 /// The flow in velocity form: dx/dt = (qd1, qd2, qdd1, qdd2).
-template <class T>
-State4<T> flow(const CompassParams& P, const State4<T>& x, const T& tau) {
+template <class T, class S>
+State4<T> flow(const BasicCompassParams<S>& P, const State4<T>& x, const T& tau) {
   const auto a = accelerations(P, x, tau);
   return {x[2], x[3], a[0], a[1]};
 }
 
 /// Hamilton's equations in canonical form (eq. 5): qdot = M^-1 p,
 ///   pdot = -dH0/dq + Q,  dH0/dq1 = -k s qd1 qd2 + dU/dq1,  dH0/dq2 = k s qd1 qd2 + dU/dq2.
-template <class T>
-State4<T> flow_canonical(const CompassParams& P, const State4<T>& z, const T& tau) {
+template <class T, class S>
+State4<T> flow_canonical(const BasicCompassParams<S>& P, const State4<T>& z, const T& tau) {
   const Mass2<T> M = mass_matrix(P, z[0], z[1]);
   const auto v = M.solve(z[2], z[3]);
-  const T ks = T(P.m2 * P.b * P.L) * math::sin(z[0] - z[1]);
+  const T ks = param_cast<T>(P.m2 * P.b * P.L) * math::sin(z[0] - z[1]);
   const auto dU = potential_gradient(P, z[0], z[1]);
   return {v[0], v[1], ks * v[0] * v[1] - dU[0] - tau, -ks * v[0] * v[1] - dU[1] + tau};
 }
@@ -174,8 +195,8 @@ T output_ydot(const State4<T>& x) {
 
 /// The momentum of the zero dynamics, p_c = p1 + p2: the angular momentum about the stance foot.
 /// On y = ydot = 0 it equals M_c qd1.
-template <class T>
-T reduced_momentum(const CompassParams& P, const State4<T>& x) {
+template <class T, class S>
+T reduced_momentum(const BasicCompassParams<S>& P, const State4<T>& x) {
   const auto p = mass_matrix(P, x[0], x[1]).mul(x[2], x[3]);
   return p[0] + p[1];
 }
@@ -183,25 +204,26 @@ T reduced_momentum(const CompassParams& P, const State4<T>& x) {
 /// The controlled Hamiltonian of Prop. 3.1 evaluated on the full state:
 ///   H_c = p_c^2 / (2 M_c) + G cos q1,  p_c = p1 + p2.
 /// It is constant along the exactly SWC-controlled flow between leg exchanges.
-template <class T>
-T controlled_energy(const CompassParams& P, const State4<T>& x) {
+template <class T, class S>
+T controlled_energy(const BasicCompassParams<S>& P, const State4<T>& x) {
   const T pc = reduced_momentum(P, x);
-  return pc * pc / T(2.0 * P.Mc()) + T(P.Gc()) * math::cos(x[0]);
+  return pc * pc / param_cast<T>(2.0 * P.Mc()) + param_cast<T>(P.Gc()) * math::cos(x[0]);
 }
 
 /// Height of the swing foot above the ground line, measured along the ground normal:
 ///   h = L (cos(q1 - slope) - cos(q2 - slope)).
 /// Zero at touchdown q1 + q2 = 2 slope and at legs-together q1 = q2.
-template <class T>
-T swing_foot_height(const CompassParams& P, const State4<T>& x) {
-  return T(P.L) * (math::cos(x[0] - T(P.slope)) - math::cos(x[1] - T(P.slope)));
+template <class T, class S>
+T swing_foot_height(const BasicCompassParams<S>& P, const State4<T>& x) {
+  return param_cast<T>(P.L) *
+         (math::cos(x[0] - param_cast<T>(P.slope)) - math::cos(x[1] - param_cast<T>(P.slope)));
 }
 
 /// Height of the hip above the ground line along its normal, L cos(q1 - slope). The robot has
 /// fallen when it reaches 0.
-template <class T>
-T hip_height(const CompassParams& P, const State4<T>& x) {
-  return T(P.L) * math::cos(x[0] - T(P.slope));
+template <class T, class S>
+T hip_height(const BasicCompassParams<S>& P, const State4<T>& x) {
+  return param_cast<T>(P.L) * math::cos(x[0] - param_cast<T>(P.slope));
 }
 
 }  // namespace compass

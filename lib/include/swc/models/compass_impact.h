@@ -27,26 +27,28 @@
 namespace swc::compass {
 
 /// The mirror R of eq. (9), generalised to a slope: (q, p) -> (2 slope - q, p).
-template <class T>
-State4<T> mirror_reset(const CompassParams& P, const State4<T>& x) {
-  const T s2 = T(2.0 * P.slope);
+template <class T, class S>
+State4<T> mirror_reset(const BasicCompassParams<S>& P, const State4<T>& x) {
+  const T s2 = param_cast<T>(2.0 * P.slope);
   return {s2 - x[0], s2 - x[1], x[2], x[3]};
 }
 
 /// The post-impact canonical momenta p+ = (p1+, p2+) of R1, from (i) and (ii) above.
-template <class T>
-std::array<T, 2> impact_momenta(const CompassParams& P, const State4<T>& xm) {
-  const double a = P.L - P.b;
+template <class T, class S>
+std::array<T, 2> impact_momenta(const BasicCompassParams<S>& P, const State4<T>& xm) {
+  const S a = P.L - P.b;
   const T c = math::cos(xm[0] - xm[1]);
-  const T p2 = T(-P.m2 * P.b * a) * xm[2];
-  const T A = (T(P.m1 * P.L * P.L) * c + T(P.m2 * a) * (T(2.0 * P.L) * c - T(P.b))) * xm[2] -
-              T(P.m2 * P.b * a) * xm[3];
+  const T p2 = param_cast<T>(-P.m2 * P.b * a) * xm[2];
+  const T A = (param_cast<T>(P.m1 * P.L * P.L) * c +
+               param_cast<T>(P.m2 * a) * (param_cast<T>(2.0 * P.L) * c - param_cast<T>(P.b))) *
+                  xm[2] -
+              param_cast<T>(P.m2 * P.b * a) * xm[3];
   return {A - p2, p2};
 }
 
 /// The heel-strike impact R1 (eq. 16) in velocity form, legs relabelled.
-template <class T>
-State4<T> impact_reset(const CompassParams& P, const State4<T>& xm) {
+template <class T, class S>
+State4<T> impact_reset(const BasicCompassParams<S>& P, const State4<T>& xm) {
   const auto pp = impact_momenta(P, xm);
   const T q1p = xm[1], q2p = xm[0];
   const auto v = mass_matrix(P, q1p, q2p).solve(pp[0], pp[1]);
@@ -69,14 +71,14 @@ struct ImpactReport {
 
 /// Impulse and lift-off check of R1 at pre-impact state xm. The impulse is the jump of the total
 /// linear momentum (gravity is finite and the old stance foot carries none by assumption).
-template <class T>
-ImpactReport<T> impact_report(const CompassParams& P, const State4<T>& xm) {
+template <class T, class S>
+ImpactReport<T> impact_report(const BasicCompassParams<S>& P, const State4<T>& xm) {
   const State4<T> xp = impact_reset(P, xm);
   auto ed = [](const T& q) {
     return std::array<T, 2>{math::cos(q), -math::sin(q)};
   };  // d/dq (sin q, cos q)
   const auto e1m = ed(xm[0]), e2m = ed(xm[1]), e1p = ed(xp[0]), e2p = ed(xp[1]);
-  const T L = T(P.L), b = T(P.b), a = T(P.L - P.b);
+  const T L = param_cast<T>(P.L), b = param_cast<T>(P.b), a = param_cast<T>(P.L - P.b);
   std::array<T, 2> lam{};
   std::array<T, 2> foot{};
   for (int k = 0; k < 2; ++k) {
@@ -86,10 +88,13 @@ ImpactReport<T> impact_report(const CompassParams& P, const State4<T>& xm) {
     const T vh_p = L * e1p[k] * xp[2];
     const T vs_p = L * e1p[k] * xp[2] - b * e2p[k] * xp[3];  // old stance-leg mass, after
     const T vw_p = a * e1p[k] * xp[2];                       // old swing-leg mass, after
-    lam[k] = T(P.m1) * (vh_p - vh_m) + T(P.m2) * (vs_p - vs_m) + T(P.m2) * (vw_p - vw_m);
+    lam[k] = param_cast<T>(P.m1) * (vh_p - vh_m) + param_cast<T>(P.m2) * (vs_p - vs_m) +
+             param_cast<T>(P.m2) * (vw_p - vw_m);
     foot[k] = L * e1p[k] * xp[2] - L * e2p[k] * xp[3];
   }
-  const T sg = T(std::sin(P.slope)), cg = T(std::cos(P.slope));
+  using std::cos;
+  using std::sin;
+  const T sg = param_cast<T>(sin(P.slope)), cg = param_cast<T>(cos(P.slope));
   return {lam[0] * sg + lam[1] * cg, lam[0] * cg - lam[1] * sg, foot[0] * sg + foot[1] * cg,
           kinetic_energy(P, xm) - kinetic_energy(P, xp)};
 }
