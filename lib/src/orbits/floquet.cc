@@ -114,36 +114,6 @@ namespace {
 using Jet4 = ceres::Jet<double, 4>;
 using Mat4 = Eigen::Matrix4d;
 
-/// The passive compass with the reset `pre` at touchdown: the system whose section map is the
-/// stride map (F∘pre) of orbits/stride_map.h.
-struct PassiveStride {
-  static constexpr int kDim = 4;
-  static constexpr int kMaxGuards = 2;
-  CompassParams P;
-  StrideReset pre = StrideReset::Mirror;
-  GuardSpec specs[2] = {{"touchdown", Direction::Rising, GuardAction::Reset, Termination::Fell},
-                        {"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
-  int num_guards() const { return 2; }
-  const GuardSpec& guard(int i) const { return specs[i]; }
-  template <class T>
-  State4<T> rhs(const T& /*t*/, const State4<T>& x) const {
-    return compass::flow(P, x, T(0.0));
-  }
-  template <class T>
-  std::array<T, 2> guards(const T& /*t*/, const State4<T>& x) const {
-    return {x[0] + x[1] - T(2.0 * P.slope), -math::cos(x[0] - T(P.slope))};
-  }
-  bool admissible(int i, double /*t*/, const State4<double>& x) const {
-    return i != 0 || detail::touchdown_admissible(x[0], x[1]);
-  }
-  template <class T>
-  State4<T> reset(int /*i*/, const T& /*t*/, const State4<T>& x) const {
-    if (pre == StrideReset::Mirror) return compass::mirror_reset(P, x);
-    if (pre == StrideReset::Impact) return compass::impact_reset(P, x);
-    return x;
-  }
-};
-
 double norm2(const State4<double>& a, const State4<double>& b) {
   double s = 0.0;
   for (int k = 0; k < 4; ++k) s += square(a[k] - b[k]);
@@ -296,7 +266,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   Mat4 J;
   std::vector<std::complex<double>> accurate;
   if (opt.method == FloquetMethod::Saltation) {
-    const PassiveStride sys{P, pre};
+    const PassiveCompass sys{P, pre};  // orbits/stride_map.h
     const State4<double> x = compass::to_velocity(P, z);
     const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, k, opt.stride);
     if (!m.ok) return failed("monodromy_" + m.status, m.message, opt.method);

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -16,6 +17,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using J4 = ceres::Jet<double, 4>;
+using J5 = ceres::Jet<double, 5>;
 
 /// dz/dx for x = (q1, p1, p2), z = (q1, 2 s - q1, p1, p2).
 MatrixXd embedding() {
@@ -41,25 +43,43 @@ struct JetRun {
   std::string failure;
   Eigen::Vector4d Sz;
   Eigen::Matrix4d DSz;
+  Eigen::Vector3d dS_dmu;  ///< d(P S(z(x; mu); mu))/dmu, total (through z(x; mu) for the slope)
   double period = 0.0;
 };
 
-JetRun jet_run(const CompassParams& P, const State4<double>& z, StrideReset reset, int k,
-               const StrideOptions& so) {
-  State4<J4> zj;
-  for (int i = 0; i < 4; ++i) zj[i] = J4(z[i], i);
-  const StrideResult<J4> r = stride_map(P, zj, reset, so, k);
+/// One Jet run of the stride map on ceres::Jet<double, 5>: directions 0..3 are z, direction 4 is
+/// the parameter `param` when given (the model on Jets, BasicCompassParams<J5>; for the slope
+/// also through z1 = 2 slope - q1 of state_of), else unused.
+JetRun jet_run(const CompassParams& P, std::optional<CompassParam> param, const State4<double>& z,
+               StrideReset reset, int k, const StrideOptions& so) {
+  BasicCompassParams<J5> PJ = P.as<J5>();
+  const double mu = param ? get_param(P, *param) : 0.0;
+  if (param) switch (*param) {
+      case CompassParam::M1: PJ.m1 = J5(mu, 4); break;
+      case CompassParam::M2: PJ.m2 = J5(mu, 4); break;
+      case CompassParam::L: PJ.L = J5(mu, 4); break;
+      case CompassParam::B: PJ.b = J5(mu, 4); break;
+      case CompassParam::G: PJ.g = J5(mu, 4); break;
+      case CompassParam::Slope: PJ.slope = J5(mu, 4); break;
+    }
+  State4<J5> zj;
+  for (int i = 0; i < 4; ++i) zj[i] = J5(z[i], i);
+  if (param == CompassParam::Slope) zj[1].v[4] = 2.0;  // z1 = 2 slope - q1
+  const StrideResult<J5> r = stride_map(PJ, zj, reset, so, k);
   JetRun out;
   if (!r.ok()) {
     out.failure = std::string("stride_") + to_string(r.status);
     return out;
   }
+  Eigen::Vector4d dmu;
   for (int i = 0; i < 4; ++i) {
     out.Sz[i] = r.z[i].a;
     for (int j = 0; j < 4; ++j) out.DSz(i, j) = r.z[i].v[j];
+    dmu[i] = r.z[i].v[4];
   }
+  out.dS_dmu = drop_q2(dmu);
   out.period = r.period.a;
-  out.ok = out.Sz.allFinite() && out.DSz.allFinite();
+  out.ok = out.Sz.allFinite() && out.DSz.allFinite() && out.dS_dmu.allFinite();
   if (!out.ok) out.failure = "non_finite_stride";
   return out;
 }
@@ -165,7 +185,7 @@ ContinuationProblem compass_fixed_point_problem(const CompassParams& P0, Compass
       return e;
     }
     const State4<double> z = state_of(P, x);
-    const JetRun jr = jet_run(P, z, opt.reset, opt.strides, opt.stride);
+    const JetRun jr = jet_run(P, param, z, opt.reset, opt.strides, opt.stride);
     if (!jr.ok) {
       e.failure = jr.failure;
       return e;
@@ -176,28 +196,7 @@ ContinuationProblem compass_fixed_point_problem(const CompassParams& P0, Compass
     e.Gx = e.DS - MatrixXd::Identity(3, 3);
     e.state = vec4(z);
     e.period = jr.period;
-    // G_mu by central differences (see the header).
-    const double h = opt.fd_step * std::max(1.0, std::abs(mu));
-    const auto G_at = [&](double m, VectorXd* g) {
-      CompassParams Q = P0;
-      set_param(Q, param, m);
-      if (!model_ok(Q)) return false;
-      const StrideResult<double> r =
-          stride_map(Q, state_of(Q, x), opt.reset, opt.stride, opt.strides);
-      if (!r.ok()) return false;
-      *g = drop_q2(vec4(r.z)) - x;
-      return g->allFinite();
-    };
-    VectorXd gp, gm;
-    const bool okp = G_at(mu + h, &gp), okm = G_at(mu - h, &gm);
-    if (okp && okm)
-      e.Gmu = (gp - gm) / (2.0 * h);
-    else if (okp)
-      e.Gmu = (gp - e.G) / h;
-    else if (okm)
-      e.Gmu = (e.G - gm) / h;
-    else
-      e.failure = "parameter_derivative_failed";
+    e.Gmu = jr.dS_dmu;  // exact: the parameter is the Jet run's fifth direction
     return e;
   };
   return pr;
@@ -223,7 +222,7 @@ ContinuationProblem symmetric_family_problem(const CompassParams& P, SymmetricFa
     ContinuationEval e;
     const double q1 = family == SymmetricFamily::AlongQ1 ? mu : fixed;
     const State4<double> z{q1, -q1, x[0], x[1]};
-    const JetRun jr = jet_run(P, z, StrideReset::Mirror, 1, stride);
+    const JetRun jr = jet_run(P, std::nullopt, z, StrideReset::Mirror, 1, stride);
     if (!jr.ok) {
       e.failure = jr.failure;
       return e;

@@ -7,12 +7,11 @@
 //      x = (q1, p1, p2),   z(x) = (q1, 2 slope - q1, p1, p2)   (canonical, orbits/stride_map.h),
 //    and G(x, mu) = P S(z(x); mu) - x with P dropping q2 (S lands on the guard, so its q2 is
 //    2 slope - its q1). G_x = P DS_z E - I with E = dz/dx and DS_z from a
-//    ceres::Jet<double, 4> run of the stride map (exact through the event time); DS = P DS_z E is
-//    the section Jacobian, its eigenvalues the nontrivial Floquet multipliers. G_mu is the one
-//    derivative not from Jets (CompassParams is double-only): a central difference with step
-//    fd_step * max(1, |mu|). It enters only the predictor, the tangent and the corrector's
-//    convergence rate, not the converged points; the fold test t_mu vanishes exactly where
-//    det G_x does (Cramer), so fold and PD locations use exact derivatives only.
+//    ceres::Jet<double, 5> run of the stride map (exact through the event time); DS = P DS_z E is
+//    the section Jacobian, its eigenvalues the nontrivial Floquet multipliers. G_mu comes from the
+//    same run: the model runs on Jets (BasicCompassParams<Jet>) with mu as the fifth direction
+//    (for the slope also through z(x)), so every derivative is exact. (fd_step is no longer
+//    used by this problem; it is kept in the options for compatibility.)
 //    Use with StrideReset::Impact (F∘R1: the physical passive walker, isolated fixed points).
 //    With the mirror R on level ground the fixed points are not isolated (see 2.).
 //
@@ -58,7 +57,7 @@ struct CompassMapOptions {
   StrideReset reset = StrideReset::Impact;  ///< pre of S = (F∘pre)^k
   int strides = 1;                          ///< k >= 1
   StrideOptions stride;                     ///< the integrator of the stride map
-  double fd_step = 1e-6;                    ///< relative central-difference step for G_mu, > 0
+  double fd_step = 1e-6;                    ///< unused (G_mu is exact); validated, > 0
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument
 };

@@ -84,11 +84,13 @@ inline bool touchdown_admissible(double q1, double q2) {
 /// The passive compass (no hip torque) in velocity form x = (q1, q2, qd1, qd2), with the reset
 /// `pre` at touchdown, as a hybrid system: guard 0 "touchdown" g = q1 + q2 - 2 slope, Rising,
 /// admissible when q1 - q2 > 0 (swing foot ahead); guard 1 "fall" g = -cos(q1 - slope), Rising,
-/// terminal (Fell). Its first-event map from R(x) or R1(x) is the stride map.
-struct PassiveCompass {
+/// terminal (Fell). Its first-event map from R(x) or R1(x) is the stride map. S is the scalar
+/// of the parameters (a Jet for exact parameter derivatives).
+template <class S = double>
+struct BasicPassiveCompass {
   static constexpr int kDim = 4;
   static constexpr int kMaxGuards = 2;
-  CompassParams P;
+  BasicCompassParams<S> P;
   StrideReset pre = StrideReset::Mirror;
 
   int num_guards() const { return 2; }
@@ -104,7 +106,7 @@ struct PassiveCompass {
   }
   template <class T>
   std::array<T, 2> guards(const T& /*t*/, const State4<T>& x) const {
-    return {x[0] + x[1] - T(2.0 * P.slope), -math::cos(x[0] - T(P.slope))};
+    return {x[0] + x[1] - param_cast<T>(2.0 * P.slope), -math::cos(x[0] - param_cast<T>(P.slope))};
   }
   bool admissible(int i, double /*t*/, const State4<double>& x) const {
     return i != 0 || detail::touchdown_admissible(x[0], x[1]);
@@ -116,15 +118,16 @@ struct PassiveCompass {
     return x;
   }
 };
+using PassiveCompass = BasicPassiveCompass<double>;
 
 /// (F∘pre)^k(z), z canonical (see the top of this header). k >= 1. Throws swc::InvalidArgument
 /// for invalid options or k < 1; a failing stride is reported in the status, not thrown.
-template <class T>
-StrideResult<T> stride_map(const CompassParams& P, const State4<T>& z, StrideReset pre,
+template <class T, class S = double>
+StrideResult<T> stride_map(const BasicCompassParams<S>& P, const State4<T>& z, StrideReset pre,
                            const StrideOptions& opt, int k = 1) {
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 strides");
-  const PassiveCompass sys{P, pre};
+  const BasicPassiveCompass<S> sys{P, pre};
   StrideResult<T> total;
   State4<T> zc = z;
   for (int i = 0; i < k; ++i) {
