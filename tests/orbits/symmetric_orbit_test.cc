@@ -1,0 +1,69 @@
+// Symmetric orbits Fix(F∘R) of a system whose reset is its declared reversor
+// (orbits/symmetric_orbit.h), against the compass's own route: the passive compass on level ground
+// with the ideal mirror reset (CompassSystem in velocity form, section_map) reproduces
+// symmetric_fixed_point (orbits/shooting.h: canonical form, stride_map) on the Fig. 3 orbit, and
+// the orbit's midpoint lies in Fix(R) = {q = 0}.
+#include "swc/orbits/symmetric_orbit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swc/hybrid/compass_system.h"
+#include "swc/orbits/shooting.h"
+
+namespace swc::orbits {
+namespace {
+
+static_assert(ReversibleSystem<CompassSystem>);
+
+TEST(SymmetricOrbit, PassiveCompassReproducesSymmetricFixedPointOnFig3Orbit) {
+  const CompassParams P{};  // Fig. 3: m1 2, m2 1.2, L 0.4, b 0.2, level ground
+  const ShootingSummary ref = symmetric_fixed_point(P, 0.5, -0.047015, 1.70, ShootingOptions{});
+  ASSERT_TRUE(ref.converged) << ref.status;
+  const State4<double> xr = compass::to_velocity(P, ref.z);
+  CompassSystemConfig cfg;
+  cfg.model = P;
+  cfg.reset = ResetKind::Ideal;  // the mirror R: the reset is the reversor
+  const CompassSystem sys(cfg);
+  // The family coordinates q1 and qd2 held at the reference's values; q2 and qd1 from a guess
+  // off the orbit (q2 off the guard too).
+  FixedPointOptions o;
+  o.fixed = {0, 3};
+  State4<double> x0 = xr;
+  x0[1] += 0.02;
+  x0[2] += 0.05;
+  const SymmetricOrbitSummary<4> s = symmetric_orbit(sys, x0, 0, o);
+  ASSERT_TRUE(s.orbit.converged()) << to_string(s.orbit.status) << ": " << s.orbit.message;
+  double dx = 0.0, dz = 0.0;
+  const State4<double> zs = compass::to_canonical(P, s.orbit.x);
+  for (int i = 0; i < 4; ++i) {
+    dx = std::max(dx, std::abs(s.orbit.x[i] - xr[i]));
+    dz = std::max(dz, std::abs(zs[i] - ref.z[i]));
+  }
+  std::printf(
+      "[Fig. 3 symmetric orbit] |x - x_ref| %.2g, |z - z_ref| %.2g, T %.12f vs %.12f, "
+      "|R x_mid - x_mid| %.2g, reset defect %.2g\n",
+      dx, dz, s.orbit.period, ref.period, s.reversibility_residual, s.reset_defect);
+  EXPECT_LE(dx, 1e-10);
+  EXPECT_LE(dz, 1e-10);
+  EXPECT_NEAR(s.orbit.period, ref.period, 1e-10);
+  EXPECT_EQ(s.orbit.jacobian_rank, 2);
+  EXPECT_EQ(s.reset_defect, 0.0);
+  EXPECT_EQ(s.midpoint_status, SectionStatus::Ok);
+  EXPECT_LE(s.reversibility_residual, 1e-10);
+  EXPECT_LE(std::abs(s.midpoint[0]) + std::abs(s.midpoint[1]), 1e-10);  // legs together
+  EXPECT_TRUE(s.symmetric(1e-10));
+}
+
+TEST(SymmetricOrbit, RejectsMoreThanOneFiring) {
+  CompassSystemConfig cfg;
+  cfg.reset = ResetKind::Ideal;
+  const CompassSystem sys(cfg);
+  FixedPointOptions o;
+  o.k = 2;
+  EXPECT_THROW(symmetric_orbit(sys, {0.5, -0.5, 1.0, 0.0}, 0, o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace swc::orbits
