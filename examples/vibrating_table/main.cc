@@ -73,9 +73,15 @@ static_assert(swc::DifferentiableSystem<VibratingTable> && swc::ParametrisedSyst
 int failures = 0;
 void check(const char* what, std::complex<double> got, std::complex<double> want, double tol) {
   const bool ok = std::abs(got - want) <= tol;
-  std::printf("  %-26s %15.12f%+.12fi  closed form %15.12f%+.12fi  |diff| %.1e (tol %.0e) %s\n",
-              what, got.real(), got.imag(), want.real(), want.imag(), std::abs(got - want), tol,
-              ok ? "ok" : "FAIL");
+  char g[64], w[64];
+  std::snprintf(g, sizeof g, "%.12f%+.12fi", got.real(), got.imag());
+  std::snprintf(w, sizeof w, "%.12f%+.12fi", want.real(), want.imag());
+  if (got.imag() == 0.0 && want.imag() == 0.0) {
+    std::snprintf(g, sizeof g, "%.12f", got.real());
+    std::snprintf(w, sizeof w, "%.12f", want.real());
+  }
+  std::printf("  %-26s %-32s closed form %-32s |diff| %.1e (tol %.0e) %s\n", what, g, w,
+              std::abs(got - want), tol, ok ? "ok" : "FAIL");
   failures += ok ? 0 : 1;
 }
 
@@ -115,7 +121,7 @@ int main() {
     std::printf("  %s route, class %s\n", to_string(m), to_string(f.classification));
     check("lambda_1", l[j], l1, 1e-10);
     check("lambda_2", l[1 - j], l2, 1e-10);
-    check("section multiplier", f.multipliers[f.trivial_index], 0.0, 1e-10);
+    check("section multiplier", std::abs(f.multipliers[f.trivial_index]), 0.0, 1e-10);
   }
 
   std::printf("continuation in A from %.2f to 0.45\n", b.A);
@@ -138,7 +144,7 @@ int main() {
   failures += pd != nullptr && r.special.size() == 1 ? 0 : 1;
   if (pd != nullptr) {
     check("period doubling A_pd [m]", pd->point.mu, A_pd, 1e-9);
-    check("crossing multiplier", pd->crossing.at(0), -1.0, 1e-7);
+    check("crossing multiplier", pd->crossing.at(0), -1.0, 1e-8);
   }
   std::printf("%s\n",
               failures == 0 ? "all figures agree with the closed forms" : "SOME FIGURES DISAGREE");
