@@ -38,21 +38,37 @@ std::string join_command_line(int argc, const char* const* argv) {
 }
 
 void add_model_options(CLI::App& cmd, ModelArgs& args) {
+  args.command = "swc " + cmd.get_name();
   cmd.add_option("--model", args.file,
-                 "Model file (JSON): {\"m1\": kg, \"m2\": kg, \"L\": m, \"b\": m, \"g\": m/s^2, "
-                 "\"slope\": rad}; g and slope are optional (9.81, 0)")
+                 "Model file (JSON, docs/models.md). Compass (the default kind): {\"m1\": kg, "
+                 "\"m2\": kg, \"L\": m, \"b\": m, \"g\": m/s^2, \"slope\": rad}, g and slope "
+                 "optional (9.81, 0); rimless wheel: {\"kind\": \"rimless_wheel\", \"m\": kg, "
+                 "\"l\": m, \"spokes\": integer >= 3, \"g\": m/s^2, \"slope\": rad}")
       ->required()
       ->type_name("FILE");
   cmd.add_option("--set", args.sets,
-                 "Override one model parameter, e.g. --set b=0.25 (KEY one of m1, m2, L, b, g, "
-                 "slope; units as in the model file); repeatable, applied in order")
+                 "Override one model parameter, e.g. --set b=0.25 (KEY a parameter of the file's "
+                 "kind: m1, m2, L, b, g, slope for a compass; m, l, spokes, g, slope for a "
+                 "rimless wheel; units as in the model file); repeatable, applied in order")
       ->type_name("KEY=VALUE")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
+io::ModelSpec load_model_spec(const ModelArgs& args) {
+  return io::load_model_spec(args.file, args.sets);
+}
+
 CompassParams load_model(const ModelArgs& args) {
-  return io::load_model(args.file, args.sets);
+  return load_model_spec(args).compass(args.command.empty() ? "swc" : args.command);
+}
+
+void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, io::ModelKind kind,
+                  std::string_view why) {
+  for (const auto& f : flags)
+    if (cmd.count(f) > 0)
+      throw InvalidArgument(f + " is not supported for kind " + io::to_string(kind) + ": " +
+                            std::string(why));
 }
 
 void add_loop_options(CLI::App& cmd, LoopArgs& a) {
@@ -119,11 +135,11 @@ IntegratorOptions integration_options(const IntegrationArgs& a) {
   return o;
 }
 
-std::array<double, 4> parse_state4(const std::string& text, std::string_view option,
-                                   const std::array<const char*, 4>& names) {
+std::vector<double> parse_state(const std::string& text, std::string_view option,
+                                const std::vector<std::string>& names) {
   const std::string opt(option);
-  const std::string expect =
-      std::string(names[0]) + "," + names[1] + "," + names[2] + "," + names[3];
+  std::string expect;
+  for (const auto& n : names) expect += (expect.empty() ? "" : ",") + n;
   std::vector<std::string_view> parts;
   std::string_view rest = text;
   while (true) {
@@ -132,11 +148,12 @@ std::array<double, 4> parse_state4(const std::string& text, std::string_view opt
     if (comma == std::string_view::npos) break;
     rest.remove_prefix(comma + 1);
   }
-  if (parts.size() != 4)
+  if (parts.size() != names.size())
     throw InvalidArgument(opt + " '" + text + "' has " + std::to_string(parts.size()) +
-                          " values: expected 4 comma-separated numbers " + expect);
-  std::array<double, 4> x{};
-  for (int i = 0; i < 4; ++i) {
+                          " values: expected " + std::to_string(names.size()) +
+                          " comma-separated numbers " + expect);
+  std::vector<double> x(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
     std::string_view s = parts[i];
     while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
     while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
@@ -148,6 +165,12 @@ std::array<double, 4> parse_state4(const std::string& text, std::string_view opt
     require_finite(opt + " " + names[i], x[i]);
   }
   return x;
+}
+
+std::array<double, 4> parse_state4(const std::string& text, std::string_view option,
+                                   const std::array<const char*, 4>& names) {
+  const std::vector<double> v = parse_state(text, option, {names[0], names[1], names[2], names[3]});
+  return {v[0], v[1], v[2], v[3]};
 }
 
 void require_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {

@@ -21,6 +21,7 @@
 
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/hybrid_run.h"
+#include "swc/io/model_file.h"
 #include "swc/models/compass.h"
 
 namespace swc::cli {
@@ -38,11 +39,20 @@ std::string join_command_line(int argc, const char* const* argv);
 struct ModelArgs {
   std::string file;
   std::vector<std::string> sets;
+  std::string command;  ///< "swc <subcommand>", for messages (set by add_model_options)
 };
 /// Adds --model FILE (required) and --set KEY=VALUE (repeatable) to cmd.
 void add_model_options(CLI::App& cmd, ModelArgs& args);
-/// Reads the model file, applies the overrides and validates (throws swc::InvalidArgument).
+/// Reads the model file (any kind), applies the overrides and validates (throws
+/// swc::InvalidArgument).
+io::ModelSpec load_model_spec(const ModelArgs& args);
+/// load_model_spec for a subcommand that needs a compass: another kind is refused with
+/// "swc <subcommand> needs a compass model (kind compass); FILE is kind ...".
 CompassParams load_model(const ModelArgs& args);
+/// Throws swc::InvalidArgument "<flag> is not supported for kind <kind>: <why>" for the first of
+/// `flags` given on cmd's command line.
+void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, io::ModelKind kind,
+                  std::string_view why);
 
 /// The closed loop of one run: model, controller, gains, reset, switching angle.
 struct LoopArgs {
@@ -75,6 +85,11 @@ void add_integration_options(CLI::App& cmd, IntegrationArgs& args, bool with_int
 /// defaults); validates tmax and max-events (throws swc::InvalidArgument). The caller sets the
 /// recording options and calls validate().
 IntegratorOptions integration_options(const IntegrationArgs& args);
+
+/// Parses "a,b,..." into names.size() finite numbers; `option` (e.g. "--x0") and the names (e.g.
+/// {"phi", "omega"}) appear in the messages of swc::InvalidArgument.
+std::vector<double> parse_state(const std::string& text, std::string_view option,
+                                const std::vector<std::string>& names);
 
 /// Parses "a,b,c,d" into 4 finite numbers. `option` (e.g. "--x0") and `names` (e.g.
 /// {"q1", "q2", "qd1", "qd2"}) appear in the messages of swc::InvalidArgument.

@@ -16,7 +16,9 @@
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_summary.h"
+#include "swc/io/system_run_io.h"
 #include "swc/io/trajectory_io.h"
+#include "swc/models/rimless_wheel.h"
 
 namespace swc::cli {
 namespace {
@@ -65,7 +67,69 @@ Plan plan(const SimulateArgs& a) {
   return p;
 }
 
-int run(const SimulateArgs& a, const Context& ctx) {
+/// The rimless wheel (io/model_file.h): state (phi, omega), no controller.
+int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                      const Context& ctx) {
+  const io::RimlessWheelModel& m = spec.rimless_wheel("swc simulate");
+  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--reset", "--qbar", "--z0"}, spec.kind(),
+               "the rimless wheel is passive, with its own heel-strike reset, and its state is "
+               "--x0 phi,omega");
+  if (a.x0.empty())
+    throw InvalidArgument(
+        "missing initial state: give --x0 phi,omega (stance-spoke angle from "
+        "the vertical [rad], its rate [rad/s])");
+  const std::vector<double> v = parse_state(a.x0, "--x0", {"phi", "omega"});
+  const RimlessWheel wheel(m.params());
+  const std::array<double, 2> x0{v[0], v[1]};
+  const double alpha = wheel.params().alpha, gamma = wheel.params().gamma;
+  require(x0[0] >= gamma - alpha && x0[0] < gamma + alpha, "--x0 phi", x0[0],
+          "slope - pi/spokes <= phi < slope + pi/spokes, [" + format_double(gamma - alpha) + ", " +
+              format_double(gamma + alpha) +
+              ") [rad]: the stance spoke between the touchdowns of its neighbours");
+  IntegratorOptions o = integration_options(a.run);
+  require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
+  o.output_dt = a.dt;
+  o.record_trajectory = !a.out.empty();
+  o.record_events = true;
+  o.validate();
+  require_outputs(
+      {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}});
+
+  const HybridRunResult<2> r = swc::integrate(wheel, 0.0, x0, o);
+  const io::SystemRunInfo info =
+      io::system_run_info(wheel, {"phi", "omega"}, io::to_json(spec), "rimless_wheel");
+  const io::RunView view = io::run_view(r, 0.0, x0, o);
+  const io::Provenance prov{
+      ctx.command_line, io::to_json(spec), {std::string("integrator: ") + to_string(o.backend)}};
+  std::vector<std::string> written;
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!a.out.empty()) {
+    io::write_system_trajectory_csv(a.out, info, view, prov);
+    written.push_back(a.out);
+    outputs.emplace_back("trajectory", a.out);
+  }
+  if (!a.events_out.empty()) {
+    io::write_system_events_csv(a.events_out, info, view, prov);
+    written.push_back(a.events_out);
+    outputs.emplace_back("events", a.events_out);
+  }
+  if (!a.summary_out.empty()) {
+    outputs.emplace_back("summary", a.summary_out);
+    io::write_text_atomic(a.summary_out,
+                          io::system_run_summary_json(info, view, ctx.command_line, outputs));
+    written.push_back(a.summary_out);
+  }
+  std::string line = fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)",
+                                 to_string(r.termination), r.t_final, r.events.size(), r.steps);
+  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
+  fmt::print(stderr, "{}\n", line);
+  return r.physical() ? kExitOk : kExitNumerical;
+}
+
+int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.loop.model);
+  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);
@@ -113,20 +177,27 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Integrate the compass biped under SWC (or passively) from one initial state and write the "
-      "trajectory, the events and a JSON summary.");
+      "Integrate the compass biped under SWC (or passively), or the rimless wheel, from one "
+      "initial state and write the trajectory, the events and a JSON summary.");
   cmd->footer(
-      "State: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
+      "Compass: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
       "forward; qd = dq/dt [rad/s]; p = M(q) qd [kg m^2/s].\n"
+      "Rimless wheel (kind rimless_wheel): --x0 phi,omega, phi the stance spoke's angle from the "
+      "upward vertical [rad], positive downhill, slope - pi/spokes <= phi < slope + pi/spokes; "
+      "omega = dphi/dt [rad/s]. No controller options and no --z0; trajectory columns t,phi,omega; "
+      "events t,guard,phi_minus,omega_minus,phi_plus,omega_plus (heelstrike resets, rollback "
+      "ends the run as fell).\n"
       "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
       "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
+      "Example (rimless wheel): swc simulate --model rw.json --x0=-0.3,1.2 --tmax 10 "
+      "--events-out events.csv\n"
       "Exit codes: 0 physical outcome (reached_t_end, fell, zeno, stopped_at_L+); 1 numerical "
       "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
   add_loop_options(*cmd, a->loop);
   auto* x0 = cmd->add_option("--x0", a->x0,
                              "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "
-                             "rad/s]; exactly one of --x0, --z0")
+                             "rad/s]; exactly one of --x0, --z0 (rimless wheel: phi,omega)")
                  ->type_name("Q1,Q2,QD1,QD2");
   auto* z0 = cmd->add_option("--z0", a->z0,
                              "Initial state in canonical form q1,q2,p1,p2 [rad, rad, kg m^2/s, "
@@ -151,7 +222,7 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "JSON summary: termination, final state, counts, model, controller, options")
       ->type_name("FILE");
 
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 
 }  // namespace swc::cli

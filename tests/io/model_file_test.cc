@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
@@ -167,6 +168,137 @@ TEST(ModelFile, ToJsonRoundTrips) {
   EXPECT_EQ(q.b, p.b);
   EXPECT_EQ(q.g, p.g);
   EXPECT_EQ(q.slope, p.slope);
+}
+
+TEST(ModelFile, KindDefaultsToCompassAndNamesIt) {
+  const auto a = parse_model_spec(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2})", "a.json");
+  EXPECT_EQ(a.kind(), ModelKind::Compass);
+  const auto b =
+      parse_model_spec(R"({"kind": "compass", "m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2})", "b.json");
+  EXPECT_EQ(b.kind(), ModelKind::Compass);
+  EXPECT_EQ(b.compass("test").m1, 2.0);
+  EXPECT_EQ(
+      parse_model_json(R"({"kind": "compass", "m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2})", "c.json")
+          .b,
+      0.2);
+  EXPECT_INVALID(parse_model_spec(R"({"kind": "biped", "m1": 2})", "k.json"), "k.json",
+                 "kind = \"biped\"", "compass, rimless_wheel");
+  EXPECT_INVALID(parse_model_spec(R"({"kind": 3, "m1": 2})", "k.json"), "kind", "string");
+  EXPECT_INVALID(parse_model_spec(R"({"kind": "compass", "kind": "compass", "m1": 2})", "k.json"),
+                 "'kind'", "more than once");
+}
+
+TEST(ModelFile, RimlessWheelParsesAndDefaults) {
+  const auto m = parse_model_spec(
+      R"({"kind": "rimless_wheel", "m": 2, "l": 0.5, "spokes": 8, "g": 9.8, "slope": 0.08})",
+      "rw.json");
+  ASSERT_EQ(m.kind(), ModelKind::RimlessWheel);
+  const RimlessWheelModel& w = m.rimless_wheel("test");
+  EXPECT_EQ(w.m, 2.0);
+  EXPECT_EQ(w.l, 0.5);
+  EXPECT_EQ(w.spokes, 8);
+  EXPECT_EQ(w.g, 9.8);
+  EXPECT_EQ(w.slope, 0.08);
+  const RimlessWheelParams p = w.params();
+  EXPECT_EQ(p.l, 0.5);
+  EXPECT_DOUBLE_EQ(p.alpha, 3.141592653589793 / 8.0);
+  EXPECT_EQ(p.gamma, 0.08);
+  EXPECT_EQ(p.g, 9.8);
+  const auto d =
+      parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 5})", "d.json");
+  EXPECT_EQ(d.rimless_wheel("test").g, 9.81);
+  EXPECT_EQ(d.rimless_wheel("test").slope, 0.0);
+  // 8.0 is the integer 8.
+  EXPECT_EQ(parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8.0})", "e")
+                .rimless_wheel("test")
+                .spokes,
+            8);
+}
+
+TEST(ModelFile, RimlessWheelRejectionsNameTheKeyAndValue) {
+  const auto wheel = [](const std::string& rest) {
+    return parse_model_spec(R"({"kind": "rimless_wheel", )" + rest + "}", "rw.json");
+  };
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8, "m1": 5)"), "rw.json", "unknown key 'm1'",
+                 "kind rimless_wheel", "m, l, spokes, g, slope");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8, "alpha": 0.3)"), "unknown key 'alpha'");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1)"), "missing required key 'spokes'");
+  EXPECT_INVALID(wheel(R"("l": 1, "spokes": 8)"), "missing required key 'm'");
+  EXPECT_INVALID(wheel(R"("m": 1, "spokes": 8)"), "missing required key 'l'");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8.5)"), "spokes = 8.5", "integer");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 2)"), "spokes = 2", "3 <= spokes <= 1000");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 1e12)"), "spokes = 1000000000000");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": "8")"), "spokes", "number");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8, "spokes": 9)"), "'spokes'",
+                 "more than once");
+  // A compass key list for a compass file, the wheel's for a wheel file.
+  EXPECT_INVALID(
+      parse_model_spec(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2, "spokes": 8})", "c.json"),
+      "unknown key 'spokes'", "m1, m2, L, b, g, slope");
+}
+
+TEST(ModelFile, RimlessWheelRangesAreValidated) {
+  TempDir dir;
+  const std::string path = dir.file("rw.json");
+  auto with = [&](const std::string& body, std::vector<std::string> sets = {}) {
+    write_all(path, R"({"kind": "rimless_wheel", )" + body + "}");
+    return load_model_spec(path, sets);
+  };
+  EXPECT_NO_THROW(with(R"("m": 1, "l": 1, "spokes": 8, "g": 9.81, "slope": 0.08)"));
+  EXPECT_INVALID(with(R"("m": 0, "l": 1, "spokes": 8)"), "m = 0", "m > 0");
+  EXPECT_INVALID(with(R"("m": 1, "l": -1, "spokes": 8)"), "l = -1", "l > 0");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8, "g": 0)"), "g = 0", "g > 0");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8, "slope": -0.1)"), "slope = -0.1",
+                 "0 <= slope < pi/2");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8, "slope": 2)"), "slope = 2");
+  // --set works per kind: the wheel's keys, an integer for spokes.
+  const auto m = with(R"("m": 1, "l": 1, "spokes": 8)", {"slope=0.1", "spokes=12", "l=2"});
+  EXPECT_EQ(m.rimless_wheel("test").slope, 0.1);
+  EXPECT_EQ(m.rimless_wheel("test").spokes, 12);
+  EXPECT_EQ(m.rimless_wheel("test").l, 2.0);
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8)", {"spokes=7.5"}), "--set", "spokes = 7.5",
+                 "integer");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8)", {"m1=5"}), "--set", "unknown key 'm1'",
+                 "kind rimless_wheel");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8)", {"kind=compass"}), "--set", "kind",
+                 "model file");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8)", {"m=-2"}), "m = -2", "m > 0");
+  EXPECT_INVALID(with(R"("m": 1, "l": 1, "spokes": 8)", {"l=nan"}), "l", "finite");
+}
+
+TEST(ModelFile, ACommandRefusesAnotherKindNamingTheFile) {
+  const auto w =
+      parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8})", "rw.json");
+  EXPECT_INVALID(w.compass("swc region"), "swc region needs a compass model (kind compass)",
+                 "rw.json is kind rimless_wheel");
+  EXPECT_INVALID(
+      parse_model_json(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8})", "rw.json"),
+      "needs a compass model", "rw.json is kind rimless_wheel");
+  const auto c = parse_model_spec(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2})", "c.json");
+  EXPECT_INVALID(c.rimless_wheel("swc x"), "swc x needs a rimless wheel model",
+                 "c.json is kind compass");
+}
+
+TEST(ModelFile, RimlessWheelToJsonRoundTrips) {
+  RimlessWheelModel w;
+  w.m = 0.1 + 0.2;
+  w.l = 1.0 / 3.0;
+  w.spokes = 7;
+  w.g = 9.81;
+  w.slope = 0.08;
+  const std::string j = to_json(w);
+  EXPECT_EQ(j.rfind(R"({"kind":"rimless_wheel",)", 0), 0u) << j;
+  ModelSpec m = parse_model_spec(j, "to_json");
+  const auto& q = m.rimless_wheel("test");
+  EXPECT_EQ(q.m, w.m);
+  EXPECT_EQ(q.l, w.l);
+  EXPECT_EQ(q.spokes, w.spokes);
+  EXPECT_EQ(q.g, w.g);
+  EXPECT_EQ(q.slope, w.slope);
+  EXPECT_EQ(to_json(m), j);
+  // The compass form stays without "kind", as every file written before kinds.
+  m.params = CompassParams{};
+  EXPECT_EQ(to_json(m), to_json(CompassParams{}));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -15,7 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kKeyList = "m1, m2, L, b, g, slope";
+constexpr const char* kCompassKeys = "m1, m2, L, b, g, slope";
+constexpr const char* kWheelKeys = "m, l, spokes, g, slope";
+constexpr const char* kKinds = "compass, rimless_wheel";
 
 /// The member of CompassParams called `key`, or nullptr.
 double* field(CompassParams& p, std::string_view key) {
@@ -26,6 +29,67 @@ double* field(CompassParams& p, std::string_view key) {
   if (key == "g") return &p.g;
   if (key == "slope") return &p.slope;
   return nullptr;
+}
+
+/// The double member of RimlessWheelModel called `key`, or nullptr (spokes is an int: see
+/// set_spokes).
+double* field(RimlessWheelModel& w, std::string_view key) {
+  if (key == "m") return &w.m;
+  if (key == "l") return &w.l;
+  if (key == "g") return &w.g;
+  if (key == "slope") return &w.slope;
+  return nullptr;
+}
+
+std::string spokes_range() {
+  return "an integer " + std::to_string(RimlessWheelModel::kMinSpokes) +
+         " <= spokes <= " + std::to_string(RimlessWheelModel::kMaxSpokes);
+}
+
+/// w.spokes = v if v is an integer in range; else throws, `where` prefixing the message.
+void set_spokes(RimlessWheelModel& w, double v, const std::string& where) {
+  if (!(std::isfinite(v) && v == std::floor(v) && v >= RimlessWheelModel::kMinSpokes &&
+        v <= RimlessWheelModel::kMaxSpokes))
+    throw InvalidArgument(where + "spokes = " + format_double(v) + " is invalid: expected " +
+                          spokes_range());
+  w.spokes = static_cast<int>(v);
+}
+
+/// Sets parameter `key` of m's kind to v; false if the kind has no such parameter.
+bool set_parameter(ModelSpec& m, std::string_view key, double v, const std::string& where) {
+  if (auto* p = std::get_if<CompassParams>(&m.params)) {
+    double* f = field(*p, key);
+    if (f == nullptr) return false;
+    *f = v;
+    return true;
+  }
+  auto& w = std::get<RimlessWheelModel>(m.params);
+  if (key == "spokes") {
+    set_spokes(w, v, where);
+    return true;
+  }
+  double* f = field(w, key);
+  if (f == nullptr) return false;
+  *f = v;
+  return true;
+}
+
+/// Whether m's kind has a parameter called `key`.
+bool has_parameter(const ModelSpec& m, std::string_view key) {
+  if (m.kind() == ModelKind::Compass) {
+    CompassParams p;
+    return field(p, key) != nullptr;
+  }
+  RimlessWheelModel w;
+  return key == "spokes" || field(w, key) != nullptr;
+}
+
+/// "unknown key 'K' [for kind K] (expected one of ...)".
+std::string unknown_key(const ModelSpec& m, std::string_view key) {
+  const std::string kind_note =
+      m.kind() == ModelKind::Compass ? "" : std::string(" for kind ") + to_string(m.kind());
+  return "unknown key '" + std::string(key) + "'" + kind_note + " (expected one of " +
+         m.key_list() + ")";
 }
 
 /// Strips nlohmann's "[json.exception.parse_error.101] " prefix.
@@ -40,7 +104,75 @@ std::string parser_message(const json::exception& e) {
 
 }  // namespace
 
-CompassParams parse_model_json(std::string_view text, std::string_view source) {
+const char* to_string(ModelKind k) {
+  switch (k) {
+    case ModelKind::Compass: return "compass";
+    case ModelKind::RimlessWheel: return "rimless_wheel";
+  }
+  return "unknown";
+}
+
+std::optional<ModelKind> parse_model_kind(std::string_view name) {
+  if (name == "compass") return ModelKind::Compass;
+  if (name == "rimless_wheel") return ModelKind::RimlessWheel;
+  return std::nullopt;
+}
+
+void RimlessWheelModel::validate() const {
+  require_finite("m", m);
+  require_finite("l", l);
+  require_finite("g", g);
+  require_finite("slope", slope);
+  require(m > 0.0, "m", m, "m > 0 [kg]");
+  require(l > 0.0, "l", l, "l > 0 [m]");
+  require(spokes >= kMinSpokes && spokes <= kMaxSpokes, "spokes", spokes, spokes_range());
+  require(g > 0.0, "g", g, "g > 0 [m/s^2]");
+  require(slope >= 0.0 && slope < std::numbers::pi / 2, "slope", slope, "0 <= slope < pi/2 [rad]");
+}
+
+RimlessWheelParams RimlessWheelModel::params() const {
+  RimlessWheelParams p;
+  p.l = l;
+  p.alpha = std::numbers::pi / spokes;
+  p.gamma = slope;
+  p.g = g;
+  return p;
+}
+
+ModelKind ModelSpec::kind() const {
+  return std::holds_alternative<CompassParams>(params) ? ModelKind::Compass
+                                                       : ModelKind::RimlessWheel;
+}
+
+const char* ModelSpec::key_list() const {
+  return kind() == ModelKind::Compass ? kCompassKeys : kWheelKeys;
+}
+
+void ModelSpec::validate() const {
+  std::visit([](const auto& p) { p.validate(); }, params);
+}
+
+namespace {
+[[noreturn]] void wrong_kind(const ModelSpec& m, std::string_view who, ModelKind wanted) {
+  throw InvalidArgument(std::string(who) + " needs a " +
+                        (wanted == ModelKind::Compass ? "compass" : "rimless wheel") +
+                        " model (kind " + to_string(wanted) + "); " +
+                        (m.source.empty() ? std::string("the model") : m.source) + " is kind " +
+                        to_string(m.kind()));
+}
+}  // namespace
+
+const CompassParams& ModelSpec::compass(std::string_view who) const {
+  if (const auto* p = std::get_if<CompassParams>(&params)) return *p;
+  wrong_kind(*this, who, ModelKind::Compass);
+}
+
+const RimlessWheelModel& ModelSpec::rimless_wheel(std::string_view who) const {
+  if (const auto* w = std::get_if<RimlessWheelModel>(&params)) return *w;
+  wrong_kind(*this, who, ModelKind::RimlessWheel);
+}
+
+ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
   const std::string where = "model file '" + std::string(source) + "'";
   std::set<std::string> seen;
   std::string duplicate;
@@ -65,61 +197,104 @@ CompassParams parse_model_json(std::string_view text, std::string_view source) {
   if (!duplicate.empty())
     throw InvalidArgument(where + ": key '" + duplicate + "' appears more than once");
 
-  CompassParams p;
+  ModelSpec m;
+  m.source = std::string(source);
+  if (j.contains("kind")) {
+    const json& k = j["kind"];
+    if (!k.is_string())
+      throw InvalidArgument(where + ": kind must be a string (one of " + kKinds + "), got " +
+                            k.dump());
+    const auto kind = parse_model_kind(k.get_ref<const std::string&>());
+    if (!kind)
+      throw InvalidArgument(where + ": kind = " + k.dump() + " is invalid: expected one of " +
+                            kKinds);
+    if (*kind == ModelKind::RimlessWheel) m.params = RimlessWheelModel{};
+  }
   for (const auto& [key, value] : j.items()) {
-    double* f = field(p, key);
-    if (f == nullptr)
-      throw InvalidArgument(where + ": unknown key '" + key + "' (expected one of " + kKeyList +
-                            ")");
+    if (key == "kind") continue;
+    if (!has_parameter(m, key)) throw InvalidArgument(where + ": " + unknown_key(m, key));
     if (!value.is_number())
       throw InvalidArgument(where + ": " + key + " must be a number, got " + value.dump());
-    *f = value.get<double>();
+    set_parameter(m, key, value.get<double>(), where + ": ");
   }
-  for (const char* required : {"m1", "m2", "L", "b"}) {
-    if (!j.contains(required))
-      throw InvalidArgument(where + ": missing required key '" + required +
-                            "' (required: m1, m2, L, b; optional: g = 9.81, slope = 0)");
+  if (m.kind() == ModelKind::Compass) {
+    for (const char* required : {"m1", "m2", "L", "b"})
+      if (!j.contains(required))
+        throw InvalidArgument(where + ": missing required key '" + required +
+                              "' (required: m1, m2, L, b; optional: g = 9.81, slope = 0)");
+    auto& p = std::get<CompassParams>(m.params);
+    if (!j.contains("g")) p.g = 9.81;
+    if (!j.contains("slope")) p.slope = 0.0;
+  } else {
+    for (const char* required : {"m", "l", "spokes"})
+      if (!j.contains(required))
+        throw InvalidArgument(where + ": missing required key '" + required +
+                              "' for kind rimless_wheel (required: m, l, spokes; optional: g = "
+                              "9.81, slope = 0)");
+    auto& w = std::get<RimlessWheelModel>(m.params);
+    if (!j.contains("g")) w.g = 9.81;
+    if (!j.contains("slope")) w.slope = 0.0;
   }
-  if (!j.contains("g")) p.g = 9.81;
-  if (!j.contains("slope")) p.slope = 0.0;
-  return p;
+  return m;
 }
 
-CompassParams read_model_file(const std::string& path) {
+ModelSpec read_model_spec(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidArgument("model file '" + path + "' cannot be read (does it exist?)");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InvalidArgument("model file '" + path + "' cannot be read");
-  return parse_model_json(text.str(), path);
+  return parse_model_spec(text.str(), path);
 }
 
-void apply_override(CompassParams& p, std::string_view assignment) {
+void apply_override(ModelSpec& m, std::string_view assignment) {
   const std::string a(assignment);
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos)
     throw InvalidArgument("--set '" + a + "' is invalid: expected KEY=VALUE with KEY one of " +
-                          kKeyList);
-  const std::string_view key = assignment.substr(0, eq);
+                          m.key_list());
+  const std::string key(assignment.substr(0, eq));
   const std::string_view text = assignment.substr(eq + 1);
-  double* f = field(p, key);
-  if (f == nullptr)
-    throw InvalidArgument("--set: unknown key '" + std::string(key) + "' (expected one of " +
-                          kKeyList + ")");
+  if (key == "kind")
+    throw InvalidArgument("--set " + a +
+                          ": the kind is set by the model file, not by --set (expected KEY one "
+                          "of " +
+                          m.key_list() + ")");
   double v = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
-    throw InvalidArgument("--set " + a + ": " + std::string(key) + " = '" + std::string(text) +
+  const bool number = !text.empty() && ec == std::errc() && end == text.data() + text.size();
+  if (!has_parameter(m, key)) throw InvalidArgument("--set: " + unknown_key(m, key));
+  if (!number)
+    throw InvalidArgument("--set " + a + ": " + key + " = '" + std::string(text) +
                           "' is invalid: expected a finite number");
-  require_finite(std::string("--set ") + std::string(key), v);
-  *f = v;
+  require_finite("--set " + key, v);
+  set_parameter(m, key, v, "--set ");
+}
+
+ModelSpec load_model_spec(const std::string& path, const std::vector<std::string>& overrides) {
+  ModelSpec m = read_model_spec(path);
+  for (const auto& o : overrides) apply_override(m, o);
+  m.validate();
+  return m;
+}
+
+CompassParams parse_model_json(std::string_view text, std::string_view source) {
+  return parse_model_spec(text, source).compass("a compass model reader");
+}
+
+CompassParams read_model_file(const std::string& path) {
+  return read_model_spec(path).compass("a compass model reader");
+}
+
+void apply_override(CompassParams& p, std::string_view assignment) {
+  ModelSpec m;
+  m.params = p;
+  apply_override(m, assignment);
+  p = std::get<CompassParams>(m.params);
 }
 
 CompassParams load_model(const std::string& path, const std::vector<std::string>& overrides) {
-  CompassParams p = read_model_file(path);
-  for (const auto& o : overrides) apply_override(p, o);
-  p.validate();
-  return p;
+  return load_model_spec(path, overrides).compass("a compass model reader");
 }
 
 std::string to_json(const CompassParams& p) {
@@ -132,6 +307,21 @@ std::string to_json(const CompassParams& p) {
   j["g"] = p.g;
   j["slope"] = p.slope;
   return j.dump();
+}
+
+std::string to_json(const RimlessWheelModel& w) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["kind"] = to_string(ModelKind::RimlessWheel);
+  j["m"] = w.m;
+  j["l"] = w.l;
+  j["spokes"] = w.spokes;
+  j["g"] = w.g;
+  j["slope"] = w.slope;
+  return j.dump();
+}
+
+std::string to_json(const ModelSpec& m) {
+  return std::visit([](const auto& p) { return to_json(p); }, m.params);
 }
 
 }  // namespace swc::io
