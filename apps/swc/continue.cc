@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -16,6 +17,8 @@
 #include "swc/io/model_file.h"
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/parametrised_map.h"
+#include "swc/orbits/return_map_problem.h"
+#include "system_orbit.h"
 
 namespace swc::cli {
 namespace {
@@ -34,7 +37,8 @@ struct ContinueArgs {
   std::string reset = "impact";
   int period = 1;
   int relax = 0;
-  bool after_reset = false;
+  bool after_reset = false;   ///< accepted for compatibility: --x0 is after the reset anyway
+  bool before_reset = false;  ///< --x0 is the touchdown state (before the reset)
   std::optional<double> lo, hi;
   ContinuationOptions opt;
   bool do_switch = false;
@@ -99,20 +103,28 @@ State4<double> read_start(const std::string& path, const CompassParams& P) {
   throw InvalidArgument("--start = " + path + " is invalid: expected a converged data row");
 }
 
-int n_mult_columns(const ContinuationProblem&) {
-  return 3;
+/// The columns of one model's output: its state names and how many multipliers are printed.
+struct Layout {
+  std::vector<std::string> state;  ///< e.g. q1,q2,p1,p2 (touchdown, before the reset)
+  int multipliers = 3;
+};
+
+/// q.state as layout.state.size() cells (NaN when the point has no state).
+std::vector<double> state_cells(const Layout& layout, const BranchPoint& q) {
+  const std::size_t n = layout.state.size();
+  std::vector<double> s(n, NAN);
+  if (static_cast<std::size_t>(q.state.size()) == n)
+    for (std::size_t i = 0; i < n; ++i) s[i] = q.state[static_cast<int>(i)];
+  return s;
 }
 
-void branch_row(io::CsvWriter& w, int branch, int index, const ContinuationProblem& p,
-                const BranchPoint& q) {
+void branch_row(io::CsvWriter& w, const Layout& layout, int branch, int index,
+                const ContinuationProblem& p, const BranchPoint& q) {
   std::vector<io::CsvCell> cells;
-  const std::vector<double> s =
-      q.state.size() == 4 ? std::vector<double>{q.state[0], q.state[1], q.state[2], q.state[3]}
-                          : std::vector<double>{NAN, NAN, NAN, NAN};
   cells.push_back(branch);
   cells.push_back(index);
   cells.push_back(q.mu);
-  for (double v : s) cells.push_back(v);
+  for (double v : state_cells(layout, q)) cells.push_back(v);
   cells.push_back(p.period);
   cells.push_back(q.period);
   cells.push_back(q.residual);
@@ -121,7 +133,7 @@ void branch_row(io::CsvWriter& w, int branch, int index, const ContinuationProbl
   cells.push_back(q.stability.empty() ? std::string("n/a") : q.stability);
   cells.push_back(q.type);
   cells.push_back(q.status);
-  for (int i = 0; i < n_mult_columns(p); ++i) {
+  for (int i = 0; i < layout.multipliers; ++i) {
     if (i < static_cast<int>(q.multipliers.size())) {
       cells.push_back(q.multipliers[i].real());
       cells.push_back(q.multipliers[i].imag());
@@ -133,14 +145,14 @@ void branch_row(io::CsvWriter& w, int branch, int index, const ContinuationProbl
   w.row(cells);
 }
 
-void bif_row(io::CsvWriter& w, int branch, const ContinuationProblem& p, const SpecialPoint& s,
-             const std::string& before, const std::string& after) {
+void bif_row(io::CsvWriter& w, const Layout& layout, int branch, const ContinuationProblem& p,
+             const SpecialPoint& s, const std::string& before, const std::string& after) {
   const auto& q = s.point;
   std::vector<io::CsvCell> cells;
   cells.push_back(q.mu);
   cells.push_back(s.type);
   cells.push_back(branch);
-  for (int i = 0; i < 4; ++i) cells.push_back(q.state.size() == 4 ? q.state[i] : NAN);
+  for (double v : state_cells(layout, q)) cells.push_back(v);
   cells.push_back(p.period);
   cells.push_back(q.period);
   for (int i = 0; i < 2; ++i) {
@@ -170,19 +182,20 @@ struct Branch {
   std::string origin;  ///< "start" or "switch at <type> mu = ..."
 };
 
-int run(const ContinueArgs& a, const Context& ctx) {
-  CompassParams P = load_model(a.model);
+/// The continuation options of the flags (the parameter range from --from, --to, --lo, --hi).
+ContinuationOptions continuation_options(const ContinueArgs& a) {
   if (!a.from || !a.to) throw InvalidArgument("--from and --to are required");
   require_finite("from", *a.from);
   require_finite("to", *a.to);
   require(*a.to != *a.from, "to", *a.to, "to != from = " + format_double(*a.from));
   require(a.period >= 1 && a.period <= 16, "period", a.period, "1 <= period <= 16");
   require(a.relax >= 0, "relax", a.relax, "relax >= 0 strides");
-  if (a.reset != "impact" && a.reset != "mirror")
-    throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
-  if (a.x0.empty() == a.start.empty())
-    throw InvalidArgument(a.x0.empty() ? "missing start: give --x0 q1,q2,qd1,qd2 or --start FILE"
-                                       : "--x0 and --start given: expected exactly one");
+  if (a.after_reset && a.before_reset)
+    throw InvalidArgument("--after-reset and --before-reset given: expected at most one");
+  if (a.before_reset && a.x0.empty())
+    throw InvalidArgument("--before-reset is about --x0: expected --x0 with it");
+  if (!a.x0.empty() && !a.start.empty())
+    throw InvalidArgument("--x0 and --start given: expected exactly one");
   if (a.fixed) require_finite("fixed", *a.fixed);
   ContinuationOptions o = a.opt;
   o.direction = *a.to > *a.from ? 1 : -1;
@@ -191,7 +204,239 @@ int run(const ContinueArgs& a, const Context& ctx) {
   require(o.mu_min <= *a.from && *a.from <= o.mu_max, "from", *a.from,
           "lo <= from <= hi = [" + format_double(o.mu_min) + ", " + format_double(o.mu_max) + "]");
   o.validate();
+  return o;
+}
 
+/// The main branch from (x0, mu0), then with --switch the branches switched onto at its period
+/// doublings (make_doubled() gives the problem of the doubled period, or nullopt when there is
+/// none) and branch points. A start_failure (non-empty) replaces the main branch by its failed
+/// start.
+std::vector<Branch> follow(
+    const ContinueArgs& a, const ContinuationOptions& o, const ContinuationProblem& problem,
+    const Eigen::VectorXd& x0, double mu0, const std::string& start_failure,
+    const std::function<std::optional<ContinuationProblem>()>& make_doubled) {
+  std::vector<Branch> branches;
+  Branch main;
+  main.problem = problem;
+  if (start_failure.empty()) {
+    main.result = orbits::continue_branch(main.problem, x0, mu0, o);
+  } else {
+    // The guess never reached its touchdown: the branch is its failed start.
+    BranchPoint bp;
+    bp.x = x0;
+    bp.mu = mu0;
+    bp.type = "start";
+    bp.status = start_failure;
+    bp.residual = NAN;
+    bp.map_residual = NAN;
+    main.result.points.push_back(bp);
+    main.result.status = "start_failure";
+    main.result.message =
+        "the flow from --x0 (just after the reset) did not reach the reset "
+        "guard: " +
+        start_failure + " (--before-reset if --x0 is the state before it)";
+  }
+  main.origin = "start";
+  branches.push_back(main);
+  if (!a.do_switch) return branches;
+  const std::size_t n_main = branches[0].result.special.size();
+  for (std::size_t i = 0; i < n_main && branches.size() < 9; ++i) {
+    const SpecialPoint sp = branches[0].result.special[i];
+    Branch b;
+    b.id = static_cast<int>(branches.size());
+    orbits::SwitchResult sw;
+    std::optional<ContinuationProblem> doubled;
+    if (sp.type == "period_doubling" && branches[0].problem.fixed_point_form && a.period <= 8)
+      doubled = make_doubled();
+    if (doubled) {
+      b.problem = *doubled;
+      sw = orbits::switch_at_period_doubling(b.problem, sp, o);
+    } else if (sp.type == "branch_point") {
+      b.problem = branches[0].problem;
+      sw = orbits::switch_at_branch_point(b.problem, sp, o);
+    } else {
+      continue;
+    }
+    b.origin =
+        fmt::format("switch at {} {} = {:.17g}: {}", sp.type, a.param, sp.point.mu, sw.status);
+    if (sw.ok && sp.type == "period_doubling") {
+      // Not a doubled period-k orbit: |S^k(x) - x| must be well above the tolerance.
+      const auto e1 = branches[0].problem.eval(sw.start.x, sw.start.mu);
+      b.origin += fmt::format(", |S^k(z) - z| = {:.3e} at the start", e1.G.norm());
+      if (!(e1.ok() && e1.G.norm() > 100.0 * o.residual_tol)) {
+        b.origin += " (collapsed onto the period-k branch: not continued)";
+        sw.ok = false;
+      }
+    }
+    if (sw.ok) {
+      b.result = orbits::continue_from_point(b.problem, sw.start, sw.tangent, o);
+    } else {
+      b.result.status = "switch_failure";
+      b.result.message = b.origin;
+    }
+    branches.push_back(b);
+  }
+  return branches;
+}
+
+/// Writes --out and --bifurcations-out, prints the summary; the exit code.
+int write_and_report(const ContinueArgs& a, const Context& ctx, const std::string& model_json,
+                     std::vector<std::string> notes, const Layout& layout,
+                     const std::vector<Branch>& branches) {
+  for (const auto& b : branches)
+    notes.push_back(fmt::format("branch {} ({}): {} points, {} special, status {} {} ({:.2f} s)",
+                                b.id, b.origin, b.result.points.size(), b.result.special.size(),
+                                b.result.status, b.result.message, b.result.seconds));
+  io::CsvWriter w(a.out, {ctx.command_line, model_json, notes});
+  std::vector<std::string> head = {"branch", "index", "param"};
+  head.insert(head.end(), layout.state.begin(), layout.state.end());
+  for (const char* c :
+       {"period", "T", "residual", "map_residual", "iterations", "stability", "type", "status"})
+    head.emplace_back(c);
+  for (int i = 1; i <= layout.multipliers; ++i) {
+    head.push_back(fmt::format("lambda{}_re", i));
+    head.push_back(fmt::format("lambda{}_im", i));
+  }
+  w.header(head);
+  for (const auto& b : branches)
+    for (std::size_t i = 0; i < b.result.points.size(); ++i)
+      branch_row(w, layout, b.id, static_cast<int>(i), b.problem, b.result.points[i]);
+  std::unique_ptr<io::CsvWriter> wb;
+  if (!a.bif_out.empty()) {
+    wb = std::make_unique<io::CsvWriter>(a.bif_out,
+                                         io::Provenance{ctx.command_line, model_json, notes});
+    std::vector<std::string> bh = {"param", "type", "branch"};
+    bh.insert(bh.end(), layout.state.begin(), layout.state.end());
+    for (const char* c : {"period", "T", "mult1_re", "mult1_im", "mult2_re", "mult2_im", "symmetry",
+                          "symmetry_breaking", "accuracy", "located", "residual", "map_residual",
+                          "stability_before", "stability_after"})
+      bh.emplace_back(c);
+    wb->header(bh);
+    for (const auto& b : branches)
+      for (const auto& s : b.result.special) {
+        const auto& pts = b.result.points;
+        const std::string before =
+            s.index >= 0 && s.index < static_cast<int>(pts.size()) ? pts[s.index].stability : "n/a";
+        std::string after = "n/a";
+        for (std::size_t k = s.index + 1; k < pts.size(); ++k)
+          if (pts[k].type == "regular" || pts[k].type == "end") {
+            after = pts[k].stability;
+            break;
+          }
+        bif_row(*wb, layout, b.id, b.problem, s, before, after);
+      }
+  }
+  w.commit();
+  if (wb) wb->commit();
+
+  bool any = false;
+  for (const auto& b : branches) {
+    any |= b.result.any_converged();
+    std::string sp;
+    for (const auto& s : b.result.special)
+      sp += fmt::format(" {} at {} = {:.12g} (+-{:.1e});", s.type, a.param, s.point.mu, s.accuracy);
+    fmt::print(stderr, "swc continue: branch {} ({}): {} points, status {}.{}\n", b.id, b.origin,
+               b.result.points.size(), b.result.status, sp);
+  }
+  fmt::print(stderr, "swc continue: wrote {}{}\n", a.out,
+             a.bif_out.empty() ? std::string() : " and " + a.bif_out);
+  if (!branches[0].result.any_converged()) {
+    fmt::print(stderr, "swc continue: {}\n", branches[0].result.message);
+    return kExitNumerical;
+  }
+  return any ? kExitOk : kExitNumerical;
+}
+
+/// The rimless wheel: its gait on the heel-strike guard, continued in slope, l or g.
+int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
+                      const ContinuationOptions& o, const CLI::App& cmd, const Context& ctx) {
+  io::RimlessWheelModel m = spec.rimless_wheel("swc continue");
+  refuse_flags(cmd, {"--reset"}, spec.kind(),
+               "the rimless wheel has its own reset (the heel strike of the next spoke)");
+  refuse_flags(cmd, {"--fixed"}, spec.kind(), "it is the compass families' (--param q1, H0)");
+  refuse_flags(cmd, {"--start"}, spec.kind(),
+               "give --x0 phi,omega (just after the impact) or nothing (the closed form)");
+  // The model file's names for the wheel's parameters (models/rimless_wheel.h).
+  std::string sys_param;
+  double* field = nullptr;
+  if (a.param == "slope") {
+    sys_param = "gamma";
+    field = &m.slope;
+  } else if (a.param == "l") {
+    sys_param = "l";
+    field = &m.l;
+  } else if (a.param == "g") {
+    sys_param = "g";
+    field = &m.g;
+  } else if (a.param == "m") {
+    throw InvalidArgument(
+        "param = m is invalid for kind rimless_wheel: the hub mass does not "
+        "enter the dynamics (expected slope, l or g)");
+  } else if (a.param == "spokes") {
+    throw InvalidArgument(
+        "param = spokes is invalid for kind rimless_wheel: spokes is an "
+        "integer (expected slope, l or g)");
+  } else {
+    throw InvalidArgument("param = " + a.param +
+                          " is invalid for kind rimless_wheel: expected slope, l or g");
+  }
+  *field = *a.from;
+  m.validate();
+  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}});
+  const RimlessWheel wheel(m.params());
+
+  orbits::StrideOptions map;
+  std::array<double, 2> x_pre{};
+  std::string start_failure;
+  if (!a.x0.empty()) {
+    const auto v = parse_state(a.x0, "--x0", {"phi", "omega"});
+    x_pre = {v[0], v[1]};
+  } else {
+    x_pre = wheel.fixed_point();  // the closed form (gamma + alpha, omega*) before the impact
+  }
+  if (!a.x0.empty() && !a.before_reset) {
+    const PreState<2> p = pre_of_post(wheel, x_pre, 0, map);
+    x_pre = p.x;
+    if (!p.ok) start_failure = p.status;
+  }
+  int relaxed = 0;
+  for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
+    const auto r = orbits::section_map(wheel, x_pre, 0, a.period, map);
+    if (!r.ok()) break;
+    x_pre = r.x;
+  }
+  orbits::ReturnMapProblemOptions po;
+  po.k = a.period;
+  po.map = map;
+  const ContinuationProblem problem = orbits::return_map_problem(wheel, sys_param, 0, x_pre, po);
+  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+    orbits::ReturnMapProblemOptions p2 = po;
+    p2.k = 2 * a.period;
+    return orbits::return_map_problem(wheel, sys_param, 0, x_pre, p2);
+  };
+  const std::vector<Branch> branches =
+      follow(a, o, problem, Eigen::Vector2d(x_pre[0], x_pre[1]), *a.from, start_failure, doubled);
+
+  std::vector<std::string> notes = {
+      fmt::format("rimless wheel: continuation in {} from {:.17g} to {:.17g}, period {}, return "
+                  "map on the heel strike",
+                  a.param, *a.from, *a.to, a.period),
+      "phi_minus,omega_minus: the state just before the impact; multipliers: both eigenvalues of "
+      "the 2x2 return-map Jacobian, decreasing modulus (lambda2 is the section's trivial 0)"};
+  if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
+  return write_and_report(a, ctx, io::to_json(spec), notes, Layout{{"phi_minus", "omega_minus"}, 2},
+                          branches);
+}
+
+int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.model);
+  const ContinuationOptions o = continuation_options(a);
+  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, o, cmd, ctx);
+  CompassParams P = spec.compass("swc continue");
+  if (a.reset != "impact" && a.reset != "mirror")
+    throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
+  if (a.x0.empty() && a.start.empty())
+    throw InvalidArgument("missing start: give --x0 q1,q2,qd1,qd2 or --start FILE");
   const bool family = a.param == "q1" || a.param == "H0";
   const auto mp = orbits::parse_compass_param(a.param);
   if (!family && !mp)
@@ -223,20 +468,23 @@ int run(const ContinueArgs& a, const Context& ctx) {
   mo.reset = a.reset == "impact" ? orbits::StrideReset::Impact : orbits::StrideReset::Mirror;
   mo.strides = a.period;
   mo.validate();
-  if (a.after_reset) {
-    // The given state is just after the reset: flow it to its touchdown first.
+  std::string start_failure;
+  if (!a.x0.empty() && !a.before_reset) {
+    // --x0 is the state just after the reset: flow it to its touchdown first.
     const auto r = orbits::stride_map(P, z0, orbits::StrideReset::None, mo.stride, 1);
-    if (r.ok()) z0 = r.z;
+    if (r.ok())
+      z0 = r.z;
+    else
+      start_failure = std::string("guess_flow_") + orbits::to_string(r.status);
   }
   int relaxed = 0;
-  for (; relaxed < a.relax; ++relaxed) {
+  for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
     const auto r = orbits::stride_map(P, z0, mo.reset, mo.stride, a.period);
     if (!r.ok()) break;
     z0 = r.z;
   }
 
-  std::vector<Branch> branches;
-  Branch main;
+  ContinuationProblem problem;
   Eigen::VectorXd x0;
   double mu0 = *a.from;
   std::string fixed_note;
@@ -245,56 +493,18 @@ int run(const ContinueArgs& a, const Context& ctx) {
         a.param == "q1" ? orbits::SymmetricFamily::AlongQ1 : orbits::SymmetricFamily::AlongEnergy;
     const double fixed = a.fixed ? *a.fixed : (a.param == "q1" ? orbits::energy_of(P, z0) : z0[0]);
     fixed_note = fmt::format("{} = {:.17g} fixed", a.param == "q1" ? "H0" : "q1", fixed);
-    main.problem = orbits::symmetric_family_problem(P, fam, fixed, mo.stride);
+    problem = orbits::symmetric_family_problem(P, fam, fixed, mo.stride);
     x0 = Eigen::Vector2d(z0[2], z0[3]);
   } else {
-    main.problem = orbits::compass_fixed_point_problem(P, *mp, mo);
+    problem = orbits::compass_fixed_point_problem(P, *mp, mo);
     x0 = orbits::section_of(z0);
   }
-  main.result = orbits::continue_branch(main.problem, x0, mu0, o);
-  main.origin = "start";
-  branches.push_back(main);
-
-  if (a.do_switch) {
-    const std::size_t n_main = branches[0].result.special.size();
-    for (std::size_t i = 0; i < n_main && branches.size() < 9; ++i) {
-      const SpecialPoint sp = branches[0].result.special[i];
-      Branch b;
-      b.id = static_cast<int>(branches.size());
-      orbits::SwitchResult sw;
-      if (sp.type == "period_doubling" && branches[0].problem.fixed_point_form && a.period <= 8) {
-        orbits::CompassMapOptions m2 = mo;
-        m2.strides = 2 * a.period;
-        b.problem = orbits::compass_fixed_point_problem(P, *mp, m2);
-        sw = orbits::switch_at_period_doubling(b.problem, sp, o);
-      } else if (sp.type == "branch_point") {
-        b.problem = branches[0].problem;
-        sw = orbits::switch_at_branch_point(b.problem, sp, o);
-      } else {
-        continue;
-      }
-      b.origin =
-          fmt::format("switch at {} {} = {:.17g}: {}", sp.type, a.param, sp.point.mu, sw.status);
-      if (sw.ok) {
-        // Not a doubled period-k orbit: |S^k(x) - x| must be well above the tolerance.
-        if (sp.type == "period_doubling") {
-          const auto e1 = branches[0].problem.eval(sw.start.x, sw.start.mu);
-          b.origin += fmt::format(", |S^k(z) - z| = {:.3e} at the start", e1.G.norm());
-          if (!(e1.ok() && e1.G.norm() > 100.0 * o.residual_tol)) {
-            b.origin += " (collapsed onto the period-k branch: not continued)";
-            sw.ok = false;
-          }
-        }
-      }
-      if (sw.ok) {
-        b.result = orbits::continue_from_point(b.problem, sw.start, sw.tangent, o);
-      } else {
-        b.result.status = "switch_failure";
-        b.result.message = b.origin;
-      }
-      branches.push_back(b);
-    }
-  }
+  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+    orbits::CompassMapOptions m2 = mo;
+    m2.strides = 2 * a.period;
+    return orbits::compass_fixed_point_problem(P, *mp, m2);
+  };
+  const std::vector<Branch> branches = follow(a, o, problem, x0, mu0, start_failure, doubled);
 
   // Output.
   std::vector<std::string> notes = {
@@ -307,80 +517,8 @@ int run(const ContinueArgs& a, const Context& ctx) {
         "symmetric family: trivial multipliers {1, 1, -1} ((F∘R)^2 = id) excluded "
         "from stability and PD/NS tests; residual = |G|, map_residual = |S(z) - z|");
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} strides", relaxed));
-  for (const auto& b : branches)
-    notes.push_back(fmt::format("branch {} ({}): {} points, {} special, status {} {} ({:.2f} s)",
-                                b.id, b.origin, b.result.points.size(), b.result.special.size(),
-                                b.result.status, b.result.message, b.result.seconds));
-  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
-  std::vector<std::string> head = {"branch",       "index",      "param",     "q1",   "q2",
-                                   "p1",           "p2",         "period",    "T",    "residual",
-                                   "map_residual", "iterations", "stability", "type", "status"};
-  for (int i = 1; i <= 3; ++i) {
-    head.push_back(fmt::format("lambda{}_re", i));
-    head.push_back(fmt::format("lambda{}_im", i));
-  }
-  w.header(head);
-  for (const auto& b : branches)
-    for (std::size_t i = 0; i < b.result.points.size(); ++i)
-      branch_row(w, b.id, static_cast<int>(i), b.problem, b.result.points[i]);
-  std::unique_ptr<io::CsvWriter> wb;
-  if (!a.bif_out.empty()) {
-    wb = std::make_unique<io::CsvWriter>(a.bif_out,
-                                         io::Provenance{ctx.command_line, io::to_json(P), notes});
-    wb->header({"param",
-                "type",
-                "branch",
-                "q1",
-                "q2",
-                "p1",
-                "p2",
-                "period",
-                "T",
-                "mult1_re",
-                "mult1_im",
-                "mult2_re",
-                "mult2_im",
-                "symmetry",
-                "symmetry_breaking",
-                "accuracy",
-                "located",
-                "residual",
-                "map_residual",
-                "stability_before",
-                "stability_after"});
-    for (const auto& b : branches)
-      for (const auto& s : b.result.special) {
-        const auto& pts = b.result.points;
-        const std::string before =
-            s.index >= 0 && s.index < static_cast<int>(pts.size()) ? pts[s.index].stability : "n/a";
-        std::string after = "n/a";
-        for (std::size_t k = s.index + 1; k < pts.size(); ++k)
-          if (pts[k].type == "regular" || pts[k].type == "end") {
-            after = pts[k].stability;
-            break;
-          }
-        bif_row(*wb, b.id, b.problem, s, before, after);
-      }
-  }
-  w.commit();
-  if (wb) wb->commit();
-
-  bool any = false;
-  for (const auto& b : branches) {
-    any |= b.result.any_converged();
-    std::string sp;
-    for (const auto& s : b.result.special)
-      sp += fmt::format(" {} at {} = {:.12g} (+-{:.1e});", s.type, a.param, s.point.mu, s.accuracy);
-    fmt::print(stderr, "swc continue: branch {} ({}): {} points, status {}.{}\n", b.id, b.origin,
-               b.result.points.size(), b.result.status, sp);
-  }
-  fmt::print(stderr, "swc continue: wrote {}{}\n", a.out,
-             a.bif_out.empty() ? std::string() : " and " + a.bif_out);
-  if (!branches[0].result.any_converged()) {
-    fmt::print(stderr, "swc continue: {}\n", branches[0].result.message);
-    return kExitNumerical;
-  }
-  return any ? kExitOk : kExitNumerical;
+  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "p1", "p2"}, 3},
+                          branches);
 }
 
 }  // namespace
@@ -395,10 +533,11 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->footer(
       "Examples (the first period doubling of the passive compass gait, from the 3 deg gait):\n"
       "  swc continue --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 "
-      "--after-reset --relax 40 --param slope --from 0.05235987755982988 --to 0.09 --ds 0.02 "
+      "--relax 40 --param slope --from 0.05235987755982988 --to 0.09 --ds 0.02 "
       "--ds-max 0.2 --switch --out branch.csv --bifurcations-out bif.csv\n"
       "  swc continue --model data/models/fig3.json --reset mirror --param H0 --x0=Q1,Q2,QD1,QD2 "
-      "--from H --to H2 --out fam.csv   (a symmetric orbit from swc orbit as the start)\n"
+      "--from H --to H2 --out fam.csv   (the start: q1,q2,qd1,qd2 of the first row, t = 0, of "
+      "a swc orbit CSV, the state just after the reset)\n"
       "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of "
       "(F∘pre)^k on the touchdown section; q1 [rad], H0 [J]: symmetric families of F∘R (level "
       "ground, --reset mirror), the other family parameter fixed by --fixed.\n"
@@ -410,7 +549,10 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--from", a->from, "Start value of the parameter")->required();
   cmd->add_option("--to", a->to, "The branch ends when the parameter leaves [from, to]")
       ->required();
-  cmd->add_option("--x0", a->x0, "Start guess q1,q2,qd1,qd2 at touchdown [rad, rad/s]");
+  cmd->add_option("--x0", a->x0,
+                  "Start guess q1,q2,qd1,qd2 [rad, rad/s]: the state just after the reset, as in "
+                  "fixed-point and floquet (flowed to its touchdown first); see --before-reset")
+      ->type_name("Q1,Q2,QD1,QD2");
   cmd->add_option("--start", a->start, "Fixed-point CSV (first converged row) as the start")
       ->type_name("FILE");
   cmd->add_option("--reset", a->reset, "Reset before each stride: impact (R1) or mirror (R)")
@@ -422,7 +564,10 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--relax", a->relax, "Apply the map this many times to the start first")
       ->capture_default_str();
   cmd->add_flag("--after-reset", a->after_reset,
-                "The start state is just after the reset (flow it to touchdown first)");
+                "Accepted for compatibility and ignored: --x0 is the state just after the reset "
+                "by default");
+  cmd->add_flag("--before-reset", a->before_reset,
+                "--x0 is the touchdown state, just before the reset (no flow first)");
   cmd->add_option("--lo", a->lo, "Lower end of the parameter range (default min(from, to))");
   cmd->add_option("--hi", a->hi, "Upper end of the parameter range (default max(from, to))");
   auto& o = a->opt;
@@ -439,7 +584,7 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
                 "Switch at period doublings (onto the period-2k branch) and branch points");
   cmd->add_option("--out", a->out, "Branch CSV")->required()->type_name("FILE");
   cmd->add_option("--bifurcations-out", a->bif_out, "Special points CSV")->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 
 }  // namespace swc::cli

@@ -12,6 +12,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "system_orbit.h"
 
 namespace swc::cli {
 
@@ -19,15 +20,16 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a, bool x0_required) {
+void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
   add_model_options(cmd, a.model);
-  auto* x0 = cmd.add_option("--x0", a.x0,
-                            "Guess: the state just after the reset, q1,q2,qd1,qd2 [rad, rad/s]")
-                 ->type_name("Q1,Q2,QD1,QD2");
-  if (x0_required) x0->required();
+  cmd.add_option("--x0", a.x0,
+                 "Guess: the state just after the reset, q1,q2,qd1,qd2 [rad, rad/s] (compass, "
+                 "required); phi,omega [rad, rad/s] (rimless wheel, default: the closed form of "
+                 "the energy balance)")
+      ->type_name("X0");
   cmd.add_option("--reset", a.reset,
                  "Reset before each flow: impact (heel strike R1, eq. 16), mirror (R, eq. 9) or "
-                 "none")
+                 "none (compass only; the rimless wheel has its own heel strike)")
       ->capture_default_str();
   cmd.add_option("--period", a.period, "Strides k of the period-k orbit, 1..16")
       ->capture_default_str();
@@ -133,6 +135,59 @@ std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResul
   return l;
 }
 
+orbits::FloquetMethod floquet_method(const std::string& name) {
+  return name == "jet"  ? orbits::FloquetMethod::Jet
+         : name == "fd" ? orbits::FloquetMethod::CentralDifference
+                        : orbits::FloquetMethod::Saltation;
+}
+
+WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
+                                  const CLI::App& cmd) {
+  WheelOrbitSetup s;
+  s.model = spec.rimless_wheel(a.model.command);
+  refuse_flags(cmd, {"--reset"}, spec.kind(),
+               "the rimless wheel has its own reset (the heel strike of the next spoke)");
+  if (!(a.period >= 1 && a.period <= 16))
+    throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
+  if (!(a.max_iterations >= 1))
+    throw InvalidArgument("--max-iterations = " + std::to_string(a.max_iterations) +
+                          ": expected >= 1");
+  if (!(std::isfinite(a.tol) && a.tol > 0.0 && a.tol < 1.0))
+    throw InvalidArgument("--tol = " + format_double(a.tol) + ": expected 0 < tol < 1");
+  if (!(std::isfinite(a.rtol) && a.rtol >= 1e-15 && a.rtol <= 1e-6))
+    throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
+  if (a.method == "cvodes")
+    throw InvalidArgument(
+        "--method cvodes is not supported for kind rimless_wheel: expected "
+        "saltation, jet or fd (the CVODES sensitivity route is the compass "
+        "stride map's)");
+  if (a.method != "saltation" && a.method != "jet" && a.method != "fd")
+    throw InvalidArgument("--method = " + a.method + ": expected saltation, jet or fd");
+  s.wheel = RimlessWheel(s.model.params());
+  s.period = a.period;
+  s.solve.k = a.period;
+  s.solve.max_iterations = a.max_iterations;
+  s.solve.residual_tol = a.tol;
+  s.solve.map.rtol = a.rtol;
+  s.solve.map.atol = a.rtol;
+  s.solve.validate(2);
+  s.floquet.method = floquet_method(a.method);
+  s.floquet.stride = s.solve.map;
+  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
+  s.floquet.validate();
+  if (!a.x0.empty()) {
+    const auto v = parse_state(a.x0, "--x0", {"phi", "omega"});
+    s.guess = {v[0], v[1]};
+    s.guess_given = true;
+  } else {
+    // The energy balance of one step (models/rimless_wheel.h): just after the impact the gait
+    // is at (gamma - alpha, cos(2 alpha) omega*).
+    const auto& p = s.wheel.params();
+    s.guess = {p.gamma - p.alpha, std::cos(2.0 * p.alpha) * s.wheel.fixed_point_omega()};
+  }
+  return s;
+}
+
 namespace {
 
 struct FixedPointArgs {
@@ -140,7 +195,70 @@ struct FixedPointArgs {
   std::string out;
 };
 
-int run(const FixedPointArgs& a, const Context& ctx) {
+int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                      const Context& ctx) {
+  const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec, cmd);
+  require_outputs({{"--out", a.out}});
+  const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
+  orbits::HybridFloquetResult<2> f;
+  f.status = "not_computed";
+  if (o.converged) f = orbits::return_map_floquet(s.wheel, o.x_pre, 0, s.period, s.floquet);
+  std::complex<double> lam(kNaN, kNaN);
+  if (f.ok)
+    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
+      if (i != f.trivial_index) lam = f.multipliers[i];
+  const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
+
+  const std::vector<std::string> notes = {
+      fmt::format("rimless wheel: fixed point of the return map on the heel strike, k = {}; "
+                  "guess {} ({}, {}) just after the impact; Ceres LM on (phi-, omega-)",
+                  s.period, s.guess_given ? "--x0" : "from the energy balance", s.guess[0],
+                  s.guess[1]),
+      fmt::format("phi,omega just after the impact; phi_minus,omega_minus just before it; "
+                  "lambda1: the multiplier of the section map by {} (its trivial 0 left out)",
+                  a.orbit.method)};
+  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
+  w.header({"phi", "omega", "phi_minus", "omega_minus", "T", "residual", "status", "lambda1_re",
+            "lambda1_im", "modulus1", "classification", "certificate", "floquet_status",
+            "iterations", "rank", "method"});
+  w.row({o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
+         o.status, lam.real(), lam.imag(), std::abs(lam), cls, f.ok ? f.section_trivial : kNaN,
+         f.status, o.solve.iterations, o.solve.jacobian_rank, a.orbit.method});
+  w.commit();
+
+  if (!o.converged) {
+    fmt::print(stderr,
+               "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
+               "wrote {}\n",
+               o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
+               o.solve.message, a.out);
+    return kExitNumerical;
+  }
+  fmt::print(stderr,
+             "swc fixed-point: converged, x* = ({:.10f}, {:.10f}) just after the impact, x- = "
+             "({:.10f}, {:.10f}), T = {:.10f} s, |P(x) - x| = {:.2e}, rank {} of 2, {} "
+             "iterations\n",
+             o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
+             o.solve.jacobian_rank, o.solve.iterations);
+  if (!f.ok) {
+    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f.status,
+               f.message, a.out);
+    return kExitNumerical;
+  }
+  fmt::print(stderr,
+             "swc fixed-point: multiplier ({}): {:.10f}{:+.10f}i (|.| {:.10f}); {}, certificate "
+             "{:.2e}; wrote {}\n",
+             a.orbit.method, lam.real(), lam.imag(), std::abs(lam), cls, f.section_trivial, a.out);
+  return kExitOk;
+}
+
+int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
+  if (a.orbit.x0.empty())
+    throw InvalidArgument(
+        "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "
+        "just after the reset");
   const OrbitSetup s = orbit_setup(a.orbit);
   const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
   require_outputs({{"--out", a.out}});
@@ -247,21 +365,28 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
   auto a = std::make_shared<FixedPointArgs>();
   CLI::App* cmd = app.add_subcommand(
       "fixed-point",
-      "Find a period-k fixed point of the passive stride map from a guess --x0 (the state just "
-      "after the reset), with its Floquet multipliers.");
+      "Find a period-k periodic gait from a guess --x0 (the state just after the reset), with "
+      "its Floquet multipliers: the passive compass's stride map, or the rimless wheel's return "
+      "map on the heel strike.");
   cmd->footer(
       "Example (passive compass gait on a 3 degree slope):\n"
       "  swc fixed-point --model data/models/compass_slope.json --reset impact "
       "--x0=-0.2,0.3,1.1,0.3 --out gait.csv\n"
-      "Columns: q1,q2,qd1,qd2 (just after the reset) [rad, rad/s],p1,p2 [kg m^2/s],T [s],"
+      "Example (rimless wheel, docs/models.md; --x0 phi,omega optional):\n"
+      "  swc fixed-point --model rw.json --out fp.csv\n"
+      "Rimless-wheel columns: phi,omega (just after the impact),phi_minus,omega_minus (just "
+      "before it) [rad, rad/s],T [s],residual,status,lambda1_re,lambda1_im,modulus1,"
+      "classification,certificate (|trivial 0|),floquet_status,iterations,rank (of DP - I, 2 = "
+      "isolated),method.\n"
+      "Compass columns: q1,q2,qd1,qd2 (just after the reset) [rad, rad/s],p1,p2 [kg m^2/s],T [s],"
       "residual (|S(z*) - z*| on the touchdown state),status,lambda{1,2,3}_{re,im} (section "
       "multipliers, decreasing modulus),modulus{1,2,3},classification,certificate,"
       "section_trivial,floquet_status,iterations,rank (of d(S(z) - z)/dz, 4 = isolated),method.\n"
       "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
       "its status); 2 bad input (nothing written); 3 internal error.");
-  add_orbit_solve_options(*cmd, a->orbit, true);
+  add_orbit_solve_options(*cmd, a->orbit);
   cmd->add_option("--out", a->out, "Output CSV (one row)")->required()->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 
 }  // namespace swc::cli

@@ -22,11 +22,15 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <string>
 #include <vector>
 
 #include "common.h"
+#include "swc/io/model_file.h"
+#include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/shooting.h"
 #include "swc/orbits/stride_sensitivity.h"
 
@@ -44,9 +48,8 @@ struct OrbitSolveArgs {
   std::string method = "saltation";
 };
 
-/// Adds --model, --set, --reset, --period, --max-iterations, --tol, --rtol, --method, and --x0
-/// (required when x0_required).
-void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a, bool x0_required);
+/// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method.
+void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
 
@@ -82,6 +85,24 @@ orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pr
 
 /// The section map's nontrivial multipliers (the trivial 0 removed), in order.
 std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f);
+
+/// The rimless wheel (kind rimless_wheel) under the same flags: its return map on the heel-strike
+/// guard, state (phi, omega) just after the impact.
+struct WheelOrbitSetup {
+  io::RimlessWheelModel model;
+  RimlessWheel wheel{RimlessWheelParams{}};
+  int period = 1;
+  orbits::FixedPointOptions solve;
+  orbits::FloquetOptions floquet;
+  std::array<double, 2> guess{};  ///< --x0, or the closed form (gamma - alpha, cos(2 alpha) w*)
+  bool guess_given = false;
+};
+/// Validates the flags for the wheel; the flags it does not have (--reset, --method cvodes and
+/// those in `refused`) are refused when given on cmd.
+WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
+                                  const CLI::App& cmd);
+/// FloquetMethod of a --method name other than cvodes.
+orbits::FloquetMethod floquet_method(const std::string& name);
 
 void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code);
 

@@ -17,6 +17,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "system_orbit.h"
 
 namespace swc::cli {
 namespace {
@@ -40,13 +41,17 @@ std::vector<std::string> split(const std::string& line) {
   return c;
 }
 
-/// The post-reset state (q1, q2, qd1, qd2) of data row `row` (0-based) of a fixed-point CSV.
-State4<double> read_state(const std::string& path, int row) {
+/// The post-reset state (columns `names`, e.g. q1, q2, qd1, qd2) of data row `row` (0-based) of
+/// a fixed-point CSV.
+std::vector<double> read_state(const std::string& path, int row,
+                               const std::vector<std::string>& names) {
   std::ifstream in(path);
   if (!in) throw InvalidArgument("--from = " + path + ": cannot open the file");
   std::string line;
   std::vector<std::string> header;
   int data = -1;
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
@@ -69,13 +74,12 @@ State4<double> read_state(const std::string& path, int row) {
     if (st >= 0 && cells[st] != "converged")
       throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has status " +
                             cells[st] + ": expected a converged point");
-    State4<double> x{};
-    const char* names[4] = {"q1", "q2", "qd1", "qd2"};
-    for (int k = 0; k < 4; ++k) {
+    std::vector<double> x(names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
       const int c = col(names[k]);
       if (c < 0)
         throw InvalidArgument("--from = " + path + ": no column " + names[k] +
-                              ": expected a swc fixed-point CSV (q1,q2,qd1,qd2,...)");
+                              ": expected a swc fixed-point CSV of this model (" + list + ",...)");
       char* end = nullptr;
       x[k] = std::strtod(cells[c].c_str(), &end);
       if (cells[c].empty() || *end != '\0' || !std::isfinite(x[k]))
@@ -106,7 +110,136 @@ double max_difference(const std::vector<std::complex<double>>& a,
   return worst;
 }
 
-int run(const FloquetArgs& a, const Context& ctx) {
+/// The rimless wheel: the orbit from --from (phi, omega), --x0 or the closed-form guess.
+int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                      const Context& ctx) {
+  if (!a.from.empty() && !a.orbit.x0.empty())
+    throw InvalidArgument("--from / --x0: expected at most one of them for kind rimless_wheel");
+  if (!a.from.empty() && a.row < 0)
+    throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+  WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec, cmd);
+  if (!a.from.empty()) {
+    const auto v = read_state(a.from, a.row, {"phi", "omega"});
+    s.guess = {v[0], v[1]};
+  }
+  require_outputs({{"--out", a.out}});
+
+  // The orbit's pre-impact state: flowed from the file's post-impact state, or solved.
+  std::string orbit_status = "ok", orbit_message;
+  std::array<double, 2> x_pre{kNaN, kNaN}, x_post = s.guess;
+  if (!a.from.empty()) {
+    const PreState<2> p = pre_of_post(s.wheel, s.guess, 0, s.solve.map);
+    if (p.ok)
+      x_pre = p.x;
+    else {
+      orbit_status = p.status;
+      orbit_message = p.message;
+    }
+  } else {
+    const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
+    x_post = o.x_post;
+    if (o.converged)
+      x_pre = o.x_pre;
+    else {
+      orbit_status = o.status;
+      orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
+                                  o.solve.iterations, o.solve.message);
+    }
+  }
+  const std::vector<std::string> methods = a.compare
+                                               ? std::vector<std::string>{"saltation", "jet", "fd"}
+                                               : std::vector<std::string>{a.orbit.method};
+  std::vector<orbits::HybridFloquetResult<2>> res;
+  if (orbit_status == "ok")
+    for (const auto& m : methods) {
+      orbits::FloquetOptions fo = s.floquet;
+      fo.method = floquet_method(m);
+      res.push_back(orbits::return_map_floquet(s.wheel, x_pre, 0, s.period, fo));
+    }
+  const auto nontrivial = [](const orbits::HybridFloquetResult<2>& f) {
+    std::vector<int> idx;
+    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
+      if (i != f.trivial_index) idx.push_back(i);
+    return idx;
+  };
+
+  if (!a.out.empty()) {
+    const std::vector<std::string> notes = {
+        fmt::format("rimless wheel: Floquet multiplier of the return map on the heel strike, k = "
+                    "{}, orbit through (phi, omega) = ({}, {}) just after the impact{}",
+                    s.period, x_post[0], x_post[1],
+                    a.from.empty() ? " (solved)" : " (from " + a.from + ")"),
+        "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
+        "eigenvector in (phi, omega) before the impact"};
+    io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
+    w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
+              "classification", "certificate", "period", "status", "v_phi_re", "v_phi_im",
+              "v_omega_re", "v_omega_im"});
+    if (orbit_status != "ok")
+      w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status,
+             kNaN, kNaN, kNaN, kNaN});
+    for (std::size_t r = 0; r < res.size(); ++r) {
+      const auto& f = res[r];
+      if (!f.ok) {
+        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status, kNaN,
+               kNaN, kNaN, kNaN});
+        continue;
+      }
+      int idx = 0;
+      for (int i : nontrivial(f)) {
+        const auto& l = f.multipliers[i];
+        const auto& e = f.exponents[i];
+        const auto v = f.eigenvectors.col(i);
+        w.row({++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag(), methods[r],
+               orbits::to_string(f.classification), f.section_trivial, f.period, f.status,
+               v[0].real(), v[0].imag(), v[1].real(), v[1].imag()});
+      }
+    }
+    w.commit();
+  }
+
+  if (orbit_status != "ok") {
+    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
+    return kExitNumerical;
+  }
+  fmt::print(
+      "orbit: x* = ({:.12g}, {:.12g}) just after the impact, k = {}, T = {:.12g} s, "
+      "closure |P(x) - x| = {:.2e}\n",
+      x_post[0], x_post[1], s.period, res.empty() ? kNaN : res[0].period,
+      res.empty() ? kNaN : res[0].closure);
+  int code = kExitOk;
+  std::complex<double> ref;
+  for (std::size_t r = 0; r < res.size(); ++r) {
+    const auto& f = res[r];
+    if (!f.ok) {
+      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status, f.message);
+      code = kExitNumerical;
+      continue;
+    }
+    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0|)", methods[r],
+               orbits::to_string(f.classification), f.section_trivial);
+    for (int i : nontrivial(f)) {
+      if (r == 0) ref = f.multipliers[i];
+      if (a.compare && r > 0)
+        fmt::print(", |lambda - lambda_saltation| = {:.2e}", std::abs(f.multipliers[i] - ref));
+    }
+    fmt::print("\n");
+    int idx = 0;
+    for (int i : nontrivial(f)) {
+      const auto& l = f.multipliers[i];
+      const auto& e = f.exponents[i];
+      fmt::print(
+          "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
+          "{:+.6e} {:+.6e}i [1/s]\n",
+          ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
+    }
+  }
+  return code;
+}
+
+int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   const OrbitSetup s = orbit_setup(a.orbit);
   if (a.from.empty() == a.orbit.x0.empty())
     throw InvalidArgument(
@@ -115,9 +248,10 @@ int run(const FloquetArgs& a, const Context& ctx) {
   if (!a.from.empty() && a.row < 0)
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
   State4<double> x_given{};
-  if (!a.from.empty())
-    x_given = read_state(a.from, a.row);
-  else
+  if (!a.from.empty()) {
+    const auto v = read_state(a.from, a.row, {"q1", "q2", "qd1", "qd2"});
+    x_given = {v[0], v[1], v[2], v[3]};
+  } else
     x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
   require_outputs({{"--out", a.out}});
 
@@ -253,26 +387,31 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<FloquetArgs>();
   CLI::App* cmd = app.add_subcommand(
       "floquet",
-      "Floquet multipliers, exponents, certificate and class of one passive periodic orbit, from "
-      "a swc fixed-point CSV row or solved from a guess; --compare runs every route.");
+      "Floquet multipliers, exponents, certificate and class of one periodic orbit (passive "
+      "compass or rimless wheel), from a swc fixed-point CSV row or solved from a guess; "
+      "--compare runs every route.");
   cmd->footer(
       "Examples:\n"
       "  swc floquet --model data/models/compass_slope.json --from gait.csv --compare\n"
       "  swc floquet --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --method cvodes\n"
+      "  swc floquet --model rw.json --compare   (rimless wheel: from the closed-form guess; "
+      "--x0 phi,omega or --from fp.csv also work; routes saltation, jet, fd)\n"
       "The model, --reset and --period must be those the file was made with.\n"
       "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
       "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
       "p1, p2)); one row per section multiplier and route.\n"
       "Exit codes: 0 success; 1 no orbit (not converged / not closed) or a route failed (the "
       "CSV is still written); 2 bad input (nothing written); 3 internal error.");
-  add_orbit_solve_options(*cmd, a->orbit, false);
-  cmd->add_option("--from", a->from, "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2)")
+  add_orbit_solve_options(*cmd, a->orbit);
+  cmd->add_option(
+         "--from", a->from,
+         "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2; rimless wheel: phi,omega)")
       ->type_name("FILE");
   cmd->add_option("--row", a->row, "Data row of --from (0-based)")->capture_default_str();
   cmd->add_flag("--compare", a->compare,
                 "Run all routes (saltation, jet, fd, cvodes) and print their differences");
   cmd->add_option("--out", a->out, "Output CSV (optional)")->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 
 }  // namespace swc::cli

@@ -10,9 +10,9 @@ BHEADER="param,type,branch,q1,q2,p1,p2,period,T,mult1_re,mult1_im,mult2_re,mult2
 header_of() { awk '!/^#/ { print; exit }' "$1"; }
 rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 # The 3 degree gait, just after the impact (relaxed onto the stable gait by --relax).
-GAIT=(--model "$MODEL" --x0=-0.2,0.3,1.1,0.3 --after-reset --relax 40)
+GAIT=(--model "$MODEL" --x0=-0.2,0.3,1.1,0.3 --relax 40)
 
-"$SWC" continue "${GAIT[@]}" --param slope --from 0.05235987755982988 --to 0.06 --ds 0.004 \
+"$SWC" continue "${GAIT[@]}" --after-reset --param slope --from 0.05235987755982988 --to 0.06 --ds 0.004 \
   --out br.csv --bifurcations-out bif.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "slope continuation: exit code $rc: $(cat stderr.txt)"
@@ -34,11 +34,15 @@ rows_of br.csv | awk -F, '$15 == "converged" { d = $4 + $5 - 2 * $3; if (d > 1e-
 [ "$(rows_of bif.csv | wc -l)" -eq 0 ] || fail "special points between 3.0 and 3.4 deg: $(rows_of bif.csv)"
 
 # A symmetric family of Fig. 3 along H0 at q1* = 0.5 from the orbit of swc orbit: it has a fold
-# (the minimum of H0 along the family); the trivial multipliers are {1, 1, -1}.
+# (the minimum of H0 along the family); the trivial multipliers are {1, 1, -1}. The start is the
+# orbit's first row (t = 0, just after the reset), as --x0 is in every orbit command.
 "$SWC" orbit --model "$FIG3" --q1 0.5 --out orbit.csv 2>/dev/null || fail "orbit failed"
-Z=$(rows_of orbit.csv | tail -1 | awk -F, '{ printf "%.17g,%.17g,%.17g,%.17g", $2, $3, $6, $7 }')
+Z=$(rows_of orbit.csv | head -1 | awk -F, '{ printf "%.17g,%.17g,%.17g,%.17g", $2, $3, $6, $7 }')
+ZT=$(rows_of orbit.csv | tail -1 | awk -F, '{ printf "%.17g,%.17g,%.17g,%.17g", $2, $3, $6, $7 }')
 H=$(rows_of orbit.csv | tail -1 | awk -F, '{ printf "%.17g", $8 }')
-"$SWC" continue --model "$FIG3" --reset mirror --param H0 --x0="$Z" --from "$H" \
+# (--fixed 0.5: the flow from the post-reset state reaches touchdown at q1 = 0.5 to the
+# integrator's tolerance, not to the bit.)
+"$SWC" continue --model "$FIG3" --reset mirror --param H0 --x0="$Z" --fixed 0.5 --from "$H" \
   --to "$(awk -v h="$H" 'BEGIN { printf "%.17g", h - 3 }')" \
   --hi "$(awk -v h="$H" 'BEGIN { printf "%.17g", h + 0.5 }')" --ds 0.05 --max-points 60 \
   --out fam.csv --bifurcations-out fambif.csv 2>stderr.txt
@@ -48,6 +52,21 @@ rows_of fam.csv | awk -F, '$15 == "converged" { if (!($11 <= 1e-9)) exit 1; if (
   if ($4 != 0.5) exit 1 }' || fail "a family row is not a neutral symmetric orbit at q1* = 0.5"
 rows_of fambif.csv | awk -F, '$2 == "fold" { n++ } END { if (n < 1) exit 1 }' ||
   fail "no fold along the H0 family: $(cat stderr.txt)"
+# The same family from its touchdown state (the orbit's last row) with --before-reset: the same
+# first point.
+"$SWC" continue --model "$FIG3" --reset mirror --param H0 --x0="$ZT" --before-reset --fixed 0.5 --from "$H" \
+  --to "$(awk -v h="$H" 'BEGIN { printf "%.17g", h - 3 }')" --max-points 2 --out fam2.csv 2>stderr.txt ||
+  fail "family from the touchdown state with --before-reset: $(cat stderr.txt)"
+[ "$(rows_of fam.csv | wc -l)" -ge 2 ] && [ "$(rows_of fam2.csv | wc -l)" -ge 1 ] ||
+  fail "family rows: $(rows_of fam.csv | wc -l), $(rows_of fam2.csv | wc -l)"
+paste -d, <(rows_of fam.csv | head -1) <(rows_of fam2.csv | head -1) | awk -F, '
+  { for (i = 4; i <= 7; i++) { d = $i - $(i + 21); if (d < 0) d = -d; if (d > 1e-9) exit 1 } }' ||
+  fail "the start from --before-reset differs: $(rows_of fam.csv | head -1) vs $(rows_of fam2.csv | head -1)"
+# --x0 is the state after the reset by default: --after-reset is accepted and changes nothing.
+"$SWC" continue "${GAIT[@]}" --param slope --from 0.05235987755982988 --to 0.06 --ds 0.004 \
+  --out br_default.csv 2>/dev/null || fail "slope continuation without --after-reset failed"
+[ "$(rows_of br_default.csv)" = "$(rows_of br.csv)" ] ||
+  fail "--after-reset changed the branch"
 
 # Bad input: exit 2, one error line, no file.
 bad() {
@@ -67,6 +86,8 @@ bad "${GAIT[@]}" --param q1 --from 0.5 --to 0.6
 bad "${GAIT[@]}" --param m2 --from -1 --to 5
 bad --model "$MODEL" --param slope --from 0.05 --to 0.06
 bad "${GAIT[@]}" --param slope --from nan --to 0.06
+bad "${GAIT[@]}" --after-reset --before-reset --param slope --from 0.05 --to 0.06
+bad --model "$MODEL" --start br.csv --before-reset --param slope --from 0.05 --to 0.06
 
 # A start that does not converge: exit 1, the file holds the failed start row.
 "$SWC" continue --model "$MODEL" --x0=0.9,-0.8,30,-40 --param slope --from 0.05 --to 0.06 \
