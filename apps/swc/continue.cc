@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -43,6 +45,9 @@ struct ContinueArgs {
   ContinuationOptions opt;
   bool do_switch = false;
   std::string out, bif_out;
+  std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
+  SwcGains gains;
+  double qbar = 0.3;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -53,8 +58,9 @@ std::vector<std::string> split(const std::string& s) {
   return v;
 }
 
-/// The first converged row of a fixed-point CSV, as a canonical state.
-State4<double> read_start(const std::string& path, const CompassParams& P) {
+/// The first converged row of a fixed-point CSV (the state just after the reset: *post_reset =
+/// true) or of a continue branch CSV (column "branch": the touchdown state), as a canonical state.
+State4<double> read_start(const std::string& path, const CompassParams& P, bool* post_reset) {
   std::ifstream in(path);
   if (!in) throw InvalidArgument("--start = " + path + " is invalid: expected a readable file");
   std::string line;
@@ -91,6 +97,7 @@ State4<double> read_start(const std::string& path, const CompassParams& P) {
     const int iq1 = col("q1"), iq2 = col("q2");
     if (iq1 < 0 || iq2 < 0)
       throw InvalidArgument("--start = " + path + " is invalid: expected columns q1,q2");
+    *post_reset = col("branch") < 0;
     if (col("p1") >= 0 && col("p2") >= 0)
       return {num(iq1, "q1"), num(iq2, "q2"), num(col("p1"), "p1"), num(col("p2"), "p2")};
     if (col("qd1") >= 0 && col("qd2") >= 0)
@@ -354,6 +361,8 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
   refuse_flags(cmd, {"--reset"}, spec.kind(),
                "the rimless wheel has its own reset (the heel strike of the next spoke)");
   refuse_flags(cmd, {"--fixed"}, spec.kind(), "it is the compass families' (--param q1, H0)");
+  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
+               "the rimless wheel is passive");
   refuse_flags(cmd, {"--start"}, spec.kind(),
                "give --x0 phi,omega (just after the impact) or nothing (the closed form)");
   // The model file's names for the wheel's parameters (models/rimless_wheel.h).
@@ -428,6 +437,75 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
                           branches);
 }
 
+/// The SWC closed loop of the compass: its orbits on the exchange guard (q1 = qbar), continued in
+/// any of the loop's parameters (m1, m2, L, b, g, slope, qbar, kp, kd).
+int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const ContinuationOptions& o,
+                    const CLI::App& cmd, const Context& ctx) {
+  for (const char* f : {"--start", "--fixed"})
+    if (cmd.count(f) > 0)
+      throw InvalidArgument(std::string(f) + " is not supported with --controller " + a.controller +
+                            ": give --x0 q1,q2,qd1,qd2 (just after the reset)");
+  if (a.x0.empty())
+    throw InvalidArgument(
+        "missing start: give --x0 q1,q2,qd1,qd2 (just after the reset) with "
+        "--controller " +
+        a.controller);
+  CompassSystemConfig c;
+  c.model = P;
+  c.controller = a.controller == "swc-exact" ? ControllerKind::SwcExact : ControllerKind::SwcPd;
+  c.reset = a.reset == "impact" ? ResetKind::Impact : ResetKind::Ideal;
+  require(a.qbar > 0.0 && a.qbar < std::numbers::pi / 2, "qbar", a.qbar, "0 < qbar < pi/2 [rad]");
+  require_finite("kp", a.gains.kp);
+  require_finite("kd", a.gains.kd);
+  c.qbar = a.qbar;
+  c.gains = a.gains;
+  c.validate();
+  const CompassSystem base(c);
+  const auto names = base.parameter_names();
+  if (std::find(names.begin(), names.end(), a.param) == names.end())
+    throw InvalidArgument("param = " + a.param + " is invalid with --controller " + a.controller +
+                          ": expected one of m1, m2, L, b, g, slope, qbar, kp, kd");
+  const CompassSystem loop = base.with_parameter(a.param, *a.from);
+  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}});
+
+  orbits::StrideOptions map;
+  const State4<double> x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  std::array<double, 4> x_pre = x;
+  std::string start_failure;
+  if (!a.before_reset) {
+    const PreState<4> p = pre_of_post(loop, x, 0, map);
+    x_pre = p.x;
+    if (!p.ok) start_failure = p.status;
+  }
+  int relaxed = 0;
+  for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
+    const auto r = orbits::section_map(loop, x_pre, 0, a.period, map);
+    if (!r.ok()) break;
+    x_pre = r.x;
+  }
+  orbits::ReturnMapProblemOptions po;
+  po.k = a.period;
+  po.map = map;
+  const ContinuationProblem problem = orbits::return_map_problem(loop, a.param, 0, x_pre, po);
+  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+    orbits::ReturnMapProblemOptions p2 = po;
+    p2.k = 2 * a.period;
+    return orbits::return_map_problem(loop, a.param, 0, x_pre, p2);
+  };
+  const Eigen::Vector4d x0v(x_pre[0], x_pre[1], x_pre[2], x_pre[3]);
+  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+  std::vector<std::string> notes = {
+      fmt::format("closed loop: controller {}, reset {}, qbar {}, kp {}, kd {}; continuation in {} "
+                  "from {:.17g} to {:.17g}, period {}, return map on exchange+ (q1 = qbar)",
+                  a.controller, a.reset, a.qbar, a.gains.kp, a.gains.kd, a.param, *a.from, *a.to,
+                  a.period),
+      "q1,q2,qd1,qd2: the state just before the exchange (velocity form); multipliers: the four "
+      "eigenvalues of the return map's Jacobian, decreasing modulus (one is the section's 0)"};
+  if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
+  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "qd1", "qd2"}, 4},
+                          branches);
+}
+
 int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.model);
   const ContinuationOptions o = continuation_options(a);
@@ -435,6 +513,10 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   CompassParams P = spec.compass("swc continue");
   if (a.reset != "impact" && a.reset != "mirror")
     throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
+  if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")
+    throw InvalidArgument("--controller = " + a.controller +
+                          ": expected none, swc-exact or swc-pd");
+  if (a.controller != "none") return run_closed_loop(a, P, o, cmd, ctx);
   if (a.x0.empty() && a.start.empty())
     throw InvalidArgument("missing start: give --x0 q1,q2,qd1,qd2 or --start FILE");
   const bool family = a.param == "q1" || a.param == "H0";
@@ -458,19 +540,21 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
 
   // The start state, canonical.
   State4<double> z0;
+  bool start_post_reset = !a.before_reset;
   if (!a.x0.empty()) {
     const auto x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
     z0 = compass::to_canonical(P, x);
   } else {
-    z0 = read_start(a.start, P);
+    z0 = read_start(a.start, P, &start_post_reset);
   }
   orbits::CompassMapOptions mo;
   mo.reset = a.reset == "impact" ? orbits::StrideReset::Impact : orbits::StrideReset::Mirror;
   mo.strides = a.period;
   mo.validate();
   std::string start_failure;
-  if (!a.x0.empty() && !a.before_reset) {
-    // --x0 is the state just after the reset: flow it to its touchdown first.
+  if (start_post_reset) {
+    // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
+    // touchdown first.
     const auto r = orbits::stride_map(P, z0, orbits::StrideReset::None, mo.stride, 1);
     if (r.ok())
       z0 = r.z;
@@ -527,7 +611,8 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<ContinueArgs>();
   CLI::App* cmd = app.add_subcommand(
       "continue",
-      "Continue periodic gaits of the passive compass in one parameter (pseudo-arclength), "
+      "Continue periodic gaits (the passive compass, its SWC closed loop, the rimless wheel) in "
+      "one parameter (pseudo-arclength), "
       "locate folds, branch points, period doublings and Neimark-Sacker points, and switch "
       "branches.");
   cmd->footer(
@@ -538,13 +623,20 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "  swc continue --model data/models/fig3.json --reset mirror --param H0 --x0=Q1,Q2,QD1,QD2 "
       "--from H --to H2 --out fam.csv   (the start: q1,q2,qd1,qd2 of the first row, t = 0, of "
       "a swc orbit CSV, the state just after the reset)\n"
+      "  swc continue --model rw.json --param slope --from 0.08 --to 0.15 --out wheel.csv   "
+      "(rimless wheel; --x0 phi,omega optional; columns phi_minus,omega_minus before the impact)\n"
+      "--x0 is the state just after the reset (--after-reset is accepted and changes nothing; "
+      "--before-reset: --x0 is the touchdown state).\n"
       "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of "
       "(F∘pre)^k on the touchdown section; q1 [rad], H0 [J]: symmetric families of F∘R (level "
       "ground, --reset mirror), the other family parameter fixed by --fixed.\n"
       "Exit codes: 0 points converged; 1 no point converged (the CSV holds the failed start); 2 "
       "bad input; 3 internal error.");
   add_model_options(*cmd, a->model);
-  cmd->add_option("--param", a->param, "Continuation parameter: m1, m2, L, b, g, slope, q1, H0")
+  cmd->add_option(
+         "--param", a->param,
+         "Continuation parameter: m1, m2, L, b, g, slope, q1, H0 (compass); also qbar, kp, kd "
+         "with --controller; slope, l, g (rimless wheel)")
       ->required();
   cmd->add_option("--from", a->from, "Start value of the parameter")->required();
   cmd->add_option("--to", a->to, "The branch ends when the parameter leaves [from, to]")
@@ -553,9 +645,19 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "Start guess q1,q2,qd1,qd2 [rad, rad/s]: the state just after the reset, as in "
                   "fixed-point and floquet (flowed to its touchdown first); see --before-reset")
       ->type_name("Q1,Q2,QD1,QD2");
-  cmd->add_option("--start", a->start, "Fixed-point CSV (first converged row) as the start")
+  cmd->add_option("--start", a->start,
+                  "First converged row of a fixed-point CSV (the state just after the reset) or "
+                  "of a continue branch CSV (the touchdown state) as the start")
       ->type_name("FILE");
   cmd->add_option("--reset", a->reset, "Reset before each stride: impact (R1) or mirror (R)")
+      ->capture_default_str();
+  cmd->add_option("--controller", a->controller,
+                  "Orbits of: none (the passive stride map) or the SWC closed loop, swc-exact or "
+                  "swc-pd, on its exchange q1 = qbar (--param also qbar, kp, kd)")
+      ->capture_default_str();
+  cmd->add_option("--kp", a->gains.kp, "SWC PD proportional gain [N m/rad]")->capture_default_str();
+  cmd->add_option("--kd", a->gains.kd, "SWC PD derivative gain [N m s/rad]")->capture_default_str();
+  cmd->add_option("--qbar", a->qbar, "SWC switching angle, 0 < qbar < pi/2 [rad]")
       ->capture_default_str();
   cmd->add_option("--period", a->period, "k of (F∘pre)^k, 1..16")->capture_default_str();
   cmd->add_option("--fixed", a->fixed,

@@ -9,8 +9,15 @@
 //   --param q1|H0               the symmetric families of F∘R on level ground (mirror reset):
 //                               along q1* at fixed H0 (--fixed, default H0 of the start) or
 //                               along H0 at fixed q1* (--fixed, default q1 of the start).
-// The start is --x0 q1,q2,qd1,qd2 (a guess, corrected at mu = --from) or --start FILE (the first
-// converged row of a fixed-point CSV with columns q1,q2,p1,p2 or q1,q2,qd1,qd2).
+//   --controller swc-exact|swc-pd  the SWC closed loop's orbits on its exchange guard (q1 = qbar,
+//                               reset of --reset), in m1, m2, L, b, g, slope, qbar, kp or kd
+//                               (orbits/return_map_problem.h);
+//   kind rimless_wheel          the wheel's gait on its heel strike, in slope, l or g.
+// The start is --x0 (a guess just AFTER the reset, as in fixed-point and floquet: it is flowed to
+// the reset guard first; --before-reset: --x0 is the state on the guard, before the reset;
+// --after-reset is accepted and changes nothing), corrected at mu = --from, or --start FILE (the
+// first converged row of a fixed-point CSV, after the reset, or of a continue branch CSV, at
+// touchdown). The rimless wheel needs no start: the default guess is its closed form.
 //
 // Output --out: one row per branch point (branch, index, param, q1, q2, p1, p2, strides, T,
 // residual, map_residual, iterations, stability, type, status, lambda<i>_re/_im for the section

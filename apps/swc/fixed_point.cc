@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,15 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
   cmd.add_option("--tol", a.tol, "Converged when |S(z) - z|_2 <= tol")->capture_default_str();
   cmd.add_option("--rtol", a.rtol, "DOP853 tolerance of the stride map (rtol = atol)")
       ->capture_default_str();
+  cmd.add_option("--controller", a.controller,
+                 "Orbits of: none (the passive stride map) or the SWC closed loop, swc-exact or "
+                 "swc-pd (the return map on the exchange q1 = qbar, with the reset of --reset: "
+                 "impact R1 or mirror R); compass only")
+      ->capture_default_str();
+  cmd.add_option("--kp", a.gains.kp, "SWC PD proportional gain [N m/rad]")->capture_default_str();
+  cmd.add_option("--kd", a.gains.kd, "SWC PD derivative gain [N m s/rad]")->capture_default_str();
+  cmd.add_option("--qbar", a.qbar, "SWC switching angle, 0 < qbar < pi/2 [rad]")
+      ->capture_default_str();
   cmd.add_option("--method", a.method,
                  "Multipliers by: saltation (variational equations + saltation, periodic QR), "
                  "jet (Ceres Jets of the stride map), fd (central differences) or cvodes (CVODES "
@@ -67,6 +77,29 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
     throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
   if (a.method != "saltation" && a.method != "jet" && a.method != "fd" && a.method != "cvodes")
     throw InvalidArgument("--method = " + a.method + ": expected saltation, jet, fd or cvodes");
+  if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")
+    throw InvalidArgument("--controller = " + a.controller +
+                          ": expected none, swc-exact or swc-pd");
+  if (a.controller != "none") {
+    if (s.reset == orbits::StrideReset::None)
+      throw InvalidArgument("--reset = none is invalid with --controller " + a.controller +
+                            ": expected impact or mirror (the reset at the exchange)");
+    if (a.method == "cvodes")
+      throw InvalidArgument("--method cvodes is invalid with --controller " + a.controller +
+                            ": expected saltation, jet or fd (the CVODES route is the passive "
+                            "stride map's)");
+    CompassSystemConfig c;
+    c.model = s.P;
+    c.controller = a.controller == "swc-exact" ? ControllerKind::SwcExact : ControllerKind::SwcPd;
+    c.reset = s.reset == orbits::StrideReset::Impact ? ResetKind::Impact : ResetKind::Ideal;
+    require(a.qbar > 0.0 && a.qbar < std::numbers::pi / 2, "qbar", a.qbar, "0 < qbar < pi/2 [rad]");
+    require_finite("kp", a.gains.kp);
+    require_finite("kd", a.gains.kd);
+    c.qbar = a.qbar;
+    c.gains = a.gains;
+    c.validate();
+    s.loop.emplace(c);
+  }
   s.period = a.period;
   s.shooting.reset = s.reset;
   s.shooting.strides = a.period;
@@ -83,7 +116,29 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
   return s;
 }
 
+namespace {
+orbits::FixedPointOptions loop_options(const OrbitSetup& s) {
+  orbits::FixedPointOptions o;
+  o.k = s.period;
+  o.max_iterations = s.shooting.max_iterations;
+  o.residual_tol = s.shooting.residual_tol;
+  o.map = s.shooting.stride;
+  return o;
+}
+}  // namespace
+
 orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post) {
+  if (s.loop) {
+    // The closed loop: the state just before the next exchange, in canonical form.
+    const PreState<4> p = pre_of_post(*s.loop, x_post, 0, s.shooting.stride);
+    orbits::StrideResult<double> r;
+    r.z = compass::to_canonical(s.P, p.x);
+    if (!p.ok) {
+      r.status = orbits::StrideStatus::NoTouchdown;
+      r.message = p.status + ": " + p.message;
+    }
+    return r;
+  }
   return orbits::stride_map(s.P, compass::to_canonical(s.P, x_post), orbits::StrideReset::None,
                             s.shooting.stride, 1);
 }
@@ -92,6 +147,23 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
   SolvedOrbit o;
   o.x_post = {kNaN, kNaN, kNaN, kNaN};
   o.z_post = o.x_post;
+  if (s.loop) {
+    const PostResetOrbit<4> r = solve_from_post(*s.loop, x0_post, 0, loop_options(s));
+    o.converged = r.converged;
+    o.status = r.status;
+    o.shooting.converged = r.converged;
+    o.shooting.status = r.status;
+    o.shooting.message = r.solve.message;
+    o.shooting.residual = r.solve.residual;
+    o.shooting.period = r.solve.period;
+    o.shooting.iterations = r.solve.iterations;
+    o.shooting.jacobian_rank = r.solve.jacobian_rank;
+    o.z_pre = compass::to_canonical(s.P, r.x_pre);
+    o.shooting.z = o.z_pre;
+    o.x_post = r.x_post;
+    o.z_post = compass::to_canonical(s.P, r.x_post);
+    return o;
+  }
   State4<double> z0 = compass::to_canonical(s.P, x0_post);
   if (s.reset != orbits::StrideReset::None) {
     const orbits::StrideResult<double> f = touchdown_of(s, x0_post);
@@ -119,6 +191,11 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
 
 orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pre,
                                  const std::string& method) {
+  if (s.loop) {
+    orbits::FloquetOptions fo = s.floquet;
+    fo.method = floquet_method(method);
+    return orbits::system_floquet(*s.loop, compass::to_velocity(s.P, z_pre), 0, s.period, fo);
+  }
   if (method == "cvodes")
     return orbits::stride_floquet_cvodes(s.P, z_pre, s.reset, s.period, s.floquet, s.sensitivity);
   orbits::FloquetOptions fo = s.floquet;
@@ -147,6 +224,8 @@ WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& 
   s.model = spec.rimless_wheel(a.model.command);
   refuse_flags(cmd, {"--reset"}, spec.kind(),
                "the rimless wheel has its own reset (the heel strike of the next spoke)");
+  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
+               "the rimless wheel is passive");
   if (!(a.period >= 1 && a.period <= 16))
     throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
   if (!(a.max_iterations >= 1))
@@ -270,9 +349,15 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const auto lam = section_multipliers(f);
 
   std::vector<std::string> notes = {
-      fmt::format("fixed point of the stride map x -> {}(F(x)), k = {}; state just after the "
-                  "reset; Ceres LM on all 4 components of the touchdown state",
-                  a.orbit.reset, s.period),
+      s.loop ? fmt::format("fixed point of the closed loop's return map on exchange+ (q1 = qbar "
+                           "= {}), controller {}, kp {}, kd {}, reset {}, k = {}; state just "
+                           "after the reset; Ceres LM on all 4 components before it",
+                           a.orbit.qbar, a.orbit.controller, a.orbit.gains.kp, a.orbit.gains.kd,
+                           a.orbit.reset, s.period)
+             : fmt::format("fixed point of the stride map x -> {}(F(x)), k = {}; state just "
+                           "after the reset; Ceres LM on all 4 components of the touchdown "
+                           "state",
+                           a.orbit.reset, s.period),
       fmt::format("multipliers of the section map by {} (the trivial 0 of the 4x4 Jacobian left "
                   "out), decreasing modulus; certificate: see orbits/floquet.h",
                   a.orbit.method)};

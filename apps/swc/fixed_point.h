@@ -19,14 +19,23 @@
 // Multipliers: orbits/floquet.h (saltation | jet | fd) or orbits/stride_sensitivity.h (cvodes) at
 // z*; the three of the section map (the trivial 0 of the 4x4 Jacobian is left out, its modulus is
 // part of the certificate), decreasing modulus.
+//
+// --controller swc-exact|swc-pd: the SWC closed loop (hybrid/compass_system.h) instead, its
+// return map on the exchange guard q1 = qbar with the reset of --reset (impact: R1, mirror: the
+// ideal R), solved by orbits/periodic_orbit.h from the same post-reset --x0 and analysed by
+// system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
+// Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
+// omega) just after the impact; --x0 is optional (the closed form of the energy balance).
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common.h"
+#include "swc/hybrid/compass_system.h"
 #include "swc/io/model_file.h"
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
@@ -46,9 +55,13 @@ struct OrbitSolveArgs {
   double tol = 1e-10;
   double rtol = 1e-13;  ///< DOP853 tolerances of the stride map (rtol = atol)
   std::string method = "saltation";
+  std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
+  SwcGains gains;                   ///< --kp, --kd (SWC PD)
+  double qbar = 0.3;                ///< --qbar (SWC)
 };
 
-/// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method.
+/// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method,
+/// --controller, --kp, --kd, --qbar.
 void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
@@ -61,6 +74,10 @@ struct OrbitSetup {
   orbits::ShootingOptions shooting;
   orbits::FloquetOptions floquet;
   orbits::SensitivityOptions sensitivity;
+  /// --controller swc-exact | swc-pd: the closed loop, whose orbits are fixed points of the
+  /// return map on its exchange guard (guard 0, q1 = qbar) with the reset of --reset (impact:
+  /// R1, mirror: the ideal R). Empty for the passive stride map.
+  std::optional<CompassSystem> loop;
 };
 OrbitSetup orbit_setup(const OrbitSolveArgs& a);
 

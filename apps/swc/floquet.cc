@@ -285,7 +285,8 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
 
   std::vector<std::string> methods;
   if (a.compare)
-    methods = {"saltation", "jet", "fd", "cvodes"};
+    methods = s.loop ? std::vector<std::string>{"saltation", "jet", "fd"}
+                     : std::vector<std::string>{"saltation", "jet", "fd", "cvodes"};
   else
     methods = {a.orbit.method};
   std::vector<orbits::FloquetResult> res;
