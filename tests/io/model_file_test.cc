@@ -227,7 +227,7 @@ TEST(ModelFile, RimlessWheelRejectionsNameTheKeyAndValue) {
   EXPECT_INVALID(wheel(R"("m": 1, "spokes": 8)"), "missing required key 'l'");
   EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8.5)"), "spokes = 8.5", "integer");
   EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 2)"), "spokes = 2", "3 <= spokes <= 1000");
-  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 1e12)"), "spokes = 1000000000000");
+  EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 1e12)"), "spokes = 1e+12 is invalid");
   EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": "8")"), "spokes", "number");
   EXPECT_INVALID(wheel(R"("m": 1, "l": 1, "spokes": 8, "spokes": 9)"), "'spokes'",
                  "more than once");
