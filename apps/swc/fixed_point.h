@@ -19,14 +19,27 @@
 // Multipliers: orbits/floquet.h (saltation | jet | fd) or orbits/stride_sensitivity.h (cvodes) at
 // z*; the three of the section map (the trivial 0 of the 4x4 Jacobian is left out, its modulus is
 // part of the certificate), decreasing modulus.
+//
+// --controller swc-exact|swc-pd: the SWC closed loop (hybrid/compass_system.h) instead, its
+// return map on the exchange guard q1 = qbar with the reset of --reset (impact: R1, mirror: the
+// ideal R), solved by orbits/periodic_orbit.h from the same post-reset --x0 and analysed by
+// system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
+// Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
+// omega) just after the impact; --x0 is optional (the closed form of the energy balance).
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common.h"
+#include "swc/hybrid/compass_system.h"
+#include "swc/io/model_file.h"
+#include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/shooting.h"
 #include "swc/orbits/stride_sensitivity.h"
 
@@ -42,11 +55,14 @@ struct OrbitSolveArgs {
   double tol = 1e-10;
   double rtol = 1e-13;  ///< DOP853 tolerances of the stride map (rtol = atol)
   std::string method = "saltation";
+  std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
+  SwcGains gains;                   ///< --kp, --kd (SWC PD)
+  double qbar = 0.3;                ///< --qbar (SWC)
 };
 
-/// Adds --model, --set, --reset, --period, --max-iterations, --tol, --rtol, --method, and --x0
-/// (required when x0_required).
-void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a, bool x0_required);
+/// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method,
+/// --controller, --kp, --kd, --qbar.
+void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
 
@@ -58,6 +74,10 @@ struct OrbitSetup {
   orbits::ShootingOptions shooting;
   orbits::FloquetOptions floquet;
   orbits::SensitivityOptions sensitivity;
+  /// --controller swc-exact | swc-pd: the closed loop, whose orbits are fixed points of the
+  /// return map on its exchange guard (guard 0, q1 = qbar) with the reset of --reset (impact:
+  /// R1, mirror: the ideal R). Empty for the passive stride map.
+  std::optional<CompassSystem> loop;
 };
 OrbitSetup orbit_setup(const OrbitSolveArgs& a);
 
@@ -82,6 +102,24 @@ orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pr
 
 /// The section map's nontrivial multipliers (the trivial 0 removed), in order.
 std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f);
+
+/// The rimless wheel (kind rimless_wheel) under the same flags: its return map on the heel-strike
+/// guard, state (phi, omega) just after the impact.
+struct WheelOrbitSetup {
+  io::RimlessWheelModel model;
+  RimlessWheel wheel{RimlessWheelParams{}};
+  int period = 1;
+  orbits::FixedPointOptions solve;
+  orbits::FloquetOptions floquet;
+  std::array<double, 2> guess{};  ///< --x0, or the closed form (gamma - alpha, cos(2 alpha) w*)
+  bool guess_given = false;
+};
+/// Validates the flags for the wheel; the flags it does not have (--reset, --method cvodes and
+/// those in `refused`) are refused when given on cmd.
+WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
+                                  const CLI::App& cmd);
+/// FloquetMethod of a --method name other than cvodes.
+orbits::FloquetMethod floquet_method(const std::string& name);
 
 void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code);
 
