@@ -444,8 +444,10 @@ TEST(CompassValidation, ParamsRejectOutOfRangeWithNameValueAndExpected) {
   expect_rejected(with([&](CompassParams& P) { P.b = nan; }), "b = nan");
   expect_rejected(with([&](CompassParams& P) { P.g = nan; }), "g = nan");
   expect_rejected(with([&](CompassParams& P) { P.slope = nan; }), "slope = nan");
-  // Boundaries that are valid: b = 0 and b = L.
-  EXPECT_NO_THROW(with([](CompassParams& P) { P.b = 0.0; }).validate());
+  // b = 0 makes M(q) singular (m22 = m2 b^2 = 0): rejected by the model check itself, so that
+  // every command that reads a model refuses it, not only those that build a CompassSystem.
+  expect_rejected(with([](CompassParams& P) { P.b = 0.0; }), "b = 0");
+  // The boundary that is valid: b = L.
   EXPECT_NO_THROW(with([](CompassParams& P) { P.b = P.L; }).validate());
   // b > L names the bound it was compared with.
   try {

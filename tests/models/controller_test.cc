@@ -243,7 +243,7 @@ TEST(CompassValidation, SystemConfigRejectsOutOfRangeWithNameValueAndExpected) {
     expect_rejected(with([](CompassSystemConfig& c) { c.model.b = 0.75; }), "b = 0.75");
     expect_rejected(with([&](CompassSystemConfig& c) { c.model.m1 = nan; }), "m1 = nan");
     expect_rejected(with([&](CompassSystemConfig& c) { c.model.L = inf; }), "L = inf");
-    // b = 0 is a valid CompassParams but M(q) is singular: the system rejects it.
+    // b = 0: M(q) singular, rejected by CompassParams::validate.
     expect_rejected(with([](CompassSystemConfig& c) { c.model.b = 0.0; }), "b = 0");
   }
   // qbar, for the SWC controllers only: 0 < qbar < pi/2.

@@ -20,9 +20,7 @@ const char* to_string(ResetKind k) {
 }
 
 void CompassSystemConfig::validate() const {
-  model.validate();
-  require(model.b > 0.0, "b", model.b,
-          "b > 0 for the dynamics (b = 0 makes the swing leg massless and M(q) singular)");
+  model.validate();  // b > 0 included: M(q) is singular at b = 0
   if (controller != ControllerKind::None) {
     require_finite("qbar", qbar);
     require(qbar > 0.0 && qbar < std::numbers::pi / 2, "qbar", qbar, "0 < qbar < pi/2 [rad]");

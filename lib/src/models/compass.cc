@@ -19,11 +19,12 @@ void CompassParams::validate() const {
   require(m1 > 0.0, "m1", m1, "m1 > 0 [kg]");
   require(m2 > 0.0, "m2", m2, "m2 > 0 [kg]");
   require(L > 0.0, "L", L, "L > 0 [m]");
-  require(b >= 0.0, "b", b, "b >= 0 [m]");
+  // b = 0 puts the leg mass at the hip: the swing leg has no inertia and M(q) is singular.
+  require(b > 0.0, "b", b, "0 < b <= L [m] (b = 0 makes M(q) singular)");
   if (b > L) {
     std::ostringstream os;
     os.precision(17);
-    os << "0 <= b <= L = " << L << " [m]";
+    os << "0 < b <= L = " << L << " [m]";
     require(false, "b", b, os.str());
   }
   require(g > 0.0, "g", g, "g > 0 [m/s^2]");

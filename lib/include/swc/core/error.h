@@ -5,7 +5,7 @@
 //   swc::InternalError. throw swc::InvalidArgument bad user input. The message names the parameter,
 //   the value given
 //                              and the value expected, e.g.
-//                                "b = 0.5 is invalid: expected 0 <= b <= L = 0.4".
+//                                "b = 0.5 is invalid: expected 0 < b <= L = 0.4".
 // The command line maps InvalidArgument to exit code 2 and InternalError to exit code 3.
 #pragma once
 

@@ -1,7 +1,7 @@
 // swc/models/compass.h — the compass-like biped of Hyon & Emura, Fig. 2, on a slope.
 //
 // Model. A hip point mass m1 and, on each massless leg of length L, a point mass m2 at distance b
-// below the hip (0 <= b <= L). Gravity g acts along -y. The ground is a straight line through the
+// below the hip (0 < b <= L). Gravity g acts along -y. The ground is a straight line through the
 // stance foot, descending by `slope` radians in the walking direction +x (slope = 0: level ground,
 // the paper's case). Units: kg, m, s, rad.
 //
@@ -43,7 +43,7 @@ struct CompassParams {
   double m1 = 2.0;     ///< hip mass [kg], > 0
   double m2 = 1.2;     ///< mass on each leg [kg], > 0
   double L = 0.4;      ///< leg length [m], > 0
-  double b = 0.2;      ///< distance of each leg mass below the hip [m], 0 <= b <= L
+  double b = 0.2;      ///< distance of each leg mass below the hip [m], 0 < b <= L
   double g = 9.81;     ///< gravity [m/s^2], > 0
   double slope = 0.0;  ///< ground slope [rad], downhill in +x, |slope| < pi/4
 
@@ -66,7 +66,7 @@ template <class T>
 struct Mass2 {
   T m11, m12, m22;
   T det() const { return m11 * m22 - m12 * m12; }
-  /// Solves M v = r (Cramer's rule; M is symmetric positive definite for b > 0).
+  /// Solves M v = r (Cramer's rule; M is symmetric positive definite: b > 0).
   std::array<T, 2> solve(const T& r1, const T& r2) const {
     const T d = det();
     return {(m22 * r1 - m12 * r2) / d, (m11 * r2 - m12 * r1) / d};
