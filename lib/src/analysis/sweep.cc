@@ -34,6 +34,13 @@ std::string SweepOptions::invalid_reason() const {
   if (!(std::isfinite(dy_max) && dy_max > 0.0)) return bad("dy_max", dy_max, "dy_max > 0 [rad]");
   if (search_points < 3) return bad("search_points", search_points, "search_points >= 3");
   if (search_rounds < 1) return bad("search_rounds", search_rounds, "search_rounds >= 1");
+  // Runs of the whole sweep: per qbar the reference, the class grid and 4 disturbance searches.
+  const double runs =
+      static_cast<double>(qbar.n) * (1.0 + static_cast<double>(q_frac.n) * pc.n +
+                                     4.0 * static_cast<double>(search_points) * search_rounds);
+  if (!(runs <= kMaxGridPoints))
+    return bad("runs", runs,
+               "qbar n x (1 + q_frac n x pc n + 4 x search_points x search_rounds) <= 1e7");
   if (controller == ControllerKind::None)
     return "controller = none is invalid: expected swc-pd or swc-exact";
   return region.invalid_reason();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "swc/core/error.h"
+#include "swc/core/parallel.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/reduced_system.h"
@@ -435,7 +436,8 @@ std::string TheoremOptions::invalid_reason() const {
   };
   if (!(std::isfinite(qbar) && qbar > 0.0 && qbar < std::numbers::pi / 4))
     return bad("qbar", qbar, "0 < qbar < pi/4 [rad] (so that cos(2 qbar) > 0 in Theorem 3.2)");
-  if (samples < 1) return bad("samples", samples, "samples >= 1");
+  if (!(samples >= 1 && samples <= kMaxGridPoints))
+    return bad("samples", samples, "1 <= samples <= 1e7");
   if (!reduced && !full) return "reduced and full are both off: expected at least one model";
   if (!(margin > 0.0 && margin < 0.5)) return bad("margin", margin, "0 < margin < 0.5");
   if (!(std::isfinite(energy_max) && energy_max > 1.0 + margin))
@@ -448,7 +450,7 @@ std::string TheoremOptions::invalid_reason() const {
                                 {"atol", atol}})
     if (!(std::isfinite(v) && v > 0.0)) return bad(name, v, "a finite number > 0");
   if (!(rtol > 0.0 && rtol < 1.0)) return bad("rtol", rtol, "0 < rtol < 1");
-  if (threads < 0) return bad("threads", threads, "threads >= 0 (0 = all cores)");
+  if (const std::string r = threads_invalid_reason(threads); !r.empty()) return r;
   return {};
 }
 

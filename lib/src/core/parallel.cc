@@ -7,7 +7,26 @@
 #include <thread>
 #include <vector>
 
+#include "swc/core/error.h"
+
 namespace swc {
+
+int max_threads() {
+  const unsigned hc = std::thread::hardware_concurrency();
+  return static_cast<int>(std::min<unsigned>(1024u, 64u * std::max(hc, 1u)));
+}
+
+std::string threads_invalid_reason(int n, std::string_view what) {
+  if (n >= 0 && n <= max_threads()) return {};
+  return std::string(what) + " = " + std::to_string(n) +
+         " is invalid: expected 0 <= " + std::string(what) +
+         " <= " + std::to_string(max_threads()) + " (0 = all cores; at most min(1024, 64 x the " +
+         std::to_string(std::max(std::thread::hardware_concurrency(), 1u)) + " hardware threads))";
+}
+
+void require_threads(int n, std::string_view what) {
+  if (const std::string r = threads_invalid_reason(n, what); !r.empty()) throw InvalidArgument(r);
+}
 
 int resolve_threads(int n_threads) {
   if (n_threads > 0) return n_threads;

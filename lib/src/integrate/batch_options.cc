@@ -1,6 +1,7 @@
 #include <string>
 
 #include "swc/core/error.h"
+#include "swc/core/parallel.h"
 #include "swc/core/simd.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/batch.h"
@@ -30,7 +31,7 @@ int BatchOptions::resolved_width() const {
 }
 
 void BatchOptions::validate() const {
-  require(threads >= 0, "threads", threads, "threads >= 0 (0 = all cores)");
+  require_threads(threads);
   require(chunk >= 1, "chunk", static_cast<double>(chunk), "chunk >= 1");
   (void)resolved_width();
   integrator.validate();

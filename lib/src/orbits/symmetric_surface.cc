@@ -114,7 +114,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 std::string SurfaceOptions::invalid_reason() const {
-  const auto bad = [](const char* name, double v, const char* expected) {
+  const auto bad = [](const char* name, double v, const std::string& expected) {
     return std::string(name) + " = " + format_double(v) + ": expected " + expected;
   };
   if (!(scan_qd1_min < scan_qd1_max) || !std::isfinite(scan_qd1_min) ||
@@ -133,6 +133,14 @@ std::string SurfaceOptions::invalid_reason() const {
   if (!(edge_margin >= 0.0 && edge_margin < 0.5))
     return bad("edge_margin", edge_margin, "0 <= edge_margin < 0.5");
   if (n_cross_checks < 0) return bad("n_cross_checks", n_cross_checks, ">= 0");
+  if (!(static_cast<double>(n_q1) * n_family <= kMaxGridPoints))
+    return bad("n_family", n_family,
+               "n_q1 x n_family <= 1e7 grid points (n_q1 = " + std::to_string(n_q1) + ")");
+  if (!(static_cast<double>(scan_n1) * scan_n2 <= kMaxGridPoints))
+    return bad("scan_n2", scan_n2,
+               "scan_n1 x scan_n2 <= 1e7 scan points (scan_n1 = " + std::to_string(scan_n1) + ")");
+  if (n_cross_checks > kMaxGridPoints) return bad("n_cross_checks", n_cross_checks, "<= 1e7");
+  if (const std::string t = threads_invalid_reason(threads); !t.empty()) return t;
   const std::string s = shooting.invalid_reason();
   if (!s.empty()) return "shooting." + s;
   if (multipliers) {

@@ -11,8 +11,20 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
+#include <string_view>
 
 namespace swc {
+
+/// The largest thread count swc accepts: min(1024, 64 x std::thread::hardware_concurrency()).
+/// More workers cannot run faster, and each one costs a stack.
+int max_threads();
+
+/// "" when 0 <= n <= max_threads() (0 = all cores), else "<what> = n is invalid: expected ...".
+std::string threads_invalid_reason(int n, std::string_view what = "threads");
+
+/// Throws swc::InvalidArgument with threads_invalid_reason(n, what) unless it is "".
+void require_threads(int n, std::string_view what = "threads");
 
 /// Number of worker threads that parallel_for uses for n_threads (resolves n_threads <= 0).
 int resolve_threads(int n_threads);

@@ -10,6 +10,11 @@
 
 namespace swc {
 
+/// Upper bounds on the size of one command's work, so that what could not finish or fit in memory
+/// is refused before it starts (the message states the bound).
+inline constexpr double kMaxGridPoints = 1e7;  ///< initial states (or runs) of one grid
+inline constexpr double kMaxSamples = 1e7;     ///< recorded samples of one run: t_end / dt
+
 /// Formats a double in the shortest form that round-trips ("0.1", not "0.10000000000000001";
 /// "nan"/"inf" spelled out).
 std::string format_double(double v);
