@@ -133,7 +133,8 @@ RegionOutcome classify_run(const CompassSystem& sys, const State4<double>& x0,
 IntegratorOptions region_integrator_options(const RegionOptions& o);
 
 /// Runs and classifies every initial state (batched, all cores; results in input order).
-/// cfg must be an SWC controller (SwcPd or SwcExact); throws swc::InvalidArgument otherwise.
+/// cfg must be an SWC controller (SwcPd or SwcExact); throws swc::InvalidArgument otherwise, and
+/// for a state beyond a guard (|q1| > qbar, the hip below the ground: hybrid/initial_state.h).
 std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
                                            std::span<const State4<double>> x0s,
                                            const RegionOptions& o);
