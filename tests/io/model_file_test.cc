@@ -113,7 +113,8 @@ TEST(ModelFile, LoadModelValidatesRanges) {
   EXPECT_INVALID(with(R"({"m1": 0, "m2": 1.2, "L": 0.4, "b": 0.2})"), "m1", "m1 > 0");
   EXPECT_INVALID(with(R"({"m1": 2, "m2": -1, "L": 0.4, "b": 0.2})"), "m2", "m2 > 0");
   EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0, "b": 0})"), "L", "L > 0");
-  EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": -0.1})"), "b", "b >= 0");
+  EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": -0.1})"), "b", "0 < b <= L");
+  EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0})"), "b = 0", "0 < b <= L");
   EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.5})"), "b = 0.5", "b <= L");
   EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2, "g": 0})"), "g");
   EXPECT_INVALID(with(R"({"m1": 2, "m2": 1.2, "L": 0.4, "b": 0.2, "slope": 1})"), "slope");
@@ -140,7 +141,11 @@ TEST(ModelFile, OverrideRejections) {
   EXPECT_INVALID(apply_override(p, "b"), "--set", "KEY=VALUE");
   EXPECT_INVALID(apply_override(p, "b="), "--set", "b", "finite number");
   EXPECT_INVALID(apply_override(p, "b=0.25x"), "b", "0.25x");
-  EXPECT_INVALID(apply_override(p, "b= 0.25"), "b");
+  // One number parser for every command (io/number.h): blanks around the number are allowed, as
+  // in --x0 and CSV cells.
+  CompassParams q;
+  EXPECT_NO_THROW(apply_override(q, "b= 0.25 "));
+  EXPECT_EQ(q.b, 0.25);
   EXPECT_INVALID(apply_override(p, "b=0.2,0.3"), "b");
   EXPECT_INVALID(apply_override(p, "m1=nan"), "m1", "nan", "finite");
   EXPECT_INVALID(apply_override(p, "m1=inf"), "m1", "inf", "finite");

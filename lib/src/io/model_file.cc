@@ -1,6 +1,5 @@
 #include "swc/io/model_file.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +8,7 @@
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/number.h"
 
 namespace swc::io {
 namespace {
@@ -106,13 +106,11 @@ void apply_override(CompassParams& p, std::string_view assignment) {
   if (f == nullptr)
     throw InvalidArgument("--set: unknown key '" + std::string(key) + "' (expected one of " +
                           kKeyList + ")");
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+  const auto v = to_double(text);
+  if (!v)
     throw InvalidArgument("--set " + a + ": " + std::string(key) + " = '" + std::string(text) +
                           "' is invalid: expected a finite number");
-  require_finite(std::string("--set ") + std::string(key), v);
-  *f = v;
+  *f = *v;
 }
 
 CompassParams load_model(const std::string& path, const std::vector<std::string>& overrides) {

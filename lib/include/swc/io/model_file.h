@@ -6,8 +6,8 @@
 //   g [m/s^2], slope [rad]  optional, default 9.81 and 0.
 // Keys are case-sensitive. Unknown keys, duplicate keys and non-number values are rejected.
 //
-// Overrides: "KEY=VALUE" with KEY one of the six names and VALUE a number that parses completely
-// as a finite double ("0.25", "2.5e-1"; not "0.25x", "nan", "inf").
+// Overrides: "KEY=VALUE" with KEY one of the six names and VALUE a finite number as io/number.h
+// reads it ("0.25", "+2.5e-1", " 0.25"; not "0.25x", "nan", "inf", "1e400").
 //
 // Every rejection throws swc::InvalidArgument naming the source (file name or "--set"), the key
 // and what was expected; malformed JSON gives the parser's line and column.
