@@ -14,3 +14,21 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/package/CMakeLists.txt)
   add_subdirectory(package)
 endif()
+# Compile-time checks: a translation unit that must not compile, built by a CTest test that passes
+# only when the compiler prints the static_assert's message, beside a control build of the same
+# file that must compile. Not part of `all`; the tests build them (-O0, a few seconds each) and
+# hold a resource lock, since both run ninja in this build tree.
+function(swc_compile_check name source type)
+  add_library(${name} OBJECT EXCLUDE_FROM_ALL ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE swc::swc)
+  target_compile_definitions(${name} PRIVATE SWC_CLASSIFIER_TYPE=${type})
+  target_compile_options(${name} PRIVATE -O0)
+  add_test(NAME compile_fail.${name}
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${name})
+  set_tests_properties(compile_fail.${name} PROPERTIES RESOURCE_LOCK swc_build_tree
+                                                       LABELS compile TIMEOUT 300 ${ARGN})
+endfunction()
+swc_compile_check(batch_bool_classifier compile_fail/batch_bool_classifier.cc bool
+                  PASS_REGULAR_EXPRESSION "the classifier returns bool")
+swc_compile_check(batch_char_classifier_control compile_fail/batch_bool_classifier.cc char)

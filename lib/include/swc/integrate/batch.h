@@ -231,6 +231,10 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
   constexpr int N = Sys::kDim;
   using C =
       std::decay_t<decltype(classify(std::size_t{0}, std::declval<const HybridRunResult<N>&>()))>;
+  static_assert(!std::is_same_v<C, bool>,
+                "integrate_batch: the classifier returns bool; its results would go to a "
+                "std::vector<bool>, which packs them into bits that the worker threads write at "
+                "once (a data race): return char, int or an enum instead");
   bo.validate();
   const IntegratorOptions& opt = bo.integrator;
   opt.validate();
