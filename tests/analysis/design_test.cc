@@ -3,9 +3,11 @@
 #include "swc/analysis/design.h"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <iostream>
+#include <stdexcept>
 
 #include "swc/core/error.h"
 
@@ -70,6 +72,47 @@ TEST(Design, EvaluationMatchesItsParts) {
   EXPECT_EQ(e.counts.total, 6);
   EXPECT_DOUBLE_EQ(e.safe_fraction, e.counts.safe_fraction());
   EXPECT_GT(e.max_abs_tau, 0.0);
+}
+
+// An evaluation that throws: the exception must not unwind through NLopt's C frames. It comes
+// out of optimize_design unchanged, no evaluation runs after it, and NLopt was stopped and returned
+// normally, so it freed its work arrays: the heap in use is the same before and after (unwinding
+// through the C frames skips NLopt's free() calls and leaks them).
+TEST(Design, EvaluatorExceptionStopsNloptAndIsRethrownAfter) {
+  for (const char* alg : {"cobyla", "bobyqa", "sbplx"}) {
+    SCOPED_TRACE(alg);
+    DesignOptions o;
+    o.algorithm = alg;
+    o.max_evaluations = 50;
+    int calls = 0;
+    const DesignEvaluator evaluate = [&](double qbar, double kp, double kd) {
+      if (++calls == 4) throw std::runtime_error("evaluation 4 failed");
+      DesignEvaluation e;
+      e.qbar = qbar;
+      e.kp = kp;
+      e.kd = kd;
+      e.safe_fraction = 1.0 - (qbar - 0.3) * (qbar - 0.3) - 1e-6 * (kp - 100) * (kp - 100);
+      e.max_abs_tau = kd;
+      e.feasible = e.max_abs_tau <= o.tau_max;
+      return e;
+    };
+    const auto run = [&] {
+      calls = 0;
+      try {
+        (void)optimize_design(o, evaluate);
+        ADD_FAILURE() << "no exception";
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "evaluation 4 failed");
+      }
+      EXPECT_EQ(calls, 4) << "evaluations after the one that threw";
+    };
+    run();  // warm-up: lazily allocated statics
+    const std::size_t before = mallinfo2().uordblks;
+    for (int k = 0; k < 3; ++k) run();
+    const std::size_t after = mallinfo2().uordblks;
+    EXPECT_EQ(after, before) << "heap in use grew by " << static_cast<long>(after - before)
+                             << " bytes: NLopt was unwound, not stopped";
+  }
 }
 
 TEST(Design, BadOptions) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -46,6 +47,10 @@ std::string DesignOptions::invalid_reason() const {
   } catch (const InvalidArgument& e) {
     return e.what();
   }
+  const double runs = static_cast<double>(q_frac.n) * pc.n * max_evaluations;
+  if (!(runs <= kMaxGridPoints))
+    return "runs = " + format_double(runs) +
+           " is invalid: expected q_frac n x pc n x max_evaluations <= 1e7";
   if (!(q_frac.min > -1.0 && q_frac.max < 1.0))
     return "q_frac = " + format_double(q_frac.min <= -1.0 ? q_frac.min : q_frac.max) +
            " is invalid: expected -1 < f < 1";
@@ -101,7 +106,9 @@ class Opt {
 };
 
 struct Problem {
-  const CompassParams* P;
+  nlopt_opt handle = nullptr;  ///< to stop NLopt from inside a callback
+  std::exception_ptr error;    ///< the first exception of an evaluation, rethrown after NLopt
+  const DesignEvaluator* evaluate;
   const DesignOptions* o;
   std::vector<DesignEvaluation>* history;
   bool constrained;
@@ -119,7 +126,7 @@ struct Problem {
   const DesignEvaluation& at(const double* u) {
     const std::array<double, 3> th = unscale(u);
     if (have_last && th == last_x) return last;
-    last = evaluate_design(*P, th[0], th[1], th[2], *o);
+    last = (*evaluate)(th[0], th[1], th[2]);
     last.index = static_cast<int>(history->size());
     last.objective =
         constrained
@@ -132,15 +139,34 @@ struct Problem {
   }
 };
 
+/// Runs f(problem) inside an NLopt callback. NLopt is C: an exception must not unwind through
+/// its frames (it would skip NLopt's clean-up and is undefined behaviour). The first exception is
+/// stored, NLopt is told to stop (nlopt_force_stop: nlopt_optimize returns NLOPT_FORCED_STOP at
+/// its next check), and every later call returns at once without evaluating; optimize_design
+/// rethrows the stored exception after nlopt_optimize has returned.
+template <class F>
+double guarded(void* data, F&& f) noexcept {
+  auto* p = static_cast<Problem*>(data);
+  if (p->error) return 0.0;
+  try {
+    return f(*p);
+  } catch (...) {
+    p->error = std::current_exception();
+    nlopt_force_stop(p->handle);
+    return 0.0;
+  }
+}
+
 double objective(unsigned, const double* u, double* grad, void* data) {
   if (grad) return 0.0;  // derivative-free algorithms never ask
-  return static_cast<Problem*>(data)->at(u).objective;
+  return guarded(data, [&](Problem& p) { return p.at(u).objective; });
 }
 
 double torque_constraint(unsigned, const double* u, double* grad, void* data) {
   if (grad) return 0.0;
-  auto* p = static_cast<Problem*>(data);
-  return p->at(u).max_abs_tau / p->o->tau_max - 1.0;  // <= 0
+  return guarded(data, [&](Problem& p) {
+    return p.at(u).max_abs_tau / p.o->tau_max - 1.0;  // <= 0
+  });
 }
 
 }  // namespace
@@ -148,16 +174,23 @@ double torque_constraint(unsigned, const double* u, double* grad, void* data) {
 DesignResult optimize_design(const CompassParams& P, const DesignOptions& o) {
   P.validate();
   o.validate();
+  return optimize_design(
+      o, [&](double qbar, double kp, double kd) { return evaluate_design(P, qbar, kp, kd, o); });
+}
+
+DesignResult optimize_design(const DesignOptions& o, const DesignEvaluator& evaluate) {
+  o.validate();
   DesignResult res;
   const nlopt_algorithm alg = o.algorithm == "cobyla"   ? NLOPT_LN_COBYLA
                               : o.algorithm == "bobyqa" ? NLOPT_LN_BOBYQA
                                                         : NLOPT_LN_SBPLX;
   Problem prob;
-  prob.P = &P;
+  prob.evaluate = &evaluate;
   prob.o = &o;
   prob.history = &res.history;
   prob.constrained = o.algorithm == "cobyla";
   Opt opt(alg, 3);
+  prob.handle = opt.get();
   const double lb[3] = {0.0, 0.0, 0.0}, ub[3] = {1.0, 1.0, 1.0};
   Opt::check(nlopt_set_lower_bounds(opt.get(), lb), "nlopt_set_lower_bounds");
   Opt::check(nlopt_set_upper_bounds(opt.get(), ub), "nlopt_set_upper_bounds");
@@ -173,6 +206,7 @@ DesignResult optimize_design(const CompassParams& P, const DesignOptions& o) {
   for (int i = 0; i < 3; ++i) u[i] = (o.start[i] - o.lower[i]) / (o.upper[i] - o.lower[i]);
   double f = 0.0;
   const nlopt_result rc = nlopt_optimize(opt.get(), u, &f);
+  if (prob.error) std::rethrow_exception(prob.error);  // NLopt has returned: safe to unwind now
   res.nlopt_code = static_cast<int>(rc);
   res.status = nlopt_result_to_string(rc);
   std::transform(res.status.begin(), res.status.end(), res.status.begin(),

@@ -20,9 +20,13 @@
 // feasible evaluation seen, which need not be a global optimum. The starting point is `start`.
 // Every NLopt return code is checked: a negative one (failure) is reported in `status`, with the
 // best evaluation seen so far; a positive one names why NLopt stopped.
+// Exceptions. NLopt is C: an exception must not unwind through its frames. An exception thrown by
+// an evaluation is caught inside the callback, NLopt is stopped (nlopt_force_stop), no further
+// evaluation runs, and the exception is rethrown from optimize_design after NLopt has returned.
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,5 +83,12 @@ DesignEvaluation evaluate_design(const CompassParams& P, double qbar, double kp,
 
 /// The optimisation (see the top). Throws swc::InvalidArgument for bad options.
 DesignResult optimize_design(const CompassParams& P, const DesignOptions& o);
+
+/// One evaluation of the design (qbar, kp, kd); optimize_design(P, o) uses evaluate_design(P, ...,
+/// o). It fills safe_fraction, max_abs_tau, feasible and counts; it may throw (see the top).
+using DesignEvaluator = std::function<DesignEvaluation(double qbar, double kp, double kd)>;
+
+/// The optimisation with another evaluation (a cheaper model, a test double). Validates o, not P.
+DesignResult optimize_design(const DesignOptions& o, const DesignEvaluator& evaluate);
 
 }  // namespace swc::analysis
