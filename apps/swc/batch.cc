@@ -2,10 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <span>
@@ -16,8 +14,11 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
+#include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
+#include "swc/io/number.h"
 #include "swc/io/trajectory_io.h"
 
 namespace swc::cli {
@@ -42,12 +43,11 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   }
 }
 
-/// A finite double spelled exactly by s (a leading '+' allowed), else nullopt.
+/// A finite double spelled by s (io::to_double), else false.
 bool parse_double(std::string_view s, double& x) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(x);
+  const auto v = io::to_double(s);
+  if (v) x = *v;
+  return v.has_value();
 }
 
 int coordinate(std::string_view name) {
@@ -91,6 +91,11 @@ Plan plan(const BatchArgs& a) {
     if (!a.x0.empty()) base = parse_state4(a.x0, "--x0", kNames);
     p.x0 = grid_states(a.grid, base, a.manifold);
   }
+  const CompassSystem sys(p.config);
+  for (std::size_t i = 0; i < p.x0.size(); ++i)
+    require_initial_state(sys, 0.0, p.x0[i],
+                          (a.x0_csv.empty() ? "--grid state " : "--x0-csv state ") +
+                              std::to_string(i) + " (q1,q2,qd1,qd2)");
 
   BatchOptions& bo = p.options;
   bo.integrator = integration_options(a.run);
@@ -100,7 +105,7 @@ Plan plan(const BatchArgs& a) {
   bo.width = a.width;
   bo.keep_messages = false;
   bo.validate();  // threads, width, integrator options
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
   return p;
 }
 
@@ -139,47 +144,18 @@ int run(const BatchArgs& a, const Context& ctx) {
 }  // namespace
 
 std::vector<std::array<double, 4>> read_states_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InvalidArgument("--x0-csv '" + path + "' cannot be read");
-  std::string line;
-  long line_no = 0;
-  std::vector<std::string> header;
-  std::array<int, 4> col{-1, -1, -1, -1};
+  const io::CsvTable t = io::read_csv(path, "--x0-csv '" + path + "'");
+  std::array<int, 4> col{};
+  for (int k = 0; k < 4; ++k)
+    col[k] = t.require_column(kNames[k], "columns q1,q2,qd1,qd2 (any order)");
+  t.require_rows();
   std::vector<std::array<double, 4>> states;
-  const auto where = [&] { return "--x0-csv " + path + " line " + std::to_string(line_no); };
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string_view s = trim(line);
-    if (s.empty() || s.front() == '#') continue;
-    const auto cells = split(s, ',');
-    if (header.empty()) {
-      for (const auto c : cells) header.emplace_back(c);
-      for (int j = 0; j < static_cast<int>(cells.size()); ++j) {
-        const int k = coordinate(cells[j]);
-        if (k < 0) continue;
-        if (col[k] >= 0)
-          throw InvalidArgument(where() + ": column " + kNames[k] + " appears twice in the header");
-        col[k] = j;
-      }
-      for (int k = 0; k < 4; ++k)
-        if (col[k] < 0)
-          throw InvalidArgument(where() + ": the header '" + std::string(s) + "' has no column " +
-                                kNames[k] + ": expected columns q1,q2,qd1,qd2 (any order)");
-      continue;
-    }
-    if (cells.size() != header.size())
-      throw InvalidArgument(where() + " has " + std::to_string(cells.size()) +
-                            " fields: expected " + std::to_string(header.size()) +
-                            " as in the header");
+  states.reserve(t.rows.size());
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
     std::array<double, 4> x{};
-    for (int k = 0; k < 4; ++k)
-      if (!parse_double(cells[col[k]], x[k]))
-        throw InvalidArgument(where() + ": " + kNames[k] + " = '" + std::string(cells[col[k]]) +
-                              "' is invalid: expected a finite number");
+    for (int k = 0; k < 4; ++k) x[k] = t.number(r, col[k]);
     states.push_back(x);
   }
-  if (header.empty()) throw InvalidArgument("--x0-csv " + path + " has no header row");
-  if (states.empty()) throw InvalidArgument("--x0-csv " + path + " has no data rows");
   return states;
 }
 
@@ -210,14 +186,15 @@ std::vector<std::array<double, 4>> grid_states(const std::string& spec,
     Axis ax{k, 0, 0, 0};
     double n = 0;
     if (r.size() != 3 || !parse_double(r[0], ax.a) || !parse_double(r[1], ax.b) ||
-        !parse_double(r[2], n) || n < 1 || n != std::floor(n) || n > 1e8)
+        !parse_double(r[2], n) || n < 1 || n != std::floor(n) || n > kMaxGridPoints)
       throw InvalidArgument("--grid '" + it + "' is invalid: expected " + kNames[k] +
-                            "=A:B:N with finite A, B and an integer N >= 1");
+                            "=A:B:N with finite A, B and an integer 1 <= N <= 1e7");
     ax.n = static_cast<long>(n);
     total *= n;
     axes.push_back(ax);
   }
-  require(total <= 1e8, "grid size", total, "at most 1e8 states");
+  require(total <= kMaxGridPoints, "grid size", total,
+          "the product of the N of every axis <= 1e7 states");
   std::vector<std::array<double, 4>> states;
   states.reserve(static_cast<std::size_t>(total));
   std::vector<long> i(axes.size(), 0);

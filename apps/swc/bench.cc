@@ -325,7 +325,7 @@ int run(const BenchArgs& a, const Context& ctx) {
   require(a.cvodes_rtol >= 0.0 && a.cvodes_rtol < 1.0, "cvodes-rtol", a.cvodes_rtol,
           "0 (chosen for matched accuracy) or 0 < cvodes-rtol < 1");
   run_options(a.rtol, a.atol).validate();
-  if (!a.out.empty()) require_outputs({{"--out", a.out}});
+  if (!a.out.empty()) require_outputs({{"--out", a.out}}, {});
 
   const CompassSystem sys = bench_system();
   const double qbar = sys.config().qbar;

@@ -1,6 +1,5 @@
 #include "common.h"
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -9,6 +8,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
+#include "swc/io/number.h"
 
 namespace swc::cli {
 
@@ -136,35 +136,75 @@ std::array<double, 4> parse_state4(const std::string& text, std::string_view opt
     throw InvalidArgument(opt + " '" + text + "' has " + std::to_string(parts.size()) +
                           " values: expected 4 comma-separated numbers " + expect);
   std::array<double, 4> x{};
-  for (int i = 0; i < 4; ++i) {
-    std::string_view s = parts[i];
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x[i]);
-    if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-      throw InvalidArgument(opt + ": " + names[i] + " = '" + std::string(parts[i]) +
-                            "' is invalid: expected a finite number");
-    require_finite(opt + " " + names[i], x[i]);
-  }
+  for (int i = 0; i < 4; ++i) x[i] = io::parse_number(parts[i], opt + ": " + names[i]);
   return x;
 }
 
-void require_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
-  namespace fs = std::filesystem;
-  std::vector<std::pair<std::string, fs::path>> seen;
-  for (const auto& [option, path] : outputs) {
+void require_sample_interval(std::string_view option, double dt, double tmax) {
+  if (dt > 0.0 && !(tmax / dt <= kMaxSamples))
+    require(false, option, dt,
+            "dt = 0 (every step) or dt >= tmax / 1e7 = " + format_double(tmax / kMaxSamples) +
+                " [s] (at most 1e7 samples)");
+}
+
+void require_passive_state(const CompassParams& P, const State4<double>& x, std::string_view what,
+                           GuardsChecked which) {
+  CompassSystemConfig c;
+  c.model = P;
+  c.controller = ControllerKind::None;
+  require_initial_state(CompassSystem(c), 0.0, x, what, which);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The file that `path` names: absolute, symbolic links followed (a dangling link to its target),
+/// then ".", ".." and repeated separators resolved against the existing directories.
+fs::path resolve_path(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  if (ec) p = fs::path(path);
+  for (int hops = 0; hops < 40; ++hops) {
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) break;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) break;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  const fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal() : c;
+}
+
+/// Same resolved path, or (both exist) the same device and inode: a hard link.
+bool same_file(const fs::path& a, const fs::path& b) {
+  if (a == b) return true;
+  std::error_code ec;
+  const bool eq = fs::equivalent(a, b, ec);
+  return !ec && eq;
+}
+
+}  // namespace
+
+void require_outputs(const std::vector<FileOption>& outputs,
+                     const std::vector<FileOption>& inputs) {
+  std::vector<std::pair<const FileOption*, fs::path>> in, seen;
+  for (const auto& f : inputs)
+    if (!f.second.empty()) in.emplace_back(&f, resolve_path(f.second));
+  for (const auto& f : outputs) {
+    const auto& [option, path] = f;
     if (path.empty()) continue;
-    io::require_writable_path(path, option);
-    std::error_code ec;
-    const fs::path absolute = fs::absolute(path);
-    fs::path canonical = fs::weakly_canonical(absolute, ec);
-    if (ec) canonical = absolute.lexically_normal();
+    const fs::path resolved = resolve_path(path);
+    for (const auto& [input, p] : in)
+      if (same_file(resolved, p))
+        throw InvalidArgument(option + " '" + path + "' names the input " + input->first + " '" +
+                              input->second +
+                              "': expected an output file that is not one of the inputs");
     for (const auto& [other, p] : seen)
-      if (p == canonical)
-        throw InvalidArgument(option + " '" + path + "' is the same file as " + other +
-                              ": expected distinct output files");
-    seen.emplace_back(option, canonical);
+      if (same_file(resolved, p))
+        throw InvalidArgument(option + " '" + path + "' is the same file as " + other->first +
+                              " '" + other->second + "': expected distinct output files");
+    io::require_writable_path(path, option);
+    seen.emplace_back(&f, resolved);
   }
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/initial_state.h"
 #include "swc/integrate/hybrid_run.h"
 #include "swc/models/compass.h"
 
@@ -81,8 +82,26 @@ IntegratorOptions integration_options(const IntegrationArgs& args);
 std::array<double, 4> parse_state4(const std::string& text, std::string_view option,
                                    const std::array<const char*, 4>& names);
 
-/// Checks every (option, path) with a non-empty path: its directory exists and is writable, and
-/// no two options name the same file. Throws swc::InvalidArgument; writes nothing.
-void require_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+/// Refuses an output sample interval dt > 0 that would record more than kMaxSamples (1e7) rows
+/// over tmax seconds: dt = 0 (every step) or dt >= tmax / 1e7. Names `option` (e.g. "dt").
+void require_sample_interval(std::string_view option, double dt, double tmax);
+
+/// Refuses a state x = (q1, q2, qd1, qd2) of the passive compass P (the orbit commands) that
+/// lies beyond one of its guards (hybrid/initial_state.h); `what` names it, e.g. "--x0".
+void require_passive_state(const CompassParams& P, const State4<double>& x, std::string_view what,
+                           GuardsChecked which = GuardsChecked::All);
+
+/// (option, path) of a file a command reads or writes, e.g. {"--model", "m.json"}.
+using FileOption = std::pair<std::string, std::string>;
+
+/// Checks the output files of a command against each other and against its input files, before
+/// anything is computed. Every output with a non-empty path: its directory exists and is
+/// writable; it is not the same file as an input; no two outputs are the same file. "The same
+/// file" is decided after resolving the spelling: relative or absolute, "./", "..", repeated
+/// separators and symbolic links (also a link to a file that does not exist yet), and, for files
+/// that exist, hard links (same device and inode). Inputs with an empty path are ignored. Throws
+/// swc::InvalidArgument naming both options and paths; writes nothing. Every subcommand calls it
+/// with all its inputs (--model and the files it reads).
+void require_outputs(const std::vector<FileOption>& outputs, const std::vector<FileOption>& inputs);
 
 }  // namespace swc::cli

@@ -3,15 +3,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/continuation.h"
@@ -41,62 +40,28 @@ struct ContinueArgs {
   std::string out, bif_out;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> v;
-  std::string cell;
-  std::istringstream is(s);
-  while (std::getline(is, cell, ',')) v.push_back(cell);
-  return v;
-}
-
 /// The first converged row of a fixed-point CSV, as a canonical state.
 State4<double> read_start(const std::string& path, const CompassParams& P) {
-  std::ifstream in(path);
-  if (!in) throw InvalidArgument("--start = " + path + " is invalid: expected a readable file");
-  std::string line;
-  std::vector<std::string> head;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (head.empty()) {
-      head = split(line);
-      continue;
-    }
-    const auto cells = split(line);
-    if (cells.size() != head.size())
-      throw InvalidArgument("--start = " + path + " is invalid: a row has " +
-                            std::to_string(cells.size()) + " cells, expected " +
-                            std::to_string(head.size()));
-    const auto col = [&](const std::string& n) -> int {
-      for (std::size_t i = 0; i < head.size(); ++i)
-        if (head[i] == n) return static_cast<int>(i);
-      return -1;
-    };
-    const int st = col("status");
-    if (st >= 0 && cells[st] != "converged" && cells[st] != "ok") continue;
-    const auto num = [&](int i, const char* n) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(cells[i], &used);
-        if (used != cells[i].size() || !std::isfinite(v)) throw std::invalid_argument("x");
-        return v;
-      } catch (const std::exception&) {
-        throw InvalidArgument("--start = " + path + " is invalid: column " + n + " = '" + cells[i] +
-                              "' is not a finite number");
-      }
-    };
-    const int iq1 = col("q1"), iq2 = col("q2");
-    if (iq1 < 0 || iq2 < 0)
-      throw InvalidArgument("--start = " + path + " is invalid: expected columns q1,q2");
-    if (col("p1") >= 0 && col("p2") >= 0)
-      return {num(iq1, "q1"), num(iq2, "q2"), num(col("p1"), "p1"), num(col("p2"), "p2")};
-    if (col("qd1") >= 0 && col("qd2") >= 0)
-      return compass::to_canonical(
-          P, State4<double>{num(iq1, "q1"), num(iq2, "q2"), num(col("qd1"), "qd1"),
-                            num(col("qd2"), "qd2")});
-    throw InvalidArgument("--start = " + path +
-                          " is invalid: expected columns p1,p2 or qd1,qd2 beside q1,q2");
+  const io::CsvTable t = io::read_csv(path, "--start '" + path + "'");
+  const int iq1 =
+      t.require_column("q1", "a fixed-point CSV with columns q1,q2 and p1,p2 or qd1,qd2");
+  const int iq2 =
+      t.require_column("q2", "a fixed-point CSV with columns q1,q2 and p1,p2 or qd1,qd2");
+  const int ip1 = t.column("p1"), ip2 = t.column("p2");
+  const int iv1 = t.column("qd1"), iv2 = t.column("qd2");
+  const bool canonical = ip1 >= 0 && ip2 >= 0;
+  if (!canonical && !(iv1 >= 0 && iv2 >= 0))
+    throw InvalidArgument("--start '" + path + "' line " + std::to_string(t.header_line) +
+                          ": no columns p1,p2 or qd1,qd2: expected them beside q1,q2");
+  const int st = t.column("status");
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (st >= 0 && t.rows[r].cells[st] != "converged" && t.rows[r].cells[st] != "ok") continue;
+    if (canonical) return {t.number(r, iq1), t.number(r, iq2), t.number(r, ip1), t.number(r, ip2)};
+    return compass::to_canonical(
+        P, State4<double>{t.number(r, iq1), t.number(r, iq2), t.number(r, iv1), t.number(r, iv2)});
   }
-  throw InvalidArgument("--start = " + path + " is invalid: expected a converged data row");
+  throw InvalidArgument("--start '" + path + "' has no converged data row: expected a row with " +
+                        "status converged or ok");
 }
 
 int n_mult_columns(const ContinuationProblem&) {
@@ -209,7 +174,8 @@ int run(const ContinueArgs& a, const Context& ctx) {
                           a.param + ": expected 0 (level ground)");
   if (mp) set_param(P, *mp, *a.from);
   P.validate();
-  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}});
+  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
+                  {{"--model", a.model.file}, {"--start", a.start}});
 
   // The start state, canonical.
   State4<double> z0;
@@ -219,6 +185,10 @@ int run(const ContinueArgs& a, const Context& ctx) {
   } else {
     z0 = read_start(a.start, P);
   }
+  // A touchdown state lies on the touchdown guard by construction: only the terminal guard
+  // (the hip below the ground) is checked unless the state is the one just after the reset.
+  require_passive_state(P, compass::to_velocity(P, z0), a.x0.empty() ? "--start state" : "--x0",
+                        a.after_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
   orbits::CompassMapOptions mo;
   mo.reset = a.reset == "impact" ? orbits::StrideReset::Impact : orbits::StrideReset::Mirror;
   mo.strides = a.period;

@@ -65,7 +65,7 @@ int run(const FixSurfaceArgs& args, const Context& ctx) {
                           ": expected jet, saltation or fd");
   const CompassParams P = load_model(a.model);
   a.opt.validate();
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
   const orbits::SurfaceResult r = orbits::symmetric_surface(P, a.opt);
 
   const std::size_t n = r.grid.size();

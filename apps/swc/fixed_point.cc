@@ -143,7 +143,8 @@ struct FixedPointArgs {
 int run(const FixedPointArgs& a, const Context& ctx) {
   const OrbitSetup s = orbit_setup(a.orbit);
   const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_outputs({{"--out", a.out}});
+  require_passive_state(s.P, x0, "--x0");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
 
   const SolvedOrbit o = solve_orbit(s, x0);
   orbits::FloquetResult f;

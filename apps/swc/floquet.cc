@@ -4,17 +4,15 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fixed_point.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 
@@ -31,62 +29,25 @@ struct FloquetArgs {
   std::string out;
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> c;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) c.push_back(cell);
-  if (!line.empty() && line.back() == ',') c.emplace_back();
-  return c;
-}
-
 /// The post-reset state (q1, q2, qd1, qd2) of data row `row` (0-based) of a fixed-point CSV.
 State4<double> read_state(const std::string& path, int row) {
-  std::ifstream in(path);
-  if (!in) throw InvalidArgument("--from = " + path + ": cannot open the file");
-  std::string line;
-  std::vector<std::string> header;
-  int data = -1;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    if (header.empty()) {
-      header = split(line);
-      continue;
-    }
-    if (++data != row) continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != header.size())
-      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has " +
-                            std::to_string(cells.size()) + " cells: expected " +
-                            std::to_string(header.size()) + " (the header's)");
-    const auto col = [&](const std::string& name) -> int {
-      for (std::size_t i = 0; i < header.size(); ++i)
-        if (header[i] == name) return static_cast<int>(i);
-      return -1;
-    };
-    const int st = col("status");
-    if (st >= 0 && cells[st] != "converged")
-      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has status " +
-                            cells[st] + ": expected a converged point");
-    State4<double> x{};
-    const char* names[4] = {"q1", "q2", "qd1", "qd2"};
-    for (int k = 0; k < 4; ++k) {
-      const int c = col(names[k]);
-      if (c < 0)
-        throw InvalidArgument("--from = " + path + ": no column " + names[k] +
-                              ": expected a swc fixed-point CSV (q1,q2,qd1,qd2,...)");
-      char* end = nullptr;
-      x[k] = std::strtod(cells[c].c_str(), &end);
-      if (cells[c].empty() || *end != '\0' || !std::isfinite(x[k]))
-        throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " column " +
-                              names[k] + " = '" + cells[c] + "': expected a finite number");
-    }
-    return x;
-  }
-  if (header.empty()) throw InvalidArgument("--from = " + path + ": no header row");
-  throw InvalidArgument("--row = " + std::to_string(row) + ": expected 0 <= row < " +
-                        std::to_string(data + 1) + " (the data rows of " + path + ")");
+  const io::CsvTable t = io::read_csv(path, "--from '" + path + "'");
+  const char* names[4] = {"q1", "q2", "qd1", "qd2"};
+  std::array<int, 4> col{};
+  for (int k = 0; k < 4; ++k)
+    col[k] = t.require_column(names[k], "a swc fixed-point CSV (q1,q2,qd1,qd2,...)");
+  if (!(row >= 0 && static_cast<std::size_t>(row) < t.rows.size()))
+    throw InvalidArgument("--row = " + std::to_string(row) + " is invalid: expected 0 <= row < " +
+                          std::to_string(t.rows.size()) + " (the data rows of " + path + ")");
+  const std::size_t r = static_cast<std::size_t>(row);
+  const int st = t.column("status");
+  if (st >= 0 && t.rows[r].cells[st] != "converged")
+    throw InvalidArgument("--from '" + path + "' line " + std::to_string(t.rows[r].line) +
+                          " (row " + std::to_string(row) + ") has status " + t.rows[r].cells[st] +
+                          ": expected a converged point");
+  State4<double> x{};
+  for (int k = 0; k < 4; ++k) x[k] = t.number(r, col[k]);
+  return x;
 }
 
 /// Largest |a_i - b_(matched)|, nearest-neighbour matching (greedy).
@@ -119,7 +80,8 @@ int run(const FloquetArgs& a, const Context& ctx) {
     x_given = read_state(a.from, a.row);
   else
     x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_outputs({{"--out", a.out}});
+  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--from row state");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   // The orbit's touchdown state z (before the reset).
   std::string orbit_status = "ok", orbit_message;

@@ -12,6 +12,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "swc/io/number.h"
 
 namespace swc::cli {
 namespace {
@@ -31,12 +32,11 @@ std::vector<double> parse_list(const std::string& text, char sep, std::size_t n,
   for (;;) {
     const std::size_t e = text.find(sep, pos);
     const std::string s = text.substr(pos, e == std::string::npos ? std::string::npos : e - pos);
-    char* end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(x))
+    const auto x = io::to_double(s);
+    if (!x)
       throw InvalidArgument(option + " = '" + text + "' is invalid: expected " + form +
                             " with finite numbers");
-    v.push_back(x);
+    v.push_back(*x);
     if (e == std::string::npos) break;
     pos = e + 1;
   }
@@ -57,7 +57,8 @@ int run(OptimizeArgs a, const Context& ctx) {
   a.o.q_frac = analysis::parse_axis(a.q_frac, "--q-frac");
   a.o.pc = analysis::parse_axis(a.pc, "--pc");
   a.o.validate();
-  require_outputs({{"--out", a.out}, {"--history-out", a.history_out}});
+  require_outputs({{"--out", a.out}, {"--history-out", a.history_out}},
+                  {{"--model", a.model.file}});
 
   const analysis::DesignResult r = analysis::optimize_design(P, a.o);
   const std::vector<std::string> notes = {

@@ -77,10 +77,12 @@ int run(const OrbitArgs& a, const Context& ctx) {
   require(std::isfinite(a.q1) && a.q1 > 0.0 && a.q1 < std::numbers::pi / 2, "q1", a.q1,
           "0 < q1 < pi/2 [rad]");
   if (a.family) require_finite("family", *a.family);
-  require(std::isfinite(a.dt) && a.dt > 0.0, "dt", a.dt, "dt > 0 [s]");
+  // Periods of the passive compass are of order 1 s: 1e-6 s allows 1e7 rows for T up to 10 s.
+  require(std::isfinite(a.dt) && a.dt >= 1e-6, "dt", a.dt,
+          "dt >= 1e-6 [s] (at most 1e7 samples for a period up to 10 s)");
   if (P.slope != 0.0)
     throw InvalidArgument("slope = " + format_double(P.slope) + ": expected 0 (level ground)");
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
 
   const orbits::ShootingOptions so;
   const Start st = starting_point(P, a.q1, a.family, so);
@@ -118,6 +120,9 @@ int run(const OrbitArgs& a, const Context& ctx) {
   State4<double> x = compass::mirror_reset(P, compass::to_velocity(P, s.z));
   double t = 0.0;
   row(t, x);
+  require(s.period / a.dt <= kMaxSamples, "dt", a.dt,
+          "dt >= T / 1e7 = " + format_double(s.period / kMaxSamples) +
+              " [s] for the period T = " + format_double(s.period) + " s (at most 1e7 samples)");
   const long n = static_cast<long>(std::floor(s.period / a.dt));
   for (long k = 1; k <= n; ++k) {
     const double tk = static_cast<double>(k) * a.dt;

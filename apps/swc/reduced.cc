@@ -36,10 +36,11 @@ int run(const ReducedArgs& a, const Context& ctx) {
           "|q0| <= qbar = " + format_double(a.qbar) + " [rad]");
   require_finite("p0", a.p0);
   require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
+  require_sample_interval("dt", a.dt, a.run.tmax);
   IntegratorOptions o = integration_options(a.run);
   o.output_dt = a.dt;
   o.validate();
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
 
   const ReducedSystem sys(cfg);
   const auto r = swc::integrate(sys, 0.0, {a.q0, a.p0}, o);

@@ -13,6 +13,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "swc/io/number.h"
 
 namespace swc::cli {
 namespace {
@@ -56,19 +57,19 @@ int run(const RegionArgs& a, const Context& ctx) {
     if (c == std::string::npos || a.at.find(',', c + 1) != std::string::npos)
       throw InvalidArgument("--at = '" + a.at + "' is invalid: expected Q,PC");
     const auto num = [&](const std::string& s) {
-      try {
-        std::size_t k = 0;
-        const double v = std::stod(s, &k);
-        if (k != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-        return v;
-      } catch (const std::exception&) {
+      const auto v = io::to_double(s);
+      if (!v)
         throw InvalidArgument("--at = '" + a.at + "' is invalid: expected two finite numbers Q,PC");
-      }
+      return *v;
     };
     return std::array<double, 2>{num(a.at.substr(0, c)), num(a.at.substr(c + 1))};
   }();
   if (offsets) require(std::abs(at[0]) < qb, "--at q", at[0], "|q| < qbar = " + format_double(qb));
-  require_outputs({{"--out", a.out}});
+  const double points =
+      static_cast<double>(qa.n) * pa.n + (offsets ? static_cast<double>(ya.n) * yda.n : 0.0);
+  require(points <= kMaxGridPoints, "grid size", points,
+          "--q n x --pc n (+ --y n x --ydot n) <= 1e7 initial states");
+  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}});
 
   struct Row {
     const char* grid;

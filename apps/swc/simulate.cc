@@ -12,6 +12,7 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/initial_state.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
@@ -51,17 +52,20 @@ Plan plan(const SimulateArgs& a) {
     const auto z = parse_state4(a.z0, "--z0", {"q1", "q2", "p1", "p2"});
     p.x0 = compass::to_velocity(p.config.model, z);
   }
+  require_initial_state(CompassSystem(p.config), 0.0, p.x0,
+                        a.x0.empty() ? "--z0 (as q1,q2,qd1,qd2)" : "--x0");
 
   p.options = integration_options(a.run);
   IntegratorOptions& o = p.options;
   require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
+  require_sample_interval("dt", a.dt, a.run.tmax);
   o.output_dt = a.dt;
   o.record_trajectory = !a.out.empty();
   o.record_events = true;  // the summary counts them
   o.validate();
 
   p.outputs = {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}};
-  require_outputs(p.outputs);
+  require_outputs(p.outputs, {{"--model", a.loop.model.file}});
   return p;
 }
 

@@ -33,7 +33,7 @@ int run(SweepArgs a, const Context& ctx) {
   a.o.pc = analysis::parse_axis(a.pc, "--pc");
   a.o.controller = a.controller == "swc-exact" ? ControllerKind::SwcExact : ControllerKind::SwcPd;
   a.o.validate();
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
 
   const auto pts = analysis::sweep_qbar(P, a.gains, a.o);
   std::vector<std::string> notes = {

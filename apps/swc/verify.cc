@@ -29,7 +29,7 @@ int run(VerifyArgs a, const Context& ctx) {
   a.o.reduced = a.dynamics != "full";
   a.o.full = a.dynamics != "reduced";
   a.o.validate();
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
 
   const auto t0 = std::chrono::steady_clock::now();
   const analysis::TheoremReport rep = analysis::verify_theorems(a.o);

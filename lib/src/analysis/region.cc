@@ -6,8 +6,11 @@
 #include <string>
 
 #include "swc/core/error.h"
+#include "swc/core/parallel.h"
 #include "swc/core/validate.h"
+#include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
+#include "swc/io/number.h"
 #include "swc/models/compass_impact.h"
 #include "swc/models/contact_forces.h"
 
@@ -40,12 +43,17 @@ std::string RegionOptions::invalid_reason() const {
   if (!(std::isfinite(tmax) && tmax > 0.0)) return bad("tmax", tmax, "tmax > 0 [s]");
   if (!(std::isfinite(sample_dt) && sample_dt > 0.0 && sample_dt <= tmax))
     return bad("sample_dt", sample_dt, "0 < sample_dt <= tmax [s]");
+  if (!(tmax / sample_dt <= kMaxSamples))
+    return bad("sample_dt", sample_dt,
+               ("sample_dt >= tmax / 1e7 = " + format_double(tmax / kMaxSamples) +
+                " [s] (at most 1e7 samples per run)")
+                   .c_str());
   if (!(std::isfinite(stop_amplitude) && stop_amplitude > 0.0))
     return bad("stop_amplitude", stop_amplitude, "stop_amplitude > 0 [rad]");
   if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0)) return bad("rtol", rtol, "0 < rtol < 1");
   if (!(std::isfinite(atol) && atol > 0.0)) return bad("atol", atol, "atol > 0");
   if (max_events < 1) return bad("max_events", max_events, "max_events >= 1");
-  if (threads < 0) return bad("threads", threads, "threads >= 0 (0 = all cores)");
+  if (const std::string r = threads_invalid_reason(threads); !r.empty()) return r;
   if (block < 1) return bad("block", static_cast<double>(block), "block >= 1");
   return {};
 }
@@ -229,6 +237,8 @@ std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
     throw InvalidArgument(
         "controller = none is invalid: expected an SWC controller (swc-pd or swc-exact)");
   const CompassSystem sys(cfg);
+  for (std::size_t i = 0; i < x0s.size(); ++i)
+    require_initial_state(sys, 0.0, x0s[i], "initial state " + std::to_string(i));
   BatchOptions bo;
   bo.integrator = region_integrator_options(o);
   bo.threads = o.threads;
@@ -264,11 +274,9 @@ GridAxis parse_axis(const std::string& text, const std::string& option) {
   if (c2 == std::string::npos || text.find(':', c2 + 1) != std::string::npos)
     fail("three fields separated by ':'");
   const auto num = [&](const std::string& s, const char* what) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-      fail(std::string(what) + " a finite number (got '" + s + "')");
-    return v;
+    const auto v = io::to_double(s);
+    if (!v) fail(std::string(what) + " a finite number (got '" + s + "')");
+    return *v;
   };
   GridAxis a;
   a.min = num(text.substr(0, c1), "A");
