@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # swc batch: grid and CSV inputs, one row per trajectory in input order, bad input (exit 2, no
-# file), and agreement of the rows with swc simulate's final states (within 1e-9).
+# file), and bitwise agreement of the rows across widths and with swc simulate's final states.
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
 COMMON=(--model "$MODEL" --qbar 0.3 --tmax 1.5)
@@ -44,28 +44,32 @@ paste -d'|' <(rows_of grid.csv | cut -d, -f2- | tac) <(rows_of csv.csv | cut -d,
   awk -F'|' '$1 != $2 { print "row " NR ": " $1 " vs " $2; bad = 1 } END { exit bad }' >&2 ||
   fail "csv rows are not the grid rows in reverse input order"
 
-# --- Agreement with swc simulate for two trajectories (scalar width and widest width). ---
+# --- Bitwise agreement: width 1 (the scalar path) and the widest width give the same table, and
+# each row is swc simulate's run to the last bit (CSV cells have 17 digits, the JSON summary the
+# shortest round-trip form: both give back the double exactly; -0 and +0 are told apart). ---
 printf 'q1,q2,qd1,qd2\n-0.3,0.3,1.2,-1.2\n-0.28,0.29,2.5,-2.4\n-0.1,0.1,0.7,-0.7\n' >three.csv
 for width in 1 0; do
   "$SWC" batch "${COMMON[@]}" --x0-csv three.csv --width "$width" --threads 2 --out w$width.csv \
     2>stderr.txt || fail "width $width: exit $?: $(cat stderr.txt)"
-  for k in 1 2; do
+  [ "$(rows_of w$width.csv | wc -l)" -eq 3 ] || fail "width $width: expected 3 rows"
+  for k in 1 2 3; do
     row="$(rows_of w$width.csv | sed -n "${k}p")"
     x0="$(sed -n "$((k + 1))p" three.csv)"
     "$SWC" simulate "${COMMON[@]}" --x0="$x0" --summary-out sim$k.json 2>stderr.txt ||
       fail "simulate $x0: exit $?: $(cat stderr.txt)"
-    python3 - "$row" sim$k.json <<'PY' || fail "width $width row $k differs from swc simulate"
-import json, sys
+    python3 - "$row" sim$k.json <<'PY' || fail "width $width row $k is not bitwise swc simulate's run"
+import json, struct, sys
+bits = lambda v: struct.pack("<d", float(v))
 row = sys.argv[1].split(",")
 s = json.load(open(sys.argv[2]))
-x = [float(v) for v in row[3:7]]
 assert row[1] == s["termination"], (row[1], s["termination"])
-assert abs(float(row[2]) - s["t_final"]) <= 1e-9, (row[2], s["t_final"])
-for a, b in zip(x, s["x_final"]):
-    assert abs(a - b) <= 1e-9, (x, s["x_final"])
+assert bits(row[2]) == bits(s["t_final"]), (row[2], s["t_final"])
+for a, b in zip(row[3:7], s["x_final"]):
+    assert bits(a) == bits(b), (row[3:7], s["x_final"])
 PY
   done
 done
+cmp -s <(rows_of w1.csv) <(rows_of w0.csv) || fail "width 1 and the widest width differ: $(diff <(rows_of w1.csv) <(rows_of w0.csv))"
 
 # --- Bad input: exit 2, one error line naming the problem, no output file. ---
 mkdir bad
@@ -84,12 +88,12 @@ expect_bad() {
   [ -e bad/out.csv ] && fail "batch $*: wrote bad/out.csv"
   rm -f bad/out.csv
 }
-expect_bad "line 3 has 3 fields" --x0-csv bad/short.csv
+expect_bad "line 3 has 3 cells: expected 4" --x0-csv bad/short.csv
 expect_bad "line 4: qd1 = 'nan'" --x0-csv bad/nan.csv
 expect_bad "no column qd2" --x0-csv bad/nocol.csv
 expect_bad "cannot be read" --x0-csv bad/missing.csv
 expect_bad "--grid 'w=0:1:3'" --grid w=0:1:3
-expect_bad "integer N >= 1" --grid q1=0:1:2.5
+expect_bad "integer 1 <= N <= 1e7" --grid q1=0:1:2.5
 expect_bad "lists q2 with --manifold" --grid q2=0:1:3 --manifold
 expect_bad "excludes --grid" --grid q1=0:1:3 --x0-csv x0.csv
 expect_bad "missing initial states"

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <random>
 
+#include "common/bitwise.h"
+#include "common/simd_widths.h"
+
 namespace swc {
 namespace {
 
@@ -50,20 +53,28 @@ void CheckLanesEqualScalar() {
     math::sin(xb).store_aligned(s);
     math::cos(xb).store_aligned(c);
     for (int l = 0; l < W; ++l) {
-      ASSERT_EQ(s[l], math::sin(x[l])) << "width " << W << " x = " << x[l];
-      ASSERT_EQ(c[l], math::cos(x[l])) << "width " << W << " x = " << x[l];
+      ASSERT_TRUE(testing::same_bits(s[l], math::sin(x[l])))
+          << "width " << W << " x = " << x[l] << ": sin " << testing::bits_text(s[l]) << " vs "
+          << testing::bits_text(math::sin(x[l]));
+      ASSERT_TRUE(testing::same_bits(c[l], math::cos(x[l])))
+          << "width " << W << " x = " << x[l] << ": cos " << testing::bits_text(c[l]) << " vs "
+          << testing::bits_text(math::cos(x[l]));
     }
   }
 }
 
-TEST(Math, BatchLanesAreBitwiseTheScalarKernel) {
+TEST(Math, BatchLanesAreBitwiseTheScalarKernelWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
 #if XSIMD_WITH_FMA3_AVX2
   CheckLanesEqualScalar<4>();
 #endif
+}
+
+TEST(Math, BatchLanesAreBitwiseTheScalarKernelWidth8) {
+  SWC_SKIP_UNLESS_WIDTH(8);
 #if XSIMD_WITH_AVX512F
   CheckLanesEqualScalar<8>();
 #endif
-  if (kMaxBatchWidth == 0) GTEST_SKIP() << "no SIMD width in this build";
 }
 
 TEST(Math, JetsCarryExactDerivatives) {

@@ -8,7 +8,9 @@
 #include <map>
 #include <vector>
 
+#include "common/bitwise.h"
 #include "common/canonical_systems.h"
+#include "common/simd_widths.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 
@@ -48,14 +50,9 @@ BatchOptions Tight(double t_end, int width, int threads) {
   return bo;
 }
 
-std::vector<int> Widths() {
-  std::vector<int> w{1};
-  if (kMaxBatchWidth >= 4) w.push_back(4);
-  if (kMaxBatchWidth >= 8) w.push_back(8);
-  return w;
-}
-
 TEST(Batch, AgreesWithTheScalarPathPerTrajectory) {
+  // The widest width against integrate_dop853, run by run: bitwise identical (README: "batched
+  // and scalar alike: they are bitwise identical").
   const CompassSystem sys = StandardSystem();
   const auto x0 = ManifoldStates(40, 0.5, 3.5);
   const BatchOptions bo = Tight(2.0, 0, 2);
@@ -65,46 +62,48 @@ TEST(Batch, AgreesWithTheScalarPathPerTrajectory) {
   for (std::size_t i = 0; i < x0.size(); ++i) {
     const auto s = integrate_dop853(sys, 0.0, x0[i], bo.integrator);
     const auto& b = r.runs[i];
-    ASSERT_EQ(b.termination, s.termination) << i << ": " << b.message << " / " << s.message;
-    ASSERT_EQ(b.events.size(), s.events.size()) << i;
-    for (std::size_t k = 0; k < s.events.size(); ++k) {
-      EXPECT_EQ(b.events[k].guard, s.events[k].guard);
+    EXPECT_TRUE(testing::BitwiseEqual(b, s)) << "trajectory " << i << ", width " << r.width;
+    for (std::size_t k = 0; k < std::min(s.events.size(), b.events.size()); ++k)
       worst_t = std::max(worst_t, std::abs(b.events[k].t - s.events[k].t));
-    }
-    EXPECT_NEAR(b.t_final, s.t_final, 1e-9);
     for (int k = 0; k < 4; ++k) worst_x = std::max(worst_x, std::abs(b.x_final[k] - s.x_final[k]));
   }
-  EXPECT_LE(worst_x, 1e-9) << "final states";
-  EXPECT_LE(worst_t, 1e-9) << "event times";
   std::printf("batch (width %d) vs scalar: max |dx_final| = %.3g, max |dt_event| = %.3g\n", r.width,
               worst_x, worst_t);
 }
 
-TEST(Batch, BitwiseIdenticalAcrossWidthsAndThreadCounts) {
-  // Width 1 is the scalar path (integrate_dop853). Every width runs the same lane logic and the
-  // same kernels (core/math.h), with arithmetic as written (-ffp-contract=off), so all agree to
-  // the last bit.
+/// Runs of the standard workload at width 1 (the scalar path) on one thread: the reference.
+std::vector<HybridRunResult<4>> ReferenceRuns(const std::vector<std::array<double, 4>>& x0) {
+  return integrate_batch(StandardSystem(), 0.0, std::span(x0), Tight(1.5, 1, 1)).runs;
+}
+
+/// Every run at `width` and 1, 2, 3 threads is bitwise the reference run.
+void ExpectBitwiseAtWidth(int width) {
   const CompassSystem sys = StandardSystem();
   const auto x0 = ManifoldStates(37, 0.5, 3.5);
-  std::vector<HybridRunResult<4>> ref;
-  for (int width : Widths()) {
-    for (int threads : {1, 2, 3}) {
-      const auto r = integrate_batch(sys, 0.0, std::span(x0), Tight(1.5, width, threads));
-      if (ref.empty()) {
-        ref = r.runs;
-        continue;
-      }
-      for (std::size_t i = 0; i < x0.size(); ++i) {
-        ASSERT_EQ(r.runs[i].termination, ref[i].termination);
-        ASSERT_EQ(r.runs[i].steps, ref[i].steps) << "width " << width << " threads " << threads;
-        ASSERT_EQ(r.runs[i].x_final, ref[i].x_final) << "width " << width << " threads " << threads;
-        ASSERT_EQ(r.runs[i].events.size(), ref[i].events.size());
-        for (std::size_t k = 0; k < ref[i].events.size(); ++k)
-          ASSERT_EQ(r.runs[i].events[k].t, ref[i].events[k].t);
-      }
-    }
+  const auto ref = ReferenceRuns(x0);
+  for (int threads : {1, 2, 3}) {
+    const auto r = integrate_batch(sys, 0.0, std::span(x0), Tight(1.5, width, threads));
+    ASSERT_EQ(r.width, width);
+    ASSERT_EQ(r.runs.size(), ref.size());
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      ASSERT_TRUE(testing::BitwiseEqual(r.runs[i], ref[i]))
+          << "trajectory " << i << ", width " << width << ", threads " << threads;
   }
-  if (Widths().size() < 2) GTEST_SKIP() << "no SIMD width in this build";
+}
+
+// Width 1 is the scalar path (integrate_dop853). Every width runs the same lane logic and the
+// same kernels (core/math.h), with arithmetic as written (-ffp-contract=off), so all agree to the
+// last bit, for any number of threads and any chunking.
+TEST(Batch, BitwiseIdenticalAcrossThreadCountsWidth1) { ExpectBitwiseAtWidth(1); }
+
+TEST(Batch, BitwiseIdenticalToWidth1AtWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
+  ExpectBitwiseAtWidth(4);
+}
+
+TEST(Batch, BitwiseIdenticalToWidth1AtWidth8) {
+  SWC_SKIP_UNLESS_WIDTH(8);
+  ExpectBitwiseAtWidth(8);
 }
 
 TEST(Batch, LanesEndDifferentlyAtDifferentTimes) {

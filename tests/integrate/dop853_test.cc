@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/canonical_systems.h"
+#include "common/simd_widths.h"
 #include "swc/core/simd.h"
 #include "swc/integrate/dop853_hybrid.h"
 
@@ -191,8 +192,9 @@ TEST(Dop853Stepper, JetStepCarriesTheDerivativeOfTheStep) {
   }
 }
 
+TEST(Dop853Stepper, BatchLanesMatchTheScalarStepWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
 #if XSIMD_WITH_FMA3_AVX2
-TEST(Dop853Stepper, BatchLanesMatchTheScalarStep) {
   using B = Batch<4>;
   auto f = kOscRhs;
   const std::array<double, 4> x0{1.0, 0.5, -0.3, 2.0}, v0{0.0, 0.4, 1.0, -1.0};
@@ -229,8 +231,8 @@ TEST(Dop853Stepper, BatchLanesMatchTheScalarStep) {
     EXPECT_NEAR(eb.get(lane), e, 1e-6 * e) << "lane " << lane;
     EXPECT_NEAR(h0b.get(lane), h0, 1e-12 * h0) << "lane " << lane;
   }
-}
 #endif
+}
 
 // ---------------------------------------------------------------------------------------------
 // The hybrid loop against closed forms.

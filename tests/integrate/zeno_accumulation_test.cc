@@ -13,7 +13,9 @@
 #include <span>
 #include <vector>
 
+#include "../common/bitwise.h"
 #include "../common/canonical_systems.h"
+#include "../common/simd_widths.h"
 #include "swc/analysis/theorems.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/compass_system.h"
@@ -204,8 +206,10 @@ TEST(ZenoAccumulation, Fig5ExactSwcWithImpactsStopsAtLPlusOnBothBackends) {
   EXPECT_NEAR(t_inf[0], t_inf[1], 1e-6);
 }
 
-TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwise) {
-  // Bouncing balls and exact-SWC compasses with impacts, mixed with runs that reach t_end.
+/// Bouncing balls and exact-SWC compasses with impacts, mixed with runs that reach t_end, batched
+/// at `width`: every run is bitwise its scalar run (integrate_dop853), accumulation estimates
+/// included.
+void ExpectBatchedBitwiseScalar(int width) {
   const BouncingBall ball;
   std::vector<std::array<double, 2>> b0;
   for (int i = 0; i < 21; ++i) b0.push_back({0.05 + 0.4 * i, 0.3 - 0.05 * i});
@@ -217,47 +221,41 @@ TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwise) {
   const CompassSystem sys(c);
   std::vector<std::array<double, 4>> c0;
   for (int i = 0; i < 13; ++i) c0.push_back(reduced::lift(sys.model(), 0.25 - 0.04 * i, 0.2 * i));
-  for (const int width : {1, 2, 4, 8}) {
-    BatchOptions bo;
-    bo.width = width;
-    bo.threads = 2;
-    bo.chunk = 5;
-    bo.integrator = Tight(3.0);
-    try {
-      (void)bo.resolved_width();
-    } catch (const InvalidArgument&) {
-      continue;  // not in this build
-    }
-    const auto rb = integrate_batch(ball, 0.0, std::span<const std::array<double, 2>>(b0), bo);
-    const auto rc = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(c0), bo);
-    int stopped = 0, reached = 0;
-    for (std::size_t i = 0; i < b0.size(); ++i) {
-      const auto s = integrate_dop853(ball, 0.0, b0[i], bo.integrator);
-      EXPECT_EQ(rb.runs[i].termination, s.termination) << i;
-      EXPECT_EQ(rb.runs[i].t_final, s.t_final) << i;
-      EXPECT_EQ(std::isnan(s.accumulation_time), std::isnan(rb.runs[i].accumulation_time));
-      if (!std::isnan(s.accumulation_time)) {
-        EXPECT_EQ(rb.runs[i].accumulation_time, s.accumulation_time) << i;
-        EXPECT_EQ(rb.runs[i].accumulation_state, s.accumulation_state) << i;
-      }
-      stopped += s.termination == Termination::StoppedAtLimitSet;
-      reached += s.termination == Termination::ReachedTEnd;
-    }
-    for (std::size_t i = 0; i < c0.size(); ++i) {
-      const auto s = integrate_dop853(sys, 0.0, c0[i], bo.integrator);
-      EXPECT_EQ(rc.runs[i].termination, s.termination) << i;
-      EXPECT_EQ(rc.runs[i].t_final, s.t_final) << i;
-      EXPECT_EQ(rc.runs[i].x_final, s.x_final) << i;
-      if (!std::isnan(s.accumulation_time)) {
-        EXPECT_EQ(rc.runs[i].accumulation_time, s.accumulation_time) << i;
-        EXPECT_EQ(rc.runs[i].accumulation_state, s.accumulation_state) << i;
-      }
-      stopped += s.termination == Termination::StoppedAtLimitSet;
-      reached += s.termination == Termination::ReachedTEnd;
-    }
-    EXPECT_GT(stopped, 0) << width;
-    EXPECT_GT(reached, 0) << width;
+  BatchOptions bo;
+  bo.width = width;
+  bo.threads = 2;
+  bo.chunk = 5;
+  bo.integrator = Tight(3.0);
+  const auto rb = integrate_batch(ball, 0.0, std::span<const std::array<double, 2>>(b0), bo);
+  const auto rc = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(c0), bo);
+  ASSERT_EQ(rb.width, width);
+  int stopped = 0, reached = 0;
+  for (std::size_t i = 0; i < b0.size(); ++i) {
+    const auto s = integrate_dop853(ball, 0.0, b0[i], bo.integrator);
+    EXPECT_TRUE(swc::testing::BitwiseEqual(rb.runs[i], s)) << "ball " << i;
+    stopped += s.termination == Termination::StoppedAtLimitSet;
+    reached += s.termination == Termination::ReachedTEnd;
   }
+  for (std::size_t i = 0; i < c0.size(); ++i) {
+    const auto s = integrate_dop853(sys, 0.0, c0[i], bo.integrator);
+    EXPECT_TRUE(swc::testing::BitwiseEqual(rc.runs[i], s)) << "compass " << i;
+    stopped += s.termination == Termination::StoppedAtLimitSet;
+    reached += s.termination == Termination::ReachedTEnd;
+  }
+  EXPECT_GT(stopped, 0) << width;
+  EXPECT_GT(reached, 0) << width;
+}
+
+TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth1) { ExpectBatchedBitwiseScalar(1); }
+
+TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
+  ExpectBatchedBitwiseScalar(4);
+}
+
+TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth8) {
+  SWC_SKIP_UNLESS_WIDTH(8);
+  ExpectBatchedBitwiseScalar(8);
 }
 
 }  // namespace

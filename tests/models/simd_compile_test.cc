@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "common/simd_widths.h"
 #include "swc/core/simd.h"
 #include "swc/hybrid/compass_system.h"
 
@@ -43,14 +44,18 @@ void CheckLanesAgree() {
   }
 }
 
-TEST(SimdScalar, PhysicsOnBatchesMatchesDoubleLaneByLane) {
+TEST(SimdScalar, PhysicsOnBatchesMatchesDoubleLaneByLaneWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
 #if XSIMD_WITH_FMA3_AVX2
   CheckLanesAgree<4>();
 #endif
+}
+
+TEST(SimdScalar, PhysicsOnBatchesMatchesDoubleLaneByLaneWidth8) {
+  SWC_SKIP_UNLESS_WIDTH(8);
 #if XSIMD_WITH_AVX512F
   CheckLanesAgree<8>();
 #endif
-  if (kMaxBatchWidth == 0) GTEST_SKIP() << "this build has no AVX2+FMA or AVX-512";
 }
 
 }  // namespace

@@ -1,0 +1,39 @@
+// tests/common/simd_widths.h — which batch widths this build can run. A test of a width exists in
+// every build; where the build cannot run it (no AVX-512, or -DSWC_NATIVE=OFF: no AVX2 either),
+// it reports SKIPPED to CTest with the reason instead of being compiled out:
+//
+//   TEST(Math, LanesWidth8) {
+//     SWC_SKIP_UNLESS_WIDTH(8);
+//   #if XSIMD_WITH_AVX512F
+//     CheckLanes<8>();  // Batch<8> exists only in such builds
+//   #endif
+//   }
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "swc/core/simd.h"
+
+namespace swc::testing {
+
+/// "" when batch width w runs in this build, else why not.
+inline const char* width_unavailable(int w) {
+  if (w == 1) return "";
+  if (w == 4)
+    return XSIMD_WITH_FMA3_AVX2 ? ""
+                                : "width 4 needs AVX2 and FMA; this build does not target them "
+                                  "(-DSWC_NATIVE=OFF, or a CPU without AVX2)";
+  if (w == 8)
+    return XSIMD_WITH_AVX512F ? ""
+                              : "width 8 needs AVX-512F; this build does not target it "
+                                "(-DSWC_NATIVE=OFF, or a CPU without AVX-512)";
+  return "not a batch width (1, 4 or 8)";
+}
+
+}  // namespace swc::testing
+
+#define SWC_SKIP_UNLESS_WIDTH(w)                                                    \
+  do {                                                                              \
+    if (const char* why_ = ::swc::testing::width_unavailable(w); *why_ != '\0') \
+      GTEST_SKIP() << why_;                                                         \
+  } while (false)
