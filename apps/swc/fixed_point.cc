@@ -277,7 +277,7 @@ struct FixedPointArgs {
 int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
                       const Context& ctx) {
   const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec, cmd);
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
   const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
   orbits::HybridFloquetResult<2> f;
   f.status = "not_computed";
@@ -340,7 +340,8 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
         "just after the reset");
   const OrbitSetup s = orbit_setup(a.orbit);
   const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_outputs({{"--out", a.out}});
+  require_passive_state(s.P, x0, "--x0");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
 
   const SolvedOrbit o = solve_orbit(s, x0);
   orbits::FloquetResult f;

@@ -4,17 +4,15 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fixed_point.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "system_orbit.h"
@@ -32,65 +30,28 @@ struct FloquetArgs {
   std::string out;
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> c;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) c.push_back(cell);
-  if (!line.empty() && line.back() == ',') c.emplace_back();
-  return c;
-}
-
 /// The post-reset state (columns `names`, e.g. q1, q2, qd1, qd2) of data row `row` (0-based) of
-/// a fixed-point CSV.
+/// a fixed-point CSV, through the one CSV reader (io/csv_reader.h).
 std::vector<double> read_state(const std::string& path, int row,
                                const std::vector<std::string>& names) {
-  std::ifstream in(path);
-  if (!in) throw InvalidArgument("--from = " + path + ": cannot open the file");
-  std::string line;
-  std::vector<std::string> header;
-  int data = -1;
+  const io::CsvTable t = io::read_csv(path, "--from '" + path + "'");
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    if (header.empty()) {
-      header = split(line);
-      continue;
-    }
-    if (++data != row) continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != header.size())
-      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has " +
-                            std::to_string(cells.size()) + " cells: expected " +
-                            std::to_string(header.size()) + " (the header's)");
-    const auto col = [&](const std::string& name) -> int {
-      for (std::size_t i = 0; i < header.size(); ++i)
-        if (header[i] == name) return static_cast<int>(i);
-      return -1;
-    };
-    const int st = col("status");
-    if (st >= 0 && cells[st] != "converged")
-      throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " has status " +
-                            cells[st] + ": expected a converged point");
-    std::vector<double> x(names.size());
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const int c = col(names[k]);
-      if (c < 0)
-        throw InvalidArgument("--from = " + path + ": no column " + names[k] +
-                              ": expected a swc fixed-point CSV of this model (" + list + ",...)");
-      char* end = nullptr;
-      x[k] = std::strtod(cells[c].c_str(), &end);
-      if (cells[c].empty() || *end != '\0' || !std::isfinite(x[k]))
-        throw InvalidArgument("--from = " + path + ": row " + std::to_string(row) + " column " +
-                              names[k] + " = '" + cells[c] + "': expected a finite number");
-    }
-    return x;
-  }
-  if (header.empty()) throw InvalidArgument("--from = " + path + ": no header row");
-  throw InvalidArgument("--row = " + std::to_string(row) + ": expected 0 <= row < " +
-                        std::to_string(data + 1) + " (the data rows of " + path + ")");
+  std::vector<int> col(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    col[k] = t.require_column(names[k], "a swc fixed-point CSV of this model (" + list + ",...)");
+  if (!(row >= 0 && static_cast<std::size_t>(row) < t.rows.size()))
+    throw InvalidArgument("--row = " + std::to_string(row) + " is invalid: expected 0 <= row < " +
+                          std::to_string(t.rows.size()) + " (the data rows of " + path + ")");
+  const std::size_t r = static_cast<std::size_t>(row);
+  const int st = t.column("status");
+  if (st >= 0 && t.rows[r].cells[st] != "converged")
+    throw InvalidArgument("--from '" + path + "' line " + std::to_string(t.rows[r].line) +
+                          " (row " + std::to_string(row) + ") has status " + t.rows[r].cells[st] +
+                          ": expected a converged point");
+  std::vector<double> x(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) x[k] = t.number(r, col[k]);
+  return x;
 }
 
 /// Largest |a_i - b_(matched)|, nearest-neighbour matching (greedy).
@@ -122,7 +83,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
     const auto v = read_state(a.from, a.row, {"phi", "omega"});
     s.guess = {v[0], v[1]};
   }
-  require_outputs({{"--out", a.out}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   // The orbit's pre-impact state: flowed from the file's post-impact state, or solved.
   std::string orbit_status = "ok", orbit_message;
@@ -253,7 +214,8 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
     x_given = {v[0], v[1], v[2], v[3]};
   } else
     x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_outputs({{"--out", a.out}});
+  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--from row state");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   // The orbit's touchdown state z (before the reset).
   std::string orbit_status = "ok", orbit_message;

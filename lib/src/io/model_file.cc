@@ -1,6 +1,5 @@
 #include "swc/io/model_file.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,6 +9,7 @@
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/number.h"
 
 namespace swc::io {
 namespace {
@@ -260,15 +260,12 @@ void apply_override(ModelSpec& m, std::string_view assignment) {
                           ": the kind is set by the model file, not by --set (expected KEY one "
                           "of " +
                           m.key_list() + ")");
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  const bool number = !text.empty() && ec == std::errc() && end == text.data() + text.size();
   if (!has_parameter(m, key)) throw InvalidArgument("--set: " + unknown_key(m, key));
-  if (!number)
+  const auto v = to_double(text);  // io/number.h: the one number parser
+  if (!v)
     throw InvalidArgument("--set " + a + ": " + key + " = '" + std::string(text) +
                           "' is invalid: expected a finite number");
-  require_finite("--set " + key, v);
-  set_parameter(m, key, v, "--set ");
+  set_parameter(m, key, *v, "--set ");
 }
 
 ModelSpec load_model_spec(const std::string& path, const std::vector<std::string>& overrides) {

@@ -22,8 +22,8 @@
 // a non-string or unknown kind are rejected.
 //
 // Overrides: "KEY=VALUE" with KEY one of the parameter names of the file's kind ("kind" itself
-// cannot be set) and VALUE a number that parses completely as a finite double ("0.25",
-// "2.5e-1"; not "0.25x", "nan", "inf"); for spokes an integer.
+// cannot be set) and VALUE a finite number as io/number.h reads it ("0.25", "+2.5e-1", " 0.25";
+// not "0.25x", "nan", "inf", "1e400"); for spokes an integer.
 //
 // Every rejection throws swc::InvalidArgument naming the source (file name or "--set"), the key,
 // the value given and what was expected; malformed JSON gives the parser's line and column.
