@@ -79,20 +79,19 @@ TEST(Cvodes, WallOscillatorEventTimesMatchTheAnalyticAnswer) {
   EXPECT_GE(r.rhs_evaluations, r.steps);
 }
 
-// Without refinement an event is where CVODES leaves it, inside its bracket of width
-// 100 U (|t| + |h|) (~1.4e-12 at t = 60); with it, within event_time_tol = 1e-13.
+// The loop locates every crossing on CVODES' interpolant to event_time_tol (the bracket's width;
+// |dg/dt| = 1 here), from the default 1e-13 to a coarse 1e-9, always on the firing side.
 TEST(Cvodes, EventStateLiesWithinTheLocationTolerance) {
   const WallOscillator sys;
   IntegratorOptions coarse = tight(20.0 * kPi);
-  coarse.event_time_tol = 1e-4;  // never refine: CVODES' own location
+  coarse.event_time_tol = 1e-9;
   for (const IntegratorOptions& o : {tight(20.0 * kPi), coarse}) {
     const auto r = integrate_cvodes(sys, 0.0, {1.0, 0.0}, o);
     ASSERT_EQ(r.events.size(), 20u);
     double worst = 0.0;
     for (const auto& e : r.events) {
-      const double bracket = 100.0 * 2.3e-16 * (std::abs(e.t) + 0.1);  // |dg/dt| = 1
-      const double tol = std::min(bracket, o.event_time_tol) + 4e-16;
-      EXPECT_LE(std::abs(e.x_minus[0]), tol) << "t = " << e.t;
+      EXPECT_LE(std::abs(e.x_minus[0]), o.event_time_tol + 4e-16) << "t = " << e.t;
+      EXPECT_LE(e.x_minus[0], 0.0) << "t = " << e.t;  // the firing side of the Falling wall
       worst = std::max(worst, std::abs(e.x_minus[0]));
     }
     std::printf("[ measured ] event_time_tol %.0e: max |g(x_minus)| = %.2e (t up to 62.8)\n",

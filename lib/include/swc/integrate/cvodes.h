@@ -4,28 +4,54 @@
 //   IntegratorOptions opt;  opt.t_end = 3.0;  opt.rtol = 1e-12;  opt.atol = 1e-14;
 //   HybridRunResult<4> r = swc::integrate_cvodes(sys, 0.0, x0, opt);
 //
-// Flow. Between events dx/dt = f(t, x) is integrated by CVODES with BDF of orders 1..5
-// (CV_BDF), Newton iteration with a dense SUNMatrix and the dense direct SUNLinearSolver, and the
-// exact Jacobian df/dx from a ceres::Jet pass through the system's rhs. The error test is
-// CVODES' weighted RMS norm with the scalar tolerances |e_k| <= rtol |x_k| + atol. Options used:
-// rtol, atol, h_initial (first segment only; later segments choose their own first step), h_max,
-// h_min (CVODES' minimum step, set to h_min max(1, |t|) at each segment start), max_steps (a
-// budget over the whole run), t_end (the CVODES stop time: no step passes it).
+// One loop. integrate_cvodes, integrate_cvodes_sensitivity and the CVODES sensitivity routes of
+// orbits/section_sensitivity.h and orbits/stride_sensitivity.h all run the one CVODES event loop
+// of lib/src/integrate/cvodes_event_loop.h; sensitivities are an option of it.
 //
-// Events follow integrate/event_rules.h. Each guard is a CVODES root function with the root
-// direction of its GuardSpec (Rising +1, Falling -1, Either 0). CVODES locates a crossing on its
-// interpolating polynomial (the Nordsieck history) by the Illinois method to within
-//   ttol = 100 U (|t| + |h|),   U = 2.2e-16,
-// and reports the end of the final bracket, where the guard has crossed (so g(x_minus) lies on
-// the firing side, as rule 1 asks). ttol is below the default event_time_tol = 1e-13 while
-// |t| + |h| < 4.5 s; when it is larger, the bracket is narrowed further by bisection on the same
-// polynomial until it is event_time_tol wide (or one ulp of t). The event time is thus exact to
-// event_time_tol for the computed solution; against the true solution its error is the global
-// error of x divided by |dg/dt| (5e-11 after 20 events at rtol = 1e-12 in cvodes_test.cc).
-// Inadmissible crossings are skipped and integration goes on. At an accepted event the reset is
-// applied and CVODES is re-initialised at the event time (CVodeReInit; the stop/modify/re-init
-// pattern of SUNDIALS' cvDisc example), after the segment-start rule (rule 2) has been checked on
-// the reset state. Guards reported by CVODES in the same final bracket are simultaneous (rule 3).
+// Flow. Between events dx/dt = f(t, x) is integrated by CVODES with BDF of orders 1..5
+// (CV_BDF; the sensitivity routes use Adams by default), Newton iteration with a dense SUNMatrix
+// and the dense direct SUNLinearSolver, and the exact Jacobian df/dx from a ceres::Jet pass
+// through the system's rhs. The error test is CVODES' weighted RMS norm with the scalar
+// tolerances |e_k| <= rtol |x_k| + atol. Options used: rtol, atol, h_initial (first segment only;
+// later segments choose their own first step), h_max, h_min, max_steps, t_end, event_time_tol,
+// max_events, the Zeno options, output_dt and the record flags.
+//
+// Budgets, counted as DOP853 counts them (integrate/hybrid_lane.h):
+//   * max_steps: before every CVODES step, accepted + rejected steps (error-test and nonlinear-
+//     solver failures, of the state and, with sensitivities, of S) over the whole run >=
+//     max_steps ends the run with MaxSteps. CVODES retries a failed step inside one CVode call,
+//     so the count can pass max_steps by the retries of the last step (at most a few).
+//   * h_min: CVODES' minimum step is set to h_min max(1, |t|) before every step (t the current
+//     time, so the bound grows with |t| as in DOP853): no step is shorter (CVODES clamps a
+//     smaller one, e.g. its own first-step estimate, at the bound), and a step that fails there
+//     ends the run with StepSizeUnderflow at the last accepted state. Unlike DOP853, which ends
+//     the run when its controller proposes a shorter step, CVODES tries the bound once. The last
+//     step, clipped at t_end, is exempt. h_max < h_min max(1, |t|) ends the run the same way.
+//   * t_end is CVODES' stop time: no step passes it, the last one ends exactly there, and no
+//     event after t_end is accepted.
+//
+// Events follow integrate/event_rules.h. After every accepted CVODES step [t_a, t_b] the guards
+// are sampled at t_a + j (t_b - t_a) / M, j = 0..M (M = dop853::kGuardSubintervals, as DOP853),
+// on CVODES' interpolating polynomial (the Nordsieck history, CVodeGetDky); a sign change in a
+// guard's direction (events::crosses) is located on the same polynomial by
+// dop853::locate_crossing to event_time_tol, and the end of the final bracket, where the guard
+// has crossed, is the event (so g(x_minus) lies on the firing side, rule 1). Inadmissible
+// crossings are skipped and the search goes on; the earliest admissible crossing wins, ties
+// within event_time_tol by rule 3. CVODES' own rootfinder (CVodeRootInit) is not used: it takes a
+// guard's side at a segment start from its rounded value (1e-17 of either sign after a reset)
+// and masks exact zeros by a rule of its own, so it cannot state rule (a) below. Segment starts
+// (t0 and after every reset):
+//   (a) every guard on its surface (|g| <= events::kOnGuardTol) counts as being on the side its
+//       rate dg/dt points to, Either guards included (side = sign of the rate), so a start never
+//       fires spuriously and a return to the surface is seen as a crossing (located from a point
+//       that really is on that side, found by halving towards the start);
+//   (b) rule 2: a guard on its surface moving in its firing direction, admissible, and not the
+//       one just reset, fires at once.
+// At an accepted event the reset is applied and CVODES is re-initialised at the event time
+// (CVodeReInit, and CVodeSensReInit with the saltation-corrected S; the stop/modify/re-init
+// pattern of SUNDIALS' cvDisc example). The event time is exact to event_time_tol for the
+// computed solution; against the true solution its error is the global error of x divided by
+// |dg/dt| (about 1e-10 after 20 events at rtol = 1e-12 in cvodes_test.cc).
 //
 // Output (IntegratorOptions::output_dt): 0 records x0, every accepted CVODES step and the states
 // just before and after every event; > 0 records samples at t0 + k output_dt from the CVODES
@@ -35,11 +61,12 @@
 //
 // Terminations: ReachedTEnd, the terminal guard's reason (e.g. Fell), StoppedAtLimitSet (rule 5,
 // the accumulation detector of zeno_accumulation.h, checked before Zeno), Zeno, MaxEvents (an event
-// beyond max_events is not applied), MaxSteps, StepSizeUnderflow (CVODES failed with |h| at h_min
-// or warned t + h = t), NonFiniteState (f, g, a reset or x was NaN or infinite; CVODES first
-// retries a step whose f is non-finite with a smaller step), SolverFailure (any other CVODES
-// failure; the message names the SUNDIALS flag, e.g. CV_CONV_FAILURE, and CVODES' own message).
-// CVODES' error printing is redirected into these messages.
+// beyond max_events is not applied), MaxSteps, StepSizeUnderflow (see Budgets; also CVODES failed
+// with |h| at h_min or warned t + h = t, or h_max < h_min max(1, |t|)), NonFiniteState (f, g, a
+// reset or x was NaN or infinite; CVODES first retries a step whose f is non-finite with a smaller
+// step), SolverFailure (any other CVODES failure; the message names the SUNDIALS flag, e.g.
+// CV_CONV_FAILURE, and CVODES' own message). CVODES' error printing is redirected into these
+// messages.
 //
 // @throws swc::InvalidArgument  invalid options, t_end <= t0, 0 < h_max < h_min max(1, |t0|),
 //                               or a non-finite t0 or x0.
@@ -47,6 +74,7 @@
 // Exceptions thrown by the system's functions propagate unchanged.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <functional>
@@ -60,6 +88,10 @@
 #include "swc/integrate/hybrid_run.h"
 
 namespace swc {
+
+/// CVODES' linear multistep family: BDF (orders 1..5, for stiff flows; integrate_cvodes) or
+/// Adams–Moulton (orders 1..12, non-stiff; the default of the sensitivity routes).
+enum class CvodesMethod { Bdf, Adams };
 
 namespace cvodes_detail {
 
@@ -92,38 +124,35 @@ struct RunResult {
 /// true when the run must end with Termination::Zeno.
 using ZenoRule = std::function<bool(double t, int guard)>;
 
-/// The backend proper (lib/src/integrate/cvodes.cc). x0 has sys.dim entries.
+/// The backend proper (lib/src/integrate/cvodes_event_loop.cc). x0 has sys.dim entries.
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
               const ZenoRule& zeno);
 
-}  // namespace cvodes_detail
+/// A run with sensitivities: RunResult and dx_final/dx0 (n x n column-major).
+struct SensitivityRun : RunResult {
+  std::vector<double> sensitivity;
+  bool sensitivity_ok = true;
+  std::string sensitivity_message;
+};
+SensitivityRun run_sensitivity(const ErasedSystem& sys, double t0, const double* x0,
+                               const IntegratorOptions& opt, CvodesMethod method,
+                               const ZenoRule& zeno);
 
-/// A hybrid run of sys from (t0, x0) to opt.t_end with CVODES (see the top of this header).
-template <class Sys>
-HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
-                                            const std::array<double, Sys::kDim>& x0,
-                                            const IntegratorOptions& opt) {
-  constexpr int n = Sys::kDim;
-  events::RecentEvents recent;  // rule 4
-  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
-    recent.push(t);
-    return recent.is_zeno(opt);
-  };
-  cvodes_detail::RunResult d = cvodes_detail::run(erase(sys), t0, x0.data(), opt, zeno);
-
+template <int N>
+HybridRunResult<N> typed_run(RunResult&& d) {
   const auto to_array = [](const double* p) {
-    std::array<double, n> a;
-    for (int k = 0; k < n; ++k) a[k] = p[k];
+    std::array<double, N> a;
+    for (int k = 0; k < N; ++k) a[k] = p[k];
     return a;
   };
-  HybridRunResult<n> r;
+  HybridRunResult<N> r;
   r.termination = d.termination;
   r.message = std::move(d.message);
   r.t_final = d.t_final;
   r.x_final = to_array(d.x_final.data());
   r.t = std::move(d.t);
   r.x.reserve(r.t.size());
-  for (std::size_t k = 0; k < r.t.size(); ++k) r.x.push_back(to_array(d.x.data() + k * n));
+  for (std::size_t k = 0; k < r.t.size(); ++k) r.x.push_back(to_array(d.x.data() + k * N));
   r.events.reserve(d.events.size());
   for (const auto& e : d.events)
     r.events.push_back({e.t, e.guard, to_array(e.x_minus.data()), to_array(e.x_plus.data())});
@@ -132,8 +161,59 @@ HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
   r.rhs_evaluations = d.rhs_evaluations;
   r.accumulation_time = d.accumulation_time;
   r.accumulation_ratio = d.accumulation_ratio;
-  if (d.accumulation_state.size() == static_cast<std::size_t>(n))
+  if (d.accumulation_state.size() == static_cast<std::size_t>(N))
     r.accumulation_state = to_array(d.accumulation_state.data());
+  return r;
+}
+
+}  // namespace cvodes_detail
+
+/// A hybrid run of sys from (t0, x0) to opt.t_end with CVODES (see the top of this header).
+template <class Sys>
+HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
+                                            const std::array<double, Sys::kDim>& x0,
+                                            const IntegratorOptions& opt) {
+  events::RecentEvents recent;  // rule 4
+  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
+    recent.push(t);
+    return recent.is_zeno(opt);
+  };
+  return cvodes_detail::typed_run<Sys::kDim>(
+      cvodes_detail::run(erase(sys), t0, x0.data(), opt, zeno));
+}
+
+/// A hybrid run with forward sensitivities: the run of integrate_cvodes (same rules, same
+/// result) and dx_dx0 = d x_final / d x0, N x N, through every event by the saltation
+/// S+ = dR/dx (S- + f- tau) + dR/dt tau - f+ tau, tau = -(dg/dx S-) / gdot (see the top of
+/// lib/src/integrate/cvodes_event_loop.h); where the run ends at a terminal guard, dx_dx0 is the
+/// derivative of the event state x-(t*(x0)). sensitivity_ok is false after a grazing event
+/// (gdot ~ 0), where the derivative does not exist; the message says where.
+template <int N>
+struct SensitivityRunResult : HybridRunResult<N> {
+  Eigen::Matrix<double, N, N> dx_dx0 = Eigen::Matrix<double, N, N>::Zero();
+  bool sensitivity_ok = true;
+  std::string sensitivity_message;
+};
+
+template <class Sys>
+SensitivityRunResult<Sys::kDim> integrate_cvodes_sensitivity(
+    const Sys& sys, double t0, const std::array<double, Sys::kDim>& x0,
+    const IntegratorOptions& opt, CvodesMethod method = CvodesMethod::Bdf) {
+  constexpr int n = Sys::kDim;
+  events::RecentEvents recent;  // rule 4
+  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
+    recent.push(t);
+    return recent.is_zeno(opt);
+  };
+  cvodes_detail::SensitivityRun d =
+      cvodes_detail::run_sensitivity(erase(sys), t0, x0.data(), opt, method, zeno);
+  SensitivityRunResult<n> r;
+  static_cast<HybridRunResult<n>&>(r) =
+      cvodes_detail::typed_run<n>(std::move(static_cast<cvodes_detail::RunResult&>(d)));
+  if (d.sensitivity.size() == static_cast<std::size_t>(n) * n)
+    r.dx_dx0 = Eigen::Map<const Eigen::Matrix<double, n, n>>(d.sensitivity.data());
+  r.sensitivity_ok = d.sensitivity_ok;
+  r.sensitivity_message = std::move(d.sensitivity_message);
   return r;
 }
 

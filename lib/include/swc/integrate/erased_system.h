@@ -9,8 +9,18 @@
 //   guards(t, x, g)           g_i(t, x) for i < m                   g: m doubles
 //   admissible(i, t, x)       whether a crossing of guard i at (t, x) counts (event_rules.h rule 1)
 //   reset(i, t, x, y)         y = the reset of guard i applied to x  x, y: n doubles
-//   segment_start(t, x)       event_rules.h rule 2 (events::fires_at_segment_start) on the typed
-//                             system: the guard that fires at once at a segment start, or -1
+//   segment_start(t, x, j)    event_rules.h rule 2 (events::fires_at_segment_start) on the typed
+//                             system, j the guard just reset (-1 at t0): the guard that fires at
+//                             once at a segment start, or -1
+//   guard_rates(t, x, r)      r_i = dg_i/dt = grad g_i . f + dg_i/dt|x, exact (one-direction Jet,
+//                             events::guard_rates)                  r: m doubles
+//   guard_gradient(i, t, x, gx, gt)
+//                             gx = dg_i/dx (n doubles), *gt = partial dg_i/dt (exact, Jets)
+//   reset_jacobian(i, t, x, rx, rt)
+//                             rx = dR_i/dx column-major (n*n), rt = partial dR_i/dt (n), exact
+// The derivative members (jacobian, guard_rates, guard_gradient, reset_jacobian) need rhs, guards
+// and reset on ceres::Jet<double, n> and ceres::Jet<double, 1>; they are used by the CVODES
+// backend (Newton iteration) and its forward sensitivities (the saltation at events).
 // All pointers are to caller-owned arrays of the stated size; nothing is retained.
 //
 //   CompassSystem sys(config);
@@ -39,6 +49,9 @@ struct ErasedSystem {
   std::function<bool(int i, double t, const double* x)> admissible;
   std::function<void(int i, double t, const double* x, double* y)> reset;
   std::function<int(double t, const double* x, int just_fired)> segment_start;
+  std::function<void(double t, const double* x, double* r)> guard_rates;
+  std::function<void(int i, double t, const double* x, double* gx, double* gt)> guard_gradient;
+  std::function<void(int i, double t, const double* x, double* rx, double* rt)> reset_jacobian;
 
   int num_guards() const { return static_cast<int>(specs.size()); }
 };
@@ -83,6 +96,37 @@ ErasedSystem erase(const Sys& sys) {
     const auto i = events::fires_at_segment_start(
         sys, t, load(x), just_fired >= 0 ? std::optional<int>(just_fired) : std::nullopt);
     return i ? *i : -1;
+  };
+  e.guard_rates = [&sys, load](double t, const double* x, double* r) {
+    const auto v = events::guard_rates(sys, t, load(x));
+    for (int i = 0; i < sys.num_guards(); ++i) r[i] = v[i];
+  };
+  // Partial derivatives in x by one Jet<n> pass (t held), in t by one Jet<1> pass (x held).
+  using Jn = ceres::Jet<double, n>;
+  using J1 = ceres::Jet<double, 1>;
+  const auto jets_x = [](const double* x) {
+    std::array<Jn, n> xj;
+    for (int k = 0; k < n; ++k) xj[k] = Jn(x[k], k);
+    return xj;
+  };
+  const auto jets_t = [](const double* x) {
+    std::array<J1, n> xj;
+    for (int k = 0; k < n; ++k) xj[k] = J1(x[k]);
+    return xj;
+  };
+  e.guard_gradient = [&sys, jets_x, jets_t](int i, double t, const double* x, double* gx,
+                                            double* gt) {
+    const auto gj = sys.guards(Jn(t), jets_x(x));
+    for (int k = 0; k < n; ++k) gx[k] = gj[i].v[k];
+    *gt = sys.guards(J1(t, 0), jets_t(x))[i].v[0];
+  };
+  e.reset_jacobian = [&sys, jets_x, jets_t](int i, double t, const double* x, double* rx,
+                                            double* rt) {
+    const std::array<Jn, n> yj = sys.reset(i, Jn(t), jets_x(x));
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) rx[r + n * c] = yj[r].v[c];
+    const std::array<J1, n> yt = sys.reset(i, J1(t, 0), jets_t(x));
+    for (int r = 0; r < n; ++r) rt[r] = yt[r].v[0];
   };
   return e;
 }

@@ -2,21 +2,19 @@
 // forward sensitivity analysis: an independent route to dS/dz (orbits/stride_map.h gets it from
 // ceres::Jet through DOP853; orbits/floquet.h from the saltation matrices).
 //
-// Per stride, with z canonical (q1, q2, p1, p2) and x = (q1, q2, qd1, qd2) the velocity form:
+// A thin compass wrapper over the generic CVODES route of orbits/section_sensitivity.h (one CVODES
+// event loop for runs and sensitivities). Per stride, with z canonical (q1, q2, p1, p2) and
+// x = (q1, q2, qd1, qd2) the velocity form:
 //   x0 = pre(v(z)),                 v = compass::to_velocity, pre = R (eq. 9), R1 (eq. 16) or id,
-//   dx/dt = f(x)                    the passive flow (compass::flow, tau = 0),
-//   dS_i/dt = Df(x) S_i, S(0) = I   the variational equations, one column S_i per initial-state
-//                                   component (CVodeSensInit1, CV_STAGGERED, sensitivities in the
-//                                   error test; Df(x) from a ceres::Jet<double, 4> run of f),
-// integrated by CVODES (Adams, Newton with the dense Jet Jacobian) with rootfinding on the
-// touchdown guard g(x) = q1 + q2 - 2 slope (Rising; crossings with q1 - q2 <= 0 are skipped, as
-// in stride_map) and on the hip height cos(q1 - slope) (reaching 0: Fell), switched on after the
-// first internal step (the start lies on the guard after a reset). At the crossing t* the
-// event-time correction (the saltation of the guard; d t*/dx0 = -(grad g . S) / (grad g . f))
-//   dx*/dx0 = S - f (grad g . S) / (grad g . f),   grad g = (1, 1, 0, 0),
-// and the stride's Jacobian in canonical form is
+//   x* = the first event of the passive CompassSystem (hybrid/compass_system.h, controller None)
+//        from x0, with the touchdown guard just reset (rule 2): touchdown g = q1 + q2 - 2 slope
+//        (Rising; crossings with q1 - q2 <= 0 are skipped, as in stride_map) or the fall (Fell),
+// and event_jacobian_cvodes gives dx*/dx0 = S - f (grad g . S) / (grad g . f) (the event-time
+// correction; S = dx/dx0 integrated by CVODES, Adams, with S in the error test). The stride's
+// Jacobian in canonical form is
 //   dS_stride/dz = Dc(x*) (dx*/dx0) Dpre(v(z)) Dv(z),     c = compass::to_canonical,
-// with Dc, Dpre, Dv from Jets. The k strides' Jacobians are multiplied in order.
+// with Dc, Dpre, Dv from Jets. The k strides' Jacobians are multiplied in order. t_max and
+// max_steps (accepted + rejected) are per stride.
 //
 // Accuracy. CVODES' local error control on x and S with rtol = atol = 1e-12 gives dS/dz to about
 // 1e-8..1e-7 (tolerance-limited, unlike the Jet route whose derivative is exact for the computed
@@ -41,18 +39,10 @@
 
 #include "swc/models/compass.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/section_sensitivity.h"
 #include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
-
-struct SensitivityOptions {
-  double rtol = 1e-12;      ///< CVODES relative tolerance on x and S, 0 < rtol < 1
-  double atol = 1e-12;      ///< absolute tolerance on x and S, > 0
-  double t_max = 20.0;      ///< longest flow time of one stride [s], > 0
-  long max_steps = 500000;  ///< CVODES steps per stride, > 0
-  std::string invalid_reason() const;
-  void validate() const;  ///< throws swc::InvalidArgument
-};
 
 struct SensitivityResult {
   StrideStatus status = StrideStatus::Ok;
@@ -60,7 +50,7 @@ struct SensitivityResult {
   State4<double> z{};   ///< S(z), canonical (the last state reached on failure)
   double period = 0.0;  ///< total flow time [s]
   Eigen::Matrix4d jacobian = Eigen::Matrix4d::Zero();  ///< dS/dz (canonical), valid when ok()
-  long steps = 0;                                      ///< CVODES steps over all strides
+  long steps = 0;                                      ///< accepted CVODES steps, all strides
   long rhs_evals = 0;                                  ///< f evaluations (state and Newton)
   long sens_rhs_evals = 0;                             ///< sensitivity right-hand side evaluations
   int skipped_crossings = 0;  ///< rising crossings with q1 - q2 <= 0 skipped
