@@ -97,7 +97,9 @@ int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const CL
   o.record_events = true;
   o.validate();
   require_outputs(
-      {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}});
+      {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}},
+      {{"--model", a.loop.model.file}});
+  require_initial_state(wheel, 0.0, x0, "--x0");
 
   const HybridRunResult<2> r = swc::integrate(wheel, 0.0, x0, o);
   const io::SystemRunInfo info =
