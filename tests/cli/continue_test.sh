@@ -44,6 +44,7 @@ H=$(rows_of orbit.csv | tail -1 | awk -F, '{ printf "%.17g", $8 }')
   --out fam.csv --bifurcations-out fambif.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "family continuation: exit code $rc: $(cat stderr.txt)"
+[ "$(rows_of fam.csv | wc -l)" -ge 10 ] || fail "family continuation: fewer than 10 rows"
 rows_of fam.csv | awk -F, '$15 == "converged" { if (!($11 <= 1e-9)) exit 1; if ($13 != "neutral") exit 1
   if ($4 != 0.5) exit 1 }' || fail "a family row is not a neutral symmetric orbit at q1* = 0.5"
 rows_of fambif.csv | awk -F, '$2 == "fold" { n++ } END { if (n < 1) exit 1 }' ||

@@ -42,6 +42,7 @@ rows_of fix.csv | tail -10 | awk -F, '
 rc=$?
 [ "$rc" -eq 0 ] || fail "orbit: exit code $rc: $(cat stderr.txt)"
 [ "$(header_of orbit.csv)" = "t,q1,q2,p1,p2,qd1,qd2,H0" ] || fail "orbit header"
+[ "$(rows_of orbit.csv | wc -l)" -ge 100 ] || fail "orbit: fewer than 100 rows at dt = 0.002 s"
 rows_of orbit.csv | awk -F, 'NR == 1 { h = $8; q = $2 } { if ($8 - h > 1e-9 || h - $8 > 1e-9) exit 1 }
   END { if (q + 0.5 > 1e-12 || q + 0.5 < -1e-12 || $2 - 0.5 > 1e-9 || 0.5 - $2 > 1e-9) exit 1 }' ||
   fail "orbit: H0 not conserved or the ends are not R(z*) and z*"

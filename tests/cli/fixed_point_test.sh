@@ -43,6 +43,7 @@ paste -d, <(rows_of gait.csv) <(rows_of gait_cv.csv) | awk -F, '
   --x0=-0.5,0.5,3.3,1.8 --out sym.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "symmetric orbit: exit code $rc: $(cat stderr.txt)"
+[ "$(rows_of sym.csv | wc -l)" -eq 1 ] || fail "symmetric orbit: expected one row"
 rows_of sym.csv | awk -F, '
   { if ($9 != "converged" || $24 != 2) exit 1
     for (k = 16; k <= 18; ++k) if ($k - 1 > 1e-6 || 1 - $k > 1e-6) exit 2
@@ -55,11 +56,13 @@ rows_of sym.csv | awk -F, '
 rc=$?
 [ "$rc" -eq 1 ] || fail "non-converging: exit code $rc, expected 1"
 [ -e nc.csv ] || fail "non-converging: no file"
+[ "$(rows_of nc.csv | wc -l)" -eq 1 ] || fail "non-converging: expected one row"
 rows_of nc.csv | awk -F, '$9 == "converged" || $13 != "nan" { exit 1 }' ||
   fail "non-converging row: $(rows_of nc.csv)"
 # A guess whose first stride falls: status guess_stride_fell, exit 1.
 "$SWC" fixed-point --model "$MODEL" --x0=-1.2,-1.2,0,0 --out fell.csv 2>/dev/null
 [ "$?" -eq 1 ] || fail "falling guess: expected exit 1"
+[ "$(rows_of fell.csv | wc -l)" -eq 1 ] || fail "falling guess: expected one row"
 rows_of fell.csv | awk -F, '$9 != "guess_stride_fell" { exit 1 }' ||
   fail "falling guess row: $(rows_of fell.csv)"
 

@@ -48,11 +48,13 @@ rc=$?
 "$SWC" floquet --model "$MODEL" --from notfix.csv --out nc.csv >/dev/null 2>&1
 rc=$?
 [ "$rc" -eq 1 ] || fail "not a fixed point: exit code $rc, expected 1"
+[ "$(rows_of nc.csv | wc -l)" -eq 1 ] || fail "not a fixed point: expected one row"
 rows_of nc.csv | awk -F, '$11 != "not_closed" { exit 1 }' || fail "not_closed row: $(cat nc.csv)"
 # A guess that does not converge: exit 1.
 "$SWC" floquet --model "$MODEL" --x0=-0.2,0.3,1.0,0.3 --max-iterations 1 --out nc2.csv \
   >/dev/null 2>&1
 [ "$?" -eq 1 ] || fail "non-converging guess: expected exit 1"
+[ "$(rows_of nc2.csv | wc -l)" -eq 1 ] || fail "non-converging guess: expected one row"
 rows_of nc2.csv | awk -F, '$11 == "ok" { exit 1 }' || fail "non-converging guess row"
 
 # Bad input: exit 2, one error line, no file.

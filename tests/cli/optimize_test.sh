@@ -28,6 +28,7 @@ got=$(rows_of design.csv | awk -F, '{ printf "%.12g", $4 }')
 rc=$?
 [ "$rc" -eq 1 ] || fail "impossible torque bound: exit code $rc, expected 1"
 [ -e d2.csv ] && [ -e h2.csv ] || fail "impossible torque bound: files missing"
+[ "$(rows_of d2.csv | wc -l)" -eq 1 ] || fail "impossible torque bound: expected one result row"
 rows_of d2.csv | awk -F, '$6 != 0 || $10 != 0 { exit 1 }' || fail "impossible bound reported feasible"
 
 for args in "--tau-max 0" "--kp-bounds 800:50" "--start 0.3,400" "--algorithm lbfgs" "--qbar-bounds 0.1:0.9" "--max-evals 0"; do

@@ -31,6 +31,7 @@ rows_of region.csv | awk -F, '$1 == "manifold" && $2 == 0 && $3 > 3.1 { f = ($10
   --y 0:0.1:2 --at=-0.1,0.9 --tmax 4 --out exact.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "region swc-exact: exit code $rc: $(cat stderr.txt)"
+[ "$(rows_of exact.csv | wc -l)" -eq 3 ] || fail "region swc-exact: expected 1 manifold + 2 offset rows"
 rows_of exact.csv | awk -F, 'NR == 1 { f = ($10 == "stopped_after_rocking" && $12 == 0) } END { exit !f }' ||
   fail "(-0.25, 0.3) does not stop after rocking: $(rows_of exact.csv | head -1)"
 [ "$(rows_of exact.csv | awk -F, '$1 == "offset" && $10 == "stopped_after_steps" && $12 >= 1' | wc -l)" -eq 2 ] ||

@@ -26,6 +26,7 @@ contains v.csv "# command: " || fail "no provenance"
 rc=$?
 [ "$rc" -eq 1 ] || fail "failing verify: exit code $rc (expected 1): $(cat stderr.txt)"
 [ -f f.csv ] || fail "failing verify wrote no file"
+[ "$(rows_of f.csv | wc -l)" -eq 7 ] || fail "failing verify: expected 7 check rows (reduced model)"
 rows_of f.csv | awk -F, '$3 == "M_i1_period_one_return" && $9 == 0 { found = 1 } END { exit !found }' ||
   fail "the failed check is not marked ok = 0"
 grep -q "FAILED Theorem 3.1" stderr.txt || fail "no FAILED line: $(cat stderr.txt)"
