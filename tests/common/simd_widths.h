@@ -32,8 +32,8 @@ inline const char* width_unavailable(int w) {
 
 }  // namespace swc::testing
 
-#define SWC_SKIP_UNLESS_WIDTH(w)                                                    \
-  do {                                                                              \
+#define SWC_SKIP_UNLESS_WIDTH(w)                                                \
+  do {                                                                          \
     if (const char* why_ = ::swc::testing::width_unavailable(w); *why_ != '\0') \
-      GTEST_SKIP() << why_;                                                         \
+      GTEST_SKIP() << why_;                                                     \
   } while (false)

@@ -94,7 +94,9 @@ void ExpectBitwiseAtWidth(int width) {
 // Width 1 is the scalar path (integrate_dop853). Every width runs the same lane logic and the
 // same kernels (core/math.h), with arithmetic as written (-ffp-contract=off), so all agree to the
 // last bit, for any number of threads and any chunking.
-TEST(Batch, BitwiseIdenticalAcrossThreadCountsWidth1) { ExpectBitwiseAtWidth(1); }
+TEST(Batch, BitwiseIdenticalAcrossThreadCountsWidth1) {
+  ExpectBitwiseAtWidth(1);
+}
 
 TEST(Batch, BitwiseIdenticalToWidth1AtWidth4) {
   SWC_SKIP_UNLESS_WIDTH(4);

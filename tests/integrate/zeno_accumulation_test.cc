@@ -246,7 +246,9 @@ void ExpectBatchedBitwiseScalar(int width) {
   EXPECT_GT(reached, 0) << width;
 }
 
-TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth1) { ExpectBatchedBitwiseScalar(1); }
+TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth1) {
+  ExpectBatchedBitwiseScalar(1);
+}
 
 TEST(ZenoAccumulation, BatchedAndScalarRunsAgreeBitwiseWidth4) {
   SWC_SKIP_UNLESS_WIDTH(4);
