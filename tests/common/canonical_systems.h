@@ -12,6 +12,7 @@
 //   floor. DoubleCrossing     x' = 1 with the guard (x - r1)(x - r2): two crossings, opposite
 //   directions. TwoLevels          x' = 1 with a reset guard at x = l0 (jump by `jump`) and a
 //   terminal one at l1.
+//   BlowUp             x' = x^2: blows up in finite time (step-size underflow).
 //
 // A note on rule 2 of integrate/event_rules.h: right after a reset a guard that is zero and whose
 // rate points in its firing direction fires at once, except the guard whose reset it was. A reset
@@ -207,6 +208,29 @@ struct TwoLevels {
  private:
   GuardSpec specs_[2] = {{"level0", Direction::Rising, GuardAction::Reset, Termination::Fell},
                          {"level1", Direction::Rising, GuardAction::Terminate, Termination::Fell}};
+};
+
+/// dx/dt = x^2, no guards: x = 1 / (t_b - t) from x(0) = 1 / t_b blows up at t_b (from x(0) = 1
+/// at t = 1).
+struct BlowUp {
+  static constexpr int kDim = 1;
+  static constexpr int kMaxGuards = 1;
+  GuardSpec spec{"never", Direction::Rising, GuardAction::Reset, Termination::Fell};
+  int num_guards() const { return 0; }
+  const GuardSpec& guard(int) const { return spec; }
+  template <class T>
+  std::array<T, 1> rhs(const T&, const std::array<T, 1>& x) const {
+    return {x[0] * x[0]};
+  }
+  template <class T>
+  std::array<T, 1> guards(const T&, const std::array<T, 1>&) const {
+    return {T(-1.0)};
+  }
+  bool admissible(int, double, const std::array<double, 1>&) const { return true; }
+  template <class T>
+  std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
+    return x;
+  }
 };
 
 /// dx/dt = 1, except that f is NaN once x > x_nan (a test-only branch on the value;

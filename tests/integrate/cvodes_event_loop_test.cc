@@ -20,6 +20,7 @@ namespace swc {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+using testing::BlowUp;
 using testing::TwoLevels;
 using testing::WallOscillator;
 
@@ -101,28 +102,6 @@ TEST(CvodesEventLoop, MaxStepsCountsRejectedStepsAsDop853Does) {
   EXPECT_LE(c.steps + c.rejected_steps, 40 + 7);
 }
 
-/// dx/dt = x^2: x = 1 / (t_b - t) from x(0) = 1 / t_b, which blows up at t_b.
-struct Blowup {
-  static constexpr int kDim = 1;
-  static constexpr int kMaxGuards = 1;
-  GuardSpec spec{"never", Direction::Rising, GuardAction::Reset, Termination::Fell};
-  int num_guards() const { return 0; }
-  const GuardSpec& guard(int) const { return spec; }
-  template <class T>
-  std::array<T, 1> rhs(const T&, const std::array<T, 1>& x) const {
-    return {x[0] * x[0]};
-  }
-  template <class T>
-  std::array<T, 1> guards(const T&, const std::array<T, 1>&) const {
-    return {T(-1.0)};
-  }
-  bool admissible(int, double, const std::array<double, 1>&) const { return true; }
-  template <class T>
-  std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
-    return x;
-  }
-};
-
 // h_min is relative to max(1, |t|) at the current time (not at the segment start): near the
 // blow-up at t = 500 no step is shorter than 500 h_min, and the run ends with
 // StepSizeUnderflow before it, as DOP853's does.
@@ -134,14 +113,14 @@ TEST(CvodesEventLoop, HminIsRelativeToTheCurrentTime) {
   o.rtol = 1e-10;
   o.atol = 1e-12;
   o.h_min = 1e-7;
-  const auto c = integrate_cvodes(Blowup{}, 0.0, {1.0 / t_b}, o);
+  const auto c = integrate_cvodes(BlowUp{}, 0.0, {1.0 / t_b}, o);
   ASSERT_EQ(c.termination, Termination::StepSizeUnderflow) << c.message;
   EXPECT_LT(c.t_final, t_b);
   double worst = 1e300;  // min over steps of h / (h_min max(1, |t|))
   for (std::size_t k = 1; k < c.t.size(); ++k)
     worst = std::min(worst, (c.t[k] - c.t[k - 1]) / (o.h_min * std::max(1.0, c.t[k - 1])));
   o.backend = Backend::Dop853;
-  const auto d = integrate_dop853(Blowup{}, 0.0, {1.0 / t_b}, o);
+  const auto d = integrate_dop853(BlowUp{}, 0.0, {1.0 / t_b}, o);
   std::printf(
       "[ measured ] x' = x^2, h_min 1e-7: CVODES stops at t = %.9f (%zu steps, smallest "
       "h / (h_min max(1,|t|)) = %.3f), DOP853 at t = %.9f; closed form blow-up at %.1f\n",

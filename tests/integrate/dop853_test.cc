@@ -35,27 +35,7 @@ IntegratorOptions tight(double t_end) {
   return o;
 }
 
-/// dx/dt = x^2: from x(0) = 1 the solution 1 / (1 - t) blows up at t = 1.
-struct BlowUp {
-  static constexpr int kDim = 1;
-  static constexpr int kMaxGuards = 1;
-  GuardSpec spec{"never", Direction::Rising, GuardAction::Reset, Termination::Fell};
-  int num_guards() const { return 0; }
-  const GuardSpec& guard(int) const { return spec; }
-  template <class T>
-  std::array<T, 1> rhs(const T&, const std::array<T, 1>& x) const {
-    return {x[0] * x[0]};
-  }
-  template <class T>
-  std::array<T, 1> guards(const T&, const std::array<T, 1>&) const {
-    return {T(-1.0)};
-  }
-  bool admissible(int, double, const std::array<double, 1>&) const { return true; }
-  template <class T>
-  std::array<T, 1> reset(int, const T&, const std::array<T, 1>& x) const {
-    return x;
-  }
-};
+using testing::BlowUp;  // x' = x^2: from x(0) = 1 it blows up at t = 1
 
 const auto kOscRhs = [](const auto& /*t*/, const auto& x) {
   return std::array<std::decay_t<decltype(x[0])>, 2>{x[1], -x[0]};
