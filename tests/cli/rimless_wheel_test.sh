@@ -99,6 +99,6 @@ bad "param = spokes is invalid" continue --model rw.json --param spokes --from 8
 bad "param = alpha is invalid for kind rimless_wheel: expected slope, l or g" continue --model rw.json --param alpha --from 0.3 --to 0.4
 bad "slope = 2 is invalid" continue --model rw.json --param slope --from 2 --to 1
 bad "--fixed is not supported" continue --model rw.json --param slope --from 0.08 --to 0.1 --fixed 1
-bad "--from = nope.csv" floquet --model rw.json --from nope.csv
+bad "--from 'nope.csv' cannot be read" floquet --model rw.json --from nope.csv
 
 finish
