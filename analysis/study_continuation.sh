@@ -15,9 +15,12 @@ study_continuation() {
   run cont_down "$SWC" continue --model "$m" --x0=-0.2,0.3,1.1,0.3 --after-reset --relax 60 \
     --param slope --from "$s3" --to "$s05" --ds 0.02 --ds-max 0.5 \
     --out "$OUT/cont_slope_down.csv"
-  # the converged point at 0.5 deg (the last converged row) as the start of the upward run
+  # the converged point at 0.5 deg (the last converged row) as the start of the upward run: a
+  # touchdown state of a branch, so the file keeps a branch column (--start then reads it as the
+  # state before the reset, as a continue branch CSV)
   awk -F, '!/^#/ { if (n++ == 0) next; if ($15 == "converged") last = $4 "," $5 "," $6 "," $7 }
-    END { print "q1,q2,p1,p2"; print last }' "$OUT/cont_slope_down.csv" >"$OUT/cont_slope_start.csv"
+    END { print "branch,q1,q2,p1,p2"; print "0," last }' "$OUT/cont_slope_down.csv" \
+    >"$OUT/cont_slope_start.csv"
   run cont_slope "$SWC" continue --model "$m" --start "$OUT/cont_slope_start.csv" \
     --param slope --from "$s05" --to "$s65" --ds 0.02 --ds-max 0.2 --switch \
     --out "$OUT/cont_slope.csv" --bifurcations-out "$OUT/cont_slope_bif.csv"
@@ -26,13 +29,14 @@ study_continuation() {
   local z h
   z=$(awk '!/^#/ { if (n++) last = $0 } END { split(last, c, ","); printf "%.17g,%.17g,%.17g,%.17g", c[2], c[3], c[6], c[7] }' "$OUT/cont_orbit.csv")
   h=$(awk '!/^#/ { if (n++) last = $0 } END { split(last, c, ","); printf "%.17g", c[8] }' "$OUT/cont_orbit.csv")
-  run cont_H0 "$SWC" continue --model "$f" --reset mirror --param H0 --x0="$z" --from "$h" \
-    --to 0 --hi 60 --ds 0.05 --ds-max 0.5 --max-points 400 --switch \
+  run cont_H0 "$SWC" continue --model "$f" --reset mirror --param H0 --before-reset --x0="$z" \
+    --from "$h" --to 0 --hi 60 --ds 0.05 --ds-max 0.5 --max-points 400 --switch \
     --out "$OUT/cont_H0.csv" --bifurcations-out "$OUT/cont_H0_bif.csv"
-  run cont_H0_up "$SWC" continue --model "$f" --reset mirror --param H0 --x0="$z" --from "$h" \
-    --to 60 --ds 0.05 --ds-max 0.5 --max-points 400 --switch \
+  run cont_H0_up "$SWC" continue --model "$f" --reset mirror --param H0 --before-reset --x0="$z" \
+    --from "$h" --to 60 --ds 0.05 --ds-max 0.5 --max-points 400 --switch \
     --out "$OUT/cont_H0_up.csv" --bifurcations-out "$OUT/cont_H0_up_bif.csv"
-  run cont_q1 "$SWC" continue --model "$f" --reset mirror --param q1 --x0="$z" --from 0.5 \
+  run cont_q1 "$SWC" continue --model "$f" --reset mirror --param q1 --before-reset --x0="$z" \
+    --from 0.5 \
     --to 1.5 --lo 0.01 --ds 0.01 --ds-max 0.05 --max-points 400 --switch \
     --out "$OUT/cont_q1.csv" --bifurcations-out "$OUT/cont_q1_bif.csv"
   plot analysis/bifurcation.py
