@@ -537,11 +537,7 @@ bool Loop::fire(int i, double t, const Vec& xm, const Vec& sm, bool at_start) {
     r_.accumulation_ratio = accumulation_.ratio();
     r_.accumulation_state = accumulation_.state();
     finish(Termination::StoppedAtLimitSet, t, xp, s_,
-           "the events accumulate (rule 5): interval ratio " +
-               format_double(accumulation_.ratio()) +
-               ", accumulation at t_inf = " + format_double(accumulation_.time()) + " s, " +
-               format_double(accumulation_.remaining()) + " s after the last event (guard '" +
-               g.name + "') at " + at(t));
+           events::accumulation_message(accumulation_, g.name, at(t)));
     return false;
   }
   if (zeno_(t, i)) {

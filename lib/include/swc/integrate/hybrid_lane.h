@@ -473,11 +473,7 @@ class HybridLane {
       r_.accumulation_ratio = accumulation_.ratio();
       for (int k = 0; k < N; ++k) r_.accumulation_state[k] = accumulation_.state()[k];
       finish(Termination::StoppedAtLimitSet, t, x_plus,
-             "the events accumulate (rule 5): interval ratio " +
-                 format_double(accumulation_.ratio()) +
-                 ", accumulation at t_inf = " + format_double(accumulation_.time()) + " s, " +
-                 format_double(accumulation_.remaining()) + " s after the last event (guard '" +
-                 g.name + "') at " + at(t));
+             events::accumulation_message(accumulation_, g.name, at(t)));
       return false;
     }
     if (recent_.is_zeno(*opt_)) {

@@ -42,8 +42,10 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <vector>
 
+#include "swc/core/validate.h"
 #include "swc/integrate/hybrid_run.h"
 
 namespace swc::events {
@@ -128,5 +130,15 @@ class AccumulationDetector {
   double s_ = 0.0, remaining_ = 0.0, t_inf_ = 0.0;
   std::vector<double> x_inf_;
 };
+
+/// The message of a run that rule 5 ended: the detector's estimates and the last event (guard
+/// `guard_name` at `where`, e.g. "t = 4.7"). One text for every backend.
+inline std::string accumulation_message(const AccumulationDetector& acc,
+                                        const std::string& guard_name, const std::string& where) {
+  return "the events accumulate (rule 5): interval ratio " + format_double(acc.ratio()) +
+         ", accumulation at t_inf = " + format_double(acc.time()) + " s, " +
+         format_double(acc.remaining()) + " s after the last event (guard '" + guard_name +
+         "') at " + where;
+}
 
 }  // namespace swc::events
