@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <string>
 
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
@@ -57,6 +58,36 @@ TEST(ReturnMapFloquet, CompassOverloadGivesTheGenericNumbers) {
     EXPECT_EQ(a.trivial_index, b.trivial_index);
     EXPECT_EQ((a.jacobian - b.jacobian).cwiseAbs().maxCoeff(), 0.0);
   }
+}
+
+TEST(ReturnMapFloquet, CvodesIsTheFourthRouteForAnySystem) {
+  // The rimless wheel: CVODES forward sensitivities of the return map against cos^2(2 alpha).
+  const RimlessWheel w{RimlessWheelParams{}};
+  FloquetOptions o;
+  o.method = FloquetMethod::Cvodes;
+  const HybridFloquetResult<2> f = return_map_floquet(w, w.fixed_point(), 0, 1, o);
+  ASSERT_TRUE(f.ok) << f.status << ": " << f.message;
+  EXPECT_EQ(f.method, FloquetMethod::Cvodes);
+  EXPECT_NEAR(std::abs(f.multipliers[0] - w.multiplier()), 0.0, 1e-9);
+  EXPECT_LE(f.section_trivial, 1e-9);
+  // The SWC closed loop (exact zeroing, ideal reset): CVODES against the saltation route, and
+  // the CompassSystem overload takes the same route.
+  CompassSystemConfig cfg;
+  cfg.controller = ControllerKind::SwcExact;
+  cfg.reset = ResetKind::Ideal;
+  const CompassSystem sys(cfg);
+  const State4<double> x{0.3, -0.3, 2.5, -2.5};
+  FloquetOptions so;
+  const HybridFloquetResult<4> ref = return_map_floquet(sys, x, 0, 1, so);
+  const HybridFloquetResult<4> cv = return_map_floquet(sys, x, 0, 1, o);
+  const FloquetResult cs = system_floquet(sys, x, 0, 1, o);
+  ASSERT_TRUE(ref.ok && cv.ok && cs.ok) << cv.status << " " << cv.message;
+  ASSERT_EQ(ref.multipliers.size(), cv.multipliers.size());
+  for (std::size_t i = 0; i < ref.multipliers.size(); ++i) {
+    EXPECT_NEAR(std::abs(cv.multipliers[i] - ref.multipliers[i]), 0.0, 1e-8) << i;
+    EXPECT_EQ(cs.multipliers[i], cv.multipliers[i]) << i;
+  }
+  EXPECT_EQ(to_string(FloquetMethod::Cvodes), std::string("cvodes"));
 }
 
 TEST(ReturnMapFloquet, FailuresAreReported) {

@@ -12,6 +12,7 @@
 #include "swc/orbits/monodromy.h"
 #include "swc/orbits/periodic_schur.h"
 #include "swc/orbits/section_map.h"
+#include "swc/orbits/stride_sensitivity.h"
 
 namespace swc::orbits {
 
@@ -32,6 +33,7 @@ const char* to_string(FloquetMethod m) {
     case FloquetMethod::Saltation: return "saltation";
     case FloquetMethod::Jet: return "jet";
     case FloquetMethod::CentralDifference: return "central_difference";
+    case FloquetMethod::Cvodes: return "cvodes";
   }
   return "unknown";
 }
@@ -244,6 +246,19 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 strides");
   for (int i = 0; i < 4; ++i) require_finite("z[" + std::to_string(i) + "]", z[i]);
+  if (opt.method == FloquetMethod::Cvodes) {
+    // The fourth route: CVODES forward sensitivities of the stride map (stride_sensitivity.h),
+    // with the integrator settings of opt.stride (tolerance at least 1e-12 for CVODES).
+    SensitivityOptions so;
+    so.rtol = so.atol = std::max(opt.stride.rtol, 1e-12);
+    so.t_max = opt.stride.t_max;
+    so.max_steps = opt.stride.max_steps;
+    so.h_min = opt.stride.h_min;
+    so.event_time_tol = opt.stride.event_time_tol;
+    FloquetResult c = stride_floquet_cvodes(P, z, pre, k, opt, so);
+    c.method = FloquetMethod::Cvodes;
+    return c;
+  }
   const StrideResult<double> s = stride_map(P, z, pre, opt.stride, k);
   if (!s.ok()) return failed(std::string("stride_") + to_string(s.status), s.message, opt.method);
   FloquetResult r;

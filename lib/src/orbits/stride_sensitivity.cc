@@ -113,6 +113,7 @@ FloquetResult stride_floquet_cvodes(const CompassParams& P, const State4<double>
   fo.validate();
   so.validate();
   FloquetResult r;
+  r.method = FloquetMethod::Cvodes;
   r.ok = false;
   r.det_full = std::numeric_limits<double>::quiet_NaN();
   r.conservative = pre == StrideReset::Mirror && P.slope == 0.0;

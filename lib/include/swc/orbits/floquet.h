@@ -108,6 +108,7 @@
 #include "swc/orbits/monodromy.h"
 #include "swc/orbits/periodic_schur.h"
 #include "swc/orbits/section_map.h"
+#include "swc/orbits/section_sensitivity.h"
 #include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
@@ -116,8 +117,14 @@ enum class FloquetClass { Elliptic, Hyperbolic, Parabolic, Stable, Unstable, Und
 /// "elliptic", "hyperbolic", "parabolic", "stable", "unstable", "undetermined".
 const char* to_string(FloquetClass c);
 
-enum class FloquetMethod { Saltation, Jet, CentralDifference };
-/// "saltation", "jet", "central_difference".
+enum class FloquetMethod {
+  Saltation,
+  Jet,
+  CentralDifference,
+  Cvodes,  ///< CVODES forward sensitivities of the return map (orbits/section_sensitivity.h);
+           ///< return_map_floquet and system_floquet (stride_floquet: orbits/stride_sensitivity.h)
+};
+/// "saltation", "jet", "central_difference", "cvodes".
 const char* to_string(FloquetMethod m);
 
 struct FloquetOptions {
@@ -197,8 +204,10 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 // shows a multiplier 1, hence Undetermined). The CompassSystem overload system_floquet above runs
 // the same computation and adds the compass's energy certificate. Statuses as above with
 // "section_" for the map: "section_<status>", "not_closed", "monodromy_<status>",
-// "section_failure_in_derivative", "non_finite". (A CVODES sensitivity route would be a fourth
-// case of detail::floquet_jacobian.)
+// "section_failure_in_derivative", "non_finite". The fourth route, Cvodes, takes J from CVODES
+// forward sensitivities of the same return map (section_jacobian_cvodes,
+// orbits/section_sensitivity.h, with rtol = atol = max(stride.rtol, 1e-12) and the stride's t_max,
+// max_steps, h_min and event_time_tol); its failures are "cvodes_<sensitivity status>".
 //
 //   HybridFloquetResult<3> f = return_map_floquet(ball, x_star, 0, 1, FloquetOptions{});
 //   if (f.ok) for (auto l : f.multipliers) ...;
@@ -231,6 +240,11 @@ namespace detail {
 template <int N, class Map>
 bool floquet_jacobian(FloquetMethod method, const std::array<double, N>& z, double fd_step,
                       const Map& map, Eigen::Matrix<double, N, N>& J, std::string& why) {
+  if (method != FloquetMethod::Jet && method != FloquetMethod::CentralDifference) {
+    why = std::string("floquet_jacobian: method ") + to_string(method) +
+          " is not a Jacobian of the map by Jets or differences";
+    return false;
+  }
   if (method == FloquetMethod::Jet) {
     using Jet = ceres::Jet<double, N>;
     std::array<Jet, N> zj;
@@ -331,6 +345,18 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
       double ft = std::numeric_limits<double>::infinity();
       for (const auto& l : c.full_multipliers) ft = std::min(ft, std::abs(l - 1.0));
       c.full_trivial = ft;
+      break;
+    }
+    case FloquetMethod::Cvodes: {
+      SensitivityOptions so;
+      so.rtol = so.atol = std::max(opt.stride.rtol, 1e-12);
+      so.t_max = opt.stride.t_max;
+      so.max_steps = opt.stride.max_steps;
+      so.h_min = opt.stride.h_min;
+      so.event_time_tol = opt.stride.event_time_tol;
+      const auto cj = section_jacobian_cvodes(sys, x, guard, k, so);
+      if (!cj.ok()) return fail(std::string("cvodes_") + to_string(cj.status), cj.message);
+      c.J = cj.jacobian;
       break;
     }
     case FloquetMethod::Jet:
