@@ -1,6 +1,7 @@
 // swc/integrate/event_rules.h — the event semantics shared by every backend. The one DOP853 event
 // driver that implements them for the scalar, batched and Jet runs is integrate/hybrid_lane.h;
-// the CVODES backend follows the same rules with CVODES' rootfinding.
+// the CVODES backend's one event loop (lib/src/integrate/cvodes_event_loop.h) follows the same
+// rules, sampling the guards on CVODES' interpolant at the same points of every step.
 //
 // 1. Crossing. Guard i fires in a step [t_a, t_b] at the first t* in (t_a, t_b] where g_i crosses
 //    zero in its direction (guard.h) and sys.admissible(i, t*, x(t*)) holds. Inadmissible
