@@ -19,6 +19,13 @@ option(SWC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 
 include(GNUInstallDirs)
 
+# Rebuilds go through ccache when it is installed (scripts/setup installs it) and the user did not
+# choose a launcher: a header change recompiles most of swc, and the cache makes the rebuild that
+# follows a revert or a branch switch nearly free.
+find_program(SWC_CCACHE ccache)
+if(SWC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SWC_CCACHE})
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
