@@ -37,6 +37,14 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
+# ISA flags are a property of this build tree, not of the swc::swc target: every target built here
+# (library, command line, tests, benchmarks, in-tree examples) is compiled for this machine, while
+# a project that links an installed swc::swc keeps its own -march. The library resolves the batch
+# width per translation unit and asks the CPU at run time (core/simd.h), so mixed flags are safe.
+if(SWC_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 add_subdirectory(lib)
 if(SWC_BUILD_APPS)
   add_subdirectory(apps)

@@ -12,9 +12,11 @@ target_link_libraries(swc
           SUNDIALS::sunlinsoldense_shared NLopt::nlopt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           $<BUILD_INTERFACE:fmt::fmt>)
 target_compile_options(swc PRIVATE -Wall -Wextra -Wpedantic)
-if(SWC_NATIVE)
-  target_compile_options(swc PUBLIC -march=native)
-endif()
+# Eigen's fixed-size objects are aligned to what the compiler flags allow (16 bytes for SSE2,
+# 32 for AVX, 64 for AVX-512), which changes the layout of every public struct that holds one.
+# Fixing the bound here makes the layouts the same in the library and in a consumer compiled
+# with any -march (Eigen: EIGEN_MAX_ALIGN_BYTES, EIGEN_MAX_STATIC_ALIGN_BYTES).
+target_compile_definitions(swc PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32)
 # Arithmetic as written: GCC contracts a*b+c into fused multiply-adds wherever its inliner
 # happens to see both (the C++ default is -ffp-contract=fast), which makes a trajectory's bits
 # depend on the SIMD width and the translation unit. The kernels that want FMA call it

@@ -333,7 +333,7 @@ int run(const BenchArgs& a, const Context& ctx) {
   const std::span<const std::array<double, 4>> all(x0);
   const int cores = resolve_threads(0);
   BatchOptions probe;
-  const int width = probe.resolved_width();
+  const int width = resolve_batch_width(probe.width);
 
   std::printf(
       "swc bench: SWC-PD compass (Fig. 3: m1=2 m2=1.2 L=0.4 b=0.2 g=9.81), qbar=0.3, "

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "common/bitwise.h"
@@ -222,6 +224,33 @@ TEST(Batch, RejectsBadOptions) {
   bo.chunk = 8;
   std::vector<std::array<double, 4>> bad{{0.0, 0.0, std::nan(""), 0.0}};
   EXPECT_THROW(integrate_batch(sys, 0.0, std::span(bad), bo), InvalidArgument);
+}
+
+// The width a call uses is what this translation unit compiles AND the CPU runs: width 0 resolves
+// to the widest of those (1 when there is none) and integrate_batch reports it; a width that is
+// not available is refused by name, never run as another width.
+TEST(Batch, ResolvesTheWidthOfThisTranslationUnitAndThisCpu) {
+  const int available = std::min(kMaxBatchWidth, cpu_batch_width());
+  const int expected = available >= 4 ? available : 1;
+  EXPECT_EQ(resolve_batch_width(0), expected);
+  EXPECT_EQ(resolve_batch_width(1), 1);
+  const CompassSystem sys = StandardSystem();
+  const auto x0 = ManifoldStates(3, 1.0, 2.0);
+  BatchOptions bo = Tight(0.5, 0, 1);
+  EXPECT_EQ(integrate_batch(sys, 0.0, std::span(x0), bo).width, expected);
+  for (int w : {4, 8}) {
+    bo.width = w;
+    if (available >= w) {
+      EXPECT_EQ(integrate_batch(sys, 0.0, std::span(x0), bo).width, w);
+    } else {
+      try {
+        (void)integrate_batch(sys, 0.0, std::span(x0), bo);
+        ADD_FAILURE() << "width " << w << " accepted; available here: " << available;
+      } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
+      }
+    }
+  }
 }
 
 }  // namespace

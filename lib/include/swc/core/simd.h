@@ -6,7 +6,15 @@
 // lane exactly as the double path does, and constants are broadcast by T(c). With the library's
 // -ffp-contract=off, a trajectory's result does not depend on which width or lane computed it.
 //
-// Which widths this build can run is a property of the compiler flags (-march): kMaxBatchWidth.
+// Which widths a translation unit can run is a property of ITS compiler flags (-march), and which
+// ones the machine runs is a property of the CPU:
+//   kMaxBatchWidth     the widest batch compiled into this translation unit (8, 4 or 0);
+//   cpu_batch_width()  the widest batch the running CPU executes (the library asks the CPU).
+// Flag-dependent entities live in the inline namespace SWC_ISA_NAMESPACE (isa_avx512, isa_avx2 or
+// isa_baseline), so that a program whose translation units were compiled with different -march
+// flags (the library native, a consumer for the baseline) gets distinct symbols for each, never
+// one body silently standing in for the other (an ODR violation). The library's ISA flags are
+// private to its build; a consumer's batch widths are those its own flags compile.
 #pragma once
 
 #include <xsimd/xsimd.hpp>
@@ -35,8 +43,18 @@ struct BatchArch<8> {
 template <int W>
 using Batch = xsimd::batch<double, typename detail::BatchArch<W>::type>;
 
-/// The widest batch this build supports (0 when neither AVX2+FMA nor AVX-512 is enabled; 2-wide
-/// SSE batches are not offered because xsimd disables FMA for them once AVX is on).
+#if XSIMD_WITH_AVX512F
+#define SWC_ISA_NAMESPACE isa_avx512
+#elif XSIMD_WITH_FMA3_AVX2
+#define SWC_ISA_NAMESPACE isa_avx2
+#else
+#define SWC_ISA_NAMESPACE isa_baseline
+#endif
+
+inline namespace SWC_ISA_NAMESPACE {
+/// The widest batch compiled into this translation unit (0 when neither AVX2+FMA nor AVX-512 is
+/// enabled by its flags; 2-wide SSE batches are not offered because xsimd disables FMA for them
+/// once AVX is on).
 #if XSIMD_WITH_AVX512F
 inline constexpr int kMaxBatchWidth = 8;
 #elif XSIMD_WITH_FMA3_AVX2
@@ -44,6 +62,11 @@ inline constexpr int kMaxBatchWidth = 4;
 #else
 inline constexpr int kMaxBatchWidth = 0;
 #endif
+}  // namespace SWC_ISA_NAMESPACE
+
+/// The widest batch the running CPU (and its operating system) executes: 8 with AVX-512F, 4 with
+/// AVX2 and FMA, else 0. Asked once (xsimd's CPUID query) and cached.
+int cpu_batch_width();
 
 /// Elementwise c ? a : b.
 template <class A>

@@ -22,6 +22,11 @@
 // library is compiled with -ffp-contract=off, so results are bitwise identical for every width,
 // including width 1 (exactly integrate_dop853), and every thread count.
 //
+// Widths. BatchOptions::width = 0 takes the widest batch that both this translation unit's flags
+// compile (kMaxBatchWidth) and the CPU runs (cpu_batch_width()); 1, 4 or 8 asks for one, and one
+// that either lacks is refused (swc::InvalidArgument naming the widths available), never quietly
+// run as another. resolve_batch_width(width) says which width a call will use.
+//
 // Parallelism. The inputs are cut into chunks of BatchOptions::chunk trajectories; the chunks are
 // tasks for swc::parallel_for on BatchOptions::threads threads. Each chunk is one lane engine.
 //
@@ -37,6 +42,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -61,13 +67,12 @@ struct BatchOptions {
   }();
   int threads = 0;            ///< worker threads; 0 = all cores
   int width = 0;              ///< lanes per batch: 0 = widest available, 1 = scalar, 4 or 8
+                              ///< (resolve_batch_width says which a call will use)
   std::size_t chunk = 512;    ///< at most this many trajectories per task, >= 1
   bool keep_messages = true;  ///< false drops each run's message (memory for huge batches)
 
-  /// The width that will be used (resolves 0; throws swc::InvalidArgument for an unsupported
-  /// width, naming the widths this build supports).
-  int resolved_width() const;
-  /// Throws swc::InvalidArgument naming the first bad option.
+  /// Throws swc::InvalidArgument naming the first bad option (a width not in {0, 1, 4, 8}
+  /// included; whether this machine runs it is resolve_batch_width's question).
   void validate() const;
 };
 
@@ -83,6 +88,29 @@ struct BatchResult {
   int width = 1;                         ///< the lane width used
   int threads = 1;                       ///< the worker threads used
 };
+
+// Everything below depends on this translation unit's ISA flags (core/simd.h).
+inline namespace SWC_ISA_NAMESPACE {
+
+/// The lane width integrate_batch uses for BatchOptions::width = `requested` when called from
+/// this translation unit: 0 resolves to the widest of 4 and 8 that is compiled here and that the
+/// CPU runs (1 when neither is); 1, 4 and 8 are returned as given when available. Throws
+/// swc::InvalidArgument naming `width`, the value and the widths available otherwise.
+inline int resolve_batch_width(int requested) {
+  const int available = std::min(kMaxBatchWidth, cpu_batch_width());
+  if (requested == 0) return available >= 4 ? available : 1;
+  const bool ok = requested == 1 || (requested == 4 && available >= 4) ||
+                  (requested == 8 && available >= 8);
+  if (!ok) {
+    const std::string widths = std::string("1") + (available >= 4 ? ", 4" : "") +
+                               (available >= 8 ? ", 8" : "");
+    require(false, "width", requested,
+            "0 (widest available) or one of the widths available here: " + widths +
+                " (this code was compiled for width up to " + std::to_string(kMaxBatchWidth) +
+                ", the CPU runs up to " + std::to_string(cpu_batch_width()) + ")");
+  }
+  return requested;
+}
 
 namespace batch_detail {
 
@@ -248,7 +276,7 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
   BatchResult<N, C> res;
   res.runs.resize(x0.size());
   res.classes.resize(x0.size());
-  res.width = bo.resolved_width();
+  res.width = resolve_batch_width(bo.width);
   // At most bo.chunk trajectories per task, and at least one task per thread when there are
   // enough trajectories (a small batch would otherwise be one task on one thread). Results do not
   // depend on the chunking.
@@ -279,5 +307,7 @@ auto integrate_batch(const Sys& sys, double t0, std::span<const std::array<doubl
   });
   return res;
 }
+
+}  // namespace SWC_ISA_NAMESPACE
 
 }  // namespace swc

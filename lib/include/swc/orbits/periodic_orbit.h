@@ -48,6 +48,7 @@
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/orbits/detail/ceres_lm.h"
 #include "swc/orbits/fixed_point_status.h"
+#include "swc/orbits/fixed_components.h"
 #include "swc/orbits/section_map.h"
 
 namespace swc::orbits {
@@ -71,17 +72,7 @@ struct FixedPointOptions {
     if (!(residual_tol > 0.0 && std::isfinite(residual_tol)))
       return bad("residual_tol", residual_tol, "0 < residual_tol < inf");
     if (!(rank_tol > 0.0 && rank_tol < 1.0)) return bad("rank_tol", rank_tol, "0 < rank_tol < 1");
-    std::vector<bool> seen(static_cast<std::size_t>(dim), false);
-    for (std::size_t j = 0; j < fixed.size(); ++j) {
-      const std::string name = "fixed[" + std::to_string(j) + "]";
-      if (fixed[j] < 0 || fixed[j] >= dim)
-        return bad(name, fixed[j], "a state index 0 <= i < N = " + std::to_string(dim));
-      if (seen[fixed[j]]) return bad(name, fixed[j], "distinct indices");
-      seen[fixed[j]] = true;
-    }
-    if (static_cast<int>(fixed.size()) >= dim)
-      return bad("fixed.size()", static_cast<double>(fixed.size()),
-                 "fewer than N = " + std::to_string(dim) + " fixed components (one unknown)");
+    if (std::string f = fixed_components_reason(fixed, dim, " (one unknown)"); !f.empty()) return f;
     const std::string s = map.invalid_reason();
     if (!s.empty()) return "map." + s;
     return {};

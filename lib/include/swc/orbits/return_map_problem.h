@@ -53,6 +53,7 @@
 #include "swc/core/validate.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/orbits/continuation.h"
+#include "swc/orbits/fixed_components.h"
 #include "swc/orbits/section_map.h"
 
 namespace swc::orbits {
@@ -71,17 +72,7 @@ struct ReturnMapProblemOptions {
     };
     if (k < 1) return bad("k", k, "k >= 1 firings of the guard");
     if (!(fd_step > 0.0 && fd_step < 0.1)) return bad("fd_step", fd_step, "0 < fd_step < 0.1");
-    std::vector<bool> seen(static_cast<std::size_t>(dim), false);
-    for (std::size_t j = 0; j < fixed.size(); ++j) {
-      const std::string name = "fixed[" + std::to_string(j) + "]";
-      if (fixed[j] < 0 || fixed[j] >= dim)
-        return bad(name, fixed[j], "a state index 0 <= i < N = " + std::to_string(dim));
-      if (seen[fixed[j]]) return bad(name, fixed[j], "distinct indices");
-      seen[fixed[j]] = true;
-    }
-    if (static_cast<int>(fixed.size()) >= dim)
-      return bad("fixed.size()", static_cast<double>(fixed.size()),
-                 "fewer than N = " + std::to_string(dim) + " fixed components");
+    if (std::string f = fixed_components_reason(fixed, dim, ""); !f.empty()) return f;
     for (std::size_t j = 0; j < trivial_multipliers.size(); ++j)
       if (!std::isfinite(trivial_multipliers[j]))
         return bad("trivial_multipliers[" + std::to_string(j) + "]", trivial_multipliers[j],
