@@ -175,15 +175,15 @@ TEST_F(MultibodyRoutes, MomentaAreSumsOverBodies) {
       m += b.mass;
     }
     const Vec3<double> La = angular_momentum_about(model, q, qd, P);
-    EXPECT_NEAR(La.x, L.x, 1e-12 * 10);
-    EXPECT_NEAR(La.y, L.y, 1e-12 * 10);
-    EXPECT_NEAR(La.z, L.z, 1e-12 * 10);
+    EXPECT_NEAR(La.x, L.x, 1e-11);
+    EXPECT_NEAR(La.y, L.y, 1e-11);
+    EXPECT_NEAR(La.z, L.z, 1e-11);
     EXPECT_DOUBLE_EQ(total_mass(model), m);
     const Vec3<double> c = center_of_mass(model, q), cd = com_velocity(model, q, qd),
                        p = linear_momentum(model, q, qd);
-    EXPECT_NEAR(c.x, mc.x / m, 1e-14 * 10);
-    EXPECT_NEAR(c.y, mc.y / m, 1e-14 * 10);
-    EXPECT_NEAR(c.z, mc.z / m, 1e-14 * 10);
+    EXPECT_NEAR(c.x, mc.x / m, 1e-13);
+    EXPECT_NEAR(c.y, mc.y / m, 1e-13);
+    EXPECT_NEAR(c.z, mc.z / m, 1e-13);
     EXPECT_NEAR(p.x, mv.x, 1e-12);
     EXPECT_NEAR(p.y, mv.y, 1e-12);
     EXPECT_NEAR(p.z, mv.z, 1e-12);
@@ -247,12 +247,14 @@ TEST_F(MultibodyRoutes, TreeFactorisationReproducesMassMatrix) {
     for (int j = 0; j < N; ++j) {
       double s = 0.0;
       for (int k = 0; k < N; ++k) s += L[k][i] * F[k][k] * L[k][j];
-      EXPECT_NEAR(s, M[i][j], 1e-12 * 10) << i << " " << j;
+      EXPECT_NEAR(s, M[i][j], 1e-11) << i << " " << j;
     }
 }
 
 // Energy along the passive flow qdd = forward_dynamics(q, qd, 0), classical RK4 with step h:
 // the drift of E = T + V over a fixed time is O(h^4), so halving h divides it by about 16.
+// (An error in the dynamics, e.g. a wrong bias term, makes the flow non-conservative and the
+// drift O(1) and independent of h.)
 TEST_F(MultibodyRoutes, EnergyIsConservedAlongPassiveFlow) {
   const Vec q0 = random_vector(rng, 1.0), qd0 = random_vector(rng, 1.0);
   auto energy = [&](const Vec& q, const Vec& qd) {
@@ -279,13 +281,14 @@ TEST_F(MultibodyRoutes, EnergyIsConservedAlongPassiveFlow) {
     }
     return std::abs(energy(q, qd) - energy(q0, qd0));
   };
-  const double d1 = drift(400), d2 = drift(800);
+  // h = 5 ms and 2.5 ms: drifts of about 3e-8 and 2e-9 for |E| = 43 J, far above rounding
+  // (about 1e-13 J here), so their ratio shows the order.
+  const double d1 = drift(100), d2 = drift(200);
   const double E = std::abs(energy(q0, qd0)) + kinetic_energy(model, q0, qd0);
-  EXPECT_LT(d1, 1e-6 * E);
-  // Fourth order: the ratio is about 16 unless the drift is already at rounding level.
-  if (d2 > 1e-12 * E) {
-    EXPECT_GT(d1 / d2, 10.0) << d1 << " " << d2;
-  }
+  EXPECT_LT(d1, 1e-8 * E);
+  EXPECT_GT(d2, 1e-12 * E) << "the drift is at rounding level: the order test below says nothing";
+  EXPECT_GT(d1 / d2, 12.0) << d1 << " " << d2;
+  EXPECT_LT(d1 / d2, 20.0) << d1 << " " << d2;
 }
 
 // Coordinates q with theta = A q: the pulled-back mass matrix gives the same kinetic energy, the
@@ -308,7 +311,7 @@ TEST_F(MultibodyRoutes, CoordinateMapPullsBackMassMatrixAndForces) {
   EXPECT_NEAR(dot(Qq, qd), dot(tau_th, thd), 1e-11);
   const Vec back = map.from_joint(th), tau_back = map.push_forward(Qq);
   for (int i = 0; i < N; ++i) {
-    EXPECT_NEAR(back[i], q[i], 1e-14 * 10);
+    EXPECT_NEAR(back[i], q[i], 1e-13);
     EXPECT_NEAR(tau_back[i], tau_th[i], 1e-12 * scale_of(tau_th));
   }
   // M_q qdd + h_q = A^T tau_theta.
