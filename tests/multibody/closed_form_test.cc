@@ -18,8 +18,14 @@ constexpr double kG = 9.81;
 TEST(MultibodyClosedForm, SinglePendulum) {
   const double m = 0.9, c = 0.35, I = 0.02;
   Model<double, 1> model;
-  model.bodies[0] = {"rod", -1, JointType::Revolute, {0, 0, 1}, identity_transform<double>(), m,
-                     {0, -c, 0}, {{0.5, 0, 0, 0, 0.5, 0, 0, 0, I}}};
+  model.bodies[0] = {"rod",
+                     -1,
+                     JointType::Revolute,
+                     {0, 0, 1},
+                     identity_transform<double>(),
+                     m,
+                     {0, -c, 0},
+                     {{0.5, 0, 0, 0, 0.5, 0, 0, 0, I}}};
   model.gravity = {0, -kG, 0};
   model.validate();
   for (double q : {0.0, 0.3, -2.0}) {
@@ -41,8 +47,14 @@ TEST(MultibodyClosedForm, SinglePendulum) {
 TEST(MultibodyClosedForm, MassOnInclinedSlider) {
   const double m = 2.5, a = 0.4;
   Model<double, 1> model;
-  model.bodies[0] = {"slider", -1, JointType::Prismatic, {std::cos(a), std::sin(a), 0},
-                     identity_transform<double>(), m, {0.1, 0.2, 0}, zero_mat3<double>()};
+  model.bodies[0] = {"slider",
+                     -1,
+                     JointType::Prismatic,
+                     {std::cos(a), std::sin(a), 0},
+                     identity_transform<double>(),
+                     m,
+                     {0.1, 0.2, 0},
+                     zero_mat3<double>()};
   model.gravity = {0, -kG, 0};
   model.validate();
   const Vector<double, 1> q{0.8}, qd{-1.2};
@@ -63,10 +75,12 @@ TEST(MultibodyClosedForm, MassOnInclinedSlider) {
 TEST(MultibodyClosedForm, CartPole) {
   const double m1 = 1.5, m2 = 0.4, l = 0.7;
   Model<double, 2> model;
-  model.bodies[0] = {"cart", -1, JointType::Prismatic, {1, 0, 0}, identity_transform<double>(), m1,
-                     {0, 0, 0}, zero_mat3<double>()};
-  model.bodies[1] = {"pole", 0, JointType::Revolute, {0, 0, 1}, identity_transform<double>(), m2,
-                     {0, -l, 0}, zero_mat3<double>()};
+  model.bodies[0] = {
+      "cart", -1,        JointType::Prismatic, {1, 0, 0}, identity_transform<double>(),
+      m1,     {0, 0, 0}, zero_mat3<double>()};
+  model.bodies[1] = {
+      "pole", 0,          JointType::Revolute, {0, 0, 1}, identity_transform<double>(),
+      m2,     {0, -l, 0}, zero_mat3<double>()};
   model.gravity = {0, -kG, 0};
   model.validate();
   const Vector<double, 2> q{0.3, 0.9}, qd{-0.5, 2.0};
@@ -91,10 +105,16 @@ TEST(MultibodyClosedForm, CartPole) {
 TEST(MultibodyClosedForm, PanTiltWithPerpendicularAxes) {
   const double m = 1.1, l = 0.6, d = 0.25, Ix = 0.03, Iy = 0.05, Iz = 0.07;
   Model<double, 2> model;
-  model.bodies[0] = {"pan", -1, JointType::Revolute, {0, 0, 1}, identity_transform<double>(), 0.0,
-                     {0, 0, 0}, zero_mat3<double>()};
-  model.bodies[1] = {"tilt", 0, JointType::Revolute, {1, 0, 0}, translation<double>({0, 0, d}), m,
-                     {0, l, 0}, {{Ix, 0, 0, 0, Iy, 0, 0, 0, Iz}}};
+  model.bodies[0] = {"pan", -1,        JointType::Revolute, {0, 0, 1}, identity_transform<double>(),
+                     0.0,   {0, 0, 0}, zero_mat3<double>()};
+  model.bodies[1] = {"tilt",
+                     0,
+                     JointType::Revolute,
+                     {1, 0, 0},
+                     translation<double>({0, 0, d}),
+                     m,
+                     {0, l, 0},
+                     {{Ix, 0, 0, 0, Iy, 0, 0, 0, Iz}}};
   model.gravity = {0, 0, -kG};
   model.validate();
   const Vector<double, 2> q{0.7, -0.4}, qd{1.3, -0.8};
@@ -121,10 +141,10 @@ TEST(MultibodyClosedForm, PanTiltWithPerpendicularAxes) {
 TEST(MultibodyValidate, RejectsBadModelsNamingTheField) {
   auto good = [] {
     Model<double, 2> m;
-    m.bodies[0] = {"a", -1, JointType::Revolute, {0, 0, 1}, identity_transform<double>(), 1.0,
-                   {0, -1, 0}, zero_mat3<double>()};
-    m.bodies[1] = {"b", 0, JointType::Revolute, {0, 0, 1}, translation<double>({0, -1, 0}), 1.0,
-                   {0, -1, 0}, zero_mat3<double>()};
+    m.bodies[0] = {"a", -1,         JointType::Revolute, {0, 0, 1}, identity_transform<double>(),
+                   1.0, {0, -1, 0}, zero_mat3<double>()};
+    m.bodies[1] = {"b", 0,          JointType::Revolute, {0, 0, 1}, translation<double>({0, -1, 0}),
+                   1.0, {0, -1, 0}, zero_mat3<double>()};
     return m;
   };
   EXPECT_NO_THROW(good().validate());

@@ -19,10 +19,22 @@ struct DoublePendulum {
 
   Model<double, 2> model() const {
     Model<double, 2> M;
-    M.bodies[0] = {"upper", -1, JointType::Revolute, {0, 0, 1}, identity_transform<double>(), m1,
-                   {0, -c1, 0}, {{I1, 0, 0, 0, I1, 0, 0, 0, I1}}};
-    M.bodies[1] = {"lower", 0, JointType::Revolute, {0, 0, 1}, translation<double>({0, -l1, 0}), m2,
-                   {0, -c2, 0}, {{I2, 0, 0, 0, I2, 0, 0, 0, I2}}};
+    M.bodies[0] = {"upper",
+                   -1,
+                   JointType::Revolute,
+                   {0, 0, 1},
+                   identity_transform<double>(),
+                   m1,
+                   {0, -c1, 0},
+                   {{I1, 0, 0, 0, I1, 0, 0, 0, I1}}};
+    M.bodies[1] = {"lower",
+                   0,
+                   JointType::Revolute,
+                   {0, 0, 1},
+                   translation<double>({0, -l1, 0}),
+                   m2,
+                   {0, -c2, 0},
+                   {{I2, 0, 0, 0, I2, 0, 0, 0, I2}}};
     M.gravity = {0, -kG, 0};
     return M;
   }
@@ -50,8 +62,8 @@ struct DoublePendulum {
 void ExpectClosedForms(const DoublePendulum& P) {
   const Model<double, 2> model = P.model();
   model.validate();
-  for (const Vector<double, 2>& q : {Vector<double, 2>{0.0, 0.0}, Vector<double, 2>{0.4, -1.1},
-                                     Vector<double, 2>{-2.5, 2.0}}) {
+  for (const Vector<double, 2>& q :
+       {Vector<double, 2>{0.0, 0.0}, Vector<double, 2>{0.4, -1.1}, Vector<double, 2>{-2.5, 2.0}}) {
     const Vector<double, 2> qd{0.7, -1.9};
     const auto M = mass_matrix(model, q), Mref = P.M(q);
     for (int i = 0; i < 2; ++i)

@@ -83,7 +83,7 @@ TEST(MultibodyScalarTypes, JetParametersCarryDerivatives) {
     auto c3 = [](const Vec3<double>& a) { return Vec3<J>{J(a.x), J(a.y), J(a.z)}; };
     Mat3<J> E, I;
     for (int k = 0; k < 9; ++k) E.m[k] = J(b.placement.E.m[k]), I.m[k] = J(b.inertia.m[k]);
-    mj.bodies[i] = {b.name, b.parent, b.joint, c3(b.axis), {E, c3(b.placement.r)},
+    mj.bodies[i] = {b.name,    b.parent,  b.joint, c3(b.axis), {E, c3(b.placement.r)},
                     J(b.mass), c3(b.com), I};
   }
   mj.gravity = {J(md.gravity.x), J(md.gravity.y), J(md.gravity.z)};
@@ -116,8 +116,8 @@ void CheckLanesBitwise() {
     q[l] = testing::random_vector(rng, 2.5);
     qd[l] = testing::random_vector(rng, 2.5);
     qdd[l] = testing::random_vector(rng, 2.5);
-    for (int i = 0; i < N; ++i) lanes[0][i][l] = q[l][i], lanes[1][i][l] = qd[l][i],
-                                lanes[2][i][l] = qdd[l][i];
+    for (int i = 0; i < N; ++i)
+      lanes[0][i][l] = q[l][i], lanes[1][i][l] = qd[l][i], lanes[2][i][l] = qdd[l][i];
   }
   Vector<B, N> qb, qdb, qddb;
   for (int i = 0; i < N; ++i) {
@@ -134,9 +134,8 @@ void CheckLanesBitwise() {
       alignas(64) double out[W];
       batch[k].store_aligned(out);
       if (!swc::testing::same_bits(out[l], ref[k]) && ++mismatches <= 5)
-        ADD_FAILURE() << "lane " << l << " output " << k << ": "
-                      << swc::testing::bits_text(out[l]) << " vs "
-                      << swc::testing::bits_text(ref[k]);
+        ADD_FAILURE() << "lane " << l << " output " << k << ": " << swc::testing::bits_text(out[l])
+                      << " vs " << swc::testing::bits_text(ref[k]);
     }
     EXPECT_EQ(mismatches, 0) << "lane " << l;
   }

@@ -1,4 +1,6 @@
 // Validation of multibody models and coordinate maps (non-template work of swc/multibody).
+#include "swc/multibody/tree.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,16 +9,13 @@
 
 #include "swc/core/error.h"
 #include "swc/multibody/coordinates.h"
-#include "swc/multibody/tree.h"
 
 namespace swc::multibody {
 
 const char* to_string(JointType j) {
   switch (j) {
-    case JointType::Revolute:
-      return "revolute";
-    case JointType::Prismatic:
-      return "prismatic";
+    case JointType::Revolute: return "revolute";
+    case JointType::Prismatic: return "prismatic";
   }
   return "unknown";
 }
@@ -59,14 +58,17 @@ void validate_bodies(const Body<double>* bodies, int n, const Vec3<double>& grav
     const Body<double>& b = bodies[i];
     const std::string who = label(b, i);
     if (b.parent < -1 || b.parent >= i)
-      fail(who + ": parent = " + std::to_string(b.parent) + " is invalid: expected -1 (the world) or " +
-           (i == 0 ? std::string("nothing else for the first body") : "0.." + std::to_string(i - 1)) +
+      fail(who + ": parent = " + std::to_string(b.parent) +
+           " is invalid: expected -1 (the world) or " +
+           (i == 0 ? std::string("nothing else for the first body")
+                   : "0.." + std::to_string(i - 1)) +
            " (parents are numbered before their children)");
     if (b.joint != JointType::Revolute && b.joint != JointType::Prismatic)
       fail(who + ": joint = " + std::to_string(static_cast<int>(b.joint)) +
            " is invalid: expected Revolute or Prismatic");
     if (!finite(b.axis) || std::abs(std::sqrt(dot(b.axis, b.axis)) - 1.0) > 1e-9)
-      fail(who + ": axis = " + vec(b.axis) + " is invalid: expected a finite unit vector (|axis| = 1 to 1e-9)");
+      fail(who + ": axis = " + vec(b.axis) +
+           " is invalid: expected a finite unit vector (|axis| = 1 to 1e-9)");
     const Mat3<double>& E = b.placement.E;
     if (!finite(E) || !finite(b.placement.r))
       fail(who + ": placement is invalid: expected finite E and r");
@@ -75,11 +77,12 @@ void validate_bodies(const Body<double>* bodies, int n, const Vec3<double>& grav
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(EEt(r, c) - (r == c ? 1.0 : 0.0)));
     if (err > 1e-9 || det(E) < 0.0)
-      fail(who + ": placement.E is invalid (|E E^T - 1| = " + num(err) + ", det E = " + num(det(E)) +
-           "): expected a rotation matrix (E E^T = 1 to 1e-9, det E = +1)");
+      fail(who + ": placement.E is invalid (|E E^T - 1| = " + num(err) + ", det E = " +
+           num(det(E)) + "): expected a rotation matrix (E E^T = 1 to 1e-9, det E = +1)");
     if (!std::isfinite(b.mass) || b.mass < 0.0)
       fail(who + ": mass = " + num(b.mass) + " is invalid: expected a finite mass >= 0 [kg]");
-    if (!finite(b.com)) fail(who + ": com = " + vec(b.com) + " is invalid: expected finite coordinates [m]");
+    if (!finite(b.com))
+      fail(who + ": com = " + vec(b.com) + " is invalid: expected finite coordinates [m]");
     const Mat3<double>& I = b.inertia;
     if (!finite(I)) fail(who + ": inertia is invalid: expected finite entries [kg m^2]");
     double scale = 0.0, asym = 0.0;
@@ -91,7 +94,8 @@ void validate_bodies(const Body<double>* bodies, int n, const Vec3<double>& grav
            "): expected a symmetric matrix (to 1e-9 relative)");
     // Positive semi-definite: all principal minors >= 0 (to rounding).
     const double tol = 1e-12 * scale;
-    const double m2a = I(0, 0) * I(1, 1) - I(0, 1) * I(1, 0), m2b = I(0, 0) * I(2, 2) - I(0, 2) * I(2, 0),
+    const double m2a = I(0, 0) * I(1, 1) - I(0, 1) * I(1, 0),
+                 m2b = I(0, 0) * I(2, 2) - I(0, 2) * I(2, 0),
                  m2c = I(1, 1) * I(2, 2) - I(1, 2) * I(2, 1);
     if (I(0, 0) < -tol || I(1, 1) < -tol || I(2, 2) < -tol || m2a < -tol * scale ||
         m2b < -tol * scale || m2c < -tol * scale || det(I) < -tol * scale * scale)
@@ -99,7 +103,8 @@ void validate_bodies(const Body<double>* bodies, int n, const Vec3<double>& grav
            ") is invalid: expected a positive semi-definite matrix about the centre of mass");
     total += b.mass;
   }
-  if (!finite(gravity)) fail("gravity = " + vec(gravity) + " is invalid: expected finite components [m/s^2]");
+  if (!finite(gravity))
+    fail("gravity = " + vec(gravity) + " is invalid: expected finite components [m/s^2]");
   if (!(total > 0.0)) fail("total mass = " + num(total) + " is invalid: expected > 0 [kg]");
 }
 

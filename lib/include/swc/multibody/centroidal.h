@@ -3,7 +3,8 @@
 //   center_of_mass(model, q)                 c = sum m_i c_i / M                       [m]
 //   com_velocity(model, q, qd)               dc/dt = sum m_i dc_i/dt / M               [m/s]
 //   linear_momentum(model, q, qd)            p = sum m_i dc_i/dt = M dc/dt             [kg m/s]
-//   angular_momentum_about(model, q, qd, P)  L_P = sum_i (c_i - P) x m_i dc_i/dt + R_i Ic_i R_i^T w_i
+//   angular_momentum_about(model, q, qd, P)  L_P = sum_i (c_i - P) x m_i dc_i/dt + R_i Ic_i R_i^T
+//   w_i
 //                                            [kg m^2/s], P a fixed point in world coordinates;
 //                                            computed as the sum of the bodies' spatial momenta
 //                                            I_i v_i carried to the world frame (RBDA sec. 2.13),

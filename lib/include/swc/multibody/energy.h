@@ -19,7 +19,8 @@ T kinetic_energy(const Model<S, N>& model, const Vector<T, N>& q, const Vector<T
   Data<T, N> d;
   forward_kinematics(model, q, qd, d);
   T twice = dot(d.v[0], body_inertia<T>(model.bodies[0]) * d.v[0]);
-  for (int i = 1; i < N; ++i) twice = twice + dot(d.v[i], body_inertia<T>(model.bodies[i]) * d.v[i]);
+  for (int i = 1; i < N; ++i)
+    twice = twice + dot(d.v[i], body_inertia<T>(model.bodies[i]) * d.v[i]);
   return T(0.5) * twice;
 }
 

@@ -281,9 +281,9 @@ Vec3<T> point_to_parent(const Transform<T>& X, const Vec3<T>& p) {
 // -------------------------------------------------------------------------------- inertia
 template <class T>
 struct Inertia {
-  T m;         ///< mass [kg]
-  Vec3<T> h;   ///< first moment m c [kg m]
-  Mat3<T> I;   ///< rotational inertia about the frame origin [kg m^2]
+  T m;        ///< mass [kg]
+  Vec3<T> h;  ///< first moment m c [kg m]
+  Mat3<T> I;  ///< rotational inertia about the frame origin [kg m^2]
 };
 template <class T>
 Inertia<T> zero_inertia() {

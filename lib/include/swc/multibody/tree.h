@@ -52,14 +52,14 @@ const char* to_string(JointType j);
 
 template <class S>
 struct Body {
-  std::string name;       ///< for messages
-  int parent = -1;        ///< -1 = the world; otherwise 0 <= parent < own index
+  std::string name;  ///< for messages
+  int parent = -1;   ///< -1 = the world; otherwise 0 <= parent < own index
   JointType joint = JointType::Revolute;
-  Vec3<S> axis{S(0.0), S(0.0), S(1.0)};  ///< unit joint axis in joint-frame coordinates
+  Vec3<S> axis{S(0.0), S(0.0), S(1.0)};              ///< unit joint axis in joint-frame coordinates
   Transform<S> placement = identity_transform<S>();  ///< parent body frame -> joint frame (q = 0)
-  S mass = S(0.0);                       ///< [kg], >= 0
-  Vec3<S> com{S(0.0), S(0.0), S(0.0)};   ///< centre of mass in body coordinates [m]
-  Mat3<S> inertia = zero_mat3<S>();      ///< about the centre of mass, body axes [kg m^2]
+  S mass = S(0.0);                                   ///< [kg], >= 0
+  Vec3<S> com{S(0.0), S(0.0), S(0.0)};               ///< centre of mass in body coordinates [m]
+  Mat3<S> inertia = zero_mat3<S>();  ///< about the centre of mass, body axes [kg m^2]
 };
 
 template <class S, int N>
