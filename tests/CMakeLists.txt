@@ -7,6 +7,22 @@ target_link_libraries(swc_tests PRIVATE swc::swc GTest::gtest GTest::gtest_main)
 target_compile_options(swc_tests PRIVATE -Wall -Wextra)
 include(GoogleTest)
 gtest_discover_tests(swc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The five-link robot against an independent SymPy derivation (tests/models/five_link_oracle.py):
+# the fixture writes the oracle's JSON into the build tree, then the FiveLinkOracle.* GoogleTests
+# run once more with SWC_FIVE_LINK_ORACLE pointing at it. (Their discovered copies, run without the
+# variable, skip.) python3-sympy comes from scripts/setup; without it the fixture fails, loudly.
+find_program(SWC_PYTHON3 python3 REQUIRED)
+set(SWC_FIVE_LINK_ORACLE_JSON ${CMAKE_CURRENT_BINARY_DIR}/models/five_link_oracle.json)
+add_test(NAME models.five_link_oracle.generate
+         COMMAND ${SWC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/models/five_link_oracle.py
+                 --out ${SWC_FIVE_LINK_ORACLE_JSON})
+set_tests_properties(models.five_link_oracle.generate PROPERTIES FIXTURES_SETUP five_link_oracle
+                                                                 TIMEOUT 120)
+add_test(NAME models.five_link_oracle.compare
+         COMMAND $<TARGET_FILE:swc_tests> --gtest_filter=FiveLinkOracle.*)
+set_tests_properties(models.five_link_oracle.compare PROPERTIES
+                     FIXTURES_REQUIRED five_link_oracle TIMEOUT 120
+                     ENVIRONMENT SWC_FIVE_LINK_ORACLE=${SWC_FIVE_LINK_ORACLE_JSON})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()
