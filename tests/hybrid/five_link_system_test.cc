@@ -1,12 +1,13 @@
 // The passive five-link robot as a hybrid system (hybrid/five_link_system.h) through swc's DOP853
 // driver: heel strikes are found where the swing foot reaches the ground ahead, the reset is the
 // KKT impact with relabelling, energy is conserved between impacts and never gained at one.
+#include "swc/hybrid/five_link_system.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "swc/core/simd.h"
-#include "swc/hybrid/five_link_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 
 namespace swc {
@@ -44,16 +45,16 @@ TEST(FiveLinkSystem, PassiveRunHeelStrikesConserveEnergyBetweenImpactsAndNeverGa
     // The reset is the impact; kinetic energy does not rise; the legs are locked after it.
     const auto imp = five_link::impact(sys.robot(), ev.x_minus);
     for (int i = 0; i < 10; ++i) EXPECT_EQ(ev.x_plus[i], imp.x_plus[i]);
-    const double Tm =
-        five_link::kinetic_energy(sys.robot(), qm, five_link::rates(ev.x_minus));
+    const double Tm = five_link::kinetic_energy(sys.robot(), qm, five_link::rates(ev.x_minus));
     const double Tp = five_link::kinetic_energy(sys.robot(), five_link::positions(ev.x_plus),
                                                 five_link::rates(ev.x_plus));
     EXPECT_LE(Tp, Tm);
     EXPECT_LE(std::abs(ev.x_plus[7]) + std::abs(ev.x_plus[8]), 1e-12);
-    std::printf("heel strike at t = %.6f: T %.6f -> %.6f J, foot impulse (n, t) = (%.4f, %.4f) "
-                "N s, trailing foot v_n = %.4f m/s, admissible %d\n",
-                ev.t, Tm, Tp, imp.foot_impulse.normal, imp.foot_impulse.tangent,
-                imp.trailing_foot_vn, five_link::admissible(imp) ? 1 : 0);
+    std::printf(
+        "heel strike at t = %.6f: T %.6f -> %.6f J, foot impulse (n, t) = (%.4f, %.4f) "
+        "N s, trailing foot v_n = %.4f m/s, admissible %d\n",
+        ev.t, Tm, Tp, imp.foot_impulse.normal, imp.foot_impulse.tangent, imp.trailing_foot_vn,
+        five_link::admissible(imp) ? 1 : 0);
   }
   EXPECT_GE(strikes, 1);
   std::printf("five-link passive run: %s at t = %.4f, %zu events, %ld steps\n",
@@ -72,9 +73,9 @@ TEST(FiveLinkSystem, FallGuardEndsTheRun) {
   const int g = r.events.back().guard;
   EXPECT_TRUE(g == FiveLinkSystem::kFall || g == FiveLinkSystem::kTorsoFall);
   const auto q = five_link::positions(r.x_final);
-  EXPECT_LE(std::min(five_link::hip_height(sys.robot(), q),
-                     five_link::torso_com_height(sys.robot(), q)),
-            1e-9);
+  EXPECT_LE(
+      std::min(five_link::hip_height(sys.robot(), q), five_link::torso_com_height(sys.robot(), q)),
+      1e-9);
 }
 
 TEST(FiveLinkSystem, ParametersByName) {

@@ -6,6 +6,8 @@
 // Scale of a comparison: max_i |got_i - want_i| / max(1, max_i |want_i|) over the entries of the
 // vector or matrix (the max-norm of the difference over the max-norm of the oracle's value, floored
 // at 1 in the quantity's SI unit).
+#include "swc/models/five_link.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,7 +26,6 @@
 #include "swc/integrate/dop853.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
-#include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
 
 namespace swc {
@@ -201,29 +202,35 @@ TEST(FiveLink, ImpactConservesAngularMomentumAboutTheStrikingFootAndStopsIt) {
       // After, on the extended tree with the old stance foot moving, about the same point.
       multibody::Vector<double, 7> e, ed;
       const auto th = multibody::Vector<double, 5>{q[0], q[2], q[4] - q[0], q[1] - q[0], q[3]};
-      const auto thd = multibody::Vector<double, 5>{imp.qd_plus[0], imp.qd_plus[2],
-                                                    imp.qd_plus[4] - imp.qd_plus[0],
-                                                    imp.qd_plus[1] - imp.qd_plus[0],
-                                                    imp.qd_plus[3]};
+      const auto thd = multibody::Vector<double, 5>{
+          imp.qd_plus[0], imp.qd_plus[2], imp.qd_plus[4] - imp.qd_plus[0],
+          imp.qd_plus[1] - imp.qd_plus[0], imp.qd_plus[3]};
       e = {0.0, 0.0, th[0], th[1], th[2], th[3], th[4]};
-      ed = {imp.trailing_foot_velocity[0], imp.trailing_foot_velocity[1], thd[0], thd[1], thd[2],
-            thd[3], thd[4]};
-      const double Lp_ext =
-          multibody::angular_momentum_about(R.extended, e, ed, multibody::Vec3<double>{
-                                                                   psw[0], psw[1], 0.0})
-              .z;
+      ed = {imp.trailing_foot_velocity[0],
+            imp.trailing_foot_velocity[1],
+            thd[0],
+            thd[1],
+            thd[2],
+            thd[3],
+            thd[4]};
+      const double Lp_ext = multibody::angular_momentum_about(
+                                R.extended, e, ed, multibody::Vec3<double>{psw[0], psw[1], 0.0})
+                                .z;
       // After, relabelled: the new pinned robot about its own stance foot (the same point).
-      const double Lp = five_link::angular_momentum_about(
-          R, five_link::positions(imp.x_plus), five_link::rates(imp.x_plus), {0.0, 0.0});
+      const double Lp = five_link::angular_momentum_about(R, five_link::positions(imp.x_plus),
+                                                          five_link::rates(imp.x_plus), {0.0, 0.0});
       const double sL = std::max(1.0, std::abs(Lm));
       EXPECT_LE(std::abs(Lp_ext - Lm) / sL, 1e-12) << "case " << k;
       EXPECT_LE(std::abs(Lp - Lm) / sL, 1e-12) << "case " << k;
       // The striking foot stops and the legs are locked.
-      const auto vsw = multibody::point_velocity(R.extended, [&] {
-        multibody::Data<double, 7> d;
-        multibody::forward_kinematics(R.extended, e, ed, d);
-        return d;
-      }(), 2 + five_link::kSwingShank, multibody::zero_vec3<double>());
+      const auto vsw = multibody::point_velocity(
+          R.extended,
+          [&] {
+            multibody::Data<double, 7> d;
+            multibody::forward_kinematics(R.extended, e, ed, d);
+            return d;
+          }(),
+          2 + five_link::kSwingShank, multibody::zero_vec3<double>());
       const double sv = std::max(1.0, std::abs(qd[0]) + std::abs(qd[1]));
       EXPECT_LE(std::abs(vsw.x) / sv, 1e-12);
       EXPECT_LE(std::abs(vsw.y) / sv, 1e-12);
@@ -256,9 +263,10 @@ TEST(FiveLink, KineticEnergyNeverRisesAtAnImpact) {
     for (int k = 0; k < 500; ++k) {
       const State10<double> xm = rs.state();
       const auto imp = five_link::impact(R, xm);
-      const double Tm = five_link::kinetic_energy(R, five_link::positions(xm), five_link::rates(xm));
-      const double Tp =
-          five_link::kinetic_energy(R, five_link::positions(imp.x_plus), five_link::rates(imp.x_plus));
+      const double Tm =
+          five_link::kinetic_energy(R, five_link::positions(xm), five_link::rates(xm));
+      const double Tp = five_link::kinetic_energy(R, five_link::positions(imp.x_plus),
+                                                  five_link::rates(imp.x_plus));
       EXPECT_LE(Tp, Tm + 1e-13 * std::max(1.0, Tm)) << "case " << k;
       EXPECT_GE(imp.kinetic_energy_loss, 0.0);
       EXPECT_NEAR(imp.kinetic_energy_loss, Tm - Tp, 1e-12 * std::max(1.0, Tm));
@@ -337,7 +345,8 @@ TEST(FiveLink, ReducesToTheCompassWithLegsHeldAtR0) {
       EXPECT_LE(std::abs(imp.x_plus[5] - xcp[2]) / sv, 1e-12) << "case " << k;
       EXPECT_LE(std::abs(imp.x_plus[6] - xcp[3]) / sv, 1e-12) << "case " << k;
       EXPECT_LE(std::abs(imp.x_plus[9] - qd5), 1e-12 * std::max(1.0, std::abs(qd5)));
-      const double si = std::max({1.0, std::abs(rep.impulse_normal), std::abs(rep.impulse_tangent)});
+      const double si =
+          std::max({1.0, std::abs(rep.impulse_normal), std::abs(rep.impulse_tangent)});
       EXPECT_LE(std::abs(imp.foot_impulse.normal - rep.impulse_normal) / si, 1e-12);
       EXPECT_LE(std::abs(imp.foot_impulse.tangent - rep.impulse_tangent) / si, 1e-12);
       EXPECT_LE(std::abs(imp.trailing_foot_vn - rep.trailing_foot_vn) / sv, 1e-12);
@@ -363,7 +372,8 @@ struct Everything {
 };
 
 template <class T, class S>
-Everything<T> evaluate_all(const BasicFiveLinkModel<S>& R, const State10<T>& x, const Input4<T>& u) {
+Everything<T> evaluate_all(const BasicFiveLinkModel<S>& R, const State10<T>& x,
+                           const Input4<T>& u) {
   const auto q = five_link::positions(x), qd = five_link::rates(x);
   return {five_link::mass_matrix(R, q),
           five_link::bias_forces(R, q, qd),
@@ -397,9 +407,9 @@ std::vector<double> flatten(const Everything<T>& e, Get get) {
   for (const auto& y : e.imp.qd_plus) v.push_back(get(y));
   for (const auto& y : e.imp.trailing_foot_velocity) v.push_back(get(y));
   for (const auto& y : e.imp.lock_impulse) v.push_back(get(y));
-  for (const auto& y : {e.imp.foot_impulse.normal, e.imp.foot_impulse.tangent,
-                        e.imp.foot_impulse.friction_margin, e.imp.trailing_foot_vn,
-                        e.imp.kinetic_energy_loss})
+  for (const auto& y :
+       {e.imp.foot_impulse.normal, e.imp.foot_impulse.tangent, e.imp.foot_impulse.friction_margin,
+        e.imp.trailing_foot_vn, e.imp.kinetic_energy_loss})
     v.push_back(get(y));
   for (const auto& y : e.imp.x_plus) v.push_back(get(y));
   return v;
@@ -487,8 +497,8 @@ TEST(FiveLinkParams, DefaultsAreTheIssuesAndNamesRoundTrip) {
   const FiveLinkParams P;
   EXPECT_EQ(five_link_parameter_list(),
             "r0, m_h, m_t, c, I_t, m_u, b_u, I_u, m_l, d_l, I_l, k_l, c_l, mu, g, slope");
-  const double defaults[16] = {0.4, 1.0, 3.0, 0.2, 0.04, 0.8, 0.1, 0.004,
-                               0.4, 0.15, 0.002, 2000, 0, 0.7, 9.81, 0};
+  const double defaults[16] = {0.4, 1.0,  3.0,   0.2,  0.04, 0.8, 0.1,  0.004,
+                               0.4, 0.15, 0.002, 2000, 0,    0.7, 9.81, 0};
   for (int i = 0; i < 16; ++i)
     EXPECT_EQ(five_link_parameter(P, FiveLinkParams::kNames[i]), defaults[i])
         << FiveLinkParams::kNames[i];

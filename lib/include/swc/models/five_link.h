@@ -1,5 +1,6 @@
-// swc/models/five_link.h — the five-link biped of Hyon & Emura, Fig. 6 (Skipper II): a torso and two
-// telescopic spring legs, as a rigid-body tree on swc::multibody. Derivation: docs/five-link-model.md.
+// swc/models/five_link.h — the five-link biped of Hyon & Emura, Fig. 6 (Skipper II): a torso and
+// two telescopic spring legs, as a rigid-body tree on swc::multibody. Derivation:
+// docs/five-link-model.md.
 //
 // Coordinates (the paper's, §IV): q = (q1, q2, q3, q4, q5)
 //   q1, q2  absolute angles of the stance and swing legs [rad],
@@ -25,15 +26,16 @@
 // revolute about -z so that a positive angle turns +y towards +x), with joint coordinates
 //   theta = A q = (q1, q3, q5 - q1, q2 - q1, q4):
 //   0 stance shank  revolute at the foot          (m_l, CoM d_l up the leg, I_l)
-//   1 stance thigh  prismatic along the leg       (m_u, CoM b_u below the hip, I_u); frame at the hip
-//   2 torso         revolute at the hip           (m_t at c, I_t, with the hip point mass m_h lumped in)
-//   3 swing thigh   revolute at the hip           (m_u, CoM b_u down the leg, I_u)
-//   4 swing shank   prismatic along the swing leg (m_l, CoM d_l above the swing foot, I_l); frame
+//   1 stance thigh  prismatic along the leg       (m_u, CoM b_u below the hip, I_u); frame at the
+//   hip 2 torso         revolute at the hip           (m_t at c, I_t, with the hip point mass m_h
+//   lumped in) 3 swing thigh   revolute at the hip           (m_u, CoM b_u down the leg, I_u) 4
+//   swing shank   prismatic along the swing leg (m_l, CoM d_l above the swing foot, I_l); frame
 //                   at the swing foot
-// A is constant, so M_q = A^T M_theta A, h_q = A^T h_theta (CRBA and RNEA, Featherstone, Rigid Body
-// Dynamics Algorithms, 2008, ch. 5-6). FiveLinkModel::extended puts two prismatic root joints (world
-// x, then y: the stance foot at (x_f, y_f)) below the same five bodies: q_e = (x_f, y_f, q), used
-// by the impact (models/five_link_impact.h) and for the ground reaction.
+// A is constant, so M_q = A^T M_theta A, h_q = A^T h_theta (multibody/coordinates.h; CRBA and
+// RNEA: Featherstone, Rigid Body Dynamics Algorithms, 2008, ch. 5-6). FiveLinkModel::extended
+// puts two prismatic root joints (world x, then y: the stance foot at (x_f, y_f)) below the same
+// five bodies, q_e = (x_f, y_f, q), for the impact (models/five_link_impact.h) and the ground
+// reaction.
 //
 // Ground reaction on the stance foot (Newton's law for the whole robot, F = m_tot (a_com - g_vec)),
 // computed as the root forces of the extended tree's inverse dynamics with the foot at rest:
@@ -54,6 +56,7 @@
 #include "swc/core/math.h"
 #include "swc/core/scalar.h"
 #include "swc/multibody/centroidal.h"
+#include "swc/multibody/coordinates.h"
 #include "swc/multibody/crba.h"
 #include "swc/multibody/dense.h"
 #include "swc/multibody/energy.h"
@@ -88,12 +91,12 @@ struct BasicFiveLinkParams {
   /// The parameter names in declaration order ("r0", "m_h", ..., "slope"): the keys of a model file
   /// and of --set.
   static constexpr std::array<const char*, kCount> kNames = {
-      "r0", "m_h", "m_t", "c", "I_t", "m_u", "b_u", "I_u",
-      "m_l", "d_l", "I_l", "k_l", "c_l", "mu", "g", "slope"};
+      "r0",  "m_h", "m_t", "c",   "I_t", "m_u", "b_u", "I_u",
+      "m_l", "d_l", "I_l", "k_l", "c_l", "mu",  "g",   "slope"};
   /// The member named `name`; nullptr if there is none.
   S* find(std::string_view name) {
-    S* const m[kCount] = {&r0, &m_h, &m_t, &c, &I_t, &m_u, &b_u, &I_u,
-                          &m_l, &d_l, &I_l, &k_l, &c_l, &mu, &g, &slope};
+    S* const m[kCount] = {&r0,  &m_h, &m_t, &c,   &I_t, &m_u, &b_u, &I_u,
+                          &m_l, &d_l, &I_l, &k_l, &c_l, &mu,  &g,   &slope};
     for (int i = 0; i < kCount; ++i)
       if (name == kNames[i]) return m[i];
     return nullptr;
@@ -107,10 +110,10 @@ struct BasicFiveLinkParams {
   void validate() const;
 
   BasicFiveLinkParams<double> values() const {
-    return {value_of(r0), value_of(m_h), value_of(m_t), value_of(c),   value_of(I_t),
-            value_of(m_u), value_of(b_u), value_of(I_u), value_of(m_l), value_of(d_l),
-            value_of(I_l), value_of(k_l), value_of(c_l), value_of(mu),  value_of(g),
-            value_of(slope)};
+    return {value_of(r0),  value_of(m_h), value_of(m_t), value_of(c),
+            value_of(I_t), value_of(m_u), value_of(b_u), value_of(I_u),
+            value_of(m_l), value_of(d_l), value_of(I_l), value_of(k_l),
+            value_of(c_l), value_of(mu),  value_of(g),   value_of(slope)};
   }
   template <class R>
   BasicFiveLinkParams<R> as() const {
@@ -140,10 +143,10 @@ std::string five_link_parameter_list();
 
 namespace five_link {
 
-inline constexpr int kDof = 5;       ///< q1..q5
-inline constexpr int kExtDof = 7;    ///< x_f, y_f, q1..q5
-inline constexpr int kStateDim = 10; ///< (q, qd)
-inline constexpr int kInputs = 4;    ///< (rho1, rho2, tau1, tau2)
+inline constexpr int kDof = 5;        ///< q1..q5
+inline constexpr int kExtDof = 7;     ///< x_f, y_f, q1..q5
+inline constexpr int kStateDim = 10;  ///< (q, qd)
+inline constexpr int kInputs = 4;     ///< (rho1, rho2, tau1, tau2)
 
 template <class T>
 using Vec5 = multibody::Vector<T, 5>;
@@ -165,69 +168,15 @@ inline constexpr int kA[5][5] = {{1, 0, 0, 0, 0},   // theta0 = q1
 
 namespace detail {
 
-/// A_e = blockdiag(1, 1, A) (7 x 7) for the extended tree; entry (i, j) as an int.
-constexpr int ext_A(int i, int j) {
-  if (i < 2 || j < 2) return i == j ? 1 : 0;
-  return kA[i - 2][j - 2];
-}
-constexpr int map_A(int D, int i, int j) { return D == 5 ? kA[i][j] : ext_A(i, j); }
-
-/// theta = A q (D = 5) or A_e q_e (D = 7). Only the nonzero entries of A (all +-1) enter.
-template <int D, class T>
-multibody::Vector<T, D> to_joint(const multibody::Vector<T, D>& q) {
-  multibody::Vector<T, D> th;
-  for (int i = 0; i < D; ++i) {
-    bool first = true;
-    for (int j = 0; j < D; ++j) {
-      const int a = map_A(D, i, j);
-      if (a == 0) continue;
-      const T term = a > 0 ? q[j] : -q[j];
-      th[i] = first ? term : th[i] + term;
-      first = false;
-    }
-  }
-  return th;
-}
-/// A^T f: generalised forces on theta -> on q.
-template <int D, class T>
-multibody::Vector<T, D> pull_force(const multibody::Vector<T, D>& f) {
-  multibody::Vector<T, D> r;
-  for (int j = 0; j < D; ++j) {
-    bool first = true;
-    for (int i = 0; i < D; ++i) {
-      const int a = map_A(D, i, j);
-      if (a == 0) continue;
-      const T term = a > 0 ? f[i] : -f[i];
-      r[j] = first ? term : r[j] + term;
-      first = false;
-    }
-  }
-  return r;
-}
-/// A^T M A.
-template <int D, class T>
-multibody::Matrix<T, D, D> pull_matrix(const multibody::Matrix<T, D, D>& M) {
-  multibody::Matrix<T, D, D> MA;  // M A (columns j: sum_b M[.][b] A[b][j])
-  for (int r = 0; r < D; ++r) {
-    multibody::Vector<T, D> row = M[r];
-    // (M A)[r][j] = sum_b M[r][b] A[b][j] = (A^T M[r])[j]
-    MA[r] = pull_force<D>(row);
-  }
-  multibody::Matrix<T, D, D> out;
-  for (int j = 0; j < D; ++j) {
-    multibody::Vector<T, D> c;
-    for (int r = 0; r < D; ++r) c[r] = MA[r][j];
-    const auto pc = pull_force<D>(c);  // (A^T (MA))[.][j]
-    for (int i = 0; i < D; ++i) out[i][j] = pc[i];
-  }
-  return out;
-}
-/// J_theta A: a Jacobian on theta -> on q (R rows).
-template <int D, int R, class T>
-multibody::Matrix<T, R, D> pull_jacobian(const multibody::Matrix<T, R, D>& J) {
-  multibody::Matrix<T, R, D> out;
-  for (int r = 0; r < R; ++r) out[r] = pull_force<D>(J[r]);
-  return out;
+/// A (D = 5) or A_e = blockdiag(1, 1, A) (D = 7) as a matrix.
+template <int D>
+multibody::Matrix<double, D, D> coordinate_matrix() {
+  multibody::Matrix<double, D, D> M = multibody::zero_matrix<double, D, D>();
+  const int o = D - 5;
+  for (int i = 0; i < o; ++i) M[i][i] = 1.0;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) M[o + i][o + j] = kA[i][j];
+  return M;
 }
 
 template <class S>
@@ -254,19 +203,20 @@ void add_bodies(const BasicFiveLinkParams<S>& P, multibody::Model<S, N>& m, int 
   const S ct = has_mass ? P.m_t * P.c / mth : z;
   const S It = has_mass ? P.I_t + P.m_t * P.m_h * P.c * P.c / mth : P.I_t;
   const int par = root - 1;  // -1 (world) or the y root joint
-  m.bodies[root + kStanceShank] = Body<S>{"stance_shank", par, JointType::Revolute, minus_z, id,
-                                          P.m_l, Vec3<S>{z, P.d_l, z}, planar_inertia(P.I_l)};
+  m.bodies[root + kStanceShank] = Body<S>{
+      "stance_shank",       par, JointType::Revolute, minus_z, id, P.m_l, Vec3<S>{z, P.d_l, z},
+      planar_inertia(P.I_l)};
   m.bodies[root + kStanceThigh] =
-      Body<S>{"stance_thigh", root + kStanceShank, JointType::Prismatic, Vec3<S>{z, one, z}, id,
-              P.m_u, Vec3<S>{z, -P.b_u, z}, planar_inertia(P.I_u)};
-  m.bodies[root + kTorso] = Body<S>{"torso", root + kStanceThigh, JointType::Revolute, minus_z,
-                                    id, mth, Vec3<S>{z, ct, z}, planar_inertia(It)};
+      Body<S>{"stance_thigh", root + kStanceShank,   JointType::Prismatic, Vec3<S>{z, one, z}, id,
+              P.m_u,          Vec3<S>{z, -P.b_u, z}, planar_inertia(P.I_u)};
+  m.bodies[root + kTorso] = Body<S>{"torso", root + kStanceThigh, JointType::Revolute, minus_z, id,
+                                    mth,     Vec3<S>{z, ct, z},   planar_inertia(It)};
   m.bodies[root + kSwingThigh] =
-      Body<S>{"swing_thigh", root + kStanceThigh, JointType::Revolute, minus_z, id, P.m_u,
-              Vec3<S>{z, -P.b_u, z}, planar_inertia(P.I_u)};
+      Body<S>{"swing_thigh", root + kStanceThigh,   JointType::Revolute,  minus_z, id,
+              P.m_u,         Vec3<S>{z, -P.b_u, z}, planar_inertia(P.I_u)};
   m.bodies[root + kSwingShank] =
-      Body<S>{"swing_shank", root + kSwingThigh, JointType::Prismatic, Vec3<S>{z, -one, z}, id,
-              P.m_l, Vec3<S>{z, P.d_l, z}, planar_inertia(P.I_l)};
+      Body<S>{"swing_shank", root + kSwingThigh,   JointType::Prismatic, Vec3<S>{z, -one, z}, id,
+              P.m_l,         Vec3<S>{z, P.d_l, z}, planar_inertia(P.I_l)};
   m.gravity = Vec3<S>{z, -P.g, z};
 }
 
@@ -289,10 +239,10 @@ multibody::Model<S, 7> extended_tree(const BasicFiveLinkParams<S>& P) {
   const S z(0.0), one(1.0);
   multibody::Model<S, 7> m;
   const auto id = multibody::identity_transform<S>();
-  m.bodies[0] = Body<S>{"foot_x", -1, JointType::Prismatic, Vec3<S>{one, z, z}, id, z,
-                        Vec3<S>{z, z, z}, multibody::zero_mat3<S>()};
-  m.bodies[1] = Body<S>{"foot_y", 0, JointType::Prismatic, Vec3<S>{z, one, z}, id, z,
-                        Vec3<S>{z, z, z}, multibody::zero_mat3<S>()};
+  m.bodies[0] = Body<S>{"foot_x", -1, JointType::Prismatic, Vec3<S>{one, z, z},
+                        id,       z,  Vec3<S>{z, z, z},     multibody::zero_mat3<S>()};
+  m.bodies[1] = Body<S>{"foot_y", 0, JointType::Prismatic, Vec3<S>{z, one, z},
+                        id,       z, Vec3<S>{z, z, z},     multibody::zero_mat3<S>()};
   detail::add_bodies(P, m, 2);
   return m;
 }
@@ -305,6 +255,8 @@ struct BasicFiveLinkModel {
   BasicFiveLinkParams<S> params;
   multibody::Model<S, 5> pinned;
   multibody::Model<S, 7> extended;
+  multibody::CoordinateMap<5> map{five_link::detail::coordinate_matrix<5>()};      ///< theta = A q
+  multibody::CoordinateMap<7> ext_map{five_link::detail::coordinate_matrix<7>()};  ///< A_e
 
   /// Validates P (throws swc::InvalidArgument) and builds the trees.
   explicit BasicFiveLinkModel(const BasicFiveLinkParams<S>& P = {})
@@ -329,20 +281,19 @@ struct GroundForce {
 /// M(q) (5 x 5) [kg m^2, kg m, kg], symmetric positive definite.
 template <class T, class S>
 multibody::Matrix<T, 5, 5> mass_matrix(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
-  return detail::pull_matrix<5>(multibody::mass_matrix(R.pinned, detail::to_joint<5>(q)));
+  return R.map.pull_back(multibody::mass_matrix(R.pinned, R.map.to_joint(q)));
 }
 
 /// h(q, qd) (5): Coriolis, centrifugal and gravity terms of M qdd + h = Q_spring + B u.
 template <class T, class S>
 Vec5<T> bias_forces(const BasicFiveLinkModel<S>& R, const Vec5<T>& q, const Vec5<T>& qd) {
-  return detail::pull_force<5>(
-      multibody::bias_forces(R.pinned, detail::to_joint<5>(q), detail::to_joint<5>(qd)));
+  return R.map.pull_back(multibody::bias_forces(R.pinned, R.map.to_joint(q), R.map.to_joint(qd)));
 }
 
 /// The gravity part of h, dV_g/dq (5).
 template <class T, class S>
 Vec5<T> gravity_forces(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
-  return detail::pull_force<5>(multibody::gravity_forces(R.pinned, detail::to_joint<5>(q)));
+  return R.map.pull_back(multibody::gravity_forces(R.pinned, R.map.to_joint(q)));
 }
 
 /// Q_spring (5): (0, 0, k_l (r0 - q3) - c_l qd3, k_l (r0 - q4) - c_l qd4, 0) [N].
@@ -398,12 +349,12 @@ State10<T> flow(const BasicFiveLinkModel<S>& R, const State10<T>& x, const Input
 /// T = 1/2 qd^T M qd [J] (summed body by body).
 template <class T, class S>
 T kinetic_energy(const BasicFiveLinkModel<S>& R, const Vec5<T>& q, const Vec5<T>& qd) {
-  return multibody::kinetic_energy(R.pinned, detail::to_joint<5>(q), detail::to_joint<5>(qd));
+  return multibody::kinetic_energy(R.pinned, R.map.to_joint(q), R.map.to_joint(qd));
 }
 /// V_g = g sum m_i y_i [J], the stance foot at height 0.
 template <class T, class S>
 T gravity_potential(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
-  return multibody::gravity_potential(R.pinned, detail::to_joint<5>(q));
+  return multibody::gravity_potential(R.pinned, R.map.to_joint(q));
 }
 /// V_s = k_l/2 ((q3 - r0)^2 + (q4 - r0)^2) [J].
 template <class T, class S>
@@ -422,14 +373,12 @@ T energy(const BasicFiveLinkModel<S>& R, const State10<T>& x) {
 /// The whole robot's centre of mass (x, y) [m] and its velocity [m/s].
 template <class T, class S>
 std::array<T, 2> center_of_mass(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
-  const auto c = multibody::center_of_mass(R.pinned, detail::to_joint<5>(q));
+  const auto c = multibody::center_of_mass(R.pinned, R.map.to_joint(q));
   return {c.x, c.y};
 }
 template <class T, class S>
-std::array<T, 2> com_velocity(const BasicFiveLinkModel<S>& R, const Vec5<T>& q,
-                              const Vec5<T>& qd) {
-  const auto v =
-      multibody::com_velocity(R.pinned, detail::to_joint<5>(q), detail::to_joint<5>(qd));
+std::array<T, 2> com_velocity(const BasicFiveLinkModel<S>& R, const Vec5<T>& q, const Vec5<T>& qd) {
+  const auto v = multibody::com_velocity(R.pinned, R.map.to_joint(q), R.map.to_joint(qd));
   return {v.x, v.y};
 }
 
@@ -437,24 +386,21 @@ std::array<T, 2> com_velocity(const BasicFiveLinkModel<S>& R, const Vec5<T>& q,
 template <class T, class S>
 std::array<T, 2> hip_position(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
   multibody::Data<T, 5> d;
-  multibody::forward_kinematics(R.pinned, detail::to_joint<5>(q), multibody::zero_vector<T, 5>(),
-                                d);
+  multibody::forward_kinematics(R.pinned, R.map.to_joint(q), multibody::zero_vector<T, 5>(), d);
   const auto p = multibody::point_position(R.pinned, d, kStanceThigh, multibody::zero_vec3<T>());
   return {p.x, p.y};
 }
 template <class T, class S>
 std::array<T, 2> swing_foot_position(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
   multibody::Data<T, 5> d;
-  multibody::forward_kinematics(R.pinned, detail::to_joint<5>(q), multibody::zero_vector<T, 5>(),
-                                d);
+  multibody::forward_kinematics(R.pinned, R.map.to_joint(q), multibody::zero_vector<T, 5>(), d);
   const auto p = multibody::point_position(R.pinned, d, kSwingShank, multibody::zero_vec3<T>());
   return {p.x, p.y};
 }
 template <class T, class S>
 std::array<T, 2> torso_com_position(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
   multibody::Data<T, 5> d;
-  multibody::forward_kinematics(R.pinned, detail::to_joint<5>(q), multibody::zero_vector<T, 5>(),
-                                d);
+  multibody::forward_kinematics(R.pinned, R.map.to_joint(q), multibody::zero_vector<T, 5>(), d);
   const T z(0.0);
   const auto p = multibody::point_position(R.pinned, d, kTorso,
                                            multibody::Vec3<T>{z, param_cast<T>(R.params.c), z});
@@ -502,8 +448,7 @@ template <class T, class S>
 T angular_momentum_about(const BasicFiveLinkModel<S>& R, const Vec5<T>& q, const Vec5<T>& qd,
                          const std::array<T, 2>& p) {
   const T z(0.0);
-  return multibody::angular_momentum_about(R.pinned, detail::to_joint<5>(q),
-                                           detail::to_joint<5>(qd),
+  return multibody::angular_momentum_about(R.pinned, R.map.to_joint(q), R.map.to_joint(qd),
                                            multibody::Vec3<T>{p[0], p[1], z})
       .z;
 }
@@ -516,8 +461,7 @@ std::array<T, 2> ground_reaction_xy(const BasicFiveLinkModel<S>& R, const Vec5<T
                                     const Vec5<T>& qd, const Input4<T>& u) {
   const Vec5<T> qdd = accelerations(R, q, qd, u);
   const T z(0.0);
-  const auto th = detail::to_joint<5>(q), thd = detail::to_joint<5>(qd),
-             thdd = detail::to_joint<5>(qdd);
+  const auto th = R.map.to_joint(q), thd = R.map.to_joint(qd), thdd = R.map.to_joint(qdd);
   const multibody::Vector<T, 7> e{z, z, th[0], th[1], th[2], th[3], th[4]};
   const multibody::Vector<T, 7> ed{z, z, thd[0], thd[1], thd[2], thd[3], thd[4]};
   const multibody::Vector<T, 7> edd{z, z, thdd[0], thdd[1], thdd[2], thdd[3], thdd[4]};
@@ -537,8 +481,8 @@ GroundForce<T> resolve_on_ground(const BasicFiveLinkModel<S>& R, const std::arra
 
 /// The stance-foot ground reaction (fn, ft) [N] and its friction margin.
 template <class T, class S>
-GroundForce<T> ground_reaction(const BasicFiveLinkModel<S>& R, const Vec5<T>& q,
-                               const Vec5<T>& qd, const Input4<T>& u) {
+GroundForce<T> ground_reaction(const BasicFiveLinkModel<S>& R, const Vec5<T>& q, const Vec5<T>& qd,
+                               const Input4<T>& u) {
   return resolve_on_ground(R, ground_reaction_xy(R, q, qd, u));
 }
 

@@ -1,20 +1,22 @@
-// swc/models/five_link_impact.h — the heel strike of the five-link robot (docs/five-link-model.md §5).
+// swc/models/five_link_impact.h — the heel strike of the five-link robot (docs/five-link-model.md
+// §5).
 //
 // Rigid, plastic impact on the extended coordinates q_e = (x_f, y_f, q1..q5) (the stance foot free
 // at (x_f, y_f), FiveLinkModel::extended): the striking swing foot stops, the leg joints are locked
-// by the impulse (the paper's walking mode, qd3+ = qd4+ = 0), the hips are free, the old stance foot
-// carries no impulse. Before the impact the stance foot is at rest, qde- = (0, 0, qd-). With the
-// 7 x 7 mass matrix M_e and the 4 x 7 constraint Jacobian J_c (rows: the swing foot's world
+// by the impulse (the paper's walking mode, qd3+ = qd4+ = 0), the hips are free, the old stance
+// foot carries no impulse. Before the impact the stance foot is at rest, qde- = (0, 0, qd-). With
+// the 7 x 7 mass matrix M_e and the 4 x 7 constraint Jacobian J_c (rows: the swing foot's world
 // velocity x, y; qd3; qd4):
 //   M_e (qde+ - qde-) = J_c^T Lambda,   J_c qde+ = 0,
 // solved through the Schur complement (solve_spd twice):
-//   X = M_e^-1 J_c^T (7 x 4),  S = J_c X (4 x 4, SPD),  Lambda = -S^-1 J_c qde-,  qde+ = qde- + X Lambda.
+//   X = M_e^-1 J_c^T (7 x 4),  S = J_c X (4 x 4, SPD),  Lambda = -S^-1 J_c qde-,  qde+ = qde- + X
+//   Lambda.
 // Lambda = (foot impulse world x, y [N s]; locking impulses on q3, q4 [N s], positive lengthens).
 // Kinetic energy cannot rise: T- - T+ = 1/2 (qde- - qde+)^T M_e (qde- - qde+) >= 0. Angular
 // momentum about the striking foot is conserved (the only external impulse acts there).
 //
-// Admissibility (reported, not enforced): the foot impulse is in the friction cone, Lambda_n > 0 and
-// |Lambda_t| <= mu Lambda_n; the old stance foot leaves the ground, (xd_f+, yd_f+) . n > 0.
+// Admissibility (reported, not enforced): the foot impulse is in the friction cone, Lambda_n > 0
+// and |Lambda_t| <= mu Lambda_n; the old stance foot leaves the ground, (xd_f+, yd_f+) . n > 0.
 //
 // Relabelling (new stance leg = old swing leg; the positions do not jump):
 //   (q1, q2, q3, q4, q5, qd1+, ..., qd5+) -> (q2, q1, q4, q3, q5, qd2+, qd1+, qd4+, qd3+, qd5+).
@@ -31,13 +33,13 @@ namespace swc::five_link {
 
 template <class T>
 struct FiveLinkImpact {
-  Vec5<T> qd_plus;                     ///< post-impact rates, before relabelling (qd3+ = qd4+ = 0)
+  Vec5<T> qd_plus;  ///< post-impact rates, before relabelling (qd3+ = qd4+ = 0)
   std::array<T, 2> trailing_foot_velocity;  ///< old stance foot, world (x, y), after [m/s]
-  GroundForce<T> foot_impulse;         ///< ground impulse on the striking foot along (n, t) [N s]
-  std::array<T, 2> lock_impulse;       ///< generalised impulses locking q3, q4 [N s]
-  T trailing_foot_vn;                  ///< old stance foot's normal velocity after [m/s]; > 0 lifts
-  T kinetic_energy_loss;               ///< T- - T+ >= 0 [J]
-  State10<T> x_plus;                   ///< the relabelled post-impact state
+  GroundForce<T> foot_impulse;    ///< ground impulse on the striking foot along (n, t) [N s]
+  std::array<T, 2> lock_impulse;  ///< generalised impulses locking q3, q4 [N s]
+  T trailing_foot_vn;             ///< old stance foot's normal velocity after [m/s]; > 0 lifts
+  T kinetic_energy_loss;          ///< T- - T+ >= 0 [J]
+  State10<T> x_plus;              ///< the relabelled post-impact state
 };
 
 /// Relabels the legs of a post-impact state (q, qd+) (see the top).
@@ -48,12 +50,11 @@ State10<T> relabel(const Vec5<T>& q, const Vec5<T>& qd) {
 
 /// M_e(q) (7 x 7) in the extended coordinates (x_f, y_f, q1..q5).
 template <class T, class S>
-multibody::Matrix<T, 7, 7> extended_mass_matrix(const BasicFiveLinkModel<S>& R,
-                                                const Vec5<T>& q) {
+multibody::Matrix<T, 7, 7> extended_mass_matrix(const BasicFiveLinkModel<S>& R, const Vec5<T>& q) {
   const T z(0.0);
-  const auto th = detail::to_joint<5>(q);
+  const auto th = R.map.to_joint(q);
   const multibody::Vector<T, 7> e{z, z, th[0], th[1], th[2], th[3], th[4]};
-  return detail::pull_matrix<7>(multibody::mass_matrix(R.extended, e));
+  return R.ext_map.pull_back(multibody::mass_matrix(R.extended, e));
 }
 
 /// J_c(q) (4 x 7): the swing foot's world velocity (x, y) and the rates qd3, qd4, on qde.
@@ -61,15 +62,13 @@ template <class T, class S>
 multibody::Matrix<T, 4, 7> impact_constraint_jacobian(const BasicFiveLinkModel<S>& R,
                                                       const Vec5<T>& q) {
   const T z(0.0), one(1.0);
-  const auto th = detail::to_joint<5>(q);
+  const auto th = R.map.to_joint(q);
   const multibody::Vector<T, 7> e{z, z, th[0], th[1], th[2], th[3], th[4]};
-  const auto Jth = multibody::point_jacobian(R.extended, e, 2 + kSwingShank,
-                                             multibody::zero_vec3<T>());
-  const multibody::Matrix<T, 2, 7> J2{{Jth[0], Jth[1]}};
-  const auto Jq = detail::pull_jacobian<7, 2>(J2);
+  const auto Jth =
+      multibody::point_jacobian(R.extended, e, 2 + kSwingShank, multibody::zero_vec3<T>());
   multibody::Matrix<T, 4, 7> Jc = multibody::zero_matrix<T, 4, 7>();
-  Jc[0] = Jq[0];
-  Jc[1] = Jq[1];
+  Jc[0] = R.ext_map.pull_back(Jth[0]);  // rows of J_theta A_e
+  Jc[1] = R.ext_map.pull_back(Jth[1]);
   Jc[2][4] = one;  // qd3 in qde = (xd_f, yd_f, qd1, qd2, qd3, qd4, qd5)
   Jc[3][5] = one;  // qd4
   return Jc;
