@@ -94,6 +94,7 @@ std::vector<double> state_cells(const Layout& layout, const BranchPoint& q) {
 
 void branch_row(io::CsvWriter& w, const Layout& layout, int branch, int index,
                 const ContinuationProblem& p, const BranchPoint& q) {
+  const std::string status = q.status_text();  // a CsvCell does not copy its text
   std::vector<io::CsvCell> cells;
   cells.push_back(branch);
   cells.push_back(index);
@@ -104,9 +105,9 @@ void branch_row(io::CsvWriter& w, const Layout& layout, int branch, int index,
   cells.push_back(q.residual);
   cells.push_back(q.map_residual);
   cells.push_back(q.iterations);
-  cells.push_back(q.stability.empty() ? std::string("n/a") : q.stability);
-  cells.push_back(q.type);
-  cells.push_back(q.status);
+  cells.push_back(orbits::to_string(q.stability));
+  cells.push_back(orbits::to_string(q.type));
+  cells.push_back(status);
   for (int i = 0; i < layout.multipliers; ++i) {
     if (i < static_cast<int>(q.multipliers.size())) {
       cells.push_back(q.multipliers[i].real());
@@ -124,7 +125,7 @@ void bif_row(io::CsvWriter& w, const Layout& layout, int branch, const Continuat
   const auto& q = s.point;
   std::vector<io::CsvCell> cells;
   cells.push_back(q.mu);
-  cells.push_back(s.type);
+  cells.push_back(orbits::to_string(s.type));
   cells.push_back(branch);
   for (double v : state_cells(layout, q)) cells.push_back(v);
   cells.push_back(p.period);
@@ -138,8 +139,10 @@ void bif_row(io::CsvWriter& w, const Layout& layout, int branch, const Continuat
       cells.push_back(NAN);
     }
   }
-  cells.push_back(s.symmetry);
-  cells.push_back(s.symmetry == "antisymmetric" ? "yes" : (s.symmetry == "n/a" ? "n/a" : "no"));
+  cells.push_back(orbits::to_string(s.symmetry));
+  cells.push_back(s.symmetry == orbits::Symmetry::Antisymmetric
+                      ? "yes"
+                      : (s.symmetry == orbits::Symmetry::NotAvailable ? "n/a" : "no"));
   cells.push_back(s.accuracy);
   cells.push_back(s.located ? "yes" : "no");
   cells.push_back(q.residual);
@@ -199,12 +202,13 @@ std::vector<Branch> follow(
     BranchPoint bp;
     bp.x = x0;
     bp.mu = mu0;
-    bp.type = "start";
-    bp.status = start_failure;
+    bp.type = orbits::PointType::Start;
+    bp.status = orbits::CorrectorStatus::StartFailure;
+    bp.failure = start_failure;
     bp.residual = NAN;
     bp.map_residual = NAN;
     main.result.points.push_back(bp);
-    main.result.status = "start_failure";
+    main.result.status = orbits::BranchStatus::StartFailure;
     main.result.message =
         "the flow from --x0 (just after the reset) did not reach the reset "
         "guard: " +
@@ -220,20 +224,21 @@ std::vector<Branch> follow(
     b.id = static_cast<int>(branches.size());
     orbits::SwitchResult sw;
     std::optional<ContinuationProblem> doubled;
-    if (sp.type == "period_doubling" && branches[0].problem.fixed_point_form && a.period <= 8)
+    if (sp.type == orbits::PointType::PeriodDoubling && branches[0].problem.fixed_point_form &&
+        a.period <= 8)
       doubled = make_doubled();
     if (doubled) {
       b.problem = *doubled;
       sw = orbits::switch_at_period_doubling(b.problem, sp, o);
-    } else if (sp.type == "branch_point") {
+    } else if (sp.type == orbits::PointType::BranchPoint) {
       b.problem = branches[0].problem;
       sw = orbits::switch_at_branch_point(b.problem, sp, o);
     } else {
       continue;
     }
-    b.origin =
-        fmt::format("switch at {} {} = {:.17g}: {}", sp.type, a.param, sp.point.mu, sw.status);
-    if (sw.ok && sp.type == "period_doubling") {
+    b.origin = fmt::format("switch at {} {} = {:.17g}: {}", orbits::to_string(sp.type), a.param,
+                           sp.point.mu, sw.status_text());
+    if (sw.ok && sp.type == orbits::PointType::PeriodDoubling) {
       // Not a doubled period-k orbit: |S^k(x) - x| must be well above the tolerance.
       const auto e1 = branches[0].problem.eval(sw.start.x, sw.start.mu);
       b.origin += fmt::format(", |S^k(z) - z| = {:.3e} at the start", e1.G.norm());
@@ -245,7 +250,7 @@ std::vector<Branch> follow(
     if (sw.ok) {
       b.result = orbits::continue_from_point(b.problem, sw.start, sw.tangent, o);
     } else {
-      b.result.status = "switch_failure";
+      b.result.status = orbits::BranchStatus::SwitchFailure;
       b.result.message = b.origin;
     }
     branches.push_back(b);
@@ -260,7 +265,8 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
   for (const auto& b : branches)
     notes.push_back(fmt::format("branch {} ({}): {} points, {} special, status {} {} ({:.2f} s)",
                                 b.id, b.origin, b.result.points.size(), b.result.special.size(),
-                                b.result.status, b.result.message, b.result.seconds));
+                                orbits::to_string(b.result.status), b.result.message,
+                                b.result.seconds));
   io::CsvWriter w(a.out, {ctx.command_line, model_json, notes});
   std::vector<std::string> head = {"branch", "index", "param"};
   head.insert(head.end(), layout.state.begin(), layout.state.end());
@@ -289,12 +295,14 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
     for (const auto& b : branches)
       for (const auto& s : b.result.special) {
         const auto& pts = b.result.points;
-        const std::string before =
-            s.index >= 0 && s.index < static_cast<int>(pts.size()) ? pts[s.index].stability : "n/a";
+        const std::string before = s.index >= 0 && s.index < static_cast<int>(pts.size())
+                                       ? orbits::to_string(pts[s.index].stability)
+                                       : "n/a";
         std::string after = "n/a";
         for (std::size_t k = s.index + 1; k < pts.size(); ++k)
-          if (pts[k].type == "regular" || pts[k].type == "end") {
-            after = pts[k].stability;
+          if (pts[k].type == orbits::PointType::Regular || pts[k].type == orbits::PointType::End) {
+            // A failed end point has no stability: an empty cell (as before the enums).
+            after = pts[k].converged() ? orbits::to_string(pts[k].stability) : "";
             break;
           }
         bif_row(*wb, layout, b.id, b.problem, s, before, after);
@@ -308,9 +316,10 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
     any |= b.result.any_converged();
     std::string sp;
     for (const auto& s : b.result.special)
-      sp += fmt::format(" {} at {} = {:.12g} (+-{:.1e});", s.type, a.param, s.point.mu, s.accuracy);
+      sp += fmt::format(" {} at {} = {:.12g} (+-{:.1e});", orbits::to_string(s.type), a.param,
+                        s.point.mu, s.accuracy);
     fmt::print(stderr, "swc continue: branch {} ({}): {} points, status {}.{}\n", b.id, b.origin,
-               b.result.points.size(), b.result.status, sp);
+               b.result.points.size(), orbits::to_string(b.result.status), sp);
   }
   fmt::print(stderr, "swc continue: wrote {}{}\n", a.out,
              a.bif_out.empty() ? std::string() : " and " + a.bif_out);

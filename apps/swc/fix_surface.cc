@@ -27,8 +27,9 @@ void write_point(io::CsvWriter& w, const CompassParams& P, const orbits::Surface
   const State4<double> x = std::isfinite(s.z[0]) && std::isfinite(s.z[2])
                                ? compass::to_velocity(P, s.z)
                                : State4<double>{s.z[0], s.z[1], NAN, NAN};
-  const bool fl = s.floquet_status == "ok";
-  const std::string fs = s.floquet_status.empty() ? "not_computed" : s.floquet_status;
+  const bool fl = s.floquet_status == orbits::FloquetStatus::Ok;
+  const std::string status = s.status_text();  // a CsvCell does not copy its text
+  const std::string fs = orbits::status_text(s.floquet_status, s.floquet_cause);
   w.row({s.z[0],
          s.z[1],
          s.z[2],
@@ -40,14 +41,14 @@ void write_point(io::CsvWriter& w, const CompassParams& P, const orbits::Surface
          s.family,
          s.residual,
          s.method,
-         s.status,
+         status,
          s.lambda[0].real(),
          s.lambda[0].imag(),
          s.lambda[1].real(),
          s.lambda[1].imag(),
          s.lambda[2].real(),
          s.lambda[2].imag(),
-         fl ? s.classification : std::string("none"),
+         fl ? orbits::to_string(s.classification) : "none",
          fl ? s.certificate : NAN,
          fs});
 }

@@ -152,7 +152,7 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
     o.converged = r.converged;
     o.status = r.status;
     o.shooting.converged = r.converged;
-    o.shooting.status = r.status;
+    o.shooting.status = r.solve.status;  // the text is o.status (r.status)
     o.shooting.message = r.solve.message;
     o.shooting.residual = r.solve.residual;
     o.shooting.period = r.solve.period;
@@ -180,7 +180,7 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
   o.shooting = orbits::solve_fixed_point(s.P, z0, s.shooting);
   o.z_pre = o.shooting.z;
   o.converged = o.shooting.converged;
-  o.status = o.shooting.status;
+  o.status = o.shooting.status_text();
   State4<double> x = compass::to_velocity(s.P, o.z_pre);
   if (s.reset == orbits::StrideReset::Mirror) x = compass::mirror_reset(s.P, x);
   if (s.reset == orbits::StrideReset::Impact) x = compass::impact_reset(s.P, x);
@@ -280,13 +280,13 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
   const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
   orbits::HybridFloquetResult<2> f;
-  f.status = "not_computed";
   if (o.converged) f = orbits::return_map_floquet(s.wheel, o.x_pre, 0, s.period, s.floquet);
   std::complex<double> lam(kNaN, kNaN);
   if (f.ok)
     for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
       if (i != f.trivial_index) lam = f.multipliers[i];
   const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
+  const std::string f_status = f.status_text();
 
   const std::vector<std::string> notes = {
       fmt::format("rimless wheel: fixed point of the return map on the heel strike, k = {}; "
@@ -302,7 +302,7 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
             "iterations", "rank", "method"});
   w.row({o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
          o.status, lam.real(), lam.imag(), std::abs(lam), cls, f.ok ? f.section_trivial : kNaN,
-         f.status, o.solve.iterations, o.solve.jacobian_rank, a.orbit.method});
+         f_status, o.solve.iterations, o.solve.jacobian_rank, a.orbit.method});
   w.commit();
 
   if (!o.converged) {
@@ -320,7 +320,7 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
              o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
              o.solve.jacobian_rank, o.solve.iterations);
   if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f.status,
+    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
                f.message, a.out);
     return kExitNumerical;
   }
@@ -345,7 +345,6 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
 
   const SolvedOrbit o = solve_orbit(s, x0);
   orbits::FloquetResult f;
-  f.status = "not_computed";
   if (o.converged) f = floquet_by(s, o.z_pre, a.orbit.method);
   const auto lam = section_multipliers(f);
 
@@ -392,6 +391,7 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   for (int i = 0; i < 3; ++i)
     l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : std::complex<double>(kNaN, kNaN);
   const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
+  const std::string f_status = f.status_text();
   w.row({o.x_post[0],
          o.x_post[1],
          o.x_post[2],
@@ -413,7 +413,7 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
          cls,
          f.ok ? f.certificate : kNaN,
          f.ok ? f.section_trivial : kNaN,
-         f.status,
+         f_status,
          o.shooting.iterations,
          o.shooting.jacobian_rank,
          a.orbit.method});
@@ -433,7 +433,7 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
              o.x_post[0], o.x_post[1], o.x_post[2], o.x_post[3], o.shooting.period,
              o.shooting.residual, o.shooting.jacobian_rank, o.shooting.iterations);
   if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f.status,
+    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
                f.message, a.out);
     return kExitNumerical;
   }

@@ -86,13 +86,15 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   // The orbit's pre-impact state: flowed from the file's post-impact state, or solved.
-  std::string orbit_status = "ok", orbit_message;
+  bool orbit_ok = true;
+  std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
   std::array<double, 2> x_pre{kNaN, kNaN}, x_post = s.guess;
   if (!a.from.empty()) {
     const PreState<2> p = pre_of_post(s.wheel, s.guess, 0, s.solve.map);
     if (p.ok)
       x_pre = p.x;
     else {
+      orbit_ok = false;
       orbit_status = p.status;
       orbit_message = p.message;
     }
@@ -102,6 +104,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
     if (o.converged)
       x_pre = o.x_pre;
     else {
+      orbit_ok = false;
       orbit_status = o.status;
       orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
                                   o.solve.iterations, o.solve.message);
@@ -111,7 +114,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
                                                ? std::vector<std::string>{"saltation", "jet", "fd"}
                                                : std::vector<std::string>{a.orbit.method};
   std::vector<orbits::HybridFloquetResult<2>> res;
-  if (orbit_status == "ok")
+  if (orbit_ok)
     for (const auto& m : methods) {
       orbits::FloquetOptions fo = s.floquet;
       fo.method = floquet_method(m);
@@ -136,13 +139,14 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
     w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
               "classification", "certificate", "period", "status", "v_phi_re", "v_phi_im",
               "v_omega_re", "v_omega_im"});
-    if (orbit_status != "ok")
+    if (!orbit_ok)
       w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status,
              kNaN, kNaN, kNaN, kNaN});
     for (std::size_t r = 0; r < res.size(); ++r) {
       const auto& f = res[r];
+      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
       if (!f.ok) {
-        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status, kNaN,
+        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f_status, kNaN,
                kNaN, kNaN, kNaN});
         continue;
       }
@@ -152,14 +156,14 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
         const auto& e = f.exponents[i];
         const auto v = f.eigenvectors.col(i);
         w.row({++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag(), methods[r],
-               orbits::to_string(f.classification), f.section_trivial, f.period, f.status,
+               orbits::to_string(f.classification), f.section_trivial, f.period, f_status,
                v[0].real(), v[0].imag(), v[1].real(), v[1].imag()});
       }
     }
     w.commit();
   }
 
-  if (orbit_status != "ok") {
+  if (!orbit_ok) {
     fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
     return kExitNumerical;
   }
@@ -173,7 +177,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
   for (std::size_t r = 0; r < res.size(); ++r) {
     const auto& f = res[r];
     if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status, f.message);
+      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
       code = kExitNumerical;
       continue;
     }
@@ -218,7 +222,8 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   // The orbit's touchdown state z (before the reset).
-  std::string orbit_status = "ok", orbit_message;
+  bool orbit_ok = true;
+  std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
   State4<double> z{kNaN, kNaN, kNaN, kNaN};
   State4<double> x_post = x_given;
   if (!a.from.empty()) {
@@ -229,6 +234,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
       if (f.ok())
         z = f.z;
       else {
+        orbit_ok = false;
         orbit_status = std::string("stride_") + orbits::to_string(f.status);
         orbit_message = f.message;
       }
@@ -239,6 +245,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
     if (o.converged)
       z = o.z_pre;
     else {
+      orbit_ok = false;
       orbit_status = o.status;
       orbit_message = fmt::format("|S(z) - z| = {:.3e} after {} iterations {}", o.shooting.residual,
                                   o.shooting.iterations, o.shooting.message);
@@ -252,10 +259,10 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   else
     methods = {a.orbit.method};
   std::vector<orbits::FloquetResult> res;
-  if (orbit_status == "ok")
+  if (orbit_ok)
     for (const auto& m : methods) res.push_back(floquet_by(s, z, m));
 
-  int code = orbit_status == "ok" ? kExitOk : kExitNumerical;
+  int code = orbit_ok ? kExitOk : kExitNumerical;
   if (!a.out.empty()) {
     std::vector<std::string> notes = {
         fmt::format("Floquet multipliers of x -> {}(F(x)), k = {}, orbit through x = ({}, {}, {}, "
@@ -272,14 +279,15 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
       for (int c = 0; c < 8; ++c) cells.emplace_back(kNaN);
       return cells;
     };
-    if (orbit_status != "ok")
+    if (!orbit_ok)
       w.row(no_vector(
           {0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status}));
     for (std::size_t r = 0; r < res.size(); ++r) {
       const auto& f = res[r];
+      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
       if (!f.ok) {
         w.row(no_vector(
-            {0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f.status}));
+            {0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f_status}));
         continue;
       }
       int idx = 0;
@@ -290,7 +298,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
         std::vector<io::CsvCell> cells{
             ++idx,         l.real(), l.imag(),   std::abs(l),
             e.real(),      e.imag(), methods[r], orbits::to_string(f.classification),
-            f.certificate, f.period, f.status};
+            f.certificate, f.period, f_status};
         for (int c = 0; c < 4; ++c) {
           const bool have = f.eigenvectors.rows() == 4 && f.eigenvectors.cols() > i;
           cells.emplace_back(have ? f.eigenvectors(c, i).real() : kNaN);
@@ -302,7 +310,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
     w.commit();
   }
 
-  if (orbit_status != "ok") {
+  if (!orbit_ok) {
     fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
     return kExitNumerical;
   }
@@ -315,7 +323,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   for (std::size_t r = 0; r < res.size(); ++r) {
     const auto& f = res[r];
     if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status, f.message);
+      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
       code = kExitNumerical;
       continue;
     }

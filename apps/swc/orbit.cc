@@ -88,23 +88,25 @@ int run(const OrbitArgs& a, const Context& ctx) {
   const orbits::ShootingOptions so;
   const Start st = starting_point(P, a.q1, a.family, so);
   orbits::ShootingSummary s;
+  std::string status;  // the shooting's status cell, or why there was no shooting
   if (st.found) {
     s = orbits::symmetric_fixed_point(P, a.q1, st.p2, st.p1, so);
+    status = s.status_text();
   } else {
-    s.status = "no_fixR_samples_near_q1";
+    status = "no_fixR_samples_near_q1";
     s.message = "the Fix(R) scan found no symmetric orbit near this q1*";
   }
   std::vector<std::string> notes = {
       fmt::format("symmetric orbit: q1* = {:.17g}, family p2* = {:.17g}, status {}, residual "
                   "{:.3e}, period {:.17g} s, {} iterations",
-                  a.q1, st.p2, s.status, s.residual, s.period, s.iterations),
+                  a.q1, st.p2, status, s.residual, s.period, s.iterations),
       "from R(z*) at t = 0 to z* at t = T"};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
   w.header({"t", "q1", "q2", "p1", "p2", "qd1", "qd2", "H0"});
   if (!s.converged) {
     w.commit();
-    fmt::print(stderr, "swc orbit: not converged at q1* = {:g}: {} ({}); wrote {}\n", a.q1,
-               s.status, s.message, a.out);
+    fmt::print(stderr, "swc orbit: not converged at q1* = {:g}: {} ({}); wrote {}\n", a.q1, status,
+               s.message, a.out);
     return kExitNumerical;
   }
   const auto row = [&](double t, const State4<double>& x) {

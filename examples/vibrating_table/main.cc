@@ -136,11 +136,11 @@ int main() {
   double worst = 0.0;
   for (const auto& q : r.points)
     if (q.converged()) worst = std::max(worst, std::abs(std::cos(q.x[2]) - A_fold / q.mu));
-  std::printf("  %zu points, status %s\n", r.points.size(), r.status.c_str());
+  std::printf("  %zu points, status %s\n", r.points.size(), to_string(r.status));
   check("max |cos phi* - A_fold/A|", worst, 0.0, 1e-10);
   const SpecialPoint* pd = nullptr;
   for (const auto& sp : r.special)
-    if (sp.type == "period_doubling") pd = &sp;
+    if (sp.type == PointType::PeriodDoubling) pd = &sp;
   failures += pd != nullptr && r.special.size() == 1 ? 0 : 1;
   if (pd != nullptr) {
     check("period doubling A_pd [m]", pd->point.mu, A_pd, 1e-9);

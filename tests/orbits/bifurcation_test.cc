@@ -88,7 +88,7 @@ ContinuationProblem ball_problem(const VibratingTableBall& base, int n_periods, 
   return p;
 }
 
-const SpecialPoint* find(const ContinuationResult& r, const std::string& type) {
+const SpecialPoint* find(const ContinuationResult& r, PointType type) {
   for (const auto& s : r.special)
     if (s.type == type) return &s;
   return nullptr;
@@ -122,15 +122,15 @@ TEST(Bifurcation, BouncingBallFoldAndPeriodDoublingMatchClosedForm) {
   EXPECT_NEAR(e0.DS.determinant(), 0.25, 1e-10);
 
   const ContinuationResult up = continue_branch(p, st.x, st.A, o);
-  EXPECT_EQ(up.status, "reached_bound");
-  const SpecialPoint* pd = find(up, "period_doubling");
+  EXPECT_EQ(up.status, BranchStatus::ReachedBound);
+  const SpecialPoint* pd = find(up, PointType::PeriodDoubling);
   ASSERT_NE(pd, nullptr);
   EXPECT_TRUE(pd->located);
   EXPECT_NEAR(pd->point.mu, A_pd, 1e-8);
   EXPECT_NEAR(pd->crossing.at(0).real(), -1.0, 1e-7);
-  EXPECT_EQ(find(up, "fold"), nullptr);
-  EXPECT_EQ(up.points.front().stability, "stable");
-  EXPECT_EQ(up.points.back().stability, "unstable");
+  EXPECT_EQ(find(up, PointType::Fold), nullptr);
+  EXPECT_EQ(up.points.front().stability, Stability::Stable);
+  EXPECT_EQ(up.points.back().stability, Stability::Unstable);
   for (const auto& q : up.points) {
     if (!q.converged()) continue;
     // every point is the closed-form orbit: v = g T / 2, cos(omega theta) = A_fold / A
@@ -141,12 +141,12 @@ TEST(Bifurcation, BouncingBallFoldAndPeriodDoublingMatchClosedForm) {
 
   o.direction = -1;
   const ContinuationResult down = continue_branch(p, st.x, st.A, o);
-  const SpecialPoint* lp = find(down, "fold");
+  const SpecialPoint* lp = find(down, PointType::Fold);
   ASSERT_NE(lp, nullptr);
   EXPECT_NEAR(lp->point.mu, A_fold, 1e-8);
   EXPECT_NEAR(lp->crossing.at(0).real(), 1.0, 1e-4);
   // Past the fold: the phi < 0 branch, a saddle (one multiplier > 1), going up in A.
-  EXPECT_EQ(down.points.back().stability, "unstable");
+  EXPECT_EQ(down.points.back().stability, Stability::Unstable);
   EXPECT_LT(down.points.back().x[0], 0.0);
 }
 
@@ -160,10 +160,10 @@ TEST(Bifurcation, BouncingBallPeriodTwoOrbitFromTheSwitch) {
   o.ds_max = 0.02;
   const BallStart st = ball_start(ball, 0.35, +1.0);
   const ContinuationResult r = continue_branch(p1, st.x, st.A, o);
-  const SpecialPoint* pd = find(r, "period_doubling");
+  const SpecialPoint* pd = find(r, PointType::PeriodDoubling);
   ASSERT_NE(pd, nullptr);
   const SwitchResult sw = switch_at_period_doubling(p2, *pd, o);
-  ASSERT_TRUE(sw.ok) << sw.status;
+  ASSERT_TRUE(sw.ok) << sw.status_text();
   EXPECT_LE(p2.eval(sw.start.x, sw.start.mu).G.norm(), 1e-10);
   const double gap = p1.eval(sw.start.x, sw.start.mu).G.norm();  // |z2 - z1|
   EXPECT_GT(gap, 1e-4);
@@ -204,10 +204,10 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   o.ds_max = 0.2;
   const auto pr = compass_fixed_point_problem(P, CompassParam::Slope, mo);
   const ContinuationResult r = continue_branch(pr, section_of(z), P.slope, o);
-  EXPECT_EQ(r.status, "reached_bound");
+  EXPECT_EQ(r.status, BranchStatus::ReachedBound);
   ASSERT_EQ(r.special.size(), 1u);
   const SpecialPoint& pd = r.special[0];
-  ASSERT_EQ(pd.type, "period_doubling");
+  ASSERT_EQ(pd.type, PointType::PeriodDoubling);
   EXPECT_LE(pd.accuracy, 1e-8);
   EXPECT_GT(pd.point.mu * 180.0 / std::numbers::pi, 4.0);  // Goswami et al.: between 4 and 5 deg
   EXPECT_LT(pd.point.mu * 180.0 / std::numbers::pi, 5.0);
@@ -217,7 +217,7 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   const State4<double> zpd = state_of(Q, pd.point.x);
   FloquetOptions fo;
   const FloquetResult f = stride_floquet(Q, zpd, StrideReset::Impact, 1, fo);
-  ASSERT_TRUE(f.ok) << f.status;
+  ASSERT_TRUE(f.ok) << f.status_text();
   double nearest = 1e9;
   for (const auto& l : f.multipliers) nearest = std::min(nearest, std::abs(l + 1.0));
   EXPECT_LE(nearest, 1e-6);
@@ -234,7 +234,7 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   m2.strides = 2;
   const auto p2 = compass_fixed_point_problem(P, CompassParam::Slope, m2);
   const SwitchResult sw = switch_at_period_doubling(p2, pd, o);
-  ASSERT_TRUE(sw.ok) << sw.status;
+  ASSERT_TRUE(sw.ok) << sw.status_text();
   EXPECT_LE(p2.eval(sw.start.x, sw.start.mu).G.norm(), 1e-10);
   EXPECT_GT(pr.eval(sw.start.x, sw.start.mu).G.norm(), 1e-4);  // |z2 - z1|
   EXPECT_GT(sw.start.mu, pd.point.mu);  // supercritical: the period-2 gait exists above the PD
@@ -278,7 +278,7 @@ TEST(Bifurcation, SymmetricOrbitsOfTheMirrorMapAreInvolutionFixedPoints) {
   ASSERT_TRUE(r.any_converged());
   int folds = 0;
   for (const auto& s : r.special) {
-    EXPECT_EQ(s.type, "fold");
+    EXPECT_EQ(s.type, PointType::Fold);
     ++folds;
   }
   EXPECT_EQ(folds, 1);

@@ -47,7 +47,7 @@ ContinuationProblem quadratic_map(int k) {
   return p;
 }
 
-const SpecialPoint* find(const ContinuationResult& r, const std::string& type) {
+const SpecialPoint* find(const ContinuationResult& r, PointType type) {
   for (const auto& s : r.special)
     if (s.type == type) return &s;
   return nullptr;
@@ -62,10 +62,10 @@ TEST(Continuation, QuadraticMapFoldAndPeriodDoubling) {
   o.ds_max = 0.1;
   o.direction = +1;
   const ContinuationResult up = continue_branch(p, VectorXd::Constant(1, 0.1), 0.0, o);
-  EXPECT_EQ(up.status, "reached_bound");
+  EXPECT_EQ(up.status, BranchStatus::ReachedBound);
   ASSERT_EQ(up.special.size(), 1u);
   const SpecialPoint& pd = up.special[0];
-  EXPECT_EQ(pd.type, "period_doubling");
+  EXPECT_EQ(pd.type, PointType::PeriodDoubling);
   EXPECT_TRUE(pd.located);
   EXPECT_NEAR(pd.point.mu, 0.75, 1e-8);
   EXPECT_NEAR(pd.point.x[0], 0.5, 1e-8);
@@ -73,22 +73,22 @@ TEST(Continuation, QuadraticMapFoldAndPeriodDoubling) {
   EXPECT_NEAR(pd.crossing[0].real(), -1.0, 1e-8);
   EXPECT_LE(pd.accuracy, 1e-8);
   // stability changes at the PD: stable (|-2x| < 1 for x < 1/2) before, unstable after.
-  EXPECT_EQ(up.points.front().stability, "stable");
-  EXPECT_EQ(up.points.back().stability, "unstable");
+  EXPECT_EQ(up.points.front().stability, Stability::Stable);
+  EXPECT_EQ(up.points.back().stability, Stability::Unstable);
   for (const auto& q : up.points)
     if (q.converged()) EXPECT_NEAR(q.x[0], 0.5 * (-1.0 + std::sqrt(1.0 + 4.0 * q.mu)), 1e-10);
 
   o.direction = -1;
   const ContinuationResult down = continue_branch(p, VectorXd::Constant(1, 0.1), 0.0, o);
-  const SpecialPoint* lp = find(down, "fold");
+  const SpecialPoint* lp = find(down, PointType::Fold);
   ASSERT_NE(lp, nullptr);
   EXPECT_NEAR(lp->point.mu, -0.25, 1e-8);
   EXPECT_NEAR(lp->point.x[0], -0.5, 1e-4);  // x is sqrt-sensitive at a fold
   EXPECT_NEAR(lp->crossing.at(0).real(), 1.0, 1e-4);
-  EXPECT_EQ(find(down, "branch_point"), nullptr);
+  EXPECT_EQ(find(down, PointType::BranchPoint), nullptr);
   // Past the fold the branch comes back up on x = (-1 - sqrt(1 + 4 mu))/2 and there undergoes
   // no period doubling (multiplier -2x > 1): it ends at mu_max with x < -1/2.
-  EXPECT_EQ(down.status, "reached_bound");
+  EXPECT_EQ(down.status, BranchStatus::ReachedBound);
   EXPECT_NEAR(down.points.back().mu, 1.0, 1e-12);
   EXPECT_NEAR(down.points.back().x[0], 0.5 * (-1.0 - std::sqrt(5.0)), 1e-10);
 }
@@ -100,10 +100,10 @@ TEST(Continuation, PeriodDoublingSwitchGivesAGenuinePeriodTwoOrbit) {
   o.mu_max = 1.4;
   o.ds_initial = 0.05;
   const ContinuationResult r = continue_branch(p1, VectorXd::Constant(1, 0.1), 0.2, o);
-  const SpecialPoint* pd = find(r, "period_doubling");
+  const SpecialPoint* pd = find(r, PointType::PeriodDoubling);
   ASSERT_NE(pd, nullptr);
   const SwitchResult sw = switch_at_period_doubling(p2, *pd, o);
-  ASSERT_TRUE(sw.ok) << sw.status;
+  ASSERT_TRUE(sw.ok) << sw.status_text();
   // The S^2 residual and the two distinct points of the orbit.
   const ContinuationEval e2 = p2.eval(sw.start.x, sw.start.mu);
   EXPECT_LE(e2.G.norm(), 1e-10);
@@ -121,7 +121,7 @@ TEST(Continuation, PeriodDoublingSwitchGivesAGenuinePeriodTwoOrbit) {
     EXPECT_LE(d, 1e-9) << "mu = " << q.mu;
   }
   // The period-2 orbit doubles at mu = 5/4 (multiplier of S^2: 4 x1 x2 = 4 (1 - mu) = -1).
-  const SpecialPoint* pd2 = find(r2, "period_doubling");
+  const SpecialPoint* pd2 = find(r2, PointType::PeriodDoubling);
   ASSERT_NE(pd2, nullptr);
   EXPECT_NEAR(pd2->point.mu, 1.25, 1e-8);
 }
@@ -152,19 +152,19 @@ TEST(Continuation, PitchforkBranchPointIsSymmetryBreakingAndSwitches) {
   o.mu_max = 0.5;
   o.ds_initial = 0.03;
   const ContinuationResult r = continue_branch(p, Eigen::Vector2d(1e-3, 0.0), -0.3, o);
-  EXPECT_EQ(r.status, "reached_bound");
-  const SpecialPoint* bp = find(r, "branch_point");
+  EXPECT_EQ(r.status, BranchStatus::ReachedBound);
+  const SpecialPoint* bp = find(r, PointType::BranchPoint);
   ASSERT_NE(bp, nullptr);
   EXPECT_NEAR(bp->point.mu, 0.0, 1e-8);
-  EXPECT_EQ(bp->symmetry, "antisymmetric");
-  EXPECT_EQ(find(r, "fold"), nullptr);  // the trivial branch has t_mu = 1 throughout
+  EXPECT_EQ(bp->symmetry, Symmetry::Antisymmetric);
+  EXPECT_EQ(find(r, PointType::Fold), nullptr);  // the trivial branch has t_mu = 1 throughout
   const SwitchResult sw = switch_at_branch_point(p, *bp, o);
-  ASSERT_TRUE(sw.ok) << sw.status;
+  ASSERT_TRUE(sw.ok) << sw.status_text();
   EXPECT_GT(std::abs(sw.start.x[0]), 1e-4);
   const ContinuationResult r2 = continue_from_point(p, sw.start, sw.tangent, o);
   int checked = 0;
   for (const auto& q : r2.points) {
-    if (!q.converged() || q.type == "start") continue;
+    if (!q.converged() || q.type == PointType::Start) continue;
     EXPECT_GT(q.mu, 0.0);
     EXPECT_NEAR(std::abs(q.x[0]), std::sqrt(q.mu), 1e-9);
     EXPECT_NEAR(q.x[1], 2.0 * q.mu, 1e-9);
@@ -193,16 +193,16 @@ TEST(Continuation, DelayedLogisticNeimarkSacker) {
   o.mu_max = 2.5;
   o.ds_initial = 0.05;
   const ContinuationResult r = continue_branch(p, Eigen::Vector2d(0.3, 0.3), 1.5, o);
-  EXPECT_EQ(r.status, "reached_bound");
+  EXPECT_EQ(r.status, BranchStatus::ReachedBound);
   ASSERT_EQ(r.special.size(), 1u);
   const SpecialPoint& ns = r.special[0];
-  EXPECT_EQ(ns.type, "neimark_sacker");
+  EXPECT_EQ(ns.type, PointType::NeimarkSacker);
   EXPECT_NEAR(ns.point.mu, 2.0, 1e-8);
   ASSERT_EQ(ns.crossing.size(), 2u);
   EXPECT_NEAR(std::abs(ns.crossing[0]), 1.0, 1e-8);
   EXPECT_NEAR(std::arg(ns.crossing[0]), std::numbers::pi / 3.0, 1e-7);
-  EXPECT_EQ(r.points.front().stability, "stable");
-  EXPECT_EQ(r.points.back().stability, "unstable");
+  EXPECT_EQ(r.points.front().stability, Stability::Stable);
+  EXPECT_EQ(r.points.back().stability, Stability::Unstable);
 }
 
 TEST(Continuation, RejectsBadOptions) {
@@ -228,7 +228,7 @@ TEST(Continuation, NonConvergedStartIsReportedNotDropped) {
     return e;
   };
   const ContinuationResult r = continue_branch(p, VectorXd::Constant(1, 0.3), 0.0, {});
-  EXPECT_EQ(r.status, "start_failure");
+  EXPECT_EQ(r.status, BranchStatus::StartFailure);
   ASSERT_EQ(r.points.size(), 1u);
   EXPECT_FALSE(r.points[0].converged());
   EXPECT_FALSE(r.any_converged());

@@ -63,9 +63,9 @@ Routes stride_routes(const CompassParams& P, const State4<double>& z, StrideRese
   r.salt = stride_floquet(P, z, pre, k, with(FloquetMethod::Saltation));
   r.jet = stride_floquet(P, z, pre, k, with(FloquetMethod::Jet));
   r.cd = stride_floquet(P, z, pre, k, with(FloquetMethod::CentralDifference));
-  EXPECT_TRUE(r.salt.ok) << r.salt.status << ": " << r.salt.message;
-  EXPECT_TRUE(r.jet.ok) << r.jet.status << ": " << r.jet.message;
-  EXPECT_TRUE(r.cd.ok) << r.cd.status << ": " << r.cd.message;
+  EXPECT_TRUE(r.salt.ok) << r.salt.status_text() << ": " << r.salt.message;
+  EXPECT_TRUE(r.jet.ok) << r.jet.status_text() << ": " << r.jet.message;
+  EXPECT_TRUE(r.cd.ok) << r.cd.status_text() << ": " << r.cd.message;
   if (r.salt.ok && r.jet.ok && r.cd.ok) {
     r.salt_jet = set_distance(r.salt.multipliers, r.jet.multipliers);
     r.salt_cd = set_distance(r.salt.multipliers, r.cd.multipliers);
@@ -76,7 +76,7 @@ Routes stride_routes(const CompassParams& P, const State4<double>& z, StrideRese
 
 TEST(Floquet, SymmetricOrbitThreeRoutesAgree) {
   const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged) << s.status;
+  ASSERT_TRUE(s.converged) << s.status_text();
   const Routes r = stride_routes(kFig3, s.z, StrideReset::Mirror, 1);
   std::printf(
       "[Fig. 3 symmetric orbit q1* = 0.5, T = %.12g] saltation%s\n  |salt-jet| %.3g "
@@ -99,12 +99,12 @@ TEST(Floquet, SymmetricOrbitsAreParabolicWithAntiSymplecticPair) {
   for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0}}) {
     const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
     const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, StrideOptions{}, 1e-10);
-    ASSERT_TRUE(f.converged) << f.status;
+    ASSERT_TRUE(f.converged) << f.status_text();
     orbits.push_back(f.z);
   }
   for (const auto& z : orbits) {
     const FloquetResult r = stride_floquet(kFig3, z, StrideReset::Mirror, 1, FloquetOptions{});
-    ASSERT_TRUE(r.ok) << r.status << ": " << r.message;
+    ASSERT_TRUE(r.ok) << r.status_text() << ": " << r.message;
     std::printf(
         "[symmetric q1* = %.4f] multipliers%s\n  section |l0| %.2g, |lE - 1| %.2g, "
         "|la lb + 1| %.2g, det M + 1 = %.2g, full |l - 1| %.2g, class %s\n",
@@ -127,7 +127,7 @@ TEST(Floquet, TwoStridesGiveSquaredMultipliers) {
   ASSERT_TRUE(s.converged);
   const FloquetResult r1 = stride_floquet(kFig3, s.z, StrideReset::Mirror, 1, FloquetOptions{});
   const FloquetResult r2 = stride_floquet(kFig3, s.z, StrideReset::Mirror, 2, FloquetOptions{});
-  ASSERT_TRUE(r1.ok && r2.ok) << r2.status;
+  ASSERT_TRUE(r1.ok && r2.ok) << r2.status_text();
   std::vector<C> sq;
   for (const auto& l : r1.multipliers) sq.push_back(l * l);
   EXPECT_LE(set_distance(sq, r2.multipliers), 1e-9) << show(r2.multipliers);
@@ -150,7 +150,7 @@ ShootingSummary slope_gait(bool long_step) {
 TEST(Floquet, PassiveGaitsOnASlopeThreeRoutesAgree) {
   for (const bool long_step : {true, false}) {
     const ShootingSummary s = slope_gait(long_step);
-    ASSERT_TRUE(s.converged) << s.status << ": " << s.message;
+    ASSERT_TRUE(s.converged) << s.status_text() << ": " << s.message;
     const State4<double> x = compass::to_velocity(kSlope, s.z);
     const Routes r = stride_routes(kSlope, s.z, StrideReset::Impact, 1);
     std::printf(
@@ -189,9 +189,9 @@ TEST(Floquet, ClosedLoopSwcOrbitThreeRoutesAgree) {
   const FloquetResult a = system_floquet(sys, x, 0, 1, with(FloquetMethod::Saltation));
   const FloquetResult b = system_floquet(sys, x, 0, 1, with(FloquetMethod::Jet));
   const FloquetResult c = system_floquet(sys, x, 0, 1, with(FloquetMethod::CentralDifference));
-  ASSERT_TRUE(a.ok) << a.status << ": " << a.message;
-  ASSERT_TRUE(b.ok) << b.status << ": " << b.message;
-  ASSERT_TRUE(c.ok) << c.status << ": " << c.message;
+  ASSERT_TRUE(a.ok) << a.status_text() << ": " << a.message;
+  ASSERT_TRUE(b.ok) << b.status_text() << ": " << b.message;
+  ASSERT_TRUE(c.ok) << c.status_text() << ": " << c.message;
   const double ab = set_distance(a.multipliers, b.multipliers),
                ac = set_distance(a.multipliers, c.multipliers),
                bc = set_distance(b.multipliers, c.multipliers);
@@ -252,14 +252,15 @@ TEST(Floquet, FailuresAreReportedNotDropped) {
   z[2] += 0.01;
   const FloquetResult r = stride_floquet(kFig3, z, StrideReset::Mirror, 1, FloquetOptions{});
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.status, "not_closed");
+  EXPECT_EQ(r.status, FloquetStatus::NotClosed);
   EXPECT_TRUE(r.multipliers.empty());
   EXPECT_GT(r.closure, 1e-7);
   // A stride that falls: q1 = 1.6 > pi/2 after R.
   const FloquetResult f =
       stride_floquet(kFig3, {1.6, -1.6, 4.0, 0.5}, StrideReset::Mirror, 1, FloquetOptions{});
   EXPECT_FALSE(f.ok);
-  EXPECT_EQ(f.status, "stride_fell");
+  EXPECT_EQ(f.status, FloquetStatus::StrideFailure);
+  EXPECT_EQ(f.status_text(), "stride_fell");
 }
 
 TEST(Floquet, RejectsBadInput) {

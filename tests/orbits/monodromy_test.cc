@@ -49,7 +49,7 @@ TEST(Monodromy, RimlessWheelMatchesTheClosedForm) {
   ASSERT_TRUE(w.gait_exists());
   const auto x0 = w.fixed_point();
   const MonodromyResult<2> m = hybrid_monodromy(w, x0, 0, 1, StrideOptions{});
-  ASSERT_TRUE(m.ok) << m.status << ": " << m.message;
+  ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   const double c2 = w.multiplier();
   const auto full = sorted_eigenvalues(m.full());
   const auto sec = sorted_eigenvalues(m.section());
@@ -108,10 +108,12 @@ TEST(Monodromy, RimlessWheelRollingBackIsReported) {
   const MonodromyResult<2> m =
       hybrid_monodromy(w, {w.fixed_point()[0], 0.5}, 0, 1, StrideOptions{});
   EXPECT_FALSE(m.ok);
-  EXPECT_EQ(m.status, "terminal");
+  EXPECT_EQ(m.status, MonodromyStatus::SectionFailure);
+  EXPECT_EQ(m.section_status, SectionStatus::Terminal);
+  EXPECT_EQ(m.status_text(), "terminal");
   const MonodromyResult<2> off = hybrid_monodromy(w, {0.0, 2.0}, 0, 1, StrideOptions{});
   EXPECT_FALSE(off.ok);
-  EXPECT_EQ(off.status, "not_on_guard");
+  EXPECT_EQ(off.status, MonodromyStatus::NotOnGuard);
   EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 1, 1, StrideOptions{}), std::invalid_argument);
   EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 0, 0, StrideOptions{}), std::invalid_argument);
   RimlessWheelParams bad = wheel_params();
@@ -124,7 +126,7 @@ TEST(Monodromy, ReflectingOscillatorIsTheIdentity) {
   // t = pi. Phi(pi) = -I and S = -I, so M = I; the section map is diag(0, 1).
   const testing::WallOscillator osc;
   const MonodromyResult<2> m = hybrid_monodromy(osc, {0.0, -1.0}, 0, 1, StrideOptions{});
-  ASSERT_TRUE(m.ok) << m.status << ": " << m.message;
+  ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   EXPECT_NEAR(m.period, std::numbers::pi, 1e-12);
   EXPECT_LE((m.full() - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 1e-10) << m.full();
   EXPECT_LE((m.events[0].S + Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 1e-15);
@@ -145,7 +147,7 @@ TEST(Monodromy, CompassSectionMatrixMatchesJetOfTheSectionMap) {
   const CompassSystem sys(cfg);
   const State4<double> x = compass::to_velocity(P, s.z);
   const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, 1, StrideOptions{});
-  ASSERT_TRUE(m.ok) << m.status << ": " << m.message;
+  ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   using J4 = ceres::Jet<double, 4>;
   std::array<J4, 4> xj;
   for (int i = 0; i < 4; ++i) xj[i] = J4(x[i], i);

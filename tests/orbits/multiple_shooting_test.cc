@@ -104,7 +104,7 @@ Eigen::Matrix4d jacobian_of_power(const CompassParams& P, const State4<double>& 
 std::vector<std::complex<double>> multipliers_from_factors(const std::vector<Eigen::Matrix4d>& A) {
   std::vector<Eigen::MatrixXd> f(A.begin(), A.end());
   const PeriodicQrResult r = periodic_eigenvalues(f);
-  EXPECT_TRUE(r.converged) << r.status;
+  EXPECT_TRUE(r.converged) << to_string(r.status);
   std::vector<std::complex<double>> l = r.eigenvalues;
   std::sort(l.begin(), l.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
   return l;
@@ -117,10 +117,10 @@ TEST(MultipleShooting, K1ReproducesSingleShootingForTheImpactGait) {
   g[0] += 0.01;  // a guess off the orbit (and off the touchdown surface)
   g[2] += 0.2;
   const ShootingSummary ss = solve_fixed_point(P, g, impact_shooting(1));
-  ASSERT_TRUE(ss.converged) << ss.status;
+  ASSERT_TRUE(ss.converged) << ss.status_text();
   MultipleShootingOptions o;  // Impact, all four components free
   const MultipleShootingSummary ms = solve_periodic_orbit(P, {g}, o);
-  ASSERT_TRUE(ms.converged) << ms.status << ": " << ms.message;
+  ASSERT_TRUE(ms.converged) << ms.status_text() << ": " << ms.message;
   EXPECT_LE(ms.residual, 1e-10);
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(ms.z[0][j], ss.z[j], 1e-10) << "component " << j;
   EXPECT_NEAR(ms.period, ss.period, 1e-10);
@@ -140,12 +140,12 @@ TEST(MultipleShooting, K1ReproducesSymmetricSingleShootingWithAFixedFamilyParame
   // orbits; fixing q1, q2 and p2 of z_0 leaves p1 alone, as symmetric_fixed_point does.
   const CompassParams P{};
   const ShootingSummary ss = symmetric_fixed_point(P, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(ss.converged) << ss.status;
+  ASSERT_TRUE(ss.converged) << ss.status_text();
   MultipleShootingOptions o;
   o.reset = StrideReset::Mirror;
   o.free_first = {false, false, true, false};
   const MultipleShootingSummary ms = solve_periodic_orbit(P, {{0.5, -0.5, 1.70, -0.047015}}, o);
-  ASSERT_TRUE(ms.converged) << ms.status << ": " << ms.message;
+  ASSERT_TRUE(ms.converged) << ms.status_text() << ": " << ms.message;
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(ms.z[0][j], ss.z[j], 1e-10) << "component " << j;
   EXPECT_NEAR(ms.period, ss.period, 1e-10);
   EXPECT_EQ(ms.unknowns, 1);
@@ -160,14 +160,14 @@ TEST(MultipleShooting, MirrorFamilyMakesTheFullyFreeJacobianRankDeficient) {
   // rank(A - I) + rank(A + I).
   const CompassParams P{};
   const ShootingSummary ss = symmetric_fixed_point(P, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(ss.converged) << ss.status;
+  ASSERT_TRUE(ss.converged) << ss.status_text();
   const StrideResult<double> s1 = stride_FR(P, ss.z, StrideOptions{});
   ASSERT_TRUE(s1.ok());
   MultipleShootingOptions o;
   o.k = 2;
   o.reset = StrideReset::Mirror;
   const MultipleShootingSummary ms = solve_periodic_orbit(P, {ss.z, s1.z}, o);
-  ASSERT_TRUE(ms.converged) << ms.status;
+  ASSERT_TRUE(ms.converged) << ms.status_text();
   EXPECT_EQ(ms.unknowns, 8);
   const Eigen::Matrix4d A = ms.jacobians.at(0);
   EXPECT_LE((A - ms.jacobians.at(1)).norm(), 1e-8);
@@ -202,7 +202,7 @@ TEST(MultipleShooting, PeriodOneMultiplierCrossesMinusOneBetween4p3And4p4Degrees
     const CompassParams P = goswami(deg);
     MultipleShootingOptions o;
     const MultipleShootingSummary ms = solve_periodic_orbit(P, {z}, o);
-    ASSERT_TRUE(ms.converged) << deg << ": " << ms.status;
+    ASSERT_TRUE(ms.converged) << deg << ": " << ms.status_text();
     z = ms.z[0];
     const auto l = eig_sorted(ms.jacobians.at(0));
     EXPECT_NEAR(l[0].imag(), 0.0, 0.0) << deg;  // the leading multiplier is real and negative
@@ -220,7 +220,7 @@ void check_period_k_attractor(double slope_deg, int k) {
   const std::vector<State4<double>> guess = stride_orbit_points(P, z, o.reset, o.stride, k);
   ASSERT_EQ(static_cast<int>(guess.size()), k);
   const MultipleShootingSummary ms = solve_periodic_orbit(P, guess, o);
-  ASSERT_TRUE(ms.converged) << ms.status << ": " << ms.message;
+  ASSERT_TRUE(ms.converged) << ms.status_text() << ": " << ms.message;
   EXPECT_TRUE(ms.suite_sparse);
   EXPECT_EQ(ms.linear_solver, "SPARSE_NORMAL_CHOLESKY");
   EXPECT_LE(ms.residual, 1e-10);
@@ -240,7 +240,7 @@ void check_period_k_attractor(double slope_deg, int k) {
   // Multipliers: periodic Schur on the k factors vs the eigenvalues of the single-shooting
   // Jacobian of S^k, at the orbit single shooting of S^k converges to from the same z_0.
   const ShootingSummary ss = solve_fixed_point(P, guess[0], impact_shooting(k));
-  ASSERT_TRUE(ss.converged) << ss.status;
+  ASSERT_TRUE(ss.converged) << ss.status_text();
   EXPECT_LE(dist(ss.z, ms.z[0]), 1e-9);
   const auto lm = multipliers_from_factors(ms.jacobians);
   const auto ls = eig_sorted(jacobian_of_power(P, ss.z, k));
@@ -274,7 +274,7 @@ std::vector<State4<double>> perturbed_period_one(double slope_deg, int k, double
   State4<double> z = settled_touchdown(goswami(4.3), 60);
   for (double deg = 4.3; deg <= slope_deg + 1e-9; deg += 0.1) {
     const MultipleShootingSummary s = solve_periodic_orbit(goswami(deg), {z}, {});
-    EXPECT_TRUE(s.converged) << deg << ": " << s.status;
+    EXPECT_TRUE(s.converged) << deg << ": " << s.status_text();
     z = s.z[0];
   }
   *zstar = z;
@@ -297,20 +297,22 @@ TEST(MultipleShooting, UnstablePeriodEightConvergesWhereSingleShootingOfS8Cannot
   // z* is the unstable period-1 orbit.
   {
     const MultipleShootingSummary p1 = solve_periodic_orbit(P, {zstar}, {});
-    ASSERT_TRUE(p1.converged) << p1.status;
+    ASSERT_TRUE(p1.converged) << p1.status_text();
     const auto l = eig_sorted(p1.jacobians.at(0));
     EXPECT_LT(l[0].real(), -1.5);  // measured -1.705
   }
   // Single shooting of S^8 from g[0]: the guess is not usable (a stride falls).
   const ShootingSummary ss = solve_fixed_point(P, g[0], impact_shooting(k));
   EXPECT_FALSE(ss.converged);
-  EXPECT_EQ(ss.status, "stride_fell");
+  EXPECT_EQ(ss.status, FixedPointStatus::MapFailureAtStart);
+  EXPECT_EQ(ss.stride_status, StrideStatus::Fell);
+  EXPECT_EQ(ss.status_text(), "stride_fell");
   // Multiple shooting from the 8 guesses.
   MultipleShootingOptions o;
   o.k = k;
   o.max_iterations = 100;
   const MultipleShootingSummary ms = solve_periodic_orbit(P, g, o);
-  ASSERT_TRUE(ms.converged) << ms.status << ": " << ms.message;
+  ASSERT_TRUE(ms.converged) << ms.status_text() << ": " << ms.message;
   EXPECT_LE(ms.residual, 1e-10);
   EXPECT_EQ(ms.jacobian_rank, 32);
   EXPECT_GT(min_pairwise_distance(ms.z), 1e-2);  // genuine period 8 (measured 0.162)
@@ -320,7 +322,7 @@ TEST(MultipleShooting, UnstablePeriodEightConvergesWhereSingleShootingOfS8Cannot
   // Single shooting of S^8 converges from multiple shooting's z_0 to the same orbit, with the
   // same multipliers from its own Jacobian (a cross-check by an independent route).
   const ShootingSummary back = solve_fixed_point(P, ms.z[0], impact_shooting(k));
-  ASSERT_TRUE(back.converged) << back.status;
+  ASSERT_TRUE(back.converged) << back.status_text();
   EXPECT_LE(dist(back.z, ms.z[0]), 1e-9);
   const auto ls = eig_sorted(jacobian_of_power(P, back.z, k));
   EXPECT_NEAR(std::abs(lm[0] - ls[0]), 0.0, 1e-6 * std::abs(ls[0]));
@@ -339,8 +341,8 @@ TEST(MultipleShooting, SparseAndDenseGiveTheSameSolutionForSixteenStrides) {
   const MultipleShootingSummary sp = solve_periodic_orbit(P, g, o);
   o.linear_solver = MultipleShootingLinearSolver::Dense;
   const MultipleShootingSummary de = solve_periodic_orbit(P, g, o);
-  ASSERT_TRUE(sp.converged) << sp.status;
-  ASSERT_TRUE(de.converged) << de.status;
+  ASSERT_TRUE(sp.converged) << sp.status_text();
+  ASSERT_TRUE(de.converged) << de.status_text();
   EXPECT_EQ(sp.linear_solver, "SPARSE_NORMAL_CHOLESKY");
   EXPECT_TRUE(sp.suite_sparse);
   EXPECT_TRUE(sp.note.empty()) << sp.note;
@@ -365,7 +367,8 @@ TEST(MultipleShooting, FailingStrideAtTheGuessIsReportedNotSolved) {
       compass::to_canonical(P, State4<double>{P.slope + 0.25, P.slope - 0.25, 0.05, 0.0});
   const MultipleShootingSummary ms = solve_periodic_orbit(P, {bad, bad}, o);
   EXPECT_FALSE(ms.converged);
-  EXPECT_EQ(ms.status, "stride_fell_at_start");
+  EXPECT_EQ(ms.status, FixedPointStatus::MapFailureAtStart);
+  EXPECT_EQ(ms.status_text(), "stride_fell_at_start");
   EXPECT_EQ(ms.termination, "NOT_STARTED");
   EXPECT_NE(ms.message.find("stride 1 of 2"), std::string::npos) << ms.message;
   EXPECT_TRUE(std::isinf(ms.residual));
@@ -380,7 +383,7 @@ TEST(MultipleShooting, IterationBudgetExhaustedIsNotConverged) {
   o.max_iterations = 3;
   const MultipleShootingSummary ms = solve_periodic_orbit(P, g, o);
   EXPECT_FALSE(ms.converged);
-  EXPECT_EQ(ms.status, "no_convergence");
+  EXPECT_EQ(ms.status, FixedPointStatus::NoConvergence);
   EXPECT_GT(ms.residual, 1e-10);
   EXPECT_EQ(static_cast<int>(ms.z.size()), 8);
 }

@@ -100,7 +100,7 @@ TEST(PeriodicSchur, LongProductKeepsTheSmallEigenvalues) {
     P = (F.back() * P).eval();
   }
   const PeriodicQrResult r = periodic_eigenvalues(F);
-  ASSERT_TRUE(r.converged) << r.status;
+  ASSERT_TRUE(r.converged) << to_string(r.status);
   std::vector<double> lm = r.log_moduli;
   std::sort(lm.begin(), lm.end(), std::greater<>());
   double err = 0.0;

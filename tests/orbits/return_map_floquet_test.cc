@@ -20,7 +20,7 @@ TEST(ReturnMapFloquet, RimlessWheelThreeRoutesMatchClosedForm) {
     FloquetOptions o;
     o.method = m;
     const HybridFloquetResult<2> f = return_map_floquet(w, w.fixed_point(), 0, 1, o);
-    ASSERT_TRUE(f.ok) << f.status << ": " << f.message;
+    ASSERT_TRUE(f.ok) << f.status_text() << ": " << f.message;
     ASSERT_EQ(f.multipliers.size(), 2u);
     EXPECT_EQ(f.trivial_index, 1);
     // Central differences: fourth order in fd_step = 1e-4 on a smooth map, ~1e-11 here.
@@ -66,7 +66,7 @@ TEST(ReturnMapFloquet, CvodesIsTheFourthRouteForAnySystem) {
   FloquetOptions o;
   o.method = FloquetMethod::Cvodes;
   const HybridFloquetResult<2> f = return_map_floquet(w, w.fixed_point(), 0, 1, o);
-  ASSERT_TRUE(f.ok) << f.status << ": " << f.message;
+  ASSERT_TRUE(f.ok) << f.status_text() << ": " << f.message;
   EXPECT_EQ(f.method, FloquetMethod::Cvodes);
   EXPECT_NEAR(std::abs(f.multipliers[0] - w.multiplier()), 0.0, 1e-9);
   EXPECT_LE(f.section_trivial, 1e-9);
@@ -81,7 +81,7 @@ TEST(ReturnMapFloquet, CvodesIsTheFourthRouteForAnySystem) {
   const HybridFloquetResult<4> ref = return_map_floquet(sys, x, 0, 1, so);
   const HybridFloquetResult<4> cv = return_map_floquet(sys, x, 0, 1, o);
   const FloquetResult cs = system_floquet(sys, x, 0, 1, o);
-  ASSERT_TRUE(ref.ok && cv.ok && cs.ok) << cv.status << " " << cv.message;
+  ASSERT_TRUE(ref.ok && cv.ok && cs.ok) << cv.status_text() << " " << cv.message;
   ASSERT_EQ(ref.multipliers.size(), cv.multipliers.size());
   for (std::size_t i = 0; i < ref.multipliers.size(); ++i) {
     EXPECT_NEAR(std::abs(cv.multipliers[i] - ref.multipliers[i]), 0.0, 1e-8) << i;
@@ -96,7 +96,7 @@ TEST(ReturnMapFloquet, FailuresAreReported) {
   x[1] *= 1.01;
   const HybridFloquetResult<2> f = return_map_floquet(w, x, 0, 1, FloquetOptions{});
   EXPECT_FALSE(f.ok);
-  EXPECT_EQ(f.status, "not_closed");
+  EXPECT_EQ(f.status, FloquetStatus::NotClosed);
   EXPECT_TRUE(f.multipliers.empty());
   EXPECT_THROW(return_map_floquet(w, x, 1, 1, FloquetOptions{}), InvalidArgument);
 }

@@ -33,7 +33,7 @@ TEST(ReturnMapProblem, RimlessWheelFollowsTheClosedFormInGamma) {
   const auto xs = w.fixed_point();
   const ContinuationResult r =
       continue_branch(p, Eigen::Vector2d(xs[0], 1.1 * xs[1]), w.params().gamma, o);
-  EXPECT_EQ(r.status, "reached_bound");
+  EXPECT_EQ(r.status, BranchStatus::ReachedBound);
   EXPECT_TRUE(r.special.empty());
   int checked = 0;
   double worst_w = 0.0, worst_l = 0.0;
@@ -45,7 +45,7 @@ TEST(ReturnMapProblem, RimlessWheelFollowsTheClosedFormInGamma) {
     ASSERT_EQ(q.multipliers.size(), 2u);
     worst_l = std::max(
         {worst_l, std::abs(q.multipliers[0] - at.multiplier()), std::abs(q.multipliers[1])});
-    EXPECT_EQ(q.stability, "stable");
+    EXPECT_EQ(q.stability, Stability::Stable);
     ++checked;
   }
   std::printf(
@@ -92,7 +92,7 @@ TEST(ReturnMapProblem, SwcClosedLoopInKpKeepsTheOrbitAndMatchesTheOutputMultipli
   o.ds_max = 200.0;
   o.max_turn_deg = 60.0;
   const ContinuationResult r = continue_branch(p, Eigen::Vector3d(0.3, -0.3, -2.5), 400.0, o);
-  EXPECT_EQ(r.status, "reached_bound") << r.message;
+  EXPECT_EQ(r.status, BranchStatus::ReachedBound) << r.message;
   int checked = 0;
   double worst_x = 0.0, worst_l = 0.0, T0 = r.points.front().period;
   for (const auto& q : r.points) {

@@ -21,8 +21,8 @@ double dist(const State4<double>& a, const State4<double>& b) {
 
 TEST(Shooting, ConvergedSymmetricPointHasTinyResidualAndRankOne) {
   const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged) << s.status << ": " << s.message;
-  EXPECT_EQ(s.status, "converged");
+  ASSERT_TRUE(s.converged) << s.status_text() << ": " << s.message;
+  EXPECT_EQ(s.status, FixedPointStatus::Converged);
   EXPECT_LE(s.residual, 1e-10);
   EXPECT_NEAR(s.z[0], 0.5, 0.0);
   EXPECT_NEAR(s.z[1], -0.5, 0.0);
@@ -40,11 +40,11 @@ TEST(Shooting, FamilyIsOneDimensionalForFixedQ1) {
   // With p1 and p2 both free the residual's Jacobian has rank 1 at a fixed point: the solutions
   // for fixed q1* form a curve, so one family parameter must be fixed.
   const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, 0.1, 1.62, ShootingOptions{});
-  ASSERT_TRUE(s.converged) << s.status;
+  ASSERT_TRUE(s.converged) << s.status_text();
   ShootingOptions o;
   o.free = {false, false, true, true};
   const ShootingSummary both = solve_fixed_point(kFig3, s.z, o);
-  EXPECT_TRUE(both.converged) << both.status;
+  EXPECT_TRUE(both.converged) << both.status_text();
   EXPECT_EQ(both.jacobian_rank, 1);
 }
 
@@ -54,11 +54,11 @@ TEST(Shooting, AgreesWithTheFixRRoute) {
        {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0}, {0.3, -1.5}}) {
     const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
     const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, so, 1e-10);
-    ASSERT_TRUE(f.converged) << f.status;
+    ASSERT_TRUE(f.converged) << f.status_text();
     EXPECT_LE(f.residual, 1e-10);
     const ShootingSummary s =
         symmetric_fixed_point(kFig3, f.z[0], f.z[3], f.z[2] + 0.01, ShootingOptions{});
-    ASSERT_TRUE(s.converged) << s.status;
+    ASSERT_TRUE(s.converged) << s.status_text();
     EXPECT_LE(dist(s.z, f.z), 1e-8) << "q1* = " << f.z[0];
     EXPECT_NEAR(s.period, f.period, 1e-8);
   }
@@ -74,11 +74,11 @@ TEST(Shooting, BatchedFixRRouteMatchesScalar) {
   const auto pts = fixr_points(kFig3, p, StrideOptions{}, 1e-10, 1);
   ASSERT_EQ(pts.size(), 4u);
   for (int i = 0; i < 2; ++i) {
-    ASSERT_TRUE(pts[i].converged) << pts[i].status;
+    ASSERT_TRUE(pts[i].converged) << pts[i].status_text();
     const SurfacePoint f = fixr_point(kFig3, p[i], StrideOptions{}, 1e-10);
     EXPECT_LE(dist(pts[i].z, f.z), 1e-9);
   }
-  EXPECT_EQ(pts[2].status, "fixR_start_rising");  // qd1 + qd2 > 0: kept, flagged
+  EXPECT_EQ(pts[2].status, SurfaceStatus::FixRStartRising);  // qd1 + qd2 > 0: kept, flagged
   EXPECT_FALSE(pts[3].converged);                 // falls: kept, flagged
   EXPECT_EQ(pts[3].method, "fixR");
 }
@@ -88,7 +88,7 @@ TEST(Shooting, IterationBudgetOfOneIsReportedNotDropped) {
   o.max_iterations = 1;
   const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, o);
   EXPECT_FALSE(s.converged);
-  EXPECT_EQ(s.status, "no_convergence");
+  EXPECT_EQ(s.status, FixedPointStatus::NoConvergence);
   EXPECT_EQ(s.termination, "NO_CONVERGENCE");
   EXPECT_GT(s.residual, 1e-10);
   EXPECT_TRUE(std::isfinite(s.residual));
@@ -98,7 +98,8 @@ TEST(Shooting, Q1OutsideTheSurfaceIsReported) {
   // q1* = 1.6 > pi/2: after R the hip is already below the ground.
   const ShootingSummary s = symmetric_fixed_point(kFig3, 1.6, 0.5, 4.0, ShootingOptions{});
   EXPECT_FALSE(s.converged);
-  EXPECT_EQ(s.status, "stride_fell");
+  EXPECT_EQ(s.status, FixedPointStatus::MapFailureAtStart);
+  EXPECT_EQ(s.status_text(), "stride_fell");
   EXPECT_FALSE(s.message.empty());
 }
 
@@ -126,7 +127,7 @@ TEST(SymmetricSurface, SmallGridConvergesAndRoutesAgree) {
   EXPECT_GE(r.grid_converged, 10);
   for (const SurfacePoint& p : r.grid) {
     EXPECT_EQ(p.method, "shooting");
-    EXPECT_FALSE(p.status.empty());
+    EXPECT_EQ(p.converged, p.status == SurfaceStatus::Converged) << p.status_text();
     if (!p.converged) continue;
     EXPECT_LE(p.residual, 1e-10);
     EXPECT_NEAR(p.z[1], -p.z[0], 1e-15);

@@ -37,7 +37,7 @@ State4<double> slope_gait(const CompassParams& P) {
   o.reset = StrideReset::Impact;
   o.free = {true, true, true, true};
   const ShootingSummary s = solve_fixed_point(P, f.z, o);
-  EXPECT_TRUE(s.converged) << s.status << " " << s.message;
+  EXPECT_TRUE(s.converged) << s.status_text() << " " << s.message;
   return s.z;
 }
 
@@ -120,9 +120,9 @@ TEST(StrideSensitivity, MultipliersAgreeWithSaltation) {
     SCOPED_TRACE(c.name);
     FloquetOptions fo;  // saltation
     const FloquetResult s = stride_floquet(c.P, c.z, c.pre, 1, fo);
-    ASSERT_TRUE(s.ok) << s.status << " " << s.message;
+    ASSERT_TRUE(s.ok) << s.status_text() << " " << s.message;
     const FloquetResult v = stride_floquet_cvodes(c.P, c.z, c.pre, 1, fo, SensitivityOptions{});
-    ASSERT_TRUE(v.ok) << v.status << " " << v.message;
+    ASSERT_TRUE(v.ok) << v.status_text() << " " << v.message;
     ASSERT_EQ(v.multipliers.size(), s.multipliers.size());
     // Nearest-neighbour matching (equal moduli may be ordered differently).
     std::vector<bool> used(4, false);
@@ -158,7 +158,7 @@ TEST(StrideSensitivity, SlopeGaitIsStableWithComplexPair) {
   EXPECT_NEAR(x[2], 1.0924, 1e-3);
   EXPECT_NEAR(x[3], 0.3772, 1e-3);
   const FloquetResult v = stride_floquet_cvodes(P, z, StrideReset::Impact, 1, FloquetOptions{}, {});
-  ASSERT_TRUE(v.ok) << v.status;
+  ASSERT_TRUE(v.ok) << v.status_text();
   EXPECT_EQ(v.classification, FloquetClass::Stable);
   EXPECT_LT(std::abs(v.multipliers[0]), 1.0);
 }
@@ -181,7 +181,7 @@ TEST(StrideSensitivity, FailuresAreStatuses) {
   const FloquetResult nc =
       stride_floquet_cvodes(P, zz, StrideReset::Impact, 1, FloquetOptions{}, {});
   EXPECT_FALSE(nc.ok);
-  EXPECT_EQ(nc.status, "not_closed");
+  EXPECT_EQ(nc.status, FloquetStatus::NotClosed);
 }
 
 TEST(StrideSensitivity, BadInputThrows) {
@@ -235,11 +235,11 @@ TEST(SymmetricMultipliers, SurfacePointsAreParabolic) {
   EXPECT_LT(r.max_unit_defect, 1e-8);
   for (const SurfacePoint& s : r.grid) {
     if (!s.converged) {
-      EXPECT_TRUE(s.floquet_status.empty());
+      EXPECT_EQ(s.floquet_status, FloquetStatus::NotComputed);
       EXPECT_TRUE(std::isnan(s.lambda[0].real()));
       continue;
     }
-    ASSERT_EQ(s.floquet_status, "ok");
+    ASSERT_EQ(s.floquet_status, FloquetStatus::Ok);
     int minus = 0, plus = 0;
     for (const auto& l : s.lambda) {
       if (std::abs(l + 1.0) < 1e-8) ++minus;
@@ -247,10 +247,11 @@ TEST(SymmetricMultipliers, SurfacePointsAreParabolic) {
     }
     EXPECT_EQ(minus, 1) << s.lambda[0] << s.lambda[1] << s.lambda[2];
     EXPECT_EQ(plus, 2);
-    EXPECT_EQ(s.classification, "parabolic");
+    EXPECT_EQ(s.classification, FloquetClass::Parabolic);
     EXPECT_LT(s.certificate, 1e-8);
   }
-  for (const SurfacePoint& s : r.cross_shoot) EXPECT_TRUE(s.floquet_status.empty());
+  for (const SurfacePoint& s : r.cross_shoot)
+    EXPECT_EQ(s.floquet_status, FloquetStatus::NotComputed);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ static_assert(ReversibleSystem<CompassSystem>);
 TEST(SymmetricOrbit, PassiveCompassReproducesSymmetricFixedPointOnFig3Orbit) {
   const CompassParams P{};  // Fig. 3: m1 2, m2 1.2, L 0.4, b 0.2, level ground
   const ShootingSummary ref = symmetric_fixed_point(P, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(ref.converged) << ref.status;
+  ASSERT_TRUE(ref.converged) << ref.status_text();
   const State4<double> xr = compass::to_velocity(P, ref.z);
   CompassSystemConfig cfg;
   cfg.model = P;

@@ -11,6 +11,71 @@
 
 namespace swc::orbits {
 
+const char* to_string(Stability s) {
+  switch (s) {
+    case Stability::Stable: return "stable";
+    case Stability::Unstable: return "unstable";
+    case Stability::Neutral: return "neutral";
+    case Stability::NotAvailable: return "n/a";
+  }
+  return "unknown";
+}
+
+const char* to_string(PointType t) {
+  switch (t) {
+    case PointType::Start: return "start";
+    case PointType::Regular: return "regular";
+    case PointType::End: return "end";
+    case PointType::Fold: return "fold";
+    case PointType::BranchPoint: return "branch_point";
+    case PointType::PeriodDoubling: return "period_doubling";
+    case PointType::NeimarkSacker: return "neimark_sacker";
+  }
+  return "unknown";
+}
+
+const char* to_string(Symmetry s) {
+  switch (s) {
+    case Symmetry::Symmetric: return "symmetric";
+    case Symmetry::Antisymmetric: return "antisymmetric";
+    case Symmetry::Mixed: return "mixed";
+    case Symmetry::NotAvailable: return "n/a";
+  }
+  return "unknown";
+}
+
+const char* to_string(CorrectorStatus s) {
+  switch (s) {
+    case CorrectorStatus::Converged: return "converged";
+    case CorrectorStatus::NoConvergence: return "no_convergence";
+    case CorrectorStatus::Diverged: return "diverged";
+    case CorrectorStatus::SingularJacobian: return "singular_jacobian";
+    case CorrectorStatus::EvalFailure: return "eval_failure";
+    case CorrectorStatus::TangentTurned: return "tangent_turned";
+    case CorrectorStatus::NoTangent: return "no_tangent";
+    case CorrectorStatus::NotAPeriodDoubling: return "not_a_period_doubling";
+    case CorrectorStatus::StartFailure: return "start_failure";
+  }
+  return "unknown";
+}
+
+std::string status_text(CorrectorStatus s, const std::string& failure) {
+  if (s == CorrectorStatus::EvalFailure) return std::string(to_string(s)) + ": " + failure;
+  if (s == CorrectorStatus::StartFailure && !failure.empty()) return failure;
+  return to_string(s);
+}
+
+const char* to_string(BranchStatus s) {
+  switch (s) {
+    case BranchStatus::ReachedBound: return "reached_bound";
+    case BranchStatus::MaxPoints: return "max_points";
+    case BranchStatus::CorrectorFailure: return "corrector_failure";
+    case BranchStatus::StartFailure: return "start_failure";
+    case BranchStatus::SwitchFailure: return "switch_failure";
+  }
+  return "unknown";
+}
+
 namespace {
 
 using Eigen::MatrixXd;
@@ -77,7 +142,8 @@ struct Corr {
   ContinuationEval e;
   int iterations = 0;
   double residual = std::numeric_limits<double>::infinity();
-  std::string status;
+  CorrectorStatus status = CorrectorStatus::NoConvergence;
+  std::string failure;  ///< EvalFailure: the evaluation's failure
 };
 
 /// Newton on G = 0, ta . (y - ya) = sigma, from ya + sigma ta (or from y_start when given).
@@ -91,7 +157,8 @@ Corr correct(const Ctx& c, const VectorXd& ya, const VectorXd& ta, double sigma,
     r.e = evaluate(c, r.y.head(n), r.y[n]);
     r.iterations = it;
     if (!r.e.ok()) {
-      r.status = "eval_failure: " + r.e.failure;
+      r.status = CorrectorStatus::EvalFailure;
+      r.failure = r.e.failure;
       return r;
     }
     r.residual = r.e.G.norm();
@@ -99,15 +166,15 @@ Corr correct(const Ctx& c, const VectorXd& ya, const VectorXd& ta, double sigma,
     if (r.residual <= c.o.residual_tol && std::abs(cres) <= c.o.step_tol &&
         (it > 0 ? last_step <= c.o.step_tol : r.residual <= 1e-3 * c.o.residual_tol)) {
       r.ok = true;
-      r.status = "converged";
+      r.status = CorrectorStatus::Converged;
       return r;
     }
     if (it >= c.o.max_newton) {
-      r.status = "no_convergence";
+      r.status = CorrectorStatus::NoConvergence;
       return r;
     }
     if (it > 1 && r.residual > 1e2 * res_prev && r.residual > 1e-6) {
-      r.status = "diverged";
+      r.status = CorrectorStatus::Diverged;
       return r;
     }
     res_prev = r.residual;
@@ -119,7 +186,7 @@ Corr correct(const Ctx& c, const VectorXd& ya, const VectorXd& ta, double sigma,
     b[n] = -cres;
     const VectorXd dy = A.fullPivLu().solve(b);
     if (!finite(dy)) {
-      r.status = "singular_jacobian";
+      r.status = CorrectorStatus::SingularJacobian;
       return r;
     }
     r.y += dy;
@@ -139,28 +206,29 @@ Corr correct_fixed_mu(const Ctx& c, const VectorXd& x0, double mu) {
     r.e = evaluate(c, r.y.head(n), mu);
     r.iterations = it;
     if (!r.e.ok()) {
-      r.status = "eval_failure: " + r.e.failure;
+      r.status = CorrectorStatus::EvalFailure;
+      r.failure = r.e.failure;
       return r;
     }
     r.residual = r.e.G.norm();
     if (r.residual <= c.o.residual_tol &&
         (it > 0 ? last_step <= c.o.step_tol : r.residual <= 1e-3 * c.o.residual_tol)) {
       r.ok = true;
-      r.status = "converged";
+      r.status = CorrectorStatus::Converged;
       return r;
     }
     if (it >= c.o.max_newton + 10) {
-      r.status = "no_convergence";
+      r.status = CorrectorStatus::NoConvergence;
       return r;
     }
     if (it > 2 && r.residual > 1e2 * res_prev && r.residual > 1e-6) {
-      r.status = "diverged";
+      r.status = CorrectorStatus::Diverged;
       return r;
     }
     res_prev = r.residual;
     const VectorXd dx = r.e.Gx.fullPivLu().solve(-r.e.G);
     if (!finite(dx)) {
-      r.status = "singular_jacobian";
+      r.status = CorrectorStatus::SingularJacobian;
       return r;
     }
     r.y.head(n) += dx;
@@ -205,7 +273,7 @@ BranchPoint make_point(const Ctx& c, const VectorXd& y, const ContinuationEval& 
     b.psi_pd = nt.empty() ? std::numeric_limits<double>::quiet_NaN() : psi_pd_of(nt);
     b.psi_ns = nt.size() < 2 ? std::numeric_limits<double>::quiet_NaN() : psi_ns_of(nt);
   } else {
-    b.stability = "n/a";
+    b.stability = Stability::NotAvailable;
     b.psi_pd = b.psi_ns = std::numeric_limits<double>::quiet_NaN();
   }
   return b;
@@ -226,18 +294,19 @@ double psi(const BranchPoint& b, int kind) {
     default: return b.psi_ns;
   }
 }
-const char* kind_name(int kind) {
-  static const char* names[] = {"branch_point", "fold", "period_doubling", "neimark_sacker"};
-  return names[kind];
+PointType kind_type(int kind) {
+  static const PointType types[] = {PointType::BranchPoint, PointType::Fold,
+                                    PointType::PeriodDoubling, PointType::NeimarkSacker};
+  return types[kind];
 }
 
-std::string symmetry_of(const MatrixXd& R, const VectorXd& phi) {
-  if (R.rows() != phi.size() || phi.size() == 0) return "n/a";
+Symmetry symmetry_of(const MatrixXd& R, const VectorXd& phi) {
+  if (R.rows() != phi.size() || phi.size() == 0) return Symmetry::NotAvailable;
   const VectorXd u = phi / phi.norm();
   const double s = (R * u - u).norm(), a = (R * u + u).norm();
-  if (s <= 1e-4) return "symmetric";
-  if (a <= 1e-4) return "antisymmetric";
-  return "mixed";
+  if (s <= 1e-4) return Symmetry::Symmetric;
+  if (a <= 1e-4) return Symmetry::Antisymmetric;
+  return Symmetry::Mixed;
 }
 
 /// Locates the zero of test function `kind` between a and b (b corrected from a with sigma_b).
@@ -299,7 +368,7 @@ bool locate(const Ctx& c, const BranchPoint& a, const BranchPoint& b, double sig
       side = +1;
     }
   }
-  sp->type = kind_name(kind);
+  sp->type = kind_type(kind);
   sp->point = std::abs(psi(plo, kind)) <= std::abs(psi(phi_, kind)) ? plo : phi_;
   sp->point.type = sp->type;
   sp->accuracy = accuracy();
@@ -319,14 +388,14 @@ bool classify(const Ctx& c, SpecialPoint* sp, ContinuationResult* res) {
       if (best < 0 || std::abs(nt[i] - target) < std::abs(nt[best] - target)) best = i;
     return best;
   };
-  if (sp->type == "period_doubling") {
+  if (sp->type == PointType::PeriodDoubling) {
     const int i = nearest(-1.0);
     if (i < 0 || std::abs(nt[i] + 1.0) > tol) {
       ++res->rejected_special;
       return false;
     }
     sp->crossing = {nt[i]};
-  } else if (sp->type == "neimark_sacker") {
+  } else if (sp->type == PointType::NeimarkSacker) {
     int best = -1;
     for (int i = 0; i < static_cast<int>(nt.size()); ++i)
       if (nt[i].imag() > tol &&
@@ -345,7 +414,7 @@ bool classify(const Ctx& c, SpecialPoint* sp, ContinuationResult* res) {
   Ctx cc = c;
   const ContinuationEval e = evaluate(cc, q.x, q.mu);
   if (!e.ok()) return true;
-  if (sp->type == "period_doubling" && e.DS.size() > 0) {
+  if (sp->type == PointType::PeriodDoubling && e.DS.size() > 0) {
     Eigen::EigenSolver<MatrixXd> es(e.DS);
     int best = 0;
     for (int i = 1; i < es.eigenvalues().size(); ++i)
@@ -358,10 +427,11 @@ bool classify(const Ctx& c, SpecialPoint* sp, ContinuationResult* res) {
     if (v[imax] < 0.0) v = -v;
     sp->null_vector = v;
     sp->symmetry = symmetry_of(c.p.reversor, v);
-  } else if (sp->type == "branch_point" || sp->type == "fold") {
+  } else if (sp->type == PointType::BranchPoint || sp->type == PointType::Fold) {
     Eigen::JacobiSVD<MatrixXd> svd(e.Gx, Eigen::ComputeFullV);
     sp->null_vector = svd.matrixV().col(c.p.n - 1);
-    if (sp->type == "branch_point") sp->symmetry = symmetry_of(c.p.reversor, sp->null_vector);
+    if (sp->type == PointType::BranchPoint)
+      sp->symmetry = symmetry_of(c.p.reversor, sp->null_vector);
   }
   return true;
 }
@@ -439,15 +509,15 @@ std::vector<cplx> nontrivial_multipliers(const std::vector<cplx>& all,
   return v;
 }
 
-std::string stability_of(const std::vector<cplx>& nt, double tol) {
+Stability stability_of(const std::vector<cplx>& nt, double tol) {
   bool any_out = false, all_in = true;
   for (const auto& l : nt) {
     if (std::abs(l) > 1.0 + tol) any_out = true;
     if (!(std::abs(l) < 1.0 - tol)) all_in = false;
   }
-  if (any_out) return "unstable";
-  if (all_in && !nt.empty()) return "stable";
-  return "neutral";
+  if (any_out) return Stability::Unstable;
+  if (all_in && !nt.empty()) return Stability::Stable;
+  return Stability::Neutral;
 }
 
 BranchPoint correct_at_fixed_parameter(const ContinuationProblem& p, const Eigen::VectorXd& x0,
@@ -464,9 +534,10 @@ BranchPoint correct_at_fixed_parameter(const ContinuationProblem& p, const Eigen
     b.mu = mu;
     b.state = r.e.state.size() > 0 ? r.e.state : b.x;
     b.status = r.status;
+    b.failure = r.failure;
     b.residual = r.residual;
     b.iterations = r.iterations;
-    b.type = "start";
+    b.type = PointType::Start;
     return b;
   }
   VectorXd t;
@@ -474,15 +545,15 @@ BranchPoint correct_at_fixed_parameter(const ContinuationProblem& p, const Eigen
     b.x = r.y.head(p.n);
     b.mu = mu;
     b.state = r.e.state.size() > 0 ? r.e.state : b.x;
-    b.status = "no_tangent";
-    b.type = "start";
+    b.status = CorrectorStatus::NoTangent;
+    b.type = PointType::Start;
     return b;
   }
   if ((direction > 0 && t[p.n] < 0.0) || (direction < 0 && t[p.n] > 0.0) ||
       (direction == 0 && t[p.n] < 0.0))
     t = -t;
   b = make_point(c, r.y, r.e, t, r.iterations);
-  b.type = "start";
+  b.type = PointType::Start;
   return b;
 }
 
@@ -498,11 +569,11 @@ ContinuationResult continue_from_point(const ContinuationProblem& p, const Branc
   const Ctx c{p, opt, &res.evaluations};
   BranchPoint a = start;
   a.tangent = tangent / tangent.norm();
-  a.type = "start";
+  a.type = PointType::Start;
   res.points.push_back(a);
   double ds = opt.ds_initial;
   const double cos_turn = std::cos(opt.max_turn_deg * std::numbers::pi / 180.0);
-  res.status = "max_points";
+  res.status = BranchStatus::MaxPoints;
   while (static_cast<int>(res.points.size()) < opt.max_points) {
     const VectorXd ya = yvec(a);
     Corr r = correct(c, ya, a.tangent, ds);
@@ -510,7 +581,7 @@ ContinuationResult continue_from_point(const ContinuationProblem& p, const Branc
     bool ok = r.ok && tangent_of(r.e, &a.tangent, &t);
     if (ok && t.dot(a.tangent) < cos_turn) {
       ok = false;
-      r.status = "tangent_turned";
+      r.status = CorrectorStatus::TangentTurned;
     }
     if (!ok) {
       ++res.corrector_failures;
@@ -520,15 +591,16 @@ ContinuationResult continue_from_point(const ContinuationProblem& p, const Branc
         f.x = r.y.head(p.n);
         f.mu = r.y[p.n];
         f.state = r.e.state.size() > 0 ? r.e.state : f.x;
-        f.status = r.status.empty() ? "corrector_failure" : r.status;
+        f.status = r.status;
+        f.failure = r.failure;
         f.residual = r.residual;
         f.iterations = r.iterations;
-        f.type = "end";
+        f.type = PointType::End;
         f.arclength = a.arclength + ds * 2.0;
         res.points.push_back(f);
-        res.status = "corrector_failure";
+        res.status = BranchStatus::CorrectorFailure;
         res.message = "the corrector failed with ds < ds_min = " + format_double(opt.ds_min) +
-                      " after mu = " + format_double(a.mu) + ": " + f.status;
+                      " after mu = " + format_double(a.mu) + ": " + f.status_text();
         break;
       }
       continue;
@@ -571,16 +643,16 @@ ContinuationResult continue_from_point(const ContinuationProblem& p, const Branc
         res.points.push_back(f.second.point);
       }
     }
-    b.type = at_bound ? "end" : "regular";
+    b.type = at_bound ? PointType::End : PointType::Regular;
     res.points.push_back(b);
     a = b;
     if (at_bound) {
-      res.status = "reached_bound";
+      res.status = BranchStatus::ReachedBound;
       break;
     }
     if (r.iterations <= opt.easy_iterations) ds = std::min(ds * opt.grow, opt.ds_max);
   }
-  if (res.status == "max_points") res.points.back().type = "end";
+  if (res.status == BranchStatus::MaxPoints) res.points.back().type = PointType::End;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
@@ -595,9 +667,9 @@ ContinuationResult continue_branch(const ContinuationProblem& p, const Eigen::Ve
   if (!s.converged()) {
     ContinuationResult res;
     res.points.push_back(s);
-    res.status = "start_failure";
+    res.status = BranchStatus::StartFailure;
     res.message = "the start did not converge at " + p.param_name + " = " + format_double(mu0) +
-                  ": " + s.status + " (residual " + format_double(s.residual) + ")";
+                  ": " + s.status_text() + " (residual " + format_double(s.residual) + ")";
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
   }
@@ -613,16 +685,17 @@ SwitchResult finish_switch(const Ctx& c, const Corr& r, const VectorXd& dir,
                            const VectorXd& y_special) {
   SwitchResult s;
   s.status = r.status;
+  s.failure = r.failure;
   if (!r.ok) return s;
   VectorXd t;
   if (!tangent_of(r.e, nullptr, &t)) {
-    s.status = "no_tangent";
+    s.status = CorrectorStatus::NoTangent;
     return s;
   }
   // Orient away from the special point along the switching direction.
   if (t.dot(dir) < 0.0) t = -t;
   s.start = make_point(c, r.y, r.e, t, r.iterations);
-  s.start.type = "start";
+  s.start.type = PointType::Start;
   s.tangent = t;
   s.distance = (r.y.head(c.p.n) - y_special.head(c.p.n)).norm();
   s.ok = true;
@@ -638,8 +711,8 @@ SwitchResult switch_at_period_doubling(const ContinuationProblem& doubled, const
   int evals = 0;
   const Ctx c{doubled, opt, &evals};
   SwitchResult s;
-  if (pd.type != "period_doubling" || pd.null_vector.size() != doubled.n) {
-    s.status = "not_a_period_doubling";
+  if (pd.type != PointType::PeriodDoubling || pd.null_vector.size() != doubled.n) {
+    s.status = CorrectorStatus::NotAPeriodDoubling;
     return s;
   }
   const VectorXd ya = yvec(pd.point);
@@ -658,7 +731,8 @@ SwitchResult switch_at_branch_point(const ContinuationProblem& p, const SpecialP
   SwitchResult s;
   const ContinuationEval e = evaluate(c, bp.point.x, bp.point.mu);
   if (!e.ok()) {
-    s.status = "eval_failure: " + e.failure;
+    s.status = CorrectorStatus::EvalFailure;
+    s.failure = e.failure;
     return s;
   }
   Eigen::JacobiSVD<MatrixXd> svd(jac(e), Eigen::ComputeFullV);

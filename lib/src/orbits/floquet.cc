@@ -28,6 +28,35 @@ const char* to_string(FloquetClass c) {
   return "unknown";
 }
 
+const char* to_string(FloquetStatus s) {
+  switch (s) {
+    case FloquetStatus::Ok: return "ok";
+    case FloquetStatus::NotComputed: return "not_computed";
+    case FloquetStatus::StrideFailure: return "stride_failure";
+    case FloquetStatus::SectionFailure: return "section_failure";
+    case FloquetStatus::NotClosed: return "not_closed";
+    case FloquetStatus::MonodromyFailure: return "monodromy_failure";
+    case FloquetStatus::CvodesFailure: return "cvodes_failure";
+    case FloquetStatus::StrideFailureInDerivative: return "stride_failure_in_derivative";
+    case FloquetStatus::SectionFailureInDerivative: return "section_failure_in_derivative";
+    case FloquetStatus::NonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+std::string status_text(FloquetStatus s, const std::string& cause) {
+  if (!cause.empty()) {
+    switch (s) {
+      case FloquetStatus::StrideFailure: return "stride_" + cause;
+      case FloquetStatus::SectionFailure: return "section_" + cause;
+      case FloquetStatus::MonodromyFailure: return "monodromy_" + cause;
+      case FloquetStatus::CvodesFailure: return "cvodes_" + cause;
+      default: break;
+    }
+  }
+  return to_string(s);
+}
+
 const char* to_string(FloquetMethod m) {
   switch (m) {
     case FloquetMethod::Saltation: return "saltation";
@@ -217,10 +246,12 @@ Eigen::Vector4d energy_gradient(const CompassParams& P, const State4<double>& z)
   return w;
 }
 
-FloquetResult failed(const std::string& status, const std::string& message, FloquetMethod m) {
+FloquetResult failed(FloquetStatus status, const std::string& cause, const std::string& message,
+                     FloquetMethod m) {
   FloquetResult r;
   r.ok = false;
   r.status = status;
+  r.cause = cause;
   r.message = message;
   r.method = m;
   return r;
@@ -260,7 +291,8 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     return c;
   }
   const StrideResult<double> s = stride_map(P, z, pre, opt.stride, k);
-  if (!s.ok()) return failed(std::string("stride_") + to_string(s.status), s.message, opt.method);
+  if (!s.ok())
+    return failed(FloquetStatus::StrideFailure, to_string(s.status), s.message, opt.method);
   FloquetResult r;
   r.method = opt.method;
   r.period = s.period;
@@ -268,7 +300,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   r.conservative = pre == StrideReset::Mirror && P.slope == 0.0;
   r.det_full = std::numeric_limits<double>::quiet_NaN();
   if (!(r.closure <= opt.closure_tol)) {
-    FloquetResult f = failed("not_closed",
+    FloquetResult f = failed(FloquetStatus::NotClosed, "",
                              "|S(z) - z| = " + format_double(r.closure) +
                                  " > closure_tol = " + format_double(opt.closure_tol),
                              opt.method);
@@ -284,7 +316,8 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     const PassiveCompass sys{P, pre};  // orbits/stride_map.h
     const State4<double> x = compass::to_velocity(P, z);
     const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, k, opt.stride);
-    if (!m.ok) return failed("monodromy_" + m.status, m.message, opt.method);
+    if (!m.ok)
+      return failed(FloquetStatus::MonodromyFailure, m.status_text(), m.message, opt.method);
     // C = d(to_canonical)/dx at x (the orbit starts and ends there).
     State4<Jet4> xj;
     for (int i = 0; i < 4; ++i) xj[i] = Jet4(x[i], i);
@@ -305,13 +338,14 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     };
     std::string why;
     if (!detail::floquet_jacobian<4>(opt.method, z, opt.fd_step, map, J, why))
-      return failed("stride_failure_in_derivative", why, opt.method);
+      return failed(FloquetStatus::StrideFailureInDerivative, "", why, opt.method);
   }
-  if (!J.allFinite()) return failed("non_finite", "the Jacobian is not finite", opt.method);
+  if (!J.allFinite())
+    return failed(FloquetStatus::NonFinite, "", "the Jacobian is not finite", opt.method);
   analyse(J, accurate.empty() ? nullptr : &accurate, n, r.conservative ? &w : nullptr,
           pre == StrideReset::Mirror, opt, r);
   r.ok = true;
-  r.status = "ok";
+  r.status = FloquetStatus::Ok;
   return r;
 }
 
@@ -328,8 +362,8 @@ FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, 
   // The generic computation (floquet.h, return_map_floquet), then the compass's certificates.
   const detail::FloquetCore<4> c = detail::floquet_core(sys, x, guard, k, opt);
   if (!c.ok) {
-    FloquetResult f = failed(c.status, c.message, opt.method);
-    if (c.status == "not_closed") {
+    FloquetResult f = failed(c.status, c.cause, c.message, opt.method);
+    if (c.status == FloquetStatus::NotClosed) {
       f.period = c.period;
       f.closure = c.closure;
     }
@@ -359,7 +393,7 @@ FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, 
   analyse(c.J, c.accurate.empty() ? nullptr : &c.accurate, n, r.conservative ? &w : nullptr,
           cfg.reset == ResetKind::Ideal, opt, r);
   r.ok = true;
-  r.status = "ok";
+  r.status = FloquetStatus::Ok;
   return r;
 }
 

@@ -149,6 +149,16 @@ void jacobian_rank(const MultipleShootingOptions& opt, MultipleShootingSummary* 
 
 }  // namespace
 
+std::string MultipleShootingSummary::status_text() const {
+  switch (status) {
+    case FixedPointStatus::MapFailureAtStart:
+      return std::string("stride_") + to_string(stride_status) + "_at_start";
+    case FixedPointStatus::MapFailureAtSolution:
+      return std::string("stride_") + to_string(stride_status) + "_at_solution";
+    default: return to_string(status);
+  }
+}
+
 const char* to_string(MultipleShootingLinearSolver s) {
   switch (s) {
     case MultipleShootingLinearSolver::Sparse: return "sparse";
@@ -242,7 +252,8 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
     std::string msg;
     const StrideStatus st = evaluate_all(P, z, opt, &out, &failed, &msg);
     if (failed >= 0) {
-      out.status = std::string("stride_") + to_string(st) + "_at_start";
+      out.status = FixedPointStatus::MapFailureAtStart;
+      out.stride_status = st;
       out.termination = "NOT_STARTED";
       out.message = msg;
       out.z.assign(z.begin(), z.end());
@@ -293,12 +304,12 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
   if (failed < 0) jacobian_rank(opt, &out);
 
   if (failed >= 0) {
-    out.status = std::string("stride_") + to_string(st) + "_at_solution";
+    out.status = FixedPointStatus::MapFailureAtSolution;
+    out.stride_status = st;
     out.message = msg;
   } else {
-    out.status =
-        to_string(detail::solve_status(cs.termination_type, out.residual, opt.residual_tol));
-    out.converged = out.status == "converged";
+    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.converged = out.status == FixedPointStatus::Converged;
   }
   return out;
 }

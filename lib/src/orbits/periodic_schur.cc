@@ -9,6 +9,14 @@
 
 namespace swc::orbits {
 
+const char* to_string(PeriodicQrStatus s) {
+  switch (s) {
+    case PeriodicQrStatus::Converged: return "converged";
+    case PeriodicQrStatus::MaxSweeps: return "max_sweeps";
+  }
+  return "unknown";
+}
+
 std::string PeriodicQrOptions::invalid_reason() const {
   const auto bad = [](const char* name, double v, const char* expected) {
     return std::string(name) + " = " + format_double(v) + ": expected " + expected;
@@ -91,7 +99,7 @@ PeriodicQrResult periodic_eigenvalues(const std::vector<Eigen::MatrixXd>& factor
     }
     if (done || sweep == opt.max_sweeps) {
       out.converged = resolved;
-      out.status = resolved ? "converged" : "max_sweeps";
+      out.status = resolved ? PeriodicQrStatus::Converged : PeriodicQrStatus::MaxSweeps;
       break;
     }
     Q = Qc;

@@ -65,6 +65,20 @@ StrideResult<double> fixed_point_residual(const CompassParams& P, const State4<d
   return s;
 }
 
+std::string shooting_status_text(FixedPointStatus status, StrideStatus stride_status) {
+  switch (status) {
+    case FixedPointStatus::MapFailureAtStart:
+      return std::string("stride_") + to_string(stride_status);
+    case FixedPointStatus::MapFailureAtSolution:
+      return std::string("stride_") + to_string(stride_status) + "_at_solution";
+    default: return to_string(status);
+  }
+}
+
+std::string ShootingSummary::status_text() const {
+  return shooting_status_text(status, stride_status);
+}
+
 ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& z0,
                                   const ShootingOptions& opt) {
   P.validate();
@@ -78,7 +92,8 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
     State4<double> r0;
     const StrideResult<double> s0 = fixed_point_residual(P, z, opt, &r0);
     if (!s0.ok()) {
-      out.status = std::string("stride_") + to_string(s0.status);
+      out.status = FixedPointStatus::MapFailureAtStart;
+      out.stride_status = s0.status;
       out.termination = "NOT_STARTED";
       out.message = s0.message;
       out.z = z;
@@ -139,12 +154,12 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   }
 
   if (!s.ok()) {
-    out.status = std::string("stride_") + to_string(s.status) + "_at_solution";
+    out.status = FixedPointStatus::MapFailureAtSolution;
+    out.stride_status = s.status;
     out.message = s.message;
   } else {
-    out.status =
-        to_string(detail::solve_status(cs.termination_type, out.residual, opt.residual_tol));
-    out.converged = out.status == "converged";
+    out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
+    out.converged = out.status == FixedPointStatus::Converged;
   }
   return out;
 }

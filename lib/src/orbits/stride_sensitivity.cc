@@ -119,7 +119,8 @@ FloquetResult stride_floquet_cvodes(const CompassParams& P, const State4<double>
   r.conservative = pre == StrideReset::Mirror && P.slope == 0.0;
   const StrideResult<double> s = stride_map(P, z, pre, fo.stride, k);  // validates P, k, z
   if (!s.ok()) {
-    r.status = std::string("stride_") + to_string(s.status);
+    r.status = FloquetStatus::StrideFailure;
+    r.cause = to_string(s.status);
     r.message = s.message;
     return r;
   }
@@ -128,26 +129,27 @@ FloquetResult stride_floquet_cvodes(const CompassParams& P, const State4<double>
   for (int i = 0; i < 4; ++i) c2 += (s.z[i] - z[i]) * (s.z[i] - z[i]);
   r.closure = std::sqrt(c2);
   if (!(r.closure <= fo.closure_tol)) {
-    r.status = "not_closed";
+    r.status = FloquetStatus::NotClosed;
     r.message = "|S(z) - z| = " + format_double(r.closure) +
                 " > closure_tol = " + format_double(fo.closure_tol);
     return r;
   }
   const SensitivityResult c = stride_jacobian_cvodes(P, z, pre, k, so);
   if (!c.ok()) {
-    r.status = std::string("cvodes_") + to_string(c.status);
+    r.status = FloquetStatus::CvodesFailure;
+    r.cause = to_string(c.status);
     r.message = c.message;
     return r;
   }
   const Eigen::Matrix4d& J = c.jacobian;
   if (!J.allFinite()) {
-    r.status = "non_finite";
+    r.status = FloquetStatus::NonFinite;
     r.message = "the CVODES Jacobian is not finite";
     return r;
   }
   analyse_stride_jacobian(P, z, pre, J, fo, r);
   r.ok = true;
-  r.status = "ok";
+  r.status = FloquetStatus::Ok;
   return r;
 }
 

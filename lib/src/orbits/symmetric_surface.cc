@@ -14,6 +14,33 @@
 #include "swc/integrate/batch.h"
 
 namespace swc::orbits {
+
+const char* to_string(SurfaceStatus s) {
+  switch (s) {
+    case SurfaceStatus::Converged: return "converged";
+    case SurfaceStatus::ResidualAboveTol: return "residual_above_tol";
+    case SurfaceStatus::ShootingFailure: return "shooting_failure";
+    case SurfaceStatus::FixRStartRising: return "fixR_start_rising";
+    case SurfaceStatus::FixRStrideFailure: return "fixR_stride_failure";
+    case SurfaceStatus::FixRNotSymmetric: return "fixR_not_symmetric";
+    case SurfaceStatus::FixRFell: return "fixR_fell";
+    case SurfaceStatus::FixRNoTouchdown: return "fixR_no_touchdown";
+    case SurfaceStatus::NoFixRSamples: return "no_fixR_samples";
+    case SurfaceStatus::NoFixRSamplesNearQ1: return "no_fixR_samples_near_q1";
+  }
+  return "unknown";
+}
+
+std::string SurfacePoint::status_text() const {
+  switch (status) {
+    case SurfaceStatus::ShootingFailure:
+      return shooting_status_text(shooting_status, stride_status);
+    case SurfaceStatus::FixRStrideFailure:
+      return std::string("fixR_stride_") + to_string(stride_status);
+    default: return to_string(status);
+  }
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -34,7 +61,8 @@ void finish_fixr(const CompassParams& P, const StrideOptions& stride, double res
                  SurfacePoint& pt) {
   const StrideResult<double> r = stride_FR(P, pt.z, stride);
   if (!r.ok()) {
-    pt.status = std::string("fixR_stride_") + to_string(r.status);
+    pt.status = SurfaceStatus::FixRStrideFailure;
+    pt.stride_status = r.status;
     pt.residual = std::numeric_limits<double>::infinity();
     return;
   }
@@ -43,13 +71,15 @@ void finish_fixr(const CompassParams& P, const StrideOptions& stride, double res
   pt.H0 = energy_of(P, pt.z);
   pt.family = pt.z[3];
   pt.converged = pt.residual <= residual_tol;
-  pt.status = pt.converged ? "converged" : "residual_above_tol";
+  pt.status = pt.converged ? SurfaceStatus::Converged : SurfaceStatus::ResidualAboveTol;
 }
 
-SurfacePoint failed_point(const char* method, const std::string& status) {
+SurfacePoint failed_point(const char* method, SurfaceStatus status,
+                          StrideStatus stride_status = StrideStatus::Ok) {
   SurfacePoint p;
   p.method = method;
   p.status = status;
+  p.stride_status = stride_status;
   p.z = {kNaN, kNaN, kNaN, kNaN};
   p.residual = p.period = p.H0 = kNaN;
   return p;
@@ -100,7 +130,14 @@ SurfacePoint shoot(const CompassParams& P, double q1, double p2, double guess,
   pt.H0 = std::isfinite(s.residual) ? energy_of(P, s.z) : kNaN;
   pt.family = p2;
   pt.residual = s.residual;
-  pt.status = s.status;
+  if (s.status == FixedPointStatus::Converged || s.status == FixedPointStatus::ResidualAboveTol) {
+    pt.status = s.status == FixedPointStatus::Converged ? SurfaceStatus::Converged
+                                                        : SurfaceStatus::ResidualAboveTol;
+  } else {
+    pt.status = SurfaceStatus::ShootingFailure;
+    pt.shooting_status = s.status;
+    pt.stride_status = s.stride_status;
+  }
   pt.converged = s.converged;
   pt.iterations = s.iterations;
   pt.jacobian_rank = s.jacobian_rank;
@@ -159,9 +196,9 @@ SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
                         const StrideOptions& stride, double residual_tol) {
   const State4<double> w{0.0, 0.0, p[0], p[1]};
   const State4<double> xw = compass::to_velocity(P, w);
-  if (!(xw[2] + xw[3] < 0.0)) return failed_point("fixR", "fixR_start_rising");
+  if (!(xw[2] + xw[3] < 0.0)) return failed_point("fixR", SurfaceStatus::FixRStartRising);
   const StrideResult<double> a = stride_F(P, w, stride);
-  if (!a.ok()) return failed_point("fixR", std::string("fixR_stride_") + to_string(a.status));
+  if (!a.ok()) return failed_point("fixR", SurfaceStatus::FixRStrideFailure, a.status);
   SurfacePoint pt;
   pt.method = "fixR";
   pt.w_p = p;
@@ -169,7 +206,7 @@ SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
   finish_fixr(P, stride, residual_tol, pt);
   if (std::isfinite(pt.period) && std::abs(pt.period - 2.0 * a.period) > 1e-8) {
     pt.converged = false;
-    pt.status = "fixR_not_symmetric";
+    pt.status = SurfaceStatus::FixRNotSymmetric;
   }
   return pt;
 }
@@ -202,7 +239,7 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
   for (std::size_t i = 0; i < p.size(); ++i) {
     const State4<double> xw = compass::to_velocity(P, State4<double>{0.0, 0.0, p[i][0], p[i][1]});
     if (!(xw[2] + xw[3] < 0.0)) {
-      out[i] = failed_point("fixR", "fixR_start_rising");
+      out[i] = failed_point("fixR", SurfaceStatus::FixRStartRising);
       out[i].w_p = p[i];
       continue;
     }
@@ -211,25 +248,26 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
   }
   struct Landing {
     bool ok = false;
-    const char* why = "";
+    SurfaceStatus why = SurfaceStatus::Converged;
     State4<double> x{};
     double t = 0.0;
   };
   const auto classify = [](std::size_t, const HybridRunResult<4>& r) {
     Landing l;
     if (r.events.size() != 1 || r.events[0].guard != 0) {
-      l.why = r.termination == Termination::Fell ? "fixR_fell" : "fixR_no_touchdown";
+      l.why = r.termination == Termination::Fell ? SurfaceStatus::FixRFell
+                                                 : SurfaceStatus::FixRNoTouchdown;
       return l;
     }
     if (r.termination != Termination::MaxEvents) {
-      l.why = "fixR_not_symmetric";  // no second touchdown after R
+      l.why = SurfaceStatus::FixRNotSymmetric;  // no second touchdown after R
       return l;
     }
     const auto& e = r.events[0];
     double d = std::abs(r.t_final - 3.0 * e.t);
     for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(r.x_final[k] - e.x_minus[k]));
     if (!(d <= 1e-7)) {
-      l.why = "fixR_not_symmetric";  // the stride after R ends elsewhere
+      l.why = SurfaceStatus::FixRNotSymmetric;  // the stride after R ends elsewhere
       return l;
     }
     l.ok = true;
@@ -254,7 +292,7 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
     finish_fixr(P, stride, residual_tol, pt);
     if (pt.converged && std::abs(pt.period - 2.0 * l.t) > 1e-8) {
       pt.converged = false;
-      pt.status = "fixR_not_symmetric";
+      pt.status = SurfaceStatus::FixRNotSymmetric;
     }
     out[i] = pt;
   });
@@ -304,7 +342,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
     out.scan_q1_min = out.scan_q1_max = kNaN;
     for (int c = 0; c < opt.n_q1; ++c)
       for (int i = 0; i < opt.n_family; ++i) {
-        out.grid.push_back(failed_point("shooting", "no_fixR_samples"));
+        out.grid.push_back(failed_point("shooting", SurfaceStatus::NoFixRSamples));
         out.grid.back().column = c;
       }
     return out;
@@ -340,7 +378,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
     }
     if (!(hi >= lo)) {
       for (int i = 0; i < opt.n_family; ++i) {
-        col[i] = failed_point("shooting", "no_fixR_samples_near_q1");
+        col[i] = failed_point("shooting", SurfaceStatus::NoFixRSamplesNearQ1);
         col[i].z[0] = q1;
         col[i].z[1] = -q1;
         col[i].column = static_cast<int>(c);
@@ -390,21 +428,22 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
       if (!s.converged) return;
       const FloquetResult f = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
       s.floquet_status = f.status;
+      s.floquet_cause = f.cause;
       if (!f.ok) return;
       int k = 0;
       for (int i = 0; i < static_cast<int>(f.multipliers.size()) && k < 3; ++i)
         if (i != f.trivial_index) s.lambda[k++] = f.multipliers[i];
-      s.classification = to_string(f.classification);
+      s.classification = f.classification;
       s.certificate = f.certificate;
     });
     for (const SurfacePoint& s : out.grid) {
-      if (s.floquet_status != "ok") continue;
+      if (s.floquet_status != FloquetStatus::Ok) continue;
       ++out.floquet_ok;
-      if (s.classification == "elliptic")
+      if (s.classification == FloquetClass::Elliptic)
         ++out.n_elliptic;
-      else if (s.classification == "parabolic")
+      else if (s.classification == FloquetClass::Parabolic)
         ++out.n_parabolic;
-      else if (s.classification == "hyperbolic")
+      else if (s.classification == FloquetClass::Hyperbolic)
         ++out.n_hyperbolic;
       else
         ++out.n_other_class;

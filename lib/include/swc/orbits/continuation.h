@@ -66,6 +66,51 @@
 
 namespace swc::orbits {
 
+/// The stability of a point from its nontrivial multipliers (stability_of).
+enum class Stability { Stable, Unstable, Neutral, NotAvailable };
+/// "stable", "unstable", "neutral", "n/a" (no multipliers, or a failed point).
+const char* to_string(Stability s);
+
+/// What a branch point is: the ends and the interior of a branch, or a located special point.
+enum class PointType { Start, Regular, End, Fold, BranchPoint, PeriodDoubling, NeimarkSacker };
+/// "start", "regular", "end", "fold", "branch_point", "period_doubling", "neimark_sacker".
+const char* to_string(PointType t);
+
+/// The symmetry of a null vector phi under the reversor Rx (see the top of this header).
+enum class Symmetry { Symmetric, Antisymmetric, Mixed, NotAvailable };
+/// "symmetric", "antisymmetric", "mixed", "n/a" (no reversor, or no null vector).
+const char* to_string(Symmetry s);
+
+/// How one corrector (a Newton solve for a branch point or a switch) ended.
+enum class CorrectorStatus {
+  Converged,
+  NoConvergence,       ///< max_newton iterations used up
+  Diverged,            ///< |G| grew by more than 100 in one iteration
+  SingularJacobian,    ///< the Newton step is not finite
+  EvalFailure,         ///< problem.eval failed (the point's `failure` says why)
+  TangentTurned,       ///< the tangent turned by more than max_turn_deg
+  NoTangent,           ///< no null vector of [G_x G_mu] at the converged point
+  NotAPeriodDoubling,  ///< switch_at_period_doubling: the special point is not a usable PD
+  StartFailure,        ///< set by callers: no start to correct (the point's `failure` says why)
+};
+/// "converged", "no_convergence", "diverged", "singular_jacobian", "eval_failure",
+/// "tangent_turned", "no_tangent", "not_a_period_doubling", "start_failure".
+const char* to_string(CorrectorStatus s);
+/// The status cell of a corrector: to_string(s), except "eval_failure: <failure>" for EvalFailure
+/// and the failure itself for StartFailure (when it is not empty).
+std::string status_text(CorrectorStatus s, const std::string& failure);
+
+/// Why a branch ended.
+enum class BranchStatus {
+  ReachedBound,      ///< mu left [mu_min, mu_max]; the last point is on the bound
+  MaxPoints,         ///< max_points points
+  CorrectorFailure,  ///< ds < ds_min; the failed attempt is the last point
+  StartFailure,      ///< the start did not converge
+  SwitchFailure,     ///< set by callers: the switch onto this branch failed (nothing continued)
+};
+/// "reached_bound", "max_points", "corrector_failure", "start_failure", "switch_failure".
+const char* to_string(BranchStatus s);
+
 /// What a problem returns at one (x, mu).
 struct ContinuationEval {
   Eigen::VectorXd G;      ///< residual, n
@@ -124,23 +169,26 @@ struct BranchPoint {
   double period = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd tangent;                        ///< unit tangent (x, mu), n + 1
   std::vector<std::complex<double>> multipliers;  ///< all eigenvalues of DS, |lambda| descending
-  std::string stability;                          ///< "stable", "unstable", "neutral", "n/a"
-  std::string type = "regular";      ///< "start", "regular", "end", or a special point's type
-  std::string status = "converged";  ///< "converged" or why the attempt failed
+  Stability stability = Stability::NotAvailable;
+  PointType type = PointType::Regular;  ///< Start, Regular, End, or a special point's type
+  CorrectorStatus status = CorrectorStatus::Converged;  ///< Converged or why the attempt failed
+  std::string failure;  ///< EvalFailure: the evaluation's failure; StartFailure: why (else empty)
   double residual = 0.0;             ///< |G|_2
   double map_residual = 0.0;         ///< |S(z) - z|_2 (= residual for fixed-point form)
   int iterations = 0;                ///< Newton iterations of its corrector
   double arclength = 0.0;            ///< accumulated arclength from the start
   double psi_lp = 0.0, psi_bp = 0.0, psi_pd = 0.0, psi_ns = 0.0;  ///< test functions
-  bool converged() const { return status == "converged"; }
+  bool converged() const { return status == CorrectorStatus::Converged; }
+  /// The status cell: status_text(status, failure), e.g. "converged", "eval_failure: stride_fell".
+  std::string status_text() const { return orbits::status_text(status, failure); }
 };
 
 /// A located special point.
 struct SpecialPoint {
-  std::string type;   ///< "fold", "branch_point", "period_doubling", "neimark_sacker"
+  PointType type = PointType::Fold;  ///< Fold, BranchPoint, PeriodDoubling or NeimarkSacker
   BranchPoint point;  ///< the located point (converged)
   std::vector<std::complex<double>> crossing;  ///< the multiplier(s) that crossed
-  std::string symmetry = "n/a";                ///< "symmetric", "antisymmetric", "mixed", "n/a"
+  Symmetry symmetry = Symmetry::NotAvailable;  ///< of null_vector (BP, PD)
   double accuracy = 0.0;                       ///< final parameter bracket [units of mu]
   int iterations = 0;                          ///< corrector solves used by the location
   bool located = false;                        ///< the bracket reached location_tol
@@ -151,7 +199,7 @@ struct SpecialPoint {
 struct ContinuationResult {
   std::vector<BranchPoint> points;
   std::vector<SpecialPoint> special;
-  std::string status;  ///< "reached_bound", "max_points", "corrector_failure", "start_failure"
+  BranchStatus status = BranchStatus::MaxPoints;
   std::string message;
   int corrector_failures = 0;  ///< failed correctors (each halved the step)
   int evaluations = 0;         ///< calls of problem.eval
@@ -166,12 +214,12 @@ std::vector<std::complex<double>> sorted_multipliers(const Eigen::MatrixXd& DS);
 /// The eigenvalues left after removing, for each trivial value, the nearest remaining one.
 std::vector<std::complex<double>> nontrivial_multipliers(
     const std::vector<std::complex<double>>& all, const std::vector<double>& trivial);
-/// "stable" (all |lambda| < 1 - tol), "unstable" (some > 1 + tol), else "neutral"; "n/a" if empty.
-std::string stability_of(const std::vector<std::complex<double>>& nontrivial, double tol);
+/// Stable (all |lambda| < 1 - tol), Unstable (some > 1 + tol), else Neutral (also when empty).
+Stability stability_of(const std::vector<std::complex<double>>& nontrivial, double tol);
 
 /// Newton at fixed mu from x0 (G_x must be regular there). The result carries the multipliers,
 /// a unit tangent oriented so that its mu component has the sign of `direction` (or is >= 0 for
-/// direction 0), and status "converged" or why not.
+/// direction 0), and status Converged or why not.
 BranchPoint correct_at_fixed_parameter(const ContinuationProblem& p, const Eigen::VectorXd& x0,
                                        double mu, const ContinuationOptions& opt, int direction);
 
@@ -189,7 +237,9 @@ ContinuationResult continue_from_point(const ContinuationProblem& p, const Branc
 
 struct SwitchResult {
   bool ok = false;
-  std::string status;       ///< "converged" or why not
+  CorrectorStatus status = CorrectorStatus::Converged;  ///< Converged or why not
+  std::string failure;  ///< EvalFailure: the evaluation's failure (else empty)
+  std::string status_text() const { return orbits::status_text(status, failure); }
   BranchPoint start;        ///< the first point of the new branch
   Eigen::VectorXd tangent;  ///< its tangent, oriented away from the old branch
   double distance = 0.0;    ///< |x_start - x_special|

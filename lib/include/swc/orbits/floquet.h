@@ -127,11 +127,34 @@ enum class FloquetMethod {
 /// "saltation", "jet", "central_difference", "cvodes".
 const char* to_string(FloquetMethod m);
 
+/// How a Floquet computation ended. A failing stage (stride map, return map, monodromy, CVODES)
+/// keeps its own status name in FloquetResult::cause; the status cell is then
+/// "<stage>_<cause>", e.g. "stride_fell", "section_no_event", "monodromy_grazing" (status_text).
+enum class FloquetStatus {
+  Ok,
+  NotComputed,                 ///< no computation was run (set by callers; the default)
+  StrideFailure,               ///< the stride map failed at z: "stride_<StrideStatus>"
+  SectionFailure,              ///< the return map failed at x: "section_<SectionStatus>"
+  NotClosed,                   ///< |S(z) - z|_2 > closure_tol
+  MonodromyFailure,            ///< hybrid_monodromy failed: "monodromy_<MonodromyStatus>"
+  CvodesFailure,               ///< CVODES sensitivities failed: "cvodes_<SensitivityStatus>"
+  StrideFailureInDerivative,   ///< a stride map of the Jet/difference Jacobian failed
+  SectionFailureInDerivative,  ///< a return map of the Jet/difference Jacobian failed
+  NonFinite,                   ///< the Jacobian is not finite
+};
+/// "ok", "not_computed", "stride_failure", "section_failure", "not_closed", "monodromy_failure",
+/// "cvodes_failure", "stride_failure_in_derivative", "section_failure_in_derivative",
+/// "non_finite".
+const char* to_string(FloquetStatus s);
+/// The status cell: "<stage>_<cause>" for a stage failure with a cause (stride, section,
+/// monodromy, cvodes), else to_string(s).
+std::string status_text(FloquetStatus s, const std::string& cause);
+
 struct FloquetOptions {
   FloquetMethod method = FloquetMethod::Saltation;
   double unit_tol = 1e-6;     ///< classification: distance from |lambda| = 1 (and from +-1), > 0
   double fd_step = 1e-4;      ///< CentralDifference: relative step, 0 < fd_step < 0.1
-  double closure_tol = 1e-7;  ///< |S(z) - z|_2 above this: status "not_closed", > 0
+  double closure_tol = 1e-7;  ///< |S(z) - z|_2 above this: status NotClosed, > 0
   bool periodic_qr = true;    ///< Saltation: eigenvalues from the factors (false: formed product)
   StrideOptions stride;       ///< integrator (rtol, atol, t_max, max_steps, event_time_tol)
   std::string invalid_reason() const;
@@ -140,8 +163,10 @@ struct FloquetOptions {
 
 struct FloquetResult {
   bool ok = false;
-  std::string status;   ///< "ok" or why not (no commas; a CSV cell)
+  FloquetStatus status = FloquetStatus::NotComputed;  ///< Ok or why not
+  std::string cause;    ///< a failing stage's own status name (see FloquetStatus), else empty
   std::string message;  ///< detail on failure
+  std::string status_text() const { return orbits::status_text(status, cause); }  ///< a CSV cell
   FloquetMethod method = FloquetMethod::Saltation;
   std::vector<std::complex<double>> multipliers;  ///< of the section map, decreasing modulus
   std::vector<std::complex<double>> exponents;    ///< log(lambda) / T, same order
@@ -215,8 +240,10 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 template <int N>
 struct HybridFloquetResult {
   bool ok = false;
-  std::string status;   ///< "ok" or why not (no commas; a CSV cell)
+  FloquetStatus status = FloquetStatus::NotComputed;  ///< Ok or why not
+  std::string cause;    ///< a failing stage's own status name (see FloquetStatus), else empty
   std::string message;  ///< detail on failure
+  std::string status_text() const { return orbits::status_text(status, cause); }  ///< a CSV cell
   FloquetMethod method = FloquetMethod::Saltation;
   std::vector<std::complex<double>> multipliers;  ///< eigenvalues of J, decreasing modulus
   std::vector<std::complex<double>> exponents;    ///< log(lambda) / T, same order
@@ -286,7 +313,8 @@ std::vector<std::complex<double>> product_eigenvalues(const std::vector<MatN<N>>
 template <int N>
 struct FloquetCore {
   bool ok = false;
-  std::string status, message;
+  FloquetStatus status = FloquetStatus::NotComputed;
+  std::string cause, message;
   double period = 0.0, closure = 0.0;
   MatN<N> J = MatN<N>::Zero();                 ///< dP/dx
   std::vector<std::complex<double>> accurate;  ///< Saltation: eig(J) from the factors
@@ -307,21 +335,23 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
   require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
   for (int i = 0; i < N; ++i) require_finite("x[" + std::to_string(i) + "]", x[i]);
   FloquetCore<N> c;
-  const auto fail = [&](const std::string& status, const std::string& message) {
+  const auto fail = [&](FloquetStatus status, const std::string& message,
+                        const std::string& cause = std::string()) {
     c.ok = false;
     c.status = status;
+    c.cause = cause;
     c.message = message;
     return c;
   };
   const auto s = section_map(sys, x, guard, k, opt.stride);
-  if (!s.ok()) return fail(std::string("section_") + to_string(s.status), s.message);
+  if (!s.ok()) return fail(FloquetStatus::SectionFailure, s.message, to_string(s.status));
   c.period = s.period;
   double c2 = 0.0;
   for (int i = 0; i < N; ++i) c2 += (s.x[i] - x[i]) * (s.x[i] - x[i]);
   c.closure = std::sqrt(c2);
   if (!(c.closure <= opt.closure_tol)) {
-    fail("not_closed", "|P(x) - x| = " + format_double(c.closure) +
-                           " > closure_tol = " + format_double(opt.closure_tol));
+    fail(FloquetStatus::NotClosed, "|P(x) - x| = " + format_double(c.closure) +
+                                       " > closure_tol = " + format_double(opt.closure_tol));
     return c;
   }
   {
@@ -334,7 +364,7 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
   switch (opt.method) {
     case FloquetMethod::Saltation: {
       const MonodromyResult<N> m = hybrid_monodromy(sys, x, guard, k, opt.stride);
-      if (!m.ok) return fail("monodromy_" + m.status, m.message);
+      if (!m.ok) return fail(FloquetStatus::MonodromyFailure, m.message, m.status_text());
       c.J = m.section();
       c.accurate = product_eigenvalues<N>(m.section_factors(), opt.periodic_qr);
       c.full = m.full();
@@ -355,7 +385,7 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
       so.h_min = opt.stride.h_min;
       so.event_time_tol = opt.stride.event_time_tol;
       const auto cj = section_jacobian_cvodes(sys, x, guard, k, so);
-      if (!cj.ok()) return fail(std::string("cvodes_") + to_string(cj.status), cj.message);
+      if (!cj.ok()) return fail(FloquetStatus::CvodesFailure, cj.message, to_string(cj.status));
       c.J = cj.jacobian;
       break;
     }
@@ -369,13 +399,13 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
       };
       std::string why;
       if (!floquet_jacobian<N>(opt.method, x, opt.fd_step, map, c.J, why))
-        return fail("section_failure_in_derivative", why);
+        return fail(FloquetStatus::SectionFailureInDerivative, why);
       break;
     }
   }
-  if (!c.J.allFinite()) return fail("non_finite", "the Jacobian is not finite");
+  if (!c.J.allFinite()) return fail(FloquetStatus::NonFinite, "the Jacobian is not finite");
   c.ok = true;
-  c.status = "ok";
+  c.status = FloquetStatus::Ok;
   return c;
 }
 
@@ -392,6 +422,7 @@ HybridFloquetResult<Sys::kDim> return_map_floquet(const Sys& sys,
   HybridFloquetResult<N> r;
   r.method = opt.method;
   r.status = c.status;
+  r.cause = c.cause;
   r.message = c.message;
   r.period = c.period;
   r.closure = c.closure;

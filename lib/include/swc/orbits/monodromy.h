@@ -68,11 +68,36 @@ struct HybridEvent {
   MatN<N> Pi = MatN<N>::Zero();  ///< projection onto the guard's tangent plane along f-
 };
 
+/// How hybrid_monodromy ended.
+enum class MonodromyStatus {
+  Ok,
+  NotOnGuard,      ///< x0 is not on the guard (|g| > 1e-8)
+  Grazing,         ///< the orbit grazes the guard at an event (n . f- = 0)
+  SectionFailure,  ///< a segment did not end at the guard: MonodromyResult::section_status says how
+};
+/// "ok", "not_on_guard", "grazing", "section_failure".
+inline const char* to_string(MonodromyStatus s) {
+  switch (s) {
+    case MonodromyStatus::Ok: return "ok";
+    case MonodromyStatus::NotOnGuard: return "not_on_guard";
+    case MonodromyStatus::Grazing: return "grazing";
+    case MonodromyStatus::SectionFailure: return "section_failure";
+  }
+  return "unknown";
+}
+
 template <int N>
 struct MonodromyResult {
   bool ok = false;
-  std::string status;  ///< "ok" or why not: "not_on_guard", "grazing", "<section status>"
+  MonodromyStatus status = MonodromyStatus::Ok;      ///< Ok or why not
+  SectionStatus section_status = SectionStatus::Ok;  ///< SectionFailure: how the segment ended
+                                                     ///< (OtherGuard: another guard fired first)
   std::string message;
+  /// "ok", "not_on_guard", "grazing", or the section status name (e.g. "terminal", "no_event").
+  std::string status_text() const {
+    return status == MonodromyStatus::SectionFailure ? to_string(section_status)
+                                                     : to_string(status);
+  }
   std::vector<HybridEvent<N>> events;  ///< events[0] at x0, events[j] the j-th firing (j = 1..k)
   std::vector<MatN<N>> flows;          ///< flows[j-1] = Phi_j, segment j
   double period = 0.0;                 ///< t of event k [s]
@@ -215,13 +240,13 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
   e0.x_minus = x0;
   const double g0 = sys.guards(0.0, x0)[guard];
   if (!(std::abs(g0) <= 1e-8)) {
-    out.status = "not_on_guard";
+    out.status = MonodromyStatus::NotOnGuard;
     out.message = "monodromy: x0 is not on guard " + sys.guard(guard).name +
                   " (g = " + format_double(g0) + ", expected |g| <= 1e-8)";
     return out;
   }
   if (!detail::linearise_event(sys, guard, e0)) {
-    out.status = "grazing";
+    out.status = MonodromyStatus::Grazing;
     out.message = "monodromy: the orbit grazes guard " + sys.guard(guard).name + " at x0";
     return out;
   }
@@ -238,7 +263,8 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
     const auto ev = flow_to_event(var, prev.t, y, std::optional<int>(guard), opt);
     out.steps += ev.steps;
     if (!ev.ok() || ev.guard != guard) {
-      out.status = ev.ok() ? "other_guard" : to_string(ev.status);
+      out.status = MonodromyStatus::SectionFailure;
+      out.section_status = ev.ok() ? SectionStatus::OtherGuard : ev.status;
       out.message = ev.ok() ? "monodromy: guard " + sys.guard(ev.guard).name +
                                   " fired instead of " + sys.guard(guard).name
                             : ev.message;
@@ -253,7 +279,7 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
     e.t = ev.t;
     for (int n = 0; n < N; ++n) e.x_minus[n] = ev.x[n];
     if (!detail::linearise_event(sys, guard, e)) {
-      out.status = "grazing";
+      out.status = MonodromyStatus::Grazing;
       out.message = "monodromy: the orbit grazes guard " + sys.guard(guard).name + " at event " +
                     std::to_string(j);
       return out;
@@ -265,7 +291,7 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
   for (int n = 0; n < N; ++n) c2 += square(out.events.back().x_minus[n] - x0[n]);
   out.closure = std::sqrt(c2);
   out.ok = true;
-  out.status = "ok";
+  out.status = MonodromyStatus::Ok;
   return out;
 }
 

@@ -45,9 +45,11 @@
 //
 // Summary. converged iff Ceres ended with CONVERGENCE or the residual-stop callback, every
 // stride is admissible at the final iterate and residual = max_i |r_i|_2 <= residual_tol
-// (recomputed in double after the solve). Otherwise `status` says why: no_convergence (the
-// iteration budget), residual_above_tol, solver_failure, stride_<status>_at_start (a stride
-// fails at the initial guess: nothing is solved), stride_<status>_at_solution.
+// (recomputed in double after the solve). Otherwise `status` says why: NoConvergence (the
+// iteration budget), ResidualAboveTol, SolverFailure, MapFailureAtStart (a stride fails at the
+// initial guess: nothing is solved), MapFailureAtSolution, the failing stride's StrideStatus in
+// `stride_status`; status_text() prints them as "no_convergence", ...,
+// "stride_<status>_at_start", "stride_<status>_at_solution".
 //
 // Linear solver. linear_solver = Sparse asks for SPARSE_NORMAL_CHOLESKY on SUITE_SPARSE; if this
 // Ceres was built without SuiteSparse (ceres::IsSparseLinearAlgebraLibraryTypeAvailable) the
@@ -67,6 +69,7 @@
 #include <vector>
 
 #include "swc/models/compass.h"
+#include "swc/orbits/fixed_point_status.h"
 #include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
@@ -99,7 +102,8 @@ struct MultipleShootingOptions {
 
 struct MultipleShootingSummary {
   bool converged = false;
-  std::string status;             ///< "converged" or why not (no commas; a CSV cell)
+  FixedPointStatus status = FixedPointStatus::NoConvergence;  ///< Converged or why not
+  StrideStatus stride_status = StrideStatus::Ok;  ///< MapFailureAt*: how the failing stride ended
   std::string termination;        ///< Ceres' termination type ("CONVERGENCE", "NOT_STARTED", ...)
   std::string message;            ///< Ceres' message, or the stride failure
   std::string note;               ///< e.g. the DENSE_QR fallback when SuiteSparse is missing
@@ -117,6 +121,9 @@ struct MultipleShootingSummary {
   double solve_seconds = 0.0;     ///< Ceres' total wall time (informative, never tested)
   double linear_solver_seconds = 0.0;      ///< of which in the linear solver
   std::vector<Eigen::Matrix4d> jacobians;  ///< A_i = dS/dz(z_i); empty if a stride fails
+  /// The status cell: "stride_<stride status>_at_start" / "_at_solution" for a failing stride,
+  /// else to_string(status) ("converged", "no_convergence", ...).
+  std::string status_text() const;
 };
 
 /// The points z, S(z), ..., S^{k-1}(z) of the orbit through z (a guess for solve_periodic_orbit

@@ -44,9 +44,17 @@ struct PeriodicQrOptions {
   void validate() const;  ///< throws swc::InvalidArgument
 };
 
+/// How the periodic QR sweeps ended.
+enum class PeriodicQrStatus {
+  Converged,  ///< every coupling resolved (split or stagnant)
+  MaxSweeps,  ///< max_sweeps used up first
+};
+/// "converged", "max_sweeps".
+const char* to_string(PeriodicQrStatus s);
+
 struct PeriodicQrResult {
   bool converged = false;
-  std::string status;  ///< "converged" or "max_sweeps"
+  PeriodicQrStatus status = PeriodicQrStatus::MaxSweeps;  ///< Converged or MaxSweeps
   int sweeps = 0;
   std::vector<std::complex<double>> eigenvalues;  ///< in Schur order (decreasing modulus, roughly)
   std::vector<double> log_moduli;                 ///< log |l| (from the factors; -inf for 0)

@@ -18,8 +18,11 @@
 //
 // Every solve returns a Summary: converged iff Ceres ended with CONVERGENCE and
 // |S(z*) - z*|_2 <= residual_tol (recomputed in double after the solve); otherwise `status` says
-// why (no_convergence: the iteration budget; residual_above_tol: Ceres stopped at a point that is
-// not a fixed point; stride_<status>: the stride map failed at the start; solver_failure).
+// why (NoConvergence: the iteration budget; ResidualAboveTol: Ceres stopped at a point that is
+// not a fixed point; MapFailureAtStart / MapFailureAtSolution: the stride map failed there, with
+// its StrideStatus in `stride_status`; SolverFailure). status_text() is the CSV cell:
+// "stride_<stride status>" at the start, "stride_<stride status>_at_solution", else
+// to_string(status).
 //
 //   ShootingOptions o;                          // free = {p1}, S = F∘R
 //   ShootingSummary s = symmetric_fixed_point(P, 0.5, 0.2, 1.6, o);
@@ -30,6 +33,7 @@
 #include <string>
 
 #include "swc/models/compass.h"
+#include "swc/orbits/fixed_point_status.h"
 #include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
@@ -48,7 +52,8 @@ struct ShootingOptions {
 
 struct ShootingSummary {
   bool converged = false;
-  std::string status;       ///< "converged" or why not (no commas; a CSV cell)
+  FixedPointStatus status = FixedPointStatus::NoConvergence;  ///< Converged or why not
+  StrideStatus stride_status = StrideStatus::Ok;  ///< MapFailureAt*: how the stride failed
   std::string termination;  ///< Ceres' termination type ("CONVERGENCE", ...)
   std::string message;      ///< Ceres' message, or the stride failure
   State4<double> z{};       ///< the final iterate (canonical form)
@@ -56,7 +61,12 @@ struct ShootingSummary {
   double period = 0.0;      ///< flow time of S from z [s]
   int iterations = 0;       ///< Ceres iterations (successful + unsuccessful)
   int jacobian_rank = -1;   ///< numerical rank of d(S(z) - z)/d(free) at z; -1 when unknown
+  /// The status cell (see the top of this header), e.g. "converged", "stride_fell".
+  std::string status_text() const;
 };
+
+/// ShootingSummary::status_text of a status and the failing stride's status.
+std::string shooting_status_text(FixedPointStatus status, StrideStatus stride_status);
 
 /// The residual S(z) - z and its flow time at z in double (status in the result).
 StrideResult<double> fixed_point_residual(const CompassParams& P, const State4<double>& z,

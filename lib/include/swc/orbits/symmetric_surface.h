@@ -78,6 +78,24 @@ struct SurfaceOptions {
   void validate() const;  ///< throws swc::InvalidArgument
 };
 
+/// How a point of Fix(F∘R) ended.
+enum class SurfaceStatus {
+  Converged,            ///< |F(R(z*)) - z*|_2 <= the residual tolerance
+  ResidualAboveTol,     ///< a point, but not closed to the tolerance
+  ShootingFailure,      ///< shooting failed otherwise: SurfacePoint::shooting_status (and stride)
+  FixRStartRising,      ///< fixR: the start point on Fix(R) is not moving towards touchdown
+  FixRStrideFailure,    ///< fixR: a flow failed, SurfacePoint::stride_status says how
+  FixRNotSymmetric,     ///< fixR: the period is not twice the half time to Fix(F)
+  FixRFell,             ///< fixR, batched scan: the flow from Fix(R) fell before touchdown
+  FixRNoTouchdown,      ///< fixR, batched scan: no touchdown from Fix(R)
+  NoFixRSamples,        ///< shooting grid: the Fix(R) scan gave no guesses at all
+  NoFixRSamplesNearQ1,  ///< shooting grid: no Fix(R) guesses near this q1*
+};
+/// "converged", "residual_above_tol", "shooting_failure", "fixR_start_rising",
+/// "fixR_stride_failure", "fixR_not_symmetric", "fixR_fell", "fixR_no_touchdown",
+/// "no_fixR_samples", "no_fixR_samples_near_q1".
+const char* to_string(SurfaceStatus s);
+
 /// One point of Fix(F∘R) (or a failed attempt at one).
 struct SurfacePoint {
   State4<double> z{};     ///< z* canonical (q1, q2, p1, p2); the last iterate when not converged
@@ -86,7 +104,12 @@ struct SurfacePoint {
   double family = 0.0;    ///< the family parameter p2* [kg m^2/s] (the target for shooting)
   double residual = 0.0;  ///< |F(R(z*)) - z*|_2
   std::string method;     ///< "shooting" or "fixR"
-  std::string status;     ///< "converged" or why not
+  SurfaceStatus status = SurfaceStatus::Converged;                 ///< Converged or why not
+  FixedPointStatus shooting_status = FixedPointStatus::Converged;  ///< ShootingFailure: why
+  StrideStatus stride_status = StrideStatus::Ok;  ///< FixRStrideFailure, shooting MapFailure*
+  /// The status cell: "fixR_stride_<stride status>" for FixRStrideFailure, the shooting's
+  /// status_text for ShootingFailure ("no_convergence", "stride_fell", ...), else to_string.
+  std::string status_text() const;
   bool converged = false;
   int iterations = 0;              ///< Ceres iterations (shooting)
   int jacobian_rank = -1;          ///< shooting: rank of d(F(R(z)) - z)/dp1 at z (1: well posed)
@@ -94,10 +117,12 @@ struct SurfacePoint {
   double route_difference = -1.0;  ///< cross-checks: |z_shoot - z_fixR|_2, else -1
   std::array<double, 2> w_p{};     ///< fixR: the momenta p at the Fix(R) start point
   // Floquet analysis (converged grid points with SurfaceOptions::multipliers; else NaN / empty).
-  std::string floquet_status;  ///< "ok", why not, or empty when not computed
+  FloquetStatus floquet_status = FloquetStatus::NotComputed;  ///< Ok, why not, or NotComputed
+  std::string floquet_cause;  ///< FloquetResult::cause of a failed analysis
   std::array<std::complex<double>, 3> lambda{
       {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}};  ///< section multipliers, decreasing modulus
-  std::string classification;                 ///< floquet.h's class, empty when not computed
+  FloquetClass classification = FloquetClass::Undetermined;  ///< meaningful when floquet_status
+                                                             ///< is Ok
   double certificate = NAN;                   ///< floquet.h's certificate
 };
 
