@@ -285,14 +285,9 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
   }
 
   detail::set_lm_options(opt.max_iterations, so);
-  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
+  const ceres::Solver::Summary cs =
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
 
-  out.termination = ceres::TerminationTypeToString(cs.termination_type);
-  out.message = cs.message;
-  out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
   out.linear_solver = ceres::LinearSolverTypeToString(cs.linear_solver_type_used);
   out.solve_seconds = cs.total_time_in_seconds;
   out.linear_solver_seconds = cs.linear_solver_time_in_seconds;

@@ -116,14 +116,9 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   ceres::Solver::Options so;
   detail::set_lm_options(opt.max_iterations, so);
   so.linear_solver_type = ceres::DENSE_QR;
-  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
+  const ceres::Solver::Summary cs =
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
 
-  out.termination = ceres::TerminationTypeToString(cs.termination_type);
-  out.message = cs.message;
-  out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
   out.z = z;
   State4<double> r;
   const StrideResult<double> s = fixed_point_residual(P, z, opt, &r);

@@ -182,14 +182,9 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
   ceres::Solver::Options so;
   detail::set_lm_options(opt.max_iterations, so);
   so.linear_solver_type = ceres::DENSE_QR;
-  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
+  const ceres::Solver::Summary cs =
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
 
-  out.termination = ceres::TerminationTypeToString(cs.termination_type);
-  out.message = cs.message;
-  out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
   out.x = x;
   SectionResult<double, N> s;
   out.residual = residual_at(x, &s);

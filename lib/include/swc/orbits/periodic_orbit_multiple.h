@@ -186,14 +186,9 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
       k > 1 && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE);
   so.linear_solver_type = sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   if (sparse) so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  detail::StopWhenSmall stop(1e-2 * opt.residual_tol);
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
-  out.termination = ceres::TerminationTypeToString(cs.termination_type);
-  out.message = cs.message;
+  const ceres::Solver::Summary cs =
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
   out.linear_solver = ceres::LinearSolverTypeToString(cs.linear_solver_type_used);
-  out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
   out.x = x;
   if (!evaluate()) {
     out.status = FixedPointStatus::MapFailureAtSolution;

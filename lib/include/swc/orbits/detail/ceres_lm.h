@@ -42,6 +42,22 @@ inline void set_lm_options(int max_iterations, ceres::Solver::Options& so) {
   so.minimizer_progress_to_stdout = false;
 }
 
+/// Solves `problem` with the options `so` plus a StopWhenSmall(r_stop) callback, and records in
+/// `out` what every shooting summary keeps of it: out.termination (Ceres' name of the termination
+/// type), out.message and out.iterations (successful + unsuccessful steps). Returns Ceres' summary.
+template <class Summary>
+ceres::Solver::Summary solve_to_residual(ceres::Solver::Options so, ceres::Problem& problem,
+                                         double r_stop, Summary& out) {
+  StopWhenSmall stop(r_stop);
+  so.callbacks.push_back(&stop);
+  ceres::Solver::Summary cs;
+  ceres::Solve(so, &problem, &cs);
+  out.termination = ceres::TerminationTypeToString(cs.termination_type);
+  out.message = cs.message;
+  out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
+  return cs;
+}
+
 /// The status of a solve that ended with Ceres termination t at a point whose recomputed
 /// residual is `residual` (the map having succeeded there): Converged only for a successful
 /// termination with residual <= tol; else NoConvergence (iteration budget), ResidualAboveTol
