@@ -18,7 +18,7 @@ using nlohmann::json;
 
 constexpr const char* kCompassKeys = "m1, m2, L, b, g, slope";
 constexpr const char* kWheelKeys = "m, l, spokes, g, slope";
-constexpr const char* kKinds = "compass, rimless_wheel";
+constexpr const char* kKinds = "compass, rimless_wheel, five_link";
 
 /// The member of CompassParams called `key`, or nullptr.
 double* field(CompassParams& p, std::string_view key) {
@@ -63,6 +63,12 @@ bool set_parameter(ModelSpec& m, std::string_view key, double v, const std::stri
     *f = v;
     return true;
   }
+  if (auto* p = std::get_if<FiveLinkParams>(&m.params)) {
+    double* f = p->find(key);
+    if (f == nullptr) return false;
+    *f = v;
+    return true;
+  }
   auto& w = std::get<RimlessWheelModel>(m.params);
   if (key == "spokes") {
     set_spokes(w, v, where);
@@ -80,6 +86,7 @@ bool has_parameter(const ModelSpec& m, std::string_view key) {
     CompassParams p;
     return field(p, key) != nullptr;
   }
+  if (m.kind() == ModelKind::FiveLink) return FiveLinkParams{}.find(key) != nullptr;
   RimlessWheelModel w;
   return key == "spokes" || field(w, key) != nullptr;
 }
@@ -108,6 +115,7 @@ const char* to_string(ModelKind k) {
   switch (k) {
     case ModelKind::Compass: return "compass";
     case ModelKind::RimlessWheel: return "rimless_wheel";
+    case ModelKind::FiveLink: return "five_link";
   }
   return "unknown";
 }
@@ -115,6 +123,7 @@ const char* to_string(ModelKind k) {
 std::optional<ModelKind> parse_model_kind(std::string_view name) {
   if (name == "compass") return ModelKind::Compass;
   if (name == "rimless_wheel") return ModelKind::RimlessWheel;
+  if (name == "five_link") return ModelKind::FiveLink;
   return std::nullopt;
 }
 
@@ -140,12 +149,19 @@ RimlessWheelParams RimlessWheelModel::params() const {
 }
 
 ModelKind ModelSpec::kind() const {
-  return std::holds_alternative<CompassParams>(params) ? ModelKind::Compass
-                                                       : ModelKind::RimlessWheel;
+  if (std::holds_alternative<CompassParams>(params)) return ModelKind::Compass;
+  if (std::holds_alternative<FiveLinkParams>(params)) return ModelKind::FiveLink;
+  return ModelKind::RimlessWheel;
 }
 
 const char* ModelSpec::key_list() const {
-  return kind() == ModelKind::Compass ? kCompassKeys : kWheelKeys;
+  static const std::string five_link_keys = five_link_parameter_list();
+  switch (kind()) {
+    case ModelKind::Compass: return kCompassKeys;
+    case ModelKind::RimlessWheel: return kWheelKeys;
+    case ModelKind::FiveLink: return five_link_keys.c_str();
+  }
+  return "";
 }
 
 void ModelSpec::validate() const {
@@ -154,8 +170,10 @@ void ModelSpec::validate() const {
 
 namespace {
 [[noreturn]] void wrong_kind(const ModelSpec& m, std::string_view who, ModelKind wanted) {
-  throw InvalidArgument(std::string(who) + " needs a " +
-                        (wanted == ModelKind::Compass ? "compass" : "rimless wheel") +
+  const char* what = wanted == ModelKind::Compass        ? "compass"
+                     : wanted == ModelKind::RimlessWheel ? "rimless wheel"
+                                                         : "five-link";
+  throw InvalidArgument(std::string(who) + " needs a " + what +
                         " model (kind " + to_string(wanted) + "); " +
                         (m.source.empty() ? std::string("the model") : m.source) + " is kind " +
                         to_string(m.kind()));
@@ -170,6 +188,11 @@ const CompassParams& ModelSpec::compass(std::string_view who) const {
 const RimlessWheelModel& ModelSpec::rimless_wheel(std::string_view who) const {
   if (const auto* w = std::get_if<RimlessWheelModel>(&params)) return *w;
   wrong_kind(*this, who, ModelKind::RimlessWheel);
+}
+
+const FiveLinkParams& ModelSpec::five_link(std::string_view who) const {
+  if (const auto* p = std::get_if<FiveLinkParams>(&params)) return *p;
+  wrong_kind(*this, who, ModelKind::FiveLink);
 }
 
 ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
@@ -209,6 +232,7 @@ ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
       throw InvalidArgument(where + ": kind = " + k.dump() + " is invalid: expected one of " +
                             kKinds);
     if (*kind == ModelKind::RimlessWheel) m.params = RimlessWheelModel{};
+    if (*kind == ModelKind::FiveLink) m.params = FiveLinkParams{};  // every key optional
   }
   for (const auto& [key, value] : j.items()) {
     if (key == "kind") continue;
@@ -225,7 +249,7 @@ ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
     auto& p = std::get<CompassParams>(m.params);
     if (!j.contains("g")) p.g = 9.81;
     if (!j.contains("slope")) p.slope = 0.0;
-  } else {
+  } else if (m.kind() == ModelKind::RimlessWheel) {
     for (const char* required : {"m", "l", "spokes"})
       if (!j.contains(required))
         throw InvalidArgument(where + ": missing required key '" + required +
@@ -314,6 +338,13 @@ std::string to_json(const RimlessWheelModel& w) {
   j["spokes"] = w.spokes;
   j["g"] = w.g;
   j["slope"] = w.slope;
+  return j.dump();
+}
+
+std::string to_json(const FiveLinkParams& p) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["kind"] = to_string(ModelKind::FiveLink);
+  for (const char* name : FiveLinkParams::kNames) j[name] = *p.find(name);
   return j.dump();
 }
 

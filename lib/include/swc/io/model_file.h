@@ -18,6 +18,13 @@
 //     not enter the dynamics: the state (phi, omega), the flow omega' = (g/l) sin phi and the
 //     heel-strike reset omega+ = cos(2 alpha) omega- are the same for every m > 0. It is read,
 //     validated and recorded so that a file describes a physical wheel.
+//   "kind": "five_link"
+//     {"kind": "five_link", "r0": 0.4, "m_h": 1, "m_t": 3, "c": 0.2, "I_t": 0.04, "m_u": 0.8,
+//      "b_u": 0.1, "I_u": 0.004, "m_l": 0.4, "d_l": 0.15, "I_l": 0.002, "k_l": 2000, "c_l": 0,
+//      "mu": 0.7, "g": 9.81, "slope": 0}
+//     The five-link robot of Fig. 6 (models/five_link.h): every key is one member of
+//     FiveLinkParams, all optional, each defaulting to FiveLinkParams{} (the values above).
+//     Units kg, m, s, rad (I_* kg m^2, k_l N/m, c_l N s/m). Ranges: FiveLinkParams::validate.
 // Keys are case-sensitive. Unknown keys (for the file's kind), duplicate keys, non-number values,
 // a non-string or unknown kind are rejected.
 //
@@ -40,12 +47,13 @@
 #include <vector>
 
 #include "swc/models/compass.h"
+#include "swc/models/five_link.h"
 #include "swc/models/rimless_wheel.h"
 
 namespace swc::io {
 
-enum class ModelKind { Compass, RimlessWheel };
-/// "compass", "rimless_wheel": the value of the "kind" key.
+enum class ModelKind { Compass, RimlessWheel, FiveLink };
+/// "compass", "rimless_wheel", "five_link": the value of the "kind" key.
 const char* to_string(ModelKind k);
 /// The kind named `name`, or nullopt.
 std::optional<ModelKind> parse_model_kind(std::string_view name);
@@ -67,7 +75,7 @@ struct RimlessWheelModel {
 
 /// A model read from a file: its kind and its parameters.
 struct ModelSpec {
-  std::variant<CompassParams, RimlessWheelModel> params;
+  std::variant<CompassParams, RimlessWheelModel, FiveLinkParams> params;
   std::string source;  ///< where it came from (file name), for messages
 
   ModelKind kind() const;
@@ -80,6 +88,8 @@ struct ModelSpec {
   const CompassParams& compass(std::string_view who) const;
   /// The rimless wheel; throws like compass() for another kind.
   const RimlessWheelModel& rimless_wheel(std::string_view who) const;
+  /// The five-link robot's parameters; throws like compass() for another kind.
+  const FiveLinkParams& five_link(std::string_view who) const;
 };
 
 /// Parses the JSON text of a model of any kind; `source` names it in error messages. Does not
@@ -100,9 +110,11 @@ CompassParams load_model(const std::string& path, const std::vector<std::string>
 
 /// The model as a one-line JSON object, numbers round-trip exact; parsing it gives the model
 /// back. The compass form has the six keys and no "kind" (the default); the rimless wheel's
-/// starts with "kind": "rimless_wheel".
+/// starts with "kind": "rimless_wheel", the five-link robot's with "kind": "five_link" followed
+/// by all 16 parameters in FiveLinkParams::kNames order.
 std::string to_json(const CompassParams& p);
 std::string to_json(const RimlessWheelModel& w);
+std::string to_json(const FiveLinkParams& p);
 std::string to_json(const ModelSpec& m);
 
 }  // namespace swc::io
