@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -12,9 +13,11 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/five_link_system.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
+#include "swc/io/five_link_run_io.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_summary.h"
 #include "swc/io/system_run_io.h"
@@ -133,9 +136,80 @@ int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const CL
   return r.physical() ? kExitOk : kExitNumerical;
 }
 
+/// The passive five-link robot (kind five_link, hybrid/five_link_system.h): state
+/// (q1..q5, qd1..qd5), no hip controller.
+int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                  const Context& ctx) {
+  const FiveLinkParams& P = spec.five_link("swc simulate");
+  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar", "--z0"}, spec.kind(),
+               "the five-link robot runs passive (--controller none), with its own heel-strike "
+               "impact, and its state is --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5");
+  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
+    throw InvalidArgument("--controller " + a.loop.controller +
+                          " is not supported for kind five_link: expected none (the robot runs "
+                          "passive, its leg springs k_l, r0 and dampers c_l acting)");
+  const auto& names = io::five_link_state_names();
+  if (a.x0.empty())
+    throw InvalidArgument(
+        "missing initial state: give --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5 (leg angles "
+        "[rad], leg lengths [m], torso angle [rad], their rates)");
+  const std::vector<double> v = parse_state(a.x0, "--x0", names);
+  std::array<double, 10> x0{};
+  std::copy(v.begin(), v.end(), x0.begin());
+  require(x0[2] > 0.0, "--x0 q3", x0[2], "q3 > 0 [m] (the stance-leg length)");
+  require(x0[3] > 0.0, "--x0 q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
+  const FiveLinkSystem sys(P);
+  IntegratorOptions o = integration_options(a.run);
+  require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
+  require_sample_interval("dt", a.dt, a.run.tmax);
+  o.output_dt = a.dt;
+  o.record_trajectory = !a.out.empty();
+  o.record_events = true;
+  o.validate();
+  require_outputs(
+      {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}},
+      {{"--model", a.loop.model.file}});
+  require_initial_state(sys, 0.0, x0, "--x0");
+
+  const HybridRunResult<10> r = swc::integrate(sys, 0.0, x0, o);
+  const io::Provenance prov = io::five_link_provenance(sys, o, ctx.command_line);
+  std::vector<std::string> written;
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!a.out.empty()) {
+    io::write_five_link_trajectory_csv(a.out, sys, r, prov);
+    written.push_back(a.out);
+    outputs.emplace_back("trajectory", a.out);
+  }
+  if (!a.events_out.empty()) {
+    io::write_five_link_events_csv(a.events_out, sys, r, prov);
+    written.push_back(a.events_out);
+    outputs.emplace_back("events", a.events_out);
+  }
+  if (!a.summary_out.empty()) {
+    outputs.emplace_back("summary", a.summary_out);
+    io::write_text_atomic(a.summary_out, io::five_link_run_summary_json(sys, o, r, 0.0, x0,
+                                                                        ctx.command_line, outputs));
+    written.push_back(a.summary_out);
+  }
+  const io::FiveLinkEventCounts n = io::count_five_link_events(sys, r);
+  std::string line = fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)",
+                                 to_string(r.termination), r.t_final, n.events, r.steps);
+  if (n.outside_friction_cone > 0)
+    line += fmt::format("; {} of {} heel strikes outside the friction cone",
+                        n.outside_friction_cone, n.heel_strikes);
+  if (n.without_liftoff > 0)
+    line += fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff,
+                        n.heel_strikes);
+  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
+  fmt::print(stderr, "{}\n", line);
+  return r.physical() ? kExitOk : kExitNumerical;
+}
+
 int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
+  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);
@@ -183,8 +257,9 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Integrate the compass biped under SWC (or passively), or the rimless wheel, from one "
-      "initial state and write the trajectory, the events and a JSON summary.");
+      "Integrate the compass biped under SWC (or passively), the rimless wheel or the passive "
+      "five-link robot, from one initial state and write the trajectory, the events and a JSON "
+      "summary.");
   cmd->footer(
       "Compass: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
       "forward; qd = dq/dt [rad/s]; p = M(q) qd [kg m^2/s].\n"
@@ -193,17 +268,26 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "omega = dphi/dt [rad/s]. No controller options and no --z0; trajectory columns t,phi,omega; "
       "events t,guard,phi_minus,omega_minus,phi_plus,omega_plus (heelstrike resets, rollback "
       "ends the run as fell).\n"
+      "Five-link robot (kind five_link, docs/models.md): --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5, "
+      "q1, q2 the stance and swing leg angles and q5 the torso angle [rad] from the upward "
+      "vertical, positive forward, q3, q4 the leg lengths [m] (> 0), then the rates; passive "
+      "(--controller none or omitted), no --z0; trajectory columns t,q1..q5,qd1..qd5,E,fn,ft; "
+      "events t,guard,x_minus,x_plus,E_minus,E_plus,impulse_n,impulse_t,lock_impulse_q3,"
+      "lock_impulse_q4,in_friction_cone,trailing_foot_vn,liftoff,kinetic_energy_loss.\n"
       "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
       "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
       "Example (rimless wheel): swc simulate --model rw.json --x0=-0.3,1.2 --tmax 10 "
       "--events-out events.csv\n"
+      "Example (five-link): swc simulate --model data/models/skipper.json --controller none "
+      "--x0 0.12,-0.08,0.4,0.38,0.05,0.3,0,0,0,0 --tmax 1 --out traj.csv --events-out ev.csv\n"
       "Exit codes: 0 physical outcome (reached_t_end, fell, zeno, stopped_at_L+); 1 numerical "
       "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
   add_loop_options(*cmd, a->loop);
   auto* x0 = cmd->add_option("--x0", a->x0,
                              "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "
-                             "rad/s]; exactly one of --x0, --z0 (rimless wheel: phi,omega)")
+                             "rad/s]; exactly one of --x0, --z0 (rimless wheel: phi,omega; five-link: "
+                             "q1,...,q5,qd1,...,qd5)")
                  ->type_name("Q1,Q2,QD1,QD2");
   auto* z0 = cmd->add_option("--z0", a->z0,
                              "Initial state in canonical form q1,q2,p1,p2 [rad, rad, kg m^2/s, "
