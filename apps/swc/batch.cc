@@ -14,10 +14,12 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/five_link_system.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
+#include "swc/io/five_link_run_io.h"
 #include "swc/io/number.h"
 #include "swc/io/trajectory_io.h"
 
@@ -109,7 +111,101 @@ Plan plan(const BatchArgs& a) {
   return p;
 }
 
-int run(const BatchArgs& a, const Context& ctx) {
+/// The states of a CSV file with the columns `names` (by header name, any order).
+template <int N>
+std::vector<std::array<double, N>> read_named_states_csv(const std::string& path,
+                                                         const std::vector<std::string>& names) {
+  const io::CsvTable t = io::read_csv(path, "--x0-csv '" + path + "'");
+  std::string expected = "columns ";
+  for (int k = 0; k < N; ++k) expected += (k ? "," : "") + names[k];
+  expected += " (any order)";
+  std::array<int, N> col{};
+  for (int k = 0; k < N; ++k) col[k] = t.require_column(names[k], expected);
+  t.require_rows();
+  std::vector<std::array<double, N>> states(t.rows.size());
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    for (int k = 0; k < N; ++k) states[r][k] = t.number(r, col[k]);
+  return states;
+}
+
+/// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.
+int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                  const Context& ctx) {
+  const FiveLinkSystem sys(spec.five_link("swc batch"));
+  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar"}, spec.kind(),
+               "the five-link robot runs passive (--controller none), with its own heel-strike "
+               "impact");
+  refuse_flags(cmd, {"--grid", "--manifold", "--x0"}, spec.kind(),
+               "give the initial states as --x0-csv FILE with columns "
+               "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5");
+  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
+    throw InvalidArgument("--controller " + a.loop.controller +
+                          " is not supported for kind five_link: expected none (the robot runs "
+                          "passive, its leg springs k_l, r0 and dampers c_l acting)");
+  if (a.x0_csv.empty())
+    throw InvalidArgument(
+        "missing initial states: give --x0-csv FILE with columns "
+        "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5 (kind five_link)");
+  const auto& names = io::five_link_state_names();
+  const std::vector<std::array<double, 10>> x0 = read_named_states_csv<10>(a.x0_csv, names);
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const std::string what = "--x0-csv state " + std::to_string(i);
+    require(x0[i][2] > 0.0, what + " q3", x0[i][2], "q3 > 0 [m] (the stance-leg length)");
+    require(x0[i][3] > 0.0, what + " q4", x0[i][3], "q4 > 0 [m] (the swing-leg length)");
+    require_initial_state(sys, 0.0, x0[i], what + " (q1,...,qd5)");
+  }
+  BatchOptions bo;
+  bo.integrator = integration_options(a.run);
+  bo.integrator.record_trajectory = false;
+  bo.integrator.record_events = true;  // the events column counts them
+  bo.threads = a.threads;
+  bo.width = a.width;
+  bo.keep_messages = false;
+  bo.validate();
+  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = integrate_batch(sys, 0.0, std::span<const std::array<double, 10>>(x0), bo);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  io::CsvWriter w(a.out, io::five_link_provenance(sys, bo.integrator, ctx.command_line));
+  std::vector<std::string> head{"index", "termination", "t_final"};
+  head.insert(head.end(), names.begin(), names.end());
+  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
+  w.header(head);
+  std::map<std::string, long> counts;
+  bool all_physical = true;
+  std::vector<io::CsvCell> cells;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const HybridRunResult<10>& run = r.runs[i];
+    const std::string termination = to_string(run.termination);
+    cells.clear();
+    cells.emplace_back(static_cast<long>(i));
+    cells.emplace_back(termination);
+    cells.emplace_back(run.t_final);
+    for (double v : run.x_final) cells.emplace_back(v);
+    cells.emplace_back(static_cast<long>(run.events.size()));
+    cells.emplace_back(io::count_five_link_events(sys, run).heel_strikes);
+    cells.emplace_back(run.steps);
+    cells.emplace_back(five_link::energy(sys.robot(), x0[i]));
+    cells.emplace_back(five_link::energy(sys.robot(), run.x_final));
+    w.row(cells);
+    ++counts[termination];
+    all_physical = all_physical && run.physical();
+  }
+  w.commit();
+
+  std::vector<std::string> parts;
+  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
+  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
+             r.runs.size(), r.width, r.threads, seconds, fmt::join(parts, ", "), a.out);
+  return all_physical ? kExitOk : kExitNumerical;
+}
+
+int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.loop.model);
+  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();
@@ -227,11 +323,16 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<BatchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "batch",
-      "Integrate the compass biped from many initial states at once (SIMD lanes, all cores) and "
-      "write one row per trajectory: its termination and final state.");
+      "Integrate the compass biped (or the passive five-link robot) from many initial states at "
+      "once (SIMD lanes, all cores) and write one row per trajectory: its termination and final "
+      "state.");
   cmd->footer(
       "State: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
       "forward; qd = dq/dt [rad/s].\n"
+      "Five-link robot (kind five_link, docs/models.md): --x0-csv only, columns "
+      "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5; passive (--controller none or omitted); result "
+      "columns index,termination,t_final,q1..q5,qd1..qd5,events,heel_strikes,steps,E0,E (E0 at "
+      "the initial state, E at the final one [J]).\n"
       "Example: swc batch --model data/models/fig5.json --qbar 0.2 --grid "
       "q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold --out final.csv\n"
       "Integrator: DOP853 (the batched integrator; every width, 1 = swc simulate's dop853 path, "
@@ -267,7 +368,7 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "state) [-, -, s, rad, rad, rad/s, rad/s, -, -, J, J]")
       ->required()
       ->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 
 }  // namespace swc::cli
