@@ -334,6 +334,7 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
+  (void)spec.compass(a.orbit.model.command);  // another kind (five_link) is refused, named
   if (a.orbit.x0.empty())
     throw InvalidArgument(
         "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "
