@@ -43,13 +43,16 @@ void add_model_options(CLI::App& cmd, ModelArgs& args) {
                  "Model file (JSON, docs/models.md). Compass (the default kind): {\"m1\": kg, "
                  "\"m2\": kg, \"L\": m, \"b\": m, \"g\": m/s^2, \"slope\": rad}, g and slope "
                  "optional (9.81, 0); rimless wheel: {\"kind\": \"rimless_wheel\", \"m\": kg, "
-                 "\"l\": m, \"spokes\": integer >= 3, \"g\": m/s^2, \"slope\": rad}")
+                 "\"l\": m, \"spokes\": integer >= 3, \"g\": m/s^2, \"slope\": rad}; five-link robot: "
+                 "{\"kind\": \"five_link\", ...} with any of r0, m_h, m_t, c, I_t, m_u, b_u, I_u, "
+                 "m_l, d_l, I_l, k_l, c_l, mu, g, slope (data/models/skipper.json)")
       ->required()
       ->type_name("FILE");
   cmd.add_option("--set", args.sets,
                  "Override one model parameter, e.g. --set b=0.25 (KEY a parameter of the file's "
                  "kind: m1, m2, L, b, g, slope for a compass; m, l, spokes, g, slope for a "
-                 "rimless wheel; units as in the model file); repeatable, applied in order")
+                 "rimless wheel; r0, m_h, m_t, ..., slope for the five-link robot, e.g. --set "
+                 "m_t=4; units as in the model file); repeatable, applied in order")
       ->type_name("KEY=VALUE")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
