@@ -43,9 +43,10 @@ void add_model_options(CLI::App& cmd, ModelArgs& args) {
                  "Model file (JSON, docs/models.md). Compass (the default kind): {\"m1\": kg, "
                  "\"m2\": kg, \"L\": m, \"b\": m, \"g\": m/s^2, \"slope\": rad}, g and slope "
                  "optional (9.81, 0); rimless wheel: {\"kind\": \"rimless_wheel\", \"m\": kg, "
-                 "\"l\": m, \"spokes\": integer >= 3, \"g\": m/s^2, \"slope\": rad}; five-link robot: "
-                 "{\"kind\": \"five_link\", ...} with any of r0, m_h, m_t, c, I_t, m_u, b_u, I_u, "
-                 "m_l, d_l, I_l, k_l, c_l, mu, g, slope (data/models/skipper.json)")
+                 "\"l\": m, \"spokes\": integer >= 3, \"g\": m/s^2, \"slope\": rad}; "
+                 "five-link robot: {\"kind\": \"five_link\", ...} with any of r0, m_h, m_t, c, "
+                 "I_t, m_u, b_u, I_u, m_l, d_l, I_l, k_l, c_l, mu, g, slope "
+                 "(data/models/skipper.json)")
       ->required()
       ->type_name("FILE");
   cmd.add_option("--set", args.sets,

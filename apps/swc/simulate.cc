@@ -198,8 +198,8 @@ int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::A
     line += fmt::format("; {} of {} heel strikes outside the friction cone",
                         n.outside_friction_cone, n.heel_strikes);
   if (n.without_liftoff > 0)
-    line += fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff,
-                        n.heel_strikes);
+    line +=
+        fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff, n.heel_strikes);
   if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
   if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
   fmt::print(stderr, "{}\n", line);
@@ -284,11 +284,12 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
   add_loop_options(*cmd, a->loop);
-  auto* x0 = cmd->add_option("--x0", a->x0,
-                             "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "
-                             "rad/s]; exactly one of --x0, --z0 (rimless wheel: phi,omega; five-link: "
-                             "q1,...,q5,qd1,...,qd5)")
-                 ->type_name("Q1,Q2,QD1,QD2");
+  auto* x0 =
+      cmd->add_option("--x0", a->x0,
+                      "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "
+                      "rad/s]; exactly one of --x0, --z0 (rimless wheel: phi,omega; five-link: "
+                      "q1,...,q5,qd1,...,qd5)")
+          ->type_name("Q1,Q2,QD1,QD2");
   auto* z0 = cmd->add_option("--z0", a->z0,
                              "Initial state in canonical form q1,q2,p1,p2 [rad, rad, kg m^2/s, "
                              "kg m^2/s]")

@@ -37,10 +37,10 @@ struct Named {
   const char* key;
   double value;
 };
-constexpr Named kIssueDefaults[] = {
-    {"r0", 0.4},    {"m_h", 1.0},  {"m_t", 3.0},   {"c", 0.2},     {"I_t", 0.04}, {"m_u", 0.8},
-    {"b_u", 0.1},   {"I_u", 0.004}, {"m_l", 0.4},  {"d_l", 0.15},  {"I_l", 0.002},
-    {"k_l", 2000.}, {"c_l", 0.0},  {"mu", 0.7},    {"g", 9.81},    {"slope", 0.0}};
+constexpr Named kIssueDefaults[] = {{"r0", 0.4},   {"m_h", 1.0},  {"m_t", 3.0},   {"c", 0.2},
+                                    {"I_t", 0.04}, {"m_u", 0.8},  {"b_u", 0.1},   {"I_u", 0.004},
+                                    {"m_l", 0.4},  {"d_l", 0.15}, {"I_l", 0.002}, {"k_l", 2000.},
+                                    {"c_l", 0.0},  {"mu", 0.7},   {"g", 9.81},    {"slope", 0.0}};
 
 TEST(FiveLinkModelFile, KindAloneGivesTheIssueDefaults) {
   const ModelSpec m = parse_model_spec(R"({"kind": "five_link"})", "s.json");
@@ -59,7 +59,8 @@ TEST(FiveLinkModelFile, EveryKeyIsReadAndEveryKeyCanBeSet) {
   body += "}";
   ModelSpec m = parse_model_spec(body, "s.json");
   for (int i = 0; i < FiveLinkParams::kCount; ++i)
-    EXPECT_EQ(*m.five_link("t").find(FiveLinkParams::kNames[i]), i + 1) << FiveLinkParams::kNames[i];
+    EXPECT_EQ(*m.five_link("t").find(FiveLinkParams::kNames[i]), i + 1)
+        << FiveLinkParams::kNames[i];
   for (int i = 0; i < FiveLinkParams::kCount; ++i)
     apply_override(m, std::string(FiveLinkParams::kNames[i]) + "=" + std::to_string(0.5 * i));
   for (int i = 0; i < FiveLinkParams::kCount; ++i)
@@ -87,8 +88,7 @@ TEST(FiveLinkModelFile, BadKeysAndValuesAreNamed) {
   auto spec = [](const std::string& rest) {
     return parse_model_spec(R"({"kind": "five_link", )" + rest + "}", "s.json");
   };
-  EXPECT_INVALID(spec(R"("L": 1)"), "s.json", "unknown key 'L' for kind five_link",
-                 "r0, m_h, m_t");
+  EXPECT_INVALID(spec(R"("L": 1)"), "s.json", "unknown key 'L' for kind five_link", "r0, m_h, m_t");
   EXPECT_INVALID(spec(R"("M_t": 1)"), "unknown key 'M_t'");  // case-sensitive
   EXPECT_INVALID(spec(R"("m_t": "3")"), "s.json", "m_t must be a number", "\"3\"");
   EXPECT_INVALID(spec(R"("m_t": 3, "m_t": 4)"), "'m_t'", "more than once");

@@ -77,9 +77,9 @@ Provenance five_link_provenance(const FiveLinkSystem& sys, const IntegratorOptio
   p.command_line = command_line;
   p.model_json = to_json(sys.params());
   p.extra = {"controller: none (passive; leg springs k_l, r0, dampers c_l)",
-             std::string("integrator: ") + to_string(opt.backend) + ", rtol " +
-                 shortest(opt.rtol) + ", atol " + shortest(opt.atol) + ", t_end " +
-                 shortest(opt.t_end) + " s, output_dt " + shortest(opt.output_dt) + " s"};
+             std::string("integrator: ") + to_string(opt.backend) + ", rtol " + shortest(opt.rtol) +
+                 ", atol " + shortest(opt.atol) + ", t_end " + shortest(opt.t_end) +
+                 " s, output_dt " + shortest(opt.output_dt) + " s"};
   return p;
 }
 
@@ -97,8 +97,8 @@ void write_five_link_trajectory_csv(const std::string& path, const FiveLinkSyste
   std::vector<CsvCell> cells;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     const auto& x = r.x[k];
-    const auto f = five_link::ground_reaction(sys.robot(), five_link::positions(x),
-                                              five_link::rates(x), u);
+    const auto f =
+        five_link::ground_reaction(sys.robot(), five_link::positions(x), five_link::rates(x), u);
     cells.clear();
     cells.emplace_back(r.t[k]);
     for (double v : x) cells.emplace_back(v);
@@ -116,9 +116,9 @@ void write_five_link_events_csv(const std::string& path, const FiveLinkSystem& s
   std::vector<std::string> head{"t", "guard"};
   for (const auto& s : five_link_state_names()) head.push_back(s + "_minus");
   for (const auto& s : five_link_state_names()) head.push_back(s + "_plus");
-  for (const char* c : {"E_minus", "E_plus", "impulse_n", "impulse_t", "lock_impulse_q3",
-                        "lock_impulse_q4", "in_friction_cone", "trailing_foot_vn", "liftoff",
-                        "kinetic_energy_loss"})
+  for (const char* c :
+       {"E_minus", "E_plus", "impulse_n", "impulse_t", "lock_impulse_q3", "lock_impulse_q4",
+        "in_friction_cone", "trailing_foot_vn", "liftoff", "kinetic_energy_loss"})
     head.emplace_back(c);
   w.header(head);
   std::vector<CsvCell> cells;

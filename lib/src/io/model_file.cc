@@ -173,10 +173,9 @@ namespace {
   const char* what = wanted == ModelKind::Compass        ? "compass"
                      : wanted == ModelKind::RimlessWheel ? "rimless wheel"
                                                          : "five-link";
-  throw InvalidArgument(std::string(who) + " needs a " + what +
-                        " model (kind " + to_string(wanted) + "); " +
-                        (m.source.empty() ? std::string("the model") : m.source) + " is kind " +
-                        to_string(m.kind()));
+  throw InvalidArgument(
+      std::string(who) + " needs a " + what + " model (kind " + to_string(wanted) + "); " +
+      (m.source.empty() ? std::string("the model") : m.source) + " is kind " + to_string(m.kind()));
 }
 }  // namespace
 

@@ -32,7 +32,8 @@
 //
 //   const FiveLinkSystem sys(params);
 //   const auto r = swc::integrate(sys, 0.0, x0, opt);
-//   io::write_five_link_trajectory_csv("traj.csv", sys, r, io::five_link_provenance(sys, opt, cmd));
+//   io::write_five_link_trajectory_csv("traj.csv", sys, r, io::five_link_provenance(sys, opt,
+//   cmd));
 #pragma once
 
 #include <array>
@@ -68,8 +69,7 @@ struct FiveLinkEventCounts {
   long outside_friction_cone = 0;  ///< heel strikes whose foot impulse is outside the cone
   long without_liftoff = 0;        ///< heel strikes after which the trailing foot does not lift
 };
-FiveLinkEventCounts count_five_link_events(const FiveLinkSystem& sys,
-                                           const HybridRunResult<10>& r);
+FiveLinkEventCounts count_five_link_events(const FiveLinkSystem& sys, const HybridRunResult<10>& r);
 
 /// Provenance: the command line, the model and one line for the integrator options.
 Provenance five_link_provenance(const FiveLinkSystem& sys, const IntegratorOptions& opt,
