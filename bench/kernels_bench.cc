@@ -1,7 +1,9 @@
 // bench/kernels_bench.cc — the kernels under the batched integrator, per trajectory:
 //   * one rhs evaluation of the SWC-PD compass on double, Batch<4>, Batch<8>;
 //   * one DOP853 trial step (12 stages + error norm) on double and on the batches;
-//   * integrate_batch on 1024 trajectories of the `swc bench` workload, 1 thread and all threads.
+//   * integrate_batch on 1024 trajectories of the `swc bench` workload, 1 thread and all threads;
+//   * one rhs evaluation of the passive five-link robot (hybrid/five_link_system.h, the default
+//     robot: CRBA + RNEA on its 5-body tree, an LDL^T solve) on double, Batch<4>, Batch<8>.
 // items_per_second is trajectories (lanes) per second, so the columns compare directly.
 #include <benchmark/benchmark.h>
 
@@ -12,6 +14,7 @@
 #include "swc/core/parallel.h"
 #include "swc/core/simd.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/five_link_system.h"
 #include "swc/integrate/batch.h"
 #include "swc/integrate/dop853.h"
 
@@ -99,6 +102,33 @@ void BM_IntegrateBatch(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * static_cast<long>(x0.size()));
 }
 
+// The passive five-link robot with its default parameters, from a mid-stance state whose lanes
+// differ slightly (so that no lane is a copy of another).
+template <int W>
+void BM_FiveLinkRhs(benchmark::State& st) {
+  static const swc::FiveLinkSystem sys;
+  using T = std::conditional_t<W == 1, double, Batch<(W == 1 ? 4 : W)>>;
+  const auto lanes = [](double base, double step) {
+    if constexpr (W == 1) {
+      return base;
+    } else {
+      alignas(64) double v[W];
+      for (int l = 0; l < W; ++l) v[l] = base + step * l;
+      return T::load_aligned(v);
+    }
+  };
+  std::array<T, 10> x{lanes(0.12, 1e-3), lanes(-0.08, 1e-3), lanes(0.39, 1e-4), lanes(0.4, 1e-4),
+                      lanes(0.05, 1e-3), lanes(0.3, 1e-2),   lanes(-0.5, 1e-2), lanes(0.01, 1e-3),
+                      lanes(0.0, 1e-3),  lanes(0.1, 1e-2)};
+  const T t(0.0);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    auto f = sys.rhs(t, x);
+    benchmark::DoNotOptimize(f);
+  }
+  st.SetItemsProcessed(st.iterations() * W);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Rhs<1>)->Name("rhs/double");
@@ -111,6 +141,13 @@ BENCHMARK(BM_Rhs<8>)->Name("rhs/Batch<8>");
 BENCHMARK(BM_Dop853Step<8>)->Name("dop853_step/Batch<8>");
 #endif
 BENCHMARK(BM_Dop853Step<1>)->Name("dop853_step/double");
+BENCHMARK(BM_FiveLinkRhs<1>)->Name("five_link_rhs/double");
+#if XSIMD_WITH_FMA3_AVX2
+BENCHMARK(BM_FiveLinkRhs<4>)->Name("five_link_rhs/Batch<4>");
+#endif
+#if XSIMD_WITH_AVX512F
+BENCHMARK(BM_FiveLinkRhs<8>)->Name("five_link_rhs/Batch<8>");
+#endif
 // Args: threads (0 = all cores), width (0 = widest, 1 = scalar path).
 BENCHMARK(BM_IntegrateBatch)
     ->Name("integrate_batch_1024")

@@ -48,3 +48,6 @@ endfunction()
 swc_compile_check(batch_bool_classifier compile_fail/batch_bool_classifier.cc bool
                   PASS_REGULAR_EXPRESSION "the classifier returns bool")
 swc_compile_check(batch_char_classifier_control compile_fail/batch_bool_classifier.cc char)
+# The five-link orbit tests read data/models/ (the compass model files) from the source tree.
+set_source_files_properties(hybrid/five_link_rigid_leg_system_test.cc PROPERTIES
+                            COMPILE_DEFINITIONS SWC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
