@@ -210,10 +210,10 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
     FloquetOptions fo;
     fo.method = m;
     const auto f = orbits::return_map_floquet(sys, fp.x, 0, 1, fo);
-    ASSERT_TRUE(f.ok) << to_string(m) << ": " << f.status << " " << f.message;
+    ASSERT_TRUE(f.ok) << to_string(m) << ": " << f.status_text() << " " << f.message;
     ASSERT_EQ(f.multipliers.size(), 6u);
     const auto cf = orbits::return_map_floquet(compass, cfp.x, 0, 1, fo);
-    ASSERT_TRUE(cf.ok) << to_string(m) << ": " << cf.status << " " << cf.message;
+    ASSERT_TRUE(cf.ok) << to_string(m) << ": " << cf.status_text() << " " << cf.message;
     // The section's trivial 0 (the image lies on the guard).
     EXPECT_LE(f.section_trivial, 1e-9) << to_string(m);
     // The torso's two structural multipliers: a defective 1 (a Jordan block [[1, T], [0, 1]] on

@@ -59,7 +59,7 @@ TEST(FiveLinkSpringyGait, StiffSpringsHaveAnUnstablePassiveGait) {
   // Multipliers by two routes: the saltation products, and eig of the fixed point's own DP
   // (a Jet run of the map).
   const auto fs = orbits::return_map_floquet(sys, fp.x, 0, 1, orbits::FloquetOptions{});
-  ASSERT_TRUE(fs.ok) << fs.status << " " << fs.message;
+  ASSERT_TRUE(fs.ok) << fs.status_text() << " " << fs.message;
   ASSERT_EQ(fs.multipliers.size(), 10u);
   const auto jet = orbits::sorted_eigenvalues(fp.jacobian);
   double route = 0.0;
@@ -131,7 +131,7 @@ TEST(FiveLinkSpringyGait, DISABLED_SearchFromTheRigidLegGait) {
     std::printf(")\n");
     if (!s.converged()) continue;
     const auto f = orbits::return_map_floquet(sys, s.x, 0, 1, orbits::FloquetOptions{});
-    std::printf("  multipliers (%s):", f.status.c_str());
+    std::printf("  multipliers (%s):", f.status_text().c_str());
     for (const auto& l : f.multipliers) std::printf(" %.6f%+.6fi", l.real(), l.imag());
     std::printf("\n");
   }
