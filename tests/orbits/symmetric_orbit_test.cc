@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "swc/hybrid/compass_system.h"
 #include "swc/orbits/shooting.h"
@@ -63,6 +64,30 @@ TEST(SymmetricOrbit, RejectsMoreThanOneFiring) {
   FixedPointOptions o;
   o.k = 2;
   EXPECT_THROW(symmetric_orbit(sys, {0.5, -0.5, 1.0, 0.0}, 0, o), InvalidArgument);
+}
+
+TEST(SymmetricOrbit, StopWrapperNeverAsksTheSystemForAGuardItDoesNotHave) {
+  // The passive compass with the ideal reset has fewer live guards than its kMaxGuards; the
+  // event driver reads guard(i) for every i < num_guards() of the wrapper. A system whose
+  // guard() checks its index (std::vector::at) shows an out-of-range request as a throw.
+  CompassSystemConfig cfg;
+  cfg.reset = ResetKind::Ideal;
+  const CompassSystem sys(cfg);
+  ASSERT_LT(sys.num_guards(), CompassSystem::kMaxGuards);  // else this test checks nothing
+  struct Checked : CompassSystem {
+    std::vector<GuardSpec> specs;
+    explicit Checked(const CompassSystem& s) : CompassSystem(s) {
+      for (int i = 0; i < s.num_guards(); ++i) specs.push_back(s.guard(i));
+    }
+    const GuardSpec& guard(int i) const { return specs.at(static_cast<std::size_t>(i)); }
+  };
+  const Checked checked(sys);
+  const detail::StopAt<Checked> half{&checked, 0.1};
+  for (int i = 0; i < half.num_guards(); ++i) {
+    EXPECT_NO_THROW((void)half.guard(i)) << "guard " << i;
+  }
+  EXPECT_EQ(half.guard(CompassSystem::kMaxGuards).name, "stop");
+  for (int i = 0; i < sys.num_guards(); ++i) EXPECT_EQ(half.guard(i).name, sys.guard(i).name);
 }
 
 }  // namespace

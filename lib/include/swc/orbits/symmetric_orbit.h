@@ -50,7 +50,10 @@ struct SymmetricOrbitSummary {
 
 namespace detail {
 
-/// sys with one more guard, t - t_stop (Rising, terminal): flows for a given time.
+/// sys with one more guard, t - t_stop (Rising, terminal): flows for a given time. The stop guard
+/// sits at index Sys::kMaxGuards; the slots sys->num_guards() .. Sys::kMaxGuards - 1 that sys
+/// leaves unused are inert (g = -1, never admissible) and have their own spec, so that guard(i) is
+/// valid for every i < num_guards() even when sys has fewer live guards than its kMaxGuards.
 template <class Sys>
 struct StopAt {
   static constexpr int kDim = Sys::kDim;
@@ -58,8 +61,12 @@ struct StopAt {
   const Sys* sys;
   double t_stop;
   GuardSpec stop{"stop", Direction::Rising, GuardAction::Terminate, Termination::ReachedTEnd};
+  GuardSpec unused{"unused", Direction::Rising, GuardAction::Terminate, Termination::ReachedTEnd};
   int num_guards() const { return kMaxGuards; }
-  const GuardSpec& guard(int i) const { return i == Sys::kMaxGuards ? stop : sys->guard(i); }
+  const GuardSpec& guard(int i) const {
+    if (i == Sys::kMaxGuards) return stop;
+    return i < sys->num_guards() ? sys->guard(i) : unused;
+  }
   template <class T>
   std::array<T, kDim> rhs(const T& t, const std::array<T, kDim>& x) const {
     return sys->rhs(t, x);
