@@ -23,6 +23,20 @@ add_test(NAME models.five_link_oracle.compare
 set_tests_properties(models.five_link_oracle.compare PROPERTIES
                      FIXTURES_REQUIRED five_link_oracle TIMEOUT 120
                      ENVIRONMENT SWC_FIVE_LINK_ORACLE=${SWC_FIVE_LINK_ORACLE_JSON})
+# The plot scripts of the speed study (analysis/five_link_anim.py, analysis/speed.py) on a synthetic
+# five-link gait (tests/analysis/five_link_plots_test.py): the stance foot reconstructed from the
+# CoM, the GIF's frame count, the figures and the report fragment. They run on Debian's python3
+# (python3-matplotlib, -numpy, -pil from scripts/setup), as scripts/demo runs them.
+find_program(SWC_PLOT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SWC_PLOT_PYTHON3)
+  set(SWC_PLOT_PYTHON3 ${SWC_PYTHON3})
+endif()
+foreach(part anim speed)
+  add_test(NAME analysis.five_link_plots.${part}
+           COMMAND ${SWC_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/analysis/five_link_plots_test.py
+                   --part=${part})
+  set_tests_properties(analysis.five_link_plots.${part} PROPERTIES TIMEOUT 120 LABELS analysis)
+endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()
