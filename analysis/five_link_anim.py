@@ -1,4 +1,4 @@
-"""Fig. 7 of Hyon & Emura: the five-link robot as a stick figure, animated (GIF) and as a strip (PNG).
+"""Fig. 7 of Hyon & Emura: the five-link robot as a stick figure, animated (GIF) and as a strip.
 
 Usage:
   /usr/bin/python3 analysis/five_link_anim.py RUN [options]

@@ -23,8 +23,8 @@ x - com_x_relative(q), without stance_y it is put on the ground line. A leg exch
 (q1, q2, q3, q4) -> (q2, q1, q4, q3); the trajectory may hold the pre- and the post-exchange
 sample at the same t.
 Events CSV: one row per exchange with at least t, step_length, mean_speed, E_before, E_after
-(an optional `kind` column: rows whose kind does not name an exchange/touchdown are other events,
-e.g. the wall's).
+(an optional `kind` or `guard` column: rows whose label does not name an exchange, touchdown or
+heel strike are other events, e.g. the wall's).
 """
 
 import glob
@@ -63,9 +63,10 @@ class Params(dict):
         return self.m_h + self.m_t + 2.0 * self.m_u + 2.0 * self.m_l
 
 
-def load_params(model_path=None, summary=None):
+def load_params(model_path=None, summary=None, comments=()):
     """Parameters from a model file (kind five_link), else from a summary's "model" object if it
-    carries them, else from data/models/skipper.json. Returns (Params, where they came from)."""
+    carries them, else from a '# model: {...}' comment line of the trajectory (as swc simulate
+    writes it), else from data/models/skipper.json. Returns (Params, where they came from)."""
     source, values = None, None
     if model_path:
         if not os.path.isfile(model_path):
@@ -82,6 +83,16 @@ def load_params(model_path=None, summary=None):
         elif isinstance(m, str) and os.path.isfile(os.path.join(ROOT, m)):
             with open(os.path.join(ROOT, m)) as f:
                 values, source = json.load(f), os.path.join(ROOT, m)
+    if values is None:
+        for line in comments:
+            if line.startswith("model:"):
+                try:
+                    m = json.loads(line[len("model:"):].strip())
+                except ValueError:
+                    continue
+                if isinstance(m, dict) and m.get("kind", "five_link") == "five_link":
+                    values, source = m, "the trajectory's '# model:' line"
+                    break
     if values is None:
         with open(DEFAULT_MODEL) as f:
             values, source = json.load(f), DEFAULT_MODEL
@@ -132,6 +143,21 @@ def thigh_length(p):
     return min(max(2.0 * p.b_u, 0.3 * p.r0), 0.6 * p.r0)
 
 
+def event_label_column(events):
+    """The events' column that names each event: kind, else guard (swc simulate's five-link
+    events), else None (then every row is an exchange)."""
+    for name in ("kind", "guard"):
+        if name in events:
+            return name
+    return None
+
+
+def is_exchange(label):
+    """Whether an event label names a leg exchange (exchange, touchdown, heel strike)."""
+    s = str(label)
+    return ("exchange" in s) or ("touchdown" in s) or ("strike" in s)
+
+
 class Run:
     """One simulation: trajectory, events (optional), summary (optional), the robot's parameters,
     and derived per-sample quantities: seg (exchange count), foot_x, foot_y (stance foot)."""
@@ -147,7 +173,8 @@ class Run:
         if self.events is not None and len(self.events) and "t" not in self.events:
             pc.fail(f"{events_path}: no column 't'")
         self.summary = pc.read_json(summary_path) if summary_path else None
-        self.params, self.params_source = load_params(model_path, self.summary)
+        self.params, self.params_source = load_params(model_path, self.summary,
+                                                      self.traj.comments)
         self.t = self.traj["t"]
         self.q = [self.traj[f"q{i}"] for i in range(1, 6)]
         self.exchange_t, self.other_events = self._split_events()
@@ -172,11 +199,11 @@ class Run:
         if ev is None or len(ev) == 0:
             return np.array([], dtype=float), []
         times = np.asarray(ev["t"], dtype=float)
-        if "kind" not in ev:
+        label = event_label_column(ev)
+        if label is None:
             return np.sort(times), []
-        kinds = [str(k) for k in ev["kind"]]
-        is_ex = np.array([("exchange" in k) or ("touchdown" in k) or ("strike" in k)
-                          for k in kinds], dtype=bool)
+        kinds = [str(k) for k in ev[label]]
+        is_ex = np.array([is_exchange(k) for k in kinds], dtype=bool)
         others = [(float(t), k) for t, k, x in zip(times, kinds, is_ex) if not x]
         return np.sort(times[is_ex]), others
 

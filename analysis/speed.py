@@ -76,9 +76,9 @@ def exchange_rows(run):
     ev = run.events
     if ev is None or len(ev) == 0:
         return np.array([], dtype=int)
-    if "kind" in ev:
-        keep = [i for i, k in enumerate(ev["kind"])
-                if ("exchange" in str(k)) or ("touchdown" in str(k)) or ("strike" in str(k))]
+    label = fl.event_label_column(ev)
+    if label is not None:
+        keep = [i for i, k in enumerate(ev[label]) if fl.is_exchange(k)]
     else:
         keep = list(range(len(ev)))
     keep = np.array(keep, dtype=int)

@@ -37,7 +37,8 @@ study_speed() {
     "$SWC" scenario "$name" --out "$dir" || rc=$?
     case $rc in
       0) log "speed_$name: done in $((SECONDS - start)) s" ;;
-      1) die "scenario $name: numerical failure (exit 1); summary: $(cat "$dir"/*summary*.json 2>/dev/null)" ;;
+      1) die "scenario $name: numerical failure (exit 1); summary:
+$(cat "$dir"/*summary*.json 2>/dev/null)" ;;
       2) die "scenario $name: bad input (exit 2); see the message above" ;;
       3) die "scenario $name: internal error (exit 3); see the message above" ;;
       *) die "scenario $name: exit code $rc" ;;

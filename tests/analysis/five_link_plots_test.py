@@ -5,9 +5,9 @@ The trajectory is a kinematic SWC-like gait written here from the geometry of
 docs/five-link-model.md §1, body by body (not through the analysis scripts' closed-form CoM):
 the stance leg at r0 (q3 = r0), the swing leg retracted in mid-swing and at r0 at both ends of
 the step (q4 = r0 - 0.03 sin^2(pi s), s the phase of the step), q2 = -q1, the torso swaying about a
-constant lean, q1 sweeping -qbar .. qbar at a constant rate in each step, and a leg exchange at q1 = qbar that relabels
-(q1, q2, q3, q4) -> (q2, q1, q4, q3). The swing foot then lands at p_h - r0 e(-qbar), so the stance
-foot advances by exactly 2 r0 sin(qbar) per exchange. The trajectory holds the pre- and
+constant lean, q1 sweeping -qbar .. qbar at a constant rate in each step, and a leg exchange at
+q1 = qbar that relabels (q1, q2, q3, q4) -> (q2, q1, q4, q3). The swing foot then lands at
+p_h - r0 e(-qbar), so the stance foot advances by exactly 2 r0 sin(qbar) per exchange. The trajectory holds the pre- and
 post-exchange samples at the same time, as swc writes them.
 
 Checks:
@@ -234,7 +234,8 @@ def check_anim(work, dirs, wrong_model, step):
                     "--strip", os.path.join(work, "strip.png"), "--strip-dt", "0.25"])
     check_feet(os.path.join(work, "feet_events.csv"), step, "events route")
     run_main(anim, [dirs["jumps"], "--feet-out", os.path.join(work, "feet_jumps.csv"),
-                    "--gif", os.path.join(work, "right.gif"), "--fps", "5", "--legs", "right", "--dpi", "50",
+                    "--gif", os.path.join(work, "right.gif"), "--fps", "5", "--legs", "right",
+                    "--dpi", "50",
                     "--playback", "0.5", "--t1", "2.0"])
     check_feet(os.path.join(work, "feet_jumps.csv"), step, "jump route (no events file)")
     run_main(anim, [dirs["stance"], "--model", wrong_model, "--feet-out",
@@ -267,7 +268,8 @@ def check_speed(work, dirs):
         f.write("# synthetic convergence\nlaw,outcome,settling_time\n")
         for i in range(60):
             law = ("torso", "leg", "both")[i % 3]
-            outcome = ("reached", "reached", "fell", "lift-off", "slip", "not_reached")[(i // 3) % 6]
+            outcome = ("reached", "reached", "fell", "lift-off", "slip",
+                       "not_reached")[(i // 3) % 6]
             st = f"{1.0 + 0.1 * i}" if outcome == "reached" else ""
             f.write(f"{law},{outcome},{st}\n")
     study = os.path.join(work, "study")
