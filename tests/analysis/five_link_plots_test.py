@@ -14,7 +14,8 @@ Checks:
   (1) the stance foot reconstructed from the CoM (foot_x = x - com_x_relative(q)) stays put within
       each stance phase and advances by 2 r0 sin(qbar) per exchange, to 1e-9, with the leg
       identity tracked from the events file and, without it, from the jumps of (q1, q2); the
-      phases start at the exchange times; with a stance_x column the scripts use it (exact even
+      phases start at the exchange times, also with one sample per exchange (the post-exchange
+      one, the event time strictly between two samples); with a stance_x column the scripts use it (exact even
       under a wrong model file), and without it the same wrong model breaks the reconstruction
       (so the check can fail);
   (2) the GIFs have floor(T fps / playback) + 1 frames (Pillow), both legs and right leg only; the
@@ -195,7 +196,8 @@ def main(argv):
     cols = ["t", "x", "xdot", "xdot_d", "q1", "q2", "q3", "q4", "q5", "qd1", "qd2", "qd3", "qd4",
             "qd5", "q5d", "rho1", "rho2", "tau1", "tau2", "E", "fn", "ft"]
     ev_cols = ["t", "kind", "step_length", "mean_speed", "E_before", "E_after"]
-    dirs = {name: os.path.join(work, name) for name in ("events", "jumps", "stance", "plain")}
+    dirs = {name: os.path.join(work, name)
+            for name in ("events", "jumps", "stance", "plain", "nodup_events", "nodup_jumps")}
     for d in dirs.values():
         os.makedirs(d, exist_ok=True)
     write_csv(os.path.join(dirs["events"], "traj.csv"), rows, cols)
@@ -203,6 +205,19 @@ def main(argv):
     write_csv(os.path.join(dirs["jumps"], "traj.csv"), rows, cols)
     write_csv(os.path.join(dirs["stance"], "traj.csv"), rows, cols + ["stance_x"])
     write_csv(os.path.join(dirs["plain"], "traj.csv"), rows, cols)
+    # without the pre-exchange samples: the exchanges fall between samples
+    exchange_t = {e["t"] for e in events}
+    seen, single = set(), []
+    for r in rows:
+        if r["t"] in exchange_t and r["t"] not in seen:
+            seen.add(r["t"])  # the first of the pair is the pre-exchange sample: drop it
+            continue
+        single.append(r)
+    write_csv(os.path.join(dirs["nodup_events"], "traj.csv"), single, cols)
+    # and the event times 0.4 DT before the post-exchange sample, strictly between two samples
+    shifted = [dict(e, t=e["t"] - 0.4 * DT) for e in events]
+    write_csv(os.path.join(dirs["nodup_events"], "events.csv"), shifted, ev_cols)
+    write_csv(os.path.join(dirs["nodup_jumps"], "traj.csv"), single, cols)
     wrong = dict(P, m_t=1.0, c=0.35)
     wrong_model = os.path.join(work, "wrong_model.json")
     with open(wrong_model, "w") as f:
@@ -244,6 +259,10 @@ def check_anim(work, dirs, wrong_model, step):
     run_main(anim, [dirs["plain"], "--model", wrong_model, "--feet-out",
                     os.path.join(work, "feet_wrong.csv")])
     check_feet(os.path.join(work, "feet_wrong.csv"), step, "negative control", expect_exact=False)
+    for name in ("nodup_events", "nodup_jumps"):
+        feet = os.path.join(work, f"feet_{name}.csv")
+        run_main(anim, [dirs[name], "--feet-out", feet])
+        check_feet(feet, step, f"one sample per exchange ({name})")
     # 2. frame counts
     n_both = gif_frames(os.path.join(work, "both.gif"))
     check(n_both == int(math.floor(T * 10 + 1e-9)) + 1, f"both.gif: {n_both} frames, expected "
