@@ -37,6 +37,13 @@ foreach(part anim speed)
                    --part=${part})
   set_tests_properties(analysis.five_link_plots.${part} PROPERTIES TIMEOUT 120 LABELS analysis)
 endforeach()
+# ... and their closed-form CoM height against the swc executable's five-link model (E at rest).
+if(SWC_BUILD_APPS)
+  add_test(NAME analysis.five_link_plots.com
+           COMMAND ${SWC_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/analysis/five_link_plots_test.py
+                   --part=com --swc=$<TARGET_FILE:swc_cli>)
+  set_tests_properties(analysis.five_link_plots.com PROPERTIES TIMEOUT 120 LABELS analysis)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()

@@ -7,26 +7,30 @@ the stance leg at r0 (q3 = r0), the swing leg retracted in mid-swing and at r0 a
 the step (q4 = r0 - 0.03 sin^2(pi s), s the phase of the step), q2 = -q1, the torso swaying about a
 constant lean, q1 sweeping -qbar .. qbar at a constant rate in each step, and a leg exchange at
 q1 = qbar that relabels (q1, q2, q3, q4) -> (q2, q1, q4, q3). The swing foot then lands at
-p_h - r0 e(-qbar), so the stance foot advances by exactly 2 r0 sin(qbar) per exchange. The trajectory holds the pre- and
-post-exchange samples at the same time, as swc writes them.
+p_h - r0 e(-qbar), so the stance foot advances by exactly 2 r0 sin(qbar) per exchange. The
+trajectory holds the pre- and post-exchange samples at the same time, as swc writes them.
 
 Checks:
   (1) the stance foot reconstructed from the CoM (foot_x = x - com_x_relative(q)) stays put within
       each stance phase and advances by 2 r0 sin(qbar) per exchange, to 1e-9, with the leg
       identity tracked from the events file and, without it, from the jumps of (q1, q2); the
       phases start at the exchange times, also with one sample per exchange (the post-exchange
-      one, the event time strictly between two samples); with a stance_x column the scripts use it (exact even
-      under a wrong model file), and without it the same wrong model breaks the reconstruction
-      (so the check can fail);
+      one, the event time strictly between two samples); with a stance_x column the scripts use
+      it (exact even under a wrong model file), and without it the same wrong model breaks the
+      reconstruction (so the check can fail);
   (2) the GIFs have floor(T fps / playback) + 1 frames (Pillow), both legs and right leg only; the
       strip is written;
   (3) speed.py's study writes the Fig. 8 and Fig. 10 series, the family and the convergence plots
       and the report fragment; the fragment links the GIFs that exist and no others, and its
       convergence table has the fractions counted here from the synthetic outcomes.
 
-Usage: five_link_plots_test.py [--part=anim|speed|all] [WORKDIR]
-  (--part: the animation checks (1, 2), the speed.py checks (3), or both (default); WORKDIR: kept
-  for inspection; default: a fresh temporary directory, removed after)
+  (4) with --swc: the closed-form CoM height of the analysis scripts against swc's five-link model
+      (the energy at rest), to 1e-12.
+
+Usage: five_link_plots_test.py [--part=anim|speed|com|all] [--swc=PATH] [WORKDIR]
+  (--part: the animation checks (1, 2), the speed.py checks (3), the check against swc (4, needs
+  --swc), or all (default; (4) only with --swc); WORKDIR: kept for inspection; default: a fresh
+  temporary directory, removed after)
 """
 
 import csv
@@ -180,13 +184,60 @@ def exists(path):
     check(os.path.isfile(path) and os.path.getsize(path) > 0, f"wrote {os.path.basename(path)}")
 
 
+# States at rest (qd = 0) for the check against swc: swing foot above the ground, legs near r0.
+REST_STATES = [(0.12, -0.08, 0.4, 0.37, 0.05), (-0.2, 0.3, 0.4, 0.36, -0.3),
+               (0.3, 0.1, 0.4, 0.35, 0.6), (0.05, -0.25, 0.38, 0.33, -0.4)]
+
+
+def check_com_against_swc(work, swc):
+    """(4) The analysis' closed-form CoM height against swc's rigid-body tree: at rest the energy
+    of the first trajectory row is E = V_g + V_s = g m com_y(q) + k_l/2 ((q3-r0)^2 + (q4-r0)^2)
+    (docs/five-link-model.md §2); com_y from five_link_common.com_relative, E from `swc simulate`
+    (multibody CRBA/RNEA, lib/include/swc/models/five_link.h). Its x uses the same coefficients."""
+    import subprocess
+
+    import five_link_common as fl
+    import plot_common as pc
+    model = os.path.join(ROOT, "data", "models", "skipper.json")
+    p, _ = fl.load_params(model)
+    for k, q in enumerate(REST_STATES):
+        x0 = ",".join(repr(v) for v in q) + ",0,0,0,0,0"
+        out = os.path.join(work, f"rest{k}")
+        cmd = [swc, "simulate", "--model", model, "--controller", "none", "--x0", x0,
+               "--tmax", "0.001", "--out", out + "_traj.csv", "--events-out", out + "_ev.csv",
+               "--summary-out", out + "_summary.json"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        check(r.returncode == 0,
+              f"swc simulate at rest {x0}: exit {r.returncode} {r.stderr.strip()}")
+        if r.returncode != 0:
+            continue
+        tab = pc.read_csv(out + "_traj.csv")
+        E = float(tab["E"][0])
+        _, cy = fl.com_relative(p, *q)
+        Vs = 0.5 * p.k_l * ((q[2] - p.r0) ** 2 + (q[3] - p.r0) ** 2)
+        ref = p.g * p.total_mass * cy + Vs
+        check(abs(E - ref) <= 1e-12 * max(abs(ref), 1.0),
+              f"E at rest {E!r} J = g m com_y + V_s {ref!r} J (difference {E - ref:.2e})")
+
+
 def main(argv):
     args = argv[1:]
     part = "all"
-    if args and args[0].startswith("--part="):
-        part = args.pop(0).split("=", 1)[1]
-    if part not in ("anim", "speed", "all"):
-        print(f"unknown --part={part}: expected anim, speed or all")
+    swc = None
+    while args and args[0].startswith("--"):
+        opt = args.pop(0)
+        if opt.startswith("--part="):
+            part = opt.split("=", 1)[1]
+        elif opt.startswith("--swc="):
+            swc = opt.split("=", 1)[1]
+        else:
+            print(f"unknown option {opt}")
+            return 2
+    if part not in ("anim", "speed", "com", "all"):
+        print(f"unknown --part={part}: expected anim, speed, com or all")
+        return 2
+    if part == "com" and not swc:
+        print("--part=com needs --swc=PATH (the swc executable)")
         return 2
     work = args[0] if args else tempfile.mkdtemp(prefix="swc_plots_")
     keep = bool(args)
@@ -231,6 +282,8 @@ def main(argv):
         check_anim(work, dirs, wrong_model, step)
     if part in ("speed", "all"):
         check_speed(work, dirs)
+    if part == "com" or (part == "all" and swc):
+        check_com_against_swc(work, swc)
     if not keep:
         shutil.rmtree(work, ignore_errors=True)
     if failures:
