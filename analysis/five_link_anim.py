@@ -87,8 +87,8 @@ def fig_extent(run):
     return -0.12 * p.r0, top
 
 
-def speed_text(run, i, t):
-    parts = [f"t = {t:6.2f} s"]
+def speed_text(run, i, t, digits=2):
+    parts = [f"t = {t:{digits + 4}.{digits}f} s"]
     if run.has("xdot_d"):
         parts.append(f"commanded {run.col('xdot_d')[i]:+.2f} m/s")
     if run.has("xdot"):
@@ -126,6 +126,7 @@ def write_gif(run, path, t0, t1, fps, playback, legs, view, dpi, title):
                      family="monospace")
     wx, _, t_rem = run.wall()
     frames, palette = [], None
+    digits = max(2, int(math.ceil(-math.log10(playback / fps) - 1e-9)))
     for tf, i in zip(times, idx):
         cx = float(run.com_x[i])
         xlo, xhi = cx - 0.5 * view, cx + 0.5 * view
@@ -159,7 +160,8 @@ def write_gif(run, path, t0, t1, fps, playback, legs, view, dpi, title):
         hip.set_data([pts["hip"][0]], [pts["hip"][1]])
         com.set_data([run.com_x[i]], [run.com_y[i]])
         pendulum.set_data([run.foot_x[i], run.com_x[i]], [run.foot_y[i], run.com_y[i]])
-        stamp.set_text(speed_text(run, i, tf))
+        # the stamp changes from frame to frame (Pillow merges identical consecutive frames)
+        stamp.set_text(speed_text(run, i, tf, digits))
         fig.canvas.draw()
         rgb = Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[:, :, :3])
         if palette is None:
