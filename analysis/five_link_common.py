@@ -23,7 +23,7 @@ x - com_x_relative(q), without stance_y it is put on the ground line. A leg exch
 (q1, q2, q3, q4) -> (q2, q1, q4, q3); the trajectory may hold the pre- and the post-exchange
 sample at the same t.
 Events CSV: one row per exchange with at least t, step_length, mean_speed, E_before, E_after
-(an optional `kind` or `guard` column: rows whose label does not name an exchange, touchdown or
+(also read under the names mean_step_speed, E_minus, E_plus; an optional `kind` or `guard` column: rows whose label does not name an exchange, touchdown or
 heel strike are other events, e.g. the wall's).
 """
 
@@ -141,6 +141,21 @@ def thigh_length(p):
     """Drawn length of the hip-fixed thigh segment: twice its CoM distance b_u, at most 0.6 r0
     (the model has no thigh length; this only places the visible split of the prismatic leg)."""
     return min(max(2.0 * p.b_u, 0.3 * p.r0), 0.6 * p.r0)
+
+
+# Events columns by their contract name, with the names swc's speed-controlled five-link runs
+# write (io/five_link_swc_run_io.h) as aliases.
+EVENT_ALIASES = {"mean_speed": ("mean_speed", "mean_step_speed"),
+                 "E_before": ("E_before", "E_minus"), "E_after": ("E_after", "E_plus")}
+
+
+def event_column_name(events, name):
+    """The column of `events` holding the contract column `name` (or one of its aliases), or
+    None."""
+    for n in EVENT_ALIASES.get(name, (name,)):
+        if n in events:
+            return n
+    return None
 
 
 def event_label_column(events):

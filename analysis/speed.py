@@ -66,9 +66,10 @@ def friction(run, mu=None):
 
 def event_col(run, name):
     ev = run.events
-    if ev is None or len(ev) == 0 or name not in ev:
+    if ev is None or len(ev) == 0:
         return None
-    return np.asarray(ev[name], dtype=float)
+    col = fl.event_column_name(ev, name)
+    return None if col is None else np.asarray(ev[col], dtype=float)
 
 
 def exchange_rows(run):

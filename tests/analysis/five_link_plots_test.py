@@ -15,7 +15,8 @@ Checks:
       each stance phase and advances by 2 r0 sin(qbar) per exchange, to 1e-9, with the leg
       identity tracked from the events file and, without it, from the jumps of (q1, q2); the
       phases start at the exchange times, also with one sample per exchange (the post-exchange
-      one, the event time strictly between two samples); with a stance_x column the scripts use
+      one, the event time strictly between two samples, the events labelled by guard, with a
+      terminal event and swc's five-link column names); with a stance_x column the scripts use
       it (exact even under a wrong model file), and without it the same wrong model breaks the
       reconstruction (so the check can fail);
   (2) the GIFs have floor(T fps / playback) + 1 frames (Pillow), both legs and right leg only; the
@@ -266,8 +267,14 @@ def main(argv):
         single.append(r)
     write_csv(os.path.join(dirs["nodup_events"], "traj.csv"), single, cols)
     # and the event times 0.4 DT before the post-exchange sample, strictly between two samples
-    shifted = [dict(e, t=e["t"] - 0.4 * DT) for e in events]
-    write_csv(os.path.join(dirs["nodup_events"], "events.csv"), shifted, ev_cols)
+    # (and with the column names of swc's five-link runs: guard, mean_step_speed, E_minus, E_plus)
+    shifted = [{"t": e["t"] - 0.4 * DT, "guard": "exchange+", "step_length": e["step_length"],
+                "mean_step_speed": e["mean_speed"], "E_minus": e["E_before"],
+                "E_plus": e["E_after"]} for e in events]
+    shifted.append({"t": T_STEP * N_STEPS - 0.5 * DT, "guard": "fall", "step_length": math.nan,
+                    "mean_step_speed": math.nan, "E_minus": 1.0, "E_plus": 1.0})
+    write_csv(os.path.join(dirs["nodup_events"], "events.csv"), shifted,
+              ["t", "guard", "step_length", "mean_step_speed", "E_minus", "E_plus"])
     write_csv(os.path.join(dirs["nodup_jumps"], "traj.csv"), single, cols)
     wrong = dict(P, m_t=1.0, c=0.35)
     wrong_model = os.path.join(work, "wrong_model.json")
