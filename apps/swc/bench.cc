@@ -1,12 +1,11 @@
 #include "bench.h"
 
 #include <fmt/format.h>
-#include <sys/resource.h>
-#include <time.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,9 +23,19 @@
 #include "swc/integrate/integrate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "bench_five_link.h"
+#include "bench_util.h"
 
 namespace swc::cli {
 namespace {
+
+using bench_util::Clock;
+using bench_util::cpu_model;
+using bench_util::load_average;
+using bench_util::peak_rss_kib;
+using bench_util::process_cpu_seconds;
+using bench_util::seconds_since;
+using bench_util::spread;
 
 // ---------------------------------------------------------------------------------------------
 // A scalar type that counts its operations: instantiating sys.rhs on it gives the exact number of
@@ -83,19 +92,6 @@ OpCounts count_rhs(const CompassSystem& sys, const std::array<double, 4>& x) {
 
 // ---------------------------------------------------------------------------------------------
 // Peak rates of this machine, measured on Batch<W> on all cores.
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// CPU time of the whole process (all threads) [s]: robust to other load on the machine,
-/// unlike the wall time.
-double process_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 volatile double g_sink = 0.0;
 
@@ -184,10 +180,13 @@ struct BenchArgs {
   double rtol = 1e-10;
   double atol = 1e-12;
   double cvodes_rtol = 0.0;  // 0: chosen in the run for matched accuracy
-  long cvodes_n = 200;
+  long cvodes_n = 0;  // 0: the system's default (compass 200, five_link 40)
   int ref_n = 64;
   bool scaling = false;
   std::string out;
+  std::string system = "compass";
+  std::uint64_t seed = FiveLinkBenchArgs{}.seed;  // five_link only
+  double t_end = FiveLinkBenchArgs{}.t_end;       // five_link only
 };
 
 CompassSystem bench_system() {
@@ -215,16 +214,6 @@ std::vector<std::array<double, 4>> workload(long n, double qbar) {
     x[static_cast<std::size_t>(i)] = {-qbar, qbar, v, -v};
   }
   return x;
-}
-
-/// m indices spread evenly over 0..n-1 (deterministic; distinct when m <= n).
-std::vector<std::size_t> spread(long n, long m) {
-  m = std::min(m, n);
-  std::vector<std::size_t> idx(static_cast<std::size_t>(m));
-  for (long k = 0; k < m; ++k)
-    idx[static_cast<std::size_t>(k)] =
-        m == 1 ? 0 : static_cast<std::size_t>((k * (n - 1)) / (m - 1));
-  return idx;
 }
 
 IntegratorOptions run_options(double rtol, double atol, Backend backend = Backend::Dop853) {
@@ -292,30 +281,6 @@ std::size_t result_bytes(const HybridRunResult<4>& r) {
   b += r.events.capacity() * sizeof(EventRecord<4>);
   b += r.t.capacity() * sizeof(double) + r.x.capacity() * sizeof(std::array<double, 4>);
   return b;
-}
-
-long peak_rss_kib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;  // KiB on Linux
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) {
-      const auto c = line.find(':');
-      if (c != std::string::npos) return line.substr(line.find_first_not_of(' ', c + 1));
-    }
-  return "unknown";
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 
 int run(const BenchArgs& a, const Context& ctx) {
@@ -645,7 +610,8 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "whose error matches the batched one")
       ->capture_default_str();
   cmd->add_option("--cvodes-n", a->cvodes_n,
-                  "CVODES runs on this many trajectories spread over v (one at a time)")
+                  "CVODES runs on this many trajectories spread over the workload (one at a "
+                  "time); 0 = the system's default: 200 (compass), 40 (five_link)")
       ->capture_default_str();
   cmd->add_option("--ref-n", a->ref_n, "Reference trajectories for the error figures")
       ->capture_default_str();
@@ -653,7 +619,45 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
                 "Also time the batched all-core path for n = 1e2 .. 1e6 (minutes)");
   cmd->add_option("--out", a->out, "CSV of the figures (figure,method,n,value,unit)")
       ->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  cmd->add_option("--system", a->system,
+                  "Workload: compass (the SWC-PD compass above) or five_link (the passive "
+                  "five-link robot of data/models/skipper.json against CVODES BDF and Adams over "
+                  "a range of tolerances, apps/swc/bench_five_link.h)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "five_link: seed of the initial-state distribution")
+      ->capture_default_str();
+  cmd->add_option("--t-end", a->t_end, "five_link: end time of every run [s]")
+      ->capture_default_str();
+  cmd->callback([a, cmd, &ctx, exit_code] {
+    if (a->system == "five_link") {
+      for (const char* f : {"--ref-n", "--scaling"})
+        if (cmd->count(f) > 0)
+          throw InvalidArgument(std::string(f) +
+                                " is not supported with --system five_link: the error set is "
+                                "the --cvodes-n trajectories; there is no scaling run");
+      FiveLinkBenchArgs f;
+      f.n = a->n;
+      f.rtol = a->rtol;
+      f.atol = a->atol;
+      if (a->cvodes_n != 0) f.cvodes_n = a->cvodes_n;
+      f.cvodes_rtol = a->cvodes_rtol;
+      f.seed = a->seed;
+      f.t_end = a->t_end;
+      f.out = a->out;
+      *exit_code = run_five_link_bench(f, ctx);
+      return;
+    }
+    if (a->system != "compass")
+      throw InvalidArgument("--system = " + a->system + ": expected compass or five_link");
+    for (const char* f : {"--seed", "--t-end"})
+      if (cmd->count(f) > 0)
+        throw InvalidArgument(std::string(f) +
+                              " is not supported with --system compass: its workload is fixed "
+                              "(x0 = (-qbar, qbar, v, -v), t_end = 5 s)");
+    BenchArgs c = *a;
+    if (c.cvodes_n == 0) c.cvodes_n = 200;
+    *exit_code = run(c, ctx);
+  });
 }
 
 }  // namespace swc::cli

@@ -13,6 +13,8 @@
 // matches the batched one (matched accuracy). Then memory per trajectory, peak RSS, and the
 // fraction of the machine's SIMD peak (see bench.cc and README "Performance" for the formula).
 // Output goes to stdout (the report) and optionally a CSV of the figures (--out).
+// --system five_link runs the passive five-link workload instead (bench_five_link.h): the batched
+// integrator against CVODES BDF and Adams over a range of tolerances, at matched accuracy.
 #pragma once
 
 #include <CLI/CLI.hpp>

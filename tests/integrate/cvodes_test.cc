@@ -187,6 +187,39 @@ TEST(Cvodes, AgreesWithDop853OnTheSwcPdCompass) {
   EXPECT_LT(dx, 2e-8);
 }
 
+// Every CVODES configuration (BDF or Adams, Newton or fixed-point iteration) is the same hybrid
+// run to its tolerance: events, terminations and the final state against DOP853 at rtol 1e-13.
+// Fixed-point iteration evaluates no Jacobian.
+TEST(Cvodes, AdamsAndFixedPointIterationAgreeWithDop853) {
+  const CompassSystem sys(swc_pd(400.0, 40.0));
+  const std::array<double, 4> x0{-0.3, 0.3, 2.0, -2.0};
+  IntegratorOptions o = tight(3.0);
+  o.backend = Backend::Dop853;
+  o.rtol = 1e-13;
+  o.atol = 1e-15;
+  const auto d = integrate_dop853(sys, 0.0, x0, o);
+  o = tight(3.0);
+  for (const CvodesSolver s : {CvodesSolver{CvodesMethod::Bdf, CvodesIteration::Newton},
+                               CvodesSolver{CvodesMethod::Adams, CvodesIteration::Newton},
+                               CvodesSolver{CvodesMethod::Adams, CvodesIteration::FixedPoint},
+                               CvodesSolver{CvodesMethod::Bdf, CvodesIteration::FixedPoint}}) {
+    const auto c = integrate_cvodes(sys, 0.0, x0, o, s);
+    const std::string name = std::string(to_string(s.method)) + "/" + to_string(s.iteration);
+    ASSERT_EQ(c.termination, d.termination) << name << ": " << c.message;
+    ASSERT_EQ(c.events.size(), d.events.size()) << name;
+    double dx = std::abs(c.t_final - d.t_final);
+    for (int i = 0; i < 4; ++i) dx = std::max(dx, std::abs(c.x_final[i] - d.x_final[i]));
+    for (std::size_t k = 0; k < c.events.size(); ++k) {
+      EXPECT_EQ(c.events[k].guard, d.events[k].guard) << name << " event " << k;
+      dx = std::max(dx, std::abs(c.events[k].t - d.events[k].t));
+    }
+    std::printf("[ measured ] %-18s rtol 1e-12: max error %.2e, %ld steps, %ld f\n",
+                name.c_str(), dx, c.steps, c.rhs_evaluations);
+    EXPECT_LT(dx, 2e-8) << name;
+    EXPECT_GT(c.steps, 0);
+  }
+}
+
 // (3) A stiff closed loop. With Kp = 1e5, Kd = 1e4 the output loop y = q1 + q2 has eigenvalues
 // near -Kp/Kd = -10 /s and -c Kd ~ -2.5e5 /s (c = d(ydd)/d(tau)), so an explicit Runge-Kutta
 // method, stable only for h |lambda| up to a few units, needs ~1e5 steps for 2.5 s. BDF needs a

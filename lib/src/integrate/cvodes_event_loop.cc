@@ -10,6 +10,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,7 @@ using sundials::flag_name;
 using sundials::FlagSource;
 using sundials::LinearSolver;
 using sundials::Matrix;
+using sundials::NonlinearSolver;
 using sundials::Vector;
 using sundials::VectorArray;
 
@@ -188,6 +190,7 @@ class Loop {
   std::unique_ptr<VectorArray> yS_, workS_;
   Matrix a_;
   LinearSolver ls_;
+  NonlinearSolver nls_;  // fixed-point iteration only (Newton is CVODES' own default)
   CvodeMemory mem_;
   Callbacks cb_;
 
@@ -209,8 +212,14 @@ void Loop::set_up(double t0) {
   y_.reset(check_created(N_VNew_Serial(n_, ctx_.get()), "N_VNew_Serial"));
   work_.reset(check_created(N_VNew_Serial(n_, ctx_.get()), "N_VNew_Serial"));
   std::copy(x_.begin(), x_.end(), N_VGetArrayPointer(y_.get()));
-  a_.reset(check_created(SUNDenseMatrix(n_, n_, ctx_.get()), "SUNDenseMatrix"));
-  ls_.reset(check_created(SUNLinSol_Dense(y_.get(), a_.get(), ctx_.get()), "SUNLinSol_Dense"));
+  const bool newton = lo_.iteration == CvodesIteration::Newton;
+  if (newton) {
+    a_.reset(check_created(SUNDenseMatrix(n_, n_, ctx_.get()), "SUNDenseMatrix"));
+    ls_.reset(check_created(SUNLinSol_Dense(y_.get(), a_.get(), ctx_.get()), "SUNLinSol_Dense"));
+  } else {
+    nls_.reset(check_created(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()),
+                             "SUNNonlinSol_FixedPoint"));
+  }
   const int lmm = lo_.method == CvodesMethod::Bdf ? CV_BDF : CV_ADAMS;
   mem_.reset(check_created(CVodeCreate(lmm, ctx_.get()), "CVodeCreate"));
   void* mem = mem_.get();
@@ -218,11 +227,15 @@ void Loop::set_up(double t0) {
   check_flag(CVodeInit(mem, rhs_callback, t0, y_.get()), "CVodeInit");
   check_flag(CVodeSetUserData(mem, &cb_), "CVodeSetUserData");
   check_flag(CVodeSStolerances(mem, opt_.rtol, opt_.atol), "CVodeSStolerances");
-  check_flag(CVodeSetLinearSolver(mem, ls_.get(), a_.get()), "CVodeSetLinearSolver",
-             FlagSource::CvodeLinearSolver);
-  if (sys_.jacobian)
-    check_flag(CVodeSetJacFn(mem, jacobian_callback), "CVodeSetJacFn",
+  if (newton) {
+    check_flag(CVodeSetLinearSolver(mem, ls_.get(), a_.get()), "CVodeSetLinearSolver",
                FlagSource::CvodeLinearSolver);
+    if (sys_.jacobian)
+      check_flag(CVodeSetJacFn(mem, jacobian_callback), "CVodeSetJacFn",
+                 FlagSource::CvodeLinearSolver);
+  } else {
+    check_flag(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
+  }
   check_flag(CVodeSetMaxNumSteps(mem, opt_.max_steps), "CVodeSetMaxNumSteps");
   if (opt_.h_max > 0.0) check_flag(CVodeSetMaxStep(mem, opt_.h_max), "CVodeSetMaxStep");
   if (opt_.h_initial > 0.0) check_flag(CVodeSetInitStep(mem, opt_.h_initial), "CVodeSetInitStep");
@@ -259,8 +272,9 @@ void Loop::segment_counts(long& steps, long& rejected, long& rhs, long& sens_rhs
   check_flag(CVodeGetNumRhsEvals(mem, &nfe), "CVodeGetNumRhsEvals");
   check_flag(CVodeGetNumErrTestFails(mem, &netf), "CVodeGetNumErrTestFails");
   check_flag(CVodeGetNumStepSolveFails(mem, &nsf), "CVodeGetNumStepSolveFails");
-  check_flag(CVodeGetNumLinRhsEvals(mem, &nfels), "CVodeGetNumLinRhsEvals",
-             FlagSource::CvodeLinearSolver);
+  if (lo_.iteration == CvodesIteration::Newton)  // no linear solver under fixed-point iteration
+    check_flag(CVodeGetNumLinRhsEvals(mem, &nfels), "CVodeGetNumLinRhsEvals",
+               FlagSource::CvodeLinearSolver);
   steps = nst;
   rejected = netf + nsf;
   rhs = nfe + nfels;
@@ -705,6 +719,8 @@ LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
             "incomplete ErasedSystem");
   require(lo.just_fired >= -1 && lo.just_fired < sys.num_guards(), "just_fired", lo.just_fired,
           "-1 or a guard index of the system");
+  require(!(lo.sensitivities && lo.iteration == CvodesIteration::FixedPoint), "iteration", 1.0,
+          "Newton (0) with sensitivities: fixed-point iteration is for plain hybrid runs");
   if (lo.sensitivities) {
     SWC_CHECK(sys.jacobian && sys.guard_gradient && sys.reset_jacobian,
               "an ErasedSystem without derivatives cannot give sensitivities");
@@ -719,8 +735,11 @@ LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
 }
 
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const ZenoRule& zeno) {
-  LoopResult r = event_loop(sys, t0, x0, opt, LoopOptions{}, zeno);
+              const CvodesSolver& solver, const ZenoRule& zeno) {
+  LoopOptions lo;
+  lo.method = solver.method;
+  lo.iteration = solver.iteration;
+  LoopResult r = event_loop(sys, t0, x0, opt, lo, zeno);
   return std::move(static_cast<RunResult&>(r));
 }
 

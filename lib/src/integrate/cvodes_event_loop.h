@@ -29,6 +29,7 @@ namespace swc::cvodes_detail {
 
 struct LoopOptions {
   CvodesMethod method = CvodesMethod::Bdf;
+  CvodesIteration iteration = CvodesIteration::Newton;  ///< FixedPoint: not with sensitivities
   bool sensitivities = false;
   std::vector<double> s0;      ///< S(t0), n x n column-major; empty: the identity
   int just_fired = -1;         ///< the guard whose reset produced x0 (rule 2 excludes it), or -1

@@ -64,12 +64,17 @@ struct MatrixFree {
 struct LinearSolverFree {
   void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
 };
+struct NonlinearSolverFree {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
 struct CvodeFree {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
 using Vector = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
 using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
 using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverFree>;
+using NonlinearSolver =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverFree>;
 using CvodeMemory = std::unique_ptr<void, CvodeFree>;
 
 /// An array of n N_Vectors cloned from `like` (N_VCloneVectorArray / N_VDestroyVectorArray).
