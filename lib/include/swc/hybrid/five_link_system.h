@@ -18,7 +18,9 @@
 // mid-swing; that counts as a heel strike, as it physically would.
 //
 // rhs, guards and reset are templates on T (double, ceres::Jet, swc::Batch<W> for rhs and guards),
-// branch-free in the state.
+// branch-free in the state. BasicFiveLinkSystem<S> holds the parameters on S (double, or a Jet
+// for exact parameter derivatives: with_parameter_as, swc::JetParametrisedSystem); the physics
+// takes them through param_cast (models/five_link.h).
 //
 //   const FiveLinkSystem sys(FiveLinkParams{});
 //   HybridRunResult<10> r = swc::integrate_dop853(sys, 0.0, x0, IntegratorOptions{});
@@ -26,8 +28,10 @@
 
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "swc/core/error.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/five_link.h"
@@ -42,29 +46,42 @@ const std::vector<GuardSpec>& guard_specs();
 const std::vector<std::string>& parameter_names();
 }  // namespace five_link_detail
 
-class FiveLinkSystem {
+/// The passive five-link robot with its parameters on S; FiveLinkSystem is S = double.
+template <class S = double>
+class BasicFiveLinkSystem {
  public:
   static constexpr int kDim = 10;
   static constexpr int kMaxGuards = 3;
   static constexpr int kHeelStrike = 0, kFall = 1, kTorsoFall = 2;
 
-  /// Validates P (throws swc::InvalidArgument naming the parameter) and builds the trees.
-  explicit FiveLinkSystem(const FiveLinkParams& P = {}) : robot_(P) {}
+  /// Validates P (the value parts; throws swc::InvalidArgument naming the parameter) and builds
+  /// the trees.
+  explicit BasicFiveLinkSystem(const BasicFiveLinkParams<S>& P = {}) : robot_(P) {}
 
-  const FiveLinkModel& robot() const { return robot_; }
-  const FiveLinkParams& params() const { return robot_.params; }
+  const BasicFiveLinkModel<S>& robot() const { return robot_; }
+  const BasicFiveLinkParams<S>& params() const { return robot_.params; }
 
   /// Named parameters (swc::ParametrisedSystem): FiveLinkParams::kNames.
   std::vector<std::string> parameter_names() const { return five_link_detail::parameter_names(); }
   /// @throws swc::InvalidArgument for an unknown name.
-  double parameter(const std::string& name) const {
-    return five_link_parameter(robot_.params, name);
-  }
+  S parameter(const std::string& name) const { return *slot(robot_.params, name); }
   /// A validated copy with parameter `name` = v. @throws swc::InvalidArgument.
-  FiveLinkSystem with_parameter(const std::string& name, double v) const {
-    FiveLinkParams P = robot_.params;
-    set_five_link_parameter(P, name, v);
-    return FiveLinkSystem(P);
+  BasicFiveLinkSystem with_parameter(const std::string& name, const S& v) const {
+    BasicFiveLinkParams<S> P = robot_.params;
+    *slot(P, name) = v;
+    return BasicFiveLinkSystem(P);
+  }
+  /// The same robot with its parameters on T and parameter `name` = v
+  /// (swc::JetParametrisedSystem): with T a Jet whose last direction is the parameter, one Jet run
+  /// differentiates in the state and in the parameter at once (exact G_mu in continuation).
+  /// Validated as with_parameter.
+  template <class T>
+  requires std::is_same_v<S, double> BasicFiveLinkSystem<T> with_parameter_as(
+      const std::string& name, const T& v)
+  const {
+    BasicFiveLinkParams<T> P = robot_.params.template as<T>();
+    *BasicFiveLinkSystem<T>::slot(P, name) = v;
+    return BasicFiveLinkSystem<T>(P);
   }
 
   int num_guards() const { return kMaxGuards; }
@@ -98,11 +115,26 @@ class FiveLinkSystem {
   }
 
  private:
-  FiveLinkModel robot_;
+  template <class R>
+  friend class BasicFiveLinkSystem;
+
+  /// The member of P named `name`. @throws swc::InvalidArgument for an unknown name (the message
+  /// lists the names).
+  template <class P>
+  static auto slot(P& params, const std::string& name) -> decltype(params.find(name)) {
+    const auto p = params.find(name);
+    if (!p) (void)five_link_parameter(FiveLinkParams{}, name);  // throws, naming the list
+    SWC_CHECK(p != nullptr, "five_link_parameter accepted an unknown name");
+    return p;
+  }
+
+  BasicFiveLinkModel<S> robot_;
 };
+using FiveLinkSystem = BasicFiveLinkSystem<double>;
 
 static_assert(HybridSystem<FiveLinkSystem>);
 static_assert(DifferentiableSystem<FiveLinkSystem>);
 static_assert(ParametrisedSystem<FiveLinkSystem>);
+static_assert(JetParametrisedSystem<FiveLinkSystem>);
 
 }  // namespace swc
