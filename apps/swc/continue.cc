@@ -20,6 +20,7 @@
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/parametrised_map.h"
 #include "swc/orbits/return_map_problem.h"
+#include "five_link_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -48,6 +49,8 @@ struct ContinueArgs {
   std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
   SwcGains gains;
   double qbar = 0.3;
+  std::string legs = "springy";  ///< five_link: springy or locked
+  std::string hold = "auto";     ///< five_link: auto, none or state names
 };
 
 /// The first converged row of a fixed-point CSV (the state just after the reset: *post_reset =
@@ -341,6 +344,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
                "the rimless wheel is passive");
   refuse_flags(cmd, {"--start"}, spec.kind(),
                "give --x0 phi,omega (just after the impact) or nothing (the closed form)");
+  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   // The model file's names for the wheel's parameters (models/rimless_wheel.h).
   std::string sys_param;
   double* field = nullptr;
@@ -412,6 +416,97 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
   return write_and_report(a, ctx, io::to_json(spec), notes, Layout{{"phi_minus", "omega_minus"}, 2},
                           branches);
+}
+
+/// The five-link robot (--legs springy | locked): its gait on the heel-strike guard, continued
+/// in any of its 16 parameters (exact G_mu for the springy robot, a JetParametrisedSystem;
+/// central differences for the locked one).
+int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const ContinuationOptions& o,
+                  const CLI::App& cmd, const Context& ctx) {
+  FiveLinkParams P = spec.five_link("swc continue");
+  refuse_flags(cmd, {"--reset"}, spec.kind(),
+               "the five-link robot has its own reset (the heel-strike impact)");
+  refuse_flags(cmd, {"--fixed"}, spec.kind(),
+               "it is the compass families' (--param q1, H0); hold components with --hold");
+  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
+               "the five-link orbits here are the passive robot's");
+  refuse_flags(cmd, {"--start"}, spec.kind(), "give --x0 (the state just after the heel strike)");
+  if (a.legs != "springy" && a.legs != "locked")
+    throw InvalidArgument("--legs = " + a.legs + ": expected springy or locked");
+  const bool locked = a.legs == "locked";
+  const auto names = five_link_state_names(locked);
+  double* field = P.find(a.param);
+  if (!field)
+    throw InvalidArgument("param = " + a.param + " is invalid for kind five_link: expected one of " +
+                          five_link_parameter_list());
+  *field = *a.from;
+  P.validate();
+  const std::vector<int> hold = resolve_five_link_hold(a.hold, P, locked);
+  if (a.x0.empty())
+    throw InvalidArgument("missing start: give --x0 " + [&] {
+      std::string l;
+      for (const auto& n : names) l += (l.empty() ? "" : ",") + n;
+      return l;
+    }() + " (just after the heel strike) for kind five_link");
+  const std::vector<double> x_given = parse_state(a.x0, "--x0", names);
+  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
+                  {{"--model", a.model.file}, {"--start", a.start}});
+
+  return with_five_link_system(P, locked, [&](const auto& sys) -> int {
+    using Sys = std::decay_t<decltype(sys)>;
+    constexpr int N = Sys::kDim;
+    orbits::StrideOptions map;
+    std::array<double, N> x_pre;
+    std::copy(x_given.begin(), x_given.end(), x_pre.begin());
+    std::string start_failure;
+    if (!a.before_reset) {
+      const PreState<N> p = pre_of_post(sys, x_pre, 0, map);
+      x_pre = p.x;
+      if (!p.ok) start_failure = p.status;
+    }
+    int relaxed = 0;
+    for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
+      const auto r = orbits::section_map(sys, x_pre, 0, a.period, map);
+      if (!r.ok()) break;
+      x_pre = r.x;
+    }
+    orbits::ReturnMapProblemOptions po;
+    po.k = a.period;
+    po.map = map;
+    po.fixed = hold;
+    const ContinuationProblem problem = orbits::return_map_problem(sys, a.param, 0, x_pre, po);
+    const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+      orbits::ReturnMapProblemOptions p2 = po;
+      p2.k = 2 * a.period;
+      return orbits::return_map_problem(sys, a.param, 0, x_pre, p2);
+    };
+    Layout layout;
+    layout.multipliers = N;
+    std::vector<double> free;
+    std::string held;
+    for (int i = 0; i < N; ++i) {
+      if (std::find(hold.begin(), hold.end(), i) != hold.end()) {
+        held += (held.empty() ? "" : ",") + names[static_cast<std::size_t>(i)];
+        continue;
+      }
+      free.push_back(x_pre[i]);
+      layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
+    }
+    const Eigen::VectorXd x0v = Eigen::Map<const Eigen::VectorXd>(
+        free.data(), static_cast<Eigen::Index>(free.size()));
+    const std::vector<Branch> branches =
+        follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+    std::vector<std::string> notes = {
+        fmt::format("five-link robot, legs {}: continuation in {} from {:.17g} to {:.17g}, "
+                    "period {}, return map on the heel strike; held at the start: {}",
+                    a.legs, a.param, *a.from, *a.to, a.period, held.empty() ? "none" : held),
+        fmt::format("*_minus: the free components of the state just before the strike; "
+                    "multipliers: the {} eigenvalues of the return map's Jacobian, decreasing "
+                    "modulus (one is the section's 0)",
+                    N)};
+    if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
+    return write_and_report(a, ctx, io::to_json(P), notes, layout, branches);
+  });
 }
 
 /// The SWC closed loop of the compass: its orbits on the exchange guard (q1 = qbar), continued in
@@ -488,7 +583,9 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.model);
   const ContinuationOptions o = continuation_options(a);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, o, cmd, ctx);
+  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, o, cmd, ctx);
   CompassParams P = spec.compass("swc continue");
+  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.reset != "impact" && a.reset != "mirror")
     throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
   if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")
@@ -594,7 +691,8 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<ContinueArgs>();
   CLI::App* cmd = app.add_subcommand(
       "continue",
-      "Continue periodic gaits (the passive compass, its SWC closed loop, the rimless wheel) in "
+      "Continue periodic gaits (the passive compass, its SWC closed loop, the rimless wheel, the "
+      "passive five-link robot) in "
       "one parameter (pseudo-arclength), "
       "locate folds, branch points, period doublings and Neimark-Sacker points, and switch "
       "branches.");
@@ -608,6 +706,9 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "a swc orbit CSV, the state just after the reset)\n"
       "  swc continue --model rw.json --param slope --from 0.08 --to 0.15 --out wheel.csv   "
       "(rimless wheel; --x0 phi,omega optional; columns phi_minus,omega_minus before the impact)\n"
+      "  swc continue --model springy.json --param slope --from 0.05 --to 0.06 "
+      "--x0=Q1,..,QD5 --out fl.csv   (five_link: --legs springy|locked, --hold; columns "
+      "<state>_minus of the free components before the heel strike)\n"
       "--x0 is the state just after the reset (--after-reset is accepted and changes nothing; "
       "--before-reset: --x0 is the touchdown state).\n"
       "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of "
@@ -619,7 +720,7 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option(
          "--param", a->param,
          "Continuation parameter: m1, m2, L, b, g, slope, q1, H0 (compass); also qbar, kp, kd "
-         "with --controller; slope, l, g (rimless wheel)")
+         "with --controller; slope, l, g (rimless wheel); any model key (five_link)")
       ->required();
   cmd->add_option("--from", a->from, "Start value of the parameter")->required();
   cmd->add_option("--to", a->to, "The branch ends when the parameter leaves [from, to]")
@@ -641,6 +742,13 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--kp", a->gains.kp, "SWC PD proportional gain [N m/rad]")->capture_default_str();
   cmd->add_option("--kd", a->gains.kd, "SWC PD derivative gain [N m s/rad]")->capture_default_str();
   cmd->add_option("--qbar", a->qbar, "SWC switching angle, 0 < qbar < pi/2 [rad]")
+      ->capture_default_str();
+  cmd->add_option("--legs", a->legs,
+                  "five_link: springy (10 states) or locked (legs held at r0, 6 states)")
+      ->capture_default_str();
+  cmd->add_option("--hold", a->hold,
+                  "five_link: components held at the start: auto (q5,qd5 when the torso is a free "
+                  "rotor, m_t c = 0; else none), none, or a list of state names")
       ->capture_default_str();
   cmd->add_option("--period", a->period, "k of (F∘pre)^k, 1..16")->capture_default_str();
   cmd->add_option("--fixed", a->fixed,

@@ -13,6 +13,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "five_link_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -26,7 +27,8 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
   cmd.add_option("--x0", a.x0,
                  "Guess: the state just after the reset, q1,q2,qd1,qd2 [rad, rad/s] (compass, "
                  "required); phi,omega [rad, rad/s] (rimless wheel, default: the closed form of "
-                 "the energy balance)")
+                 "the energy balance); q1,q2,q3,q4,q5,qd1,..,qd5 (five_link, required; with "
+                 "--legs locked q1,q2,q5,qd1,qd2,qd5)")
       ->type_name("X0");
   cmd.add_option("--reset", a.reset,
                  "Reset before each flow: impact (heel strike R1, eq. 16), mirror (R, eq. 9) or "
@@ -47,6 +49,14 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
   cmd.add_option("--kp", a.gains.kp, "SWC PD proportional gain [N m/rad]")->capture_default_str();
   cmd.add_option("--kd", a.gains.kd, "SWC PD derivative gain [N m s/rad]")->capture_default_str();
   cmd.add_option("--qbar", a.qbar, "SWC switching angle, 0 < qbar < pi/2 [rad]")
+      ->capture_default_str();
+  cmd.add_option("--legs", a.legs,
+                 "five_link: springy (the prismatic legs with their springs, 10 states) or locked "
+                 "(legs held at r0, 6 states)")
+      ->capture_default_str();
+  cmd.add_option("--hold", a.hold,
+                 "five_link: components held at the guess: auto (q5,qd5 when the torso is a free "
+                 "rotor, m_t c = 0; else none), none, or a list of state names")
       ->capture_default_str();
   cmd.add_option("--method", a.method,
                  "Multipliers by: saltation (variational equations + saltation, periodic QR), "
@@ -226,6 +236,7 @@ WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& 
                "the rimless wheel has its own reset (the heel strike of the next spoke)");
   refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
                "the rimless wheel is passive");
+  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (!(a.period >= 1 && a.period <= 16))
     throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
   if (!(a.max_iterations >= 1))
@@ -334,7 +345,10 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  (void)spec.compass(a.orbit.model.command);  // another kind (five_link) is refused, named
+  if (spec.kind() == io::ModelKind::FiveLink)
+    return run_five_link_fixed_point(a.orbit, a.out, spec, cmd, ctx);
+  (void)spec.compass(a.orbit.model.command);
+  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.orbit.x0.empty())
     throw InvalidArgument(
         "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "
@@ -453,8 +467,8 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
   CLI::App* cmd = app.add_subcommand(
       "fixed-point",
       "Find a period-k periodic gait from a guess --x0 (the state just after the reset), with "
-      "its Floquet multipliers: the passive compass's stride map, or the rimless wheel's return "
-      "map on the heel strike.");
+      "its Floquet multipliers: the passive compass's stride map, or the rimless wheel's or the "
+      "five-link robot's return map on the heel strike.");
   cmd->footer(
       "Example (passive compass gait on a 3 degree slope):\n"
       "  swc fixed-point --model data/models/compass_slope.json --reset impact "
@@ -469,6 +483,10 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "residual (|S(z*) - z*| on the touchdown state),status,lambda{1,2,3}_{re,im} (section "
       "multipliers, decreasing modulus),modulus{1,2,3},classification,certificate,"
       "section_trivial,floquet_status,iterations,rank (of d(S(z) - z)/dz, 4 = isolated),method.\n"
+      "Five-link (kind five_link; --legs springy|locked, --hold; --x0 required) columns: the "
+      "state names just after the heel strike (q1..q5,qd1..qd5; locked q1,q2,q5,qd1,qd2,qd5),T,"
+      "residual,status,lambda{1..N-1}_{re,im},modulus{1..N-1},classification,certificate,"
+      "floquet_status,iterations,rank (over the free components),method.\n"
       "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
       "its status); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);

@@ -26,6 +26,7 @@
 // system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
 // Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
 // omega) just after the impact; --x0 is optional (the closed form of the energy balance).
+// Kind five_link: its return map on the heel strike, springy or locked legs (five_link_orbit.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -58,10 +59,12 @@ struct OrbitSolveArgs {
   std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
   SwcGains gains;                   ///< --kp, --kd (SWC PD)
   double qbar = 0.3;                ///< --qbar (SWC)
+  std::string legs = "springy";     ///< --legs (five_link): springy or locked
+  std::string hold = "auto";        ///< --hold (five_link): auto, none or state names
 };
 
 /// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method,
-/// --controller, --kp, --kd, --qbar.
+/// --controller, --kp, --kd, --qbar, --legs, --hold.
 void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument

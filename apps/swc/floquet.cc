@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "five_link_orbit.h"
 #include "fixed_point.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -202,9 +203,175 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
   return code;
 }
 
+/// The five-link robot (--legs springy | locked): the orbit from --from (a fixed-point CSV of
+/// this model: its state columns just after the heel strike) or solved from --x0.
+int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+                  const Context& ctx) {
+  if (a.from.empty() == a.orbit.x0.empty())
+    throw InvalidArgument(
+        "--from / --x0: expected exactly one of them for kind five_link (an orbit from a "
+        "file, or a guess to solve from)");
+  if (!a.from.empty() && a.row < 0)
+    throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+  FiveLinkOrbitSetup s = five_link_orbit_setup(a.orbit, spec, cmd, false);
+  if (!a.from.empty()) s.guess = read_state(a.from, a.row, s.names);
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
+
+  return with_five_link_system(s.P, s.locked, [&](const auto& sys) -> int {
+    using Sys = std::decay_t<decltype(sys)>;
+    constexpr int N = Sys::kDim;
+    std::array<double, N> x_post;
+    std::copy(s.guess.begin(), s.guess.end(), x_post.begin());
+    bool orbit_ok = true;
+    std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
+    std::array<double, N> x_pre;
+    x_pre.fill(kNaN);
+    if (!a.from.empty()) {
+      const PreState<N> p = pre_of_post(sys, x_post, 0, s.solve.map);
+      if (p.ok)
+        x_pre = p.x;
+      else {
+        orbit_ok = false;
+        orbit_status = p.status;
+        orbit_message = p.message;
+      }
+    } else {
+      const PostResetOrbit<N> o = solve_from_post(sys, x_post, 0, s.solve);
+      x_post = o.x_post;
+      if (o.converged)
+        x_pre = o.x_pre;
+      else {
+        orbit_ok = false;
+        orbit_status = o.status;
+        orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}",
+                                    o.solve.residual, o.solve.iterations, o.solve.message);
+      }
+    }
+    const std::vector<std::string> methods =
+        a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
+                  : std::vector<std::string>{a.orbit.method};
+    std::vector<orbits::HybridFloquetResult<N>> res;
+    if (orbit_ok)
+      for (const auto& m : methods) {
+        orbits::FloquetOptions fo = s.floquet;
+        fo.method = five_link_floquet_method(m);
+        res.push_back(orbits::return_map_floquet(sys, x_pre, 0, s.period, fo));
+      }
+    const auto nontrivial = [](const orbits::HybridFloquetResult<N>& f) {
+      std::vector<int> idx;
+      for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
+        if (i != f.trivial_index) idx.push_back(i);
+      return idx;
+    };
+
+    if (!a.out.empty()) {
+      std::string xs;
+      for (int i = 0; i < N; ++i) xs += fmt::format("{}{}", i ? ", " : "", x_post[i]);
+      const std::vector<std::string> notes = {
+          fmt::format("five-link robot, legs {}: Floquet multipliers of the return map on the "
+                      "heel strike, k = {}, orbit through ({}) just after the strike{}",
+                      a.orbit.legs, s.period, xs,
+                      a.from.empty() ? " (solved)" : " (from " + a.from + ")"),
+          "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
+          "eigenvector in the state before the strike"};
+      io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
+      std::vector<std::string> header = {"index",  "re",     "im",
+                                         "modulus", "exponent_re", "exponent_im",
+                                         "method", "classification", "certificate",
+                                         "period", "status"};
+      for (const auto& n : s.names) {
+        header.push_back("v_" + n + "_re");
+        header.push_back("v_" + n + "_im");
+      }
+      w.header(header);
+      const auto failed_row = [&](const std::string& method, double period,
+                                  const std::string& status) {
+        std::vector<io::CsvCell> row = {0,      kNaN,   kNaN,   kNaN,   kNaN,  kNaN,
+                                        method, "none", kNaN,   period, status};
+        for (int i = 0; i < 2 * N; ++i) row.push_back(kNaN);
+        w.row(row);
+      };
+      if (!orbit_ok) failed_row(a.orbit.method, kNaN, orbit_status);
+      for (std::size_t r = 0; r < res.size(); ++r) {
+        const auto& f = res[r];
+        const std::string f_status = f.status_text();  // a CsvCell does not copy its text
+        if (!f.ok) {
+          failed_row(methods[r], f.period, f_status);
+          continue;
+        }
+        int idx = 0;
+        for (int i : nontrivial(f)) {
+          const auto& l = f.multipliers[i];
+          const auto& e = f.exponents[i];
+          const auto v = f.eigenvectors.col(i);
+          std::vector<io::CsvCell> row = {++idx,
+                                          l.real(),
+                                          l.imag(),
+                                          std::abs(l),
+                                          e.real(),
+                                          e.imag(),
+                                          methods[r],
+                                          orbits::to_string(f.classification),
+                                          f.section_trivial,
+                                          f.period,
+                                          f_status};
+          for (int k = 0; k < N; ++k) {
+            row.push_back(v[k].real());
+            row.push_back(v[k].imag());
+          }
+          w.row(row);
+        }
+      }
+      w.commit();
+    }
+
+    if (!orbit_ok) {
+      fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
+      return kExitNumerical;
+    }
+    std::string xs;
+    for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.12g}", i ? ", " : "", x_post[i]);
+    fmt::print("orbit: x* = ({}) just after the heel strike, k = {}, T = {:.12g} s, closure "
+               "|P(x) - x| = {:.2e}\n",
+               xs, s.period, res.empty() ? kNaN : res[0].period,
+               res.empty() ? kNaN : res[0].closure);
+    int code = kExitOk;
+    std::vector<std::complex<double>> ref;
+    for (std::size_t r = 0; r < res.size(); ++r) {
+      const auto& f = res[r];
+      if (!f.ok) {
+        fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
+        code = kExitNumerical;
+        continue;
+      }
+      std::vector<std::complex<double>> lam;
+      for (int i : nontrivial(f)) lam.push_back(f.multipliers[i]);
+      fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0|)", methods[r],
+                 orbits::to_string(f.classification), f.section_trivial);
+      if (ref.empty())
+        ref = lam;
+      else if (a.compare)
+        fmt::print(", max |lambda - lambda_{}| = {:.2e}", methods[0], max_difference(lam, ref));
+      fmt::print("\n");
+      int idx = 0;
+      for (int i : nontrivial(f)) {
+        const auto& l = f.multipliers[i];
+        const auto& e = f.exponents[i];
+        fmt::print(
+            "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
+            "{:+.6e} {:+.6e}i [1/s]\n",
+            ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
+      }
+    }
+    return code;
+  });
+}
+
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
+  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
+  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   const OrbitSetup s = orbit_setup(a.orbit);
   if (a.from.empty() == a.orbit.x0.empty())
     throw InvalidArgument(
@@ -359,7 +526,7 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "floquet",
       "Floquet multipliers, exponents, certificate and class of one periodic orbit (passive "
-      "compass or rimless wheel), from a swc fixed-point CSV row or solved from a guess; "
+      "compass, rimless wheel or five-link robot), from a swc fixed-point CSV row or solved from a guess; "
       "--compare runs every route.");
   cmd->footer(
       "Examples:\n"
@@ -367,6 +534,8 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "  swc floquet --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --method cvodes\n"
       "  swc floquet --model rw.json --compare   (rimless wheel: from the closed-form guess; "
       "--x0 phi,omega or --from fp.csv also work; routes saltation, jet, fd)\n"
+      "  swc floquet --model springy.json --from fp.csv --compare   (five_link: --legs springy "
+      "or locked; routes saltation, jet, fd, cvodes; v_<state name>_re/im columns)\n"
       "The model, --reset and --period must be those the file was made with.\n"
       "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
       "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
@@ -376,7 +545,8 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
   add_orbit_solve_options(*cmd, a->orbit);
   cmd->add_option(
          "--from", a->from,
-         "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2; rimless wheel: phi,omega)")
+         "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2; rimless wheel: phi,omega; "
+         "five_link: its state names)")
       ->type_name("FILE");
   cmd->add_option("--row", a->row, "Data row of --from (0-based)")->capture_default_str();
   cmd->add_flag("--compare", a->compare,

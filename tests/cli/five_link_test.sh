@@ -3,7 +3,7 @@
 # columns and rows, energy conserved between impacts, the impact columns of the events file, E at
 # rest and the ground reaction at an equilibrium against the geometry of issue 12 (computed here in
 # awk, not by swc), --set, batch, and bad input (exit 2, one line naming the parameter, nothing
-# written).
+# written). The orbit subcommands on this kind: five_link_orbit_test.sh.
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/skipper.json"
 mkdir out
@@ -222,9 +222,13 @@ expect_bad "swc fix-surface $NEEDS" fix-surface --model "$MODEL" --out out/f.csv
 expect_bad "swc sweep $NEEDS" sweep --model "$MODEL" --out out/s.csv
 expect_bad "swc reduced $NEEDS" reduced --model "$MODEL" --out out/d.csv
 expect_bad "swc orbit $NEEDS" orbit --model "$MODEL" --out out/o.csv
-expect_bad "swc fixed-point $NEEDS" fixed-point --model "$MODEL" --out out/p.csv
-expect_bad "swc floquet $NEEDS" floquet --model "$MODEL" --out out/q.csv
-expect_bad "swc continue $NEEDS" continue --model "$MODEL" --param slope --from 0 --to 0.1 --out out/c.csv
+# The orbit subcommands take kind five_link (tests/cli/five_link_orbit_test.sh); without a guess
+# they say what they need.
+expect_bad "--x0 is required for kind five_link: expected the guess $STATE just after the heel strike" \
+  fixed-point --model "$MODEL" --out out/p.csv
+expect_bad "--from / --x0: expected exactly one of them for kind five_link" floquet --model "$MODEL" --out out/q.csv
+expect_bad "missing start: give --x0 $STATE (just after the heel strike) for kind five_link" \
+  continue --model "$MODEL" --param slope --from 0 --to 0.1 --out out/c.csv
 # batch: CSV states only, all ten columns, each state on the near side of every guard.
 echo "q1,q2,qd1,qd2" >s4.csv
 echo "0.1,-0.1,1,0" >>s4.csv
