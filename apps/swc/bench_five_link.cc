@@ -18,6 +18,7 @@
 #include "swc/hybrid/five_link_system.h"
 #include "swc/integrate/batch.h"
 #include "swc/integrate/cvodes.h"
+#include "swc/integrate/cvodes_solver.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"

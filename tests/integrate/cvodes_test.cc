@@ -1,6 +1,7 @@
 // The CVODES backend: event location against an analytic answer, agreement with DOP853 on the
 // compass biped, a stiff closed loop, the error paths and resource ownership.
 #include "swc/integrate/cvodes.h"
+#include "swc/integrate/cvodes_solver.h"
 
 #include <gtest/gtest.h>
 

@@ -735,6 +735,11 @@ LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
 }
 
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
+              const ZenoRule& zeno) {
+  return run(sys, t0, x0, opt, CvodesSolver{}, zeno);
+}
+
+RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
               const CvodesSolver& solver, const ZenoRule& zeno) {
   LoopOptions lo;
   lo.method = solver.method;
@@ -759,3 +764,15 @@ SensitivityRun run_sensitivity(const ErasedSystem& sys, double t0, const double*
 }
 
 }  // namespace swc::cvodes_detail
+
+namespace swc {
+
+const char* to_string(CvodesMethod m) {
+  return m == CvodesMethod::Bdf ? "bdf" : "adams";
+}
+
+const char* to_string(CvodesIteration i) {
+  return i == CvodesIteration::Newton ? "newton" : "fixed_point";
+}
+
+}  // namespace swc

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "swc/integrate/cvodes.h"
+#include "swc/integrate/cvodes_solver.h"
 
 namespace swc::cvodes_detail {
 

@@ -3,21 +3,12 @@
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
-#include "swc/integrate/cvodes.h"
 #include "swc/integrate/hybrid_run.h"
 
 namespace swc {
 
 const char* to_string(Backend b) {
   return b == Backend::Dop853 ? "dop853" : "cvodes";
-}
-
-const char* to_string(CvodesMethod m) {
-  return m == CvodesMethod::Bdf ? "bdf" : "adams";
-}
-
-const char* to_string(CvodesIteration i) {
-  return i == CvodesIteration::Newton ? "newton" : "fixed_point";
 }
 
 namespace {

@@ -1,24 +1,17 @@
-// swc/integrate/cvodes.h — the SUNDIALS CVODES backend: a hybrid run with variable-order BDF or
-// Adams–Moulton.
+// swc/integrate/cvodes.h — the SUNDIALS CVODES backend: a hybrid run with variable-order BDF.
 //
 //   CompassSystem sys(config);
 //   IntegratorOptions opt;  opt.t_end = 3.0;  opt.rtol = 1e-12;  opt.atol = 1e-14;
-//   HybridRunResult<4> r = swc::integrate_cvodes(sys, 0.0, x0, opt);   // BDF, Newton
-//   r = swc::integrate_cvodes(sys, 0.0, x0, opt,                        // Adams, fixed point
-//                             {CvodesMethod::Adams, CvodesIteration::FixedPoint});
+//   HybridRunResult<4> r = swc::integrate_cvodes(sys, 0.0, x0, opt);
 //
 // One loop. integrate_cvodes, integrate_cvodes_sensitivity and the CVODES sensitivity routes of
 // orbits/section_sensitivity.h and orbits/stride_sensitivity.h all run the one CVODES event loop
 // of lib/src/integrate/cvodes_event_loop.h; sensitivities are an option of it.
 //
-// Flow. Between events dx/dt = f(t, x) is integrated by CVODES with the linear multistep family
-// of CvodesSolver::method: BDF of orders 1..5 (CV_BDF, the default) or Adams–Moulton of orders
-// 1..12 (CV_ADAMS). The corrector equation of each step is solved by CvodesSolver::iteration:
-// Newton iteration (the default) with a dense SUNMatrix, the dense direct SUNLinearSolver and the
-// exact Jacobian df/dx from a ceres::Jet pass through the system's rhs; or fixed-point
-// (functional) iteration, SUNNonlinSol_FixedPoint without acceleration, which needs no Jacobian
-// and no linear solve (the usual choice for a non-stiff flow with Adams; SUNDIALS' CVODES guide,
-// sec. 2.1). The sensitivity routes always use Newton. The error test is CVODES' weighted RMS norm with the scalar
+// Flow. Between events dx/dt = f(t, x) is integrated by CVODES with BDF of orders 1..5
+// (CV_BDF; the sensitivity routes use Adams by default), Newton iteration with a dense SUNMatrix
+// and the dense direct SUNLinearSolver, and the exact Jacobian df/dx from a ceres::Jet pass
+// through the system's rhs. The error test is CVODES' weighted RMS norm with the scalar
 // tolerances |e_k| <= rtol |x_k| + atol. Options used: rtol, atol, h_initial (first segment only;
 // later segments choose their own first step), h_max, h_min, max_steps, t_end, event_time_tol,
 // max_events, the Zeno options, output_dt and the record flags.
@@ -96,20 +89,9 @@
 
 namespace swc {
 
-/// CVODES' linear multistep family: BDF (orders 1..5, for stiff flows; integrate_cvodes' default)
-/// or Adams–Moulton (orders 1..12, non-stiff; the default of the sensitivity routes).
+/// CVODES' linear multistep family: BDF (orders 1..5, for stiff flows; integrate_cvodes) or
+/// Adams–Moulton (orders 1..12, non-stiff; the default of the sensitivity routes).
 enum class CvodesMethod { Bdf, Adams };
-/// How the corrector equation of each step is solved: Newton iteration with the dense exact
-/// Jacobian, or fixed-point iteration (no Jacobian; hybrid runs only, not with sensitivities).
-enum class CvodesIteration { Newton, FixedPoint };
-const char* to_string(CvodesMethod m);     ///< "bdf", "adams"
-const char* to_string(CvodesIteration i);  ///< "newton", "fixed_point"
-
-/// The CVODES configuration of a hybrid run.
-struct CvodesSolver {
-  CvodesMethod method = CvodesMethod::Bdf;
-  CvodesIteration iteration = CvodesIteration::Newton;
-};
 
 namespace cvodes_detail {
 
@@ -144,7 +126,7 @@ using ZenoRule = std::function<bool(double t, int guard)>;
 
 /// The backend proper (lib/src/integrate/cvodes_event_loop.cc). x0 has sys.dim entries.
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const CvodesSolver& solver, const ZenoRule& zeno);
+              const ZenoRule& zeno);
 
 /// A run with sensitivities: RunResult and dx_final/dx0 (n x n column-major).
 struct SensitivityRun : RunResult {
@@ -186,20 +168,18 @@ HybridRunResult<N> typed_run(RunResult&& d) {
 
 }  // namespace cvodes_detail
 
-/// A hybrid run of sys from (t0, x0) to opt.t_end with CVODES configured by `solver` (see the top
-/// of this header).
+/// A hybrid run of sys from (t0, x0) to opt.t_end with CVODES (see the top of this header).
 template <class Sys>
 HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
                                             const std::array<double, Sys::kDim>& x0,
-                                            const IntegratorOptions& opt,
-                                            const CvodesSolver& solver = {}) {
+                                            const IntegratorOptions& opt) {
   events::RecentEvents recent;  // rule 4
   const auto zeno = [&recent, &opt](double t, int /*guard*/) {
     recent.push(t);
     return recent.is_zeno(opt);
   };
   return cvodes_detail::typed_run<Sys::kDim>(
-      cvodes_detail::run(erase(sys), t0, x0.data(), opt, solver, zeno));
+      cvodes_detail::run(erase(sys), t0, x0.data(), opt, zeno));
 }
 
 /// A hybrid run with forward sensitivities: the run of integrate_cvodes (same rules, same
