@@ -485,12 +485,12 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
     std::vector<double> free;
     std::string held;
     for (int i = 0; i < N; ++i) {
+      layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
       if (std::find(hold.begin(), hold.end(), i) != hold.end()) {
         held += (held.empty() ? "" : ",") + names[static_cast<std::size_t>(i)];
         continue;
       }
       free.push_back(x_pre[i]);
-      layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
     }
     const Eigen::VectorXd x0v = Eigen::Map<const Eigen::VectorXd>(
         free.data(), static_cast<Eigen::Index>(free.size()));
@@ -500,7 +500,8 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
         fmt::format("five-link robot, legs {}: continuation in {} from {:.17g} to {:.17g}, "
                     "period {}, return map on the heel strike; held at the start: {}",
                     a.legs, a.param, *a.from, *a.to, a.period, held.empty() ? "none" : held),
-        fmt::format("*_minus: the free components of the state just before the strike; "
+        fmt::format("*_minus: the state just before the strike (held components at the start's "
+                    "values); "
                     "multipliers: the {} eigenvalues of the return map's Jacobian, decreasing "
                     "modulus (one is the section's 0)",
                     N)};

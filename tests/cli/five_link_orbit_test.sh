@@ -11,8 +11,11 @@ source "$(dirname "$0")/lib.sh" "$@"
 mkdir out
 header_of() { awk '!/^#/ { print; exit }' "$1"; }
 rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
-# near A B TOL: |A - B| <= TOL
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
+# near A B TOL: A and B are numbers (not nan, not empty) and |A - B| <= TOL.
+near() {
+  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { num = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
+    if (a !~ num || b !~ num) exit 1; d = a - b; if (d < 0) d = -d; exit !(d <= t) }'
+}
 # col FILE NAME [ROW]: the value of column NAME in data row ROW (1-based, default 1).
 col() {
   awk -F, -v name="$2" -v row="${3:-1}" '!/^#/ { if (!h) { for (i = 1; i <= NF; i++) if ($i == name) c = i; h = 1; next }
@@ -72,7 +75,9 @@ for m in saltation jet fd cvodes; do
 done
 
 # --- springy legs (k_l = 1e4, slope 0.05): the unstable passive gait of docs §4. ---
-X0S="$(cat "$(dirname "$0")/five_link_springy_guess.txt")"
+# The guess: the library test's pre-strike guess (tests/orbits/five_link_springy_gait_test.cc)
+# through one heel strike (swc simulate's events file), rounded to 6 digits.
+X0S="-0.228589,0.331623,0.999825,1.000698,0,1.104064,0.372022,0,0,0"
 "$SWC" fixed-point --model springy.json --x0="$X0S" --out out/sfp.csv 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "fixed-point springy: exit $rc: $(cat stderr.txt)"
@@ -93,12 +98,14 @@ X0C=$(rows_of out/sfp.csv | cut -d, -f1-10)
   --ds 0.0002 --ds-max 0.0002 --max-points 3 --out out/sc.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "continue springy: exit $rc: $(cat stderr.txt)"
-FREE="q1_minus,q2_minus,q3_minus,q4_minus,qd1_minus,qd2_minus,qd3_minus,qd4_minus"
+FREE="q1_minus,q2_minus,q3_minus,q4_minus,q5_minus,qd1_minus,qd2_minus,qd3_minus,qd4_minus,qd5_minus"
 header_of out/sc.csv | grep -q "^branch,index,param,$FREE,period,T,residual," ||
   fail "continue header: $(header_of out/sc.csv)"
 [ "$(rows_of out/sc.csv | awk -F, '$1 == 0' | wc -l)" -ge 2 ] || fail "continue: fewer than 2 points: $(cat out/sc.csv)"
 near "$(col out/sc.csv T)" "$(col out/sfp.csv T)" 1e-8 || fail "continue: T at slope 0.05 $(col out/sc.csv T) vs $(col out/sfp.csv T)"
 near "$(col out/sc.csv param 2)" 0.05 0.0005 || fail "continue: second point at slope $(col out/sc.csv param 2)"
+near "$(col out/sc.csv q1_minus)" 0.331621869224 1e-9 || fail "continue: q1- = $(col out/sc.csv q1_minus) (the gait's, before the strike)"
+near "$(col out/sc.csv residual)" 0 1e-10 || fail "continue: residual $(col out/sc.csv residual)"
 
 # --- Bad input: exit 2, one line "swc: error: ...", nothing written. ---
 expect_bad() {
