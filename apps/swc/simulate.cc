@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "simulate_five_link_swc.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
@@ -33,6 +34,7 @@ struct SimulateArgs {
   IntegrationArgs run;
   double dt = 0.0;
   std::string out, events_out, summary_out;
+  FiveLinkSwcArgs swc;  ///< kind five_link under SWC (simulate_five_link_swc.h)
 };
 
 /// Everything the run needs, validated.
@@ -208,6 +210,26 @@ int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::A
 
 int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
+  if (spec.kind() == io::ModelKind::FiveLink && cmd.count("--controller") > 0 &&
+      a.loop.controller != "none") {
+    refuse_flags(cmd, {"--reset", "--z0"}, spec.kind(),
+                 "the five-link SWC robot has its own exchange (push-off, heel strike, "
+                 "projection) and its state is --x0 q1,...,qd5 (or the standstill)");
+    FiveLinkSwcRunArgs r{a.loop.controller,
+                         a.x0,
+                         a.loop.model.file,
+                         a.loop.qbar,
+                         a.loop.gains.kp,
+                         a.loop.gains.kd,
+                         a.run,
+                         a.dt,
+                         a.out,
+                         a.events_out,
+                         a.summary_out};
+    return run_five_link_swc(a.swc, r, spec, cmd, ctx);
+  }
+  refuse_flags(cmd, five_link_swc_flags(), spec.kind(),
+               "speed control is for kind five_link with --controller swc-exact or swc-pd");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
@@ -284,6 +306,7 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
   add_loop_options(*cmd, a->loop);
+  add_five_link_swc_options(*cmd, a->swc);
   auto* x0 =
       cmd->add_option("--x0", a->x0,
                       "Initial state in velocity form q1,q2,qd1,qd2 [rad, rad, rad/s, "

@@ -198,7 +198,9 @@ expect_bad "--set m_t=abc: m_t = 'abc' is invalid: expected a finite number" "${
 expect_bad "unknown key 'm1' for kind five_link (expected one of r0, m_h, m_t, c, I_t, m_u, b_u, I_u, m_l, d_l, I_l, k_l, c_l, mu, g, slope)" \
   "${SIM[@]}" "${X[@]}" --set m1=5
 expect_bad "the kind is set by the model file" "${SIM[@]}" "${X[@]}" --set kind=compass
-expect_bad "--controller swc-pd is not supported for kind five_link: expected none" "${SIM[@]}" "${X[@]}" --controller swc-pd
+# Under SWC (--controller swc-pd: simulate_five_link_swc.cc, tested in five_link_swc_test.sh) this
+# passive start lies beyond the slip guard of the PD closed loop: refused, naming --x0.
+expect_bad "--x0 = (0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0, 0, 0, 0, " "${SIM[@]}" "${X[@]}" --controller swc-pd
 expect_bad "--qbar is not supported for kind five_link" "${SIM[@]}" "${X[@]}" --qbar 0.2
 expect_bad "--kp is not supported for kind five_link" "${SIM[@]}" "${X[@]}" --kp 10
 expect_bad "--z0 is not supported for kind five_link" "${SIM[@]}" --z0 0,0,0,0

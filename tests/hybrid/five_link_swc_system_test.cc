@@ -82,8 +82,7 @@ TEST(FiveLinkSwc, SwingScheduleMeetsTheGroundFlatAtQbarAndClearsMidSwing) {
     const auto q = five_link_swc::manifold_point(s, r0, q1, 0.1);
     EXPECT_GT(five_link::swing_foot_height(robot, q), 0.0) << q1;
   }
-  EXPECT_NEAR(five_link::swing_foot_height(
-                  robot, five_link_swc::manifold_point(s, r0, 0.0, 0.0)),
+  EXPECT_NEAR(five_link::swing_foot_height(robot, five_link_swc::manifold_point(s, r0, 0.0, 0.0)),
               s.retraction, 1e-15);
 }
 
@@ -104,9 +103,8 @@ TEST(FiveLinkSwc, ExactZeroingImposesTheCommandedOutputAccelerationThroughTheMod
       // ydd from qdd by the chain rule, against v = -kp y - kd ydot.
       const auto sc = five_link_swc::swing_schedule(c.shape, c.model.r0, q[1]);
       const double dw5d = sys.torso_command(0.0, x)[1];
-      const std::array<double, 4> ydd{qdd[0] + qdd[1], qdd[2],
-                                      qdd[3] - sc.dr * qdd[1] - sc.ddr * qd[1] * qd[1],
-                                      qdd[4] - dw5d};
+      const std::array<double, 4> ydd{
+          qdd[0] + qdd[1], qdd[2], qdd[3] - sc.dr * qdd[1] - sc.ddr * qd[1] * qd[1], qdd[4] - dw5d};
       for (int i = 0; i < 4; ++i) {
         const double v = -c.gains.kp_exact * cl.out.y[i] - c.gains.kd_exact * cl.out.ydot[i];
         EXPECT_NEAR(ydd[i], v, 1e-8 * (1 + std::abs(v))) << i;
@@ -213,8 +211,8 @@ TEST(FiveLinkSwc, ZeroDynamicsMatchTheClosedLoopAndKeepTheReducedEnergy) {
     worst_y = std::max({worst_y, max_abs4(out.y), max_abs4(out.ydot)});
     worst_H = std::max(worst_H, std::abs(sys.reduced_energy(x) - H0));
   }
-  std::printf("max |y|, |ydot| = %.3g, max |H_z - H_z0| = %.3g (H_z0 = %.6f)\n", worst_y,
-              worst_H, H0);
+  std::printf("max |y|, |ydot| = %.3g, max |H_z - H_z0| = %.3g (H_z0 = %.6f)\n", worst_y, worst_H,
+              H0);
   EXPECT_LE(worst_y, 1e-9);
   EXPECT_LE(worst_H, 1e-9 * std::abs(H0));
 }
@@ -231,9 +229,8 @@ TEST(FiveLinkSwc, ExchangesKeepTheManifoldAndTheMomentumAboutTheStrikingFoot) {
   ASSERT_GE(r.events.size(), 2u);
   double worst_y = 0.0;
   for (const auto& x : r.x) {
-    const auto out = five_link_swc::output(sys.config().shape, sys.config().model.r0,
-                                           Sys::q_of(x), Sys::qd_of(x), x[Sys::kQ5d],
-                                           x[Sys::kW5d]);
+    const auto out = five_link_swc::output(sys.config().shape, sys.config().model.r0, Sys::q_of(x),
+                                           Sys::qd_of(x), x[Sys::kQ5d], x[Sys::kW5d]);
     worst_y = std::max({worst_y, max_abs4(out.y), max_abs4(out.ydot)});
   }
   EXPECT_LE(worst_y, 1e-9);
@@ -249,13 +246,12 @@ TEST(FiveLinkSwc, ExchangesKeepTheManifoldAndTheMomentumAboutTheStrikingFoot) {
     EXPECT_NEAR(e.momentum_plus, -L_before, 1e-12 * (1 + std::abs(L_before)));
     // Kinetic energy never rises at an exchange.
     const double Tm = five_link::kinetic_energy(sys.robot(), qm, qdm);
-    const double Tp = five_link::kinetic_energy(sys.robot(), Sys::q_of(ev.x_plus),
-                                                Sys::qd_of(ev.x_plus));
+    const double Tp =
+        five_link::kinetic_energy(sys.robot(), Sys::q_of(ev.x_plus), Sys::qd_of(ev.x_plus));
     EXPECT_LE(Tp, Tm);
     std::printf("exchange%c t = %.5f: p %.6f -> %.6f, H_z %.6f -> %.6f, foot %.2g m\n",
                 ev.guard == 0 ? '+' : '-', ev.t, e.momentum_minus, e.momentum_plus,
-                sys.reduced_energy(ev.x_minus), sys.reduced_energy(ev.x_plus),
-                e.swing_foot_height);
+                sys.reduced_energy(ev.x_minus), sys.reduced_energy(ev.x_plus), e.swing_foot_height);
   }
 }
 
@@ -310,11 +306,11 @@ TEST(FiveLinkSwc, JetFlowAndResetMatchCentralDifferences) {
       const auto gp = sys.guards(0.3, xp), gm = sys.guards(0.3, xm);
       for (int i = 0; i < 16; ++i) {
         const double cd = (fp[i] - fm[i]) / (2 * h);
-        EXPECT_NEAR(fj[i].v[k], cd, 1e-5 * (1 + std::abs(cd))) << to_string(law) << " f" << i
-                                                              << " x" << k;
+        EXPECT_NEAR(fj[i].v[k], cd, 1e-5 * (1 + std::abs(cd)))
+            << to_string(law) << " f" << i << " x" << k;
         const double cr = (rp[i] - rm[i]) / (2 * h);
-        EXPECT_NEAR(rj[i].v[k], cr, 1e-5 * (1 + std::abs(cr))) << to_string(law) << " r" << i
-                                                              << " x" << k;
+        EXPECT_NEAR(rj[i].v[k], cr, 1e-5 * (1 + std::abs(cr)))
+            << to_string(law) << " r" << i << " x" << k;
       }
       for (int i = 0; i < 6; ++i) {
         const double cg = (gp[i] - gm[i]) / (2 * h);

@@ -81,7 +81,7 @@ double FiveLinkSwcConfig::speed_command(double t) const {
 }
 
 FiveLinkSwcSystem::State<double> FiveLinkSwcSystem::on_manifold(double q1, double qd1,
-                                                               double v) const {
+                                                                double v) const {
   const double r0 = cfg_.model.r0;
   const auto q = five_link_swc::manifold_point(cfg_.shape, r0, q1, cfg_.q5d_fixed);
   const auto n = five_link_swc::manifold_tangent(cfg_.shape, r0, q1);
@@ -110,9 +110,9 @@ const std::vector<GuardSpec>& guard_specs() {
 }
 
 namespace {
-const char* const kControllerNames[] = {"qbar",   "retraction", "speed_filter_time",
-                                        "q5d_fixed", "gamma1",  "gamma_i",
-                                        "q5_max", "torso_omega", "gamma_push"};
+const char* const kControllerNames[] = {"qbar",      "retraction",  "speed_filter_time",
+                                        "q5d_fixed", "gamma1",      "gamma_i",
+                                        "q5_max",    "torso_omega", "gamma_push"};
 double* controller_slot(FiveLinkSwcConfig& c, const std::string& name) {
   if (name == "qbar") return &c.shape.qbar;
   if (name == "retraction") return &c.shape.retraction;

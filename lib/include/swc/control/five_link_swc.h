@@ -77,8 +77,9 @@ struct FiveLinkSwcGains {
 
 /// The output (18) and the swing schedule: what defines the zero manifold.
 struct FiveLinkSwcShape {
-  double qbar = 0.25;        ///< switching angle [rad], 0 < qbar < pi/2
-  double retraction = 0.04;  ///< delta: swing-leg retraction at mid-swing [m], 0 <= delta < r0 - d_l
+  double qbar = 0.25;  ///< switching angle [rad], 0 < qbar < pi/2
+  double retraction =
+      0.04;  ///< delta: swing-leg retraction at mid-swing [m], 0 <= delta < r0 - d_l
 };
 
 namespace five_link_swc {
@@ -96,7 +97,7 @@ struct Schedule {
 template <class T>
 Schedule<T> swing_schedule(const FiveLinkSwcShape& s, double r0, const T& q2) {
   const T u = q2 / T(s.qbar);
-  const T w = T(1.0) - u * u;               // 1 - u^2
+  const T w = T(1.0) - u * u;  // 1 - u^2
   const T inside_w = select(w > T(0.0), w, T(0.0));
   const T w2 = inside_w * inside_w;
   const T d = T(s.retraction);
@@ -291,8 +292,8 @@ T zero_dynamics_potential_difference(const BasicFiveLinkModel<S>& R, const FiveL
     const T mid = a + hw * T(2.0 * k + 1.0);
     for (const auto& node : gl) {
       const T x = mid + hw * T(node[0]);
-      sum = sum + T(node[1]) * zero_dynamics_inertia(R, s, x, q5d) *
-                      zero_dynamics_torque(R, s, x, q5d);
+      sum = sum +
+            T(node[1]) * zero_dynamics_inertia(R, s, x, q5d) * zero_dynamics_torque(R, s, x, q5d);
     }
   }
   return -sum * hw;

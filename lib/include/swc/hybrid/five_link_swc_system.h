@@ -17,8 +17,8 @@
 //   15    X              CoM displacement since the last exchange [m], dX/dt = xdot_com (reset
 //                        to 0): the step's mean speed is X / s just before an exchange
 // Torso command (eq. 21 with integral action and a smooth saturation, |sat| < q5_max < pi/2):
-//   torso control on:  q5d_ref = sat(-Gamma1 (v - xdot_d(t)) + I),  sat(z) = z / sqrt(1 + (z/q5_max)^2)
-//   torso control off: q5d_ref = q5d_fixed, dI/dt = 0.
+//   torso control on:  q5d_ref = sat(-Gamma1 (v - xdot_d(t)) + I),  sat(z) = z / sqrt(1 +
+//   (z/q5_max)^2) torso control off: q5d_ref = q5d_fixed, dI/dt = 0.
 // xdot_d(t): a piecewise-constant profile (SpeedBreakpoint: the speed from t_k on; before t_0
 // the first speed).
 //
@@ -79,8 +79,8 @@ struct FiveLinkSwcConfig {
   double speed_filter_time = 0.4;  ///< T_v [s], > 0
   bool torso_control = false;
   double q5d_fixed = 0.0;    ///< torso command without torso control [rad], |.| < q5_max
-  double gamma1 = 2.0;       ///< Gamma1 [rad/(m/s)], >= 0
-  double gamma_i = 0.0;      ///< Gamma_I [rad/m], >= 0
+  double gamma1 = 1.0;       ///< Gamma1 [rad/(m/s)], >= 0
+  double gamma_i = 0.5;      ///< Gamma_I [rad/m], >= 0 (0: no integral action)
   double q5_max = 1.2;       ///< torso limit [rad], 0 < q5_max < pi/2
   double torso_omega = 5.0;  ///< omega of the q5d filter [rad/s], > 0
   PushLaw push = PushLaw::None;
@@ -96,12 +96,12 @@ struct FiveLinkSwcConfig {
 /// What one exchange did (FiveLinkSwcSystem::exchange).
 template <class T>
 struct FiveLinkExchange {
-  T rho_hat;                                 ///< push-off impulse along the stance leg [N s]
-  five_link::GroundForce<T> push_impulse;    ///< ground impulse of the push on the stance foot
-  five_link::FiveLinkImpact<T> impact;       ///< the heel strike (after the push)
-  five_link::Input4<T> projection_impulse;   ///< exact law's actuator impulse (0 for PD)
-  T swing_foot_height;                       ///< at x- [m] (0 on the zero manifold, level ground)
-  T momentum_minus, momentum_plus;           ///< p about the old / the new stance foot
+  T rho_hat;                                ///< push-off impulse along the stance leg [N s]
+  five_link::GroundForce<T> push_impulse;   ///< ground impulse of the push on the stance foot
+  five_link::FiveLinkImpact<T> impact;      ///< the heel strike (after the push)
+  five_link::Input4<T> projection_impulse;  ///< exact law's actuator impulse (0 for PD)
+  T swing_foot_height;                      ///< at x- [m] (0 on the zero manifold, level ground)
+  T momentum_minus, momentum_plus;          ///< p about the old / the new stance foot
   std::array<T, 16> x_plus;
 };
 
@@ -123,7 +123,8 @@ class FiveLinkSwcSystem {
   using State = std::array<T, kDim>;
 
   /// Validates the configuration (throws swc::InvalidArgument) and builds the robot.
-  explicit FiveLinkSwcSystem(const FiveLinkSwcConfig& c) : cfg_(c), robot_((c.validate(), c.model)) {}
+  explicit FiveLinkSwcSystem(const FiveLinkSwcConfig& c)
+      : cfg_(c), robot_((c.validate(), c.model)) {}
 
   const FiveLinkSwcConfig& config() const { return cfg_; }
   const FiveLinkModel& robot() const { return robot_; }
@@ -281,7 +282,7 @@ FiveLinkExchange<T> FiveLinkSwcSystem::exchange(int i, const T& t, const State<T
       // p+ is linear in the pre-impact rates: p+(rho) = p_A + rho p_B (impact on qd and on d).
       const auto Mp = five_link::mass_matrix(robot_, qp);
       const auto impact_momentum = [&](const five_link::Vec5<T>& rates) {
-        const five_link::State10<T> s{q[0], q[1], q[2], q[3], q[4],
+        const five_link::State10<T> s{q[0],     q[1],     q[2],     q[3],     q[4],
                                       rates[0], rates[1], rates[2], rates[3], rates[4]};
         const auto xp = five_link::impact(robot_, s).x_plus;
         const five_link::Vec5<T> r{xp[5], xp[6], xp[7], xp[8], xp[9]};
@@ -290,7 +291,7 @@ FiveLinkExchange<T> FiveLinkSwcSystem::exchange(int i, const T& t, const State<T
       const T pA = impact_momentum(qd), pB = impact_momentum(d);
       // H_z+ = H_z-:  p+^2 = p-^2 + 2 (W(q1-) - W(q1+)), q1+ = q2-; p+ keeps the sign of p-.
       const T dW = five_link_swc::zero_dynamics_potential_difference(robot_, cfg_.shape, q[1], q[0],
-                                                                    x[kQ5d]);
+                                                                     x[kQ5d]);
       const T pm = e.momentum_minus;
       const T rad = pm * pm + T(2.0) * dW;
       const T mag = sqrt(select(rad > z, rad, z));

@@ -1,0 +1,228 @@
+#include "simulate_five_link_swc.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/hybrid/initial_state.h"
+#include "swc/integrate/integrate.h"
+#include "swc/io/atomic_file.h"
+#include "swc/io/five_link_swc_run_io.h"
+#include "swc/io/model_file.h"
+#include "swc/io/number.h"
+
+namespace swc::cli {
+
+void add_five_link_swc_options(CLI::App& cmd, FiveLinkSwcArgs& a) {
+  auto* g = &cmd;
+  g->add_option("--speed-control", a.speed_control,
+                "Five-link SWC: none, torso (lean, eq. 21), leg (push-off, eqs. 19-20) or both")
+      ->check(CLI::IsMember({"none", "torso", "leg", "both"}))
+      ->capture_default_str();
+  g->add_option("--push", a.push,
+                "Five-link SWC push-off law with --speed-control leg|both: proportional (eq. 20) "
+                "or exact (R2 of eq. 19, keeps the reduced energy)")
+      ->check(CLI::IsMember({"proportional", "exact"}))
+      ->capture_default_str();
+  g->add_option("--speed", a.speed, "Five-link SWC: commanded speed xdot_d [m/s]")
+      ->capture_default_str();
+  g->add_option("--speed-profile", a.speed_profile,
+                "Five-link SWC: piecewise-constant command t0:v0,t1:v1,... [s:m/s], times strictly "
+                "increasing (replaces --speed)")
+      ->type_name("T:V,...");
+  g->add_option("--gamma1", a.gamma1, "Five-link SWC: torso gain Gamma1 [rad/(m/s)], >= 0")
+      ->capture_default_str();
+  g->add_option("--gamma-i", a.gamma_i, "Five-link SWC: integral gain Gamma_I [rad/m], >= 0")
+      ->capture_default_str();
+  g->add_option("--gamma-push", a.gamma_push,
+                "Five-link SWC: push-off gain Gamma of eq. (20) [N s/(m/s)], >= 0")
+      ->capture_default_str();
+  g->add_option("--q5-max", a.q5_max, "Five-link SWC: torso limit, 0 < q5_max < pi/2 [rad]")
+      ->capture_default_str();
+  g->add_option("--torso-omega", a.torso_omega,
+                "Five-link SWC: bandwidth of the torso command filter [rad/s], > 0")
+      ->capture_default_str();
+  g->add_option("--retraction", a.retraction,
+                "Five-link SWC: swing-leg retraction at mid-swing [m], 0 <= . < r0 - d_l")
+      ->capture_default_str();
+  g->add_option("--speed-filter", a.speed_filter_time,
+                "Five-link SWC: time constant of the speed estimate [s], > 0")
+      ->capture_default_str();
+  g->add_option("--q5d", a.q5d, "Five-link SWC: fixed torso command without torso control [rad]")
+      ->capture_default_str();
+  g->add_option("--lean0", a.lean0,
+                "Five-link SWC: torso angle of the standstill start (no --x0) [rad]")
+      ->capture_default_str();
+}
+
+const std::vector<std::string>& five_link_swc_flags() {
+  static const std::vector<std::string> f = {
+      "--speed-control", "--push",       "--speed",  "--speed-profile", "--gamma1",
+      "--gamma-i",       "--gamma-push", "--q5-max", "--torso-omega",   "--retraction",
+      "--speed-filter",  "--q5d",        "--lean0"};
+  return f;
+}
+
+std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text) {
+  std::vector<SpeedBreakpoint> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos)
+      throw InvalidArgument("--speed-profile = \"" + text +
+                            "\" is invalid: expected t:v pairs "
+                            "separated by commas, e.g. 0:0.5,10:-0.5 (\"" +
+                            item + "\" has no ':')");
+    SpeedBreakpoint b{};
+    const auto t = io::to_double(item.substr(0, colon));
+    const auto v = io::to_double(item.substr(colon + 1));
+    if (!t || !v || !std::isfinite(*t) || !std::isfinite(*v))
+      throw InvalidArgument("--speed-profile = \"" + text + "\" is invalid: \"" + item +
+                            "\" is not a pair of finite numbers t:v");
+    b.t = *t;
+    b.speed = *v;
+    if (!out.empty() && !(b.t > out.back().t))
+      throw InvalidArgument("--speed-profile = \"" + text + "\" is invalid: time " +
+                            format_double(b.t) + " does not come after " +
+                            format_double(out.back().t) + " (times strictly increasing)");
+    out.push_back(b);
+  }
+  if (out.empty())
+    throw InvalidArgument("--speed-profile = \"" + text + "\" is invalid: expected t:v pairs");
+  return out;
+}
+
+int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
+                      const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx) {
+  FiveLinkSwcConfig c;
+  c.model = spec.five_link("swc simulate");
+  c.law = ra.controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
+  if (c.law == FiveLinkControlLaw::SwcPd && (cmd.count("--kp") > 0 || cmd.count("--kd") > 0))
+    throw InvalidArgument(
+        "--kp/--kd are not supported with --controller swc-pd for kind five_link: the PD law has "
+        "one gain pair per output channel (docs/speed-control.md section 4)");
+  c.gains.kp_exact = ra.kp;
+  c.gains.kd_exact = ra.kd;
+  c.shape.qbar = ra.qbar;
+  c.shape.retraction = a.retraction;
+  c.speed_filter_time = a.speed_filter_time;
+  c.torso_control = a.speed_control == "torso" || a.speed_control == "both";
+  const bool leg = a.speed_control == "leg" || a.speed_control == "both";
+  c.push = !leg ? PushLaw::None : a.push == "exact" ? PushLaw::Exact : PushLaw::Proportional;
+  c.q5d_fixed = a.q5d;
+  c.gamma1 = a.gamma1;
+  c.gamma_i = a.gamma_i;
+  c.q5_max = a.q5_max;
+  c.torso_omega = a.torso_omega;
+  c.gamma_push = a.gamma_push;
+  require_finite("--speed", a.speed);
+  if (!a.speed_profile.empty()) {
+    if (cmd.count("--speed") > 0)
+      throw InvalidArgument("--speed and --speed-profile given: expected at most one of them");
+    c.speed_profile = parse_speed_profile(a.speed_profile);
+  } else {
+    c.speed_profile = {{0.0, a.speed}};
+  }
+  const FiveLinkSwcSystem sys(c);  // validates (names the parameter)
+
+  FiveLinkSwcSystem::State<double> x0{};
+  if (ra.x0.empty()) {
+    require(std::isfinite(a.lean0) && std::abs(a.lean0) < c.q5_max, "--lean0", a.lean0,
+            "|lean0| < q5_max [rad]");
+    x0 = sys.standstill(a.lean0);
+  } else {
+    const std::vector<double> v = parse_state(
+        ra.x0, "--x0", {"q1", "q2", "q3", "q4", "q5", "qd1", "qd2", "qd3", "qd4", "qd5"});
+    for (int i = 0; i < 10; ++i) x0[i] = v[i];
+    require(x0[2] > 0.0, "--x0 q3", x0[2], "q3 > 0 [m] (the stance-leg length)");
+    require(x0[3] > 0.0, "--x0 q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
+    require(std::abs(x0[0]) <= c.shape.qbar, "--x0 q1", x0[0],
+            "|q1| <= qbar = " + format_double(c.shape.qbar) + " [rad] (inside the exchanges)");
+    const auto q = FiveLinkSwcSystem::q_of(x0), qd = FiveLinkSwcSystem::qd_of(x0);
+    x0[FiveLinkSwcSystem::kV] = five_link::com_velocity(sys.robot(), q, qd)[0];
+    x0[FiveLinkSwcSystem::kQ5d] = c.torso_control ? x0[4] : c.q5d_fixed;
+  }
+  IntegratorOptions o = integration_options(ra.run);
+  require(std::isfinite(ra.dt) && ra.dt >= 0.0, "dt", ra.dt, "dt >= 0 [s] (0 = every step)");
+  require_sample_interval("dt", ra.dt, ra.run.tmax);
+  o.output_dt = ra.dt;
+  o.record_trajectory = !ra.out.empty();
+  o.record_events = true;
+  o.validate();
+  require_outputs(
+      {{"--out", ra.out}, {"--events-out", ra.events_out}, {"--summary-out", ra.summary_out}},
+      {{"--model", ra.model_file}});
+  require_initial_state(sys, 0.0, x0, ra.x0.empty() ? "the standstill state" : "--x0");
+
+  const HybridRunResult<16> r = swc::integrate(sys, 0.0, x0, o);
+  const io::Provenance prov = io::five_link_swc_provenance(sys, o, ctx.command_line);
+  const auto steps = io::five_link_swc_steps(sys, r);
+  std::vector<std::string> written;
+  if (!ra.out.empty()) {
+    io::write_five_link_swc_trajectory_csv(ra.out, sys, r, prov);
+    written.push_back(ra.out);
+  }
+  if (!ra.events_out.empty()) {
+    io::write_five_link_swc_events_csv(ra.events_out, sys, r, prov);
+    written.push_back(ra.events_out);
+  }
+  long exchanges = 0, push_outside = 0, impact_outside = 0;
+  for (const auto& s : steps) {
+    if (!s.exchange) continue;
+    ++exchanges;
+    if (s.push_in_cone == 0.0) ++push_outside;
+    if (s.impact_in_cone == 0.0) ++impact_outside;
+  }
+  // The mean speed of the last (up to) 5 exchanges.
+  double last_speed = std::nan("");
+  {
+    double sum = 0.0;
+    int n = 0;
+    for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
+      if (it->exchange) {
+        sum += it->mean_step_speed;
+        ++n;
+      }
+    if (n > 0) last_speed = sum / n;
+  }
+  if (!ra.summary_out.empty()) {
+    nlohmann::json j;
+    j["kind"] = "five_link_swc";
+    j["command"] = ctx.command_line;
+    j["termination"] = to_string(r.termination);
+    j["message"] = r.message;
+    j["t_final"] = r.t_final;
+    j["exchanges"] = exchanges;
+    j["pushes_outside_friction_cone"] = push_outside;
+    j["impacts_outside_friction_cone"] = impact_outside;
+    j["mean_step_speed_last5"] = std::isfinite(last_speed) ? nlohmann::json(last_speed) : nullptr;
+    j["x_final"] = r.x_final;
+    if (r.termination == Termination::StoppedAtLimitSet) {
+      j["accumulation_time"] = r.accumulation_time;
+      j["accumulation_state"] = r.accumulation_state;
+    }
+    j["x_foot_final"] = steps.empty() ? 0.0 : steps.back().x_foot;
+    io::write_text_atomic(ra.summary_out, j.dump(2) + "\n");
+    written.push_back(ra.summary_out);
+  }
+  std::string line = fmt::format("swc simulate: {} at t={:g} after {} exchanges ({} steps)",
+                                 to_string(r.termination), r.t_final, exchanges, r.steps);
+  if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward)
+    line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
+  if (std::isfinite(last_speed)) line += fmt::format("; mean step speed {:.4g} m/s", last_speed);
+  if (push_outside > 0) line += fmt::format("; {} pushes outside the friction cone", push_outside);
+  if (impact_outside > 0)
+    line += fmt::format("; {} heel strikes outside the friction cone", impact_outside);
+  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
+  fmt::print(stderr, "{}\n", line);
+  return r.physical() ? kExitOk : kExitNumerical;
+}
+
+}  // namespace swc::cli

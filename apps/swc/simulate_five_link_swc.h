@@ -1,0 +1,51 @@
+// apps/swc/simulate_five_link_swc.h — `swc simulate` for kind five_link under symmetric walking
+// control with speed control (hybrid/five_link_swc_system.h, docs/speed-control.md):
+//   swc simulate --model data/models/skipper.json --controller swc-exact|swc-pd
+//                --speed-control none|torso|leg|both [--push proportional|exact] --speed 0.5
+//                [--speed-profile 0:0.5,10:-0.5] --qbar Q [--x0 q1,..,qd5] --out traj.csv
+//                --events-out events.csv --summary-out run.json
+// Without --x0 the run starts from the standstill at L+ (q1 = -qbar, q2 = qbar, q3 = q4 = r0,
+// at rest) with the torso at --lean0. Bad input exits 2 with a message naming the option and
+// nothing written (common.h).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "common.h"
+#include "swc/hybrid/five_link_swc_system.h"
+#include "swc/io/model_file.h"
+
+namespace swc::cli {
+
+struct FiveLinkSwcArgs {
+  std::string speed_control = "none";
+  std::string push = "proportional";
+  double speed = 0.5;
+  std::string speed_profile;
+  double gamma1 = 1.0, gamma_i = 0.5, gamma_push = 2.0, q5_max = 1.2, torso_omega = 5.0;
+  double retraction = 0.04, speed_filter_time = 0.4, q5d = 0.0, lean0 = 0.0;
+};
+
+/// What the run takes from the shared simulate options.
+struct FiveLinkSwcRunArgs {
+  std::string controller, x0, model_file;
+  double qbar = 0.3, kp = 400.0, kd = 40.0;
+  IntegrationArgs run;
+  double dt = 0.0;
+  std::string out, events_out, summary_out;
+};
+
+/// The options this run adds to `swc simulate` (all refused for other kinds and controllers).
+void add_five_link_swc_options(CLI::App& cmd, FiveLinkSwcArgs& a);
+/// Their flag names, for refuse_flags.
+const std::vector<std::string>& five_link_swc_flags();
+
+/// Parses "t0:v0,t1:v1,..." (times strictly increasing); names --speed-profile in its messages.
+std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text);
+
+int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
+                      const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx);
+
+}  // namespace swc::cli
