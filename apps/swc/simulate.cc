@@ -1,4 +1,5 @@
 #include "simulate.h"
+#include "simulate_tree.h"
 
 #include <fmt/format.h>
 
@@ -210,6 +211,7 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
+  if (spec.kind() == io::ModelKind::Tree) return run_tree_simulate(spec, cmd, ctx, {a.loop.controller, a.x0, a.run, a.dt, a.out, a.events_out, a.summary_out, a.loop.model.file});
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);

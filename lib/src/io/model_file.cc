@@ -10,6 +10,7 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/number.h"
+#include "swc/io/tree_model_file.h"
 
 namespace swc::io {
 namespace {
@@ -18,7 +19,8 @@ using nlohmann::json;
 
 constexpr const char* kCompassKeys = "m1, m2, L, b, g, slope";
 constexpr const char* kWheelKeys = "m, l, spokes, g, slope";
-constexpr const char* kKinds = "compass, rimless_wheel, five_link";
+constexpr const char* kKinds = "compass, rimless_wheel, five_link, tree";
+constexpr const char* kTreeKeys = "g, slope, mu (the rest of a tree is set in its file)";
 
 /// The member of CompassParams called `key`, or nullptr.
 double* field(CompassParams& p, std::string_view key) {
@@ -69,6 +71,13 @@ bool set_parameter(ModelSpec& m, std::string_view key, double v, const std::stri
     *f = v;
     return true;
   }
+  if (auto* t = std::get_if<TreeModelRef>(&m.params)) {
+    if (key != "g" && key != "slope" && key != "mu") return false;
+    auto copy = std::make_shared<TreeRobotSpec>(*t->spec);
+    (key == "g" ? copy->g : key == "slope" ? copy->slope : copy->mu) = v;
+    t->spec = std::move(copy);
+    return true;
+  }
   auto& w = std::get<RimlessWheelModel>(m.params);
   if (key == "spokes") {
     set_spokes(w, v, where);
@@ -87,6 +96,7 @@ bool has_parameter(const ModelSpec& m, std::string_view key) {
     return field(p, key) != nullptr;
   }
   if (m.kind() == ModelKind::FiveLink) return FiveLinkParams{}.find(key) != nullptr;
+  if (m.kind() == ModelKind::Tree) return key == "g" || key == "slope" || key == "mu";
   RimlessWheelModel w;
   return key == "spokes" || field(w, key) != nullptr;
 }
@@ -116,6 +126,7 @@ const char* to_string(ModelKind k) {
     case ModelKind::Compass: return "compass";
     case ModelKind::RimlessWheel: return "rimless_wheel";
     case ModelKind::FiveLink: return "five_link";
+    case ModelKind::Tree: return "tree";
   }
   return "unknown";
 }
@@ -124,6 +135,7 @@ std::optional<ModelKind> parse_model_kind(std::string_view name) {
   if (name == "compass") return ModelKind::Compass;
   if (name == "rimless_wheel") return ModelKind::RimlessWheel;
   if (name == "five_link") return ModelKind::FiveLink;
+  if (name == "tree") return ModelKind::Tree;
   return std::nullopt;
 }
 
@@ -151,6 +163,7 @@ RimlessWheelParams RimlessWheelModel::params() const {
 ModelKind ModelSpec::kind() const {
   if (std::holds_alternative<CompassParams>(params)) return ModelKind::Compass;
   if (std::holds_alternative<FiveLinkParams>(params)) return ModelKind::FiveLink;
+  if (std::holds_alternative<TreeModelRef>(params)) return ModelKind::Tree;
   return ModelKind::RimlessWheel;
 }
 
@@ -160,6 +173,7 @@ const char* ModelSpec::key_list() const {
     case ModelKind::Compass: return kCompassKeys;
     case ModelKind::RimlessWheel: return kWheelKeys;
     case ModelKind::FiveLink: return five_link_keys.c_str();
+    case ModelKind::Tree: return kTreeKeys;
   }
   return "";
 }
@@ -172,7 +186,8 @@ namespace {
 [[noreturn]] void wrong_kind(const ModelSpec& m, std::string_view who, ModelKind wanted) {
   const char* what = wanted == ModelKind::Compass        ? "compass"
                      : wanted == ModelKind::RimlessWheel ? "rimless wheel"
-                                                         : "five-link";
+                     : wanted == ModelKind::FiveLink     ? "five-link"
+                                                         : "tree";
   throw InvalidArgument(
       std::string(who) + " needs a " + what + " model (kind " + to_string(wanted) + "); " +
       (m.source.empty() ? std::string("the model") : m.source) + " is kind " + to_string(m.kind()));
@@ -192,6 +207,13 @@ const RimlessWheelModel& ModelSpec::rimless_wheel(std::string_view who) const {
 const FiveLinkParams& ModelSpec::five_link(std::string_view who) const {
   if (const auto* p = std::get_if<FiveLinkParams>(&params)) return *p;
   wrong_kind(*this, who, ModelKind::FiveLink);
+}
+
+void TreeModelRef::validate() const { spec->validate(); }
+
+const TreeRobotSpec& ModelSpec::tree(std::string_view who) const {
+  if (const auto* t = std::get_if<TreeModelRef>(&params)) return *t->spec;
+  wrong_kind(*this, who, ModelKind::Tree);
 }
 
 ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
@@ -232,6 +254,10 @@ ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
                             kKinds);
     if (*kind == ModelKind::RimlessWheel) m.params = RimlessWheelModel{};
     if (*kind == ModelKind::FiveLink) m.params = FiveLinkParams{};  // every key optional
+    if (*kind == ModelKind::Tree) {  // nested: its own reader (io/tree_model_file.h)
+      m.params = TreeModelRef{std::make_shared<const TreeRobotSpec>(parse_tree_model(text, source))};
+      return m;
+    }
   }
   for (const auto& [key, value] : j.items()) {
     if (key == "kind") continue;
@@ -346,6 +372,8 @@ std::string to_json(const FiveLinkParams& p) {
   for (const char* name : FiveLinkParams::kNames) j[name] = *p.find(name);
   return j.dump();
 }
+
+std::string to_json(const TreeModelRef& t) { return to_json(*t.spec); }
 
 std::string to_json(const ModelSpec& m) {
   return std::visit([](const auto& p) { return to_json(p); }, m.params);

@@ -25,6 +25,11 @@
 //     The five-link robot of Fig. 6 (models/five_link.h): every key is one member of
 //     FiveLinkParams, all optional, each defaulting to FiveLinkParams{} (the values above).
 //     Units kg, m, s, rad (I_* kg m^2, k_l N/m, c_l N s/m). Ranges: FiveLinkParams::validate.
+//   "kind": "tree"
+//     A walking robot described as a kinematic tree: bodies, joints, feet, springs, actuated
+//     joints, impact (io/tree_model_file.h; docs/bring-your-own-model.md). Read by
+//     io::parse_tree_model (keys, types, names at every depth), validated by
+//     TreeRobotSpec::validate (models/tree_robot.h). --set takes g, slope and mu.
 // Keys are case-sensitive. Unknown keys (for the file's kind), duplicate keys, non-number values,
 // a non-string or unknown kind are rejected.
 //
@@ -40,6 +45,7 @@
 //   CompassParams p = io::load_model("data/models/fig5.json", {"b=0.25"});  // compass only
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,10 +56,14 @@
 #include "swc/models/five_link.h"
 #include "swc/models/rimless_wheel.h"
 
+namespace swc {
+struct TreeRobotSpec;  // models/tree_robot.h (kept out of this header: io/tree_model_file.h)
+}
+
 namespace swc::io {
 
-enum class ModelKind { Compass, RimlessWheel, FiveLink };
-/// "compass", "rimless_wheel", "five_link": the value of the "kind" key.
+enum class ModelKind { Compass, RimlessWheel, FiveLink, Tree };
+/// "compass", "rimless_wheel", "five_link", "tree": the value of the "kind" key.
 const char* to_string(ModelKind k);
 /// The kind named `name`, or nullopt.
 std::optional<ModelKind> parse_model_kind(std::string_view name);
@@ -73,9 +83,16 @@ struct RimlessWheelModel {
   RimlessWheelParams params() const;
 };
 
+/// A tree model (kind "tree"), shared and immutable (an override copies it).
+struct TreeModelRef {
+  std::shared_ptr<const TreeRobotSpec> spec;
+  /// TreeRobotSpec::validate (throws swc::InvalidArgument).
+  void validate() const;
+};
+
 /// A model read from a file: its kind and its parameters.
 struct ModelSpec {
-  std::variant<CompassParams, RimlessWheelModel, FiveLinkParams> params;
+  std::variant<CompassParams, RimlessWheelModel, FiveLinkParams, TreeModelRef> params;
   std::string source;  ///< where it came from (file name), for messages
 
   ModelKind kind() const;
@@ -90,6 +107,8 @@ struct ModelSpec {
   const RimlessWheelModel& rimless_wheel(std::string_view who) const;
   /// The five-link robot's parameters; throws like compass() for another kind.
   const FiveLinkParams& five_link(std::string_view who) const;
+  /// The tree description (include io/tree_model_file.h to use it); throws like compass().
+  const TreeRobotSpec& tree(std::string_view who) const;
 };
 
 /// Parses the JSON text of a model of any kind; `source` names it in error messages. Does not
@@ -111,10 +130,11 @@ CompassParams load_model(const std::string& path, const std::vector<std::string>
 /// The model as a one-line JSON object, numbers round-trip exact; parsing it gives the model
 /// back. The compass form has the six keys and no "kind" (the default); the rimless wheel's
 /// starts with "kind": "rimless_wheel", the five-link robot's with "kind": "five_link" followed
-/// by all 16 parameters in FiveLinkParams::kNames order.
+/// by all 16 parameters in FiveLinkParams::kNames order; the tree's is io/tree_model_file.h's.
 std::string to_json(const CompassParams& p);
 std::string to_json(const RimlessWheelModel& w);
 std::string to_json(const FiveLinkParams& p);
+std::string to_json(const TreeModelRef& t);
 std::string to_json(const ModelSpec& m);
 
 }  // namespace swc::io

@@ -1,0 +1,224 @@
+// Model files of kind "tree" (io/tree_model_file.h, models/tree_robot.h): the shipped files read,
+// the model kind through io/model_file.h, --set, the JSON round trip, and every bad input named.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "io/temp_dir.h"
+#include "swc/core/error.h"
+#include "swc/io/model_file.h"
+#include "swc/io/tree_model_file.h"
+#include "swc/multibody/crba.h"
+
+namespace swc::io {
+namespace {
+
+using nlohmann::json;
+using swc::testing::TempDir;
+using swc::testing::write_all;
+
+const std::string kSkipper = SWC_SOURCE_DIR "/data/models/skipper_tree.json";
+const std::string kCompass = SWC_SOURCE_DIR "/data/models/compass_tree.json";
+
+std::string invalid_message(const auto& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_INVALID(expr, ...)                                                         \
+  do {                                                                                    \
+    const std::string msg = invalid_message([&] { (void)(expr); });                       \
+    EXPECT_FALSE(msg.empty()) << #expr " did not throw InvalidArgument";                  \
+    for (const char* part : {__VA_ARGS__})                                                \
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg; \
+  } while (false)
+
+json file_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+/// Parses and validates a modified compass tree.
+void load(const json& j) {
+  parse_tree_model(j.dump(), "t.json").validate();
+}
+
+TEST(TreeModelFile, SkipperTreeIsAKindAndItsNamesAreRead) {
+  const ModelSpec m = load_model_spec(kSkipper, {});
+  ASSERT_EQ(m.kind(), ModelKind::Tree);
+  EXPECT_STREQ(to_string(m.kind()), "tree");
+  const TreeRobotSpec& s = m.tree("test");
+  ASSERT_EQ(s.dof(), 5);
+  EXPECT_EQ(s.joint_names(), (std::vector<std::string>{"stance_ankle", "stance_leg", "torso_hip",
+                                                       "swing_hip", "swing_leg"}));
+  EXPECT_EQ(s.bodies[3].parent, 1);
+  EXPECT_EQ(s.bodies[1].joint, multibody::JointType::Prismatic);
+  EXPECT_EQ(s.springs.size(), 2u);
+  EXPECT_EQ(s.impact_locked, (std::vector<int>{1, 4}));
+  EXPECT_EQ(s.actuated, (std::vector<int>{1, 4, 2, 3}));
+  ASSERT_TRUE(s.relabel.has_value());
+  EXPECT_EQ((*s.relabel)[2], (std::vector<double>{0, 0, 1, -1, 0}));
+  EXPECT_EQ(s.fall_points.size(), 2u);
+  EXPECT_EQ(s.fall_points[1].name, "torso_fall");
+  EXPECT_DOUBLE_EQ(s.fall_points[1].point.y, 0.2);
+  EXPECT_THROW((void)m.compass("swc region"), InvalidArgument);
+  EXPECT_INVALID(load_model_spec(SWC_SOURCE_DIR "/data/models/skipper.json", {}).tree("who"),
+                 "who needs a tree model (kind tree)", "is kind five_link");
+}
+
+TEST(TreeModelFile, RoundTripGivesTheSameTree) {
+  const TreeRobotSpec s = read_tree_model(kSkipper);
+  const std::string line = to_json(s);
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+  const ModelSpec back = parse_model_spec(line, "line");
+  ASSERT_EQ(back.kind(), ModelKind::Tree);
+  EXPECT_EQ(to_json(back), line);
+  const auto a = tree_model<5>(s), b = tree_model<5>(back.tree("t"));
+  const multibody::Vector<double, 5> q{0.1, 0.42, -0.3, 0.2, 0.37};
+  EXPECT_EQ(multibody::mass_matrix(a, q), multibody::mass_matrix(b, q));
+  EXPECT_NO_THROW(back.validate());
+}
+
+TEST(TreeModelFile, SetTakesGravitySlopeAndFrictionOnly) {
+  const ModelSpec m = load_model_spec(kSkipper, {"g=5", "slope=0.1", "mu=0.4"});
+  EXPECT_EQ(m.tree("t").g, 5.0);
+  EXPECT_EQ(m.tree("t").slope, 0.1);
+  EXPECT_EQ(m.tree("t").mu, 0.4);
+  EXPECT_EQ(read_model_spec(kSkipper).tree("t").g, 9.81);  // the file's own copy is untouched
+  EXPECT_INVALID(load_model_spec(kSkipper, {"m_t=4"}), "unknown key 'm_t' for kind tree",
+                 "g, slope, mu");
+  EXPECT_INVALID(load_model_spec(kSkipper, {"slope=1"}), "slope = 1 is invalid",
+                 "|slope| < pi/4");
+}
+
+TEST(TreeModelFile, CompassTreeReads) {
+  const TreeRobotSpec s = read_tree_model(kCompass);
+  EXPECT_EQ(s.dof(), 2);
+  EXPECT_TRUE(s.springs.empty());
+  EXPECT_DOUBLE_EQ(s.bodies[1].origin.y, 0.4);
+}
+
+TEST(TreeModelFile, EveryBadInputIsNamed) {
+  const json base = file_json(kCompass);
+  EXPECT_NO_THROW(load(base));
+  auto with = [&](auto change) {
+    json j = base;
+    change(j);
+    return j;
+  };
+  // Syntax and keys.
+  EXPECT_INVALID(parse_tree_model("{\"kind\": \"tree\", ", "t.json"), "t.json", "malformed JSON");
+  EXPECT_INVALID(parse_tree_model(R"({"kind": "tree", "bodies": [{"name": "a", "name": "b"}]})",
+                                  "t.json"),
+                 "key 'name' appears more than once");
+  EXPECT_INVALID(load(with([](json& j) { j["gravity"] = 9.81; })), "unknown key 'gravity'",
+                 "expected one of kind, description");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axes"] = {0, 0, 1}; })),
+                 "unknown key 'axes' in bodies[1].joint", "type, axis");
+  EXPECT_INVALID(load(with([](json& j) { j.erase("stance_foot"); })),
+                 "missing required key 'stance_foot'");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0].erase("mass"); })),
+                 "missing required key 'mass' in bodies[0]");
+  // Types.
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["mass"] = "6.2"; })),
+                 "bodies[0].mass must be a number", "\"6.2\"");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["com"] = {0, 1}; })),
+                 "bodies[0].com must be an array of 3 numbers");
+  EXPECT_INVALID(load(with([](json& j) { j["planar"] = 1; })), "planar must be true or false");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["joint"]["type"] = "ball"; })),
+                 "bodies[0].joint.type = \"ball\" is invalid", "\"revolute\" or \"prismatic\"");
+  // Values.
+  EXPECT_INVALID(parse_tree_model(
+                     [&] {
+                       std::string t = base.dump();
+                       const auto p = t.find("\"mass\":1.2");
+                       return t.replace(p, 10, "\"mass\":1e400");
+                     }(),
+                     "t.json")
+                     .validate(),
+                 "'swing_leg'", "mass = inf is invalid", "mass >= 0");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = -1; })),
+                 "bodies[1] 'swing_leg': mass = -1 is invalid", "expected mass >= 0");
+  EXPECT_INVALID(load(with([](json& j) { j["mu"] = 0; })), "mu = 0 is invalid", "mu > 0");
+  EXPECT_INVALID(load(with([](json& j) { j["g"] = -9.81; })), "g = -9.81 is invalid");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axis"] = {0, 0, -2}; })),
+                 "joint.axis = (0, 0, -2) is invalid", "unit vector");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axis"] = {1, 0, 0}; })),
+                 "invalid for a planar tree", "(0, 0, +-1)");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["inertia"] = {{0, 1, 0}, {0, 0, 0}, {0, 0, 0}}; })),
+                 "'swing_leg'", "inertia");
+  // Parents: bad index, unknown name, self, cycle, order.
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["parent"] = 5; })),
+                 "bodies[1].parent = 5 is invalid", "-1 (the world) .. 1");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["parent"] = "thigh"; })),
+                 "bodies[1].parent = 'thigh' is not a body", "stance_leg, swing_leg");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["parent"] = "swing_leg"; })),
+                 "parent is the body itself");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["parent"] = "swing_leg"; })),
+                 "the parents form a cycle", "'stance_leg' -> 'swing_leg' -> 'stance_leg'");
+  EXPECT_INVALID(load(with([](json& j) {
+                   std::swap(j["bodies"][0], j["bodies"][1]);
+                 })),
+                 "parent 'stance_leg' is listed after it", "every parent before its children");
+  // Names.
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["name"] = "stance_leg"; })),
+                 "bodies[1].name = 'stance_leg' is invalid", "unique body names");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["name"] = "E"; })),
+                 "joint.name = 'E' is invalid");
+  // Feet.
+  EXPECT_INVALID(load(with([](json& j) { j["stance_foot"]["point"] = {0, 0.1, 0}; })),
+                 "stance_foot", "expected it at the world origin");
+  EXPECT_INVALID(load(with([](json& j) { j["swing_foot"] = {{"body", "stance_leg"}}; })),
+                 "swing_foot", "stays at the stance foot");
+  EXPECT_INVALID(load(with([](json& j) { j["swing_foot"]["body"] = "foot"; })),
+                 "swing_foot.body = 'foot' is not a body");
+  EXPECT_INVALID(load(with([](json& j) { j["fall_points"][0]["name"] = "heel_strike"; })),
+                 "fall_points[0].name = 'heel_strike' is invalid");
+  // Springs, actuated, locked.
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["springs"] = json::array({{{"joint", "hip"}, {"stiffness", -1}}});
+                 })),
+                 "springs[0].stiffness = -1 is invalid", "stiffness >= 0");
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["springs"] = json::array({{{"joint", "knee"}, {"stiffness", 1}}});
+                 })),
+                 "springs[0].joint = 'knee' is not a joint", "stance_angle, hip");
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["springs"] = json::array({{{"joint", "hip"}, {"stiffness", 1}},
+                                               {{"joint", "hip"}, {"stiffness", 2}}});
+                 })),
+                 "springs[1]", "has a spring already");
+  EXPECT_INVALID(load(with([](json& j) { j["actuated"] = {"hip", "hip"}; })),
+                 "actuated: joint 'hip' is listed twice");
+  // Relabelling.
+  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 0}}; })),
+                 "impact.relabel has 1 rows: expected 2 rows");
+  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 1}, {0, 1}}; })),
+                 "impact.relabel is not an involution");
+  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 0}, {0, 1}}; })),
+                 "impact.relabel does not exchange the feet");
+  // A joint that moves nothing: a massless swing leg.
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = 0; })),
+                 "the mass matrix is singular", "joint 'hip' moves no mass");
+  // Non-planar trees are accepted when declared.
+  EXPECT_NO_THROW(load(with([](json& j) { j["planar"] = false; })));
+}
+
+TEST(TreeModelFile, MissingFileIsNamed) {
+  TempDir dir;
+  EXPECT_INVALID(read_tree_model(dir.file("none.json")), "none.json", "cannot be read");
+  const std::string bad = dir.file("bad.json");
+  write_all(bad, R"({"kind": "tree", "bodies": [], "stance_foot": {}, "swing_foot": {}})");
+  EXPECT_INVALID(read_tree_model(bad), "bad.json", "bodies is empty");
+  EXPECT_INVALID(load_model_spec(bad, {}), "bad.json", "bodies is empty");
+}
+
+}  // namespace
+}  // namespace swc::io
