@@ -154,6 +154,15 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                  "invalid for a planar tree", "(0, 0, +-1)");
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["inertia"] = {{0, 1, 0}, {0, 0, 0}, {0, 0, 0}}; })),
                  "'swing_leg'", "inertia");
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["joint"]["rotation"] = {{1, 0, 0}, {0, 2, 0}, {0, 0, 1}};
+                 })),
+                 "bodies[1] 'swing_leg': joint.rotation is not a rotation");
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["joint"]["rotation"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+                   j["bodies"][1]["joint"]["angle"] = 0.1;
+                 })),
+                 "both rotation and angle given");
   // Parents: bad index, unknown name, self, cycle, order.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["parent"] = 5; })),
                  "bodies[1].parent = 5 is invalid", "-1 (the world) .. 1");

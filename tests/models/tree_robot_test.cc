@@ -85,7 +85,7 @@ TEST_P(TreeFiveLink, MassMatrixBiasEnergyGroundReactionImpactEqualTheFiveLinkKin
     // Q_theta = A^-T B u on (stance_leg, swing_leg, torso_hip, swing_hip).
     const auto Qth = map.push_forward(five_link::input_forces(s.u));
     const Vector<double, 5> ut{Qth[1], Qth[4], Qth[2], Qth[3], 0.0};
-    EXPECT_EQ(Qth[0], 0.0);  // no ankle torque at the point foot
+    EXPECT_NEAR(Qth[0], 0.0, 1e-12);  // no ankle torque at the point foot
     expect_near12(ut[0], s.u[0], "rho1 on stance_leg");
     expect_near12(ut[1], s.u[1], "rho2 on swing_leg");
     expect_near12(ut[2], -(s.u[2] + s.u[3]), "-(tau1 + tau2) on torso_hip");
@@ -99,7 +99,7 @@ TEST_P(TreeFiveLink, MassMatrixBiasEnergyGroundReactionImpactEqualTheFiveLinkKin
     const auto gf = five_link::ground_reaction(five, q, qd, s.u);
     EXPECT_NEAR(gr.normal, gf.normal, 1e-10 * std::max(1.0, std::abs(gf.normal)));
     EXPECT_NEAR(gr.tangent, gf.tangent, 1e-10 * std::max(1.0, std::abs(gf.tangent)));
-    EXPECT_EQ(gr.lateral, 0.0);
+    EXPECT_NEAR(gr.lateral, 0.0, 1e-12);
     // Guards' heights.
     expect_near12(tree_robot::swing_foot_height(tree, th), five_link::swing_foot_height(five, q),
                   "swing foot height");

@@ -213,6 +213,24 @@ void TreeRobotSpec::validate() const {
     if (std::abs(norm(b.axis) - 1.0) > 1e-9)
       fail(who + ": joint.axis = " + vec(b.axis) + " is invalid: expected a unit vector (|axis| = 1)");
     if (!finite(b.origin)) fail(who + ": joint.origin = " + vec(b.origin) + " is invalid: expected finite numbers [m]");
+    {
+      const Mat3<double>& R = b.rotation;
+      double err = 0.0;
+      bool fin = true;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          fin = fin && std::isfinite(R(r, c));
+          const double d = R(r, 0) * R(c, 0) + R(r, 1) * R(c, 1) + R(r, 2) * R(c, 2);
+          err = std::max(err, std::abs(d - (r == c ? 1.0 : 0.0)));
+        }
+      const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
+                         R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
+                         R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
+      if (!fin || err > 1e-9 || det < 0.0)
+        fail(who + ": joint.rotation is not a rotation (|R R^T - 1| = " + format_double(err) +
+             ", det R = " + format_double(det) +
+             "): expected orthonormal rows and det R = +1");
+    }
     if (!std::isfinite(b.mass) || b.mass < 0.0)
       fail(who + ": mass = " + format_double(b.mass) + " is invalid: expected mass >= 0 [kg]");
     if (!finite(b.com)) fail(who + ": com = " + vec(b.com) + " is invalid: expected finite numbers [m]");

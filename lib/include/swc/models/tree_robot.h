@@ -136,20 +136,23 @@ struct TreeRobotSpec {
 /// Calls f(std::integral_constant<int, N>{}) for N = n (1 <= n <= kMaxTreeJoints) and returns its
 /// result; throws swc::InvalidArgument for another n.
 template <class F>
-decltype(auto) with_tree_dof(int n, F&& f) {
+auto with_tree_dof(int n, F&& f) {
   if (n < 1 || n > kMaxTreeJoints)
     throw InvalidArgument("the tree has " + std::to_string(n) +
                           " joints: expected 1 <= joints <= " + std::to_string(kMaxTreeJoints));
-  return [&]<int... I>(std::integer_sequence<int, I...>) -> decltype(auto) {
-    using R = decltype(f(std::integral_constant<int, 1>{}));
-    if constexpr (std::is_void_v<R>) {
+  using R = decltype(f(std::integral_constant<int, 1>{}));
+  constexpr auto sizes = std::make_integer_sequence<int, kMaxTreeJoints>{};
+  if constexpr (std::is_void_v<R>) {
+    [&]<int... I>(std::integer_sequence<int, I...>) {
       ((n == I + 1 ? (f(std::integral_constant<int, I + 1>{}), true) : false) || ...);
-    } else {
-      std::optional<R> r;
+    }(sizes);
+  } else {
+    std::optional<R> r;
+    [&]<int... I>(std::integer_sequence<int, I...>) {
       ((n == I + 1 ? (r.emplace(f(std::integral_constant<int, I + 1>{})), true) : false) || ...);
-      return std::move(*r);
-    }
-  }(std::make_integer_sequence<int, kMaxTreeJoints>{});
+    }(sizes);
+    return std::move(*r);
+  }
 }
 
 namespace tree_robot {
