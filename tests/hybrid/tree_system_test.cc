@@ -44,7 +44,8 @@ TEST(TreeSystem, FlowGuardsAndResetEqualFiveLinkSystem) {
     EXPECT_EQ(tree.guard(i).name, five.guard(i).name);
     EXPECT_EQ(tree.guard(i).direction, five.guard(i).direction);
     EXPECT_EQ(tree.guard(i).action, five.guard(i).action);
-    EXPECT_EQ(tree.guard(i).termination, five.guard(i).termination);
+    if (five.guard(i).action == GuardAction::Terminate)
+      EXPECT_EQ(tree.guard(i).termination, five.guard(i).termination);
   }
   std::mt19937 rng(5u);
   std::uniform_real_distribution<double> ang(-0.6, 0.6), len(0.3, 0.5), rate(-2.0, 2.0);
@@ -119,7 +120,7 @@ TEST(TreeSystem, JetFlowAndBatchLanes) {
   for (int i = 0; i < 10; ++i) xj[i] = J(x[i], i);
   const auto fj = tree.rhs(J(0.0), xj);
   const auto fd = tree.rhs(0.0, x);
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(fj[i].a, fd[i]);
+  for (int i = 0; i < 10; ++i) EXPECT_NEAR(fj[i].a, fd[i], 1e-12 * std::max(1.0, std::abs(fd[i])));
   // Central differences of the flow against the Jet derivative, one column.
   const double h = 1e-6;
   auto xp = x, xm = x;

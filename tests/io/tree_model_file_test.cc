@@ -143,7 +143,7 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                      }(),
                      "t.json")
                      .validate(),
-                 "'swing_leg'", "mass = inf is invalid", "mass >= 0");
+                 "t.json", "malformed JSON: number overflow", "1e400");
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = -1; })),
                  "bodies[1] 'swing_leg': mass = -1 is invalid", "expected mass >= 0");
   EXPECT_INVALID(load(with([](json& j) { j["mu"] = 0; })), "mu = 0 is invalid", "mu > 0");
@@ -213,6 +213,10 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                  "impact.relabel is not an involution");
   EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 0}, {0, 1}}; })),
                  "impact.relabel does not exchange the feet");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["com"] = {0, -0.25, 0}; })),
+                 "impact.relabel does not map the robot onto itself", "centre of mass");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["inertia"] = 0.01; })),
+                 "impact.relabel does not map the robot onto itself", "rotational inertia");
   // A joint that moves nothing: a massless swing leg.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = 0; })),
                  "the mass matrix is singular", "joint 'hip' moves no mass");

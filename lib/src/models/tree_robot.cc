@@ -19,7 +19,9 @@ using multibody::Vec3;
 [[noreturn]] void fail(const std::string& what) { throw InvalidArgument(what); }
 
 std::string vec(const Vec3<double>& a) {
-  return "(" + format_double(a.x) + ", " + format_double(a.y) + ", " + format_double(a.z) + ")";
+  std::string s = "(";
+  s += format_double(a.x) + ", " + format_double(a.y) + ", " + format_double(a.z) + ")";
+  return s;
 }
 template <class V>
 std::string list(const V& v, int n) {
@@ -81,6 +83,21 @@ void check_dynamics(const TreeRobotSpec& s) {
     multibody::forward_kinematics(model, th, multibody::zero_vector<double, N>(), d);
     return multibody::point_position(model, d, p.body, p.point);
   };
+  // sum_i R_i Ic_i R_i^T + m_i (|c_i - c|^2 1 - (c_i - c)(c_i - c)^T), world axes.
+  auto centroidal_inertia = [&](const V& th) {
+    multibody::Data<double, N> d;
+    multibody::forward_kinematics(model, th, multibody::zero_vector<double, N>(), d);
+    const Vec3<double> c = multibody::center_of_mass(model, th);
+    Mat3<double> I = multibody::zero_mat3<double>();
+    for (int i = 0; i < N; ++i) {
+      const auto& b = model.bodies[i];
+      const Mat3<double>& E = d.X0[i].E;  // world -> body
+      const Vec3<double> r = multibody::point_position(model, d, i, b.com) - c;
+      I = I + multibody::transpose(E) * (b.inertia * E) +
+          b.mass * (multibody::dot(r, r) * multibody::identity3<double>() - multibody::outer(r, r));
+    }
+    return I;
+  };
   for (int k = 0; k < 3; ++k) {
     V th;
     for (int i = 0; i < N; ++i) {
@@ -124,19 +141,20 @@ void check_dynamics(const TreeRobotSpec& s) {
       fail("impact.relabel does not exchange the feet" + at + ": the swing foot is at " +
            vec(psw_r) + " after relabelling, expected " + vec(-psw) +
            " (the old stance foot seen from the new one)");
-    const auto Mr = multibody::mass_matrix(model, rth);
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) {
-        double a = 0.0;
-        for (int k1 = 0; k1 < N; ++k1)
-          for (int k2 = 0; k2 < N; ++k2) a += Rv[k1][i] * Mr[k1][k2] * Rv[k2][j];
-        if (std::abs(a - M[i][j]) > 1e-9 * scale)
-          fail("impact.relabel does not map the robot onto itself" + at + ": (R^T M(R theta) R)[" +
-               std::to_string(i) + "][" + std::to_string(j) + "] = " + format_double(a) +
-               ", expected M(theta)[" + std::to_string(i) + "][" + std::to_string(j) +
-               "] = " + format_double(M[i][j]) +
-               " (the legs it exchanges must have the same masses and geometry)");
-      }
+    // The mass distribution: the rotational inertia of the whole robot about its centre of mass
+    // (world axes; for a planar tree only the z-z entry, the one the motion sees) is the same
+    // after relabelling (the bodies may be permuted, masses moved
+    // between bodies along joint axes: lumped point masses).
+    const Mat3<double> Ic = centroidal_inertia(th), Icr = centroidal_inertia(rth);
+    double iscale = 0.0;
+    for (int k1 = 0; k1 < 9; ++k1) iscale = std::max(iscale, std::abs(Ic.m[k1]));
+    for (int k1 = 0; k1 < 9; ++k1)
+      if ((!s.planar || k1 == 8) && std::abs(Icr.m[k1] - Ic.m[k1]) > 1e-9 * iscale)
+        fail("impact.relabel does not map the robot onto itself" + at +
+             ": the rotational inertia about the centre of mass has entry (" +
+             std::to_string(k1 / 3) + ", " + std::to_string(k1 % 3) + ") = " +
+             format_double(Icr.m[k1]) + " after relabelling, expected " + format_double(Ic.m[k1]) +
+             " (the legs it exchanges must have the same masses and geometry)");
     const Vec3<double> c = multibody::center_of_mass(model, th);
     const Vec3<double> cr = multibody::center_of_mass(model, rth);
     if (norm(cr - (c - psw)) > 1e-9 * ell)

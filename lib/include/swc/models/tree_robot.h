@@ -23,9 +23,12 @@
 // docs/bring-your-own-model.md): names, ranges, the tree order, a planar tree staying in the x-y
 // plane, the stance foot pinned at the origin, M(theta) positive definite and, for R, that it is
 // an involution that maps the robot onto itself with the legs exchanged:
-//   R R = 1,  p_sw(R theta) = -p_sw(theta),  R^T M(R theta) R = M(theta),
-//   c(R theta) = c(theta) - p_sw(theta) (c: the centre of mass),  V_s(R theta) = V_s(theta),
-// at sample configurations (to 1e-9 relative).
+//   R R = 1,  p_sw(R theta) = -p_sw(theta),  c(R theta) = c(theta) - p_sw(theta) (c: the centre
+//   of mass),  I_c(R theta) = I_c(theta) (the rotational inertia about c, world axes),
+//   V_s(R theta) = V_s(theta),
+// at sample configurations (to 1e-9 relative). (M(theta) itself is not invariant: R theta_dot
+// describes the motion with the new stance foot at rest, the same motion only when the swing
+// foot is at rest, as after an impact.)
 //
 // Why a compile-time N. The multibody algorithms and the HybridSystem concept have fixed sizes
 // (Model<S, N>, std::array state of kDim = 2N), which keeps them branch-free and allocation-free
