@@ -44,8 +44,9 @@ TEST(TreeSystem, FlowGuardsAndResetEqualFiveLinkSystem) {
     EXPECT_EQ(tree.guard(i).name, five.guard(i).name);
     EXPECT_EQ(tree.guard(i).direction, five.guard(i).direction);
     EXPECT_EQ(tree.guard(i).action, five.guard(i).action);
-    if (five.guard(i).action == GuardAction::Terminate)
+    if (five.guard(i).action == GuardAction::Terminate) {
       EXPECT_EQ(tree.guard(i).termination, five.guard(i).termination);
+    }
   }
   std::mt19937 rng(5u);
   std::uniform_real_distribution<double> ang(-0.6, 0.6), len(0.3, 0.5), rate(-2.0, 2.0);

@@ -215,13 +215,18 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                  "impact.relabel does not exchange the feet");
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["com"] = {0, -0.25, 0}; })),
                  "impact.relabel does not map the robot onto itself", "centre of mass");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["inertia"] = 0.01; })),
-                 "impact.relabel does not map the robot onto itself", "rotational inertia");
   // A joint that moves nothing: a massless swing leg.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = 0; })),
                  "the mass matrix is singular", "joint 'hip' moves no mass");
   // Non-planar trees are accepted when declared.
-  EXPECT_NO_THROW(load(with([](json& j) { j["planar"] = false; })));
+  EXPECT_NO_THROW(load(with([](json& j) {
+    j["planar"] = false;
+    j["impact"].erase("relabel");
+  })));
+  // Declared spatial, the compass's lumped stance leg (only Izz given) does not match the swing
+  // leg about the in-plane axes: the 3-D check sees it.
+  EXPECT_INVALID(load(with([](json& j) { j["planar"] = false; })), "rotational inertia",
+                 "entry (0, 0)");
 }
 
 TEST(TreeModelFile, MissingFileIsNamed) {
