@@ -21,6 +21,31 @@
 namespace swc::cli {
 namespace {
 
+/// The indices of f's multipliers other than the trivial one (the flow direction); F is any
+/// Floquet result with multipliers, exponents and trivial_index (FloquetResult,
+/// HybridFloquetResult<N>).
+template <class F>
+std::vector<int> nontrivial(const F& f) {
+  std::vector<int> idx;
+  for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
+    if (i != f.trivial_index) idx.push_back(i);
+  return idx;
+}
+
+/// One line per non-trivial multiplier: lambda, |lambda| and the exponent.
+template <class F>
+void print_nontrivial_multipliers(const F& f) {
+  int idx = 0;
+  for (int i : nontrivial(f)) {
+    const auto& l = f.multipliers[i];
+    const auto& e = f.exponents[i];
+    fmt::print(
+        "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
+        "{:+.6e} {:+.6e}i [1/s]\n",
+        ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
+  }
+}
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct FloquetArgs {
@@ -121,12 +146,6 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
       fo.method = floquet_method(m);
       res.push_back(orbits::return_map_floquet(s.wheel, x_pre, 0, s.period, fo));
     }
-  const auto nontrivial = [](const orbits::HybridFloquetResult<2>& f) {
-    std::vector<int> idx;
-    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-      if (i != f.trivial_index) idx.push_back(i);
-    return idx;
-  };
 
   if (!a.out.empty()) {
     const std::vector<std::string> notes = {
@@ -190,15 +209,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
         fmt::print(", |lambda - lambda_saltation| = {:.2e}", std::abs(f.multipliers[i] - ref));
     }
     fmt::print("\n");
-    int idx = 0;
-    for (int i : nontrivial(f)) {
-      const auto& l = f.multipliers[i];
-      const auto& e = f.exponents[i];
-      fmt::print(
-          "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
-          "{:+.6e} {:+.6e}i [1/s]\n",
-          ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
-    }
+    print_nontrivial_multipliers(f);
   }
   return code;
 }
@@ -257,12 +268,6 @@ int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::Ap
         fo.method = five_link_floquet_method(m);
         res.push_back(orbits::return_map_floquet(sys, x_pre, 0, s.period, fo));
       }
-    const auto nontrivial = [](const orbits::HybridFloquetResult<N>& f) {
-      std::vector<int> idx;
-      for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-        if (i != f.trivial_index) idx.push_back(i);
-      return idx;
-    };
 
     if (!a.out.empty()) {
       std::string xs;
@@ -353,15 +358,7 @@ int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::Ap
       else if (a.compare)
         fmt::print(", max |lambda - lambda_{}| = {:.2e}", methods[0], max_difference(lam, ref));
       fmt::print("\n");
-      int idx = 0;
-      for (int i : nontrivial(f)) {
-        const auto& l = f.multipliers[i];
-        const auto& e = f.exponents[i];
-        fmt::print(
-            "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
-            "{:+.6e} {:+.6e}i [1/s]\n",
-            ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
-      }
+      print_nontrivial_multipliers(f);
     }
     return code;
   });
@@ -505,16 +502,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
     if (a.compare && r > 0)
       fmt::print(", max |lambda - lambda_saltation| = {:.2e}", max_difference(lam, ref));
     fmt::print("\n");
-    int idx = 0;
-    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i) {
-      if (i == f.trivial_index) continue;
-      const auto& l = f.multipliers[i];
-      const auto& e = f.exponents[i];
-      fmt::print(
-          "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
-          "{:+.6e} {:+.6e}i [1/s]\n",
-          ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
-    }
+    print_nontrivial_multipliers(f);
   }
   return code;
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "io/expect_invalid.h"
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 #include "swc/io/number.h"
@@ -18,24 +19,6 @@ namespace {
 
 using swc::testing::TempDir;
 using swc::testing::write_all;
-
-template <class F>
-std::string invalid_message(F&& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_INVALID(expr, ...)                                                         \
-  do {                                                                                    \
-    const std::string msg = invalid_message([&] { (void)(expr); });                       \
-    EXPECT_FALSE(msg.empty()) << #expr " did not throw InvalidArgument";                  \
-    for (const char* part : {__VA_ARGS__})                                                \
-      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg; \
-  } while (false)
 
 // --- numbers ---------------------------------------------------------------------------------
 

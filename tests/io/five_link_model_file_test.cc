@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "io/expect_invalid.h"
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 #include "swc/io/model_file.h"
@@ -14,23 +15,6 @@ namespace {
 
 using swc::testing::TempDir;
 using swc::testing::write_all;
-
-std::string invalid_message(const auto& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_INVALID(expr, ...)                                                         \
-  do {                                                                                    \
-    const std::string msg = invalid_message([&] { (void)(expr); });                       \
-    EXPECT_FALSE(msg.empty()) << #expr " did not throw InvalidArgument";                  \
-    for (const char* part : {__VA_ARGS__})                                                \
-      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg; \
-  } while (false)
 
 // The chosen defaults as issue 12 lists them (not read from FiveLinkParams).
 struct Named {

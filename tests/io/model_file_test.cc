@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "io/expect_invalid.h"
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 
@@ -13,25 +14,6 @@ namespace {
 
 using swc::testing::TempDir;
 using swc::testing::write_all;
-
-/// The message of the InvalidArgument thrown by f, or "" if none was thrown.
-template <class F>
-std::string invalid_message(F&& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_INVALID(expr, ...)                                                         \
-  do {                                                                                    \
-    const std::string msg = invalid_message([&] { (void)(expr); });                       \
-    EXPECT_FALSE(msg.empty()) << #expr " did not throw InvalidArgument";                  \
-    for (const char* part : {__VA_ARGS__})                                                \
-      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg; \
-  } while (false)
 
 TEST(ModelFile, ParsesAllKeys) {
   const auto p = parse_model_json(

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/expect_invalid.h"
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 #include "swc/io/model_file.h"
@@ -22,23 +23,6 @@ using swc::testing::write_all;
 
 const std::string kSkipper = SWC_SOURCE_DIR "/data/models/skipper_tree.json";
 const std::string kCompass = SWC_SOURCE_DIR "/data/models/compass_tree.json";
-
-std::string invalid_message(const auto& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-#define EXPECT_INVALID(expr, ...)                                                         \
-  do {                                                                                    \
-    const std::string msg = invalid_message([&] { (void)(expr); });                       \
-    EXPECT_FALSE(msg.empty()) << #expr " did not throw InvalidArgument";                  \
-    for (const char* part : {__VA_ARGS__})                                                \
-      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg; \
-  } while (false)
 
 json file_json(const std::string& path) {
   std::ifstream in(path);
