@@ -82,15 +82,7 @@ FiveLinkOrbitSetup five_link_orbit_setup(const OrbitSolveArgs& a, const io::Mode
   s.locked = a.legs == "locked";
   s.names = five_link_state_names(s.locked);
   s.hold = resolve_five_link_hold(a.hold, s.P, s.locked);
-  if (!(a.period >= 1 && a.period <= 16))
-    throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
-  if (!(a.max_iterations >= 1))
-    throw InvalidArgument("--max-iterations = " + std::to_string(a.max_iterations) +
-                          ": expected >= 1");
-  if (!(std::isfinite(a.tol) && a.tol > 0.0 && a.tol < 1.0))
-    throw InvalidArgument("--tol = " + format_double(a.tol) + ": expected 0 < tol < 1");
-  if (!(std::isfinite(a.rtol) && a.rtol >= 1e-15 && a.rtol <= 1e-6))
-    throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
+  validate_solver_options(a);
   if (a.method != "saltation" && a.method != "jet" && a.method != "fd" && a.method != "cvodes")
     throw InvalidArgument("--method = " + a.method + ": expected saltation, jet, fd or cvodes");
   if (!a.x0.empty())

@@ -72,10 +72,7 @@ orbits::StrideReset parse_reset(const std::string& name) {
   throw InvalidArgument("--reset = " + name + ": expected impact, mirror or none");
 }
 
-OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
-  OrbitSetup s;
-  s.P = load_model(a.model);
-  s.reset = parse_reset(a.reset);
+void validate_solver_options(const OrbitSolveArgs& a) {
   if (!(a.period >= 1 && a.period <= 16))
     throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
   if (!(a.max_iterations >= 1))
@@ -85,6 +82,13 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
     throw InvalidArgument("--tol = " + format_double(a.tol) + ": expected 0 < tol < 1");
   if (!(std::isfinite(a.rtol) && a.rtol >= 1e-15 && a.rtol <= 1e-6))
     throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
+}
+
+OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
+  OrbitSetup s;
+  s.P = load_model(a.model);
+  s.reset = parse_reset(a.reset);
+  validate_solver_options(a);
   if (a.method != "saltation" && a.method != "jet" && a.method != "fd" && a.method != "cvodes")
     throw InvalidArgument("--method = " + a.method + ": expected saltation, jet, fd or cvodes");
   if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")
@@ -237,15 +241,7 @@ WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& 
   refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
                "the rimless wheel is passive");
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
-  if (!(a.period >= 1 && a.period <= 16))
-    throw InvalidArgument("--period = " + std::to_string(a.period) + ": expected 1 <= k <= 16");
-  if (!(a.max_iterations >= 1))
-    throw InvalidArgument("--max-iterations = " + std::to_string(a.max_iterations) +
-                          ": expected >= 1");
-  if (!(std::isfinite(a.tol) && a.tol > 0.0 && a.tol < 1.0))
-    throw InvalidArgument("--tol = " + format_double(a.tol) + ": expected 0 < tol < 1");
-  if (!(std::isfinite(a.rtol) && a.rtol >= 1e-15 && a.rtol <= 1e-6))
-    throw InvalidArgument("--rtol = " + format_double(a.rtol) + ": expected 1e-15 <= rtol <= 1e-6");
+  validate_solver_options(a);
   if (a.method == "cvodes")
     throw InvalidArgument(
         "--method cvodes is not supported for kind rimless_wheel: expected "

@@ -69,6 +69,10 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
 
+/// Checks --period (1..16), --max-iterations (>= 1), --tol (0, 1) and --rtol [1e-15, 1e-6], the
+/// options every model kind's orbit solve shares; throws swc::InvalidArgument naming the flag.
+void validate_solver_options(const OrbitSolveArgs& a);
+
 /// A validated set of options (throws swc::InvalidArgument naming the flag).
 struct OrbitSetup {
   CompassParams P;
