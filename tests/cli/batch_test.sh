@@ -5,8 +5,6 @@ source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
 COMMON=(--model "$MODEL" --qbar 0.3 --tmax 1.5)
 HEADER="index,termination,t_final,q1,q2,qd1,qd2,events,steps,H0,Hc"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 # --- Grid: 2 x 3 states on the manifold (exact binary values); q1 varies slowest. ---
 "$SWC" batch "${COMMON[@]}" --grid q1=-0.25:-0.125:2,qd1=0.5:1.5:3 --manifold --out grid.csv \
@@ -76,27 +74,20 @@ mkdir bad
 printf 'q1,q2,qd1,qd2\n-0.3,0.3,1,-1\n-0.3,0.3,1\n' >bad/short.csv
 printf '# c\nq1,q2,qd1,qd2\n-0.3,0.3,1,-1\n-0.3,0.3,nan,-1\n' >bad/nan.csv
 printf 'q1,q2,qd1\n-0.3,0.3,1\n' >bad/nocol.csv
-expect_bad() {
+batch_refused() {
   local expected="$1"
   shift
-  "$SWC" batch "${COMMON[@]}" "$@" --out bad/out.csv >stdout.txt 2>stderr.txt
-  local rc=$?
-  [ "$rc" -eq 2 ] || fail "batch $*: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "batch $*: expected one line: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "batch $*: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "batch $*: message lacks '$expected': $(cat stderr.txt)"
-  [ -e bad/out.csv ] && fail "batch $*: wrote bad/out.csv"
-  rm -f bad/out.csv
+  expect_bad "$expected" batch "${COMMON[@]}" "$@" --out out/out.csv
 }
-expect_bad "line 3 has 3 cells: expected 4" --x0-csv bad/short.csv
-expect_bad "line 4: qd1 = 'nan'" --x0-csv bad/nan.csv
-expect_bad "no column qd2" --x0-csv bad/nocol.csv
-expect_bad "cannot be read" --x0-csv bad/missing.csv
-expect_bad "--grid 'w=0:1:3'" --grid w=0:1:3
-expect_bad "integer 1 <= N <= 1e7" --grid q1=0:1:2.5
-expect_bad "lists q2 with --manifold" --grid q2=0:1:3 --manifold
-expect_bad "excludes --grid" --grid q1=0:1:3 --x0-csv x0.csv
-expect_bad "missing initial states"
+batch_refused "line 3 has 3 cells: expected 4" --x0-csv bad/short.csv
+batch_refused "line 4: qd1 = 'nan'" --x0-csv bad/nan.csv
+batch_refused "no column qd2" --x0-csv bad/nocol.csv
+batch_refused "cannot be read" --x0-csv bad/missing.csv
+batch_refused "--grid 'w=0:1:3'" --grid w=0:1:3
+batch_refused "integer 1 <= N <= 1e7" --grid q1=0:1:2.5
+batch_refused "lists q2 with --manifold" --grid q2=0:1:3 --manifold
+batch_refused "excludes --grid" --grid q1=0:1:3 --x0-csv x0.csv
+batch_refused "missing initial states"
 "$SWC" batch "${COMMON[@]}" --grid q1=0:1:3 >stdout.txt 2>stderr.txt
 [ $? -eq 2 ] || fail "batch without --out: expected exit 2"
 finish

@@ -21,16 +21,6 @@ awk -F, '!/^#/ && $1 == "peer" { found = 1 } END { exit !found }' out/b.csv || f
 grep -q "^peer at matched accuracy: cvodes_" stdout.txt || fail "no peer line in the report"
 grep -q "load average at start" stdout.txt || fail "no load average in the report"
 
-expect_bad() {
-  local expected="$1"
-  shift
-  rm -rf out/*
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  [ "$rc" -eq 2 ] || fail "swc $*: exit code $rc, expected 2 ($(cat stderr.txt))"
-  contains stderr.txt "$expected" || fail "swc $*: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "swc $*: left files behind: $(ls -A out)"
-}
 expect_bad "--system = x: expected compass or five_link" bench --system x --out out/b.csv
 expect_bad "--ref-n is not supported with --system five_link" bench --system five_link --ref-n 4 --out out/b.csv
 expect_bad "--seed is not supported with --system compass" bench --seed 3 --out out/b.csv

@@ -7,8 +7,6 @@ MODEL="$SRC/data/models/compass_slope.json"
 FIG3="$SRC/data/models/fig3.json"
 HEADER="branch,index,param,q1,q2,p1,p2,period,T,residual,map_residual,iterations,stability,type,status,lambda1_re,lambda1_im,lambda2_re,lambda2_im,lambda3_re,lambda3_im"
 BHEADER="param,type,branch,q1,q2,p1,p2,period,T,mult1_re,mult1_im,mult2_re,mult2_im,symmetry,symmetry_breaking,accuracy,located,residual,map_residual,stability_before,stability_after"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 # The 3 degree gait, just after the impact (relaxed onto the stable gait by --relax).
 GAIT=(--model "$MODEL" --x0=-0.2,0.3,1.1,0.3 --relax 40)
 
@@ -70,14 +68,7 @@ paste -d, <(rows_of fam.csv | head -1) <(rows_of fam2.csv | head -1) | awk -F, '
   fail "--after-reset changed the branch"
 
 # Bad input: exit 2, one error line, no file.
-bad() {
-  rm -f bad.csv
-  "$SWC" continue "$@" --out bad.csv 2>stderr.txt
-  rc=$?
-  [ "$rc" -eq 2 ] || fail "expected exit 2 for '$*', got $rc: $(cat stderr.txt)"
-  [ ! -e bad.csv ] || fail "an output file was left behind for '$*'"
-  grep -q '^swc: error: ' stderr.txt || fail "no 'swc: error:' line for '$*'"
-}
+bad() { expect_bad "" continue "$@" --out out/bad.csv; }
 bad "${GAIT[@]}" --param mass --from 0.05 --to 0.06
 bad "${GAIT[@]}" --param slope --from 0.05 --to 0.05
 bad "${GAIT[@]}" --param slope --from 0.05 --to 0.06 --period 0

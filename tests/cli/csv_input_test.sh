@@ -7,7 +7,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 FIG3="$SRC/data/models/fig3.json"
 SLOPE="$SRC/data/models/compass_slope.json"
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 crlf() { sed 's/$/\r/' "$1" >"$2"; }
 no_final_newline() { printf '%s' "$(cat "$1")" >"$2"; }
 

@@ -9,13 +9,7 @@
 # Output columns in the five-link state names; bad input exits 2 with nothing written.
 source "$(dirname "$0")/lib.sh" "$@"
 mkdir out
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 # near A B TOL: A and B are numbers (not nan, not empty) and |A - B| <= TOL.
-near() {
-  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { num = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
-    if (a !~ num || b !~ num) exit 1; d = a - b; if (d < 0) d = -d; exit !(d <= t) }'
-}
 # col FILE NAME [ROW]: the value of column NAME in data row ROW (1-based, default 1).
 col() {
   awk -F, -v name="$2" -v row="${3:-1}" '!/^#/ { if (!h) { for (i = 1; i <= NF; i++) if ($i == name) c = i; h = 1; next }
@@ -108,19 +102,6 @@ near "$(col out/sc.csv q1_minus)" 0.331621869224 1e-9 || fail "continue: q1- = $
 near "$(col out/sc.csv residual)" 0 1e-10 || fail "continue: residual $(col out/sc.csv residual)"
 
 # --- Bad input: exit 2, one line "swc: error: ...", nothing written. ---
-expect_bad() {
-  local expected="$1"
-  shift
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  local what="swc $*"
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
-}
 rm -rf out/*
 FP=(fixed-point --model locked.json --out out/p.csv)
 expect_bad "--legs = wobbly: expected springy or locked" "${FP[@]}" --legs wobbly --x0=-0.2,0.3,0,1,0.3,0

@@ -6,8 +6,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/skipper.json"
 mkdir out
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 TRAJ_HEADER="t,x,xdot,xdot_d,q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5,v,q5d,w5d,I,rho1,rho2,tau1,tau2,E,fn,ft,y_max,Hz"
 EV_HEADER="t,guard,step_time,step_length,mean_step_speed,v,xdot_d,q5d,rho_hat,push_impulse_n,push_impulse_t,push_in_friction_cone,impulse_n,impulse_t,impact_in_friction_cone,trailing_foot_vn,swing_foot_height,E_minus,E_plus,Hz_minus,Hz_plus,x_foot"
 
@@ -38,15 +36,10 @@ rows_of out/ev.csv | awk -F, '$2 == "exchange+" { d = $4 - 2 * 0.4 * sin(0.25); 
   if (d > 1e-8) { print "step length", $4; exit 1 } }' || fail "step length not 2 r0 sin(qbar)"
 
 # Bad input: exit 2, a message naming the option, nothing written.
-bad() {
-  local what="$1" needle="$2"
+bad() {  # bad WHAT EXPECTED ARGS...: simulate ARGS is refused
+  local expected="$2"
   shift 2
-  rm -rf out && mkdir out
-  "$SWC" simulate --model "$MODEL" "$@" --out out/t.csv --events-out out/e.csv >/dev/null 2>err.txt
-  rc=$?
-  [ "$rc" -eq 2 ] || fail "$what: exit $rc: $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "$what: message lacks '$needle': $(cat err.txt)"
-  [ -z "$(ls out)" ] || fail "$what: wrote $(ls out)"
+  expect_bad "$expected" simulate --model "$MODEL" "$@" --out out/t.csv --events-out out/e.csv
 }
 bad "profile out of order" "--speed-profile" --controller swc-exact --speed-control torso \
   --speed-profile 0:0.5,10:-0.5,5:0.5

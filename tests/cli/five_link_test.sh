@@ -7,8 +7,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/skipper.json"
 mkdir out
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 # near A B RELTOL: |A - B| <= RELTOL max(|A|, |B|, 1e-300)
 near() {
   awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d
@@ -163,20 +161,6 @@ done
 rm -rf out/*
 
 # --- Bad input: exit 2, one line "swc: error: ..." with the parameter named, nothing written. ---
-expect_bad() {
-  local expected="$1"
-  shift
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  local what="swc $*"
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
-  rm -rf out/* 2>/dev/null
-}
 SIM=(simulate --model "$MODEL" --out out/t.csv --events-out out/e.csv --summary-out out/s.json)
 expect_bad "--x0 '0.1,0.2,0.3,0.4' has 4 values: expected 10 comma-separated numbers $STATE" \
   "${SIM[@]}" --x0 0.1,0.2,0.3,0.4

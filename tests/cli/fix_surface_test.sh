@@ -5,8 +5,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
 HEADER="q1,q2,p1,p2,qd1,qd2,T,H0,family,residual,method,status,lambda1_re,lambda1_im,lambda2_re,lambda2_im,lambda3_re,lambda3_im,classification,certificate,floquet_status"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 SMALL=(--n-q1 4 --n-family 5 --scan-n1 41 --scan-n2 81 --cross-checks 5)
 
 "$SWC" fix-surface --model "$MODEL" "${SMALL[@]}" --out fix.csv 2>stderr.txt

@@ -6,8 +6,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/compass_slope.json"
 HEADER="q1,q2,qd1,qd2,p1,p2,T,residual,status,lambda1_re,lambda1_im,lambda2_re,lambda2_im,lambda3_re,lambda3_im,modulus1,modulus2,modulus3,classification,certificate,section_trivial,floquet_status,iterations,rank,method"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 "$SWC" fixed-point --model "$MODEL" --reset impact --x0=-0.2,0.3,1.0,0.3 --out gait.csv \
   2>stderr.txt

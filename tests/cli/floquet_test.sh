@@ -4,8 +4,6 @@
 # (status not_closed, exit 1); bad input (exit 2, no file).
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/compass_slope.json"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 "$SWC" fixed-point --model "$MODEL" --x0=-0.2,0.3,1.0,0.3 --out gait.csv 2>/dev/null ||
   fail "fixed-point: exit code $?"

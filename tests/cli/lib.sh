@@ -15,6 +15,38 @@ fail() {
 # contains FILE TEXT: FILE contains TEXT as a fixed string.
 contains() { grep -qF -- "$2" "$1"; }
 
+# header_of FILE: the CSV header (the first line that is not a '#' provenance line).
+header_of() { awk '!/^#/ { print; exit }' "$1"; }
+# rows_of FILE: the CSV's data rows (after the header, '#' lines skipped).
+rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
+
+# near A B TOL: |A - B| <= TOL, both numbers. Anything else (empty, nan, inf, text) is not near:
+# awk alone would take "nan" <= TOL as true.
+near() {
+  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { num = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
+    if (a !~ num || b !~ num) exit 1; d = a - b; if (d < 0) d = -d; exit !(d <= t) }'
+}
+
+# expect_bad EXPECTED ARGS...: `swc ARGS` is refused as bad input: exit 2, nothing on stdout, one
+# 'swc: error: ' line on stderr containing EXPECTED, nothing written into ./out (which the
+# outputs of ARGS should name; it is emptied before and after).
+expect_bad() {
+  local expected="$1"
+  shift
+  mkdir -p out
+  rm -rf out/* 2>/dev/null
+  "$SWC" "$@" >stdout.txt 2>stderr.txt
+  local rc=$?
+  local what="swc $*"
+  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
+  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
+  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
+  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
+  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
+  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
+  rm -rf out/* 2>/dev/null
+}
+
 finish() {
   if [ "$FAILURES" -ne 0 ]; then
     echo "$FAILURES failure(s)" >&2

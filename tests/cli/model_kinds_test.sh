@@ -7,8 +7,6 @@ mkdir models out
 RW=models/rw.json
 echo '{"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8, "g": 9.81, "slope": 0.08}' >"$RW"
 COMPASS="$SRC/data/models/compass_slope.json"
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
 # Closed form (models/rimless_wheel.h): alpha = pi/8, K = 4 g/l sin(gamma) sin(alpha),
 # omega* = sqrt(K)/sin(2 alpha) just before the impact, c omega* just after it.
 read -r ALPHA WSTAR C < <(awk 'BEGIN { a = atan2(0, -1) / 8; K = 4 * 9.81 * sin(0.08) * sin(a)
@@ -52,20 +50,6 @@ rm -rf out/*
 
 # expect_bad EXPECTED ARGS...: exit 2, one line "swc: error: ..." containing EXPECTED, nothing in
 # out/ and nothing on stdout.
-expect_bad() {
-  local expected="$1"
-  shift
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  local what="swc $*"
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
-  rm -rf out/* 2>/dev/null
-}
 
 # Subcommands without a rimless-wheel form name what they need and the file's kind.
 NEEDS="needs a compass model (kind compass); $RW is kind rimless_wheel"

@@ -4,8 +4,6 @@
 # with feasible = 0), bad input (exit 2, no file).
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 SMALL=(--q-frac=-0.5:0.5:2 --pc=-1:1:3 --tmax 1)
 # A bound that the start meets, so that a feasible design exists.
 BOUND=(--tau-max 1000)

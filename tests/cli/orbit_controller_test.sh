@@ -6,7 +6,6 @@
 # (all routes agree; the family shows a multiplier 1).
 source "$(dirname "$0")/lib.sh" "$@"
 FIG3="$SRC/data/models/fig3.json"
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 LOOP=(--model "$FIG3" --controller swc-exact --reset mirror --qbar 0.3)
 
 "$SWC" fixed-point "${LOOP[@]}" --x0=-0.3,0.31,2.5,-2.4 --out loop.csv 2>stderr.txt
@@ -58,14 +57,7 @@ paste -d, <(rows_of fl.csv | awk -F, '$7 == "saltation"') <(rows_of fl.csv | awk
 bad() {
   local expected="$1"
   shift
-  rm -f bad.csv
-  "$SWC" "$@" --out bad.csv >/dev/null 2>stderr.txt
-  rc=$?
-  [ "$rc" -eq 2 ] || fail "expected exit 2 for '$*', got $rc: $(cat stderr.txt)"
-  [ ! -e bad.csv ] || fail "an output file was left behind for '$*'"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q '^swc: error: ' stderr.txt ||
-    fail "not one 'swc: error:' line for '$*': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "'$*': message lacks '$expected': $(cat stderr.txt)"
+  expect_bad "$expected" "$@" --out out/bad.csv
 }
 X=--x0=-0.3,0.3,2.5,-2.5
 bad "--reset = none is invalid with --controller swc-pd" fixed-point --model "$FIG3" --controller swc-pd --reset none $X

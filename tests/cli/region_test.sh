@@ -5,8 +5,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
 HEADER="grid,q,pc,y,ydot,q1,q2,qd1,qd2,class,termination,forward_steps,backward_steps,rocking_exchanges,time,t_final,Hc_final,amplitude,t_first_violation,min_normal_force,max_friction_ratio,max_abs_tau,detail"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 CLASSES="stopped_after_steps stopped_after_rocking walks_backward falls contact_lost slips did_not_finish numerical_failure"
 
 # q in {-0.25, 0, 0.25} x pc in {-0.9, 0.3, 3.2}; offsets y in {0, 0.1} x ydot {0} at (-0.1, 0.9).

@@ -5,8 +5,6 @@
 # multiplier cos^2(2 alpha), period T = int_{gamma-alpha}^{gamma+alpha} dphi / omega(phi).
 source "$(dirname "$0")/lib.sh" "$@"
 echo '{"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8, "g": 9.81, "slope": 0.08}' >rw.json
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 # closed PHI_MINUS OMEGA_MINUS PHI OMEGA MULT T for slope $1 (T by Simpson, n = 20000).
 closed() {
   awk -v gam="$1" 'BEGIN { a = atan2(0, -1) / 8; c = cos(2 * a); K = 4 * 9.81 * sin(gam) * sin(a)
@@ -17,7 +15,6 @@ closed() {
 }
 read -r PM WM P0 W0 MULT T0 < <(closed 0.08)
 # near A B TOL: |A - B| <= TOL
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
 FP_HEADER="phi,omega,phi_minus,omega_minus,T,residual,status,lambda1_re,lambda1_im,modulus1,classification,certificate,floquet_status,iterations,rank,method"
 
 # fixed-point with no --x0 (the energy balance's guess) and from a guess far from it.
@@ -82,14 +79,7 @@ rows_of br.csv | tail -1 | awk -F, '{ exit !($12 == "end" && $3 > 0.15 - 1e-12) 
 bad() {
   local expected="$1"
   shift
-  rm -f bad.csv
-  "$SWC" "$@" --out bad.csv >/dev/null 2>stderr.txt
-  rc=$?
-  [ "$rc" -eq 2 ] || fail "expected exit 2 for '$*', got $rc: $(cat stderr.txt)"
-  [ ! -e bad.csv ] || fail "an output file was left behind for '$*'"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q '^swc: error: ' stderr.txt ||
-    fail "not one 'swc: error:' line for '$*': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "'$*': message lacks '$expected': $(cat stderr.txt)"
+  expect_bad "$expected" "$@" --out out/bad.csv
 }
 bad "--reset is not supported for kind rimless_wheel" fixed-point --model rw.json --reset mirror
 bad "--method cvodes is not supported for kind rimless_wheel" fixed-point --model rw.json --method cvodes

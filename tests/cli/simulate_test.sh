@@ -16,7 +16,6 @@ grep -qE '^swc simulate: (reached_t_end|fell|zeno|stopped_at_L\+) at t=[0-9.e+-]
 contains stderr.txt "wrote traj.csv, events.csv, summary.json" || fail "files not listed: $(cat stderr.txt)"
 
 # header_of FILE: the first line that is not a '#' comment; comments must all come first.
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
 check_csv() {
   local file="$1" header="$2"
   [ -f "$file" ] || { fail "$file not written"; return; }

@@ -3,8 +3,6 @@
 # contraction equal to cos(2 qbar)), bad input (exit 2, no file).
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 "$SWC" sweep --model "$MODEL" --qbar-range 0.2:0.3:2 --q-frac=-0.5:0.5:2 --pc=-1:1:2 \
   --search-points 3 --search-rounds 1 --tmax 3 --out sweep.csv 2>stderr.txt

@@ -7,8 +7,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/skipper_tree.json"
 mkdir out
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 J="stance_ankle,stance_leg,torso_hip,swing_hip,swing_leg"
 JD="stance_ankle_dot,stance_leg_dot,torso_hip_dot,swing_hip_dot,swing_leg_dot"
 STATE="$J,$JD"
@@ -87,20 +85,6 @@ rm -rf out/*
 rm -rf out/*
 
 # --- Bad input: exit 2, one line "swc: error: ...", nothing written. ---
-expect_bad() {
-  local expected="$1"
-  shift
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  local what="swc $*"
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
-  rm -rf out/* 2>/dev/null
-}
 SIM=(simulate --model "$MODEL" --out out/t.csv --events-out out/e.csv --summary-out out/s.json)
 expect_bad "missing initial state: give --x0 $STATE" "${SIM[@]}"
 expect_bad "has 4 values: expected 10 comma-separated numbers $STATE" "${SIM[@]}" --x0 0.1,0.2,0.3,0.4

@@ -6,8 +6,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
 HEADER="theorem,model,claim,samples,passed,failed_runs,max_value,tolerance,ok,events,seconds,worst"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 "$SWC" verify --model "$MODEL" --qbar 0.3 --samples 40 --out v.csv 2>stderr.txt
 rc=$?
