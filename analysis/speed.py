@@ -129,33 +129,27 @@ def figure_series(run, out, title="", mu=None):
         ax.plot(t, run.col("q5d"), color="k", ls="--", lw=0.9, label=r"$q_{5d}$ (eq. 21)")
     ax.set_ylabel("torso angle [rad]")
     ax.legend(fontsize=7, loc="upper right")
-    ax = axes[1, 0]
-    bt, b1, b2 = broken(run, t, run.q[0], run.q[1])
-    ax.plot(bt, b1, color="C0", lw=0.9, label="$q_1$ (stance)")
-    ax.plot(bt, b2, color="C1", lw=0.9, label="$q_2$ (swing)")
-    ax.set_ylabel("leg angles [rad]")
-    ax.legend(fontsize=7, loc="upper right")
-    ax = axes[1, 1]
-    bt, b3, b4 = broken(run, t, run.q[2], run.q[3])
-    ax.plot(bt, b3, color="C0", lw=0.9, label="$q_3$ (stance)")
-    ax.plot(bt, b4, color="C1", lw=0.9, label="$q_4$ (swing)")
-    ax.axhline(run.params.r0, color="k", ls=":", lw=0.8, label="$r_0$")
-    ax.set_ylabel("leg lengths [m]")
-    ax.legend(fontsize=7, loc="upper right")
-    ax = axes[2, 0]
-    for name, c in (("rho1", "C0"), ("rho2", "C1")):
-        if run.has(name):
-            ax.plot(*broken(run, t, run.col(name)), color=c, lw=0.8,
-                    label=rf"$\rho_{name[-1]}$")
-    ax.set_ylabel("leg forces [N]")
-    ax.legend(fontsize=7, loc="upper right")
-    ax = axes[2, 1]
-    for name, c in (("tau1", "C0"), ("tau2", "C1")):
-        if run.has(name):
-            ax.plot(*broken(run, t, run.col(name)), color=c, lw=0.8,
-                    label=rf"$\tau_{name[-1]}$")
-    ax.set_ylabel("hip torques [N m]")
-    ax.legend(fontsize=7, loc="upper right")
+    def pair(ax, series, ylabel, lw=0.9):
+        """Two series (label, values or None) against t in C0 and C1, broken at the exchanges."""
+        for (label, y), c in zip(series, ("C0", "C1")):
+            if y is not None:
+                ax.plot(*broken(run, t, y), color=c, lw=lw, label=label)
+        ax.set_ylabel(ylabel)
+
+    def column(name):
+        return run.col(name) if run.has(name) else None
+
+    pair(axes[1, 0], (("$q_1$ (stance)", run.q[0]), ("$q_2$ (swing)", run.q[1])),
+         "leg angles [rad]")
+    pair(axes[1, 1], (("$q_3$ (stance)", run.q[2]), ("$q_4$ (swing)", run.q[3])),
+         "leg lengths [m]")
+    axes[1, 1].axhline(run.params.r0, color="k", ls=":", lw=0.8, label="$r_0$")
+    pair(axes[2, 0], ((r"$\rho_1$", column("rho1")), (r"$\rho_2$", column("rho2"))),
+         "leg forces [N]", lw=0.8)
+    pair(axes[2, 1], ((r"$\tau_1$", column("tau1")), (r"$\tau_2$", column("tau2"))),
+         "hip torques [N m]", lw=0.8)
+    for ax in (axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
+        ax.legend(fontsize=7, loc="upper right")
     ax = axes[3, 0]
     if run.has("E"):
         ax.plot(t, run.col("E"), color="C2", lw=1.0, label="E = T + V_g + V_s")
