@@ -16,35 +16,11 @@
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "system_floquet.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
 namespace {
-
-/// The indices of f's multipliers other than the trivial one (the flow direction); F is any
-/// Floquet result with multipliers, exponents and trivial_index (FloquetResult,
-/// HybridFloquetResult<N>).
-template <class F>
-std::vector<int> nontrivial(const F& f) {
-  std::vector<int> idx;
-  for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-    if (i != f.trivial_index) idx.push_back(i);
-  return idx;
-}
-
-/// One line per non-trivial multiplier: lambda, |lambda| and the exponent.
-template <class F>
-void print_nontrivial_multipliers(const F& f) {
-  int idx = 0;
-  for (int i : nontrivial(f)) {
-    const auto& l = f.multipliers[i];
-    const auto& e = f.exponents[i];
-    fmt::print(
-        "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
-        "{:+.6e} {:+.6e}i [1/s]\n",
-        ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
-  }
-}
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -80,23 +56,6 @@ std::vector<double> read_state(const std::string& path, int row,
   return x;
 }
 
-/// Largest |a_i - b_(matched)|, nearest-neighbour matching (greedy).
-double max_difference(const std::vector<std::complex<double>>& a,
-                      const std::vector<std::complex<double>>& b) {
-  if (a.size() != b.size() || a.empty()) return kNaN;
-  std::vector<bool> used(b.size(), false);
-  double worst = 0.0;
-  for (const auto& x : a) {
-    int best = -1;
-    for (std::size_t j = 0; j < b.size(); ++j)
-      if (!used[j] && (best < 0 || std::abs(b[j] - x) < std::abs(b[best] - x)))
-        best = static_cast<int>(j);
-    used[best] = true;
-    worst = std::max(worst, std::abs(b[best] - x));
-  }
-  return worst;
-}
-
 /// The rimless wheel: the orbit from --from (phi, omega), --x0 or the closed-form guess.
 int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
                       const Context& ctx) {
@@ -110,108 +69,20 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
     s.guess = {v[0], v[1]};
   }
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
-
-  // The orbit's pre-impact state: flowed from the file's post-impact state, or solved.
-  bool orbit_ok = true;
-  std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
-  std::array<double, 2> x_pre{kNaN, kNaN}, x_post = s.guess;
-  if (!a.from.empty()) {
-    const PreState<2> p = pre_of_post(s.wheel, s.guess, 0, s.solve.map);
-    if (p.ok)
-      x_pre = p.x;
-    else {
-      orbit_ok = false;
-      orbit_status = p.status;
-      orbit_message = p.message;
-    }
-  } else {
-    const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
-    x_post = o.x_post;
-    if (o.converged)
-      x_pre = o.x_pre;
-    else {
-      orbit_ok = false;
-      orbit_status = o.status;
-      orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
-                                  o.solve.iterations, o.solve.message);
-    }
-  }
-  const std::vector<std::string> methods = a.compare
-                                               ? std::vector<std::string>{"saltation", "jet", "fd"}
-                                               : std::vector<std::string>{a.orbit.method};
-  std::vector<orbits::HybridFloquetResult<2>> res;
-  if (orbit_ok)
-    for (const auto& m : methods) {
-      orbits::FloquetOptions fo = s.floquet;
-      fo.method = floquet_method(m);
-      res.push_back(orbits::return_map_floquet(s.wheel, x_pre, 0, s.period, fo));
-    }
-
-  if (!a.out.empty()) {
-    const std::vector<std::string> notes = {
-        fmt::format("rimless wheel: Floquet multiplier of the return map on the heel strike, k = "
-                    "{}, orbit through (phi, omega) = ({}, {}) just after the impact{}",
-                    s.period, x_post[0], x_post[1],
-                    a.from.empty() ? " (solved)" : " (from " + a.from + ")"),
-        "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
-        "eigenvector in (phi, omega) before the impact"};
-    io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
-    w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
-              "classification", "certificate", "period", "status", "v_phi_re", "v_phi_im",
-              "v_omega_re", "v_omega_im"});
-    if (!orbit_ok)
-      w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status,
-             kNaN, kNaN, kNaN, kNaN});
-    for (std::size_t r = 0; r < res.size(); ++r) {
-      const auto& f = res[r];
-      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
-      if (!f.ok) {
-        w.row({0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f_status, kNaN,
-               kNaN, kNaN, kNaN});
-        continue;
-      }
-      int idx = 0;
-      for (int i : nontrivial(f)) {
-        const auto& l = f.multipliers[i];
-        const auto& e = f.exponents[i];
-        const auto v = f.eigenvectors.col(i);
-        w.row({++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag(), methods[r],
-               orbits::to_string(f.classification), f.section_trivial, f.period, f_status,
-               v[0].real(), v[0].imag(), v[1].real(), v[1].imag()});
-      }
-    }
-    w.commit();
-  }
-
-  if (!orbit_ok) {
-    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
-    return kExitNumerical;
-  }
-  fmt::print(
-      "orbit: x* = ({:.12g}, {:.12g}) just after the impact, k = {}, T = {:.12g} s, "
-      "closure |P(x) - x| = {:.2e}\n",
-      x_post[0], x_post[1], s.period, res.empty() ? kNaN : res[0].period,
-      res.empty() ? kNaN : res[0].closure);
-  int code = kExitOk;
-  std::complex<double> ref;
-  for (std::size_t r = 0; r < res.size(); ++r) {
-    const auto& f = res[r];
-    if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
-      code = kExitNumerical;
-      continue;
-    }
-    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0|)", methods[r],
-               orbits::to_string(f.classification), f.section_trivial);
-    for (int i : nontrivial(f)) {
-      if (r == 0) ref = f.multipliers[i];
-      if (a.compare && r > 0)
-        fmt::print(", |lambda - lambda_saltation| = {:.2e}", std::abs(f.multipliers[i] - ref));
-    }
-    fmt::print("\n");
-    print_nontrivial_multipliers(f);
-  }
-  return code;
+  SystemFloquetRun r;
+  r.description = "rimless wheel";
+  r.event = "impact";
+  r.names = {"phi", "omega"};
+  r.guess = {s.guess[0], s.guess[1]};
+  r.from = a.from;
+  r.period = s.period;
+  r.solve = s.solve;
+  r.floquet = s.floquet;
+  r.methods = a.compare ? std::vector<std::string>{"saltation", "jet", "fd"}
+                        : std::vector<std::string>{a.orbit.method};
+  r.method_of = floquet_method;
+  r.compare = a.compare;
+  return run_system_floquet(s.wheel, r, a.out, spec, ctx);
 }
 
 /// The five-link robot (--legs springy | locked): the orbit from --from (a fixed-point CSV of
@@ -228,139 +99,21 @@ int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::Ap
   if (!a.from.empty()) s.guess = read_state(a.from, a.row, s.names);
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
+  SystemFloquetRun r;
+  r.description = "five-link robot, legs " + a.orbit.legs;
+  r.event = "heel strike";
+  r.names = s.names;
+  r.guess = s.guess;
+  r.from = a.from;
+  r.period = s.period;
+  r.solve = s.solve;
+  r.floquet = s.floquet;
+  r.methods = a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
+                        : std::vector<std::string>{a.orbit.method};
+  r.method_of = five_link_floquet_method;
+  r.compare = a.compare;
   return with_five_link_system(s.P, s.locked, [&](const auto& sys) -> int {
-    using Sys = std::decay_t<decltype(sys)>;
-    constexpr int N = Sys::kDim;
-    std::array<double, N> x_post;
-    std::copy(s.guess.begin(), s.guess.end(), x_post.begin());
-    bool orbit_ok = true;
-    std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
-    std::array<double, N> x_pre;
-    x_pre.fill(kNaN);
-    if (!a.from.empty()) {
-      const PreState<N> p = pre_of_post(sys, x_post, 0, s.solve.map);
-      if (p.ok)
-        x_pre = p.x;
-      else {
-        orbit_ok = false;
-        orbit_status = p.status;
-        orbit_message = p.message;
-      }
-    } else {
-      const PostResetOrbit<N> o = solve_from_post(sys, x_post, 0, s.solve);
-      x_post = o.x_post;
-      if (o.converged)
-        x_pre = o.x_pre;
-      else {
-        orbit_ok = false;
-        orbit_status = o.status;
-        orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}",
-                                    o.solve.residual, o.solve.iterations, o.solve.message);
-      }
-    }
-    const std::vector<std::string> methods =
-        a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
-                  : std::vector<std::string>{a.orbit.method};
-    std::vector<orbits::HybridFloquetResult<N>> res;
-    if (orbit_ok)
-      for (const auto& m : methods) {
-        orbits::FloquetOptions fo = s.floquet;
-        fo.method = five_link_floquet_method(m);
-        res.push_back(orbits::return_map_floquet(sys, x_pre, 0, s.period, fo));
-      }
-
-    if (!a.out.empty()) {
-      std::string xs;
-      for (int i = 0; i < N; ++i) xs += fmt::format("{}{}", i ? ", " : "", x_post[i]);
-      const std::vector<std::string> notes = {
-          fmt::format("five-link robot, legs {}: Floquet multipliers of the return map on the "
-                      "heel strike, k = {}, orbit through ({}) just after the strike{}",
-                      a.orbit.legs, s.period, xs,
-                      a.from.empty() ? " (solved)" : " (from " + a.from + ")"),
-          "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
-          "eigenvector in the state before the strike"};
-      io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
-      std::vector<std::string> header = {"index",  "re",     "im",
-                                         "modulus", "exponent_re", "exponent_im",
-                                         "method", "classification", "certificate",
-                                         "period", "status"};
-      for (const auto& n : s.names) {
-        header.push_back("v_" + n + "_re");
-        header.push_back("v_" + n + "_im");
-      }
-      w.header(header);
-      const auto failed_row = [&](const std::string& method, double period,
-                                  const std::string& status) {
-        std::vector<io::CsvCell> row = {0,      kNaN,   kNaN,   kNaN,   kNaN,  kNaN,
-                                        method, "none", kNaN,   period, status};
-        for (int i = 0; i < 2 * N; ++i) row.push_back(kNaN);
-        w.row(row);
-      };
-      if (!orbit_ok) failed_row(a.orbit.method, kNaN, orbit_status);
-      for (std::size_t r = 0; r < res.size(); ++r) {
-        const auto& f = res[r];
-        const std::string f_status = f.status_text();  // a CsvCell does not copy its text
-        if (!f.ok) {
-          failed_row(methods[r], f.period, f_status);
-          continue;
-        }
-        int idx = 0;
-        for (int i : nontrivial(f)) {
-          const auto& l = f.multipliers[i];
-          const auto& e = f.exponents[i];
-          const auto v = f.eigenvectors.col(i);
-          std::vector<io::CsvCell> row = {++idx,
-                                          l.real(),
-                                          l.imag(),
-                                          std::abs(l),
-                                          e.real(),
-                                          e.imag(),
-                                          methods[r],
-                                          orbits::to_string(f.classification),
-                                          f.section_trivial,
-                                          f.period,
-                                          f_status};
-          for (int k = 0; k < N; ++k) {
-            row.push_back(v[k].real());
-            row.push_back(v[k].imag());
-          }
-          w.row(row);
-        }
-      }
-      w.commit();
-    }
-
-    if (!orbit_ok) {
-      fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
-      return kExitNumerical;
-    }
-    std::string xs;
-    for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.12g}", i ? ", " : "", x_post[i]);
-    fmt::print("orbit: x* = ({}) just after the heel strike, k = {}, T = {:.12g} s, closure "
-               "|P(x) - x| = {:.2e}\n",
-               xs, s.period, res.empty() ? kNaN : res[0].period,
-               res.empty() ? kNaN : res[0].closure);
-    int code = kExitOk;
-    std::vector<std::complex<double>> ref;
-    for (std::size_t r = 0; r < res.size(); ++r) {
-      const auto& f = res[r];
-      if (!f.ok) {
-        fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
-        code = kExitNumerical;
-        continue;
-      }
-      std::vector<std::complex<double>> lam;
-      for (int i : nontrivial(f)) lam.push_back(f.multipliers[i]);
-      fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0|)", methods[r],
-                 orbits::to_string(f.classification), f.section_trivial);
-      if (ref.empty())
-        ref = lam;
-      else if (a.compare)
-        fmt::print(", max |lambda - lambda_{}| = {:.2e}", methods[0], max_difference(lam, ref));
-      fmt::print("\n");
-      print_nontrivial_multipliers(f);
-    }
-    return code;
+    return run_system_floquet(sys, r, a.out, spec, ctx);
   });
 }
 
@@ -500,7 +253,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
                  f.pair_defect);
     fmt::print(")");
     if (a.compare && r > 0)
-      fmt::print(", max |lambda - lambda_saltation| = {:.2e}", max_difference(lam, ref));
+      fmt::print(", max |lambda - lambda_saltation| = {:.2e}", max_multiplier_difference(lam, ref));
     fmt::print("\n");
     print_nontrivial_multipliers(f);
   }
