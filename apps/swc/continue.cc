@@ -21,6 +21,7 @@
 #include "swc/orbits/parametrised_map.h"
 #include "swc/orbits/return_map_problem.h"
 #include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -51,6 +52,7 @@ struct ContinueArgs {
   double qbar = 0.3;
   std::string legs = "springy";  ///< five_link: springy or locked
   std::string hold = "auto";     ///< five_link: auto, none or state names
+  FiveLinkSwcOrbitArgs swc_orbit;  ///< five_link with --controller swc-*: the SWC closed loop
 };
 
 /// The first converged row of a fixed-point CSV (the state just after the reset: *post_reset =
@@ -84,6 +86,9 @@ State4<double> read_start(const std::string& path, const CompassParams& P, bool*
 struct Layout {
   std::vector<std::string> state;  ///< e.g. q1,q2,p1,p2 (touchdown, before the reset)
   int multipliers = 3;
+  std::vector<std::string> extra = {};  ///< more columns after the multipliers (may be empty)
+  /// Their cells for point `index` of branch `branch` (extra.size() numbers).
+  std::function<std::vector<double>(int branch, int index)> extra_cells = {};
 };
 
 /// q.state as layout.state.size() cells (NaN when the point has no state).
@@ -120,6 +125,8 @@ void branch_row(io::CsvWriter& w, const Layout& layout, int branch, int index,
       cells.push_back(NAN);
     }
   }
+  if (layout.extra_cells)
+    for (double v : layout.extra_cells(branch, index)) cells.push_back(v);
   w.row(cells);
 }
 
@@ -280,6 +287,7 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
     head.push_back(fmt::format("lambda{}_re", i));
     head.push_back(fmt::format("lambda{}_im", i));
   }
+  head.insert(head.end(), layout.extra.begin(), layout.extra.end());
   w.header(head);
   for (const auto& b : branches)
     for (std::size_t i = 0; i < b.result.points.size(); ++i)
@@ -510,6 +518,157 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
   });
 }
 
+/// The five-link robot under SWC with speed control (--controller swc-exact | swc-pd,
+/// five_link_swc_orbit.h): its limit cycle on the exchange, continued in any of the loop's
+/// parameters (speed, qbar, gamma1, ...; G_mu by central differences), with the ground reaction
+/// of every gait's step and the first gait that needs the ground to pull or to hold more than mu.
+int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
+                      const ContinuationOptions& o, const CLI::App& cmd, const Context& ctx) {
+  const FiveLinkParams P = spec.five_link("swc continue");
+  const FiveLinkSwcConfig c = five_link_swc_orbit_config(a.controller, a.qbar, a.gains.kp,
+                                                         a.gains.kd, a.swc_orbit, P, cmd);
+  refuse_flags(cmd, {"--fixed"}, spec.kind(),
+               "it is the compass families' (--param q1, H0); the SWC orbits solve for every "
+               "component");
+  refuse_flags(cmd, {"--start"}, spec.kind(),
+               "give --x0 (the state just after the exchange) or nothing (a settled run)");
+  const FiveLinkSwcSystem base(c);
+  const auto pnames = base.parameter_names();
+  if (std::find(pnames.begin(), pnames.end(), a.param) == pnames.end()) {
+    std::string list;
+    for (const auto& n : pnames) list += (list.empty() ? "" : ", ") + n;
+    throw InvalidArgument("param = " + a.param +
+                          " is invalid for the five-link SWC closed loop: expected one of " + list);
+  }
+  const FiveLinkSwcSystem sys = base.with_parameter(a.param, *a.from);  // names a bad value
+  const int guard = five_link_swc_section(sys);
+  std::array<double, 16> given{};
+  if (!a.x0.empty()) given = five_link_swc_guess(sys, a.x0);
+  require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
+                  {{"--model", a.model.file}});
+
+  orbits::StrideOptions map;
+  std::string start_failure;
+  std::array<double, 16> x_pre = given;
+  if (a.x0.empty()) {
+    const SettledGuess g = five_link_swc_settled_guess(sys, guard, a.swc_orbit.settle);
+    x_pre = g.x;
+    if (!g.ok) start_failure = g.status;
+  }
+  if (start_failure.empty() && !a.before_reset) {
+    const PreState<16> p = five_link_swc_pre_of_post(sys, x_pre, guard, map);
+    x_pre = p.x;
+    if (!p.ok) start_failure = p.status;
+  }
+  int relaxed = 0;
+  if (start_failure.empty() && a.relax > 0 &&
+      five_link_swc_relax(sys, x_pre, guard, a.period, a.relax, map))
+    relaxed = a.relax;
+  orbits::ReturnMapProblemOptions po;
+  po.k = a.period;
+  po.map = map;
+  const ContinuationProblem problem = five_link_swc_problem(sys, a.param, guard, x_pre, po);
+  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+    orbits::ReturnMapProblemOptions p2 = po;
+    p2.k = 2 * a.period;
+    return five_link_swc_problem(sys, a.param, guard, x_pre, p2);
+  };
+  const Eigen::VectorXd x0v = Eigen::Map<const Eigen::VectorXd>(x_pre.data(), 16);
+  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+
+  // The step of every converged gait: ground reaction, means, Froude number.
+  const double mu_friction = P.mu;
+  std::vector<std::vector<FiveLinkSwcStepStats>> stats(branches.size());
+  for (std::size_t b = 0; b < branches.size(); ++b)
+    for (const auto& q : branches[b].result.points) {
+      FiveLinkSwcStepStats st;
+      if (q.converged() && q.state.size() == 16) {
+        try {
+          const FiveLinkSwcSystem at = base.with_parameter(a.param, q.mu);
+          std::array<double, 16> z;
+          for (int i = 0; i < 16; ++i) z[i] = q.state[i];
+          st = five_link_swc_step_stats(at, z, guard, a.swc_orbit.samples);
+        } catch (const InvalidArgument& e) {
+          st.message = e.what();
+        }
+      }
+      stats[b].push_back(st);
+    }
+  Layout layout;
+  layout.multipliers = 16;
+  for (const auto& n : five_link_swc_state_names()) layout.state.push_back(n + "_minus");
+  layout.extra = {"xdot_d",  "step_length", "mean_speed",         "froude",
+                  "q5_mean", "q5d",         "max_abs_multiplier", "min_fn",
+                  "max_ft_over_fn"};
+  layout.extra_cells = [&](int b, int i) {
+    const auto& q = branches[static_cast<std::size_t>(b)].result.points[static_cast<std::size_t>(i)];
+    const auto& st = stats[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)];
+    const double xd = a.param == "speed" ? q.mu : c.speed_profile.front().speed;
+    double lam = NAN;
+    if (q.converged() && !q.multipliers.empty()) {
+      lam = 0.0;
+      for (const auto& l : q.multipliers) lam = std::max(lam, std::abs(l));
+    }
+    const double q5d = q.state.size() == 16 ? q.state[FiveLinkSwcSystem::kQ5d] : NAN;
+    if (!st.ok) return std::vector<double>{xd, NAN, NAN, NAN, NAN, q5d, lam, NAN, NAN};
+    return std::vector<double>{xd,         st.step_length, st.mean_speed, st.froude, st.q5_mean,
+                               q5d,        lam,            st.min_fn,     st.max_ft_over_fn};
+  };
+  std::vector<std::string> notes = {
+      fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s, qbar = {}, "
+                  "ground {}): continuation in {} from {:.17g} to {:.17g}, period {}, return map "
+                  "on {}",
+                  a.controller, a.swc_orbit.swc.speed_control, c.speed_profile.front().speed,
+                  a.qbar, a.swc_orbit.ground, a.param, *a.from, *a.to, a.period,
+                  sys.guard(guard).name),
+      fmt::format("*_minus: the state just before the exchange (s = T, X = the step length); "
+                  "multipliers: the 16 eigenvalues of the return map's Jacobian, decreasing "
+                  "modulus (one is the section's 0; s, X give two more zeros); mean_speed = X/s; "
+                  "froude = mean_speed^2/(g r0); q5_mean, min_fn, max_ft_over_fn over {} dense "
+                  "samples of the step; mu = {}",
+                  a.swc_orbit.samples, mu_friction)};
+  if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
+  const int code = write_and_report(a, ctx, io::to_json(spec), notes, layout, branches);
+
+  // The ground-reaction limit along the main branch (in the order of the branch).
+  const auto& pts = branches[0].result.points;
+  int last_ok = -1, first_bad = -1;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto& st = stats[0][i];
+    if (!pts[i].converged() || !st.ok) continue;
+    if (st.min_fn <= 0.0 || st.max_ft_over_fn > mu_friction) {
+      first_bad = static_cast<int>(i);
+      break;
+    }
+    last_ok = static_cast<int>(i);
+  }
+  if (first_bad >= 0) {
+    const auto& st = stats[0][static_cast<std::size_t>(first_bad)];
+    std::string prev;
+    if (last_ok >= 0) {
+      const auto& sp = stats[0][static_cast<std::size_t>(last_ok)];
+      prev = fmt::format("; the last admissible gait: {} = {:.6g}, mean speed {:.6g} m/s (Froude "
+                         "{:.4g}), min fn {:.6g} N, max |ft|/fn {:.4g}",
+                         a.param, pts[static_cast<std::size_t>(last_ok)].mu, sp.mean_speed,
+                         sp.froude, sp.min_fn, sp.max_ft_over_fn);
+    }
+    fmt::print(stderr,
+               "swc continue: ground-reaction limit: the first gait that needs the ground to {} "
+               "is at {} = {:.6g}, mean speed {:.6g} m/s (Froude {:.4g}; min fn {:.6g} N, max "
+               "|ft|/fn {:.4g}, mu = {:g}){}\n",
+               st.min_fn <= 0.0 ? "pull (fn <= 0)" : "hold more than mu fn", a.param,
+               pts[static_cast<std::size_t>(first_bad)].mu, st.mean_speed, st.froude, st.min_fn,
+               st.max_ft_over_fn, mu_friction, prev);
+  } else if (last_ok >= 0) {
+    fmt::print(stderr,
+               "swc continue: ground-reaction limit: none on the branch (every gait has fn > 0 "
+               "and |ft|/fn <= mu = {:g}; the last: {} = {:.6g}, mean speed {:.6g} m/s)\n",
+               mu_friction, a.param, pts[static_cast<std::size_t>(last_ok)].mu,
+               stats[0][static_cast<std::size_t>(last_ok)].mean_speed);
+  }
+  return code;
+}
+
 /// The SWC closed loop of the compass: its orbits on the exchange guard (q1 = qbar), continued in
 /// any of the loop's parameters (m1, m2, L, b, g, slope, qbar, kp, kd).
 int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const ContinuationOptions& o,
@@ -583,6 +742,11 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
 int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.model);
   const ContinuationOptions o = continuation_options(a);
+  if (spec.kind() == io::ModelKind::FiveLink && a.controller != "none")
+    return run_five_link_swc(a, spec, o, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, o, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, o, cmd, ctx);
   CompassParams P = spec.compass("swc continue");
@@ -776,6 +940,7 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("--switch", a->do_switch,
                 "Switch at period doublings (onto the period-2k branch) and branch points");
+  add_five_link_swc_orbit_options(*cmd, a->swc_orbit);
   cmd->add_option("--out", a->out, "Branch CSV")->required()->type_name("FILE");
   cmd->add_option("--bifurcations-out", a->bif_out, "Special points CSV")->type_name("FILE");
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });

@@ -14,6 +14,7 @@
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -63,6 +64,7 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
                  "jet (Ceres Jets of the stride map), fd (central differences) or cvodes (CVODES "
                  "forward sensitivities)")
       ->capture_default_str();
+  add_five_link_swc_orbit_options(cmd, a.swc_orbit);
 }
 
 orbits::StrideReset parse_reset(const std::string& name) {
@@ -340,6 +342,11 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none")
+    return run_five_link_swc_fixed_point(a.orbit, a.out, spec, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink)
     return run_five_link_fixed_point(a.orbit, a.out, spec, cmd, ctx);

@@ -26,7 +26,9 @@
 // system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
 // Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
 // omega) just after the impact; --x0 is optional (the closed form of the energy balance).
-// Kind five_link: its return map on the heel strike, springy or locked legs (five_link_orbit.h).
+// Kind five_link: its return map on the heel strike, springy or locked legs (five_link_orbit.h);
+// with --controller swc-exact|swc-pd the SWC closed loop with speed control, its return map on
+// the exchange (five_link_swc_orbit.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -36,6 +38,7 @@
 #include <vector>
 
 #include "common.h"
+#include "five_link_swc_orbit_args.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/io/model_file.h"
 #include "swc/models/rimless_wheel.h"
@@ -61,10 +64,12 @@ struct OrbitSolveArgs {
   double qbar = 0.3;                ///< --qbar (SWC)
   std::string legs = "springy";     ///< --legs (five_link): springy or locked
   std::string hold = "auto";        ///< --hold (five_link): auto, none or state names
+  FiveLinkSwcOrbitArgs swc_orbit;   ///< five_link with --controller swc-*: the SWC closed loop
 };
 
 /// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method,
-/// --controller, --kp, --kd, --qbar, --legs, --hold.
+/// --controller, --kp, --kd, --qbar, --legs, --hold and the five-link SWC flags
+/// (five_link_swc_orbit_args.h).
 void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
 orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument

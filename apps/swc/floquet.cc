@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "fixed_point.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -366,6 +367,17 @@ int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::Ap
 
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none") {
+    if (!a.from.empty() && a.row < 0)
+      throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+    return run_five_link_swc_floquet(
+        a.orbit, a.from,
+        [&](const std::vector<std::string>& names) { return read_state(a.from, a.row, names); },
+        a.compare, a.out, spec, cmd, ctx);
+  }
+  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");

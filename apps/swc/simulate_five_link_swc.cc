@@ -137,16 +137,25 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
             "|lean0| < q5_max [rad]");
     x0 = sys.standstill(a.lean0);
   } else {
-    const std::vector<double> v = parse_state(
-        ra.x0, "--x0", {"q1", "q2", "q3", "q4", "q5", "qd1", "qd2", "qd3", "qd4", "qd5"});
-    for (int i = 0; i < 10; ++i) x0[i] = v[i];
+    // 16 values: the whole state (e.g. a limit cycle of `swc fixed-point --controller swc-*`);
+    // else the 10 mechanical ones, the controller states from them below.
+    const bool full = std::count(ra.x0.begin(), ra.x0.end(), ',') == 15;
+    const std::vector<double> v =
+        full ? parse_state(ra.x0, "--x0",
+                           {"q1", "q2", "q3", "q4", "q5", "qd1", "qd2", "qd3", "qd4", "qd5", "v",
+                            "q5d", "w5d", "I", "s", "X"})
+             : parse_state(ra.x0, "--x0",
+                           {"q1", "q2", "q3", "q4", "q5", "qd1", "qd2", "qd3", "qd4", "qd5"});
+    for (std::size_t i = 0; i < v.size(); ++i) x0[i] = v[i];
     require(x0[2] > 0.0, "--x0 q3", x0[2], "q3 > 0 [m] (the stance-leg length)");
     require(x0[3] > 0.0, "--x0 q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
     require(std::abs(x0[0]) <= c.shape.qbar, "--x0 q1", x0[0],
             "|q1| <= qbar = " + format_double(c.shape.qbar) + " [rad] (inside the exchanges)");
     const auto q = FiveLinkSwcSystem::q_of(x0), qd = FiveLinkSwcSystem::qd_of(x0);
-    x0[FiveLinkSwcSystem::kV] = five_link::com_velocity(sys.robot(), q, qd)[0];
-    x0[FiveLinkSwcSystem::kQ5d] = c.torso_control ? x0[4] : c.q5d_fixed;
+    if (!full) {
+      x0[FiveLinkSwcSystem::kV] = five_link::com_velocity(sys.robot(), q, qd)[0];
+      x0[FiveLinkSwcSystem::kQ5d] = c.torso_control ? x0[4] : c.q5d_fixed;
+    }
   }
   IntegratorOptions o = integration_options(ra.run);
   require(std::isfinite(ra.dt) && ra.dt >= 0.0, "dt", ra.dt, "dt >= 0 [s] (0 = every step)");

@@ -4,6 +4,8 @@
 //                --speed-control none|torso|leg|both [--push proportional|exact] --speed 0.5
 //                [--speed-profile 0:0.5,10:-0.5] --qbar Q [--x0 q1,..,qd5] --out traj.csv
 //                --events-out events.csv --summary-out run.json
+// --x0: the 10 mechanical states (then v = the CoM's horizontal velocity, q5d = q5 with torso
+// control, else q5d_fixed, w5d = I = s = X = 0) or all 16 (FiveLinkSwcSystem's layout).
 // Without --x0 the run starts from the standstill at L+ (q1 = -qbar, q2 = qbar, q3 = q4 = r0,
 // at rest) with the torso at --lean0. Bad input exits 2 with a message naming the option and
 // nothing written (common.h).

@@ -131,7 +131,8 @@ expect_bad "--hold = q3: 'q3' is not a state name: expected auto, none or names 
   "${FP[@]}" --legs locked --hold q3 --x0=-0.2,0.3,0,1,0.3,0
 expect_bad "--hold = q1,q1: 'q1' is listed twice" "${FP[@]}" --hold q1,q1 --x0="$X0S"
 expect_bad "--reset is not supported for kind five_link" "${FP[@]}" --reset mirror --x0="$X0S"
-expect_bad "--controller is not supported for kind five_link" "${FP[@]}" --controller swc-pd --x0="$X0S"
+expect_bad "--controller is not supported for kind five_link" "${FP[@]}" --controller none --x0="$X0S"
+expect_bad "--legs is not supported for kind five_link: they are the passive robot's" "${FP[@]}" --controller swc-pd --legs locked --x0="$X0S"
 expect_bad "--method = x: expected saltation, jet, fd or cvodes" "${FP[@]}" --method x --x0="$X0S"
 expect_bad "--legs is not supported for kind compass" fixed-point --model "$SRC/data/models/compass_slope.json" \
   --legs locked --x0=-0.2,0.3,1.1,0.3 --out out/p.csv

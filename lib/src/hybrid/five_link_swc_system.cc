@@ -131,24 +131,43 @@ const std::vector<std::string>& parameter_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n(FiveLinkParams::kNames.begin(), FiveLinkParams::kNames.end());
     for (const char* s : kControllerNames) n.emplace_back(s);
+    n.emplace_back("speed");
     return n;
   }();
   return names;
 }
 
+namespace {
+/// The one speed of a constant command (parameter "speed"); throws for a profile.
+void require_constant_speed(const FiveLinkSwcConfig& c) {
+  if (c.speed_profile.size() != 1)
+    throw InvalidArgument("parameter = \"speed\" is invalid with a speed profile of " +
+                          std::to_string(c.speed_profile.size()) +
+                          " breakpoints: expected a constant command (one breakpoint)");
+}
+}  // namespace
+
 double get_parameter(const FiveLinkSwcConfig& c, const std::string& name) {
+  if (name == "speed") {
+    require_constant_speed(c);
+    return c.speed_profile.front().speed;
+  }
   FiveLinkSwcConfig copy = c;
   const double* p = controller_slot(copy, name);
   if (p == nullptr)
     throw InvalidArgument("parameter = \"" + name + "\" is invalid: expected one of " +
                           five_link_parameter_list() +
                           ", qbar, retraction, speed_filter_time, q5d_fixed, gamma1, gamma_i, "
-                          "q5_max, torso_omega, gamma_push (five-link SWC)");
+                          "q5_max, torso_omega, gamma_push, speed (five-link SWC)");
   return *p;
 }
 
 void set_parameter(FiveLinkSwcConfig& c, const std::string& name, double v) {
-  get_parameter(c, name);  // throws for an unknown name
+  get_parameter(c, name);  // throws for an unknown name or speed with a profile
+  if (name == "speed") {
+    c.speed_profile.front().speed = v;
+    return;
+  }
   *controller_slot(c, name) = v;
 }
 

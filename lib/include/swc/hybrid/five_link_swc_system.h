@@ -29,7 +29,11 @@
 //   3 "torso_fall"  -torso_com_height       the torso CoM reaches the ground  terminal (Fell)
 //   4 "lift_off"    -fn, Rising             the stance foot would be pulled   terminal (Fell)
 //   5 "slip"        |ft| - mu fn, Rising    the stance foot would slide       terminal (Fell)
-// (fn, ft: the stance-foot ground reaction with the controller's actual inputs.)
+// (fn, ft: the stance-foot ground reaction with the controller's actual inputs.) With
+// ground_guards = false, lift_off and slip are held at -1 (never fire): the foot stays pinned
+// whatever force it needs, so that the orbit tools can follow a gait past the ground-reaction limit
+// and report where it needs the ground to pull (fn <= 0) or to hold more than mu fn
+// (docs/speed-limit-cycles.md).
 // Reset of an exchange (in this order): the push-off impulse rho_hat along the stance (trailing)
 // leg, stance foot pinned (PushLaw); the heel-strike KKT impact with the legs locked
 // (models/five_link_impact.h) and relabelling; for SwcExact the impulsive projection onto
@@ -86,6 +90,7 @@ struct FiveLinkSwcConfig {
   PushLaw push = PushLaw::None;
   double gamma_push = 2.0;  ///< Gamma of eq. (20) [N s/(m/s)], >= 0
   std::vector<SpeedBreakpoint> speed_profile = {{0.0, 0.5}};  ///< times strictly increasing
+  bool ground_guards = true;  ///< false: lift_off and slip never fire (see the guards above)
 
   /// Throws swc::InvalidArgument naming the first bad parameter, its value and the range.
   void validate() const;
@@ -129,6 +134,10 @@ class FiveLinkSwcSystem {
   const FiveLinkSwcConfig& config() const { return cfg_; }
   const FiveLinkModel& robot() const { return robot_; }
 
+  /// The model's keys (FiveLinkParams::kNames), qbar, retraction, speed_filter_time, q5d_fixed,
+  /// gamma1, gamma_i, q5_max, torso_omega, gamma_push, and speed: the constant command xdot_d
+  /// [m/s] (a one-breakpoint profile; get and set throw swc::InvalidArgument for a profile with
+  /// several breakpoints).
   std::vector<std::string> parameter_names() const {
     return five_link_swc_detail::parameter_names();
   }
@@ -228,8 +237,8 @@ class FiveLinkSwcSystem {
             -q[0] - qb,
             -five_link::hip_height(robot_, q),
             -five_link::torso_com_height(robot_, q),
-            -F.normal,
-            -F.friction_margin};
+            cfg_.ground_guards ? -F.normal : T(-1.0),
+            cfg_.ground_guards ? -F.friction_margin : T(-1.0)};
   }
 
   /// The exchange of guard i (0 forward, 1 backward) at (t, x-): push, impact, projection.
