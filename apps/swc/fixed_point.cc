@@ -490,6 +490,15 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "state names just after the heel strike (q1..q5,qd1..qd5; locked q1,q2,q5,qd1,qd2,qd5),T,"
       "residual,status,lambda{1..N-1}_{re,im},modulus{1..N-1},classification,certificate,"
       "floquet_status,iterations,rank (over the free components),method.\n"
+      "Five-link SWC closed loop (kind five_link with --controller swc-exact|swc-pd, "
+      "docs/speed-limit-cycles.md), e.g.\n"
+      "  swc fixed-point --model data/models/skipper.json --controller swc-exact --speed-control "
+      "torso --speed 0.5 --qbar 0.25 --out gait.csv\n"
+      "  columns: q1..q5,qd1..qd5,v,q5d,w5d,I,s,X (just after the exchange; --x0 takes these 16 "
+      "or the 10 mechanical ones, default: a --settle run),T,residual,status,xdot_d,step_length,"
+      "mean_speed,froude,q5_mean,min_fn,max_ft_over_fn,lambda{1..15}_{re,im},modulus{1..15},"
+      "max_abs_multiplier,classification,certificate,floquet_status,iterations,rank,method,"
+      "section.\n"
       "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
       "its status); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);

@@ -56,6 +56,17 @@ near "$(col out/fp.csv froude)" "$FR" 1e-12 || fail "froude $(col out/fp.csv fro
 # The orbit's q5d near the simulation's measured 0.098 (docs/speed-control.md).
 near "$(col out/fp.csv q5d)" 0.098 0.002 || fail "q5d $(col out/fp.csv q5d), simulated 0.098"
 T=$(col out/fp.csv T)
+# Four multipliers in closed form: swc-exact zeroes y'' + kd y' + kp y = 0 (kp 400, kd 40 = 2 sqrt(kp):
+# critically damped, omega = 20) and the projection resets y' to 0, so every output channel
+# returns y(T) = (1 + omega T) exp(-omega T) y(0) per step (up to the relabelling's sign).
+LY=$(awk -v t="$T" 'BEGIN { w = 20; printf "%.15g", (1 + w * t) * exp(-w * t) }')
+n_out=0
+for i in $(seq 1 15); do near "$(col out/fp.csv modulus$i)" "$LY" 1e-9 && n_out=$((n_out + 1)); done
+[ "$n_out" -eq 4 ] || fail "$n_out multipliers of modulus (1 + 20 T) exp(-20 T) = $LY, expected 4"
+# Six more are zero: s, X (reset to 0) and the four output rates (projected to 0).
+n_zero=0
+for i in $(seq 1 15); do below "$(col out/fp.csv modulus$i)" 1e-8 && n_zero=$((n_zero + 1)); done
+[ "$n_zero" -eq 6 ] || fail "$n_zero multipliers below 1e-8, expected 6 (s, X, four output rates)"
 
 # --- the same orbit from the measured mechanical start ---
 "$SWC" fixed-point "${LOOP[@]}" --x0="$X0M" --out out/fp2.csv 2>stderr.txt
