@@ -23,7 +23,8 @@
 #     the wall: wall_x (or "wall": {"x", "t_remove"}), wall_impact_t, wall_remove_t;
 #   with simulate's exit codes: 0 physical outcome, 1 numerical failure, 2 bad input, 3 internal.
 # Optional inputs, plotted and reported when they exist (commands to come; add them here):
-#   $OUT/speed_family.csv       the limit cycles continued in xdot_d (columns: analysis/speed.py)
+#   $OUT/speed_family.csv       the limit cycles continued in xdot_d (columns: analysis/speed.py;
+#                               made below by swc continue --param speed)
 #   $OUT/speed_convergence.csv  one row per random start: law,outcome,settling_time
 study_speed() {
   local name dir rc start
@@ -56,5 +57,9 @@ $(cat "$dir"/*summary*.json 2>/dev/null)" ;;
   run anim_fig9 "$PYTHON" analysis/five_link_anim.py "$OUT/speed_fig9" \
     --gif "$OUT/fig9.gif" --fps 12 --playback 2 --strip "$OUT/fig9_strip.png" --strip-rows 2 \
     --title "Fig. 9: the wall at 0.5 m/s (2x speed)"
+  # The limit cycles continued in xdot_d past the ground-reaction limit (docs/speed-limit-cycles.md)
+  run speed_family "$SWC" continue --model data/models/skipper.json --controller swc-exact \
+    --speed-control torso --speed 0.5 --qbar 0.25 --param speed --from 0.5 --to 1.8 --ds 0.05 \
+    --ds-max 0.05 --ground ignore --out "$OUT/speed_family.csv"
   plot analysis/speed.py study
 }

@@ -187,7 +187,8 @@ std::array<double, 16> five_link_swc_guess(const FiveLinkSwcSystem& sys, const s
   require(x[2] > 0.0, "--x0 q3", x[2], "q3 > 0 [m] (the stance-leg length)");
   require(x[3] > 0.0, "--x0 q4", x[3], "q4 > 0 [m] (the swing-leg length)");
   const auto& c = sys.config();
-  require(std::abs(x[0]) <= c.shape.qbar, "--x0 q1", x[0],
+  // A state just after an exchange has |q1| = qbar up to the event location (1e-14 s).
+  require(std::abs(x[0]) <= c.shape.qbar + 1e-9, "--x0 q1", x[0],
           "|q1| <= qbar = " + format_double(c.shape.qbar) + " [rad] (inside the exchanges)");
   if (n == 10) {
     const auto q = Sys::q_of(x), qd = Sys::qd_of(x);
