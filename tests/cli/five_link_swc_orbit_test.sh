@@ -77,6 +77,33 @@ for n in $(echo "$S16" | tr , ' ') T; do
     fail "two guesses: $n = $(col out/fp2.csv "$n") vs $(col out/fp.csv "$n")"
 done
 
+# --- walking backward: the mirror image (x -> -x on level ground) on exchange- ---
+"$SWC" fixed-point --model "$MODEL" --controller swc-exact --speed-control torso --speed -0.5 \
+  --qbar 0.25 --out out/back.csv 2>stderr.txt
+rc=$?
+[ "$rc" -eq 0 ] || fail "fixed-point --speed -0.5: exit $rc: $(cat stderr.txt)"
+[ "$(col out/back.csv section)" = exchange- ] || fail "backward: section $(col out/back.csv section)"
+for n in q1 q2 q5 qd1 qd2 qd5 v q5d w5d I; do
+  m=$(awk -v a="$(col out/fp.csv "$n")" 'BEGIN { printf "%.17g", -a }')
+  near "$(col out/back.csv "$n")" "$m" 1e-8 || fail "backward: $n = $(col out/back.csv "$n"), mirror $m"
+done
+for n in q3 q4 qd3 qd4 T max_abs_multiplier min_fn max_ft_over_fn; do
+  near "$(col out/back.csv "$n")" "$(col out/fp.csv "$n")" 1e-8 ||
+    fail "backward: $n = $(col out/back.csv "$n"), forward $(col out/fp.csv "$n")"
+done
+near "$(col out/back.csv mean_speed)" -0.5 1e-8 || fail "backward: mean_speed $(col out/back.csv mean_speed)"
+
+# --- a guess that does not converge is reported (exit 1, the row written with its status) ---
+"$SWC" fixed-point "${LOOP[@]}" --settle 0.2 --out out/bad.csv 2>stderr.txt
+rc=$?
+[ "$rc" -eq 1 ] || fail "fixed-point --settle 0.2: exit $rc, expected 1: $(cat stderr.txt)"
+[ "$(col out/bad.csv status)" = guess_settle_no_exchange ] || fail "--settle 0.2: status $(col out/bad.csv status)"
+"$SWC" fixed-point "${LOOP[@]}" --max-iterations 1 --out out/bad2.csv 2>stderr.txt
+rc=$?
+[ "$rc" -eq 1 ] || fail "fixed-point --max-iterations 1: exit $rc, expected 1: $(cat stderr.txt)"
+[ "$(col out/bad2.csv status)" = no_convergence ] || fail "--max-iterations 1: status $(col out/bad2.csv status)"
+[ "$(col out/bad2.csv classification)" = none ] || fail "--max-iterations 1: multipliers of a failed solve"
+
 # --- every Floquet route on the orbit from the file ---
 "$SWC" floquet "${LOOP[@]}" --from out/fp.csv --compare --out out/fq.csv >stdout.txt 2>stderr.txt
 rc=$?
