@@ -70,7 +70,9 @@ SettledGuess guess_of(const Sys& sys, const std::string& x0, int guard, double s
   return five_link_swc_settled_guess(sys, guard, settle);
 }
 
-std::string section_name(const Sys& sys, int guard) { return sys.guard(guard).name; }
+std::string section_name(const Sys& sys, int guard) {
+  return sys.guard(guard).name;
+}
 
 }  // namespace
 
@@ -99,14 +101,13 @@ const std::vector<std::string>& five_link_swc_orbit_flags() {
 }
 
 const std::vector<std::string>& five_link_swc_state_names() {
-  static const std::vector<std::string> n = {"q1",  "q2",  "q3",  "q4",  "q5", "qd1",
-                                             "qd2", "qd3", "qd4", "qd5", "v",  "q5d",
-                                             "w5d", "I",   "s",   "X"};
+  static const std::vector<std::string> n = {"q1",  "q2",  "q3", "q4",  "q5",  "qd1", "qd2", "qd3",
+                                             "qd4", "qd5", "v",  "q5d", "w5d", "I",   "s",   "X"};
   return n;
 }
 
-FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, double qbar,
-                                             double kp, double kd, const FiveLinkSwcOrbitArgs& a,
+FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, double qbar, double kp,
+                                             double kd, const FiveLinkSwcOrbitArgs& a,
                                              const FiveLinkParams& P, const CLI::App& cmd) {
   if (controller != "swc-exact" && controller != "swc-pd")
     throw InvalidArgument("--controller = " + controller +
@@ -180,9 +181,9 @@ std::array<double, 16> five_link_swc_guess(const FiveLinkSwcSystem& sys, const s
     const auto v = parse_state(x0, "--x0", {names.begin(), names.begin() + 10});
     std::copy(v.begin(), v.end(), x.begin());
   } else {
-    throw InvalidArgument("--x0 '" + x0 + "' has " + std::to_string(n) +
-                          " values: expected 16 (" + joined(names) + ") or the 10 mechanical " +
-                          "ones (" + joined({names.begin(), names.begin() + 10}) + ")");
+    throw InvalidArgument("--x0 '" + x0 + "' has " + std::to_string(n) + " values: expected 16 (" +
+                          joined(names) + ") or the 10 mechanical " + "ones (" +
+                          joined({names.begin(), names.begin() + 10}) + ")");
   }
   require(x[2] > 0.0, "--x0 q3", x[2], "q3 > 0 [m] (the stance-leg length)");
   require(x[3] > 0.0, "--x0 q4", x[3], "q4 > 0 [m] (the swing-leg length)");
@@ -208,8 +209,7 @@ std::array<double, 16> five_link_swc_guess(const FiveLinkSwcSystem& sys, const s
   return x;
 }
 
-SettledGuess five_link_swc_settled_guess(const FiveLinkSwcSystem& sys, int guard,
-                                         double t_settle) {
+SettledGuess five_link_swc_settled_guess(const FiveLinkSwcSystem& sys, int guard, double t_settle) {
   SettledGuess g;
   const double xd = sys.config().speed_profile.front().speed;
   const auto x0 = sys.on_manifold(0.0, xd / sys.config().model.r0, xd);
@@ -226,10 +226,10 @@ SettledGuess five_link_swc_settled_guess(const FiveLinkSwcSystem& sys, int guard
     }
   if (r.termination != Termination::ReachedTEnd) {
     g.status = std::string("guess_settle_") + to_string(r.termination);
-    g.message = fmt::format("the settling run from the zero manifold ended at t = {:g} s ({}{}{})",
-                            r.t_final, to_string(r.termination),
-                            r.events.empty() ? "" : ", last guard ",
-                            r.events.empty() ? "" : sys.guard(r.events.back().guard).name);
+    g.message =
+        fmt::format("the settling run from the zero manifold ended at t = {:g} s ({}{}{})",
+                    r.t_final, to_string(r.termination), r.events.empty() ? "" : ", last guard ",
+                    r.events.empty() ? "" : sys.guard(r.events.back().guard).name);
     return g;
   }
   if (g.exchanges < 2) {
@@ -277,8 +277,8 @@ FiveLinkSwcStepStats five_link_swc_step_stats(const FiveLinkSwcSystem& sys,
   std::vector<double> ts;
   std::vector<std::array<double, 16>> xs;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
-    if (r.t[i] > t_stop || (r.t[i] == t_stop && !r.events.empty() &&
-                            r.x[i] != r.events.front().x_minus))
+    if (r.t[i] > t_stop ||
+        (r.t[i] == t_stop && !r.events.empty() && r.x[i] != r.events.front().x_minus))
       break;
     ts.push_back(r.t[i]);
     xs.push_back(r.x[i]);
@@ -411,8 +411,8 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
     fmt::print(stderr,
                "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} "
                "iterations{}{}; wrote {}\n",
-               o.status, o.solve.residual, o.solve.iterations,
-               o.solve.message.empty() ? "" : ": ", o.solve.message, out);
+               o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
+               o.solve.message, out);
     return kExitNumerical;
   }
   fmt::print(stderr,
@@ -435,8 +435,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
     return kExitNumerical;
   }
   std::string ls;
-  for (const auto& l : lam)
-    ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
+  for (const auto& l : lam) ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
   fmt::print(stderr,
              "swc fixed-point: multipliers ({}):{}; max |lambda| = {:.9f}, {}, certificate "
              "{:.2e}; wrote {}\n",
@@ -493,8 +492,8 @@ int run_five_link_swc_floquet(
       } else {
         orbit_ok = false;
         orbit_status = o.status;
-        orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}",
-                                    o.solve.residual, o.solve.iterations, o.solve.message);
+        orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
+                                    o.solve.iterations, o.solve.message);
       }
     }
   }
@@ -529,10 +528,9 @@ int run_five_link_swc_floquet(
         "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
         "eigenvector in the state before the exchange"};
     io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-    std::vector<std::string> header = {"index",   "re",          "im",
-                                       "modulus", "exponent_re", "exponent_im",
-                                       "method",  "classification", "certificate",
-                                       "period",  "status"};
+    std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
+                                       "exponent_re", "exponent_im", "method", "classification",
+                                       "certificate", "period",      "status"};
     for (const auto& n : names) {
       header.push_back("v_" + n + "_re");
       header.push_back("v_" + n + "_im");
@@ -540,7 +538,7 @@ int run_five_link_swc_floquet(
     w.header(header);
     const auto failed_row = [&](const std::string& method, double period,
                                 const std::string& status) {
-      std::vector<io::CsvCell> row = {0,      kNaN,   kNaN, kNaN,   kNaN, kNaN,
+      std::vector<io::CsvCell> row = {0,      kNaN,   kNaN, kNaN,   kNaN,  kNaN,
                                       method, "none", kNaN, period, status};
       for (int i = 0; i < 2 * N; ++i) row.push_back(kNaN);
       w.row(row);
@@ -558,11 +556,16 @@ int run_five_link_swc_floquet(
         const auto& l = f.multipliers[i];
         const auto& e = f.exponents[i];
         const auto v = f.eigenvectors.col(i);
-        std::vector<io::CsvCell> row = {++idx,      l.real(),
-                                        l.imag(),   std::abs(l),
-                                        e.real(),   e.imag(),
-                                        methods[r], orbits::to_string(f.classification),
-                                        f.section_trivial, f.period,
+        std::vector<io::CsvCell> row = {++idx,
+                                        l.real(),
+                                        l.imag(),
+                                        std::abs(l),
+                                        e.real(),
+                                        e.imag(),
+                                        methods[r],
+                                        orbits::to_string(f.classification),
+                                        f.section_trivial,
+                                        f.period,
                                         f_status};
         for (int k = 0; k < N; ++k) {
           row.push_back(v[k].real());

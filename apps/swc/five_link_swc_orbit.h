@@ -37,8 +37,8 @@
 #include <string>
 #include <vector>
 
-#include "fixed_point.h"
 #include "five_link_swc_orbit_args.h"
+#include "fixed_point.h"
 #include "swc/hybrid/five_link_swc_system.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/continuation.h"
@@ -55,8 +55,8 @@ const std::vector<std::string>& five_link_swc_state_names();
 /// The validated closed loop of the flags (throws swc::InvalidArgument naming the flag):
 /// --controller swc-exact | swc-pd, --qbar, --kp/--kd (swc-exact only), the SWC flags; refuses
 /// --reset, --legs, --hold, --lean0 and a --speed-profile with more than one breakpoint.
-FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, double qbar,
-                                             double kp, double kd, const FiveLinkSwcOrbitArgs& a,
+FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, double qbar, double kp,
+                                             double kd, const FiveLinkSwcOrbitArgs& a,
                                              const FiveLinkParams& P, const CLI::App& cmd);
 
 /// The section guard of the constant command: 0 (exchange+) for xdot_d >= 0, else 1.
