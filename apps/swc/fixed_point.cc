@@ -14,6 +14,7 @@
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -63,6 +64,7 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
                  "jet (Ceres Jets of the stride map), fd (central differences) or cvodes (CVODES "
                  "forward sensitivities)")
       ->capture_default_str();
+  add_five_link_swc_orbit_options(cmd, a.swc_orbit);
 }
 
 orbits::StrideReset parse_reset(const std::string& name) {
@@ -340,6 +342,11 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none")
+    return run_five_link_swc_fixed_point(a.orbit, a.out, spec, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink)
     return run_five_link_fixed_point(a.orbit, a.out, spec, cmd, ctx);
@@ -483,6 +490,15 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "state names just after the heel strike (q1..q5,qd1..qd5; locked q1,q2,q5,qd1,qd2,qd5),T,"
       "residual,status,lambda{1..N-1}_{re,im},modulus{1..N-1},classification,certificate,"
       "floquet_status,iterations,rank (over the free components),method.\n"
+      "Five-link SWC closed loop (kind five_link with --controller swc-exact|swc-pd, "
+      "docs/speed-limit-cycles.md), e.g.\n"
+      "  swc fixed-point --model data/models/skipper.json --controller swc-exact --speed-control "
+      "torso --speed 0.5 --qbar 0.25 --out gait.csv\n"
+      "  columns: q1..q5,qd1..qd5,v,q5d,w5d,I,s,X (just after the exchange; --x0 takes these 16 "
+      "or the 10 mechanical ones, default: a --settle run),T,residual,status,xdot_d,step_length,"
+      "mean_speed,froude,q5_mean,min_fn,max_ft_over_fn,lambda{1..15}_{re,im},modulus{1..15},"
+      "max_abs_multiplier,classification,certificate,floquet_status,iterations,rank,method,"
+      "section.\n"
       "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
       "its status); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "fixed_point.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -119,6 +120,17 @@ int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::Ap
 
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none") {
+    if (!a.from.empty() && a.row < 0)
+      throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+    return run_five_link_swc_floquet(
+        a.orbit, a.from,
+        [&](const std::vector<std::string>& names) { return read_state(a.from, a.row, names); },
+        a.compare, a.out, spec, cmd, ctx);
+  }
+  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
@@ -277,6 +289,9 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "--x0 phi,omega or --from fp.csv also work; routes saltation, jet, fd)\n"
       "  swc floquet --model springy.json --from fp.csv --compare   (five_link: --legs springy "
       "or locked; routes saltation, jet, fd, cvodes; v_<state name>_re/im columns)\n"
+      "  swc floquet --model data/models/skipper.json --controller swc-exact --speed-control "
+      "torso --speed 0.5 --qbar 0.25 --from gait.csv --compare   (the five-link SWC closed loop, "
+      "docs/speed-limit-cycles.md: 16 states; without --from/--x0 solved from a --settle run)\n"
       "The model, --reset and --period must be those the file was made with.\n"
       "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
       "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
