@@ -10,6 +10,7 @@
 #include "bench.h"
 #include "common.h"
 #include "continue.h"
+#include "convergence.h"
 #include "fix_surface.h"
 #include "fixed_point.h"
 #include "floquet.h"
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   add_batch_command(app, ctx, &exit_code);
   add_bench_command(app, ctx, &exit_code);
   add_region_command(app, ctx, &exit_code);
+  add_convergence_command(app, ctx, &exit_code);
   add_sweep_command(app, ctx, &exit_code);
   add_optimize_command(app, ctx, &exit_code);
   add_continue_command(app, ctx, &exit_code);

@@ -98,10 +98,11 @@ std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text) {
   return out;
 }
 
-int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
-                      const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx) {
+FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
+                                      const io::ModelSpec& spec, const CLI::App& cmd,
+                                      std::string_view command) {
   FiveLinkSwcConfig c;
-  c.model = spec.five_link("swc simulate");
+  c.model = spec.five_link(command);
   c.law = ra.controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
   if (c.law == FiveLinkControlLaw::SwcPd && (cmd.count("--kp") > 0 || cmd.count("--kd") > 0))
     throw InvalidArgument(
@@ -129,6 +130,12 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
   } else {
     c.speed_profile = {{0.0, a.speed}};
   }
+  return c;
+}
+
+int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
+                      const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx) {
+  const FiveLinkSwcConfig c = five_link_swc_config(a, ra, spec, cmd, "swc simulate");
   const FiveLinkSwcSystem sys(c);  // validates (names the parameter)
 
   FiveLinkSwcSystem::State<double> x0{};

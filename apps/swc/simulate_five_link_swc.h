@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common.h"
@@ -44,6 +45,14 @@ const std::vector<std::string>& five_link_swc_flags();
 
 /// Parses "t0:v0,t1:v1,..." (times strictly increasing); names --speed-profile in its messages.
 std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text);
+
+/// The closed loop that the options describe (the one mapping of the flags onto
+/// FiveLinkSwcConfig, shared by `swc simulate` and `swc convergence`); not yet validated (the
+/// FiveLinkSwcSystem constructor validates, naming the parameter). `command` (e.g. "swc simulate")
+/// names the command in the model's messages. @throws swc::InvalidArgument for bad options.
+FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
+                                      const io::ModelSpec& spec, const CLI::App& cmd,
+                                      std::string_view command);
 
 int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
                       const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx);
