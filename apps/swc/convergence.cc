@@ -298,7 +298,7 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "Example: swc convergence --model data/models/skipper.json --controller swc-exact --law all "
       "--speed 0.5 --n 10000 --tmax 40 --seed 1 --out speed_convergence.csv --summary-out "
       "convergence.json\n"
-      "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within --tol "
+      "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within --rel-tol "
       "of the command; settling_time = the exchange ending the first of them. The distribution, "
       "the outcomes and the columns: docs/speed-convergence.md, "
       "lib/include/swc/analysis/speed_convergence.h.\n"
@@ -346,7 +346,7 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
                   "Walking starts: torso angle q5 uniform in [-T, T] [rad], 0 <= T < q5_max")
       ->capture_default_str();
   cmd->add_option("--tmax", a->o.tmax, "End time of every run [s]")->capture_default_str();
-  cmd->add_option("--tol", a->o.criterion.rel_tol,
+  cmd->add_option("--rel-tol", a->o.criterion.rel_tol,
                   "Relative speed tolerance of a step on speed, 0 < tol < 1")
       ->capture_default_str();
   cmd->add_option("--steps", a->o.criterion.steps, "Consecutive steps on speed, >= 1")
