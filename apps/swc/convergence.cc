@@ -79,9 +79,9 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.model);
   if (spec.kind() != io::ModelKind::FiveLink)
     throw InvalidArgument("swc convergence needs a five-link model (kind five_link); " +
-                          a.model.file + " is another kind");
-  require(a.n >= 1 && static_cast<double>(a.n) <= kMaxGridPoints, "--n", static_cast<double>(a.n),
-          "1 <= n <= 1e7 starts");
+                          a.model.file + " is kind " + io::to_string(spec.kind()));
+  // Each law keeps a record (its final state included) per start: at most 1e6 starts.
+  require(a.n >= 1 && a.n <= 1'000'000, "--n", static_cast<double>(a.n), "1 <= n <= 1e6 starts");
   require(std::isfinite(a.swc.speed) && a.swc.speed != 0.0, "--speed", a.swc.speed,
           "a finite commanded speed != 0 [m/s] (the settling criterion is relative to it)");
   const std::vector<std::string> laws =
@@ -323,7 +323,7 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
                   "(the three, one after the other)")
       ->check(CLI::IsMember({"torso", "leg", "both", "all"}))
       ->capture_default_str();
-  cmd->add_option("--n", a->n, "Random starts per law, 1 <= n <= 1e7")->capture_default_str();
+  cmd->add_option("--n", a->n, "Random starts per law, 1 <= n <= 1e6")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the starts (std::mt19937_64)")
       ->capture_default_str();
   cmd->add_option("--mix", a->mix,

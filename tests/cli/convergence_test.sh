@@ -77,7 +77,7 @@ done < <(rows_of w.csv)
 
 # Bad input: exit 2, one line "swc: error: ...", nothing written.
 cp "$MODEL" m.json
-for args in "--n 0" "--n -3" "--law walk" "--speed nan" "--speed 0" "--tmax 0" "--mix 0,0,0" \
+for args in "--n 0" "--n -3" "--n 1000001" "--law walk" "--speed nan" "--speed 0" "--tmax 0" "--mix 0,0,0" \
   "--mix 1,1" "--rate-range 2:1" "--rate-range 1" "--rel-tol 1" "--steps 0" "--standstill-lean 1.3" \
   "--leg-disturbance 0.2" "--width 3" "--controller none" "--gamma1 -1" "--speed-control torso" \
   "--lean0 0.2" "--speed-profile 0:0.5" "--controller swc-pd --kp 100" "--out m.json" \
