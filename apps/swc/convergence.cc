@@ -296,7 +296,7 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "or does none of these by tmax, and the settling times (batched integrator).");
   cmd->footer(
       "Example: swc convergence --model data/models/skipper.json --controller swc-exact --law all "
-      "--speed 0.5 --n 10000 --tmax 40 --seed 1 --out speed_convergence.csv --summary-out "
+      "--speed 0.5 --n 10000 --tmax 20 --seed 1 --out speed_convergence.csv --summary-out "
       "convergence.json\n"
       "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within --rel-tol "
       "of the command; settling_time = the exchange ending the first of them. The distribution, "

@@ -7,7 +7,7 @@
 //
 //   StartDistribution d;                                  // the documented defaults
 //   auto starts = analysis::sample_starts(d, qbar, q5_max, 10000, 1);
-//   ConvergenceOptions o;  o.tmax = 40;
+//   ConvergenceOptions o;  o.tmax = 20;
 //   auto records = analysis::run_convergence(sys, starts, o);  // in input order
 //   ConvergenceSummary s = analysis::summarise(records);
 //
@@ -146,7 +146,7 @@ ConvergenceRecord classify_speed_run(const HybridRunResult<FiveLinkSwcSystem::kD
                                      double speed, const SettlingCriterion& c);
 
 struct ConvergenceOptions {
-  double tmax = 40.0;  ///< end time of every run [s], > 0
+  double tmax = 20.0;  ///< end time of every run [s], > 0 (the measured figures: 20 s)
   double rtol = 1e-9, atol = 1e-10;
   int max_events = 100000;
   SettlingCriterion criterion;
