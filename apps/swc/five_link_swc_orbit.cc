@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "five_link_orbit.h"
+#include "system_floquet.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/integrate.h"
@@ -464,174 +465,58 @@ int run_five_link_swc_floquet(
   }
   require_outputs({{"--out", out}}, {{"--model", a.model.file}, {"--from", from}});
 
-  bool orbit_ok = true;
-  std::string orbit_status = "ok", orbit_message;
-  std::array<double, N> x_pre;
-  x_pre.fill(kNaN);
+  FoundOrbit<N> o;
+  o.x_post = x_post;
+  o.x_pre.fill(kNaN);
   if (!from.empty()) {
     const PreState<N> p = five_link_swc_pre_of_post(sys, x_post, guard, s.solve.map);
+    o.ok = p.ok;
     if (p.ok) {
-      x_pre = p.x;
+      o.x_pre = p.x;
     } else {
-      orbit_ok = false;
-      orbit_status = p.status;
-      orbit_message = p.message;
+      o.status = p.status;
+      o.message = p.message;
     }
   } else {
     const SettledGuess g = guess_of(sys, a.x0, guard, a.swc_orbit.settle);
     if (!g.ok) {
-      orbit_ok = false;
-      orbit_status = g.status;
-      orbit_message = g.message;
+      o.ok = false;
+      o.status = g.status;
+      o.message = g.message;
     } else {
-      const PostResetOrbit<N> o =
+      const PostResetOrbit<N> so =
           five_link_swc_solve(sys, a.x0.empty() ? g.x : x_post, guard, s.solve);
-      x_post = o.x_post;
-      if (o.converged) {
-        x_pre = o.x_pre;
+      o.x_post = so.x_post;
+      o.ok = so.converged;
+      if (so.converged) {
+        o.x_pre = so.x_pre;
       } else {
-        orbit_ok = false;
-        orbit_status = o.status;
-        orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
-                                    o.solve.iterations, o.solve.message);
+        o.status = so.status;
+        o.message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", so.solve.residual,
+                                so.solve.iterations, so.solve.message);
       }
     }
   }
-  const std::vector<std::string> methods =
-      compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
-              : std::vector<std::string>{a.method};
-  std::vector<orbits::HybridFloquetResult<N>> res;
-  if (orbit_ok)
-    for (const auto& m : methods) {
-      orbits::FloquetOptions fo = s.floquet;
-      fo.method = five_link_floquet_method(m);
-      res.push_back(five_link_swc_floquet(sys, x_pre, guard, s.period, fo));
-    }
-  const auto nontrivial = [](const orbits::HybridFloquetResult<N>& f) {
-    std::vector<int> idx;
-    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-      if (i != f.trivial_index) idx.push_back(i);
-    return idx;
-  };
-  const std::string section = section_name(sys, guard);
-
-  if (!out.empty()) {
-    std::string xs;
-    for (int i = 0; i < N; ++i) xs += fmt::format("{}{}", i ? ", " : "", x_post[i]);
-    const std::vector<std::string> notes = {
-        fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s): Floquet "
-                    "multipliers of the return map on {}, k = {}, orbit through ({}) just after "
-                    "the exchange{}",
-                    a.controller, a.swc_orbit.swc.speed_control,
-                    s.config.speed_profile.front().speed, section, s.period, xs,
-                    from.empty() ? " (solved)" : " (from " + from + ")"),
-        "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
-        "eigenvector in the state before the exchange"};
-    io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-    std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
-                                       "exponent_re", "exponent_im", "method", "classification",
-                                       "certificate", "period",      "status"};
-    for (const auto& n : names) {
-      header.push_back("v_" + n + "_re");
-      header.push_back("v_" + n + "_im");
-    }
-    w.header(header);
-    const auto failed_row = [&](const std::string& method, double period,
-                                const std::string& status) {
-      std::vector<io::CsvCell> row = {0,      kNaN,   kNaN, kNaN,   kNaN,  kNaN,
-                                      method, "none", kNaN, period, status};
-      for (int i = 0; i < 2 * N; ++i) row.push_back(kNaN);
-      w.row(row);
-    };
-    if (!orbit_ok) failed_row(a.method, kNaN, orbit_status);
-    for (std::size_t r = 0; r < res.size(); ++r) {
-      const auto& f = res[r];
-      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
-      if (!f.ok) {
-        failed_row(methods[r], f.period, f_status);
-        continue;
-      }
-      int idx = 0;
-      for (int i : nontrivial(f)) {
-        const auto& l = f.multipliers[i];
-        const auto& e = f.exponents[i];
-        const auto v = f.eigenvectors.col(i);
-        std::vector<io::CsvCell> row = {++idx,
-                                        l.real(),
-                                        l.imag(),
-                                        std::abs(l),
-                                        e.real(),
-                                        e.imag(),
-                                        methods[r],
-                                        orbits::to_string(f.classification),
-                                        f.section_trivial,
-                                        f.period,
-                                        f_status};
-        for (int k = 0; k < N; ++k) {
-          row.push_back(v[k].real());
-          row.push_back(v[k].imag());
-        }
-        w.row(row);
-      }
-    }
-    w.commit();
-  }
-
-  if (!orbit_ok) {
-    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
-    return kExitNumerical;
-  }
-  std::string xs;
-  for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.12g}", i ? ", " : "", x_post[i]);
-  fmt::print("orbit: x* = ({}) just after {}, k = {}, T = {:.12g} s, closure |P(x) - x| = {:.2e}\n",
-             xs, section, s.period, res.empty() ? kNaN : res[0].period,
-             res.empty() ? kNaN : res[0].closure);
-  int code = kExitOk;
-  std::vector<std::complex<double>> ref;
-  for (std::size_t r = 0; r < res.size(); ++r) {
-    const auto& f = res[r];
-    if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
-      code = kExitNumerical;
-      continue;
-    }
-    std::vector<std::complex<double>> lam;
-    double max_abs = 0.0;
-    for (int i : nontrivial(f)) {
-      lam.push_back(f.multipliers[i]);
-      max_abs = std::max(max_abs, std::abs(f.multipliers[i]));
-    }
-    fmt::print("{:>10}: {}, max |lambda| = {:.12f}, certificate {:.2e} (trivial |lambda_0|)",
-               methods[r], orbits::to_string(f.classification), max_abs, f.section_trivial);
-    if (ref.empty()) {
-      ref = lam;
-    } else if (compare) {
-      // Nearest-neighbour matching (greedy): conjugate pairs and the zeros come in any order.
-      double d = 0.0;
-      std::vector<bool> used(ref.size(), false);
-      for (const auto& x : lam) {
-        int best = -1;
-        for (std::size_t j = 0; j < ref.size(); ++j)
-          if (!used[j] && (best < 0 || std::abs(ref[j] - x) < std::abs(ref[best] - x)))
-            best = static_cast<int>(j);
-        if (best < 0) break;
-        used[best] = true;
-        d = std::max(d, std::abs(ref[best] - x));
-      }
-      fmt::print(", max |lambda - lambda_{}| = {:.2e}", methods[0], d);
-    }
-    fmt::print("\n");
-    int idx = 0;
-    for (int i : nontrivial(f)) {
-      const auto& l = f.multipliers[i];
-      const auto& e = f.exponents[i];
-      fmt::print(
-          "            lambda{} = {:+.12f} {:+.12f}i  |lambda| = {:.12f}  exponent = "
-          "{:+.6e} {:+.6e}i [1/s]\n",
-          ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
-    }
-  }
-  return code;
+  SystemFloquetRun r;
+  r.description = fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s)",
+                              a.controller, a.swc_orbit.swc.speed_control,
+                              s.config.speed_profile.front().speed);
+  r.event = section_name(sys, guard) + " exchange";
+  r.names = names;
+  r.from = from;
+  r.guard = guard;
+  r.period = s.period;
+  r.floquet = s.floquet;
+  r.methods = compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
+                      : std::vector<std::string>{a.method};
+  r.method_of = five_link_floquet_method;
+  r.compare = compare;
+  return report_floquet<N>(
+      r, o,
+      [&](const orbits::FloquetOptions& fo) {
+        return five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo);
+      },
+      out, spec, ctx);
 }
 
 }  // namespace swc::cli

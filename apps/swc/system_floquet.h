@@ -77,44 +77,62 @@ struct SystemFloquetRun {
   bool compare = false;  ///< print each route's difference from the first
 };
 
+/// The orbit a floquet run works on: its state just before (x_pre) and after (x_post) the reset
+/// of the return guard; on failure ok = false with the CSV status and a message.
+template <int N>
+struct FoundOrbit {
+  bool ok = true;
+  std::string status = "ok", message;
+  std::array<double, N> x_pre{}, x_post{};
+};
+
+/// r's orbit: flowed from its post-reset state (--from) or solved from the guess (--x0).
 template <DifferentiableSystem Sys>
-int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::string& out,
-                       const io::ModelSpec& spec, const Context& ctx) {
+FoundOrbit<Sys::kDim> find_floquet_orbit(const Sys& sys, const SystemFloquetRun& r) {
   constexpr int N = Sys::kDim;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::array<double, N> x_post;
-  std::copy(r.guess.begin(), r.guess.end(), x_post.begin());
-  bool orbit_ok = true;
-  std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
-  std::array<double, N> x_pre;
-  x_pre.fill(kNaN);
+  FoundOrbit<N> o;
+  std::copy(r.guess.begin(), r.guess.end(), o.x_post.begin());
+  o.x_pre.fill(std::numeric_limits<double>::quiet_NaN());
   if (!r.from.empty()) {
-    const PreState<N> p = pre_of_post(sys, x_post, r.guard, r.solve.map);
+    const PreState<N> p = pre_of_post(sys, o.x_post, r.guard, r.solve.map);
+    o.ok = p.ok;
     if (p.ok)
-      x_pre = p.x;
+      o.x_pre = p.x;
     else {
-      orbit_ok = false;
-      orbit_status = p.status;
-      orbit_message = p.message;
+      o.status = p.status;
+      o.message = p.message;
     }
   } else {
-    const PostResetOrbit<N> o = solve_from_post(sys, x_post, r.guard, r.solve);
-    x_post = o.x_post;
-    if (o.converged)
-      x_pre = o.x_pre;
+    const PostResetOrbit<N> s = solve_from_post(sys, o.x_post, r.guard, r.solve);
+    o.x_post = s.x_post;
+    o.ok = s.converged;
+    if (s.converged)
+      o.x_pre = s.x_pre;
     else {
-      orbit_ok = false;
-      orbit_status = o.status;
-      orbit_message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", o.solve.residual,
-                                  o.solve.iterations, o.solve.message);
+      o.status = s.status;
+      o.message = fmt::format("|P(x) - x| = {:.3e} after {} iterations {}", s.solve.residual,
+                              s.solve.iterations, s.solve.message);
     }
   }
+  return o;
+}
+
+/// The routes of r on the orbit o (route(FloquetOptions) computes one: the system's
+/// return_map_floquet on o.x_pre), written to `out` and printed; the exit code.
+template <int N, class Route>
+int report_floquet(const SystemFloquetRun& r, const FoundOrbit<N>& o, Route&& route,
+                   const std::string& out, const io::ModelSpec& spec, const Context& ctx) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const bool orbit_ok = o.ok;
+  const std::string& orbit_status = o.status;
+  const std::string& orbit_message = o.message;
+  const std::array<double, N>& x_post = o.x_post;
   std::vector<orbits::HybridFloquetResult<N>> res;
   if (orbit_ok)
     for (const auto& m : r.methods) {
       orbits::FloquetOptions fo = r.floquet;
       fo.method = r.method_of(m);
-      res.push_back(orbits::return_map_floquet(sys, x_pre, r.guard, r.period, fo));
+      res.push_back(route(fo));
     }
 
   if (!out.empty()) {
@@ -196,9 +214,13 @@ int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::str
       continue;
     }
     std::vector<std::complex<double>> lam;
-    for (int i : nontrivial_multipliers(f)) lam.push_back(f.multipliers[i]);
-    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0|)", r.methods[k],
-               orbits::to_string(f.classification), f.section_trivial);
+    double max_abs = 0.0;
+    for (int i : nontrivial_multipliers(f)) {
+      lam.push_back(f.multipliers[i]);
+      max_abs = std::max(max_abs, std::abs(f.multipliers[i]));
+    }
+    fmt::print("{:>10}: {}, max |lambda| = {:.12f}, certificate {:.2e} (trivial |lambda_0|)",
+               r.methods[k], orbits::to_string(f.classification), max_abs, f.section_trivial);
     if (ref.empty())
       ref = lam;
     else if (r.compare)
@@ -208,6 +230,19 @@ int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::str
     print_nontrivial_multipliers(f);
   }
   return code;
+}
+
+/// find_floquet_orbit, then report_floquet with the system's return_map_floquet.
+template <DifferentiableSystem Sys>
+int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::string& out,
+                       const io::ModelSpec& spec, const Context& ctx) {
+  const FoundOrbit<Sys::kDim> o = find_floquet_orbit(sys, r);
+  return report_floquet<Sys::kDim>(
+      r, o,
+      [&](const orbits::FloquetOptions& fo) {
+        return orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo);
+      },
+      out, spec, ctx);
 }
 
 }  // namespace swc::cli
