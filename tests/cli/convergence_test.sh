@@ -8,8 +8,6 @@ source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/skipper.json"
 HEADER="index,law,kind,outcome,settling_time,confirmed_time,held,termination,last_guard,t_final,exchanges,forward_exchanges,backward_exchanges,last_speed,q1,qd1,lean,d3,d4,d5,E0,xdot0,q5d_final,v_final"
 OUTCOMES="reached fell lift_off slip stopped not_reached numerical_failure"
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
 "$SWC" convergence --model "$MODEL" --law all --n 8 --tmax 2 --seed 5 --out c.csv \
   --summary-out s.json 2>stderr.txt

@@ -11,10 +11,6 @@ source "$(dirname "$0")/lib.sh" "$@"
 mkdir out
 # near A B TOL: A and B are numbers (not nan, not empty) and |A - B| <= TOL.
 # col FILE NAME [ROW]: the value of column NAME in data row ROW (1-based, default 1).
-col() {
-  awk -F, -v name="$2" -v row="${3:-1}" '!/^#/ { if (!h) { for (i = 1; i <= NF; i++) if ($i == name) c = i; h = 1; next }
-    if (++n == row) { print $c; exit } }' "$1"
-}
 # The compass reduction (issue 12): m_u = I_u = I_l = c = m_t = 0, m_h = m1, m_l = m2,
 # d_l = L - b, r0 = L; compass_slope.json's m1 10, m2 5, L 1, b 0.5 on 3 degrees; I_t = 0.1.
 RED='"kind": "five_link", "r0": 1, "m_h": 10, "m_t": 0, "c": 0, "I_t": 0.1, "m_u": 0, "b_u": 0, "I_u": 0, "m_l": 5, "d_l": 0.5, "I_l": 0'

@@ -14,17 +14,8 @@
 #   * bad input exits 2 with nothing written.
 source "$(dirname "$0")/lib.sh" "$@"
 mkdir out
-header_of() { awk '!/^#/ { print; exit }' "$1"; }
-near() {
-  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { num = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
-    if (a !~ num || b !~ num) exit 1; d = a - b; if (d < 0) d = -d; exit !(d <= t) }'
-}
 below() { awk -v a="$1" -v b="$2" 'BEGIN { num = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
   if (a !~ num) exit 1; exit !(a < b) }'; }
-col() {
-  awk -F, -v name="$2" -v row="${3:-1}" '!/^#/ { if (!h) { for (i = 1; i <= NF; i++) if ($i == name) c = i; h = 1; next }
-    if (++n == row) { print $c; exit } }' "$1"
-}
 MODEL="$SRC/data/models/skipper.json"
 LOOP=(--model "$MODEL" --controller swc-exact --speed-control torso --speed 0.5 --qbar 0.25)
 S16="q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5,v,q5d,w5d,I,s,X"
@@ -172,19 +163,6 @@ near "$(col out/fam.csv min_fn)" "$(col out/fp.csv min_fn)" 1e-8 || fail "contin
 contains stderr.txt "ground-reaction limit" || fail "continue: no ground-reaction limit line: $(cat stderr.txt)"
 
 # --- bad input: exit 2, one line "swc: error: ...", nothing written ---
-expect_bad() {
-  local expected="$1"
-  shift
-  "$SWC" "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  local what="swc $*"
-  [ "$rc" -eq 2 ] || fail "$what: exit code $rc, expected 2 ($(cat stderr.txt))"
-  [ -s stdout.txt ] && fail "$what: wrote to stdout: $(cat stdout.txt)"
-  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$what: expected one line on stderr: $(cat stderr.txt)"
-  grep -q '^swc: error: ' stderr.txt || fail "$what: no 'swc: error: ': $(cat stderr.txt)"
-  contains stderr.txt "$expected" || fail "$what: message lacks '$expected': $(cat stderr.txt)"
-  [ -z "$(ls -A out)" ] || fail "$what: left files behind: $(ls -A out)"
-}
 rm -rf out/*
 SWCLOOP=(--model "$MODEL" --controller swc-exact --speed-control torso --qbar 0.25)
 expect_bad "breakpoints: a limit cycle needs a constant command" continue "${SWCLOOP[@]}" \

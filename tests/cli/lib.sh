@@ -20,6 +20,12 @@ header_of() { awk '!/^#/ { print; exit }' "$1"; }
 # rows_of FILE: the CSV's data rows (after the header, '#' lines skipped).
 rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 
+# col FILE NAME [ROW]: the value of column NAME in data row ROW (default 1) of a CSV.
+col() {
+  awk -F, -v name="$2" -v row="${3:-1}" '!/^#/ { if (!h) { for (i = 1; i <= NF; i++) if ($i == name) c = i; h = 1; next }
+    if (++n == row) { print $c; exit } }' "$1"
+}
+
 # near A B TOL: |A - B| <= TOL, both numbers. Anything else (empty, nan, inf, text) is not near:
 # awk alone would take "nan" <= TOL as true.
 near() {
