@@ -17,6 +17,7 @@
 #include "orbit.h"
 #include "reduced.h"
 #include "region.h"
+#include "scenario.h"
 #include "simulate.h"
 #include "swc/core/error.h"
 #include "sweep.h"
@@ -52,13 +53,14 @@ int main(int argc, char** argv) {
   add_reduced_command(app, ctx, &exit_code);
   add_fixed_point_command(app, ctx, &exit_code);
   add_floquet_command(app, ctx, &exit_code);
+  add_scenario_command(app, ctx, &exit_code);
 
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
       fmt::print(stderr,
                  "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
-                 "verify, reduced, continue, fixed-point, floquet or bench (see swc "
+                 "verify, reduced, continue, fixed-point, floquet, scenario or bench (see swc "
                  "--help)\n");
       return kExitBadInput;
     }

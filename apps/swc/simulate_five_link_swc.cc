@@ -13,6 +13,7 @@
 #include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
 #include "swc/io/five_link_swc_run_io.h"
+#include "swc/io/five_link_swc_wall_run_io.h"
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
 
@@ -58,13 +59,36 @@ void add_five_link_swc_options(CLI::App& cmd, FiveLinkSwcArgs& a) {
   g->add_option("--lean0", a.lean0,
                 "Five-link SWC: torso angle of the standstill start (no --x0) [rad]")
       ->capture_default_str();
+  g->add_option("--wall", a.wall,
+                "Five-link SWC: a vertical wall at world x = X [m] (the first stance foot at 0), "
+                "removed at T_REMOVE [s] if given (compliant Hunt-Crossley contact on the hip and "
+                "the torso CoM; docs/speed-control.md)")
+      ->type_name("X[,T_REMOVE]");
+}
+
+FiveLinkSwcWallConfig parse_wall(const std::string& text) {
+  FiveLinkSwcWallConfig w;
+  const auto comma = text.find(',');
+  const auto x = io::to_double(text.substr(0, comma));
+  if (!x || !std::isfinite(*x))
+    throw InvalidArgument("--wall = \"" + text +
+                          "\" is invalid: expected X[,T_REMOVE], X a finite wall position [m]");
+  w.wall.x = *x;
+  if (comma != std::string::npos) {
+    const auto t = io::to_double(text.substr(comma + 1));
+    if (!t || !std::isfinite(*t))
+      throw InvalidArgument("--wall = \"" + text +
+                            "\" is invalid: expected X[,T_REMOVE], T_REMOVE a finite time [s]");
+    w.t_remove = *t;
+  }
+  return w;
 }
 
 const std::vector<std::string>& five_link_swc_flags() {
   static const std::vector<std::string> f = {
       "--speed-control", "--push",       "--speed",  "--speed-profile", "--gamma1",
       "--gamma-i",       "--gamma-push", "--q5-max", "--torso-omega",   "--retraction",
-      "--speed-filter",  "--q5d",        "--lean0"};
+      "--speed-filter",  "--q5d",        "--lean0",  "--wall"};
   return f;
 }
 
@@ -159,6 +183,18 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
       {{"--out", ra.out}, {"--events-out", ra.events_out}, {"--summary-out", ra.summary_out}},
       {{"--model", ra.model_file}});
   require_initial_state(sys, 0.0, x0, ra.x0.empty() ? "the standstill state" : "--x0");
+  if (!a.wall.empty()) {
+    const FiveLinkSwcWallSystem ws(c, parse_wall(a.wall));
+    const auto xw = ws.extend(x0);
+    const double front = ws.front_x(xw);
+    if (!(ws.wall_config().wall.x > front))
+      throw InvalidArgument("--wall = " + format_double(ws.wall_config().wall.x) +
+                            " is invalid: expected a wall ahead of the robot's front point at the "
+                            "start, X > " +
+                            format_double(front) + " [m] (world x, the stance foot at 0)");
+    return run_five_link_swc_wall(ws, xw, o, ra.out, ra.events_out, ra.summary_out, ctx,
+                                  "swc simulate", nlohmann::json::object());
+  }
 
   const HybridRunResult<16> r = swc::integrate(sys, 0.0, x0, o);
   const io::Provenance prov = io::five_link_swc_provenance(sys, o, ctx.command_line);
@@ -215,6 +251,106 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
                                  to_string(r.termination), r.t_final, exchanges, r.steps);
   if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward)
     line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
+  if (std::isfinite(last_speed)) line += fmt::format("; mean step speed {:.4g} m/s", last_speed);
+  if (push_outside > 0) line += fmt::format("; {} pushes outside the friction cone", push_outside);
+  if (impact_outside > 0)
+    line += fmt::format("; {} heel strikes outside the friction cone", impact_outside);
+  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
+  fmt::print(stderr, "{}\n", line);
+  return r.physical() ? kExitOk : kExitNumerical;
+}
+
+}  // namespace swc::cli
+
+namespace swc::cli {
+
+int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
+                           const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
+                           const std::string& out, const std::string& events_out,
+                           const std::string& summary_out, const Context& ctx,
+                           const std::string& tool, const nlohmann::json& extra) {
+  using W = FiveLinkSwcWallSystem;
+  o.record_trajectory = !out.empty();
+  o.record_events = true;
+  o.validate();
+  const HybridRunResult<18> r = swc::integrate(sys, 0.0, x0, o);
+  const io::Provenance prov = io::five_link_swc_wall_provenance(sys, o, ctx.command_line);
+  const auto steps = io::five_link_swc_wall_steps(sys, r);
+  std::vector<std::string> written;
+  if (!out.empty()) {
+    io::write_five_link_swc_wall_trajectory_csv(out, sys, r, prov);
+    written.push_back(out);
+  }
+  if (!events_out.empty()) {
+    io::write_five_link_swc_wall_events_csv(events_out, sys, r, prov);
+    written.push_back(events_out);
+  }
+  long exchanges = 0, push_outside = 0, impact_outside = 0, contacts = 0;
+  double impact_t = std::nan(""), remove_t = std::nan("");
+  for (const auto& s : steps) {
+    if (s.guard == W::kWallContact) {
+      ++contacts;
+      if (!std::isfinite(impact_t)) impact_t = s.t;
+    }
+    if (s.guard == W::kWallRemoved) remove_t = s.t;
+    if (!s.exchange) continue;
+    ++exchanges;
+    if (s.push_in_cone == 0.0) ++push_outside;
+    if (s.impact_in_cone == 0.0) ++impact_outside;
+  }
+  double last_speed = std::nan("");
+  {
+    double sum = 0.0;
+    int n = 0;
+    for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
+      if (it->exchange) {
+        sum += it->mean_step_speed;
+        ++n;
+      }
+    if (n > 0) last_speed = sum / n;
+  }
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+  if (!summary_out.empty()) {
+    const auto& wc = sys.wall_config();
+    nlohmann::json j;
+    j["kind"] = "five_link_swc";
+    j["command"] = ctx.command_line;
+    j["termination"] = to_string(r.termination);
+    j["message"] = r.message;
+    j["t_final"] = r.t_final;
+    j["exchanges"] = exchanges;
+    j["pushes_outside_friction_cone"] = push_outside;
+    j["impacts_outside_friction_cone"] = impact_outside;
+    j["mean_step_speed_last5"] = num(last_speed);
+    j["x_final"] = r.x_final;
+    if (r.termination == Termination::StoppedAtLimitSet) {
+      j["accumulation_time"] = r.accumulation_time;
+      j["accumulation_state"] = r.accumulation_state;
+    }
+    j["x_foot_final"] = r.x_final[W::kXFoot];
+    j["mu"] = sys.robot().params.mu;
+    j["wall_x"] = num(wc.wall.x);
+    j["t_remove"] = num(wc.t_remove);
+    j["wall_impact_t"] = num(impact_t);
+    j["wall_remove_t"] = num(remove_t);
+    j["wall_contacts"] = contacts;
+    j["wall"] = {{"x", num(wc.wall.x)},
+                 {"t_remove", num(wc.t_remove)},
+                 {"stiffness", wc.wall.stiffness},
+                 {"damping", wc.wall.damping},
+                 {"hold_force", wc.hold_force}};
+    for (const auto& [k, v] : extra.items()) j[k] = v;
+    io::write_text_atomic(summary_out, j.dump(2) + "\n");
+    written.push_back(summary_out);
+  }
+  std::string line = fmt::format("{}: {} at t={:g} after {} exchanges ({} steps)", tool,
+                                 to_string(r.termination), r.t_final, exchanges, r.steps);
+  if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward &&
+      r.events.back().guard < W::kWallContact)
+    line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
+  if (std::isfinite(impact_t)) line += fmt::format("; wall met at t={:.4g}", impact_t);
+  if (std::isfinite(remove_t)) line += fmt::format(", removed at t={:.4g}", remove_t);
   if (std::isfinite(last_speed)) line += fmt::format("; mean step speed {:.4g} m/s", last_speed);
   if (push_outside > 0) line += fmt::format("; {} pushes outside the friction cone", push_outside);
   if (impact_outside > 0)

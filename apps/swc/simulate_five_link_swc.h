@@ -3,7 +3,10 @@
 //   swc simulate --model data/models/skipper.json --controller swc-exact|swc-pd
 //                --speed-control none|torso|leg|both [--push proportional|exact] --speed 0.5
 //                [--speed-profile 0:0.5,10:-0.5] --qbar Q [--x0 q1,..,qd5] --out traj.csv
-//                --events-out events.csv --summary-out run.json
+//                --events-out events.csv --summary-out run.json [--wall X[,T_REMOVE]]
+// --wall puts a vertical wall at world x = X [m] (the first stance foot at 0), removed at
+// T_REMOVE [s] (hybrid/five_link_swc_wall_system.h); a wall at or behind the robot's front point
+// (hip, torso CoM) at the start is refused.
 // Without --x0 the run starts from the standstill at L+ (q1 = -qbar, q2 = qbar, q3 = q4 = r0,
 // at rest) with the torso at --lean0. Bad input exits 2 with a message naming the option and
 // nothing written (common.h).
@@ -14,7 +17,10 @@
 #include <vector>
 
 #include "common.h"
+#include <nlohmann/json.hpp>
+
 #include "swc/hybrid/five_link_swc_system.h"
+#include "swc/hybrid/five_link_swc_wall_system.h"
 #include "swc/io/model_file.h"
 
 namespace swc::cli {
@@ -26,6 +32,7 @@ struct FiveLinkSwcArgs {
   std::string speed_profile;
   double gamma1 = 1.0, gamma_i = 0.5, gamma_push = 2.0, q5_max = 1.2, torso_omega = 5.0;
   double retraction = 0.04, speed_filter_time = 0.4, q5d = 0.0, lean0 = 0.0;
+  std::string wall;  ///< --wall X[,T_REMOVE] (empty: no wall)
 };
 
 /// What the run takes from the shared simulate options.
@@ -44,6 +51,20 @@ const std::vector<std::string>& five_link_swc_flags();
 
 /// Parses "t0:v0,t1:v1,..." (times strictly increasing); names --speed-profile in its messages.
 std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text);
+
+/// Parses --wall "X[,T_REMOVE]" (X finite [m], T_REMOVE finite [s]; without it the wall stays).
+FiveLinkSwcWallConfig parse_wall(const std::string& text);
+
+/// Runs the wall system from x0 and writes the files whose paths are non-empty: the trajectory
+/// and events CSV (io/five_link_swc_wall_run_io.h) and the summary JSON (simulate's fields, and
+/// wall_x, t_remove, wall_impact_t, wall_remove_t, "wall": {x, t_remove, stiffness, damping,
+/// hold_force}, null where there is none; `extra` merged in). Prints the one-line report as
+/// `tool`. Returns the exit code (0 physical outcome, 1 numerical failure).
+int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
+                           const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
+                           const std::string& out, const std::string& events_out,
+                           const std::string& summary_out, const Context& ctx,
+                           const std::string& tool, const nlohmann::json& extra);
 
 int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
                       const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx);

@@ -145,18 +145,22 @@ struct ClosedLoop {
   T inertia;               ///< I = sigma^T M n (exact law's divisor; also computed for PD)
 };
 
-/// The closed loop at (q, qd) with the torso command q5d, w5d = dq5d/dt, dw5d = d^2 q5d/dt^2.
+/// The closed loop at (q, qd) with the torso command q5d, w5d = dq5d/dt, dw5d = d^2 q5d/dt^2,
+/// and an external generalized force Q_ext (e.g. a wall's J_p^T F, models/five_link_wall.h) in
+/// the equations of motion M qdd + h = Q_spring + Q_ext + B u. The exact law measures Q_ext (it
+/// enters f = Q_spring + Q_ext - h), so y stays zeroed and p obeys dp/dt = m_tot g x_com +
+/// sigma^T Q_ext; the PD law does not use it (its inputs are those of y, ydot alone).
 template <class T, class S>
 ClosedLoop<T> closed_loop(const BasicFiveLinkModel<S>& R, FiveLinkControlLaw law,
                           const FiveLinkSwcShape& shape, const FiveLinkSwcGains& K,
                           const Vec5<T>& q, const Vec5<T>& qd, const T& q5d, const T& w5d,
-                          const T& dw5d) {
+                          const T& dw5d, const Vec5<T>& q_ext) {
   const double r0 = value_of(R.params.r0);
   const auto M = five_link::mass_matrix(R, q);
   const auto h = five_link::bias_forces(R, q, qd);
   const auto Qs = five_link::spring_forces(R, q, qd);
   Vec5<T> f;
-  for (int i = 0; i < 5; ++i) f[i] = Qs[i] - h[i];
+  for (int i = 0; i < 5; ++i) f[i] = Qs[i] + q_ext[i] - h[i];
   const auto sc = swing_schedule(shape, r0, q[1]);
   const Vec5<T> n = null_direction(sc.dr);
   ClosedLoop<T> cl;
@@ -186,6 +190,16 @@ ClosedLoop<T> closed_loop(const BasicFiveLinkModel<S>& R, FiveLinkControlLaw law
     cl.qdd = multibody::solve_spd(M, rhs);
   }
   return cl;
+}
+
+/// The closed loop without external forces (Q_ext = 0).
+template <class T, class S>
+ClosedLoop<T> closed_loop(const BasicFiveLinkModel<S>& R, FiveLinkControlLaw law,
+                          const FiveLinkSwcShape& shape, const FiveLinkSwcGains& K,
+                          const Vec5<T>& q, const Vec5<T>& qd, const T& q5d, const T& w5d,
+                          const T& dw5d) {
+  const T z(0.0);
+  return closed_loop(R, law, shape, K, q, qd, q5d, w5d, dw5d, Vec5<T>{z, z, z, z, z});
 }
 
 /// The stance-foot ground reaction for given accelerations qdd (as five_link::ground_reaction,
