@@ -5,8 +5,8 @@
 # and 10, the limit-cycle family and the convergence statistics (analysis/speed.py study), and
 # report_speed.md.
 #
-# NOT YET IN scripts/demo's STUDIES: it needs `swc scenario`, which swc does not have yet. Once it
-# exists, append `speed` to STUDIES there; nothing else changes. The commands it expects:
+# In scripts/demo's STUDIES. The commands it runs (apps/swc/scenario.cc, docs/speed-control.md
+# section 11):
 #
 #   swc scenario fig7a --out DIR   1.0 m/s from a standstill, integral action       (Fig. 7(a))
 #   swc scenario fig7b --out DIR   0.5 -> -0.5 -> 0.5 m/s                          (Figs. 7(b), 8)

@@ -51,10 +51,10 @@ Preset preset(const std::string& name, const FiveLinkParams& model) {
     p.c.speed_profile = {{0.0, 0.5}, {15.0, -0.5}, {30.0, 0.5}};
     p.tmax = 45.0;
   } else if (name == "fig9") {
-    p.description = "a wall at x = 4.6 m during steady walking at 0.5 m/s, removed at 16 s; "
+    p.description = "a wall at x = 4.65 m during steady walking at 0.5 m/s, removed at 16 s; "
                     "torso lean with integral action (anti-windup at the wall)";
     p.c.speed_profile = {{0.0, 0.5}};
-    p.w.wall.x = 4.6;
+    p.w.wall.x = 4.65;
     p.w.t_remove = 16.0;
     p.tmax = 30.0;
   } else {

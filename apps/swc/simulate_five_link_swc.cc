@@ -64,6 +64,16 @@ void add_five_link_swc_options(CLI::App& cmd, FiveLinkSwcArgs& a) {
                 "removed at T_REMOVE [s] if given (compliant Hunt-Crossley contact on the hip and "
                 "the torso CoM; docs/speed-control.md)")
       ->type_name("X[,T_REMOVE]");
+  g->add_option("--wall-stiffness", a.wall_params.stiffness,
+                "Five-link SWC wall: Hunt-Crossley stiffness k [N/m^1.5], > 0")
+      ->capture_default_str();
+  g->add_option("--wall-damping", a.wall_params.damping,
+                "Five-link SWC wall: Hunt-Crossley damping alpha [s/m], >= 0")
+      ->capture_default_str();
+  g->add_option("--hold-force", a.hold_force,
+                "Five-link SWC wall: anti-windup force F0 [N], >= 0 (dI/dt scaled by F0/(F0 + F); "
+                "0: off)")
+      ->capture_default_str();
 }
 
 FiveLinkSwcWallConfig parse_wall(const std::string& text) {
@@ -88,7 +98,7 @@ const std::vector<std::string>& five_link_swc_flags() {
   static const std::vector<std::string> f = {
       "--speed-control", "--push",       "--speed",  "--speed-profile", "--gamma1",
       "--gamma-i",       "--gamma-push", "--q5-max", "--torso-omega",   "--retraction",
-      "--speed-filter",  "--q5d",        "--lean0",  "--wall"};
+      "--speed-filter",  "--q5d",        "--lean0",  "--wall", "--wall-stiffness", "--wall-damping", "--hold-force"};
   return f;
 }
 
@@ -184,7 +194,11 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
       {{"--model", ra.model_file}});
   require_initial_state(sys, 0.0, x0, ra.x0.empty() ? "the standstill state" : "--x0");
   if (!a.wall.empty()) {
-    const FiveLinkSwcWallSystem ws(c, parse_wall(a.wall));
+    FiveLinkSwcWallConfig wc = parse_wall(a.wall);
+    wc.wall.stiffness = a.wall_params.stiffness;
+    wc.wall.damping = a.wall_params.damping;
+    wc.hold_force = a.hold_force;
+    const FiveLinkSwcWallSystem ws(c, wc);
     const auto xw = ws.extend(x0);
     const double front = ws.front_x(xw);
     if (!(ws.wall_config().wall.x > front))

@@ -36,13 +36,14 @@ rows_of out_fig7a/traj.csv | head -1 | awk -F, -v c="$xd" '{ exit !($c == 0) }' 
 n=$(rows_of out_fig7a/events.csv | awk -F, '$2 == "exchange+"' | wc -l)
 [ "$n" -ge 3 ] || fail "fig7a: only $n forward exchanges in 3 s from the standstill"
 # fig9 summary names the wall.
-for k in '"wall_x": 4.6' '"t_remove": 16.0' '"wall_impact_t": null' '"wall_remove_t": null'; do
+for k in '"wall_x": 4.65' '"t_remove": 16.0' '"wall_impact_t": null' '"wall_remove_t": null'; do
   contains out_fig9/summary.json "$k" || fail "fig9 summary lacks $k: $(cat out_fig9/summary.json)"
 done
 
-# The wall, short: walking at 0.5 m/s from x = 0, a wall at 1.5 m, removed at 9 s, 14 s in all.
+# The wall, short: walking at 0.5 m/s from x = 0, a wall at 1.09 m (0.1 m ahead of the sixth
+# stance foot, as fig9's), removed at 8 s, 13 s in all.
 "$SWC" simulate --model "$MODEL" --controller swc-exact --speed-control torso --speed 0.5 \
-  --qbar 0.25 --x0 0,0,0.4,0.36,0,1,-1,0,0,0 --tmax 14 --dt 0.01 --wall 1.5,9 \
+  --qbar 0.25 --x0 0,0,0.4,0.36,0,1,-1,0,0,0 --tmax 13 --dt 0.01 --wall 1.09,8 \
   --out w_traj.csv --events-out w_ev.csv --summary-out w_run.json >/dev/null 2>w_err.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "wall: exit $rc: $(cat w_err.txt)"
@@ -50,20 +51,20 @@ contains w_run.json '"termination": "reached_t_end"' || fail "wall run fell: $(g
 ti=$(grep '"wall_impact_t"' w_run.json | tr -dc '0-9.\n')
 tr_=$(grep '"wall_remove_t"' w_run.json | tr -dc '0-9.\n')
 awk -v a="$ti" 'BEGIN { exit !(a > 1 && a < 6) }' || fail "wall impact at t = '$ti'"
-awk -v a="$tr_" 'BEGIN { d = a - 9; exit !(d < 1e-9 && d > -1e-9) }' || fail "wall removal at '$tr_'"
+awk -v a="$tr_" 'BEGIN { d = a - 8; exit !(d < 1e-9 && d > -1e-9) }' || fail "wall removal at '$tr_'"
 rows_of w_ev.csv | grep -q ',wall_contact,' || fail "no wall_contact event row"
 rows_of w_ev.csv | grep -q ',wall_removed,' || fail "no wall_removed event row"
 xd=$(col w_traj.csv xdot)
 wf=$(col w_traj.csv wall_force)
 # Held: |xdot| < 0.02 m/s over the last second before the removal, the wall pushing.
-rows_of w_traj.csv | awk -F, -v c="$xd" -v f="$wf" '$1 >= 8 && $1 < 9 {
+rows_of w_traj.csv | awk -F, -v c="$xd" -v f="$wf" '$1 >= 7 && $1 < 8 {
     v = $c < 0 ? -$c : $c; if (v > 0.02 || $f <= 0) { print "t", $1, "xdot", $c, "F", $f; exit 1 } }' ||
   fail "not held at rest by the wall before the removal"
 # Walks on: the CoM gets at least 0.5 m beyond the wall's stop position after the removal.
 x=$(col w_traj.csv x)
-gain=$(rows_of w_traj.csv | awk -F, -v c="$x" '$1 <= 9 { a = $c } END { print $c - a }')
+gain=$(rows_of w_traj.csv | awk -F, -v c="$x" '$1 <= 8 { a = $c } END { print $c - a }')
 awk -v g="$gain" 'BEGIN { exit !(g > 0.5) }' || fail "after the removal the CoM moved only $gain m"
-n=$(rows_of w_ev.csv | awk -F, '$1 > 9 && $2 == "exchange+"' | wc -l)
+n=$(rows_of w_ev.csv | awk -F, '$1 > 8 && $2 == "exchange+"' | wc -l)
 [ "$n" -ge 4 ] || fail "only $n forward exchanges after the removal"
 
 # Bad input: exit 2, a message naming the option, nothing written.

@@ -25,7 +25,7 @@
 //
 // On double (and ceres::Jet where the base system is; the contact force is branch-free).
 //
-//   FiveLinkSwcWallConfig w;  w.wall.x = 2.4;  w.t_remove = 15.0;
+//   FiveLinkSwcWallConfig w;  w.wall.x = 4.65;  w.t_remove = 16.0;
 //   const FiveLinkSwcWallSystem sys(base_config, w);
 //   auto r = swc::integrate(sys, 0.0, sys.extend(x16), opt);
 #pragma once
@@ -43,7 +43,7 @@ namespace swc {
 struct FiveLinkSwcWallConfig {
   WallParams wall;  ///< x = +inf: no wall
   double t_remove = std::numeric_limits<double>::infinity();  ///< [s]; +inf: never removed
-  double hold_force = 1.0;  ///< F0 of the anti-windup [N], >= 0 (0: off)
+  double hold_force = 0.1;  ///< F0 of the anti-windup [N], >= 0 (0: off)
   /// Throws swc::InvalidArgument naming the bad parameter (wall_x, wall_stiffness,
   /// wall_damping, t_remove, hold_force).
   void validate() const;
