@@ -310,7 +310,7 @@ int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
     if (s.guard == W::kWallRemoved) remove_t = s.t;
     if (!s.exchange) continue;
     ++exchanges;
-    if (s.push_in_cone == 0.0) ++push_outside;
+    if (s.push_in_cone == 0.0 && s.rho_hat > 0.0) ++push_outside;  // a zero push is no push
     if (s.impact_in_cone == 0.0) ++impact_outside;
   }
   double last_speed = std::nan("");

@@ -11,9 +11,9 @@ rows_of() { awk '!/^#/ { if (n++) print }' "$1"; }
 col() { header_of "$1" | tr ',' '\n' | grep -nx -- "$2" | cut -d: -f1; }
 NEEDED="t x xdot xdot_d q1 q2 q3 q4 q5 qd1 qd2 qd3 qd4 qd5 q5d rho1 rho2 tau1 tau2 E fn ft stance_x"
 
-# Each preset, shortened: exit 0, the three files, the columns, no fall.
+# Each preset at full length (about a second each): exit 0, the three files, the columns, no fall.
 for name in fig7a fig7b fig9; do
-  "$SWC" scenario "$name" --model "$MODEL" --out "out_$name" --tmax 3 >/dev/null 2>"err_$name.txt"
+  "$SWC" scenario "$name" --model "$MODEL" --out "out_$name" >/dev/null 2>"err_$name.txt"
   rc=$?
   [ "$rc" -eq 0 ] || fail "$name: exit $rc: $(cat "err_$name.txt")"
   for f in traj.csv events.csv summary.json; do
@@ -29,16 +29,42 @@ for name in fig7a fig7b fig9; do
     fail "$name: $(grep termination "out_$name/summary.json")"
   contains "out_$name/summary.json" "\"scenario\": \"$name\"" || fail "$name: summary lacks the scenario"
 done
-# fig7a starts at rest: the first row has xdot = 0, and the robot has stepped within 3 s.
+# mean_step_speed of the exchanges in (A, B]: "t speed" lines.
+speeds() { rows_of "$1" | awk -F, -v a="$2" -v b="$3" '$2 ~ /^exchange/ && $1 > a && $1 <= b { print $1, $5 }'; }
+# last5 FILE A B CMD TOL: the mean of the last five step speeds in (A, B] within TOL (relative) of CMD.
+last5() {
+  speeds "$1" "$2" "$3" | tail -5 | awk -v c="$4" -v tol="$5" '{ s += $2; n++ }
+    END { m = s / n; d = (m - c) / (c < 0 ? -c : c); if (d < 0) d = -d
+          printf "%.4f", m; exit !(n == 5 && d <= tol) }'
+}
+# fig7a: starts at rest (xdot = 0, q1 = -qbar), walks, settles within 2 % of 1.0 m/s and stays.
 xd=$(col out_fig7a/traj.csv xdot)
-rows_of out_fig7a/traj.csv | head -1 | awk -F, -v c="$xd" '{ exit !($c == 0) }' ||
-  fail "fig7a does not start at rest"
-n=$(rows_of out_fig7a/events.csv | awk -F, '$2 == "exchange+"' | wc -l)
-[ "$n" -ge 3 ] || fail "fig7a: only $n forward exchanges in 3 s from the standstill"
-# fig9 summary names the wall.
-for k in '"wall_x": 4.65' '"t_remove": 16.0' '"wall_impact_t": null' '"wall_remove_t": null'; do
+rows_of out_fig7a/traj.csv | head -1 | awk -F, -v c="$xd" '{ exit !($c == 0 && $5 < -0.2499) }' ||
+  fail "fig7a does not start at the standstill"
+m=$(last5 out_fig7a/events.csv 0 30 1.0 0.02) || fail "fig7a: last five steps at $m m/s, not within 2 % of 1.0"
+speeds out_fig7a/events.csv 10 30 | awk '{ d = $2 - 1.0; if (d < 0) d = -d; if (d > 0.02) { print; exit 1 } }' ||
+  fail "fig7a: a step after 10 s outside 2 % of 1.0 m/s"
+# fig7b: each plateau's last five steps within 5 % of its command; backward steps in the middle.
+for p in "0 15 0.5" "15 30 -0.5" "30 45 0.5"; do
+  set -- $p
+  m=$(last5 out_fig7b/events.csv "$1" "$2" "$3" 0.05) ||
+    fail "fig7b: plateau ($1, $2] at $m m/s, not within 5 % of $3"
+done
+nb=$(rows_of out_fig7b/events.csv | awk -F, '$1 > 15 && $1 <= 30 && $2 == "exchange-"' | wc -l)
+[ "$nb" -ge 20 ] || fail "fig7b: only $nb backward steps while commanded -0.5 m/s"
+# fig9: the wall stops the robot within 3 s of the impact, holds it, and it walks at 0.5 m/s again.
+for k in '"wall_x": 4.65' '"t_remove": 16.0' '"wall_remove_t": 16.0'; do
   contains out_fig9/summary.json "$k" || fail "fig9 summary lacks $k: $(cat out_fig9/summary.json)"
 done
+ti=$(grep '"wall_impact_t"' out_fig9/summary.json | tr -dc '0-9.')
+awk -v a="$ti" 'BEGIN { exit !(a > 5 && a < 16) }' || fail "fig9: wall impact at '$ti'"
+rows_of out_fig9/traj.csv | awk -F, -v c="$xd" -v a="$ti" '$1 >= a + 3 && $1 < 16 {
+    v = $c < 0 ? -$c : $c; if (v > 0.01) { print "t", $1, "xdot", $c; exit 1 } }' ||
+  fail "fig9: not at rest at the wall from 3 s after the impact to the removal"
+m=$(last5 out_fig9/events.csv 16 30 0.5 0.05) || fail "fig9: after the removal $m m/s, not within 5 % of 0.5"
+# --tmax shortens a preset.
+"$SWC" scenario fig9 --model "$MODEL" --out short --tmax 2 >/dev/null 2>err.txt || fail "--tmax 2: $(cat err.txt)"
+contains short/summary.json '"t_final": 2.0' || fail "--tmax 2: $(grep t_final short/summary.json)"
 
 # The wall, short: walking at 0.5 m/s from x = 0, a wall at 1.09 m (0.1 m ahead of the sixth
 # stance foot, as fig9's), removed at 8 s, 13 s in all.
@@ -80,7 +106,7 @@ bad_sim() {
   [ -z "$(ls out)" ] || fail "$what: wrote $(ls out)"
 }
 WALK=(--controller swc-exact --speed-control torso --qbar 0.25 --x0 0,0,0.4,0.36,0,1,-1,0,0,0)
-bad_sim "wall behind the robot" "--wall" "${WALK[@]}" --wall 0.05
+bad_sim "wall at the robot's front point" "--wall" "${WALK[@]}" --wall 0
 bad_sim "wall far behind" "--wall" "${WALK[@]}" --wall -1,3
 bad_sim "wall not a number" "--wall" "${WALK[@]}" --wall abc
 bad_sim "wall removal not a number" "--wall" "${WALK[@]}" --wall 2,x
