@@ -24,7 +24,7 @@ struct Preset {
   std::string description;
   FiveLinkSwcConfig c;
   FiveLinkSwcWallConfig w;
-  bool standstill = false;                    // else the walking start below
+  bool standstill = false;  // else the walking start below
   std::array<double, 10> x0{0.0, 0.0, 0.4, 0.36, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0};
   double tmax = 30.0;
 };
@@ -39,20 +39,23 @@ Preset preset(const std::string& name, const FiveLinkParams& model) {
   p.c.gamma1 = 1.0;
   p.c.gamma_i = 0.5;
   if (name == "fig7a") {
-    p.description = "1.0 m/s from a standstill (both feet on the ground, at rest), torso lean "
-                    "with integral action and the proportional push-off";
+    p.description =
+        "1.0 m/s from a standstill (both feet on the ground, at rest), torso lean "
+        "with integral action and the proportional push-off";
     p.c.push = PushLaw::Proportional;
     p.c.speed_profile = {{0.0, 1.0}};
     p.standstill = true;
     p.tmax = 30.0;
   } else if (name == "fig7b") {
-    p.description = "the command 0.5 -> -0.5 -> 0.5 m/s (switches at 15 s and 30 s), torso lean "
-                    "with integral action";
+    p.description =
+        "the command 0.5 -> -0.5 -> 0.5 m/s (switches at 15 s and 30 s), torso lean "
+        "with integral action";
     p.c.speed_profile = {{0.0, 0.5}, {15.0, -0.5}, {30.0, 0.5}};
     p.tmax = 45.0;
   } else if (name == "fig9") {
-    p.description = "a wall at x = 4.65 m during steady walking at 0.5 m/s, removed at 16 s; "
-                    "torso lean with integral action (anti-windup at the wall)";
+    p.description =
+        "a wall at x = 4.65 m during steady walking at 0.5 m/s, removed at 16 s; "
+        "torso lean with integral action (anti-windup at the wall)";
     p.c.speed_profile = {{0.0, 0.5}};
     p.w.wall.x = 4.65;
     p.w.t_remove = 16.0;
@@ -109,8 +112,8 @@ int run(const ScenarioArgs& a, const CLI::App& cmd, const Context& ctx) {
   nlohmann::json extra;
   extra["scenario"] = a.name;
   extra["description"] = p.description;
-  return run_five_link_swc_wall(sys, x0, o, d + "traj.csv", d + "events.csv",
-                                d + "summary.json", ctx, "swc scenario " + a.name, extra);
+  return run_five_link_swc_wall(sys, x0, o, d + "traj.csv", d + "events.csv", d + "summary.json",
+                                ctx, "swc scenario " + a.name, extra);
 }
 
 }  // namespace

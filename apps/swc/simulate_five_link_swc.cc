@@ -98,7 +98,8 @@ const std::vector<std::string>& five_link_swc_flags() {
   static const std::vector<std::string> f = {
       "--speed-control", "--push",       "--speed",  "--speed-profile", "--gamma1",
       "--gamma-i",       "--gamma-push", "--q5-max", "--torso-omega",   "--retraction",
-      "--speed-filter",  "--q5d",        "--lean0",  "--wall", "--wall-stiffness", "--wall-damping", "--hold-force"};
+      "--speed-filter",  "--q5d",        "--lean0",  "--wall",          "--wall-stiffness",
+      "--wall-damping",  "--hold-force"};
   return f;
 }
 

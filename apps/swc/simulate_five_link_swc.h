@@ -32,9 +32,9 @@ struct FiveLinkSwcArgs {
   std::string speed_profile;
   double gamma1 = 1.0, gamma_i = 0.5, gamma_push = 2.0, q5_max = 1.2, torso_omega = 5.0;
   double retraction = 0.04, speed_filter_time = 0.4, q5d = 0.0, lean0 = 0.0;
-  std::string wall;  ///< --wall X[,T_REMOVE] (empty: no wall)
-  WallParams wall_params;        ///< --wall-stiffness, --wall-damping (x from --wall)
-  double hold_force = 0.1;       ///< --hold-force (anti-windup at the wall) [N]
+  std::string wall;         ///< --wall X[,T_REMOVE] (empty: no wall)
+  WallParams wall_params;   ///< --wall-stiffness, --wall-damping (x from --wall)
+  double hold_force = 0.1;  ///< --hold-force (anti-windup at the wall) [N]
 };
 
 /// What the run takes from the shared simulate options.

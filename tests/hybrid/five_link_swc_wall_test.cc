@@ -69,8 +69,8 @@ TEST(FiveLinkWallContact, ConservativeWithoutDampingDissipativeWithIt) {
   EXPECT_NEAR(v_el, -v0, 1e-9);
   EXPECT_GT(f_el, 0.0);
   const auto [v_hc, f_hc] = bounce(WallParams{0.0, 1.0e5, 1.5}, m, v0);
-  EXPECT_LT(v_hc, 0.0);                   // it comes back out ...
-  EXPECT_LT(std::abs(v_hc), 0.95 * v0);   // ... slower: the wall's work 1/2 m (v^2 - v0^2) < 0
+  EXPECT_LT(v_hc, 0.0);                  // it comes back out ...
+  EXPECT_LT(std::abs(v_hc), 0.95 * v0);  // ... slower: the wall's work 1/2 m (v^2 - v0^2) < 0
   EXPECT_GT(f_hc, 0.0);
   // Hunt-Crossley's restitution for small alpha v0: e = 1 - (2/3) alpha v0 + O((alpha v0)^2);
   // at alpha v0 = 0.02 the first-order term is 0.0133 and the rest of order 1e-4.
@@ -136,15 +136,18 @@ TEST(FiveLinkWallContact, GeneralizedForceMatchesThePointsOfTheTree) {
       qm[i] = q[i] - h * qd[i];
     }
     const double vh = (five_link::hip_position(sys.robot(), qp)[0] -
-                       five_link::hip_position(sys.robot(), qm)[0]) / (2 * h);
+                       five_link::hip_position(sys.robot(), qm)[0]) /
+                      (2 * h);
     const double vt = (five_link::torso_com_position(sys.robot(), qp)[0] -
-                       five_link::torso_com_position(sys.robot(), qm)[0]) / (2 * h);
+                       five_link::torso_com_position(sys.robot(), qm)[0]) /
+                      (2 * h);
     double P = 0.0;
     for (int i = 0; i < 5; ++i) P += qd[i] * k.Q[i];
     EXPECT_NEAR(P, -(k.force[0] * vh + k.force[1] * vt), 1e-6 * (1.0 + std::abs(P)));
     EXPECT_NEAR(k.power, P, 1e-9 * (1.0 + std::abs(P)));
     // Moment about the stance foot: -sum F_p y_p.
-    EXPECT_NEAR(k.moment, -(k.force[0] * hip[1] + k.force[1] * tor[1]), 1e-10 * (1.0 + std::abs(k.moment)));
+    EXPECT_NEAR(k.moment, -(k.force[0] * hip[1] + k.force[1] * tor[1]),
+                1e-10 * (1.0 + std::abs(k.moment)));
     EXPECT_LE(k.force_x, 0.0);
   }
 }
@@ -180,7 +183,7 @@ TEST(FiveLinkWallContact, EnergyMomentumAndGroundReactionBalanceWithTheWall) {
       for (int i = 0; i < 5; ++i) P += qd[i] * Bu[i];
       const double dE = along_flow(sys, 0.0, x, [&](const X18& y) {
         return five_link::energy(R, five_link::State10<double>{y[0], y[1], y[2], y[3], y[4], y[5],
-                                                              y[6], y[7], y[8], y[9]});
+                                                               y[6], y[7], y[8], y[9]});
       });
       EXPECT_NEAR(dE, P, 1e-5 * (1.0 + std::abs(P)));
       // dp/dt = m_tot g x_com + sigma^T Q_wall (inputs and springs do not enter).

@@ -10,12 +10,11 @@ void FiveLinkSwcWallConfig::validate() const {
   require(!std::isnan(wall.x) && wall.x > -std::numeric_limits<double>::infinity(), "wall_x",
           wall.x, "a finite wall position [m] (+inf: no wall)");
   require_finite("wall_stiffness", wall.stiffness);
-  require(wall.stiffness > 0.0, "wall_stiffness", wall.stiffness,
-          "wall_stiffness > 0 [N/m^1.5]");
+  require(wall.stiffness > 0.0, "wall_stiffness", wall.stiffness, "wall_stiffness > 0 [N/m^1.5]");
   require_finite("wall_damping", wall.damping);
   require(wall.damping >= 0.0, "wall_damping", wall.damping, "wall_damping >= 0 [s/m]");
-  require(!std::isnan(t_remove) && t_remove > -std::numeric_limits<double>::infinity(),
-          "t_remove", t_remove, "a finite removal time [s] (+inf: never)");
+  require(!std::isnan(t_remove) && t_remove > -std::numeric_limits<double>::infinity(), "t_remove",
+          t_remove, "a finite removal time [s] (+inf: never)");
   require_finite("hold_force", hold_force);
   require(hold_force >= 0.0, "hold_force", hold_force, "hold_force >= 0 [N] (0: off)");
 }

@@ -71,14 +71,13 @@ Provenance five_link_swc_wall_provenance(const FiveLinkSwcWallSystem& sys,
                                          const std::string& command_line) {
   Provenance p = five_link_swc_provenance(sys.base(), opt, command_line);
   const auto& w = sys.wall_config();
-  p.extra.push_back(
-      w.wall.present()
-          ? "wall: x " + format_double(w.wall.x) + " m, removed at t " +
-                format_double(w.t_remove) + " s, Hunt-Crossley stiffness " +
-                format_double(w.wall.stiffness) + " N/m^1.5, damping " +
-                format_double(w.wall.damping) + " s/m, anti-windup hold force " +
-                format_double(w.hold_force) + " N"
-          : std::string("wall: none"));
+  p.extra.push_back(w.wall.present()
+                        ? "wall: x " + format_double(w.wall.x) + " m, removed at t " +
+                              format_double(w.t_remove) + " s, Hunt-Crossley stiffness " +
+                              format_double(w.wall.stiffness) + " N/m^1.5, damping " +
+                              format_double(w.wall.damping) + " s/m, anti-windup hold force " +
+                              format_double(w.hold_force) + " N"
+                        : std::string("wall: none"));
   return p;
 }
 
@@ -89,10 +88,10 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
   SWC_CHECK(r.t.size() == r.x.size(), "trajectory has " + std::to_string(r.t.size()) +
                                           " times but " + std::to_string(r.x.size()) + " states");
   CsvWriter w(path, provenance);
-  w.header({"t",   "x",    "xdot", "xdot_d", "q1",   "q2",   "q3",    "q4",       "q5",  "qd1",
-            "qd2", "qd3",  "qd4",  "qd5",    "v",    "q5d",  "w5d",   "I",        "rho1", "rho2",
-            "tau1", "tau2", "E",   "fn",     "ft",   "y_max", "Hz",   "stance_x", "wall_force",
-            "wall"});
+  w.header({"t",   "x",     "xdot", "xdot_d",   "q1",         "q2",   "q3", "q4",
+            "q5",  "qd1",   "qd2",  "qd3",      "qd4",        "qd5",  "v",  "q5d",
+            "w5d", "I",     "rho1", "rho2",     "tau1",       "tau2", "E",  "fn",
+            "ft",  "y_max", "Hz",   "stance_x", "wall_force", "wall"});
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
     const auto& x = r.x[i];
@@ -138,8 +137,7 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
   w.commit();
 }
 
-void write_five_link_swc_wall_events_csv(const std::string& path,
-                                         const FiveLinkSwcWallSystem& sys,
+void write_five_link_swc_wall_events_csv(const std::string& path, const FiveLinkSwcWallSystem& sys,
                                          const HybridRunResult<18>& r,
                                          const Provenance& provenance) {
   const auto steps = five_link_swc_wall_steps(sys, r);

@@ -41,7 +41,7 @@
 namespace swc {
 
 struct FiveLinkSwcWallConfig {
-  WallParams wall;  ///< x = +inf: no wall
+  WallParams wall;                                            ///< x = +inf: no wall
   double t_remove = std::numeric_limits<double>::infinity();  ///< [s]; +inf: never removed
   double hold_force = 0.1;  ///< F0 of the anti-windup [N], >= 0 (0: off)
   /// Throws swc::InvalidArgument naming the bad parameter (wall_x, wall_stiffness,
@@ -98,8 +98,7 @@ class FiveLinkSwcWallSystem {
   /// The wall's contact at x (forces scaled by the presence w).
   template <class T>
   five_link_wall::Contact<T> wall_contact(const State<T>& x) const {
-    auto k = five_link_wall::contact(base_.robot(), wcfg_.wall, x[kXFoot], q_of(x),
-                                     qd_of(x));
+    auto k = five_link_wall::contact(base_.robot(), wcfg_.wall, x[kXFoot], q_of(x), qd_of(x));
     const T w = x[kWall];
     for (auto& f : k.force) f = f * w;
     for (auto& qi : k.Q) qi = qi * w;
@@ -114,9 +113,8 @@ class FiveLinkSwcWallSystem {
   five_link_swc::ClosedLoop<T> closed_loop(const T& t, const State<T>& x) const {
     const auto tc = base_.torso_command(t, base_state(x));
     const auto k = wall_contact(x);
-    return five_link_swc::closed_loop(base_.robot(), config().law, config().shape,
-                                      config().gains, q_of(x), qd_of(x),
-                                      x[Base::kQ5d], x[Base::kW5d], tc[1], k.Q);
+    return five_link_swc::closed_loop(base_.robot(), config().law, config().shape, config().gains,
+                                      q_of(x), qd_of(x), x[Base::kQ5d], x[Base::kW5d], tc[1], k.Q);
   }
 
   /// The stance-foot ground reaction with the wall force at (t, x).
@@ -147,9 +145,9 @@ class FiveLinkSwcWallSystem {
     const auto tc = base_.torso_command(t, xb);
     const auto k = wall_contact(x);
     const auto q = q_of(x), qd = qd_of(x);
-    const auto cl = five_link_swc::closed_loop(base_.robot(), config().law, config().shape,
-                                               config().gains, q, qd, x[Base::kQ5d],
-                                               x[Base::kW5d], tc[1], k.Q);
+    const auto cl =
+        five_link_swc::closed_loop(base_.robot(), config().law, config().shape, config().gains, q,
+                                   qd, x[Base::kQ5d], x[Base::kW5d], tc[1], k.Q);
     const T xdot_com = five_link::com_velocity(base_.robot(), q, qd)[0];
     State<T> f;
     for (int i = 0; i < 5; ++i) {
@@ -182,15 +180,15 @@ class FiveLinkSwcWallSystem {
     const T d0 = k.penetration[0], d1 = k.penetration[1];
     const T dmax = select(d0 > d1, d0, d1);
     const T w = x[kWall];
-    return {q[0] - qb,
-            -q[0] - qb,
-            -five_link::hip_height(base_.robot(), q),
-            -five_link::torso_com_height(base_.robot(), q),
-            -F.normal,
-            -F.friction_margin,
-            w * dmax + (w - T(1.0)),
-            wcfg_.t_remove < std::numeric_limits<double>::infinity() ? t - T(wcfg_.t_remove)
-                                                                     : T(-1.0)};
+    return {
+        q[0] - qb,
+        -q[0] - qb,
+        -five_link::hip_height(base_.robot(), q),
+        -five_link::torso_com_height(base_.robot(), q),
+        -F.normal,
+        -F.friction_margin,
+        w * dmax + (w - T(1.0)),
+        wcfg_.t_remove < std::numeric_limits<double>::infinity() ? t - T(wcfg_.t_remove) : T(-1.0)};
   }
 
   template <class T>

@@ -34,8 +34,7 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
                                              const FiveLinkSwcWallSystem& sys,
                                              const HybridRunResult<18>& r,
                                              const Provenance& provenance);
-void write_five_link_swc_wall_events_csv(const std::string& path,
-                                         const FiveLinkSwcWallSystem& sys,
+void write_five_link_swc_wall_events_csv(const std::string& path, const FiveLinkSwcWallSystem& sys,
                                          const HybridRunResult<18>& r,
                                          const Provenance& provenance);
 

@@ -44,8 +44,8 @@ namespace swc {
 /// The wall's parameters. x = +infinity (the default) means no wall.
 struct WallParams {
   double x = std::numeric_limits<double>::infinity();  ///< X: the wall's world position [m]
-  double stiffness = 5.0e3;     ///< k [N/m^(3/2)], > 0 (a padded wall: 2.7 cm at 10 N)
-  double damping = 20.0;        ///< alpha [s/m], >= 0 (nearly plastic at walking speeds)
+  double stiffness = 5.0e3;  ///< k [N/m^(3/2)], > 0 (a padded wall: 2.7 cm at 10 N)
+  double damping = 20.0;     ///< alpha [s/m], >= 0 (nearly plastic at walking speeds)
   bool present() const { return x < std::numeric_limits<double>::infinity(); }
 };
 
