@@ -22,10 +22,10 @@
 #   a summary JSON (summary.json or the one *summary*.json): termination, message, and for fig9
 #     the wall: wall_x (or "wall": {"x", "t_remove"}), wall_impact_t, wall_remove_t;
 #   with simulate's exit codes: 0 physical outcome, 1 numerical failure, 2 bad input, 3 internal.
-# Optional inputs, plotted and reported when they exist (commands to come; add them here):
-#   $OUT/speed_family.csv       the limit cycles continued in xdot_d (columns: analysis/speed.py;
-#                               made below by swc continue --param speed)
-#   $OUT/speed_convergence.csv  one row per random start: law,outcome,settling_time
+# Then the limit cycles continued in xdot_d ($OUT/speed_family.csv, `swc continue --param speed`,
+# docs/speed-limit-cycles.md) and the global-convergence statistics ($OUT/speed_convergence.csv,
+# `swc convergence`, analysis/study_speed_convergence.sh), plotted and reported by
+# analysis/speed.py study.
 study_speed() {
   local name dir rc start
   for name in fig7a fig7b fig9; do
@@ -61,5 +61,9 @@ $(cat "$dir"/*summary*.json 2>/dev/null)" ;;
   run speed_family "$SWC" continue --model data/models/skipper.json --controller swc-exact \
     --speed-control torso --speed 0.5 --qbar 0.25 --param speed --from 0.5 --to 1.8 --ds 0.05 \
     --ds-max 0.05 --ground ignore --out "$OUT/speed_family.csv"
+  # Global convergence from random starts (docs/speed-convergence.md)
+  # shellcheck source=analysis/study_speed_convergence.sh
+  source analysis/study_speed_convergence.sh
+  speed_convergence
   plot analysis/speed.py study
 }

@@ -8,12 +8,12 @@
 # settling_time,... — the columns of docs/speed-convergence.md, read by analysis/speed.py
 # convergence) and $OUT/speed_convergence.json (per law: counts, fractions, settling-time
 # quantiles, wall and CPU time). The demo's size: SPEED_CONVERGENCE_N starts per law (default
-# 1000; the README's figures are n = 10^4, see docs/speed-convergence.md), tmax 20 s, seed 1.
+# 400; the README's figures are n = 10^4, see docs/speed-convergence.md), tmax 20 s, seed 1.
 # Exit 1 of swc convergence (some runs failed numerically) is logged, not fatal: those rows are
 # kept with outcome numerical_failure and counted in the summary.
 speed_convergence() {
   local csv=$OUT/speed_convergence.csv json=$OUT/speed_convergence.json rc=0 start=$SECONDS
-  local n=${SPEED_CONVERGENCE_N:-1000}
+  local n=${SPEED_CONVERGENCE_N:-400}
   rm -f "$csv" "$json"
   log "speed_convergence: swc convergence --law all --n $n --tmax 20 --out $csv"
   "$SWC" convergence --model data/models/skipper.json --controller swc-exact --law all \
