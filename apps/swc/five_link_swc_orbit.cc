@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "five_link_orbit.h"
+#include "swc/orbits/section_map.h"
 #include "system_floquet.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -517,6 +518,44 @@ int run_five_link_swc_floquet(
         return five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo);
       },
       out, spec, ctx);
+}
+
+// The orbit tools on the 16-state loop: their templates are compiled once, in the library
+// (swc/orbits/instances.h).
+PostResetOrbit<16> five_link_swc_solve(const FiveLinkSwcSystem& sys,
+                                       const std::array<double, 16>& x_post, int guard,
+                                       const orbits::FixedPointOptions& opt) {
+  return solve_from_post(sys, x_post, guard, opt);
+}
+
+PreState<16> five_link_swc_pre_of_post(const FiveLinkSwcSystem& sys,
+                                       const std::array<double, 16>& x_post, int guard,
+                                       const orbits::StrideOptions& map) {
+  return pre_of_post(sys, x_post, guard, map);
+}
+
+bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x_pre, int guard,
+                         int k, int times, const orbits::StrideOptions& map) {
+  for (int i = 0; i < times; ++i) {
+    const auto r = orbits::section_map(sys, x_pre, guard, k, map);
+    if (!r.ok()) return false;
+    x_pre = r.x;
+  }
+  return true;
+}
+
+orbits::HybridFloquetResult<16> five_link_swc_floquet(const FiveLinkSwcSystem& sys,
+                                                      const std::array<double, 16>& x_pre,
+                                                      int guard, int k,
+                                                      const orbits::FloquetOptions& opt) {
+  return orbits::return_map_floquet(sys, x_pre, guard, k, opt);
+}
+
+orbits::ContinuationProblem five_link_swc_problem(const FiveLinkSwcSystem& sys,
+                                                  const std::string& param, int guard,
+                                                  const std::array<double, 16>& x_pre,
+                                                  const orbits::ReturnMapProblemOptions& opt) {
+  return orbits::return_map_problem(sys, param, guard, x_pre, opt);
 }
 
 }  // namespace swc::cli

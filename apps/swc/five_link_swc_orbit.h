@@ -92,8 +92,8 @@ FiveLinkSwcStepStats five_link_swc_step_stats(const FiveLinkSwcSystem& sys,
                                               const std::array<double, 16>& x_pre, int guard,
                                               int samples);
 
-// The heavy instantiations, each in its own translation unit (compile time):
-/// five_link_swc_orbit_solve.cc: solve_from_post, pre_of_post and k-fold section maps.
+/// The orbit tools on the loop (instantiated once in the library: swc/orbits/instances.h):
+/// solve_from_post, pre_of_post and k-fold section maps.
 PostResetOrbit<16> five_link_swc_solve(const FiveLinkSwcSystem& sys,
                                        const std::array<double, 16>& x_post, int guard,
                                        const orbits::FixedPointOptions& opt);
@@ -103,12 +103,12 @@ PreState<16> five_link_swc_pre_of_post(const FiveLinkSwcSystem& sys,
 /// x_pre through `times` k-fold return maps (false, x unchanged after a failing one).
 bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x_pre, int guard,
                          int k, int times, const orbits::StrideOptions& map);
-/// five_link_swc_orbit_floquet.cc: return_map_floquet.
+/// return_map_floquet.
 orbits::HybridFloquetResult<16> five_link_swc_floquet(const FiveLinkSwcSystem& sys,
                                                       const std::array<double, 16>& x_pre,
                                                       int guard, int k,
                                                       const orbits::FloquetOptions& opt);
-/// five_link_swc_orbit_problem.cc: return_map_problem (G_mu by central differences).
+/// return_map_problem (G_mu by central differences).
 orbits::ContinuationProblem five_link_swc_problem(const FiveLinkSwcSystem& sys,
                                                   const std::string& param, int guard,
                                                   const std::array<double, 16>& x_pre,

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/orbits/instances.h"
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
 

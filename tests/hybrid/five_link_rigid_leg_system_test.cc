@@ -24,6 +24,7 @@
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc {
 namespace {

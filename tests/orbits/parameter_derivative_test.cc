@@ -14,6 +14,7 @@
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/return_map_problem.h"
 #include "swc/orbits/section_map.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc::orbits {
 namespace {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "swc/models/rimless_wheel.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc::orbits {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc::orbits {
 namespace {

@@ -13,6 +13,7 @@
 
 #include "swc/hybrid/compass_system.h"
 #include "swc/models/rimless_wheel.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc::orbits {
 namespace {

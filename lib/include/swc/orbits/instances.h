@@ -1,0 +1,47 @@
+// swc/orbits/instances.h — the orbit tools on the library's own hybrid systems, compiled once.
+//
+// return_map_fixed_point (orbits/periodic_orbit.h), return_map_floquet (orbits/floquet.h) and
+// return_map_problem (orbits/return_map_problem.h) are templates on the system; on a robot with
+// many states their Jet instantiations (the return map on ceres::Jet<double, N> through the
+// integrator and the event time) take minutes to compile. For the systems below they are
+// instantiated once, in the library (lib/src/orbits/instances_<system>.cc), and declared extern
+// here: a file that includes this header calls those instances and compiles none of the three
+// templates for these systems again. Results are the same as from the templates (the same code).
+//
+// Systems: CompassSystem, RimlessWheel, FiveLinkSystem, FiveLinkRigidLegSystem,
+// FiveLinkSwcSystem. Any other system still instantiates the templates where it uses them.
+//
+//   #include "swc/orbits/instances.h"
+//   const auto f = orbits::return_map_floquet(FiveLinkSystem(P), x, 0, 1, opt);  // no recompile
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/five_link_rigid_leg_system.h"
+#include "swc/hybrid/five_link_swc_system.h"
+#include "swc/hybrid/five_link_system.h"
+#include "swc/models/rimless_wheel.h"
+#include "swc/orbits/floquet.h"
+#include "swc/orbits/periodic_orbit.h"
+#include "swc/orbits/return_map_problem.h"
+
+/// The three tools' explicit instantiations for Sys; PREFIX is `extern` (declaration, here) or
+/// empty (definition, in the library's instances_*.cc).
+#define SWC_ORBIT_TOOL_INSTANCES(PREFIX, Sys)                                                   \
+  PREFIX template ::swc::orbits::FixedPointSummary<Sys::kDim>                                   \
+  swc::orbits::return_map_fixed_point<Sys>(const Sys&, const std::array<double, Sys::kDim>&,   \
+                                           int, const ::swc::orbits::FixedPointOptions&);        \
+  PREFIX template ::swc::orbits::HybridFloquetResult<Sys::kDim>                                 \
+  swc::orbits::return_map_floquet<Sys>(const Sys&, const std::array<double, Sys::kDim>&, int,  \
+                                       int, const ::swc::orbits::FloquetOptions&);               \
+  PREFIX template ::swc::orbits::ContinuationProblem swc::orbits::return_map_problem<Sys>(      \
+      const Sys&, const std::string&, int, const std::array<double, Sys::kDim>&,                \
+      const ::swc::orbits::ReturnMapProblemOptions&);
+
+SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::CompassSystem)
+SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::RimlessWheel)
+SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::FiveLinkSystem)
+SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::FiveLinkRigidLegSystem)
+SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::FiveLinkSwcSystem)
