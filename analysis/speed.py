@@ -305,11 +305,15 @@ def figure_family(path, out, mu=None, title=""):
     ax2.axhline(mu, color="C1", ls="--", lw=0.8, label=rf"$\mu$ = {mu:g}")
     ax2.set_ylabel("worst |ft|/fn", color="C1")
     txt = "ground-reaction limit: none in range"
+    froude_limit = None
     if limit is not None:
         ax.axvline(limit, color="r", lw=1.0)
         txt = f"ground-reaction limit {limit:.3f} m/s"
         if "froude" in tab:
-            txt += f" (Froude {float(tab['froude'][order][bad[0]]):.3g} at the first gait past it)"
+            # Fr = v^2 / (g L_G): the first gait past the limit's, scaled to the limit speed
+            i = bad[0]
+            froude_limit = float(tab["froude"][order][i]) * (limit / float(v[i])) ** 2
+            txt += f" (Froude number {froude_limit:.3g})"
     ax.set_title(txt, fontsize=9)
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
@@ -323,7 +327,7 @@ def figure_family(path, out, mu=None, title=""):
     print(f"family: {len(v)} gaits, speeds {v[0]:.3g} .. {v[-1]:.3g} m/s, max |multiplier| "
           f"{np.min(lam):.3g} .. {np.max(lam):.3g}; {txt}")
     return {"n": len(v), "vmin": float(v[0]), "vmax": float(v[-1]), "limit": limit,
-            "stable": int(stable.sum()), "lam_max": float(np.max(lam))}
+            "stable": int(stable.sum()), "lam_max": float(np.max(lam)), "froude": froude_limit}
 
 
 # --- convergence statistics --------------------------------------------------------------------
@@ -461,6 +465,7 @@ def study(outdir):
                   f"with every non-trivial multiplier inside the unit circle (largest |multiplier| "
                   f"{r['lam_max']:.3g}); ground-reaction limit speed "
                   f"{fmt(r['limit'], '.3f') + ' m/s' if r['limit'] is not None else 'not reached'}"
+                  f"{', Froude number ' + fmt(r['froude'], '.3f') if r['froude'] is not None else ''}"
                   " (the paper: 1.33 m/s, Fr 0.45, on Skipper II's parameters).", "",
                   "![family](speed_family.png)", ""]
     else:
