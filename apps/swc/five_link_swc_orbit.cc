@@ -122,40 +122,11 @@ FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, doub
                "for every component)");
   refuse_flags(cmd, {"--lean0"}, io::ModelKind::FiveLink,
                "it is `swc simulate`'s standstill start; give --x0 (or none: a settled run)");
-  FiveLinkSwcConfig c;
-  c.model = P;
-  c.law = controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
-  if (c.law == FiveLinkControlLaw::SwcPd && (cmd.count("--kp") > 0 || cmd.count("--kd") > 0))
-    throw InvalidArgument(
-        "--kp/--kd are not supported with --controller swc-pd for kind five_link: the PD law has "
-        "one gain pair per output channel (docs/speed-control.md section 4)");
-  c.gains.kp_exact = kp;
-  c.gains.kd_exact = kd;
-  c.shape.qbar = qbar;
-  const FiveLinkSwcArgs& s = a.swc;
-  c.shape.retraction = s.retraction;
-  c.speed_filter_time = s.speed_filter_time;
-  c.torso_control = s.speed_control == "torso" || s.speed_control == "both";
-  const bool leg = s.speed_control == "leg" || s.speed_control == "both";
-  c.push = !leg ? PushLaw::None : s.push == "exact" ? PushLaw::Exact : PushLaw::Proportional;
-  c.q5d_fixed = s.q5d;
-  c.gamma1 = s.gamma1;
-  c.gamma_i = s.gamma_i;
-  c.q5_max = s.q5_max;
-  c.torso_omega = s.torso_omega;
-  c.gamma_push = s.gamma_push;
-  require_finite("--speed", s.speed);
-  if (!s.speed_profile.empty()) {
-    if (cmd.count("--speed") > 0)
-      throw InvalidArgument("--speed and --speed-profile given: expected at most one of them");
-    c.speed_profile = parse_speed_profile(s.speed_profile);
-    if (c.speed_profile.size() != 1)
-      throw InvalidArgument("--speed-profile = \"" + s.speed_profile + "\" has " +
-                            std::to_string(c.speed_profile.size()) +
-                            " breakpoints: a limit cycle needs a constant command (--speed V)");
-  } else {
-    c.speed_profile = {{0.0, s.speed}};
-  }
+  FiveLinkSwcConfig c = five_link_swc_config(a.swc, controller, qbar, kp, kd, P, cmd);
+  if (c.speed_profile.size() != 1)
+    throw InvalidArgument("--speed-profile = \"" + a.swc.speed_profile + "\" has " +
+                          std::to_string(c.speed_profile.size()) +
+                          " breakpoints: a limit cycle needs a constant command (--speed V)");
   if (a.ground != "check" && a.ground != "ignore")
     throw InvalidArgument("--ground = " + a.ground + ": expected check or ignore");
   c.ground_guards = a.ground == "check";

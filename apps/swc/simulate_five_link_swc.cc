@@ -136,16 +136,23 @@ std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text) {
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
                                       const io::ModelSpec& spec, const CLI::App& cmd,
                                       std::string_view command) {
+  return five_link_swc_config(a, ra.controller, ra.qbar, ra.kp, ra.kd, spec.five_link(command),
+                              cmd);
+}
+
+FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::string& controller,
+                                      double qbar, double kp, double kd,
+                                      const FiveLinkParams& model, const CLI::App& cmd) {
   FiveLinkSwcConfig c;
-  c.model = spec.five_link(command);
-  c.law = ra.controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
+  c.model = model;
+  c.law = controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
   if (c.law == FiveLinkControlLaw::SwcPd && (cmd.count("--kp") > 0 || cmd.count("--kd") > 0))
     throw InvalidArgument(
         "--kp/--kd are not supported with --controller swc-pd for kind five_link: the PD law has "
         "one gain pair per output channel (docs/speed-control.md section 4)");
-  c.gains.kp_exact = ra.kp;
-  c.gains.kd_exact = ra.kd;
-  c.shape.qbar = ra.qbar;
+  c.gains.kp_exact = kp;
+  c.gains.kd_exact = kd;
+  c.shape.qbar = qbar;
   c.shape.retraction = a.retraction;
   c.speed_filter_time = a.speed_filter_time;
   c.torso_control = a.speed_control == "torso" || a.speed_control == "both";

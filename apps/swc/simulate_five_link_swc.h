@@ -64,6 +64,11 @@ std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text);
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
                                       const io::ModelSpec& spec, const CLI::App& cmd,
                                       std::string_view command);
+/// The same mapping for a given robot and controller (--controller swc-exact|swc-pd, --qbar,
+/// --kp, --kd): what the orbit commands share with `swc simulate`.
+FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::string& controller,
+                                      double qbar, double kp, double kd,
+                                      const FiveLinkParams& model, const CLI::App& cmd);
 
 /// Parses --wall "X[,T_REMOVE]" (X finite [m], T_REMOVE finite [s]; without it the wall stays).
 FiveLinkSwcWallConfig parse_wall(const std::string& text);

@@ -157,9 +157,10 @@ void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkS
   w.commit();
 }
 
-void write_five_link_swc_events_csv(const std::string& path, const FiveLinkSwcSystem& sys,
-                                    const HybridRunResult<16>& r, const Provenance& provenance) {
-  const auto steps = five_link_swc_steps(sys, r);
+void write_five_link_swc_step_table(const std::string& path,
+                                    const std::vector<FiveLinkSwcStep>& steps,
+                                    const std::vector<std::string>& guard_names,
+                                    const Provenance& provenance) {
   CsvWriter w(path, provenance);
   w.header({"t",
             "guard",
@@ -185,7 +186,7 @@ void write_five_link_swc_events_csv(const std::string& path, const FiveLinkSwcSy
             "x_foot"});
   for (const auto& s : steps)
     w.row({s.t,
-           sys.guard(s.guard).name,
+           guard_names.at(static_cast<std::size_t>(s.guard)),
            s.step_time,
            s.step_length,
            s.mean_step_speed,
@@ -207,6 +208,13 @@ void write_five_link_swc_events_csv(const std::string& path, const FiveLinkSwcSy
            s.Hz_plus,
            s.x_foot});
   w.commit();
+}
+
+void write_five_link_swc_events_csv(const std::string& path, const FiveLinkSwcSystem& sys,
+                                    const HybridRunResult<16>& r, const Provenance& provenance) {
+  std::vector<std::string> names;
+  for (int g = 0; g < sys.num_guards(); ++g) names.push_back(sys.guard(g).name);
+  write_five_link_swc_step_table(path, five_link_swc_steps(sys, r), names, provenance);
 }
 
 }  // namespace swc::io

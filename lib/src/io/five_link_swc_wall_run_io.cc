@@ -140,54 +140,9 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
 void write_five_link_swc_wall_events_csv(const std::string& path, const FiveLinkSwcWallSystem& sys,
                                          const HybridRunResult<18>& r,
                                          const Provenance& provenance) {
-  const auto steps = five_link_swc_wall_steps(sys, r);
-  CsvWriter w(path, provenance);
-  w.header({"t",
-            "guard",
-            "step_time",
-            "step_length",
-            "mean_step_speed",
-            "v",
-            "xdot_d",
-            "q5d",
-            "rho_hat",
-            "push_impulse_n",
-            "push_impulse_t",
-            "push_in_friction_cone",
-            "impulse_n",
-            "impulse_t",
-            "impact_in_friction_cone",
-            "trailing_foot_vn",
-            "swing_foot_height",
-            "E_minus",
-            "E_plus",
-            "Hz_minus",
-            "Hz_plus",
-            "x_foot"});
-  for (const auto& s : steps)
-    w.row({s.t,
-           sys.guard(s.guard).name,
-           s.step_time,
-           s.step_length,
-           s.mean_step_speed,
-           s.v,
-           s.xdot_d,
-           s.q5d,
-           s.rho_hat,
-           s.push_n,
-           s.push_t,
-           s.push_in_cone,
-           s.impulse_n,
-           s.impulse_t,
-           s.impact_in_cone,
-           s.trailing_foot_vn,
-           s.swing_foot_height,
-           s.E_minus,
-           s.E_plus,
-           s.Hz_minus,
-           s.Hz_plus,
-           s.x_foot});
-  w.commit();
+  std::vector<std::string> names;
+  for (int g = 0; g < sys.num_guards(); ++g) names.push_back(sys.guard(g).name);
+  write_five_link_swc_step_table(path, five_link_swc_wall_steps(sys, r), names, provenance);
 }
 
 }  // namespace swc::io

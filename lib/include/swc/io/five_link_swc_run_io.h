@@ -62,5 +62,10 @@ void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkS
                                         const HybridRunResult<16>& r, const Provenance& provenance);
 void write_five_link_swc_events_csv(const std::string& path, const FiveLinkSwcSystem& sys,
                                     const HybridRunResult<16>& r, const Provenance& provenance);
+/// The event table of any step list (the columns above); guard_names[i] names guard i.
+void write_five_link_swc_step_table(const std::string& path,
+                                    const std::vector<FiveLinkSwcStep>& steps,
+                                    const std::vector<std::string>& guard_names,
+                                    const Provenance& provenance);
 
 }  // namespace swc::io
