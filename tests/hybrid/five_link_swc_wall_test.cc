@@ -29,7 +29,9 @@ TEST(FiveLinkWallContact, NoForceWithoutPenetrationAndNeverPulls) {
     const double d = pen(rng), dd = rate(rng);
     const double f = five_link_wall::contact_force(w, d, dd);
     EXPECT_GE(f, 0.0);
-    if (1.0 + w.damping * dd < 0.0) EXPECT_EQ(f, 0.0);  // leaving fast: no pull
+    if (1.0 + w.damping * dd < 0.0) {  // leaving fast: no pull
+      EXPECT_EQ(f, 0.0);
+    }
     // Independent route: the Hertz term through std::pow.
     EXPECT_NEAR(f, std::max(0.0, w.stiffness * std::pow(d, 1.5) * (1.0 + w.damping * dd)),
                 1e-9 * (1.0 + f));
@@ -55,9 +57,10 @@ std::pair<double, double> bounce(const WallParams& w, double m, double v0) {
     fmax = std::max(fmax, five_link_wall::contact_force(w, x - w.x, v));
     if (x > w.x) {
       // Inside: without damping, 1/2 m v^2 + 2/5 k d^(5/2) stays 1/2 m v0^2.
-      if (w.damping == 0.0)
+      if (w.damping == 0.0) {
         EXPECT_NEAR(0.5 * m * v * v + 0.4 * w.stiffness * std::pow(x - w.x, 2.5), 0.5 * m * v0 * v0,
                     1e-9);
+      }
     }
   }
   return {v, fmax};
@@ -246,11 +249,15 @@ TEST(FiveLinkWallSystem, ExactLawKeepsYZeroedAtTheWallAndTheRemovalIsAnEvent) {
     const auto& x = r.x[i];
     const auto k = sys.wall_contact(x);
     fmax = std::max(fmax, k.force[0] + k.force[1]);
-    if (r.t[i] > t_removed) EXPECT_EQ(k.force[0] + k.force[1], 0.0);
+    if (r.t[i] > t_removed) {
+      EXPECT_EQ(k.force[0] + k.force[1], 0.0);
+    }
     const auto loop = sys.closed_loop(r.t[i], x);
     for (double yi : loop.out.y) ymax = std::max(ymax, std::abs(yi));
     // The hip and the torso CoM never get far into the (padded, default) wall: a few cm.
-    if (x[W::kWall] == 1.0) EXPECT_LT(std::max(k.penetration[0], k.penetration[1]), 0.06);
+    if (x[W::kWall] == 1.0) {
+      EXPECT_LT(std::max(k.penetration[0], k.penetration[1]), 0.06);
+    }
     if (std::abs(r.t[i] - 5.9) < 0.005)
       speed_before_removal = five_link::com_velocity(sys.robot(), W::q_of(x), W::qd_of(x))[0];
   }
