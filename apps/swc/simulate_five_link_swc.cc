@@ -175,6 +175,75 @@ FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::stri
   return c;
 }
 
+namespace {
+
+/// What a run's step table says for its summary and report line.
+struct StepTally {
+  long exchanges = 0;
+  long push_outside = 0;    ///< pushes (rho_hat > 0) whose ground impulse leaves the cone
+  long impact_outside = 0;  ///< heel strikes whose foot impulse leaves the cone
+  double last_speed = std::nan("");  ///< mean step speed of the last (up to) 5 exchanges
+};
+
+StepTally tally_steps(const std::vector<io::FiveLinkSwcStep>& steps) {
+  StepTally t;
+  for (const auto& s : steps) {
+    if (!s.exchange) continue;
+    ++t.exchanges;
+    if (s.push_in_cone == 0.0 && s.rho_hat > 0.0) ++t.push_outside;  // a zero push is no push
+    if (s.impact_in_cone == 0.0) ++t.impact_outside;
+  }
+  double sum = 0.0;
+  int n = 0;
+  for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
+    if (it->exchange) {
+      sum += it->mean_step_speed;
+      ++n;
+    }
+  if (n > 0) t.last_speed = sum / n;
+  return t;
+}
+
+/// The summary fields every five-link SWC run writes.
+template <int N>
+nlohmann::json run_summary(const HybridRunResult<N>& r, const StepTally& st, const Context& ctx) {
+  nlohmann::json j;
+  j["kind"] = "five_link_swc";
+  j["command"] = ctx.command_line;
+  j["termination"] = to_string(r.termination);
+  j["message"] = r.message;
+  j["t_final"] = r.t_final;
+  j["exchanges"] = st.exchanges;
+  j["pushes_outside_friction_cone"] = st.push_outside;
+  j["impacts_outside_friction_cone"] = st.impact_outside;
+  j["mean_step_speed_last5"] =
+      std::isfinite(st.last_speed) ? nlohmann::json(st.last_speed) : nullptr;
+  j["x_final"] = r.x_final;
+  if (r.termination == Termination::StoppedAtLimitSet) {
+    j["accumulation_time"] = r.accumulation_time;
+    j["accumulation_state"] = r.accumulation_state;
+  }
+  return j;
+}
+
+/// Ends the one-line report (speed, cone counts, failure, files), prints it; the exit code.
+template <int N>
+int finish_report(std::string line, const HybridRunResult<N>& r, const StepTally& st,
+                  const std::vector<std::string>& written) {
+  if (std::isfinite(st.last_speed))
+    line += fmt::format("; mean step speed {:.4g} m/s", st.last_speed);
+  if (st.push_outside > 0)
+    line += fmt::format("; {} pushes outside the friction cone", st.push_outside);
+  if (st.impact_outside > 0)
+    line += fmt::format("; {} heel strikes outside the friction cone", st.impact_outside);
+  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
+  fmt::print(stderr, "{}\n", line);
+  return r.physical() ? kExitOk : kExitNumerical;
+}
+
+}  // namespace
+
 int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
                       const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx) {
   const FiveLinkSwcConfig c = five_link_swc_config(a, ra, spec, cmd, "swc simulate");
@@ -246,57 +315,18 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
     io::write_five_link_swc_events_csv(ra.events_out, sys, r, prov);
     written.push_back(ra.events_out);
   }
-  long exchanges = 0, push_outside = 0, impact_outside = 0;
-  for (const auto& s : steps) {
-    if (!s.exchange) continue;
-    ++exchanges;
-    if (s.push_in_cone == 0.0) ++push_outside;
-    if (s.impact_in_cone == 0.0) ++impact_outside;
-  }
-  // The mean speed of the last (up to) 5 exchanges.
-  double last_speed = std::nan("");
-  {
-    double sum = 0.0;
-    int n = 0;
-    for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
-      if (it->exchange) {
-        sum += it->mean_step_speed;
-        ++n;
-      }
-    if (n > 0) last_speed = sum / n;
-  }
+  const StepTally st = tally_steps(steps);
   if (!ra.summary_out.empty()) {
-    nlohmann::json j;
-    j["kind"] = "five_link_swc";
-    j["command"] = ctx.command_line;
-    j["termination"] = to_string(r.termination);
-    j["message"] = r.message;
-    j["t_final"] = r.t_final;
-    j["exchanges"] = exchanges;
-    j["pushes_outside_friction_cone"] = push_outside;
-    j["impacts_outside_friction_cone"] = impact_outside;
-    j["mean_step_speed_last5"] = std::isfinite(last_speed) ? nlohmann::json(last_speed) : nullptr;
-    j["x_final"] = r.x_final;
-    if (r.termination == Termination::StoppedAtLimitSet) {
-      j["accumulation_time"] = r.accumulation_time;
-      j["accumulation_state"] = r.accumulation_state;
-    }
+    nlohmann::json j = run_summary(r, st, ctx);
     j["x_foot_final"] = steps.empty() ? 0.0 : steps.back().x_foot;
     io::write_text_atomic(ra.summary_out, j.dump(2) + "\n");
     written.push_back(ra.summary_out);
   }
   std::string line = fmt::format("swc simulate: {} at t={:g} after {} exchanges ({} steps)",
-                                 to_string(r.termination), r.t_final, exchanges, r.steps);
+                                 to_string(r.termination), r.t_final, st.exchanges, r.steps);
   if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward)
     line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
-  if (std::isfinite(last_speed)) line += fmt::format("; mean step speed {:.4g} m/s", last_speed);
-  if (push_outside > 0) line += fmt::format("; {} pushes outside the friction cone", push_outside);
-  if (impact_outside > 0)
-    line += fmt::format("; {} heel strikes outside the friction cone", impact_outside);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
-  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
-  fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
+  return finish_report(line, r, st, written);
 }
 
 }  // namespace swc::cli
@@ -324,7 +354,8 @@ int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
     io::write_five_link_swc_wall_events_csv(events_out, sys, r, prov);
     written.push_back(events_out);
   }
-  long exchanges = 0, push_outside = 0, impact_outside = 0, contacts = 0;
+  const StepTally st = tally_steps(steps);
+  long contacts = 0;
   double impact_t = std::nan(""), remove_t = std::nan("");
   for (const auto& s : steps) {
     if (s.guard == W::kWallContact) {
@@ -332,40 +363,11 @@ int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
       if (!std::isfinite(impact_t)) impact_t = s.t;
     }
     if (s.guard == W::kWallRemoved) remove_t = s.t;
-    if (!s.exchange) continue;
-    ++exchanges;
-    if (s.push_in_cone == 0.0 && s.rho_hat > 0.0) ++push_outside;  // a zero push is no push
-    if (s.impact_in_cone == 0.0) ++impact_outside;
-  }
-  double last_speed = std::nan("");
-  {
-    double sum = 0.0;
-    int n = 0;
-    for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
-      if (it->exchange) {
-        sum += it->mean_step_speed;
-        ++n;
-      }
-    if (n > 0) last_speed = sum / n;
   }
   const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
   if (!summary_out.empty()) {
     const auto& wc = sys.wall_config();
-    nlohmann::json j;
-    j["kind"] = "five_link_swc";
-    j["command"] = ctx.command_line;
-    j["termination"] = to_string(r.termination);
-    j["message"] = r.message;
-    j["t_final"] = r.t_final;
-    j["exchanges"] = exchanges;
-    j["pushes_outside_friction_cone"] = push_outside;
-    j["impacts_outside_friction_cone"] = impact_outside;
-    j["mean_step_speed_last5"] = num(last_speed);
-    j["x_final"] = r.x_final;
-    if (r.termination == Termination::StoppedAtLimitSet) {
-      j["accumulation_time"] = r.accumulation_time;
-      j["accumulation_state"] = r.accumulation_state;
-    }
+    nlohmann::json j = run_summary(r, st, ctx);
     j["x_foot_final"] = r.x_final[W::kXFoot];
     j["mu"] = sys.robot().params.mu;
     j["wall_x"] = num(wc.wall.x);
@@ -383,20 +385,13 @@ int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
     written.push_back(summary_out);
   }
   std::string line = fmt::format("{}: {} at t={:g} after {} exchanges ({} steps)", tool,
-                                 to_string(r.termination), r.t_final, exchanges, r.steps);
+                                 to_string(r.termination), r.t_final, st.exchanges, r.steps);
   if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward &&
       r.events.back().guard < W::kWallContact)
     line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
   if (std::isfinite(impact_t)) line += fmt::format("; wall met at t={:.4g}", impact_t);
   if (std::isfinite(remove_t)) line += fmt::format(", removed at t={:.4g}", remove_t);
-  if (std::isfinite(last_speed)) line += fmt::format("; mean step speed {:.4g} m/s", last_speed);
-  if (push_outside > 0) line += fmt::format("; {} pushes outside the friction cone", push_outside);
-  if (impact_outside > 0)
-    line += fmt::format("; {} heel strikes outside the friction cone", impact_outside);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
-  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
-  fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
+  return finish_report(line, r, st, written);
 }
 
 }  // namespace swc::cli

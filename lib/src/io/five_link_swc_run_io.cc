@@ -97,6 +97,45 @@ Provenance five_link_swc_provenance(const FiveLinkSwcSystem& sys, const Integrat
   return p;
 }
 
+std::vector<CsvCell> five_link_swc_trajectory_cells(const FiveLinkSwcSystem& sys, double t,
+                                                    const std::array<double, 16>& x,
+                                                    double x_foot,
+                                                    const five_link_swc::ClosedLoop<double>& cl,
+                                                    const five_link::GroundForce<double>& F) {
+  const auto q = Sys::q_of(x), qd = Sys::qd_of(x);
+  const auto c = five_link::center_of_mass(sys.robot(), q);
+  const auto cv = five_link::com_velocity(sys.robot(), q, qd);
+  double ymax = 0.0;
+  for (double yi : cl.out.y) ymax = std::max(ymax, std::abs(yi));
+  return {t,
+          x_foot + c[0],
+          cv[0],
+          sys.config().speed_command(t),
+          x[0],
+          x[1],
+          x[2],
+          x[3],
+          x[4],
+          x[5],
+          x[6],
+          x[7],
+          x[8],
+          x[9],
+          x[Sys::kV],
+          x[Sys::kQ5d],
+          x[Sys::kW5d],
+          x[Sys::kI],
+          cl.u[0],
+          cl.u[1],
+          cl.u[2],
+          cl.u[3],
+          five_link::energy(sys.robot(), mech(x)),
+          F.normal,
+          F.tangent,
+          ymax,
+          sys.reduced_energy(x)};
+}
+
 void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkSwcSystem& sys,
                                         const HybridRunResult<16>& r,
                                         const Provenance& provenance) {
@@ -119,40 +158,10 @@ void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkS
       if (steps[k].exchange) x_foot = steps[k].x_foot;
       ++k;
     }
-    const auto q = Sys::q_of(x), qd = Sys::qd_of(x);
     const auto cl = sys.closed_loop(t, x);
-    const auto F = five_link_swc::ground_reaction(sys.robot(), q, qd, cl.qdd);
-    const auto c = five_link::center_of_mass(sys.robot(), q);
-    const auto cv = five_link::com_velocity(sys.robot(), q, qd);
-    double ymax = 0.0;
-    for (double yi : cl.out.y) ymax = std::max(ymax, std::abs(yi));
-    w.row({t,
-           x_foot + c[0],
-           cv[0],
-           sys.config().speed_command(t),
-           x[0],
-           x[1],
-           x[2],
-           x[3],
-           x[4],
-           x[5],
-           x[6],
-           x[7],
-           x[8],
-           x[9],
-           x[Sys::kV],
-           x[Sys::kQ5d],
-           x[Sys::kW5d],
-           x[Sys::kI],
-           cl.u[0],
-           cl.u[1],
-           cl.u[2],
-           cl.u[3],
-           five_link::energy(sys.robot(), mech(x)),
-           F.normal,
-           F.tangent,
-           ymax,
-           sys.reduced_energy(x)});
+    const auto F =
+        five_link_swc::ground_reaction(sys.robot(), Sys::q_of(x), Sys::qd_of(x), cl.qdd);
+    w.row(five_link_swc_trajectory_cells(sys, t, x, x_foot, cl, F));
   }
   w.commit();
 }

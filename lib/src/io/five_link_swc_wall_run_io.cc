@@ -95,44 +95,12 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
     const auto& x = r.x[i];
-    const auto q = Sys::q_of(x), qd = Sys::qd_of(x);
     const auto cl = sys.closed_loop(t, x);
     const auto k = sys.wall_contact(x);
-    const auto F = sys.ground_reaction(x, cl, k);
-    const auto c = five_link::center_of_mass(sys.robot(), q);
-    const auto cv = five_link::com_velocity(sys.robot(), q, qd);
-    double ymax = 0.0;
-    for (double yi : cl.out.y) ymax = std::max(ymax, std::abs(yi));
-    w.row({t,
-           x[Sys::kXFoot] + c[0],
-           cv[0],
-           sys.config().speed_command(t),
-           x[0],
-           x[1],
-           x[2],
-           x[3],
-           x[4],
-           x[5],
-           x[6],
-           x[7],
-           x[8],
-           x[9],
-           x[Base::kV],
-           x[Base::kQ5d],
-           x[Base::kW5d],
-           x[Base::kI],
-           cl.u[0],
-           cl.u[1],
-           cl.u[2],
-           cl.u[3],
-           five_link::energy(sys.robot(), mech(x)),
-           F.normal,
-           F.tangent,
-           ymax,
-           sys.base().reduced_energy(Sys::base_state(x)),
-           x[Sys::kXFoot],
-           -k.force_x,
-           x[Sys::kWall]});
+    auto row = five_link_swc_trajectory_cells(sys.base(), t, Sys::base_state(x), x[Sys::kXFoot],
+                                              cl, sys.ground_reaction(x, cl, k));
+    row.insert(row.end(), {x[Sys::kXFoot], -k.force_x, x[Sys::kWall]});
+    w.row(row);
   }
   w.commit();
 }

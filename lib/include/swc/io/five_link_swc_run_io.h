@@ -57,6 +57,14 @@ std::vector<FiveLinkSwcStep> five_link_swc_steps(const FiveLinkSwcSystem& sys,
 Provenance five_link_swc_provenance(const FiveLinkSwcSystem& sys, const IntegratorOptions& opt,
                                     const std::string& command_line);
 
+/// The cells of one trajectory row (the table above, y_max and Hz included) at (t, x), the stance
+/// foot at world x_foot, with the closed loop cl and the ground reaction F at that state.
+std::vector<CsvCell> five_link_swc_trajectory_cells(const FiveLinkSwcSystem& sys, double t,
+                                                    const std::array<double, 16>& x,
+                                                    double x_foot,
+                                                    const five_link_swc::ClosedLoop<double>& cl,
+                                                    const five_link::GroundForce<double>& F);
+
 /// Throw swc::InvalidArgument for a failed write (see CsvWriter).
 void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkSwcSystem& sys,
                                         const HybridRunResult<16>& r, const Provenance& provenance);
