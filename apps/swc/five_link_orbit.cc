@@ -169,14 +169,7 @@ int run_five_link_fixed_point(const OrbitSolveArgs& a, const std::string& out,
 
     std::string xs;
     for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.10f}", i ? ", " : "", o.x_post[i]);
-    if (!o.converged) {
-      fmt::print(stderr,
-                 "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} "
-                 "iterations{}{}; wrote {}\n",
-                 o.status, o.solve.residual, o.solve.iterations,
-                 o.solve.message.empty() ? "" : ": ", o.solve.message, out);
-      return kExitNumerical;
-    }
+    if (!o.converged) return report_not_converged(o, out);
     fmt::print(stderr,
                "swc fixed-point: converged, x* = ({}) just after the heel strike, T = {:.10f} s, "
                "|P(x) - x| = {:.2e}, rank {} of {}, {} iterations\n",

@@ -11,10 +11,13 @@
 //   solve_from_post(sys, x_post, guard, o) both, around return_map_fixed_point.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <array>
 #include <optional>
 #include <string>
 
+#include "common.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/orbits/instances.h"
 #include "swc/orbits/periodic_orbit.h"
@@ -86,6 +89,18 @@ PostResetOrbit<Sys::kDim> solve_from_post(const Sys& sys,
   o.x_pre = o.solve.x;
   o.x_post = post_of_pre(sys, o.x_pre, guard);
   return o;
+}
+
+/// `swc fixed-point`'s line for an orbit that did not converge (its row was written to `out`);
+/// returns kExitNumerical.
+template <int N>
+int report_not_converged(const PostResetOrbit<N>& o, const std::string& out) {
+  fmt::print(stderr,
+             "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
+             "wrote {}\n",
+             o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
+             o.solve.message, out);
+  return kExitNumerical;
 }
 
 }  // namespace swc::cli
