@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "bench_five_link.h"
+#include "bench_util.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/simd.h"
@@ -23,8 +25,6 @@
 #include "swc/integrate/integrate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
-#include "bench_five_link.h"
-#include "bench_util.h"
 
 namespace swc::cli {
 namespace {
@@ -180,7 +180,7 @@ struct BenchArgs {
   double rtol = 1e-10;
   double atol = 1e-12;
   double cvodes_rtol = 0.0;  // 0: chosen in the run for matched accuracy
-  long cvodes_n = 0;  // 0: the system's default (compass 200, five_link 40)
+  long cvodes_n = 0;         // 0: the system's default (compass 200, five_link 40)
   int ref_n = 64;
   bool scaling = false;
   std::string out;

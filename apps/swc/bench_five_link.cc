@@ -126,12 +126,12 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
   std::printf(
       "swc bench --system five_link: the passive five-link robot (data/models/skipper.json = "
       "FiveLinkParams{}),\n  x0 = x_nom + D u, u uniform in [-1, 1]^10 (SplitMix64, seed "
-      "%llu), x_nom = (%g", static_cast<unsigned long long>(a.seed), kNominal[0]);
+      "%llu), x_nom = (%g",
+      static_cast<unsigned long long>(a.seed), kNominal[0]);
   for (int k = 1; k < N; ++k) std::printf(", %g", kNominal[k]);
   std::printf("),\n  D = (%g", kHalfWidth[0]);
   for (int k = 1; k < N; ++k) std::printf(", %g", kHalfWidth[k]);
-  std::printf("); t in [0, %g] s; n = %ld; DOP853 rtol=%g atol=%g\n", a.t_end, a.n, a.rtol,
-              a.atol);
+  std::printf("); t in [0, %g] s; n = %ld; DOP853 rtol=%g atol=%g\n", a.t_end, a.n, a.rtol, a.atol);
   std::printf("machine: %s, %d cores, SIMD width %d (%s); load average at start %s\n",
               cpu_model().c_str(), cores, width,
               width == 8   ? "AVX-512"
@@ -145,7 +145,8 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
   std::vector<X> sub;
   for (auto i : idx) sub.push_back(x0[i]);
   std::vector<Run> ref;
-  for (const auto& x : sub) ref.push_back(integrate_dop853(sys, 0.0, x, run_options(a.t_end, 1e-13, 1e-15)));
+  for (const auto& x : sub)
+    ref.push_back(integrate_dop853(sys, 0.0, x, run_options(a.t_end, 1e-13, 1e-15)));
   const auto pick = [&](const std::vector<Run>& runs) {
     std::vector<Run> s;
     for (auto i : idx) s.push_back(runs[i]);
@@ -228,9 +229,12 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
 
   long n_end = 0, n_fell = 0, n_other = 0, strikes = 0;
   for (const auto& r : runs_all) {
-    if (r.termination == Termination::ReachedTEnd) ++n_end;
-    else if (r.termination == Termination::Fell) ++n_fell;
-    else ++n_other;
+    if (r.termination == Termination::ReachedTEnd)
+      ++n_end;
+    else if (r.termination == Termination::Fell)
+      ++n_fell;
+    else
+      ++n_other;
     for (const auto& e : r.events) strikes += e.guard == FiveLinkSystem::kHeelStrike ? 1 : 0;
   }
   double t_sum = 0;
@@ -275,12 +279,12 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
   std::printf("\nload average at end %s\n", load_average().c_str());
 
   if (!a.out.empty()) {
-    io::CsvWriter w(a.out, {ctx.command_line,
-                            io::to_json(sys.params()),
-                            {fmt::format("bench: five_link passive, seed {}, t_end={}", a.seed,
-                                         a.t_end),
-                             "machine: " + cpu_model() + ", " + std::to_string(cores) +
-                                 " cores, SIMD width " + std::to_string(width)}});
+    io::CsvWriter w(
+        a.out, {ctx.command_line,
+                io::to_json(sys.params()),
+                {fmt::format("bench: five_link passive, seed {}, t_end={}", a.seed, a.t_end),
+                 "machine: " + cpu_model() + ", " + std::to_string(cores) + " cores, SIMD width " +
+                     std::to_string(width)}});
     w.header({"figure", "method", "n", "value", "unit"});
     const auto rows = [&](const Figure& f) {
       w.row({"wall", f.name, f.n, f.seconds, "s"});
@@ -289,8 +293,8 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
       w.row({"final_state_error", f.name, f.n, f.err.max_abs, "state units"});
       w.row({"terminations_differing", f.name, f.n, static_cast<double>(f.err.mismatched), ""});
       w.row({"rtol", f.name, f.n, f.rtol, ""});
-      w.row({"ratio_over_batched_all_cores", f.name, f.n, f.per_traj() / all_cores.per_traj(),
-             "x"});
+      w.row(
+          {"ratio_over_batched_all_cores", f.name, f.n, f.per_traj() / all_cores.per_traj(), "x"});
     };
     rows(all_cores);
     rows(one_core);

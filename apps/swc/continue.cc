@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_reader.h"
@@ -20,8 +22,6 @@
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/parametrised_map.h"
 #include "swc/orbits/return_map_problem.h"
-#include "five_link_orbit.h"
-#include "five_link_swc_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -50,8 +50,8 @@ struct ContinueArgs {
   std::string controller = "none";  ///< none: the passive stride map; swc-*: the closed loop
   SwcGains gains;
   double qbar = 0.3;
-  std::string legs = "springy";  ///< five_link: springy or locked
-  std::string hold = "auto";     ///< five_link: auto, none or state names
+  std::string legs = "springy";    ///< five_link: springy or locked
+  std::string hold = "auto";       ///< five_link: auto, none or state names
   FiveLinkSwcOrbitArgs swc_orbit;  ///< five_link with --controller swc-*: the SWC closed loop
 };
 
@@ -445,7 +445,8 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
   const auto names = five_link_state_names(locked);
   double* field = P.find(a.param);
   if (!field)
-    throw InvalidArgument("param = " + a.param + " is invalid for kind five_link: expected one of " +
+    throw InvalidArgument("param = " + a.param +
+                          " is invalid for kind five_link: expected one of " +
                           five_link_parameter_list());
   *field = *a.from;
   P.validate();
@@ -500,8 +501,8 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
       }
       free.push_back(x_pre[i]);
     }
-    const Eigen::VectorXd x0v = Eigen::Map<const Eigen::VectorXd>(
-        free.data(), static_cast<Eigen::Index>(free.size()));
+    const Eigen::VectorXd x0v =
+        Eigen::Map<const Eigen::VectorXd>(free.data(), static_cast<Eigen::Index>(free.size()));
     const std::vector<Branch> branches =
         follow(a, o, problem, x0v, *a.from, start_failure, doubled);
     std::vector<std::string> notes = {
@@ -525,8 +526,8 @@ int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const Contin
 int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
                       const ContinuationOptions& o, const CLI::App& cmd, const Context& ctx) {
   const FiveLinkParams P = spec.five_link("swc continue");
-  const FiveLinkSwcConfig c = five_link_swc_orbit_config(a.controller, a.qbar, a.gains.kp,
-                                                         a.gains.kd, a.swc_orbit, P, cmd);
+  const FiveLinkSwcConfig c =
+      five_link_swc_orbit_config(a.controller, a.qbar, a.gains.kp, a.gains.kd, a.swc_orbit, P, cmd);
   refuse_flags(cmd, {"--fixed"}, spec.kind(),
                "it is the compass families' (--param q1, H0); the SWC orbits solve for every "
                "component");
@@ -597,11 +598,11 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
   Layout layout;
   layout.multipliers = 16;
   for (const auto& n : five_link_swc_state_names()) layout.state.push_back(n + "_minus");
-  layout.extra = {"xdot_d",  "step_length", "mean_speed",         "froude",
-                  "q5_mean", "q5d",         "max_abs_multiplier", "min_fn",
-                  "max_ft_over_fn"};
+  layout.extra = {"xdot_d", "step_length",        "mean_speed", "froude",        "q5_mean",
+                  "q5d",    "max_abs_multiplier", "min_fn",     "max_ft_over_fn"};
   layout.extra_cells = [&](int b, int i) {
-    const auto& q = branches[static_cast<std::size_t>(b)].result.points[static_cast<std::size_t>(i)];
+    const auto& q =
+        branches[static_cast<std::size_t>(b)].result.points[static_cast<std::size_t>(i)];
     const auto& st = stats[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)];
     const double xd = a.param == "speed" ? q.mu : c.speed_profile.front().speed;
     double lam = NAN;
@@ -611,8 +612,8 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
     }
     const double q5d = q.state.size() == 16 ? q.state[FiveLinkSwcSystem::kQ5d] : NAN;
     if (!st.ok) return std::vector<double>{xd, NAN, NAN, NAN, NAN, q5d, lam, NAN, NAN};
-    return std::vector<double>{xd,         st.step_length, st.mean_speed, st.froude, st.q5_mean,
-                               q5d,        lam,            st.min_fn,     st.max_ft_over_fn};
+    return std::vector<double>{xd,  st.step_length, st.mean_speed,    st.froude, st.q5_mean, q5d,
+                               lam, st.min_fn,      st.max_ft_over_fn};
   };
   std::vector<std::string> notes = {
       fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s, qbar = {}, "
@@ -647,10 +648,11 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
     std::string prev;
     if (last_ok >= 0) {
       const auto& sp = stats[0][static_cast<std::size_t>(last_ok)];
-      prev = fmt::format("; the last admissible gait: {} = {:.6g}, mean speed {:.6g} m/s (Froude "
-                         "{:.4g}), min fn {:.6g} N, max |ft|/fn {:.4g}",
-                         a.param, pts[static_cast<std::size_t>(last_ok)].mu, sp.mean_speed,
-                         sp.froude, sp.min_fn, sp.max_ft_over_fn);
+      prev = fmt::format(
+          "; the last admissible gait: {} = {:.6g}, mean speed {:.6g} m/s (Froude "
+          "{:.4g}), min fn {:.6g} N, max |ft|/fn {:.4g}",
+          a.param, pts[static_cast<std::size_t>(last_ok)].mu, sp.mean_speed, sp.froude, sp.min_fn,
+          sp.max_ft_over_fn);
     }
     fmt::print(stderr,
                "swc continue: ground-reaction limit: the first gait that needs the ground to {} "

@@ -52,7 +52,8 @@ std::array<double, 3> parse_mix(const std::string& text) {
 std::array<double, 2> parse_range(const std::string& text, const std::string& option) {
   const auto c = text.find(':');
   const auto bad = [&] {
-    return InvalidArgument(option + " = '" + text + "' is invalid: expected MIN:MAX, two finite "
+    return InvalidArgument(option + " = '" + text +
+                           "' is invalid: expected MIN:MAX, two finite "
                            "numbers");
   };
   if (c == std::string::npos || text.find(':', c + 1) != std::string::npos) throw bad();
@@ -84,9 +85,9 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
   require(a.n >= 1 && a.n <= 1'000'000, "--n", static_cast<double>(a.n), "1 <= n <= 1e6 starts");
   require(std::isfinite(a.swc.speed) && a.swc.speed != 0.0, "--speed", a.swc.speed,
           "a finite commanded speed != 0 [m/s] (the settling criterion is relative to it)");
-  const std::vector<std::string> laws =
-      a.law == "all" ? std::vector<std::string>{"torso", "leg", "both"}
-                     : std::vector<std::string>{a.law};
+  const std::vector<std::string> laws = a.law == "all"
+                                            ? std::vector<std::string>{"torso", "leg", "both"}
+                                            : std::vector<std::string>{a.law};
   const auto mix = parse_mix(a.mix);
   a.dist.standstill_weight = mix[0];
   a.dist.forward_weight = mix[1];
@@ -97,8 +98,8 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
     a.dist.rate_max = r[1];
   }
   // Every law's closed loop (validated) before anything runs.
-  const FiveLinkSwcRunArgs ra{a.controller, "", a.model.file, a.qbar, a.kp, a.kd,
-                              IntegrationArgs{}, 0.0, "", "", ""};
+  const FiveLinkSwcRunArgs ra{a.controller,      "",  a.model.file, a.qbar, a.kp, a.kd,
+                              IntegrationArgs{}, 0.0, "",           "",     ""};
   std::vector<Sys> systems;
   for (const auto& law : laws) {
     FiveLinkSwcArgs s = a.swc;
@@ -131,28 +132,26 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
     for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o)
       line += fmt::format(" {} {:.4f}", analysis::to_string(static_cast<SpeedOutcome>(o)),
                           s.fraction(static_cast<SpeedOutcome>(o)));
-    line += fmt::format("; settling time median {:.3g} s, 90% {:.3g} s, max {:.3g} s; {:.1f} s "
-                        "wall, {:.1f} s CPU (width {}, {} threads, {:.0f} runs/s)",
-                        s.settling_median, s.settling_p90, s.settling_max, lr.wall, lr.cpu,
-                        lr.info.width, lr.info.threads,
-                        static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9));
+    line += fmt::format(
+        "; settling time median {:.3g} s, 90% {:.3g} s, max {:.3g} s; {:.1f} s "
+        "wall, {:.1f} s CPU (width {}, {} threads, {:.0f} runs/s)",
+        s.settling_median, s.settling_p90, s.settling_max, lr.wall, lr.cpu, lr.info.width,
+        lr.info.threads, static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9));
     fmt::print(stderr, "{}\n", line);
     results.push_back(std::move(lr));
   }
   const std::string load_end = load_average();
 
   const Sys& sys0 = systems.front();
-  const io::Provenance base =
-      io::five_link_swc_provenance(sys0, analysis::convergence_integrator_options(a.o),
-                                   ctx.command_line);
+  const io::Provenance base = io::five_link_swc_provenance(
+      sys0, analysis::convergence_integrator_options(a.o), ctx.command_line);
   const std::string dist_line = fmt::format(
       "starts: n {}, seed {} (std::mt19937_64), kinds standstill:forward:backward = {}, "
       "standstill lean |q5| <= {} rad, walking |q1| <= {} qbar, |qd1| in [{}, {}] rad/s, "
       "leg disturbance {} m, torso disturbance {} rad",
-      a.n, a.seed, a.mix, format_double(a.dist.standstill_lean),
-      format_double(a.dist.q1_fraction), format_double(a.dist.rate_min),
-      format_double(a.dist.rate_max), format_double(a.dist.leg_disturbance),
-      format_double(a.dist.torso_disturbance));
+      a.n, a.seed, a.mix, format_double(a.dist.standstill_lean), format_double(a.dist.q1_fraction),
+      format_double(a.dist.rate_min), format_double(a.dist.rate_max),
+      format_double(a.dist.leg_disturbance), format_double(a.dist.torso_disturbance));
   const std::string crit_line = fmt::format(
       "criterion: {} consecutive steps with |X/s - xdot_d| <= {} |xdot_d|, xdot_d = {} m/s; "
       "laws {} (the speed control line above is the first law's)",
@@ -164,17 +163,34 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
 
   int failures = 0;
   for (const auto& lr : results)
-    failures += static_cast<int>(lr.summary.counts[static_cast<int>(SpeedOutcome::NumericalFailure)]);
+    failures +=
+        static_cast<int>(lr.summary.counts[static_cast<int>(SpeedOutcome::NumericalFailure)]);
 
   io::CsvWriter w(a.out, prov);
-  w.header({"index",          "law",          "kind",
-            "outcome",        "settling_time", "confirmed_time",
-            "held",           "termination",  "last_guard",
-            "t_final",        "exchanges",    "forward_exchanges",
-            "backward_exchanges", "last_speed", "q1",
-            "qd1",            "lean",         "d3",
-            "d4",             "d5",           "E0",
-            "xdot0",          "q5d_final",    "v_final"});
+  w.header({"index",
+            "law",
+            "kind",
+            "outcome",
+            "settling_time",
+            "confirmed_time",
+            "held",
+            "termination",
+            "last_guard",
+            "t_final",
+            "exchanges",
+            "forward_exchanges",
+            "backward_exchanges",
+            "last_speed",
+            "q1",
+            "qd1",
+            "lean",
+            "d3",
+            "d4",
+            "d5",
+            "E0",
+            "xdot0",
+            "q5d_final",
+            "v_final"});
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Sys& sys = systems[k];
     for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -184,11 +200,29 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
       const five_link::State10<double> x10{x0[0], x0[1], x0[2], x0[3], x0[4],
                                            x0[5], x0[6], x0[7], x0[8], x0[9]};
       const std::string guard = r.last_guard < 0 ? "" : sys.guard(r.last_guard).name;
-      w.row({static_cast<long>(i), results[k].name, analysis::to_string(s.kind),
-             analysis::to_string(r.outcome), r.settling_time, r.confirmed_time,
-             r.held ? 1 : 0, to_string(r.termination), guard, r.t_final, r.exchanges, r.forward,
-             r.backward, r.last_speed, s.q1, s.qd1, s.lean, s.d3, s.d4, s.d5,
-             five_link::energy(sys.robot(), x10), x0[Sys::kV], r.x_final[Sys::kQ5d],
+      w.row({static_cast<long>(i),
+             results[k].name,
+             analysis::to_string(s.kind),
+             analysis::to_string(r.outcome),
+             r.settling_time,
+             r.confirmed_time,
+             r.held ? 1 : 0,
+             to_string(r.termination),
+             guard,
+             r.t_final,
+             r.exchanges,
+             r.forward,
+             r.backward,
+             r.last_speed,
+             s.q1,
+             s.qd1,
+             s.lean,
+             s.d3,
+             s.d4,
+             s.d5,
+             five_link::energy(sys.robot(), x10),
+             x0[Sys::kV],
+             r.x_final[Sys::kQ5d],
              r.x_final[Sys::kV]});
     }
   }
@@ -272,8 +306,8 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
     io::write_text_atomic(a.summary_out, j.dump(2) + "\n");
     written.push_back(a.summary_out);
   }
-  fmt::print(stderr, "swc convergence: load average {} at start, {} at end; wrote {}\n",
-             load_start, load_end, fmt::format("{}", fmt::join(written, ", ")));
+  fmt::print(stderr, "swc convergence: load average {} at start, {} at end; wrote {}\n", load_start,
+             load_end, fmt::format("{}", fmt::join(written, ", ")));
   if (failures > 0) {
     fmt::print(stderr,
                "swc convergence: {} runs ended in a numerical failure (outcome numerical_failure, "
@@ -298,7 +332,8 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "Example: swc convergence --model data/models/skipper.json --controller swc-exact --law all "
       "--speed 0.5 --n 10000 --tmax 20 --seed 1 --out speed_convergence.csv --summary-out "
       "convergence.json\n"
-      "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within --rel-tol "
+      "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within "
+      "--rel-tol "
       "of the command; settling_time = the exchange ending the first of them. The distribution, "
       "the outcomes and the columns: docs/speed-convergence.md, "
       "lib/include/swc/analysis/speed_convergence.h.\n"
@@ -324,8 +359,7 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
       ->check(CLI::IsMember({"torso", "leg", "both", "all"}))
       ->capture_default_str();
   cmd->add_option("--n", a->n, "Random starts per law, 1 <= n <= 1e6")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Seed of the starts (std::mt19937_64)")
-      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of the starts (std::mt19937_64)")->capture_default_str();
   cmd->add_option("--mix", a->mix,
                   "Weights of the start kinds standstill,forward,backward (>= 0, sum > 0)")
       ->capture_default_str();

@@ -144,8 +144,8 @@ int run_five_link_fixed_point(const OrbitSolveArgs& a, const std::string& out,
       header.push_back(fmt::format("lambda{}_im", i));
     }
     for (int i = 1; i < N; ++i) header.push_back(fmt::format("modulus{}", i));
-    for (const char* c : {"classification", "certificate", "floquet_status", "iterations", "rank",
-                          "method"})
+    for (const char* c :
+         {"classification", "certificate", "floquet_status", "iterations", "rank", "method"})
       header.emplace_back(c);
     w.header(header);
     std::vector<io::CsvCell> row;
@@ -181,8 +181,7 @@ int run_five_link_fixed_point(const OrbitSolveArgs& a, const std::string& out,
       return kExitNumerical;
     }
     std::string ls;
-    for (const auto& l : lam)
-      ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
+    for (const auto& l : lam) ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
     fmt::print(stderr, "swc fixed-point: multipliers ({}):{}; {}, certificate {:.2e}; wrote {}\n",
                a.method, ls, cls, f.section_trivial, out);
     return kExitOk;

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "five_link_orbit.h"
-#include "swc/orbits/section_map.h"
-#include "system_floquet.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/csv_writer.h"
+#include "swc/orbits/section_map.h"
+#include "system_floquet.h"
 
 namespace swc::cli {
 
@@ -463,9 +463,9 @@ int run_five_link_swc_floquet(
     }
   }
   SystemFloquetRun r;
-  r.description = fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s)",
-                              a.controller, a.swc_orbit.swc.speed_control,
-                              s.config.speed_profile.front().speed);
+  r.description =
+      fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s)", a.controller,
+                  a.swc_orbit.swc.speed_control, s.config.speed_profile.front().speed);
   r.event = section_name(sys, guard) + " exchange";
   r.names = names;
   r.from = from;

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "five_link_orbit.h"
+#include "five_link_swc_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
-#include "five_link_orbit.h"
-#include "five_link_swc_orbit.h"
 #include "system_orbit.h"
 
 namespace swc::cli {

@@ -279,7 +279,8 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "floquet",
       "Floquet multipliers, exponents, certificate and class of one periodic orbit (passive "
-      "compass, rimless wheel or five-link robot), from a swc fixed-point CSV row or solved from a guess; "
+      "compass, rimless wheel or five-link robot), from a swc fixed-point CSV row or solved from a "
+      "guess; "
       "--compare runs every route.");
   cmd->footer(
       "Examples:\n"

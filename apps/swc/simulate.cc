@@ -1,5 +1,4 @@
 #include "simulate.h"
-#include "simulate_tree.h"
 
 #include <fmt/format.h>
 
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "simulate_five_link_swc.h"
+#include "simulate_tree.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
@@ -233,7 +233,10 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
                "speed control is for kind five_link with --controller swc-exact or swc-pd");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::Tree) return run_tree_simulate(spec, cmd, ctx, {a.loop.controller, a.x0, a.run, a.dt, a.out, a.events_out, a.summary_out, a.loop.model.file});
+  if (spec.kind() == io::ModelKind::Tree)
+    return run_tree_simulate(spec, cmd, ctx,
+                             {a.loop.controller, a.x0, a.run, a.dt, a.out, a.events_out,
+                              a.summary_out, a.loop.model.file});
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);

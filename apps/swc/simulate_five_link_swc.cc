@@ -134,15 +134,15 @@ std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text) {
 }
 
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
-                                      const io::ModelSpec& spec, const CLI::App& cmd,
-                                      std::string_view command) {
+                                       const io::ModelSpec& spec, const CLI::App& cmd,
+                                       std::string_view command) {
   return five_link_swc_config(a, ra.controller, ra.qbar, ra.kp, ra.kd, spec.five_link(command),
                               cmd);
 }
 
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::string& controller,
-                                      double qbar, double kp, double kd,
-                                      const FiveLinkParams& model, const CLI::App& cmd) {
+                                       double qbar, double kp, double kd,
+                                       const FiveLinkParams& model, const CLI::App& cmd) {
   FiveLinkSwcConfig c;
   c.model = model;
   c.law = controller == "swc-exact" ? FiveLinkControlLaw::SwcExact : FiveLinkControlLaw::SwcPd;
@@ -180,8 +180,8 @@ namespace {
 /// What a run's step table says for its summary and report line.
 struct StepTally {
   long exchanges = 0;
-  long push_outside = 0;    ///< pushes (rho_hat > 0) whose ground impulse leaves the cone
-  long impact_outside = 0;  ///< heel strikes whose foot impulse leaves the cone
+  long push_outside = 0;             ///< pushes (rho_hat > 0) whose ground impulse leaves the cone
+  long impact_outside = 0;           ///< heel strikes whose foot impulse leaves the cone
   double last_speed = std::nan("");  ///< mean step speed of the last (up to) 5 exchanges
 };
 

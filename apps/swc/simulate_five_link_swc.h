@@ -15,13 +15,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "common.h"
-#include <nlohmann/json.hpp>
-
 #include "swc/hybrid/five_link_swc_system.h"
 #include "swc/hybrid/five_link_swc_wall_system.h"
 #include "swc/io/model_file.h"
@@ -62,13 +61,13 @@ std::vector<SpeedBreakpoint> parse_speed_profile(const std::string& text);
 /// FiveLinkSwcSystem constructor validates, naming the parameter). `command` (e.g. "swc simulate")
 /// names the command in the model's messages. @throws swc::InvalidArgument for bad options.
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
-                                      const io::ModelSpec& spec, const CLI::App& cmd,
-                                      std::string_view command);
+                                       const io::ModelSpec& spec, const CLI::App& cmd,
+                                       std::string_view command);
 /// The same mapping for a given robot and controller (--controller swc-exact|swc-pd, --qbar,
 /// --kp, --kd): what the orbit commands share with `swc simulate`.
 FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::string& controller,
-                                      double qbar, double kp, double kd,
-                                      const FiveLinkParams& model, const CLI::App& cmd);
+                                       double qbar, double kp, double kd,
+                                       const FiveLinkParams& model, const CLI::App& cmd);
 
 /// Parses --wall "X[,T_REMOVE]" (X finite [m], T_REMOVE finite [s]; without it the wall stays).
 FiveLinkSwcWallConfig parse_wall(const std::string& text);

@@ -56,7 +56,8 @@ int run_n(const io::ModelSpec& spec, const Context& ctx, const TreeSimulateArgs&
 
   const HybridRunResult<2 * N> r = swc::integrate(sys, 0.0, x0, o);
   const std::string model_json = io::to_json(spec);
-  const io::Provenance prov{ctx.command_line, model_json,
+  const io::Provenance prov{ctx.command_line,
+                            model_json,
                             {std::string("integrator: ") + to_string(o.backend),
                              "controller: none (passive: joint springs and dampers only)"}};
   const tree_robot::Vec<double, N> u0 = tree_robot::zero<double, N>();
@@ -165,8 +166,8 @@ int run_n(const io::ModelSpec& spec, const Context& ctx, const TreeSimulateArgs&
     line += fmt::format("; {} of {} heel strikes outside the friction cone", n.outside_cone,
                         n.heel_strikes);
   if (n.without_liftoff > 0)
-    line += fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff,
-                        n.heel_strikes);
+    line +=
+        fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff, n.heel_strikes);
   if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
   if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
   fmt::print(stderr, "{}\n", line);

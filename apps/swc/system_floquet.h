@@ -150,9 +150,9 @@ int report_floquet(const SystemFloquetRun& r, const FoundOrbit<N>& o, Route&& ro
         "eigenvector in the state before the " +
             r.event};
     io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-    std::vector<std::string> header = {
-        "index",       "re",     "im",             "modulus",     "exponent_re", "exponent_im",
-        "method",      "classification", "certificate", "period", "status"};
+    std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
+                                       "exponent_re", "exponent_im", "method", "classification",
+                                       "certificate", "period",      "status"};
     for (const auto& n : r.names) {
       header.push_back("v_" + n + "_re");
       header.push_back("v_" + n + "_im");
@@ -178,11 +178,16 @@ int report_floquet(const SystemFloquetRun& r, const FoundOrbit<N>& o, Route&& ro
         const auto& l = f.multipliers[i];
         const auto& e = f.exponents[i];
         const auto v = f.eigenvectors.col(i);
-        std::vector<io::CsvCell> row = {++idx,       l.real(),
-                                        l.imag(),    std::abs(l),
-                                        e.real(),    e.imag(),
-                                        r.methods[k], orbits::to_string(f.classification),
-                                        f.section_trivial, f.period,
+        std::vector<io::CsvCell> row = {++idx,
+                                        l.real(),
+                                        l.imag(),
+                                        std::abs(l),
+                                        e.real(),
+                                        e.imag(),
+                                        r.methods[k],
+                                        orbits::to_string(f.classification),
+                                        f.section_trivial,
+                                        f.period,
                                         f_status};
         for (int c = 0; c < N; ++c) {
           row.push_back(v[c].real());
@@ -200,10 +205,11 @@ int report_floquet(const SystemFloquetRun& r, const FoundOrbit<N>& o, Route&& ro
   }
   std::string xs;
   for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.12g}", i ? ", " : "", x_post[i]);
-  fmt::print("orbit: x* = ({}) just after the {}, k = {}, T = {:.12g} s, closure |P(x) - x| = "
-             "{:.2e}\n",
-             xs, r.event, r.period, res.empty() ? kNaN : res[0].period,
-             res.empty() ? kNaN : res[0].closure);
+  fmt::print(
+      "orbit: x* = ({}) just after the {}, k = {}, T = {:.12g} s, closure |P(x) - x| = "
+      "{:.2e}\n",
+      xs, r.event, r.period, res.empty() ? kNaN : res[0].period,
+      res.empty() ? kNaN : res[0].closure);
   int code = kExitOk;
   std::vector<std::complex<double>> ref;
   for (std::size_t k = 0; k < res.size(); ++k) {

@@ -11,10 +11,10 @@
 #include <random>
 #include <vector>
 
+#include "io/expect_invalid.h"
 #include "swc/core/error.h"
 #include "swc/integrate/batch.h"
 #include "swc/integrate/dop853_hybrid.h"
-#include "io/expect_invalid.h"
 
 namespace swc::analysis {
 namespace {
@@ -34,15 +34,16 @@ EventRecord<Sys::kDim> exchange(double t, double s, double X, int guard = Sys::k
 
 /// A run whose exchanges end steps of 0.4 s with the given mean speeds (the first event ends
 /// the partial segment from t = 0, speed 9, which must not count).
-SpeedRun run_with_speeds(const std::vector<double>& speeds, Termination term = Termination::ReachedTEnd) {
+SpeedRun run_with_speeds(const std::vector<double>& speeds,
+                         Termination term = Termination::ReachedTEnd) {
   SpeedRun r;
   r.termination = term;
   double t = 0.1;
   r.events.push_back(exchange(t, 0.1, 0.9));
   for (double v : speeds) {
     t += 0.4;
-    r.events.push_back(exchange(t, 0.4, 0.4 * v, v >= 0 ? Sys::kExchangeForward
-                                                        : Sys::kExchangeBackward));
+    r.events.push_back(
+        exchange(t, 0.4, 0.4 * v, v >= 0 ? Sys::kExchangeForward : Sys::kExchangeBackward));
   }
   r.t_final = t + 0.2;
   return r;
@@ -52,8 +53,8 @@ TEST(SpeedConvergence, FiveConsecutiveStepsWithinFivePercentReach) {
   const SettlingCriterion c;  // 5 steps, 5 %
   // steps 1..8 (times 0.5, 0.9, ...): the 3rd step breaks a streak, the streak from step 4 on
   // (t = 1.7) has 5 steps on speed by step 8 (t = 3.3).
-  const auto r = classify_speed_run(run_with_speeds({0.5, 0.51, 0.6, 0.49, 0.52, 0.5, 0.48, 0.5}),
-                                    0.5, c);
+  const auto r =
+      classify_speed_run(run_with_speeds({0.5, 0.51, 0.6, 0.49, 0.52, 0.5, 0.48, 0.5}), 0.5, c);
   EXPECT_EQ(r.outcome, SpeedOutcome::Reached);
   EXPECT_DOUBLE_EQ(r.settling_time, 1.7);
   EXPECT_DOUBLE_EQ(r.confirmed_time, 3.3);
@@ -62,13 +63,13 @@ TEST(SpeedConvergence, FiveConsecutiveStepsWithinFivePercentReach) {
   EXPECT_TRUE(r.held);
   EXPECT_NEAR(r.last_speed, (0.49 + 0.52 + 0.5 + 0.48 + 0.5) / 5, 1e-15);
   // Four on speed is not enough; 0.53 and 0.47 are outside 5 % of 0.5.
-  EXPECT_EQ(classify_speed_run(run_with_speeds({0.5, 0.5, 0.5, 0.5, 0.53, 0.5, 0.5, 0.5, 0.5}),
-                               0.5, c)
-                .outcome,
-            SpeedOutcome::NotReached);
-  EXPECT_EQ(classify_speed_run(run_with_speeds({0.5, 0.5, 0.47, 0.5, 0.5, 0.5, 0.5}), 0.5, c)
-                .outcome,
-            SpeedOutcome::NotReached);
+  EXPECT_EQ(
+      classify_speed_run(run_with_speeds({0.5, 0.5, 0.5, 0.5, 0.53, 0.5, 0.5, 0.5, 0.5}), 0.5, c)
+          .outcome,
+      SpeedOutcome::NotReached);
+  EXPECT_EQ(
+      classify_speed_run(run_with_speeds({0.5, 0.5, 0.47, 0.5, 0.5, 0.5, 0.5}), 0.5, c).outcome,
+      SpeedOutcome::NotReached);
   // The partial first segment (speed 9 here) is not a step: with a command of 9 nothing counts.
   EXPECT_EQ(classify_speed_run(run_with_speeds({9, 9, 9, 9}), 9.0, c).outcome,
             SpeedOutcome::NotReached);
@@ -119,8 +120,7 @@ TEST(SpeedConvergence, TerminalGuardsWinAndFailuresAreKept) {
   EXPECT_EQ(ended(Sys::kSlip).outcome, SpeedOutcome::Slip);
   EXPECT_EQ(classify_speed_run(run_with_speeds(on, Termination::MaxSteps), 0.5, c).outcome,
             SpeedOutcome::NumericalFailure);
-  EXPECT_EQ(classify_speed_run(run_with_speeds({0.1, 0.05}, Termination::StoppedAtLimitSet), 0.5,
-                               c)
+  EXPECT_EQ(classify_speed_run(run_with_speeds({0.1, 0.05}, Termination::StoppedAtLimitSet), 0.5, c)
                 .outcome,
             SpeedOutcome::Stopped);
   EXPECT_EQ(classify_speed_run(run_with_speeds({0.1}, Termination::Zeno), 0.5, c).outcome,
@@ -188,7 +188,7 @@ TEST(SpeedConvergence, StartsAreDeterministicInRangeAndPhysical) {
   EXPECT_EQ(a[0].d3, (2.0 * u[4] - 1.0) * d.leg_disturbance);
   EXPECT_EQ(a[0].d4, std::max(0.0, -a[0].d3) + d.leg_disturbance * u[5]);
   const double pick = u[0] * 1.0;
-  const StartKind k0 = pick < 0.2 ? StartKind::Standstill
+  const StartKind k0 = pick < 0.2   ? StartKind::Standstill
                        : pick < 0.6 ? StartKind::Forward
                                     : StartKind::Backward;
   EXPECT_EQ(a[0].kind, k0);

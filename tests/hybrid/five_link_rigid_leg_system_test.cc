@@ -22,9 +22,9 @@
 #include "swc/io/model_file.h"
 #include "swc/models/compass.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc {
 namespace {
@@ -36,8 +36,8 @@ using orbits::FloquetMethod;
 using orbits::FloquetOptions;
 using orbits::StrideOptions;
 
-/// data/models/compass_slope.json: the README's passive gait model (m1 10, m2 5, L 1, b 0.5, g 9.81,
-/// slope 3°).
+/// data/models/compass_slope.json: the README's passive gait model (m1 10, m2 5, L 1, b 0.5,
+/// g 9.81, slope 3°).
 CompassParams compass_slope() {
   return io::read_model_file(std::string(SWC_SOURCE_DIR) + "/data/models/compass_slope.json");
 }
@@ -79,9 +79,9 @@ TEST(FiveLinkRigidLegs, HoldingForcesDriveTheFullModelAlongTheLockedLegDynamics)
     const auto a = five_link::rigid_leg_accelerations(R, y, tau);
     const auto lam = five_link::rigid_leg_holding_forces(R, y, tau);
     const State10<double> x = five_link::embed_rigid_legs(R, y);
-    const auto full = five_link::accelerations(R, five_link::positions(x), five_link::rates(x),
-                                               five_link::Input4<double>{lam[0], lam[1], tau[0],
-                                                                         tau[1]});
+    const auto full =
+        five_link::accelerations(R, five_link::positions(x), five_link::rates(x),
+                                 five_link::Input4<double>{lam[0], lam[1], tau[0], tau[1]});
     const double s = std::max({1.0, std::abs(a[0]), std::abs(a[1]), std::abs(a[2])});
     EXPECT_LE(std::abs(full[0] - a[0]) / s, 1e-12) << "case " << k;
     EXPECT_LE(std::abs(full[1] - a[1]) / s, 1e-12) << "case " << k;
@@ -167,12 +167,13 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
   const int compass_of[4] = {0, 1, 3, 4};  // (q1, q2, qd1, qd2) in y
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(post[compass_of[i]], readme[i], 1e-9) << i;
   EXPECT_NEAR(fp.period, 0.7343463912, 1e-9);
-  EXPECT_LE(std::abs(post[2]), 1e-12);    // q5 held (at its start, 0)
-  EXPECT_LE(std::abs(post[5]), 1e-12);    // the torso at rest
-  std::printf("five-link (legs locked) gait: x+ = (%.12f, %.12f, %.12f, %.12f), q5 = %.3g, "
-              "qd5 = %.3g, T = %.12f s, |P(x) - x| = %.2e, %d iterations, rank %d of 5\n",
-              post[0], post[1], post[3], post[4], post[2], post[5], fp.period, fp.residual,
-              fp.iterations, fp.jacobian_rank);
+  EXPECT_LE(std::abs(post[2]), 1e-12);  // q5 held (at its start, 0)
+  EXPECT_LE(std::abs(post[5]), 1e-12);  // the torso at rest
+  std::printf(
+      "five-link (legs locked) gait: x+ = (%.12f, %.12f, %.12f, %.12f), q5 = %.3g, "
+      "qd5 = %.3g, T = %.12f s, |P(x) - x| = %.2e, %d iterations, rank %d of 5\n",
+      post[0], post[1], post[3], post[4], post[2], post[5], fp.period, fp.residual, fp.iterations,
+      fp.jacobian_rank);
 
   {
     // Where the legs pass each other the swing foot is on the ground line; there q1 < slope, so
@@ -195,17 +196,16 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
   cc.model = C;
   const CompassSystem compass(cc);
   const State4<double> cguess{-0.2, 0.3, 1.0, 0.3};
-  const auto cpre = orbits::flow_to_event(compass, 0.0, cguess, std::optional<int>(0),
-                                          StrideOptions{});
+  const auto cpre =
+      orbits::flow_to_event(compass, 0.0, cguess, std::optional<int>(0), StrideOptions{});
   ASSERT_TRUE(cpre.ok()) << cpre.message;
   const auto cfp = orbits::return_map_fixed_point(compass, cpre.x, 0, FixedPointOptions{});
   ASSERT_TRUE(cfp.converged()) << cfp.message;
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(fp.x[compass_of[i]], cfp.x[i], 1e-10) << i;
   EXPECT_NEAR(fp.period, cfp.period, 1e-10);
 
-  const std::complex<double> readme_lambda[3] = {{-0.1997261268, 0.5444760621},
-                                                 {-0.1997261268, -0.5444760621},
-                                                 {0.1315726241, 0.0}};
+  const std::complex<double> readme_lambda[3] = {
+      {-0.1997261268, 0.5444760621}, {-0.1997261268, -0.5444760621}, {0.1315726241, 0.0}};
   for (FloquetMethod m : {FloquetMethod::Saltation, FloquetMethod::Jet,
                           FloquetMethod::CentralDifference, FloquetMethod::Cvodes}) {
     FloquetOptions fo;
@@ -244,11 +244,12 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
     }
     EXPECT_LE(to_readme, 1e-9) << to_string(m);
     EXPECT_LE(to_compass, 1e-9) << to_string(m);
-    std::printf("%18s: %.12f %+.12fi, %.12f; structural 1 + (%.1e, %.1e); trivial %.1e; "
-                "max |lambda - README| = %.1e, max |lambda - compass (same route)| = %.1e\n",
-                to_string(m), s.rest[0].real(), s.rest[0].imag(), s.rest[2].real(),
-                std::abs(s.structural[0] - 1.0), std::abs(s.structural[1] - 1.0),
-                f.section_trivial, to_readme, to_compass);
+    std::printf(
+        "%18s: %.12f %+.12fi, %.12f; structural 1 + (%.1e, %.1e); trivial %.1e; "
+        "max |lambda - README| = %.1e, max |lambda - compass (same route)| = %.1e\n",
+        to_string(m), s.rest[0].real(), s.rest[0].imag(), s.rest[2].real(),
+        std::abs(s.structural[0] - 1.0), std::abs(s.structural[1] - 1.0), f.section_trivial,
+        to_readme, to_compass);
   }
 }
 

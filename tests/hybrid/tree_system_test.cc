@@ -2,6 +2,8 @@
 // (hybrid/five_link_system.h), through the map theta = A q of models/five_link.h: the flow, the
 // guards, admissibility and the reset at random states, and one passive run through heel strikes.
 // Also: a tree without a relabelling stops at heel strike; Jet and batch instantiation.
+#include "swc/hybrid/tree_system.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 
 #include "swc/core/simd.h"
 #include "swc/hybrid/five_link_system.h"
-#include "swc/hybrid/tree_system.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/tree_model_file.h"
 

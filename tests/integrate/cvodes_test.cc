@@ -1,7 +1,6 @@
 // The CVODES backend: event location against an analytic answer, agreement with DOP853 on the
 // compass biped, a stiff closed loop, the error paths and resource ownership.
 #include "swc/integrate/cvodes.h"
-#include "swc/integrate/cvodes_solver.h"
 
 #include <gtest/gtest.h>
 
@@ -18,6 +17,7 @@
 #include "common/canonical_systems.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/integrate/cvodes_solver.h"
 #include "swc/integrate/dop853_hybrid.h"
 
 namespace swc {
@@ -214,8 +214,8 @@ TEST(Cvodes, AdamsAndFixedPointIterationAgreeWithDop853) {
       EXPECT_EQ(c.events[k].guard, d.events[k].guard) << name << " event " << k;
       dx = std::max(dx, std::abs(c.events[k].t - d.events[k].t));
     }
-    std::printf("[ measured ] %-18s rtol 1e-12: max error %.2e, %ld steps, %ld f\n",
-                name.c_str(), dx, c.steps, c.rhs_evaluations);
+    std::printf("[ measured ] %-18s rtol 1e-12: max error %.2e, %ld steps, %ld f\n", name.c_str(),
+                dx, c.steps, c.rhs_evaluations);
     EXPECT_LT(dx, 2e-8) << name;
     EXPECT_GT(c.steps, 0);
   }

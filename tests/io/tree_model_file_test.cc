@@ -1,5 +1,7 @@
 // Model files of kind "tree" (io/tree_model_file.h, models/tree_robot.h): the shipped files read,
 // the model kind through io/model_file.h, --set, the JSON round trip, and every bad input named.
+#include "swc/io/tree_model_file.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,7 +13,6 @@
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 #include "swc/io/model_file.h"
-#include "swc/io/tree_model_file.h"
 #include "swc/multibody/crba.h"
 
 namespace swc::io {
@@ -78,8 +79,7 @@ TEST(TreeModelFile, SetTakesGravitySlopeAndFrictionOnly) {
   EXPECT_EQ(read_model_spec(kSkipper).tree("t").g, 9.81);  // the file's own copy is untouched
   EXPECT_INVALID(load_model_spec(kSkipper, {"m_t=4"}), "unknown key 'm_t' for kind tree",
                  "g, slope, mu");
-  EXPECT_INVALID(load_model_spec(kSkipper, {"slope=1"}), "slope = 1 is invalid",
-                 "|slope| < pi/4");
+  EXPECT_INVALID(load_model_spec(kSkipper, {"slope=1"}), "slope = 1 is invalid", "|slope| < pi/4");
 }
 
 TEST(TreeModelFile, CompassTreeReads) {
@@ -99,12 +99,14 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
   };
   // Syntax and keys.
   EXPECT_INVALID(parse_tree_model("{\"kind\": \"tree\", ", "t.json"), "t.json", "malformed JSON");
-  EXPECT_INVALID(parse_tree_model(R"({"kind": "tree", "bodies": [{"name": "a", "name": "b"}]})",
-                                  "t.json"),
-                 "key 'name' appears more than once");
+  EXPECT_INVALID(
+      parse_tree_model(R"({"kind": "tree", "bodies": [{"name": "a", "name": "b"}]})", "t.json"),
+      "key 'name' appears more than once");
   EXPECT_INVALID(load(with([](json& j) { j["gravity"] = 9.81; })), "unknown key 'gravity'",
                  "expected one of kind, description");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axes"] = {0, 0, 1}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["joint"]["axes"] = {0, 0, 1};
+                 })),
                  "unknown key 'axes' in bodies[1].joint", "type, axis");
   EXPECT_INVALID(load(with([](json& j) { j.erase("stance_foot"); })),
                  "missing required key 'stance_foot'");
@@ -113,7 +115,9 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
   // Types.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["mass"] = "6.2"; })),
                  "bodies[0].mass must be a number", "\"6.2\"");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["com"] = {0, 1}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][0]["com"] = {0, 1};
+                 })),
                  "bodies[0].com must be an array of 3 numbers");
   EXPECT_INVALID(load(with([](json& j) { j["planar"] = 1; })), "planar must be true or false");
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["joint"]["type"] = "ball"; })),
@@ -132,11 +136,17 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                  "bodies[1] 'swing_leg': mass = -1 is invalid", "expected mass >= 0");
   EXPECT_INVALID(load(with([](json& j) { j["mu"] = 0; })), "mu = 0 is invalid", "mu > 0");
   EXPECT_INVALID(load(with([](json& j) { j["g"] = -9.81; })), "g = -9.81 is invalid");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axis"] = {0, 0, -2}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["joint"]["axis"] = {0, 0, -2};
+                 })),
                  "joint.axis = (0, 0, -2) is invalid", "unit vector");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["axis"] = {1, 0, 0}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["joint"]["axis"] = {1, 0, 0};
+                 })),
                  "invalid for a planar tree", "(0, 0, +-1)");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["inertia"] = {{0, 1, 0}, {0, 0, 0}, {0, 0, 0}}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["inertia"] = {{0, 1, 0}, {0, 0, 0}, {0, 0, 0}};
+                 })),
                  "'swing_leg'", "inertia");
   EXPECT_INVALID(load(with([](json& j) {
                    j["bodies"][1]["joint"]["rotation"] = {{1, 0, 0}, {0, 2, 0}, {0, 0, 1}};
@@ -156,9 +166,7 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                  "parent is the body itself");
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["parent"] = "swing_leg"; })),
                  "the parents form a cycle", "'stance_leg' -> 'swing_leg' -> 'stance_leg'");
-  EXPECT_INVALID(load(with([](json& j) {
-                   std::swap(j["bodies"][0], j["bodies"][1]);
-                 })),
+  EXPECT_INVALID(load(with([](json& j) { std::swap(j["bodies"][0], j["bodies"][1]); })),
                  "parent 'stance_leg' is listed after it", "every parent before its children");
   // Names.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["name"] = "stance_leg"; })),
@@ -166,9 +174,13 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["joint"]["name"] = "E"; })),
                  "joint.name = 'E' is invalid");
   // Feet.
-  EXPECT_INVALID(load(with([](json& j) { j["stance_foot"]["point"] = {0, 0.1, 0}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["stance_foot"]["point"] = {0, 0.1, 0};
+                 })),
                  "stance_foot", "expected it at the world origin");
-  EXPECT_INVALID(load(with([](json& j) { j["swing_foot"] = {{"body", "stance_leg"}}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["swing_foot"] = {{"body", "stance_leg"}};
+                 })),
                  "swing_foot", "stays at the stance foot");
   EXPECT_INVALID(load(with([](json& j) { j["swing_foot"]["body"] = "foot"; })),
                  "swing_foot.body = 'foot' is not a body");
@@ -188,16 +200,26 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
                                                {{"joint", "hip"}, {"stiffness", 2}}});
                  })),
                  "springs[1]", "has a spring already");
-  EXPECT_INVALID(load(with([](json& j) { j["actuated"] = {"hip", "hip"}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["actuated"] = {"hip", "hip"};
+                 })),
                  "actuated: joint 'hip' is listed twice");
   // Relabelling.
-  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 0}}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["impact"]["relabel"] = {{1, 0}};
+                 })),
                  "impact.relabel has 1 rows: expected 2 rows");
-  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 1}, {0, 1}}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["impact"]["relabel"] = {{1, 1}, {0, 1}};
+                 })),
                  "impact.relabel is not an involution");
-  EXPECT_INVALID(load(with([](json& j) { j["impact"]["relabel"] = {{1, 0}, {0, 1}}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["impact"]["relabel"] = {{1, 0}, {0, 1}};
+                 })),
                  "impact.relabel does not exchange the feet");
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["com"] = {0, -0.25, 0}; })),
+  EXPECT_INVALID(load(with([](json& j) {
+                   j["bodies"][1]["com"] = {0, -0.25, 0};
+                 })),
                  "impact.relabel does not map the robot onto itself", "centre of mass");
   // A joint that moves nothing: a massless swing leg.
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][1]["mass"] = 0; })),

@@ -3,6 +3,8 @@
 // and the closed-form compass of models/compass.h. The tree's joint coordinates theta are mapped
 // to the paper's q by the constant theta = A q (multibody/coordinates.h): M_q = A^T M_theta A,
 // h_q = A^T h_theta, Q_theta = A^-T Q_q.
+#include "swc/models/tree_robot.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,7 +17,6 @@
 #include "swc/models/compass.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
-#include "swc/models/tree_robot.h"
 
 namespace swc {
 namespace {
@@ -44,7 +45,7 @@ std::vector<Sample> samples(int n, unsigned seed) {
       force(-20.0, 20.0);
   std::vector<Sample> s(n);
   for (auto& p : s) {
-    p.xq = {ang(rng), ang(rng), len(rng), len(rng), ang(rng),
+    p.xq = {ang(rng),  ang(rng),  len(rng),  len(rng),  ang(rng),
             rate(rng), rate(rng), rate(rng), rate(rng), rate(rng)};
     p.u = {force(rng), force(rng), force(rng), force(rng)};
   }
@@ -74,7 +75,8 @@ TEST_P(TreeFiveLink, MassMatrixBiasEnergyGroundReactionImpactEqualTheFiveLinkKin
     for (int i = 0; i < 5; ++i) {
       expect_near12(hq[i], hf[i], "h[" + std::to_string(i) + "]");
       for (int j = 0; j < 5; ++j)
-        expect_near12(Mq[i][j], Mf[i][j], "M[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+        expect_near12(Mq[i][j], Mf[i][j],
+                      "M[" + std::to_string(i) + "][" + std::to_string(j) + "]");
     }
     // Springs and energy.
     const auto Qs = map.pull_back(tree_robot::spring_forces(tree, th, thd));
@@ -93,7 +95,8 @@ TEST_P(TreeFiveLink, MassMatrixBiasEnergyGroundReactionImpactEqualTheFiveLinkKin
     const auto a_th = tree_robot::accelerations(tree, th, thd, ut);
     const auto a_q = map.from_joint(a_th);
     const auto a_f = five_link::accelerations(five, q, qd, s.u);
-    for (int i = 0; i < 5; ++i) EXPECT_NEAR(a_q[i], a_f[i], 1e-10 * std::max(1.0, std::abs(a_f[i])));
+    for (int i = 0; i < 5; ++i)
+      EXPECT_NEAR(a_q[i], a_f[i], 1e-10 * std::max(1.0, std::abs(a_f[i])));
     // Ground reaction.
     const auto gr = tree_robot::ground_reaction(tree, th, thd, ut);
     const auto gf = five_link::ground_reaction(five, q, qd, s.u);
@@ -103,7 +106,8 @@ TEST_P(TreeFiveLink, MassMatrixBiasEnergyGroundReactionImpactEqualTheFiveLinkKin
     // Guards' heights.
     expect_near12(tree_robot::swing_foot_height(tree, th), five_link::swing_foot_height(five, q),
                   "swing foot height");
-    expect_near12(tree_robot::fall_point_height(tree, th, 0), five_link::hip_height(five, q), "hip");
+    expect_near12(tree_robot::fall_point_height(tree, th, 0), five_link::hip_height(five, q),
+                  "hip");
     expect_near12(tree_robot::fall_point_height(tree, th, 1), five_link::torso_com_height(five, q),
                   "torso CoM");
     // The heel strike and the relabelling.
@@ -160,7 +164,8 @@ TEST(TreeCompass, MassMatrixBiasAndEnergyEqualTheCompassClosedForm) {
 }
 
 TEST(TreeDispatch, RuntimeDofReachesTheCompileTimeSize) {
-  for (int n = 1; n <= kMaxTreeJoints; ++n) EXPECT_EQ(with_tree_dof(n, [](auto N) { return N(); }), n);
+  for (int n = 1; n <= kMaxTreeJoints; ++n)
+    EXPECT_EQ(with_tree_dof(n, [](auto N) { return N(); }), n);
   EXPECT_THROW(with_tree_dof(0, [](auto N) { return N(); }), InvalidArgument);
   EXPECT_THROW(with_tree_dof(kMaxTreeJoints + 1, [](auto N) { return N(); }), InvalidArgument);
 }

@@ -15,9 +15,9 @@
 
 #include "swc/hybrid/five_link_system.h"
 #include "swc/integrate/flow_map.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 #include "swc/orbits/return_map_problem.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc {
 namespace {

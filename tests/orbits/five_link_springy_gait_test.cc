@@ -18,9 +18,9 @@
 #include "swc/hybrid/five_link_rigid_leg_system.h"
 #include "swc/hybrid/five_link_system.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc {
 namespace {
@@ -47,7 +47,7 @@ TEST(FiveLinkSpringyGait, StiffSpringsHaveAnUnstablePassiveGait) {
   const FiveLinkSystem sys(springy_reduction(1e4));
   // The guess, on the heel-strike guard before the reset (q5 = 0 and qd5 = 0: the torso at rest).
   const std::array<double, 10> guess{0.331622, -0.228590, 1.000698, 0.999825, 0.0,
-                                     1.497729, 1.901373, 0.072599,  0.054964, 0.0};
+                                     1.497729, 1.901373,  0.072599, 0.054964, 0.0};
   orbits::FixedPointOptions o;
   o.fixed = {4};  // q5: a free rotor, every angle gives the same gait
   const auto fp = orbits::return_map_fixed_point(sys, guess, 0, o);
@@ -86,15 +86,17 @@ TEST(FiveLinkSpringyGait, StiffSpringsHaveAnUnstablePassiveGait) {
   EXPECT_GT(std::abs(fs.multipliers[0]), 1.5);
   EXPECT_GT(std::abs(fs.multipliers[0].imag()), 0.1);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("springy five-link gait (k_l = 1e4, slope 0.05): T = %.9f s, |P(x) - x| = %.1e, %d "
-              "iterations; x- = (",
-              fp.period, fp.residual, fp.iterations);
+  std::printf(
+      "springy five-link gait (k_l = 1e4, slope 0.05): T = %.9f s, |P(x) - x| = %.1e, %d "
+      "iterations; x- = (",
+      fp.period, fp.residual, fp.iterations);
   for (int i = 0; i < 10; ++i) std::printf("%s%.9f", i ? ", " : "", fp.x[i]);
   std::printf(")\n  multipliers (saltation):");
   for (const auto& l : fs.multipliers) std::printf(" %.9f%+.9fi", l.real(), l.imag());
-  std::printf("\n  singular values of J: %.2e ... s8 %.2e, s9 %.2e; max |saltation - jet| = %.1e "
-              "(the leading pair %.1e); %.2f s\n",
-              sv[0], sv[7], sv[8], route, route_pair, dt);
+  std::printf(
+      "\n  singular values of J: %.2e ... s8 %.2e, s9 %.2e; max |saltation - jet| = %.1e "
+      "(the leading pair %.1e); %.2f s\n",
+      sv[0], sv[7], sv[8], route, route_pair, dt);
 }
 
 /// The search: from the rigid-leg gait of the same robot (hybrid/five_link_rigid_leg_system.h)
@@ -103,8 +105,8 @@ TEST(FiveLinkSpringyGait, StiffSpringsHaveAnUnstablePassiveGait) {
 TEST(FiveLinkSpringyGait, DISABLED_SearchFromTheRigidLegGait) {
   const FiveLinkRigidLegSystem rigid(springy_reduction(1e4));
   const std::array<double, 6> guess{-0.2, 0.3, 0.0, 1.0, 0.3, 0.0};
-  const auto pre = orbits::flow_to_event(rigid, 0.0, guess, std::optional<int>(0),
-                                         orbits::StrideOptions{});
+  const auto pre =
+      orbits::flow_to_event(rigid, 0.0, guess, std::optional<int>(0), orbits::StrideOptions{});
   ASSERT_TRUE(pre.ok()) << pre.message;
   orbits::FixedPointOptions ro;
   ro.fixed = {2};

@@ -12,9 +12,9 @@
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/rimless_wheel.h"
+#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 #include "swc/orbits/return_map_problem.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 
 namespace swc::orbits {
 namespace {

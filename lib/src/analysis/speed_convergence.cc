@@ -52,14 +52,14 @@ void StartDistribution::validate(double q5_max) const {
           q1_fraction, "0 <= q1_fraction < 1");
   require(std::isfinite(rate_min) && rate_min >= 0.0, "rate_min", rate_min,
           "a finite rate >= 0 [rad/s]");
-  require(std::isfinite(rate_max) && rate_max >= rate_min && rate_max <= 20.0, "rate_max",
-          rate_max, "rate_min = " + format_double(rate_min) + " <= rate_max <= 20 [rad/s]");
+  require(std::isfinite(rate_max) && rate_max >= rate_min && rate_max <= 20.0, "rate_max", rate_max,
+          "rate_min = " + format_double(rate_min) + " <= rate_max <= 20 [rad/s]");
   require(std::isfinite(leg_disturbance) && leg_disturbance >= 0.0 && leg_disturbance <= 0.05,
           "leg_disturbance", leg_disturbance, "0 <= leg_disturbance <= 0.05 [m]");
-  require(std::isfinite(torso_disturbance) && torso_disturbance >= 0.0 &&
-              torso_disturbance < q5_max,
-          "torso_disturbance", torso_disturbance,
-          "0 <= torso_disturbance < q5_max = " + format_double(q5_max) + " [rad]");
+  require(
+      std::isfinite(torso_disturbance) && torso_disturbance >= 0.0 && torso_disturbance < q5_max,
+      "torso_disturbance", torso_disturbance,
+      "0 <= torso_disturbance < q5_max = " + format_double(q5_max) + " [rad]");
 }
 
 std::vector<ConvergenceStart> sample_starts(const StartDistribution& d, double qbar, double q5_max,
@@ -75,7 +75,7 @@ std::vector<ConvergenceStart> sample_starts(const StartDistribution& d, double q
     double u[6];
     for (double& x : u) x = unit();
     const double pick = u[0] * total;
-    s.kind = pick < d.standstill_weight                    ? StartKind::Standstill
+    s.kind = pick < d.standstill_weight                      ? StartKind::Standstill
              : pick < d.standstill_weight + d.forward_weight ? StartKind::Forward
                                                              : StartKind::Backward;
     if (s.kind == StartKind::Standstill) {
@@ -99,8 +99,8 @@ std::vector<ConvergenceStart> sample_starts(const StartDistribution& d, double q
 Sys::State<double> start_state(const Sys& sys, const ConvergenceStart& s) {
   const auto& c = sys.config();
   const double r0 = c.model.r0;
-  Sys::State<double> x = s.kind == StartKind::Standstill ? sys.standstill(0.0)
-                                                         : sys.on_manifold(s.q1, s.qd1, 0.0);
+  Sys::State<double> x =
+      s.kind == StartKind::Standstill ? sys.standstill(0.0) : sys.on_manifold(s.q1, s.qd1, 0.0);
   x[2] = r0 + s.d3;
   x[3] = x[3] - s.d4;
   x[4] = s.lean + s.d5;
@@ -251,11 +251,10 @@ std::vector<ConvergenceRecord> run_convergence(const Sys& sys,
   const std::span<const Sys::State<double>> all(x0s);
   for (std::size_t b = 0; b < x0s.size(); b += o.block) {
     const std::size_t e = std::min(x0s.size(), b + o.block);
-    const auto res = integrate_batch(
-        sys, 0.0, all.subspan(b, e - b), bo,
-        [&](std::size_t, const HybridRunResult<Sys::kDim>& run) {
-          return classify_speed_run(run, speed, o.criterion);
-        });
+    const auto res = integrate_batch(sys, 0.0, all.subspan(b, e - b), bo,
+                                     [&](std::size_t, const HybridRunResult<Sys::kDim>& run) {
+                                       return classify_speed_run(run, speed, o.criterion);
+                                     });
     used.threads = std::max(used.threads, res.threads);
     for (std::size_t k = 0; k < res.classes.size(); ++k) out[todo[b + k]] = res.classes[k];
   }

@@ -217,8 +217,8 @@ void Loop::set_up(double t0) {
     a_.reset(check_created(SUNDenseMatrix(n_, n_, ctx_.get()), "SUNDenseMatrix"));
     ls_.reset(check_created(SUNLinSol_Dense(y_.get(), a_.get(), ctx_.get()), "SUNLinSol_Dense"));
   } else {
-    nls_.reset(check_created(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()),
-                             "SUNNonlinSol_FixedPoint"));
+    nls_.reset(
+        check_created(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()), "SUNNonlinSol_FixedPoint"));
   }
   const int lmm = lo_.method == CvodesMethod::Bdf ? CV_BDF : CV_ADAMS;
   mem_.reset(check_created(CVodeCreate(lmm, ctx_.get()), "CVodeCreate"));

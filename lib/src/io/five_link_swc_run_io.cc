@@ -98,8 +98,7 @@ Provenance five_link_swc_provenance(const FiveLinkSwcSystem& sys, const Integrat
 }
 
 std::vector<CsvCell> five_link_swc_trajectory_cells(const FiveLinkSwcSystem& sys, double t,
-                                                    const std::array<double, 16>& x,
-                                                    double x_foot,
+                                                    const std::array<double, 16>& x, double x_foot,
                                                     const five_link_swc::ClosedLoop<double>& cl,
                                                     const five_link::GroundForce<double>& F) {
   const auto q = Sys::q_of(x), qd = Sys::qd_of(x);
@@ -159,8 +158,7 @@ void write_five_link_swc_trajectory_csv(const std::string& path, const FiveLinkS
       ++k;
     }
     const auto cl = sys.closed_loop(t, x);
-    const auto F =
-        five_link_swc::ground_reaction(sys.robot(), Sys::q_of(x), Sys::qd_of(x), cl.qdd);
+    const auto F = five_link_swc::ground_reaction(sys.robot(), Sys::q_of(x), Sys::qd_of(x), cl.qdd);
     w.row(five_link_swc_trajectory_cells(sys, t, x, x_foot, cl, F));
   }
   w.commit();

@@ -97,8 +97,8 @@ void write_five_link_swc_wall_trajectory_csv(const std::string& path,
     const auto& x = r.x[i];
     const auto cl = sys.closed_loop(t, x);
     const auto k = sys.wall_contact(x);
-    auto row = five_link_swc_trajectory_cells(sys.base(), t, Sys::base_state(x), x[Sys::kXFoot],
-                                              cl, sys.ground_reaction(x, cl, k));
+    auto row = five_link_swc_trajectory_cells(sys.base(), t, Sys::base_state(x), x[Sys::kXFoot], cl,
+                                              sys.ground_reaction(x, cl, k));
     row.insert(row.end(), {x[Sys::kXFoot], -k.force_x, x[Sys::kWall]});
     w.row(row);
   }

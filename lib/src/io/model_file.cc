@@ -209,7 +209,9 @@ const FiveLinkParams& ModelSpec::five_link(std::string_view who) const {
   wrong_kind(*this, who, ModelKind::FiveLink);
 }
 
-void TreeModelRef::validate() const { spec->validate(); }
+void TreeModelRef::validate() const {
+  spec->validate();
+}
 
 const TreeRobotSpec& ModelSpec::tree(std::string_view who) const {
   if (const auto* t = std::get_if<TreeModelRef>(&params)) return *t->spec;
@@ -255,7 +257,8 @@ ModelSpec parse_model_spec(std::string_view text, std::string_view source) {
     if (*kind == ModelKind::RimlessWheel) m.params = RimlessWheelModel{};
     if (*kind == ModelKind::FiveLink) m.params = FiveLinkParams{};  // every key optional
     if (*kind == ModelKind::Tree) {  // nested: its own reader (io/tree_model_file.h)
-      m.params = TreeModelRef{std::make_shared<const TreeRobotSpec>(parse_tree_model(text, source))};
+      m.params =
+          TreeModelRef{std::make_shared<const TreeRobotSpec>(parse_tree_model(text, source))};
       return m;
     }
   }
@@ -373,7 +376,9 @@ std::string to_json(const FiveLinkParams& p) {
   return j.dump();
 }
 
-std::string to_json(const TreeModelRef& t) { return to_json(*t.spec); }
+std::string to_json(const TreeModelRef& t) {
+  return to_json(*t.spec);
+}
 
 std::string to_json(const ModelSpec& m) {
   return std::visit([](const auto& p) { return to_json(p); }, m.params);

@@ -14,9 +14,9 @@
 namespace swc::io {
 namespace {
 
-using nlohmann::json;
 using multibody::Mat3;
 using multibody::Vec3;
+using nlohmann::json;
 
 /// The reader's state: the source for messages and the names seen so far.
 class Reader {
@@ -34,8 +34,7 @@ class Reader {
     for (const auto& [k, v] : obj.items()) {
       bool ok = false;
       for (const char* a : allowed) ok = ok || k == a;
-      if (!ok)
-        fail("unknown key '" + k + "' in " + path + " (expected one of " + list + ")");
+      if (!ok) fail("unknown key '" + k + "' in " + path + " (expected one of " + list + ")");
     }
     for (const char* r : required)
       if (!obj.contains(r))
@@ -57,7 +56,8 @@ class Reader {
   }
   Mat3<double> mat3(const json& v, const std::string& path) const {
     if (!v.is_array() || v.size() != 3)
-      fail(path + " must be 3 rows of 3 numbers [[., ., .], [., ., .], [., ., .]], got " + v.dump());
+      fail(path + " must be 3 rows of 3 numbers [[., ., .], [., ., .], [., ., .]], got " +
+           v.dump());
     Mat3<double> A;
     for (int i = 0; i < 3; ++i) {
       const Vec3<double> r = vec3(v[i], path + "[" + std::to_string(i) + "]");
@@ -133,8 +133,10 @@ void read_body(const Reader& rd, const json& b, int i, int n, TreeBodySpec& out)
   } else if (p.is_number()) {
     const double v = p.get<double>();
     if (!(v == std::floor(v) && v >= -1 && v < n))
-      rd.fail(path + ".parent = " + p.dump() + " is invalid: expected a body name, \"world\" or an "
-              "integer index -1 (the world) .. " + std::to_string(n - 1));
+      rd.fail(path + ".parent = " + p.dump() +
+              " is invalid: expected a body name, \"world\" or an "
+              "integer index -1 (the world) .. " +
+              std::to_string(n - 1));
     out.parent = static_cast<int>(v);
   } else {
     rd.fail(path + ".parent must be a body name, \"world\" or an index, got " + p.dump());
@@ -156,7 +158,8 @@ void read_body(const Reader& rd, const json& b, int i, int n, TreeBodySpec& out)
   if (j.contains("rotation")) out.rotation = rd.mat3(j["rotation"], jp + ".rotation");
   if (j.contains("angle")) {
     const double a = rd.number(j["angle"], jp + ".angle");
-    if (!std::isfinite(a)) rd.fail(jp + ".angle = " + format_double(a) + " is invalid: expected a finite number [rad]");
+    if (!std::isfinite(a))
+      rd.fail(jp + ".angle = " + format_double(a) + " is invalid: expected a finite number [rad]");
     out.rotation = multibody::rotation(Vec3<double>{0.0, 0.0, 1.0}, a);
   }
   out.mass = rd.number(b["mass"], path + ".mass");
@@ -175,7 +178,8 @@ void read_body(const Reader& rd, const json& b, int i, int n, TreeBodySpec& out)
     } else if (I.is_array() && I.size() == 3) {
       out.inertia = rd.mat3(I, ip);
     } else {
-      rd.fail(ip + " must be a number (Izz), [Ixx, Iyy, Izz] or 3 rows of 3 numbers [kg m^2], got " +
+      rd.fail(ip +
+              " must be a number (Izz), [Ixx, Iyy, Izz] or 3 rows of 3 numbers [kg m^2], got " +
               I.dump());
     }
   }
@@ -215,7 +219,8 @@ TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source) {
   TreeRobotSpec s;
   if (j.contains("description")) s.description = r.string(j["description"], "description");
   if (j.contains("planar")) {
-    if (!j["planar"].is_boolean()) r.fail("planar must be true or false, got " + j["planar"].dump());
+    if (!j["planar"].is_boolean())
+      r.fail("planar must be true or false, got " + j["planar"].dump());
     s.planar = j["planar"].get<bool>();
   }
   if (j.contains("g")) s.g = r.number(j["g"], "g");
@@ -311,7 +316,8 @@ std::string to_json(const TreeRobotSpec& s) {
   using oj = nlohmann::ordered_json;
   auto v3 = [](const Vec3<double>& a) { return oj::array({a.x, a.y, a.z}); };
   auto m3 = [](const Mat3<double>& A) {
-    return oj::array({oj::array({A(0, 0), A(0, 1), A(0, 2)}), oj::array({A(1, 0), A(1, 1), A(1, 2)}),
+    return oj::array({oj::array({A(0, 0), A(0, 1), A(0, 2)}),
+                      oj::array({A(1, 0), A(1, 1), A(1, 2)}),
                       oj::array({A(2, 0), A(2, 1), A(2, 2)})});
   };
   auto name_of_joint = [&](int j) { return s.bodies[j].joint_name; };

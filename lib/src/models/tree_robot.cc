@@ -16,7 +16,9 @@ namespace {
 using multibody::Mat3;
 using multibody::Vec3;
 
-[[noreturn]] void fail(const std::string& what) { throw InvalidArgument(what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw InvalidArgument(what);
+}
 
 std::string vec(const Vec3<double>& a) {
   std::string s = "(";
@@ -32,7 +34,9 @@ std::string list(const V& v, int n) {
 bool finite(const Vec3<double>& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
-double norm(const Vec3<double>& a) { return std::sqrt(multibody::dot(a, a)); }
+double norm(const Vec3<double>& a) {
+  return std::sqrt(multibody::dot(a, a));
+}
 
 std::string body_label(const TreeRobotSpec& s, int i) {
   return "bodies[" + std::to_string(i) + "] '" + s.bodies[i].name + "'";
@@ -43,8 +47,10 @@ std::string joint_label(const TreeRobotSpec& s, int j) {
 
 void check_point(const TreeRobotSpec& s, const TreePointSpec& p, const std::string& what) {
   if (p.body < 0 || p.body >= s.dof())
-    fail(what + ": body index " + std::to_string(p.body) + " is invalid: expected a body of the tree");
-  if (!finite(p.point)) fail(what + ": point = " + vec(p.point) + " is invalid: expected finite numbers [m]");
+    fail(what + ": body index " + std::to_string(p.body) +
+         " is invalid: expected a body of the tree");
+  if (!finite(p.point))
+    fail(what + ": point = " + vec(p.point) + " is invalid: expected finite numbers [m]");
   if (s.planar && p.point.z != 0.0)
     fail(what + ": point = " + vec(p.point) + " is invalid for a planar tree: expected z = 0");
 }
@@ -75,7 +81,8 @@ void check_dynamics(const TreeRobotSpec& s) {
   }
   auto spring_energy = [&](const V& th) {
     double e = 0.0;
-    for (int i = 0; i < N; ++i) e += 0.5 * stiffness[i] * (th[i] - natural[i]) * (th[i] - natural[i]);
+    for (int i = 0; i < N; ++i)
+      e += 0.5 * stiffness[i] * (th[i] - natural[i]) * (th[i] - natural[i]);
     return e;
   };
   auto position = [&](const V& th, const TreePointSpec& p) {
@@ -115,8 +122,9 @@ void check_dynamics(const TreeRobotSpec& s) {
            "foot: its root joint's axis must pass through the foot)");
     const Vec3<double> psw = position(th, s.swing_foot);
     if (norm(psw) <= 1e-9 * ell)
-      fail("swing_foot (" + body_label(s, s.swing_foot.body) + ", point " + vec(s.swing_foot.point) +
-           ") stays at the stance foot" + at + ": expected a point that moves with the swing leg");
+      fail("swing_foot (" + body_label(s, s.swing_foot.body) + ", point " +
+           vec(s.swing_foot.point) + ") stays at the stance foot" + at +
+           ": expected a point that moves with the swing leg");
     // M positive definite: the pivots of L D L^T.
     auto M = multibody::mass_matrix(model, th);
     double scale = 0.0;
@@ -158,8 +166,9 @@ void check_dynamics(const TreeRobotSpec& s) {
     const Vec3<double> c = multibody::center_of_mass(model, th);
     const Vec3<double> cr = multibody::center_of_mass(model, rth);
     if (norm(cr - (c - psw)) > 1e-9 * ell)
-      fail("impact.relabel does not map the robot onto itself" + at + ": the centre of mass is at " +
-           vec(cr) + " after relabelling, expected " + vec(c - psw));
+      fail("impact.relabel does not map the robot onto itself" + at +
+           ": the centre of mass is at " + vec(cr) + " after relabelling, expected " +
+           vec(c - psw));
     const double vs = spring_energy(th), vsr = spring_energy(rth);
     if (std::abs(vs - vsr) > 1e-9 * (1.0 + std::abs(vs)))
       fail("impact.relabel does not map the springs onto springs" + at + ": V_s = " +
@@ -188,8 +197,7 @@ void TreeRobotSpec::validate() const {
     if (!body_names.insert(b.name).second)
       fail("bodies[" + std::to_string(i) + "].name = '" + b.name +
            "' is invalid: another body has that name (expected unique body names)");
-    if (b.joint_name.empty())
-      fail(body_label(*this, i) + ": joint.name is empty: expected a name");
+    if (b.joint_name.empty()) fail(body_label(*this, i) + ": joint.name is empty: expected a name");
     for (const std::string& c : {b.joint_name, b.joint_name + "_dot"})
       if (!columns.insert(c).second)
         fail(body_label(*this, i) + ": joint.name = '" + b.joint_name +
@@ -203,7 +211,9 @@ void TreeRobotSpec::validate() const {
       fail(body_label(*this, i) + ": parent = " + std::to_string(p) +
            " is invalid: expected -1 (the world) or the index of another body, 0.." +
            std::to_string(n - 1));
-    if (p == i) fail(body_label(*this, i) + ": parent is the body itself: expected another body or the world");
+    if (p == i)
+      fail(body_label(*this, i) +
+           ": parent is the body itself: expected another body or the world");
   }
   for (int i = 0; i < n; ++i) {
     std::vector<int> path{i};
@@ -227,10 +237,13 @@ void TreeRobotSpec::validate() const {
   for (int i = 0; i < n; ++i) {
     const auto& b = bodies[i];
     const std::string who = body_label(*this, i);
-    if (!finite(b.axis)) fail(who + ": joint.axis = " + vec(b.axis) + " is invalid: expected finite numbers");
+    if (!finite(b.axis))
+      fail(who + ": joint.axis = " + vec(b.axis) + " is invalid: expected finite numbers");
     if (std::abs(norm(b.axis) - 1.0) > 1e-9)
-      fail(who + ": joint.axis = " + vec(b.axis) + " is invalid: expected a unit vector (|axis| = 1)");
-    if (!finite(b.origin)) fail(who + ": joint.origin = " + vec(b.origin) + " is invalid: expected finite numbers [m]");
+      fail(who + ": joint.axis = " + vec(b.axis) +
+           " is invalid: expected a unit vector (|axis| = 1)");
+    if (!finite(b.origin))
+      fail(who + ": joint.origin = " + vec(b.origin) + " is invalid: expected finite numbers [m]");
     {
       const Mat3<double>& R = b.rotation;
       double err = 0.0;
@@ -246,12 +259,12 @@ void TreeRobotSpec::validate() const {
                          R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
       if (!fin || err > 1e-9 || det < 0.0)
         fail(who + ": joint.rotation is not a rotation (|R R^T - 1| = " + format_double(err) +
-             ", det R = " + format_double(det) +
-             "): expected orthonormal rows and det R = +1");
+             ", det R = " + format_double(det) + "): expected orthonormal rows and det R = +1");
     }
     if (!std::isfinite(b.mass) || b.mass < 0.0)
       fail(who + ": mass = " + format_double(b.mass) + " is invalid: expected mass >= 0 [kg]");
-    if (!finite(b.com)) fail(who + ": com = " + vec(b.com) + " is invalid: expected finite numbers [m]");
+    if (!finite(b.com))
+      fail(who + ": com = " + vec(b.com) + " is invalid: expected finite numbers [m]");
     if (planar) {
       const bool axis_ok = b.joint == multibody::JointType::Revolute
                                ? (b.axis.x == 0.0 && b.axis.y == 0.0)
@@ -278,8 +291,8 @@ void TreeRobotSpec::validate() const {
   check_point(*this, stance_foot, "stance_foot");
   check_point(*this, swing_foot, "swing_foot");
   if (static_cast<int>(fall_points.size()) > kMaxTreeFallPoints)
-    fail("fall_points: " + std::to_string(fall_points.size()) + " points is invalid: expected at most " +
-         std::to_string(kMaxTreeFallPoints));
+    fail("fall_points: " + std::to_string(fall_points.size()) +
+         " points is invalid: expected at most " + std::to_string(kMaxTreeFallPoints));
   std::set<std::string> guard_names{"heel_strike"};
   for (std::size_t k = 0; k < fall_points.size(); ++k) {
     const std::string who = "fall_points[" + std::to_string(k) + "]";
@@ -294,7 +307,8 @@ void TreeRobotSpec::validate() const {
   for (std::size_t k = 0; k < springs.size(); ++k) {
     const auto& sp = springs[k];
     const std::string who = "springs[" + std::to_string(k) + "]";
-    if (sp.joint < 0 || sp.joint >= n) fail(who + ": joint index " + std::to_string(sp.joint) + " is invalid");
+    if (sp.joint < 0 || sp.joint >= n)
+      fail(who + ": joint index " + std::to_string(sp.joint) + " is invalid");
     if (!sprung.insert(sp.joint).second)
       fail(who + ": " + joint_label(*this, sp.joint) +
            " has a spring already: expected at most one spring per joint");
@@ -323,9 +337,9 @@ void TreeRobotSpec::validate() const {
         fail("impact.relabel[" + std::to_string(i) + "] has " + std::to_string(R[i].size()) +
              " numbers: expected " + std::to_string(n));
       for (int j = 0; j < n; ++j)
-        require(std::isfinite(R[i][j]), "impact.relabel[" + std::to_string(i) + "][" +
-                                            std::to_string(j) + "]",
-                R[i][j], "a finite number");
+        require(std::isfinite(R[i][j]),
+                "impact.relabel[" + std::to_string(i) + "][" + std::to_string(j) + "]", R[i][j],
+                "a finite number");
     }
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
@@ -333,8 +347,8 @@ void TreeRobotSpec::validate() const {
         for (int k = 0; k < n; ++k) a += R[i][k] * R[k][j];
         if (std::abs(a - (i == j ? 1.0 : 0.0)) > 1e-12)
           fail("impact.relabel is not an involution: (R R)[" + std::to_string(i) + "][" +
-               std::to_string(j) + "] = " + format_double(a) + ", expected " + (i == j ? "1" : "0") +
-               " (relabelling twice must give the state back)");
+               std::to_string(j) + "] = " + format_double(a) + ", expected " +
+               (i == j ? "1" : "0") + " (relabelling twice must give the state back)");
       }
   }
   with_tree_dof(n, [&](auto N) { check_dynamics<decltype(N)::value>(*this); });

@@ -81,12 +81,12 @@ const char* to_string(StartKind k);  ///< "standstill", "forward", "backward"
 /// The random start distribution (see the top). Defaults documented in docs/speed-convergence.md.
 struct StartDistribution {
   double standstill_weight = 0.2, forward_weight = 0.4, backward_weight = 0.4;  ///< >= 0, sum > 0
-  double standstill_lean = 0.8;   ///< |q5| of a standstill <= this [rad], 0 <= . < q5_max
-  double q1_fraction = 0.9;       ///< walking starts |q1| <= q1_fraction qbar, 0 <= . < 1
-  double rate_min = 0.2;          ///< walking starts |qd1| in [rate_min, rate_max] [rad/s]
-  double rate_max = 2.5;          ///< 0 <= rate_min <= rate_max, finite
-  double leg_disturbance = 0.01;  ///< D of d3, d4 [m], 0 <= D <= 0.05
-  double torso_disturbance = 0.2; ///< |d5| <= this [rad], 0 <= . < q5_max
+  double standstill_lean = 0.8;    ///< |q5| of a standstill <= this [rad], 0 <= . < q5_max
+  double q1_fraction = 0.9;        ///< walking starts |q1| <= q1_fraction qbar, 0 <= . < 1
+  double rate_min = 0.2;           ///< walking starts |qd1| in [rate_min, rate_max] [rad/s]
+  double rate_max = 2.5;           ///< 0 <= rate_min <= rate_max, finite
+  double leg_disturbance = 0.01;   ///< D of d3, d4 [m], 0 <= D <= 0.05
+  double torso_disturbance = 0.2;  ///< |d5| <= this [rad], 0 <= . < q5_max
 
   /// Throws swc::InvalidArgument naming the first bad field (q5_max: the torso limit of the
   /// configurations the starts are meant for).
@@ -129,10 +129,10 @@ struct ConvergenceRecord {
   int last_guard = -1;  ///< the last event's guard index (-1 without events)
   double settling_time = std::numeric_limits<double>::quiet_NaN();   ///< see the top [s]
   double confirmed_time = std::numeric_limits<double>::quiet_NaN();  ///< [s]
-  bool held = false;     ///< the last `steps` steps on speed at t_end
-  int exchanges = 0;     ///< exchange+ and exchange- events
-  int forward = 0;       ///< exchange+ events
-  int backward = 0;      ///< exchange- events
+  bool held = false;  ///< the last `steps` steps on speed at t_end
+  int exchanges = 0;  ///< exchange+ and exchange- events
+  int forward = 0;    ///< exchange+ events
+  int backward = 0;   ///< exchange- events
   double last_speed = std::numeric_limits<double>::quiet_NaN();  ///< mean of the last (up to)
                                                                  ///< `steps` steps' speeds [m/s]
   double t_final = 0.0;
@@ -150,10 +150,10 @@ struct ConvergenceOptions {
   double rtol = 1e-9, atol = 1e-10;
   int max_events = 100000;
   SettlingCriterion criterion;
-  int threads = 0;            ///< 0 = all cores
-  int width = 0;              ///< batch lane width: 0 widest, 1, 4, 8 (integrate/batch.h)
-  std::size_t block = 1024;   ///< runs held in memory at once (their events), >= 1
-  void validate() const;      ///< throws swc::InvalidArgument naming the option
+  int threads = 0;           ///< 0 = all cores
+  int width = 0;             ///< batch lane width: 0 widest, 1, 4, 8 (integrate/batch.h)
+  std::size_t block = 1024;  ///< runs held in memory at once (their events), >= 1
+  void validate() const;     ///< throws swc::InvalidArgument naming the option
 };
 
 /// The integrator options of every run (t_end = tmax, events recorded, no trajectory).

@@ -3,7 +3,8 @@
 //
 //   IntegratorOptions opt;  opt.t_end = 3.0;  opt.rtol = 1e-10;  opt.atol = 1e-12;
 //   HybridRunResult<4> r = swc::integrate_cvodes(sys, 0.0, x0, opt,
-//                                                {CvodesMethod::Adams, CvodesIteration::FixedPoint});
+//                                                {CvodesMethod::Adams,
+//                                                CvodesIteration::FixedPoint});
 //
 // integrate_cvodes(sys, t0, x0, opt) of integrate/cvodes.h is the configuration {Bdf, Newton}.
 // Every configuration is the same hybrid run (the one CVODES event loop, the same event rules,

@@ -60,8 +60,7 @@ Provenance five_link_swc_provenance(const FiveLinkSwcSystem& sys, const Integrat
 /// The cells of one trajectory row (the table above, y_max and Hz included) at (t, x), the stance
 /// foot at world x_foot, with the closed loop cl and the ground reaction F at that state.
 std::vector<CsvCell> five_link_swc_trajectory_cells(const FiveLinkSwcSystem& sys, double t,
-                                                    const std::array<double, 16>& x,
-                                                    double x_foot,
+                                                    const std::array<double, 16>& x, double x_foot,
                                                     const five_link_swc::ClosedLoop<double>& cl,
                                                     const five_link::GroundForce<double>& F);
 

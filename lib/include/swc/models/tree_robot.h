@@ -55,7 +55,8 @@
 // T; the branches are on the description (parameters) only.
 //
 //   const TreeRobot<5> robot(spec);   // validates; spec.dof() must be 5
-//   const auto a = tree_robot::accelerations(robot, theta, theta_dot, tree_robot::zero<double, 5>());
+//   const auto a = tree_robot::accelerations(robot, theta, theta_dot, tree_robot::zero<double,
+//   5>());
 #pragma once
 
 #include <array>
@@ -93,10 +94,11 @@ struct TreeBodySpec {
   multibody::JointType joint = multibody::JointType::Revolute;
   multibody::Vec3<double> axis{0.0, 0.0, 1.0};    ///< unit, in joint-frame coordinates
   multibody::Vec3<double> origin{0.0, 0.0, 0.0};  ///< joint frame origin in the parent frame [m]
-  multibody::Mat3<double> rotation = multibody::identity3<double>();  ///< columns: joint axes in parent
-  double mass = 0.0;                                                   ///< [kg]
-  multibody::Vec3<double> com{0.0, 0.0, 0.0};                          ///< body coordinates [m]
-  multibody::Mat3<double> inertia = multibody::zero_mat3<double>();    ///< about the CoM [kg m^2]
+  multibody::Mat3<double> rotation =
+      multibody::identity3<double>();          ///< columns: joint axes in parent
+  double mass = 0.0;                           ///< [kg]
+  multibody::Vec3<double> com{0.0, 0.0, 0.0};  ///< body coordinates [m]
+  multibody::Mat3<double> inertia = multibody::zero_mat3<double>();  ///< about the CoM [kg m^2]
 };
 
 /// A named point fixed in a body.
@@ -125,9 +127,9 @@ struct TreeRobotSpec {
   std::vector<int> actuated;       ///< joints taking the inputs u, in input order
   std::vector<int> impact_locked;  ///< joints locked by the heel-strike impulse
   std::optional<std::vector<std::vector<double>>> relabel;  ///< R (N x N), rows
-  double g = 9.81;      ///< [m/s^2], > 0
-  double slope = 0.0;   ///< [rad], |slope| < pi/4
-  double mu = 0.7;      ///< friction coefficient, > 0
+  double g = 9.81;                                          ///< [m/s^2], > 0
+  double slope = 0.0;                                       ///< [rad], |slope| < pi/4
+  double mu = 0.7;                                          ///< friction coefficient, > 0
 
   int dof() const { return static_cast<int>(bodies.size()); }
   /// The joint names, in coordinate order.
@@ -148,12 +150,14 @@ auto with_tree_dof(int n, F&& f) {
   if constexpr (std::is_void_v<R>) {
     [&]<int... I>(std::integer_sequence<int, I...>) {
       ((n == I + 1 ? (f(std::integral_constant<int, I + 1>{}), true) : false) || ...);
-    }(sizes);
+    }
+    (sizes);
   } else {
     std::optional<R> r;
     [&]<int... I>(std::integer_sequence<int, I...>) {
       ((n == I + 1 ? (r.emplace(f(std::integral_constant<int, I + 1>{})), true) : false) || ...);
-    }(sizes);
+    }
+    (sizes);
     return std::move(*r);
   }
 }
@@ -169,18 +173,20 @@ multibody::Model<double, N> build_model(const TreeRobotSpec& spec, int roots) {
   const multibody::Vec3<double> axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int r = 0; r < roots; ++r)
     m.bodies[r] = multibody::Body<double>{
-        std::string("foot_") + "xyz"[r],        r - 1,
-        multibody::JointType::Prismatic,        axes[r],
+        std::string("foot_") + "xyz"[r],         r - 1,
+        multibody::JointType::Prismatic,         axes[r],
         multibody::identity_transform<double>(), 0.0,
-        multibody::zero_vec3<double>(),         multibody::zero_mat3<double>()};
+        multibody::zero_vec3<double>(),          multibody::zero_mat3<double>()};
   for (int i = 0; i < spec.dof(); ++i) {
     const TreeBodySpec& b = spec.bodies[i];
-    m.bodies[roots + i] = multibody::Body<double>{
-        b.name,  b.parent < 0 ? roots - 1 : b.parent + roots,
-        b.joint, b.axis,
-        multibody::pose(b.rotation, b.origin),
-        b.mass,  b.com,
-        b.inertia};
+    m.bodies[roots + i] = multibody::Body<double>{b.name,
+                                                  b.parent < 0 ? roots - 1 : b.parent + roots,
+                                                  b.joint,
+                                                  b.axis,
+                                                  multibody::pose(b.rotation, b.origin),
+                                                  b.mass,
+                                                  b.com,
+                                                  b.inertia};
   }
   m.gravity = {0.0, -spec.g, 0.0};
   return m;
@@ -206,8 +212,8 @@ struct TreeRobot {
   /// Validates spec (throws swc::InvalidArgument) and builds the trees; spec.dof() must be N.
   explicit TreeRobot(TreeRobotSpec s) : spec(std::move(s)) {
     if (spec.dof() != N)
-      throw InvalidArgument("the tree has " + std::to_string(spec.dof()) +
-                            " joints: expected " + std::to_string(N));
+      throw InvalidArgument("the tree has " + std::to_string(spec.dof()) + " joints: expected " +
+                            std::to_string(N));
     spec.validate();
     pinned = tree_robot::build_model<N>(spec, 0);
     extended = tree_robot::build_model<N + 3>(spec, 3);
@@ -412,13 +418,13 @@ inline double friction_margin(double mu, const GroundForce<double>& f) {
 
 template <class T, int N>
 struct TreeImpact {
-  Vec<T, N> theta_dot_plus;       ///< after the impulse, before relabelling
+  Vec<T, N> theta_dot_plus;                   ///< after the impulse, before relabelling
   multibody::Vec3<T> trailing_foot_velocity;  ///< old stance foot, world [m/s]
-  GroundForce<T> foot_impulse;    ///< on the striking foot [N s]
-  Vec<T, N> lock_impulse;         ///< on each locked joint (0 elsewhere) [N s or N m s]
-  T trailing_foot_vn;             ///< old stance foot's normal velocity after [m/s]; > 0 lifts
-  T kinetic_energy_loss;          ///< T- - T+ >= 0 [J]
-  std::array<T, 2 * N> x_plus;    ///< (R theta, R theta_dot+), or unrelabelled without R
+  GroundForce<T> foot_impulse;                ///< on the striking foot [N s]
+  Vec<T, N> lock_impulse;                     ///< on each locked joint (0 elsewhere) [N s or N m s]
+  T trailing_foot_vn;           ///< old stance foot's normal velocity after [m/s]; > 0 lifts
+  T kinetic_energy_loss;        ///< T- - T+ >= 0 [J]
+  std::array<T, 2 * N> x_plus;  ///< (R theta, R theta_dot+), or unrelabelled without R
 };
 
 /// The heel strike at x- (see the top).
@@ -428,8 +434,8 @@ TreeImpact<T, N> impact(const TreeRobot<N>& R, const std::array<T, 2 * N>& xm) {
   const auto th = positions<T, N>(xm), thd = rates<T, N>(xm);
   const auto e = extend<T, N>(th);
   const auto Me = multibody::mass_matrix(R.extended, e);
-  const auto Jp = multibody::point_jacobian(R.extended, e, 3 + R.spec.swing_foot.body,
-                                            R.spec.swing_foot.point);
+  const auto Jp =
+      multibody::point_jacobian(R.extended, e, 3 + R.spec.swing_foot.body, R.spec.swing_foot.point);
   multibody::Matrix<T, E, E> Jc = multibody::zero_matrix<T, E, E>();  // rows: 3 foot, N joints
   for (int r = 0; r < 3; ++r) Jc[r] = Jp[r];
   for (int j = 0; j < N; ++j) Jc[3 + j][3 + j] = T(R.locked[j]);
