@@ -77,6 +77,26 @@ TEST(Math, BatchLanesAreBitwiseTheScalarKernelWidth8) {
 #endif
 }
 
+TEST(Math, SincosIsBitwiseSinAndCos) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int it = 0; it < 100000; ++it) {
+    const double x = u(rng);
+    double s, c;
+    math::sincos(x, s, c);
+    ASSERT_TRUE(testing::same_bits(s, math::sin(x))) << x;
+    ASSERT_TRUE(testing::same_bits(c, math::cos(x))) << x;
+  }
+  const ceres::Jet<double, 2> xj(0.7, 1);
+  ceres::Jet<double, 2> sj, cj;
+  math::sincos(xj, sj, cj);
+  EXPECT_TRUE(testing::same_bits(sj.a, math::sin(xj).a));
+  EXPECT_TRUE(testing::same_bits(cj.a, math::cos(xj).a));
+  EXPECT_TRUE(testing::same_bits(sj.v[1], math::sin(xj).v[1]));
+  EXPECT_TRUE(testing::same_bits(cj.v[1], math::cos(xj).v[1]));
+  EXPECT_EQ(sj.v[0], 0.0);
+}
+
 TEST(Math, JetsCarryExactDerivatives) {
   const ceres::Jet<double, 1> x(0.7, 0);
   EXPECT_NEAR(math::sin(x).v[0], std::cos(0.7), 1e-15);

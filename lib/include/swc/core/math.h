@@ -1,6 +1,9 @@
 // swc/core/math.h — the one overload set for sin and cos that the physics calls.
 //
-//   math::sin(x), math::cos(x)   for x of type double, ceres::Jet<double, N> or swc::Batch<W>.
+//   math::sin(x), math::cos(x)   for x of type double, ceres::Jet<double, N> or swc::Batch<W>;
+//   math::sincos(x, s, c)        both at the cost of one: s and c equal sin(x) and cos(x) bit
+//                                for bit (one kernel call computes both; call it when a formula
+//                                needs both of one angle).
 //
 // Jets take their value from the double kernel and their derivative from the chain rule; other
 // scalar types use their own sin/cos. double and SIMD batches share one kernel, written
@@ -59,9 +62,11 @@ xsimd::batch<double, A> floor(const xsimd::batch<double, A>& x) {
   return xsimd::floor(x);
 }
 
-/// sin and cos of x for T = double or a batch.
+/// sin and cos of x for T = double or a batch. Always inlined: a formula's independent calls then
+/// overlap in the pipeline (each alone is a chain of dependent multiply-adds), and a caller that
+/// needs only sin or only cos drops the other polynomial.
 template <class T>
-void sincos_kernel(const T& x, T& s, T& c) {
+[[gnu::always_inline]] inline void sincos_kernel(const T& x, T& s, T& c) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kP1 = 1.57079632679489655800e+00;  // the double nearest pi/2
   constexpr double kP2 = 6.12323399573676603587e-17;  // pi/2 - kP1
@@ -102,24 +107,24 @@ void sincos_kernel(const T& x, T& s, T& c) {
 
 }  // namespace detail
 
-inline double sin(double x) {
+[[gnu::always_inline]] inline double sin(double x) {
   double s, c;
   detail::sincos_kernel(x, s, c);
   return s;
 }
-inline double cos(double x) {
+[[gnu::always_inline]] inline double cos(double x) {
   double s, c;
   detail::sincos_kernel(x, s, c);
   return c;
 }
 template <class A>
-xsimd::batch<double, A> sin(const xsimd::batch<double, A>& x) {
+[[gnu::always_inline]] inline xsimd::batch<double, A> sin(const xsimd::batch<double, A>& x) {
   xsimd::batch<double, A> s, c;
   detail::sincos_kernel(x, s, c);
   return s;
 }
 template <class A>
-xsimd::batch<double, A> cos(const xsimd::batch<double, A>& x) {
+[[gnu::always_inline]] inline xsimd::batch<double, A> cos(const xsimd::batch<double, A>& x) {
   xsimd::batch<double, A> s, c;
   detail::sincos_kernel(x, s, c);
   return c;
@@ -147,7 +152,26 @@ ceres::Jet<S, N> cos(const ceres::Jet<S, N>& x) {
   return ceres::cos(x);
 }
 
-/// Any other scalar type (e.g. an operation counter): its own sin/cos, found by lookup.
+/// sin x and cos x from one kernel call (double and batches), equal bit for bit to sin(x), cos(x).
+[[gnu::always_inline]] inline void sincos(double x, double& s, double& c) {
+  detail::sincos_kernel(x, s, c);
+}
+template <class A>
+[[gnu::always_inline]] inline void sincos(const xsimd::batch<double, A>& x, xsimd::batch<double, A>& s,
+            xsimd::batch<double, A>& c) {
+  detail::sincos_kernel(x, s, c);
+}
+template <int N>
+void sincos(const ceres::Jet<double, N>& x, ceres::Jet<double, N>& s, ceres::Jet<double, N>& c) {
+  double sv, cv;
+  detail::sincos_kernel(x.a, sv, cv);
+  s = ceres::Jet<double, N>(sv, cv * x.v);
+  c = ceres::Jet<double, N>(cv, -sv * x.v);
+}
+
+/// Any other scalar type (e.g. an operation counter): its own sin/cos, found by lookup; sincos
+/// is its own sincos(x, s, c) when it has one (found by argument-dependent lookup), else sin and
+/// cos.
 template <class T>
 T sin(const T& x) {
   using std::sin;
@@ -157,6 +181,15 @@ template <class T>
 T cos(const T& x) {
   using std::cos;
   return cos(x);
+}
+template <class T>
+void sincos(const T& x, T& s, T& c) {
+  if constexpr (requires { sincos_of(x, s, c); }) {
+    sincos_of(x, s, c);
+  } else {
+    s = math::sin(x);
+    c = math::cos(x);
+  }
 }
 
 }  // namespace swc::math

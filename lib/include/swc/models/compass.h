@@ -99,12 +99,18 @@ struct Mass2 {
 
 namespace compass {
 
-/// M(q). Depends on q only through cos(q1 - q2).
+/// M(q) from c12 = cos(q1 - q2): M depends on q only through it.
 template <class T, class S>
-Mass2<T> mass_matrix(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
+Mass2<T> mass_matrix_of_cos(const BasicCompassParams<S>& P, const T& c12) {
   const S a = P.L - P.b;
   return {param_cast<T>((P.m1 + P.m2) * P.L * P.L + P.m2 * a * a),
-          param_cast<T>(-P.m2 * P.b * P.L) * math::cos(q1 - q2), param_cast<T>(P.m2 * P.b * P.b)};
+          param_cast<T>(-P.m2 * P.b * P.L) * c12, param_cast<T>(P.m2 * P.b * P.b)};
+}
+
+/// M(q).
+template <class T, class S>
+Mass2<T> mass_matrix(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
+  return mass_matrix_of_cos(P, math::cos(q1 - q2));
 }
 
 /// U(q), eq. (8).
@@ -150,18 +156,27 @@ State4<T> to_velocity(const BasicCompassParams<S>& P, const State4<T>& z) {
 
 /// The velocity-dependent and gravity terms h(q, qd) of  M qdd + h = Q:
 ///   h1 = -k sin(q1-q2) qd2^2 + dU/dq1,   h2 = k sin(q1-q2) qd1^2 + dU/dq2,   k = m2 b L.
+/// s12 = sin(q1 - q2) given (bias_forces_of_sin) or computed (bias_forces).
 template <class T, class S>
-std::array<T, 2> bias_forces(const BasicCompassParams<S>& P, const State4<T>& x) {
-  const T ks = param_cast<T>(P.m2 * P.b * P.L) * math::sin(x[0] - x[1]);
+std::array<T, 2> bias_forces_of_sin(const BasicCompassParams<S>& P, const State4<T>& x,
+                                    const T& s12) {
+  const T ks = param_cast<T>(P.m2 * P.b * P.L) * s12;
   const auto dU = potential_gradient(P, x[0], x[1]);
   return {-ks * x[3] * x[3] + dU[0], ks * x[2] * x[2] + dU[1]};
 }
+template <class T, class S>
+std::array<T, 2> bias_forces(const BasicCompassParams<S>& P, const State4<T>& x) {
+  return bias_forces_of_sin(P, x, math::sin(x[0] - x[1]));
+}
 
-/// Accelerations qdd for hip torque tau (generalised force (-tau, tau)).
+/// Accelerations qdd for hip torque tau (generalised force (-tau, tau)). sin and cos of q1 - q2
+/// come from one sincos (the same bits as the separate calls of mass_matrix and bias_forces).
 template <class T, class S>
 std::array<T, 2> accelerations(const BasicCompassParams<S>& P, const State4<T>& x, const T& tau) {
-  const Mass2<T> M = mass_matrix(P, x[0], x[1]);
-  const auto h = bias_forces(P, x);
+  T s12, c12;
+  math::sincos(x[0] - x[1], s12, c12);
+  const Mass2<T> M = mass_matrix_of_cos(P, c12);
+  const auto h = bias_forces_of_sin(P, x, s12);
   return M.solve(-tau - h[0], tau - h[1]);
 }
 

@@ -52,8 +52,9 @@ struct ContactForce {
 template <class T>
 std::array<T, 2> ground_reaction_xy(const CompassParams& P, const State4<T>& x, const T& tau) {
   const auto qdd = accelerations(P, x, tau);
-  const T s1 = math::sin(x[0]), c1 = math::cos(x[0]);
-  const T s2 = math::sin(x[1]), c2 = math::cos(x[1]);
+  T s1, c1, s2, c2;
+  math::sincos(x[0], s1, c1);
+  math::sincos(x[1], s2, c2);
   const T A = T(P.m1 * P.L + P.m2 * (P.L - P.b) + P.m2 * P.L);
   const T B = T(P.m2 * P.b);
   const T w1 = x[2] * x[2], w2 = x[3] * x[3];

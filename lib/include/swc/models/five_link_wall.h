@@ -78,8 +78,9 @@ template <class T, class S>
 Contact<T> contact(const BasicFiveLinkModel<S>& R, const WallParams& w, const T& x_foot,
                    const five_link::Vec5<T>& q, const five_link::Vec5<T>& qd) {
   const T c = param_cast<T>(R.params.c);
-  const T s1 = math::sin(q[0]), c1 = math::cos(q[0]);
-  const T s5 = math::sin(q[4]), c5 = math::cos(q[4]);
+  T s1, c1, s5, c5;
+  math::sincos(q[0], s1, c1);
+  math::sincos(q[4], s5, c5);
   const T hx = q[2] * s1, hxd = q[2] * c1 * qd[0] + s1 * qd[2];
   const T tx = hx + c * s5, txd = hxd + c * c5 * qd[4];
   const T X(w.x);

@@ -157,7 +157,8 @@ Mat3<T> outer(const Vec3<T>& a, const Vec3<T>& b) {
 /// Rodrigues' formula R = 1 + sin(angle) [a]x + (1 - cos(angle)) [a]x^2.
 template <class T>
 Mat3<T> rotation(const Vec3<T>& axis, const T& angle) {
-  const T s = math::sin(angle), c = math::cos(angle);
+  T s, c;
+  math::sincos(angle, s, c);  // one kernel call for both
   const Mat3<T> K = skew(axis);
   return identity3<T>() + s * K + (T(1.0) - c) * (K * K);
 }
