@@ -23,3 +23,15 @@ target_compile_definitions(swc PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_
 # explicitly (xsimd's sin/cos), so results are reproducible across widths and builds.
 target_compile_options(swc PUBLIC -ffp-contract=off)
 target_compile_definitions(swc PUBLIC SWC_VERSION="${PROJECT_VERSION}")
+# The batched integrator's step kernels (integrate/batch_kernel.h): one translation unit per
+# system and instruction set, compiled for that instruction set whatever SWC_NATIVE says, and
+# called only when the CPU runs it (integrate/batch.h). A portable build thus runs the same SIMD
+# kernels as a native one; every symbol they define carries its instruction set in its name
+# (tests/integrate/batch_kernel_symbols_test.sh), so none can stand in for baseline code.
+file(GLOB SWC_KERNELS_AVX2 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/integrate/batch_kernel_*_avx2.cc)
+file(GLOB SWC_KERNELS_AVX512 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/integrate/batch_kernel_*_avx512.cc)
+set_source_files_properties(${SWC_KERNELS_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+# -Wno-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd, GCC bug
+# 105593), not about swc code.
+set_source_files_properties(${SWC_KERNELS_AVX512} PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mavx2;-mfma;-Wno-uninitialized")

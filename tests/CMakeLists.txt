@@ -44,6 +44,16 @@ if(SWC_BUILD_APPS)
                    --part=com --swc=$<TARGET_FILE:swc_cli>)
   set_tests_properties(analysis.five_link_plots.com PROPERTIES TIMEOUT 120 LABELS analysis)
 endif()
+# The per-ISA step kernels define no symbol that baseline code could bind to (the script says why),
+# and the check rejects a baseline object (it can fail).
+add_test(NAME integrate.batch_kernel_symbols
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integrate/batch_kernel_symbols_test.sh
+                 "$<FILTER:$<TARGET_OBJECTS:swc>,INCLUDE,batch_kernel_>")
+add_test(NAME integrate.batch_kernel_symbols.self_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integrate/batch_kernel_symbols_test.sh --self-test
+                 "$<FILTER:$<TARGET_OBJECTS:swc>,INCLUDE,batch_options>")
+set_tests_properties(integrate.batch_kernel_symbols integrate.batch_kernel_symbols.self_test
+                     PROPERTIES TIMEOUT 60)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()

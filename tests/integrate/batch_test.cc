@@ -101,12 +101,12 @@ TEST(Batch, BitwiseIdenticalAcrossThreadCountsWidth1) {
 }
 
 TEST(Batch, BitwiseIdenticalToWidth1AtWidth4) {
-  SWC_SKIP_UNLESS_WIDTH(4);
+  SWC_SKIP_UNLESS_CPU_WIDTH(4);
   ExpectBitwiseAtWidth(4);
 }
 
 TEST(Batch, BitwiseIdenticalToWidth1AtWidth8) {
-  SWC_SKIP_UNLESS_WIDTH(8);
+  SWC_SKIP_UNLESS_CPU_WIDTH(8);
   ExpectBitwiseAtWidth(8);
 }
 
@@ -226,16 +226,16 @@ TEST(Batch, RejectsBadOptions) {
   EXPECT_THROW(integrate_batch(sys, 0.0, std::span(bad), bo), InvalidArgument);
 }
 
-// The width a call uses is what this translation unit compiles AND the CPU runs: width 0 resolves
-// to the widest of those (1 when there is none) and integrate_batch reports it; a width that is
-// not available is refused by name, never run as another width.
-TEST(Batch, ResolvesTheWidthOfThisTranslationUnitAndThisCpu) {
-  const int available = std::min(kMaxBatchWidth, cpu_batch_width());
+// The width a call uses: for a library system (the compass), whose kernels the library compiles
+// for every instruction set, the widest the CPU runs; for any other system, the widest that this
+// translation unit compiles AND the CPU runs. Width 0 resolves to the widest available (1 when
+// there is none) and integrate_batch reports it; a width that is not available is refused by
+// name, never run as another width.
+template <class Sys, class X>
+void ExpectWidthResolution(const Sys& sys, const std::vector<X>& x0, int available) {
   const int expected = available >= 4 ? available : 1;
-  EXPECT_EQ(resolve_batch_width(0), expected);
-  EXPECT_EQ(resolve_batch_width(1), 1);
-  const CompassSystem sys = StandardSystem();
-  const auto x0 = ManifoldStates(3, 1.0, 2.0);
+  EXPECT_EQ(resolve_batch_width<Sys>(0), expected);
+  EXPECT_EQ(resolve_batch_width<Sys>(1), 1);
   BatchOptions bo = Tight(0.5, 0, 1);
   EXPECT_EQ(integrate_batch(sys, 0.0, std::span(x0), bo).width, expected);
   for (int w : {4, 8}) {
@@ -251,6 +251,37 @@ TEST(Batch, ResolvesTheWidthOfThisTranslationUnitAndThisCpu) {
       }
     }
   }
+}
+
+TEST(Batch, ResolvesTheWidthOfTheCpuForALibrarySystem) {
+  static_assert(batch_detail::LibraryKernel<4, CompassSystem>);
+  static_assert(batch_detail::LibraryKernel<8, CompassSystem>);
+  ExpectWidthResolution(StandardSystem(), ManifoldStates(3, 1.0, 2.0), cpu_batch_width());
+  EXPECT_EQ(resolve_batch_width(0), cpu_batch_width() >= 4 ? cpu_batch_width() : 1);
+}
+
+TEST(Batch, ResolvesTheWidthOfThisTranslationUnitForAnyOtherSystem) {
+  static_assert(!batch_detail::LibraryKernel<4, testing::BouncingBall>);
+  const std::vector<std::array<double, 2>> x0{{1.0, 0.0}, {2.0, 0.5}};
+  ExpectWidthResolution(testing::BouncingBall{}, x0, std::min(kMaxBatchWidth, cpu_batch_width()));
+}
+
+// One engine per thread on one shared queue: fewer trajectories than threads, a claim size larger
+// than the batch, and claims of one all give the reference runs.
+TEST(Batch, SharedQueueGivesTheSameRunsForAnyClaimSizeAndThreadCount) {
+  const CompassSystem sys = StandardSystem();
+  const auto x0 = ManifoldStates(5, 0.8, 3.0);
+  const auto ref = ReferenceRuns(x0);
+  for (std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{100}})
+    for (int threads : {1, 2, 8}) {
+      BatchOptions bo = Tight(1.5, 0, threads);
+      bo.chunk = chunk;
+      const auto r = integrate_batch(sys, 0.0, std::span(x0), bo);
+      EXPECT_EQ(r.threads, std::min<int>(resolve_threads(threads), 5));
+      for (std::size_t i = 0; i < x0.size(); ++i)
+        ASSERT_TRUE(testing::BitwiseEqual(r.runs[i], ref[i]))
+            << "trajectory " << i << ", chunk " << chunk << ", threads " << threads;
+    }
 }
 
 }  // namespace

@@ -157,12 +157,12 @@ TEST(FiveLinkFlow, BatchWidth1IsBitwiseTheScalarPath) {
 }
 
 TEST(FiveLinkFlow, BatchWidth4IsBitwiseTheScalarPath) {
-  SWC_SKIP_UNLESS_WIDTH(4);
+  SWC_SKIP_UNLESS_CPU_WIDTH(4);
   expect_bitwise_at_width(4);
 }
 
 TEST(FiveLinkFlow, BatchWidth8IsBitwiseTheScalarPath) {
-  SWC_SKIP_UNLESS_WIDTH(8);
+  SWC_SKIP_UNLESS_CPU_WIDTH(8);
   expect_bitwise_at_width(8);
 }
 

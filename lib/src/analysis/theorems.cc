@@ -204,7 +204,6 @@ BatchOptions batch_options(const TheoremOptions& o, bool record) {
   BatchOptions bo;
   bo.threads = o.threads;
   bo.width = o.width;
-  bo.chunk = 64;
   bo.integrator.t_end = o.t_max;
   bo.integrator.rtol = o.rtol;
   bo.integrator.atol = o.atol;

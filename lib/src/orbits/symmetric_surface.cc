@@ -223,7 +223,6 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
   BatchOptions bo;
   bo.threads = threads;
   bo.keep_messages = false;
-  bo.chunk = 128;
   IntegratorOptions& io = bo.integrator;
   io.t_end = std::min(3.0 * stride.t_max, 8.0);
   io.rtol = stride.rtol;

@@ -1,8 +1,9 @@
 // Consumer of an installed swc: includes a public header, calls a compiled library function
 // (CompassParams::validate) and evaluates the compass energy at two known states. It is compiled
-// with the compiler's default -march (no ISA flag comes with swc::swc), so it also checks that the
-// batched integrator it instantiates resolves the width of ITS OWN translation unit: width 0 runs
-// scalar, width 4 is refused by name, and the runs equal the scalar integrator's bit for bit.
+// with the compiler's default -march (no ISA flag comes with swc::swc), so it also checks run-time
+// dispatch: its own translation unit compiles no batch width (kMaxBatchWidth = 0), yet a batched
+// run of the compass uses the library's compiled kernels at the widest width the CPU runs, and
+// the runs equal the scalar integrator's bit for bit; a width the CPU lacks is refused by name.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,30 +32,44 @@ int check_batch_width() {
   bo.integrator.t_end = 2.0;
   bo.threads = 1;
   const auto r = swc::integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo);
-  if (r.width != 1) {
-    std::fprintf(stderr, "width 0 resolved to %d in a baseline translation unit\n", r.width);
+  const int cpu = swc::cpu_batch_width();
+  const int expected = cpu >= 4 ? cpu : 1;
+  if (r.width != expected) {
+    std::fprintf(stderr, "width 0 resolved to %d, expected %d (the CPU runs up to %d)\n", r.width,
+                 expected, cpu);
     return 1;
   }
   for (std::size_t i = 0; i < x0.size(); ++i) {
     swc::IntegratorOptions o = bo.integrator;
     const auto s = swc::integrate_dop853(sys, 0.0, x0[i], o);
-    if (std::memcmp(s.x_final.data(), r.runs[i].x_final.data(), sizeof(double) * 4) != 0) {
-      std::fprintf(stderr, "batched run %zu differs from the scalar run\n", i);
+    if (std::memcmp(s.x_final.data(), r.runs[i].x_final.data(), sizeof(double) * 4) != 0 ||
+        s.t_final != r.runs[i].t_final || s.events.size() != r.runs[i].events.size()) {
+      std::fprintf(stderr, "batched run %zu (width %d) differs from the scalar run\n", i, r.width);
       return 1;
     }
   }
-  bo.width = 4;
-  try {
-    (void)swc::integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo);
-    std::fprintf(stderr, "width 4 accepted in a baseline translation unit\n");
-    return 1;
-  } catch (const swc::InvalidArgument& e) {
-    if (std::string(e.what()).find("width") == std::string::npos) {
-      std::fprintf(stderr, "the refusal does not name the width: %s\n", e.what());
-      return 1;
+  for (int w : {4, 8}) {
+    bo.width = w;
+    try {
+      const auto rw =
+          swc::integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo);
+      if (cpu < w) {
+        std::fprintf(stderr, "width %d accepted on a CPU that runs up to %d\n", w, cpu);
+        return 1;
+      }
+      if (std::memcmp(rw.runs[0].x_final.data(), r.runs[0].x_final.data(), sizeof(double) * 4)) {
+        std::fprintf(stderr, "width %d differs from width %d\n", w, r.width);
+        return 1;
+      }
+      std::printf("width %d runs here through the library's kernel\n", w);
+    } catch (const swc::InvalidArgument& e) {
+      if (cpu >= w || std::string(e.what()).find("width") == std::string::npos) {
+        std::fprintf(stderr, "width %d refused wrongly (CPU runs up to %d): %s\n", w, cpu,
+                     e.what());
+        return 1;
+      }
+      std::printf("width %d refused here (CPU runs up to %d): %s\n", w, cpu, e.what());
     }
-    std::printf("width 4 refused here (CPU runs up to %d): %s\n", swc::cpu_batch_width(),
-                e.what());
   }
   return 0;
 }

@@ -32,6 +32,7 @@
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
+#include "swc/integrate/step_block.h"
 
 namespace swc {
 
@@ -196,5 +197,8 @@ class BasicCompassSystem {
   const std::vector<GuardSpec>* specs_;  ///< static, per controller (compass_detail::guard_specs)
 };
 using CompassSystem = BasicCompassSystem<double>;
+
+// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
+SWC_DECLARE_BATCH_KERNELS(CompassSystem)
 
 }  // namespace swc

@@ -61,6 +61,7 @@
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
+#include "swc/integrate/step_block.h"
 
 namespace swc {
 
@@ -340,6 +341,9 @@ FiveLinkExchange<T> FiveLinkSwcSystem::exchange(int i, const T& t, const State<T
 
 static_assert(HybridSystem<FiveLinkSwcSystem>);
 static_assert(DifferentiableSystem<FiveLinkSwcSystem>);
+
+// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
+SWC_DECLARE_BATCH_KERNELS(FiveLinkSwcSystem)
 static_assert(ParametrisedSystem<FiveLinkSwcSystem>);
 
 }  // namespace swc

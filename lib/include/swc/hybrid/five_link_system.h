@@ -36,6 +36,7 @@
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
+#include "swc/integrate/step_block.h"
 
 namespace swc {
 
@@ -134,6 +135,9 @@ using FiveLinkSystem = BasicFiveLinkSystem<double>;
 
 static_assert(HybridSystem<FiveLinkSystem>);
 static_assert(DifferentiableSystem<FiveLinkSystem>);
+
+// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
+SWC_DECLARE_BATCH_KERNELS(FiveLinkSystem)
 static_assert(ParametrisedSystem<FiveLinkSystem>);
 static_assert(JetParametrisedSystem<FiveLinkSystem>);
 

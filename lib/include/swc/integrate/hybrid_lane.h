@@ -58,13 +58,10 @@
 #include "swc/integrate/dop853_flow.h"
 #include "swc/integrate/event_rules.h"
 #include "swc/integrate/hybrid_run.h"
+#include "swc/integrate/step_block.h"  // kGuardSubintervals
 #include "swc/integrate/zeno_accumulation.h"
 
 namespace swc::dop853 {
-
-/// Guards are sampled at the ends of every accepted step and at this many minus one interior
-/// points of its dense output.
-inline constexpr int kGuardSubintervals = 4;
 
 /// Locates a crossing of a guard g in direction d inside [a, b], given ga = g(a) and gb = g(b)
 /// with events::crosses(d, ga, gb). Returns t in (a, b] with crosses(d, ga, g(t)) (the firing side)
@@ -143,6 +140,12 @@ struct StepOutcome {
       dense_value;
   std::array<std::array<double, G>, kGuardSubintervals> g;  ///< g[j-1]: at theta = j / M
   long rhs_evaluations = 0;  ///< evaluations of f the driver spent on this step
+  /// false: the driver has checked that no guard can have crossed in this step (every
+  /// consecutive pair of the samples guard_values(), g[0..M-1] has a product > 0) and that the
+  /// lane is not departing() a guard; the lane then skips the event search, and `dense` (unless
+  /// output_dt > 0) and g[0..M-2] need not be set. The search would have found nothing, so the
+  /// result is the same either way; true (the default) always searches.
+  bool search = true;
 
   const DenseOutput<double, N>& value_dense() const {
     if constexpr (std::is_same_v<T, double>)
@@ -209,6 +212,13 @@ class HybridLane {
   const std::optional<FirstEvent<N, T>>& first_event() const { return first_; }
   /// The state where the run ended, in T (x_final of the result is its value).
   const State& final_state() const { return x_final_; }
+  /// The guard values at (t(), x()): the first of a step's guard samples.
+  const std::array<double, G>& guard_values() const { return g_; }
+  /// Whether the next step starts on a guard that it departs from (event rule 2's side marks):
+  /// such a step always needs the event search (StepOutcome::search).
+  bool departing() const {
+    return std::any_of(departing_.begin(), departing_.end(), [](bool d) { return d; });
+  }
 
   /// Fills rq with the next step, or ends the run (budgets, underflow) and returns false.
   bool begin_step(StepRequest<N, T>& rq) {
@@ -273,7 +283,7 @@ class HybridLane {
     h_ = h_next;
     dense_ = &out.value_dense();
     const double t_new = rq.t_new;
-    if (sys_->num_guards() > 0) {
+    if (sys_->num_guards() > 0 && out.search) {
       if (const std::optional<Found> ev = find_event(rq, out)) {
         if (opt_->output_dt > 0.0) {
           sample_until(ev->t, false, t_new, values(out.y1));
