@@ -41,6 +41,11 @@ find_package(Threads REQUIRED)
 # (library, command line, tests, benchmarks, in-tree examples) is compiled for this machine, while
 # a project that links an installed swc::swc keeps its own -march. The library resolves the batch
 # width per translation unit and asks the CPU at run time (core/simd.h), so mixed flags are safe.
+# The portable probe (tests/portable/) is declared before -march=native, so that it is compiled
+# for the baseline whatever SWC_NATIVE says.
+if(BUILD_TESTING)
+  add_subdirectory(tests/portable)
+endif()
 if(SWC_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -50,6 +50,17 @@ std::vector<std::array<double, 4>> workload(std::size_t n) {
   return x;
 }
 
+/// The scalar of W lanes: double for 1, Batch<W> otherwise (named only where the build has it: a
+/// portable build, -DSWC_NATIVE=OFF, has no Batch<4> in this translation unit).
+template <int W>
+struct Lanes {
+  using type = Batch<W>;
+};
+template <>
+struct Lanes<1> {
+  using type = double;
+};
+
 template <class T>
 std::array<T, 4> state(double s) {
   return {T(-0.3 + 0.01 * s), T(0.3 - 0.01 * s), T(1.5), T(-1.5)};
@@ -58,7 +69,7 @@ std::array<T, 4> state(double s) {
 template <int W>
 void BM_Rhs(benchmark::State& st) {
   const auto& sys = bench_system();
-  using T = std::conditional_t<W == 1, double, Batch<(W == 1 ? 4 : W)>>;
+  using T = typename Lanes<W>::type;
   auto x = state<T>(1.0);
   const T t(0.0);
   for (auto _ : st) {
@@ -72,7 +83,7 @@ void BM_Rhs(benchmark::State& st) {
 template <int W>
 void BM_Dop853Step(benchmark::State& st) {
   const auto& sys = bench_system();
-  using T = std::conditional_t<W == 1, double, Batch<(W == 1 ? 4 : W)>>;
+  using T = typename Lanes<W>::type;
   const auto f = [&](const T& t, const std::array<T, 4>& x) { return sys.rhs(t, x); };
   auto x = state<T>(1.0);
   const T t(0.0), h(1e-3);
@@ -107,7 +118,7 @@ void BM_IntegrateBatch(benchmark::State& st) {
 template <int W>
 void BM_FiveLinkRhs(benchmark::State& st) {
   static const swc::FiveLinkSystem sys;
-  using T = std::conditional_t<W == 1, double, Batch<(W == 1 ? 4 : W)>>;
+  using T = typename Lanes<W>::type;
   const auto lanes = [](double base, double step) {
     if constexpr (W == 1) {
       return base;

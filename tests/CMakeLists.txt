@@ -54,6 +54,13 @@ add_test(NAME integrate.batch_kernel_symbols.self_test
                  "$<FILTER:$<TARGET_OBJECTS:swc>,INCLUDE,batch_options>")
 set_tests_properties(integrate.batch_kernel_symbols integrate.batch_kernel_symbols.self_test
                      PROPERTIES TIMEOUT 60)
+# The same probe against the library of this build, and the byte comparison (portable/).
+add_executable(swc_native_probe ${CMAKE_CURRENT_SOURCE_DIR}/portable/probe.cc)
+target_link_libraries(swc_native_probe PRIVATE swc::swc)
+add_test(NAME portable.probe_equals_native
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/portable/compare.sh
+                 $<TARGET_FILE:swc_native_probe> $<TARGET_FILE:swc_portable_probe>)
+set_tests_properties(portable.probe_equals_native PROPERTIES TIMEOUT 120)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND SWC_BUILD_APPS)
   add_subdirectory(cli)
 endif()

@@ -3,9 +3,12 @@
 # step kernels) against the native build: the same batch width is picked at run time, and the
 # data rows of `swc batch` (compass and five-link robot) and `swc region` are byte-identical.
 #
-# Usage: portable_test.sh NATIVE_SWC PORTABLE_SWC SOURCE_DIR
+# Usage: bash tests/portable/cli_test.sh build/bin/swc build-portable/bin/swc .
+# after a full portable build (cmake -S . -B build-portable -G Ninja -DSWC_NATIVE=OFF, then
+# cmake --build build-portable --target swc_cli: about 15 min on 2 cores, so not in CI, which
+# builds the smaller probe of this directory instead).
 set -uo pipefail
-NATIVE=$1 PORTABLE=$2 SRC=$3
+NATIVE=$(realpath "$1") PORTABLE=$(realpath "$2") SRC=$(realpath "$3")
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK" || exit 1
