@@ -419,7 +419,7 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
                               " is not supported with --system compass: its workload is fixed "
                               "(x0 = (-qbar, qbar, v, -v), t_end = 5 s)");
     BenchArgs c = *a;
-    if (c.cvodes_n == 0) c.cvodes_n = 200;
+    if (c.cvodes_n == 0) c.cvodes_n = std::min(200L, c.n);  // the default, at most n
     *exit_code = run(c, ctx);
   });
 }

@@ -61,3 +61,34 @@ finish() {
   echo "all passed"
   exit 0
 }
+
+# check_peer CSV BATCHED: the bench CSV's `peer` row names the CVODES configuration that the peer
+# rule of apps/swc/bench_peer.h picks from the CSV's own sweep rows (cvodes_*): the fastest
+# (per_trajectory) with terminations_differing 0 and final_state_error <= that of method BATCHED,
+# value 1; when there is none, value 0 and the one with the fewest terminations differing, then
+# the smallest error. Prints nothing; fails with what differs.
+check_peer() {
+  local got
+  got=$(awk -F, -v b="$2" '!/^#/ {
+      if ($2 == b && $1 == "final_state_error") target = $4 + 0
+      if ($2 ~ /^cvodes_/) {
+        names[$2] = 1
+        if ($1 == "per_trajectory") pt[$2] = $4 + 0
+        if ($1 == "final_state_error") err[$2] = $4 + 0
+        if ($1 == "terminations_differing") dif[$2] = $4 + 0
+      }
+      if ($1 == "peer") { peer = $2; val = $4 }
+    }
+    END {
+      if (target == "" || peer == "") { print "no " b " error or no peer row"; exit }
+      best = ""
+      for (m in names) if (dif[m] == 0 && err[m] <= target && (best == "" || pt[m] < pt[best])) best = m
+      matched = best != "" ? 1 : 0
+      if (!matched)
+        for (m in names)
+          if (best == "" || dif[m] < dif[best] || (dif[m] == dif[best] && err[m] < err[best])) best = m
+      if (best != peer || matched != val + 0)
+        print "peer row " peer " (matched " val "), expected " best " (matched " matched ")"
+    }' "$1")
+  [ -z "$got" ] || fail "check_peer $1: $got"
+}

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# swc bench (the compass workload) on a tiny workload, the CVODES sweep restricted to one rtol:
+# every method and every CVODES configuration in the CSV, the batched and scalar errors equal
+# (the paths are bitwise equal), the peer the one the rule picks from the CSV's own sweep rows,
+# the headline ratio against that peer's re-timed row; bad input exits 2 with nothing written.
+source "$(dirname "$0")/lib.sh" "$@"
+mkdir out
+"$SWC" bench --n 24 --ref-n 3 --cvodes-n 2 --cvodes-rtol 1e-9 --out out/b.csv >stdout.txt 2>stderr.txt
+rc=$?
+[ "$rc" -eq 0 ] || fail "bench: exit $rc: $(cat stderr.txt)"
+val() { awk -F, -v f="$1" -v m="$2" '!/^#/ && $1 == f && $2 == m { print $4 }' out/b.csv; }
+for m in batched__all_cores batched__1_core scalar_DOP853_path__1_core CVODES_one_at_a_time__1_core; do
+  for f in wall cpu per_trajectory trajectories_per_s steps_per_s final_state_error; do
+    [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
+  done
+done
+for c in bdf_newton adams_newton adams_fixed_point; do
+  for f in wall cpu per_trajectory final_state_error terminations_differing rtol ratio_over_batched_all_cores; do
+    [ -n "$(val "$f" "cvodes_${c}_rtol_1e-09")" ] || fail "no $f row for cvodes_${c}_rtol_1e-09"
+  done
+done
+# The sweep is timed on the error set (--ref-n 3), the peer again on --cvodes-n 2.
+[ "$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 == "cvodes_adams_newton_rtol_1e-09" { print $3 }' out/b.csv)" = 3 ] ||
+  fail "the sweep rows are not on the 3 error-set trajectories"
+[ "$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 == "CVODES_one_at_a_time__1_core" { print $3 }' out/b.csv)" = 2 ] ||
+  fail "the CVODES row is not on the 2 --cvodes-n trajectories"
+e1=$(val final_state_error batched__all_cores)
+for m in batched__1_core scalar_DOP853_path__1_core; do
+  [ "$(val final_state_error "$m")" = "$e1" ] || fail "final_state_error of $m differs from the batched one ($e1)"
+done
+check_peer out/b.csv batched__all_cores
+peer=$(awk -F, '!/^#/ && $1 == "peer" { print $2 }' out/b.csv)
+[ "$(val final_state_error CVODES_one_at_a_time__1_core)" = "$(val final_state_error "$peer")" ] ||
+  fail "the CVODES row's error is not the peer's ($peer)"
+ratio=$(awk -F, -v p="$peer" '!/^#/ && $1 == "ratio_batched_all_cores_over_cvodes" && $2 == p { print $4 }' out/b.csv)
+want=$(awk "BEGIN { printf \"%.17g\", $(val per_trajectory CVODES_one_at_a_time__1_core) / $(val per_trajectory batched__all_cores) }")
+near "$ratio" "$want" "$(awk "BEGIN { print 1e-6 * $want }")" ||
+  fail "ratio_batched_all_cores_over_cvodes = $ratio (method $peer?), expected CVODES / batched = $want"
+near "$(awk -F, -v p="$peer" '!/^#/ && $1 == "cvodes_rtol" && $2 == p { print $4 }' out/b.csv)" 1e-9 1e-24 ||
+  fail "no cvodes_rtol row of 1e-9 for the peer $peer"
+for f in ratio_batched_all_cores_over_scalar ratio_batched_1_core_over_scalar \
+  cpu_ratio_batched_all_cores_over_cvodes memory_per_trajectory rhs_flops fraction_of_peak_trig_weighted; do
+  [ -n "$(awk -F, -v f="$f" '!/^#/ && $1 == f { print $4 }' out/b.csv)" ] || fail "no $f row"
+done
+grep -q "^peer at matched accuracy: cvodes_" stdout.txt || fail "no peer line in the report"
+grep -q "^cvodes_adams_fixed_point_rtol_1e-09 " stdout.txt || fail "no Adams fixed-point row in the report"
+grep -q "^cvodes_bdf_newton_rtol_1e-09 " stdout.txt || fail "no BDF row in the report"
+grep -q "load average at start" stdout.txt || fail "no load average in the report"
+
+expect_bad "cvodes-n = 30 is invalid: expected 1 <= cvodes-n <= n" bench --n 24 --cvodes-n 30 --out out/b.csv
+expect_bad "ref-n = 1 is invalid" bench --n 24 --ref-n 1 --out out/b.csv
+expect_bad "ref-n = 64 is invalid: expected 2 <= ref-n <= n" bench --n 24 --out out/b.csv
+expect_bad "cvodes-rtol = 1 is invalid" bench --n 24 --ref-n 3 --cvodes-rtol 1 --out out/b.csv
+expect_bad "--t-end is not supported with --system compass" bench --t-end 3 --out out/b.csv
+finish
