@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "bench_five_link.h"
 #include "bench_count.h"
+#include "bench_five_link.h"
 #include "bench_five_link_swc.h"
 #include "bench_peak.h"
 #include "bench_peer.h"
@@ -33,6 +33,7 @@
 namespace swc::cli {
 namespace {
 
+using bench_peer::Figure;
 using bench_util::Clock;
 using bench_util::cpu_model;
 using bench_util::load_average;
@@ -40,7 +41,6 @@ using bench_util::peak_rss_kib;
 using bench_util::process_cpu_seconds;
 using bench_util::seconds_since;
 using bench_util::spread;
-using bench_peer::Figure;
 
 // ---------------------------------------------------------------------------------------------
 // The workload and the methods.
@@ -86,15 +86,8 @@ std::vector<std::array<double, 4>> workload(long n, double qbar) {
   return x;
 }
 
-IntegratorOptions run_options(double rtol, double atol, Backend backend = Backend::Dop853) {
-  IntegratorOptions o;
-  o.backend = backend;
-  o.t_end = kTEnd;
-  o.rtol = rtol;
-  o.atol = atol;
-  o.record_trajectory = false;
-  o.record_events = true;
-  return o;
+IntegratorOptions run_options(double rtol, double atol) {
+  return bench_peer::run_options(kTEnd, rtol, atol);
 }
 
 /// Bytes held by one result: the struct plus the heap of its message, events and trajectory.
@@ -185,16 +178,15 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::printf("(differ: trajectories whose termination differs from the reference's)\n");
   const bench_peer::Peer peer_choice = bench_peer::choose_peer(sweep, all_cores.err.max_abs);
   const Figure& peer = sweep[peer_choice.index];
-  std::printf("peer at matched accuracy: %s (%s); error %.3g vs batched %.3g\n",
-              peer.name.c_str(), bench_peer::peer_rule(peer_choice), peer.err.max_abs,
-              all_cores.err.max_abs);
+  std::printf("peer at matched accuracy: %s (%s); error %.3g vs batched %.3g\n", peer.name.c_str(),
+              bench_peer::peer_rule(peer_choice), peer.err.max_abs, all_cores.err.max_abs);
   std::fflush(stdout);
 
   const auto cv_idx = spread(a.n, a.cvodes_n);
   std::vector<std::array<double, 4>> cv_x0;
   for (auto i : cv_idx) cv_x0.push_back(x0[i]);
-  Figure cvodes = bench_peer::time_cvodes(
-      sys, std::span<const std::array<double, 4>>(cv_x0), base, *peer.cvodes, peer.rtol, nullptr);
+  Figure cvodes = bench_peer::time_cvodes(sys, std::span<const std::array<double, 4>>(cv_x0), base,
+                                          *peer.cvodes, peer.rtol, nullptr);
   cvodes.name = "CVODES one at a time, 1 core";
   cvodes.err = peer.err;  // measured on the error set (the sweep)
   const std::vector<Figure> methods = {all_cores, one_core, scalar, cvodes};
@@ -240,13 +232,9 @@ int run(const BenchArgs& a, const Context& ctx) {
       sizeof(EventRecord<4>), rss / 1024.0);
 
   // Fraction of peak.
-  const bench_count::OpCounts ops = bench_count::count_rhs(sys, x0[0]);
-  const bench_peak::Peak peak = bench_peak::measure_peak_for(width, cores);
-  const bench_peak::PeakFraction frac = bench_peak::fraction_of_peak(
-      ops, static_cast<double>(all_cores.rhs), all_cores.seconds, all_cores.cpu_seconds, peak);
-  bench_peak::print_fraction_of_peak("batched, all cores", ops, static_cast<double>(all_cores.rhs),
-                                     all_cores.seconds, all_cores.cpu_seconds, width, cores, peak,
-                                     frac);
+  const bench_peak::PeakReport peak = bench_peak::report_fraction_of_peak(
+      "batched, all cores", bench_count::count_rhs(sys, x0[0]), static_cast<double>(all_cores.rhs),
+      all_cores.seconds, all_cores.cpu_seconds, width, cores);
   std::fflush(stdout);
 
   struct Scale {
@@ -313,7 +301,7 @@ int run(const BenchArgs& a, const Context& ctx) {
     w.row({"cvodes_rtol", peer.name, a.n, peer.rtol, ""});
     w.row({"memory_per_trajectory", "", a.n, mem_per_traj, "B"});
     w.row({"peak_rss", "", a.n, rss * 1024.0, "B"});
-    bench_peak::csv_rows(w, a.n, ops, peak, frac);
+    bench_peak::csv_rows(w, a.n, peak);
     for (const auto& s : scale) {
       w.row({"scaling_wall", "batched_all_cores", s.n, s.seconds, "s"});
       w.row({"scaling_per_trajectory", "batched_all_cores", s.n, s.seconds / s.n, "s"});
@@ -341,8 +329,7 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "termination differing), else the most accurate (flagged), timed again on --cvodes-n "
       "trajectories. The report goes to stdout. Run on an idle machine: other load disturbs the "
       "timings.");
-  cmd->add_option("--n", a->n,
-                  "Trajectories of the workload, >= 2 (five_link_swc: default 1000)")
+  cmd->add_option("--n", a->n, "Trajectories of the workload, >= 2 (five_link_swc: default 1000)")
       ->capture_default_str();
   cmd->add_option("--rtol", a->rtol, "DOP853 relative tolerance (batched and scalar)")
       ->capture_default_str();
@@ -384,21 +371,8 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
                                 ": the error set is the --cvodes-n trajectories; there is no "
                                 "scaling run");
     }
-    if (five_link) {
-      FiveLinkBenchArgs f;
-      f.n = a->n;
-      f.rtol = a->rtol;
-      f.atol = a->atol;
-      if (a->cvodes_n != 0) f.cvodes_n = a->cvodes_n;
-      f.cvodes_rtol = a->cvodes_rtol;
-      f.seed = a->seed;
-      if (cmd->count("--t-end") > 0) f.t_end = a->t_end;
-      f.out = a->out;
-      *exit_code = run_five_link_bench(f, ctx);
-      return;
-    }
-    if (swc_loop) {
-      FiveLinkSwcBenchArgs f;
+    // The five-link workloads: the options given replace the workload's defaults.
+    const auto given = [&](auto& f) {
       if (cmd->count("--n") > 0) f.n = a->n;
       f.rtol = a->rtol;
       f.atol = a->atol;
@@ -407,7 +381,16 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
       f.seed = a->seed;
       if (cmd->count("--t-end") > 0) f.t_end = a->t_end;
       f.out = a->out;
-      *exit_code = run_five_link_swc_bench(f, *cmd, ctx);
+      return f;
+    };
+    if (five_link) {
+      FiveLinkBenchArgs f;
+      *exit_code = run_five_link_bench(given(f), ctx);
+      return;
+    }
+    if (swc_loop) {
+      FiveLinkSwcBenchArgs f;
+      *exit_code = run_five_link_swc_bench(given(f), *cmd, ctx);
       return;
     }
     if (a->system != "compass")

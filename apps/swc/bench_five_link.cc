@@ -58,28 +58,11 @@ std::vector<X> workload(long n, std::uint64_t seed) {
   return xs;
 }
 
-IntegratorOptions run_options(double t_end, double rtol, double atol) {
-  IntegratorOptions o;
-  o.t_end = t_end;
-  o.rtol = rtol;
-  o.atol = atol;
-  o.record_trajectory = false;
-  o.record_events = true;
-  return o;
-}
-
 }  // namespace
 
 int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
-  require(a.n >= 2, "n", static_cast<double>(a.n), "n >= 2");
-  require(a.cvodes_n >= 2 && a.cvodes_n <= a.n, "cvodes-n", static_cast<double>(a.cvodes_n),
-          "2 <= cvodes-n <= n");
-  require(a.cvodes_rtol >= 0.0 && a.cvodes_rtol < 1.0, "cvodes-rtol", a.cvodes_rtol,
-          "0 (the sweep 1e-6 .. 1e-13) or 0 < cvodes-rtol < 1");
-  require(std::isfinite(a.t_end) && a.t_end > 0.0 && a.t_end <= 100.0, "t-end", a.t_end,
-          "0 < t-end <= 100 [s]");
-  run_options(a.t_end, a.rtol, a.atol).validate();
-  if (!a.out.empty()) require_outputs({{"--out", a.out}}, {});
+  const IntegratorOptions base =
+      bench_peer::checked_options(a.n, a.cvodes_n, a.cvodes_rtol, a.t_end, a.rtol, a.atol, a.out);
 
   const FiveLinkSystem sys{FiveLinkParams{}};
   const auto x0 = workload(a.n, a.seed);
@@ -100,7 +83,6 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
   std::fflush(stdout);
 
   // The error set: cvodes_n trajectories spread over the n, and their reference.
-  const IntegratorOptions base = run_options(a.t_end, a.rtol, a.atol);
   const auto es = bench_peer::make_error_set(sys, all, a.cvodes_n, base);
   std::vector<Run> runs_all;
   const Figure all_cores =
@@ -125,35 +107,22 @@ int run_five_link_bench(const FiveLinkBenchArgs& a, const Context& ctx) {
       "and %.3f s simulated per trajectory\n",
       n_end, n_fell, n_other, static_cast<double>(strikes) / a.n,
       static_cast<double>(all_cores.steps) / a.n, t_sum / a.n);
-  std::printf(
-      "\naccuracy: error = max over %zu trajectories spread over the n of max(|x_final - "
-      "x_ref|_inf, |t_final - t_ref|);\n  reference = scalar DOP853 at rtol 1e-13, atol 1e-15. "
-      "CVODES runs one trajectory at a time on the same %zu (1 core), atol = rtol/100.\n",
-      es.x0.size(), es.x0.size());
-
-  std::printf("\n");
-  bench_peer::print_head();
-  bench_peer::print_row(all_cores);
-  bench_peer::print_row(one_core);
-  std::fflush(stdout);
-  // CVODES: every configuration at every tolerance, timed on the error set; the peer.
-  const auto cv = bench_peer::cvodes_sweep(sys, es, base, bench_peer::sweep_rtols(a.cvodes_rtol));
-  std::printf("(differ: trajectories whose termination differs from the reference's)\n");
-  const bench_peer::Peer peer_choice = bench_peer::choose_peer(cv, all_cores.err.max_abs);
-  const Figure& peer = cv[peer_choice.index];
-  bench_peer::print_peer(peer_choice, peer, all_cores, one_core);
+  const bench_peer::Comparison cmp = bench_peer::compare_with_cvodes(
+      sys, es, base, a.cvodes_rtol, all_cores, one_core, "the 10 states");
+  const Figure& peer = cmp.peer_figure();
   std::printf("\nload average at end %s\n", load_average().c_str());
 
   if (!a.out.empty()) {
-    io::CsvWriter w(
-        a.out, {ctx.command_line,
-                io::to_json(sys.params()),
-                {fmt::format("bench: five_link passive, seed {}, t_end={}", a.seed, a.t_end),
-                 bench_peer::machine_provenance(cores, width)}});
+    io::CsvWriter w(a.out,
+                    {ctx.command_line,
+                     io::to_json(sys.params()),
+                     {fmt::format("bench: five_link passive, seed {}, t_end={}", a.seed, a.t_end),
+                      bench_peer::machine_provenance(cores, width)}});
     w.header({"figure", "method", "n", "value", "unit"});
-    for (const Figure* f : {&all_cores, &one_core}) bench_peer::csv_rows(w, *f, all_cores.per_traj());
-    for (const auto& f : cv) bench_peer::csv_rows(w, f, all_cores.per_traj());
-    bench_peer::csv_peer_rows(w, peer_choice, peer, all_cores, one_core, a.n);
+    for (const Figure* f : {&all_cores, &one_core})
+      bench_peer::csv_rows(w, *f, all_cores.per_traj());
+    for (const auto& f : cmp.sweep) bench_peer::csv_rows(w, f, all_cores.per_traj());
+    bench_peer::csv_peer_rows(w, cmp.peer, peer, all_cores, one_core, a.n);
     w.row({"heel_strikes_per_trajectory", "batched_all_cores", a.n,
            static_cast<double>(strikes) / a.n, ""});
     w.commit();

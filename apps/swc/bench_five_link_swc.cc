@@ -72,30 +72,12 @@ std::vector<X> workload(const Sys& sys, long n, std::uint64_t seed) {
   }
 }
 
-IntegratorOptions run_options(double t_end, double rtol, double atol) {
-  IntegratorOptions o;
-  o.t_end = t_end;
-  o.rtol = rtol;
-  o.atol = atol;
-  o.record_trajectory = false;
-  o.record_events = true;
-  return o;
-}
-
 }  // namespace
 
 int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
                             const Context& ctx) {
-  require(a.n >= 2, "n", static_cast<double>(a.n), "n >= 2");
-  require(a.cvodes_n >= 2 && a.cvodes_n <= a.n, "cvodes-n", static_cast<double>(a.cvodes_n),
-          "2 <= cvodes-n <= n");
-  require(a.cvodes_rtol >= 0.0 && a.cvodes_rtol < 1.0, "cvodes-rtol", a.cvodes_rtol,
-          "0 (the sweep 1e-6 .. 1e-13) or 0 < cvodes-rtol < 1");
-  require(std::isfinite(a.t_end) && a.t_end > 0.0 && a.t_end <= 100.0, "t-end", a.t_end,
-          "0 < t-end <= 100 [s]");
-  const IntegratorOptions base = run_options(a.t_end, a.rtol, a.atol);
-  base.validate();
-  if (!a.out.empty()) require_outputs({{"--out", a.out}}, {});
+  const IntegratorOptions base =
+      bench_peer::checked_options(a.n, a.cvodes_n, a.cvodes_rtol, a.t_end, a.rtol, a.atol, a.out);
 
   const Sys sys(bench_config(cmd));  // validates
   const auto x0 = workload(sys, a.n, a.seed);
@@ -111,9 +93,9 @@ int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
       "forward on the zero manifold, |q1| <= %g qbar, |qd1| in [%g, %g] rad/s, torso |d5| <= "
       "%g rad,\n  legs D=%g m (analysis/speed_convergence.h, std::mt19937_64 seed %llu; starts "
       "beyond a terminal guard skipped);\n  t in [0, %g] s; n = %ld; DOP853 rtol=%g atol=%g\n",
-      kKp, kKd, kQbar, sys.config().gamma1, sys.config().gamma_i, kSpeed, d.q1_fraction,
-      d.rate_min, d.rate_max, d.torso_disturbance, d.leg_disturbance,
-      static_cast<unsigned long long>(a.seed), a.t_end, a.n, a.rtol, a.atol);
+      kKp, kKd, kQbar, sys.config().gamma1, sys.config().gamma_i, kSpeed, d.q1_fraction, d.rate_min,
+      d.rate_max, d.torso_disturbance, d.leg_disturbance, static_cast<unsigned long long>(a.seed),
+      a.t_end, a.n, a.rtol, a.atol);
   bench_peer::print_machine(cores, width);
   std::fflush(stdout);
 
@@ -148,37 +130,19 @@ int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
       "%.3f s simulated per trajectory\n",
       outcome_line.c_str(), crit.steps, 100.0 * crit.rel_tol, static_cast<double>(exchanges) / nd,
       static_cast<double>(all_cores.steps) / nd, t_sum / nd);
-  std::printf(
-      "\naccuracy: error = max over the %zu error-set trajectories (spread over the n) of "
-      "max(|x_final - x_ref|_inf, |t_final - t_ref|)\n  over all 16 states (controller states "
-      "included); reference = scalar DOP853 at rtol 1e-13, atol 1e-15.\n  CVODES runs one "
-      "trajectory at a time on the same %zu (1 core), atol = rtol/100.\n",
-      es.x0.size(), es.x0.size());
-
-  std::printf("\n");
-  bench_peer::print_head();
-  bench_peer::print_row(all_cores);
-  bench_peer::print_row(one_core);
-  std::fflush(stdout);
-  const auto cv = bench_peer::cvodes_sweep(sys, es, base, bench_peer::sweep_rtols(a.cvodes_rtol));
-  std::printf("(differ: trajectories whose termination differs from the reference's)\n");
-  const bench_peer::Peer peer_choice = bench_peer::choose_peer(cv, all_cores.err.max_abs);
-  const Figure& peer = cv[peer_choice.index];
-  bench_peer::print_peer(peer_choice, peer, all_cores, one_core);
+  const bench_peer::Comparison cmp =
+      bench_peer::compare_with_cvodes(sys, es, base, a.cvodes_rtol, all_cores, one_core,
+                                      "all 16 states (controller states included)");
+  const Figure& peer = cmp.peer_figure();
 
   // Rates and fraction of peak of the batched all-core run.
   std::printf(
       "\nrates (batched, all cores): %.4g accepted steps/s, %.4g rhs evaluations/s (1 core: "
       "%.4g, %.4g)\n",
-      all_cores.steps_per_s(), all_cores.rhs_per_s(), one_core.steps_per_s(),
-      one_core.rhs_per_s());
-  const bench_count::OpCounts ops = bench_count::count_rhs(sys, x0[0]);
-  const bench_peak::Peak pk = bench_peak::measure_peak_for(width, cores);
-  const bench_peak::PeakFraction frac = bench_peak::fraction_of_peak(
-      ops, static_cast<double>(all_cores.rhs), all_cores.seconds, all_cores.cpu_seconds, pk);
-  bench_peak::print_fraction_of_peak("batched, all cores", ops, static_cast<double>(all_cores.rhs),
-                                     all_cores.seconds, all_cores.cpu_seconds, width, cores, pk,
-                                     frac);
+      all_cores.steps_per_s(), all_cores.rhs_per_s(), one_core.steps_per_s(), one_core.rhs_per_s());
+  const bench_peak::PeakReport pk = bench_peak::report_fraction_of_peak(
+      "batched, all cores", bench_count::count_rhs(sys, x0[0]), static_cast<double>(all_cores.rhs),
+      all_cores.seconds, all_cores.cpu_seconds, width, cores);
   std::printf("\nload average at end %s\n", bench_util::load_average().c_str());
 
   if (!a.out.empty()) {
@@ -195,14 +159,14 @@ int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
       w.row({"steps_per_s", f->name, f->n, f->steps_per_s(), "1/s"});
       w.row({"rhs_per_s", f->name, f->n, f->rhs_per_s(), "1/s"});
     }
-    for (const auto& f : cv) bench_peer::csv_rows(w, f, all_cores.per_traj());
-    bench_peer::csv_peer_rows(w, peer_choice, peer, all_cores, one_core, a.n);
+    for (const auto& f : cmp.sweep) bench_peer::csv_rows(w, f, all_cores.per_traj());
+    bench_peer::csv_peer_rows(w, cmp.peer, peer, all_cores, one_core, a.n);
     for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o)
       w.row({fmt::format("outcome_{}", analysis::to_string(static_cast<analysis::SpeedOutcome>(o))),
              "batched_all_cores", a.n, static_cast<double>(outcomes[o]), "runs"});
     w.row({"exchanges_per_trajectory", "batched_all_cores", a.n,
            static_cast<double>(exchanges) / nd, ""});
-    bench_peak::csv_rows(w, a.n, ops, pk, frac);
+    bench_peak::csv_rows(w, a.n, pk);
     w.commit();
     std::printf("wrote %s\n", a.out.c_str());
   }

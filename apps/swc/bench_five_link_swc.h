@@ -47,7 +47,6 @@ struct FiveLinkSwcBenchArgs {
 /// Runs the bench (see the top); the report goes to stdout, the figures to a.out (CSV
 /// figure,method,n,value,unit) when given. cmd: the bench command (five_link_swc_config reads
 /// which flags it was given). @throws swc::InvalidArgument.
-int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
-                            const Context& ctx);
+int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd, const Context& ctx);
 
 }  // namespace swc::cli

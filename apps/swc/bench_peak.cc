@@ -95,9 +95,10 @@ PeakFraction fraction_of_peak(const bench_count::OpCounts& ops, double E, double
   return f;
 }
 
-void print_fraction_of_peak(const char* what, const bench_count::OpCounts& ops, double E, double T,
-                            double C, int width, int threads, const Peak& p,
-                            const PeakFraction& f) {
+PeakReport report_fraction_of_peak(const char* what, const bench_count::OpCounts& ops, double E,
+                                   double T, double C, int width, int threads) {
+  const Peak p = measure_peak_for(width, threads);
+  const PeakFraction f = fraction_of_peak(ops, E, T, C, p);
   std::printf(
       "\nfraction of peak (%s):\n"
       "  one rhs evaluation: F = %ld flops (%ld add/sub, %ld mul, %ld div, %ld sqrt), S = "
@@ -117,10 +118,13 @@ void print_fraction_of_peak(const char* what, const bench_count::OpCounts& ops, 
       what, ops.flops(), ops.add, ops.mul, ops.div, ops.sqrt, ops.trig, E, T, C, width, threads,
       p.fma.per_wall_s, p.flops.per_wall_s, p.flops.per_cpu_s, p.sin.per_wall_s, p.sin.per_cpu_s,
       f.arith, f.cpu_arith, f.trig, f.cpu_trig);
+  return {ops, p, f};
 }
 
-void csv_rows(io::CsvWriter& w, long n, const bench_count::OpCounts& ops, const Peak& p,
-              const PeakFraction& f) {
+void csv_rows(io::CsvWriter& w, long n, const PeakReport& r) {
+  const bench_count::OpCounts& ops = r.ops;
+  const Peak& p = r.peak;
+  const PeakFraction& f = r.fraction;
   w.row({"rhs_flops", "", 1L, static_cast<double>(ops.flops()), "flop"});
   w.row({"rhs_trig", "", 1L, static_cast<double>(ops.trig), "calls"});
   w.row({"peak_flops", "", 0L, p.flops.per_wall_s, "flop/s"});

@@ -13,8 +13,7 @@
 // Runge-Kutta combinations, error norm, dense output, guard samples and the per-lane control
 // logic are not counted.
 //
-//   const Peak p = measure_peak_for(width, cores);
-//   const PeakFraction f = fraction_of_peak(ops, E, T, C, p);
+//   const PeakReport r = report_fraction_of_peak("batched, all cores", ops, E, T, C, width, cores);
 #pragma once
 
 #include "bench_count.h"
@@ -44,15 +43,20 @@ struct PeakFraction {
 PeakFraction fraction_of_peak(const bench_count::OpCounts& ops, double E, double T, double C,
                               const Peak& p);
 
-/// The report's "fraction of peak" block for the run `what` (e.g. "batched, all cores").
-void print_fraction_of_peak(const char* what, const bench_count::OpCounts& ops, double E, double T,
-                            double C, int width, int threads, const Peak& p,
-                            const PeakFraction& f);
+struct PeakReport {
+  bench_count::OpCounts ops;
+  Peak peak;
+  PeakFraction fraction;
+};
+/// Measures the peak of Batch<width> on `threads` threads, the fractions of the run `what` (e.g.
+/// "batched, all cores": E rhs evaluations, T wall and C CPU seconds) and prints the report's
+/// "fraction of peak" block.
+PeakReport report_fraction_of_peak(const char* what, const bench_count::OpCounts& ops, double E,
+                                   double T, double C, int width, int threads);
 
 /// The CSV rows rhs_flops, rhs_trig, peak_flops, peak_sin, fraction_of_peak_arithmetic,
 /// fraction_of_peak_trig_weighted, cpu_fraction_of_peak_arithmetic,
 /// cpu_fraction_of_peak_trig_weighted (n = the run's trajectories).
-void csv_rows(io::CsvWriter& w, long n, const bench_count::OpCounts& ops, const Peak& p,
-              const PeakFraction& f);
+void csv_rows(io::CsvWriter& w, long n, const PeakReport& r);
 
 }  // namespace swc::cli::bench_peak

@@ -1,8 +1,35 @@
 #include "bench_peer.h"
 
+#include "common.h"
 #include "swc/core/error.h"
+#include "swc/core/validate.h"
 
 namespace swc::cli::bench_peer {
+
+IntegratorOptions run_options(double t_end, double rtol, double atol) {
+  IntegratorOptions o;
+  o.t_end = t_end;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.record_trajectory = false;
+  o.record_events = true;
+  return o;
+}
+
+IntegratorOptions checked_options(long n, long cvodes_n, double cvodes_rtol, double t_end,
+                                  double rtol, double atol, const std::string& out) {
+  require(n >= 2, "n", static_cast<double>(n), "n >= 2");
+  require(cvodes_n >= 2 && cvodes_n <= n, "cvodes-n", static_cast<double>(cvodes_n),
+          "2 <= cvodes-n <= n");
+  require(cvodes_rtol >= 0.0 && cvodes_rtol < 1.0, "cvodes-rtol", cvodes_rtol,
+          "0 (the sweep 1e-6 .. 1e-13) or 0 < cvodes-rtol < 1");
+  require(std::isfinite(t_end) && t_end > 0.0 && t_end <= 100.0, "t-end", t_end,
+          "0 < t-end <= 100 [s]");
+  const IntegratorOptions o = run_options(t_end, rtol, atol);
+  o.validate();
+  if (!out.empty()) require_outputs({{"--out", out}}, {});
+  return o;
+}
 
 std::span<const CvodesConfig> cvodes_configs() {
   static constexpr CvodesConfig kConfigs[] = {
@@ -68,7 +95,8 @@ PeerRatios peer_ratios(const Figure& peer, const Figure& all_cores, const Figure
           peer.cpu_per_traj() / all_cores.cpu_per_traj() * all_cores.threads};
 }
 
-void print_peer(const Peer& p, const Figure& peer, const Figure& all_cores, const Figure& one_core) {
+void print_peer(const Peer& p, const Figure& peer, const Figure& all_cores,
+                const Figure& one_core) {
   const PeerRatios r = peer_ratios(peer, all_cores, one_core);
   std::printf(
       "\npeer at matched accuracy: %s (%s)\n"

@@ -47,6 +47,15 @@ inline constexpr double kReferenceRtol = 1e-13, kReferenceAtol = 1e-15;
 /// atol = this * rtol in every CVODES configuration (the one atol rule; docs/performance.md).
 inline constexpr double kCvodesAtolOverRtol = 1e-2;
 
+/// The options of every bench run: t in [0, t_end], DOP853 at (rtol, atol), events recorded, no
+/// trajectory.
+IntegratorOptions run_options(double t_end, double rtol, double atol);
+/// The five-link workloads' checks of their options (n >= 2, 2 <= cvodes_n <= n, cvodes_rtol 0 or
+/// in (0, 1), 0 < t_end <= 100, the DOP853 options, the --out path), naming the first bad one
+/// (swc::InvalidArgument); returns run_options(t_end, rtol, atol).
+IntegratorOptions checked_options(long n, long cvodes_n, double cvodes_rtol, double t_end,
+                                  double rtol, double atol, const std::string& out);
+
 struct ErrorFigure {
   double max_abs = 0;   ///< see the top [state units, s]
   long mismatched = 0;  ///< trajectories whose termination differs from the reference's
@@ -118,8 +127,9 @@ struct ErrorSet {
 /// The error set of m starts out of all, its reference from `base` (t_end, events, budgets) at
 /// the reference tolerances.
 template <class Sys>
-ErrorSet<Sys::kDim> make_error_set(const Sys& sys, std::span<const std::array<double, Sys::kDim>> all,
-                                   long m, IntegratorOptions base) {
+ErrorSet<Sys::kDim> make_error_set(const Sys& sys,
+                                   std::span<const std::array<double, Sys::kDim>> all, long m,
+                                   IntegratorOptions base) {
   ErrorSet<Sys::kDim> es;
   es.idx = bench_util::spread(static_cast<long>(all.size()), m);
   base.backend = Backend::Dop853;
@@ -241,6 +251,37 @@ void print_peer(const Peer& p, const Figure& peer, const Figure& all_cores, cons
 /// ratio_peer_over_batched_1_core, cpu_ratio_peer_over_batched_all_cores (n = the workload's).
 void csv_peer_rows(io::CsvWriter& w, const Peer& p, const Figure& peer, const Figure& all_cores,
                    const Figure& one_core, long n);
+
+/// The batched runs against the CVODES sweep on the error set, as the five-link workloads report
+/// them: the accuracy paragraph (`states`: which states the error runs over), the table with the
+/// two batched rows and every sweep row (printed as measured), the peer paragraph.
+struct Comparison {
+  std::vector<Figure> sweep;
+  Peer peer;
+  const Figure& peer_figure() const { return sweep[peer.index]; }
+};
+template <class Sys>
+Comparison compare_with_cvodes(const Sys& sys, const ErrorSet<Sys::kDim>& es,
+                               const IntegratorOptions& base, double cvodes_rtol,
+                               const Figure& all_cores, const Figure& one_core,
+                               const char* states) {
+  std::printf(
+      "\naccuracy: error = max over the %zu error-set trajectories (spread over the n) of "
+      "max(|x_final - x_ref|_inf, |t_final - t_ref|)\n  over %s; reference = scalar DOP853 at "
+      "rtol 1e-13, atol 1e-15.\n  CVODES runs one trajectory at a time on the same %zu (1 core), "
+      "atol = rtol/100.\n\n",
+      es.x0.size(), states, es.x0.size());
+  print_head();
+  print_row(all_cores);
+  print_row(one_core);
+  std::fflush(stdout);
+  Comparison c;
+  c.sweep = cvodes_sweep(sys, es, base, sweep_rtols(cvodes_rtol));
+  std::printf("(differ: trajectories whose termination differs from the reference's)\n");
+  c.peer = choose_peer(c.sweep, all_cores.err.max_abs);
+  print_peer(c.peer, c.peer_figure(), all_cores, one_core);
+  return c;
+}
 
 /// "machine: <cpu>, <cores> cores, SIMD width <w> (<isa>); load average at start <load>".
 void print_machine(int cores, int width);
