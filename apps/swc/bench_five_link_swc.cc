@@ -74,8 +74,7 @@ std::vector<X> workload(const Sys& sys, long n, std::uint64_t seed) {
 
 }  // namespace
 
-int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd,
-                            const Context& ctx) {
+int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const IntegratorOptions base =
       bench_peer::checked_options(a.n, a.cvodes_n, a.cvodes_rtol, a.t_end, a.rtol, a.atol, a.out);
 

@@ -17,7 +17,7 @@
 // (10 s), events recorded, no trajectory.
 // Methods: integrate_batch at the widest SIMD width on all cores and on one core (DOP853 at
 // --rtol/--atol, chunks of 64), and the CVODES sweep of bench_peer.h (three configurations x
-// rtol 1e-6 .. 1e-13, atol = rtol/100) one trajectory at a time on --cvodes-n starts spread over
+// rtol 1e-6 .. 1e-13, atol = rtol) one trajectory at a time on --cvodes-n starts spread over
 // the n: that set is the error set too (reference scalar DOP853 at 1e-13/1e-15), and the peer is
 // chosen on it by the rule of bench_peer.h. Also: each run classified by the convergence study's
 // criterion (5 steps within 5 % of the command), the rhs counted on a counting scalar
@@ -26,27 +26,25 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <cstdint>
-#include <string>
 
+#include "bench_five_link.h"
 #include "common.h"
 
 namespace swc::cli {
 
-struct FiveLinkSwcBenchArgs {
-  long n = 1000;
-  double rtol = 1e-10;
-  double atol = 1e-12;
-  long cvodes_n = 8;
-  double cvodes_rtol = 0.0;  ///< 0: the sweep 1e-6 .. 1e-13
-  std::uint64_t seed = 1;
-  double t_end = 10.0;
-  std::string out;
-};
+/// The options of the five-link benches (bench_five_link.h) at this workload's defaults: n 1000,
+/// cvodes_n 8, t_end 10 s (rtol 1e-10, atol 1e-12, seed 1, the sweep).
+inline FiveLinkBenchArgs five_link_swc_bench_defaults() {
+  FiveLinkBenchArgs a;
+  a.n = 1000;
+  a.cvodes_n = 8;
+  a.t_end = 10.0;
+  return a;
+}
 
 /// Runs the bench (see the top); the report goes to stdout, the figures to a.out (CSV
 /// figure,method,n,value,unit) when given. cmd: the bench command (five_link_swc_config reads
 /// which flags it was given). @throws swc::InvalidArgument.
-int run_five_link_swc_bench(const FiveLinkSwcBenchArgs& a, const CLI::App& cmd, const Context& ctx);
+int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, const Context& ctx);
 
 }  // namespace swc::cli

@@ -137,6 +137,7 @@ void csv_rows(io::CsvWriter& w, const Figure& f, double batched_all_cores_per_tr
   w.row({"final_state_error", f.name, f.n, f.err.max_abs, "state units"});
   w.row({"terminations_differing", f.name, f.n, static_cast<double>(f.err.mismatched), ""});
   w.row({"rtol", f.name, f.n, f.rtol, ""});
+  w.row({"atol", f.name, f.n, f.atol, ""});
   w.row({"ratio_over_batched_all_cores", f.name, f.n, f.per_traj() / batched_all_cores_per_traj,
          "x"});
 }

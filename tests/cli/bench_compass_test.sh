@@ -15,7 +15,7 @@ for m in batched__all_cores batched__1_core scalar_DOP853_path__1_core CVODES_on
   done
 done
 for c in bdf_newton adams_newton adams_fixed_point; do
-  for f in wall cpu per_trajectory final_state_error terminations_differing rtol ratio_over_batched_all_cores; do
+  for f in wall cpu per_trajectory final_state_error terminations_differing rtol atol ratio_over_batched_all_cores; do
     [ -n "$(val "$f" "cvodes_${c}_rtol_1e-09")" ] || fail "no $f row for cvodes_${c}_rtol_1e-09"
   done
 done

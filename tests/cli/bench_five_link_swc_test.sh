@@ -12,7 +12,7 @@ rc=$?
 val() { awk -F, -v f="$1" -v m="$2" '!/^#/ && $1 == f && $2 == m { print $4 }' out/b.csv; }
 for m in batched_all_cores batched_1_core cvodes_bdf_newton_rtol_1e-08 cvodes_adams_newton_rtol_1e-08 \
   cvodes_adams_fixed_point_rtol_1e-08; do
-  for f in wall cpu per_trajectory final_state_error terminations_differing rtol ratio_over_batched_all_cores; do
+  for f in wall cpu per_trajectory final_state_error terminations_differing rtol atol ratio_over_batched_all_cores; do
     [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
   done
 done
@@ -21,6 +21,11 @@ for m in batched_all_cores batched_1_core; do
     v=$(val "$f" "$m")
     awk -v v="$v" 'BEGIN { exit !(v + 0 > 0) }' || fail "$f of $m = '$v', expected > 0"
   done
+done
+# The atol rule of the sweep: atol = rtol.
+for c in bdf_newton adams_newton adams_fixed_point; do
+  m="cvodes_${c}_rtol_1e-08"
+  [ "$(val atol "$m")" = "$(val rtol "$m")" ] || fail "atol of $m = $(val atol "$m"), expected its rtol $(val rtol "$m")"
 done
 e1=$(val final_state_error batched_all_cores)
 e2=$(val final_state_error batched_1_core)

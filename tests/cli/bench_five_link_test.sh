@@ -12,7 +12,7 @@ rc=$?
 val() { awk -F, -v f="$1" -v m="$2" '!/^#/ && $1 == f && $2 == m { print $4 }' "${3:-out/b.csv}"; }
 for m in batched_all_cores batched_1_core cvodes_bdf_newton_rtol_1e-08 cvodes_adams_newton_rtol_1e-08 \
   cvodes_adams_fixed_point_rtol_1e-08; do
-  for f in per_trajectory final_state_error terminations_differing rtol ratio_over_batched_all_cores; do
+  for f in per_trajectory final_state_error terminations_differing rtol atol ratio_over_batched_all_cores; do
     [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
   done
 done
