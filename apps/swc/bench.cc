@@ -167,7 +167,7 @@ int run(const BenchArgs& a, const Context& ctx) {
   // cvodes_n trajectories (the figures of the method table).
   std::printf(
       "\nCVODES sweep: BDF + Newton, Adams + Newton, Adams + fixed point at rtol %s, atol = "
-      "rtol,\n  each one trajectory at a time (1 core), timed on the %d error-set "
+      "rtol/100,\n  each one trajectory at a time (1 core), timed on the %d error-set "
       "trajectories:\n",
       a.cvodes_rtol > 0 ? fmt::format("{:g} (--cvodes-rtol)", a.cvodes_rtol).c_str()
                         : "1e-6 .. 1e-13",
@@ -324,7 +324,7 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->footer(
       "Workload: SWC-PD compass of Fig. 3, qbar=0.3, Kp=400, Kd=40, impact reset, "
       "x0=(-qbar,qbar,v,-v), v evenly spaced over [0.5,3.5], t_end=5 s. CVODES: BDF + Newton, "
-      "Adams + Newton and Adams + fixed point at rtol 1e-6..1e-13 (atol = rtol), timed on "
+      "Adams + Newton and Adams + fixed point at rtol 1e-6..1e-13 (atol = rtol/100), timed on "
       "the --ref-n error set; the peer = the fastest whose error <= the batched error (no "
       "termination differing), else the most accurate (flagged), timed again on --cvodes-n "
       "trajectories. The report goes to stdout. Run on an idle machine: other load disturbs the "
@@ -336,7 +336,7 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--atol", a->atol, "DOP853 absolute tolerance")->capture_default_str();
   cmd->add_option("--cvodes-rtol", a->cvodes_rtol,
                   "Restrict the CVODES sweep to this relative tolerance (every configuration; "
-                  "atol = rtol); 0 = the sweep 1e-6..1e-13")
+                  "atol = rtol/100); 0 = the sweep 1e-6..1e-13")
       ->capture_default_str();
   cmd->add_option("--cvodes-n", a->cvodes_n,
                   "CVODES runs on this many trajectories spread over the workload (one at a "

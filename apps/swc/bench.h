@@ -10,7 +10,7 @@
 // (one core). For each: wall time, trajectories/s, accepted steps/s, final-state error against a
 // tight reference (scalar DOP853, rtol 1e-13, atol 1e-15) on the error set, --ref-n (64)
 // trajectories spread over the range. CVODES: the sweep of bench_peer.h (BDF + Newton, Adams +
-// Newton, Adams + fixed point, each at rtol 1e-6 .. 1e-13 with atol = rtol; --cvodes-rtol
+// Newton, Adams + fixed point, each at rtol 1e-6 .. 1e-13 with atol = rtol/100; --cvodes-rtol
 // restricts it to one rtol) timed on the error set; the peer = the fastest configuration whose
 // error is at most the batched one's with no termination differing, else the most accurate
 // (flagged); the peer alone is then timed again on --cvodes-n (200) trajectories spread over the

@@ -11,8 +11,8 @@
 // The CVODES sweep: every configuration of cvodes_configs() (BDF + Newton with the exact Jet
 // Jacobian, Adams–Moulton + Newton, Adams–Moulton + fixed-point iteration; integrate/
 // cvodes_solver.h) at every rtol of sweep_rtols (1e-6, 1e-7, ..., 1e-13, or the one rtol given),
-// atol = kCvodesAtolOverRtol rtol = rtol, each timed one trajectory at a time on one core over
-// the error set, its error against the reference.
+// atol = kCvodesAtolOverRtol rtol = rtol / 100, each timed one trajectory at a time on one core
+// over the error set, its error against the reference.
 //
 // The peer (choose_peer): the fastest configuration (wall time per trajectory on the error set)
 // whose error is at most the batched one's with no termination differing ("matched"); when none
@@ -44,12 +44,11 @@
 namespace swc::cli::bench_peer {
 
 inline constexpr double kReferenceRtol = 1e-13, kReferenceAtol = 1e-15;
-/// atol = this * rtol in every CVODES configuration: the one atol rule, atol = rtol, so that the
-/// error weights 1 / (rtol (|x_k| + 1)) are absolute for the small states and relative for the
-/// large ones, as the absolute final-state error the benches measure. (atol = rtol / 100, the
-/// DOP853 runs' ratio, made CVODES 1.3-4x slower at the same error on the compass and SWC
-/// workloads: docs/performance.md, "The atol rule".)
-inline constexpr double kCvodesAtolOverRtol = 1.0;
+/// atol = this * rtol in every CVODES configuration: the one atol rule, atol = rtol / 100, the
+/// ratio of the DOP853 runs (1e-12 / 1e-10). Looser (atol = rtol) is cheaper on the compass but
+/// cannot reach the batched error where the robot comes to rest (rates -> 0) on the SWC workload:
+/// docs/performance.md, "The atol rule".
+inline constexpr double kCvodesAtolOverRtol = 1e-2;
 
 /// The options of every bench run: t in [0, t_end], DOP853 at (rtol, atol), events recorded, no
 /// trajectory.
@@ -273,7 +272,7 @@ Comparison compare_with_cvodes(const Sys& sys, const ErrorSet<Sys::kDim>& es,
       "\naccuracy: error = max over the %zu error-set trajectories (spread over the n) of "
       "max(|x_final - x_ref|_inf, |t_final - t_ref|)\n  over %s; reference = scalar DOP853 at "
       "rtol 1e-13, atol 1e-15.\n  CVODES runs one trajectory at a time on the same %zu (1 core), "
-      "atol = rtol.\n\n",
+      "atol = rtol/100.\n\n",
       es.x0.size(), states, es.x0.size());
   print_head();
   print_row(all_cores);

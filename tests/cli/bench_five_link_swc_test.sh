@@ -22,10 +22,10 @@ for m in batched_all_cores batched_1_core; do
     awk -v v="$v" 'BEGIN { exit !(v + 0 > 0) }' || fail "$f of $m = '$v', expected > 0"
   done
 done
-# The atol rule of the sweep: atol = rtol.
+# The atol rule of the sweep: atol = rtol / 100.
 for c in bdf_newton adams_newton adams_fixed_point; do
   m="cvodes_${c}_rtol_1e-08"
-  [ "$(val atol "$m")" = "$(val rtol "$m")" ] || fail "atol of $m = $(val atol "$m"), expected its rtol $(val rtol "$m")"
+  near "$(val atol "$m")" 1e-10 1e-24 || fail "atol of $m = $(val atol "$m"), expected rtol / 100 = 1e-10"
 done
 e1=$(val final_state_error batched_all_cores)
 e2=$(val final_state_error batched_1_core)
