@@ -19,7 +19,7 @@ struct OpCounts {
   long add = 0;   ///< + and - (unary minus excluded: a sign flip is not arithmetic)
   long mul = 0;   ///< *
   long div = 0;   ///< /
-  long trig = 0;  ///< sin, cos
+  long trig = 0;  ///< calls of the sin/cos kernel: sin, cos, sincos
   long sqrt = 0;  ///< sqrt
   long flops() const { return add + mul + div + sqrt; }
 };
@@ -69,6 +69,13 @@ inline Counted sin(Counted a) {
 }
 inline Counted cos(Counted a) {
   return ++g_ops.trig, Counted(std::cos(a.v));
+}
+/// One kernel call for both (swc::math::sincos finds it by argument-dependent lookup): counted as
+/// one sin/cos, as the physics' sincos is one call of the kernel.
+inline void sincos_of(Counted a, Counted& s, Counted& c) {
+  ++g_ops.trig;
+  s = Counted(std::sin(a.v));
+  c = Counted(std::cos(a.v));
 }
 inline Counted sqrt(Counted a) {
   return ++g_ops.sqrt, Counted(std::sqrt(a.v));

@@ -101,13 +101,11 @@ int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, con
 
   // The error set: cvodes_n starts spread over the n, and their reference.
   const auto es = bench_peer::make_error_set(sys, all, a.cvodes_n, base);
-  // Long runs: small tasks balance the threads (at least 4 per thread, at most 64 runs each).
-  const std::size_t chunk = static_cast<std::size_t>(std::clamp(a.n / (4L * cores), 16L, 64L));
   std::vector<Run> runs_all;
   const Figure all_cores =
-      bench_peer::time_batch(sys, all, base, 0, 0, "batched_all_cores", es, &runs_all, chunk);
+      bench_peer::time_batch(sys, all, base, 0, 0, "batched_all_cores", es, &runs_all);
   const Figure one_core =
-      bench_peer::time_batch(sys, all, base, 1, 0, "batched_1_core", es, nullptr, chunk);
+      bench_peer::time_batch(sys, all, base, 1, 0, "batched_1_core", es, nullptr);
 
   // What the runs did (the convergence study's classification).
   const analysis::SettlingCriterion crit;

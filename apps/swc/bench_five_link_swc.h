@@ -16,7 +16,7 @@
 // an event chatter that CVODES and DOP853 resolve differently.) Every run: t in [0, --t-end]
 // (10 s), events recorded, no trajectory.
 // Methods: integrate_batch at the widest SIMD width on all cores and on one core (DOP853 at
-// --rtol/--atol, chunks of n / (4 cores) runs, 16 to 64), and the CVODES sweep of bench_peer.h
+// --rtol/--atol), and the CVODES sweep of bench_peer.h
 // (three configurations x rtol 1e-6 .. 1e-13, atol = rtol/100) one trajectory at a time on
 // --cvodes-n starts spread over the n: that set is the error set too (reference scalar DOP853 at
 // 1e-13/1e-15), and the peer is chosen on it by the rule of bench_peer.h. Also: each run classified

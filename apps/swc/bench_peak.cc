@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "bench_util.h"
+#include "swc/core/math.h"
 #include "swc/core/parallel.h"
 #include "swc/core/simd.h"
 
@@ -37,7 +38,9 @@ Rate fma_lane_rate(int threads, long iters) {
   return {ops / dt, ops / dc};
 }
 
-/// xsimd::sin lane evaluations per second on all threads.
+/// swc::math::sin lane evaluations per second on all threads: the kernel the physics calls
+/// (core/math.h), whose sin-only form is its cheapest (so the trig-weighted fraction is not
+/// flattered by a slow reference).
 template <int W>
 Rate sin_lane_rate(int threads, long iters) {
   using B = Batch<W>;
@@ -49,7 +52,7 @@ Rate sin_lane_rate(int threads, long iters) {
     for (int k = 0; k < K; ++k) x[k] = B(0.1 + 0.1 * k + 0.01 * static_cast<double>(task));
     const B a(0.5), c(0.3);
     for (long i = 0; i < iters; ++i)
-      for (int k = 0; k < K; ++k) x[k] = xsimd::fma(xsimd::sin(x[k]), a, c);
+      for (int k = 0; k < K; ++k) x[k] = xsimd::fma(math::sin(x[k]), a, c);
     B s(0.0);
     for (int k = 0; k < K; ++k) s += x[k];
     g_sink = g_sink + xsimd::hadd(s);
@@ -106,13 +109,13 @@ PeakReport report_fraction_of_peak(const char* what, const bench_count::OpCounts
       "  rhs evaluations E = %.4g (sum of HybridRunResult::rhs_evaluations), wall T = "
       "%.4f s, CPU C = %.4f s\n"
       "  measured peak on Batch<%d>, %d threads: %.4g FMA lanes/s = %.4g flop/s (FMA = 2 "
-      "flops; per CPU second %.4g), xsimd::sin %.4g lanes/s (per CPU second %.4g)\n"
+      "flops; per CPU second %.4g), swc::math::sin %.4g lanes/s (per CPU second %.4g)\n"
       "                                      wall       CPU-time\n"
       "  arithmetic  F*E / (T * peak_flops)  %8.4f   %8.4f\n"
       "  trig-weighted (F*E/peak_flops + S*E/peak_sin) / T\n"
       "                                      %8.4f   %8.4f\n"
       "  trig-weighted = the time the counted rhs work would take at the measured peak "
-      "rates (each sin/cos\n  at xsimd::sin's throughput), over the run's time. Counts "
+      "rates (each sin/cos\n  at swc::math::sin's throughput), over the run's time. Counts "
       "the rhs only: the Runge-Kutta combinations,\n  error norm, dense output, guard "
       "samples and the per-lane control logic are not counted.\n",
       what, ops.flops(), ops.add, ops.mul, ops.div, ops.sqrt, ops.trig, E, T, C, width, threads,

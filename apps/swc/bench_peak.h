@@ -2,7 +2,7 @@
 // for `swc bench`.
 //
 // Peak, measured on Batch<W> (the run's lane width) on `threads` threads: fused multiply-adds with
-// 16 independent accumulators (peak_flops = 2 flops per lane per FMA) and xsimd::sin with 8
+// 16 independent accumulators (peak_flops = 2 flops per lane per FMA) and swc::math::sin (core/math.h, the kernel the physics calls) with 8
 // independent chains (peak_sin, lane evaluations per second), both per wall second and per
 // process-CPU second. With F flops and S sin/cos per rhs evaluation (bench_count.h), E rhs
 // evaluations in the run and its time T (wall) or C (CPU):
@@ -28,7 +28,7 @@ struct Rate {
 struct Peak {
   Rate fma;    ///< FMAs per second (lanes counted: one FMA on Batch<8> is 8)
   Rate flops;  ///< 2 per lane FMA
-  Rate sin;    ///< xsimd::sin lane evaluations per second
+  Rate sin;    ///< swc::math::sin lane evaluations per second
 };
 
 /// The peak of Batch<width> on `threads` threads (zeros for a width without a batch type here).

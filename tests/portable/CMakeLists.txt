@@ -12,7 +12,7 @@ set(SWC_PROBE_SOURCES
     ${src}/core/parallel.cc ${src}/core/simd.cc ${src}/core/validate.cc
     ${src}/hybrid/compass_system.cc ${src}/hybrid/five_link_system.cc ${src}/hybrid/guard.cc
     ${src}/integrate/batch_options.cc ${src}/integrate/options.cc
-    ${src}/models/compass.cc ${src}/models/five_link.cc
+    ${src}/models/compass.cc ${src}/models/five_link.cc ${src}/multibody/tree.cc
     ${src}/integrate/batch_kernel_compass_avx2.cc ${src}/integrate/batch_kernel_compass_avx512.cc
     ${src}/integrate/batch_kernel_five_link_avx2.cc
     ${src}/integrate/batch_kernel_five_link_avx512.cc)
