@@ -2,10 +2,10 @@
 // for `swc bench`.
 //
 // Peak, measured on Batch<W> (the run's lane width) on `threads` threads: fused multiply-adds with
-// 16 independent accumulators (peak_flops = 2 flops per lane per FMA) and swc::math::sin (core/math.h, the kernel the physics calls) with 8
-// independent chains (peak_sin, lane evaluations per second), both per wall second and per
-// process-CPU second. With F flops and S sin/cos per rhs evaluation (bench_count.h), E rhs
-// evaluations in the run and its time T (wall) or C (CPU):
+// 16 independent accumulators (peak_flops = 2 flops per lane per FMA) and swc::math::sin
+// (core/math.h, the kernel the physics calls) with 8 independent chains (peak_sin, lane evaluations
+// per second), both per wall second and per process-CPU second. With F flops and S sin/cos per rhs
+// evaluation (bench_count.h), E rhs evaluations in the run and its time T (wall) or C (CPU):
 //   arithmetic fraction     = F E / (T peak_flops)
 //   trig-weighted fraction  = (F E / peak_flops + S E / peak_sin) / T
 // (the same with C and the per-CPU-second peaks). The second is the time the counted rhs work

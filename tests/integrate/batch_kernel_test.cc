@@ -12,6 +12,7 @@
 
 #include "common/bitwise.h"
 #include "common/simd_widths.h"
+#include "common/standard_compass.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/integrate/hybrid_lane.h"
@@ -19,14 +20,9 @@
 namespace swc {
 namespace {
 
+/// The standard workload's system (tests/common/standard_compass.h).
 CompassSystem StandardSystem() {
-  CompassSystemConfig c;
-  c.model = {2.0, 1.2, 0.4, 0.2, 9.81, 0.0};
-  c.controller = ControllerKind::SwcPd;
-  c.reset = ResetKind::Impact;
-  c.qbar = 0.3;
-  c.gains = {400.0, 40.0};
-  return CompassSystem(c);
+  return testing::StandardCompass();
 }
 
 constexpr int W = 4;
@@ -86,9 +82,10 @@ TEST(BatchKernel, LanesAreBitwiseTheScalarDriverAndQuietMarksNoCrossing) {
   // Lane 0: mid-stride, a short step (no guard near): quiet. Lane 1: just before q1 = qbar, a
   // step across it: not quiet. Lane 2: as lane 0 but its start value of guard 0 has the other
   // sign (as if the lane had just crossed): not quiet. Lane 3: a step so long it is rejected.
-  const std::array<Lane, W> lanes{
-      MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 2e-4), MakeLane(sys, {0.2999, -0.2999, 1.5, -1.5}, 2e-4),
-      MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 2e-4), MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 0.02)};
+  const std::array<Lane, W> lanes{MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 2e-4),
+                                  MakeLane(sys, {0.2999, -0.2999, 1.5, -1.5}, 2e-4),
+                                  MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 2e-4),
+                                  MakeLane(sys, {-0.1, 0.1, 1.5, -1.5}, 0.02)};
   dop853::StepBlock<W, N, G> b;
   for (int l = 0; l < W; ++l) Fill(b, l, lanes[l]);
   b.g0[0][2] = -b.g0[0][2];

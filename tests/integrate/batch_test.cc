@@ -13,22 +13,16 @@
 #include "common/bitwise.h"
 #include "common/canonical_systems.h"
 #include "common/simd_widths.h"
+#include "common/standard_compass.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 
 namespace swc {
 namespace {
 
-/// The standard workload of issue 3: the SWC-PD compass, Fig. 3 parameters, qbar = 0.3,
-/// Kp = 400, Kd = 40, physical impact, from states on the constraint manifold.
+/// The standard workload's system (tests/common/standard_compass.h).
 CompassSystem StandardSystem() {
-  CompassSystemConfig c;
-  c.model = {2.0, 1.2, 0.4, 0.2, 9.81, 0.0};
-  c.controller = ControllerKind::SwcPd;
-  c.reset = ResetKind::Impact;
-  c.qbar = 0.3;
-  c.gains = {400.0, 40.0};
-  return CompassSystem(c);
+  return testing::StandardCompass();
 }
 
 std::vector<std::array<double, 4>> ManifoldStates(int n, double v_lo, double v_hi) {

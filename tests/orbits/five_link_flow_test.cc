@@ -98,9 +98,10 @@ TEST(FiveLinkFlow, JetDerivativeOfTheSectionMapAcrossAnImpactEqualsCentralDiffer
     return s.x;
   };
   const double worst = jet_vs_central_differences(xm, 5e-5, map);
-  std::printf("five-link section map (impact, %.3f s of stance, next heel strike): max |Jet - CD| "
-              "/ max(1, |CD|) = %.2e\n",
-              ref.period, worst);
+  std::printf(
+      "five-link section map (impact, %.3f s of stance, next heel strike): max |Jet - CD| "
+      "/ max(1, |CD|) = %.2e\n",
+      ref.period, worst);
 }
 
 // ------------------------------------------------------------------------------ batched path
@@ -132,7 +133,8 @@ void expect_bitwise_at_width(int width) {
   const FiveLinkSystem sys;
   const auto x0 = batch_states();
   std::vector<HybridRunResult<10>> ref;
-  for (const auto& x : x0) ref.push_back(integrate_dop853(sys, 0.0, x, batch_options(1, 1).integrator));
+  for (const auto& x : x0)
+    ref.push_back(integrate_dop853(sys, 0.0, x, batch_options(1, 1).integrator));
   int strikes = 0, falls = 0;
   for (const auto& r : ref) {
     for (const auto& e : r.events) strikes += e.guard == FiveLinkSystem::kHeelStrike;
@@ -147,9 +149,10 @@ void expect_bitwise_at_width(int width) {
       ASSERT_TRUE(testing::BitwiseEqual(r.runs[i], ref[i]))
           << "trajectory " << i << ", width " << width << ", threads " << threads;
   }
-  std::printf("five-link batch, width %d: %zu runs bitwise integrate_dop853's on 1 and 2 threads "
-              "(%d heel strikes, %d falls)\n",
-              width, x0.size(), strikes, falls);
+  std::printf(
+      "five-link batch, width %d: %zu runs bitwise integrate_dop853's on 1 and 2 threads "
+      "(%d heel strikes, %d falls)\n",
+      width, x0.size(), strikes, falls);
 }
 
 TEST(FiveLinkFlow, BatchWidth1IsBitwiseTheScalarPath) {

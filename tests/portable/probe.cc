@@ -70,7 +70,8 @@ int main() {
   }
   std::vector<std::array<double, 10>> xf;
   for (int i = 0; i < 8; ++i)
-    xf.push_back({0.12 + 0.002 * i, -0.08 - 0.002 * i, 0.4, 0.38, 0.05, 0.3 + 0.01 * i, 0, 0, 0, 0});
+    xf.push_back(
+        {0.12 + 0.002 * i, -0.08 - 0.002 * i, 0.4, 0.38, 0.05, 0.3 + 0.01 * i, 0, 0, 0, 0});
   int status = run("compass", swc::CompassSystem(c), xc, 2.0);
   status |= run("five_link", swc::FiveLinkSystem(swc::FiveLinkParams{}), xf, 1.5);
   return status;

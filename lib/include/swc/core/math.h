@@ -157,8 +157,8 @@ ceres::Jet<S, N> cos(const ceres::Jet<S, N>& x) {
   detail::sincos_kernel(x, s, c);
 }
 template <class A>
-[[gnu::always_inline]] inline void sincos(const xsimd::batch<double, A>& x, xsimd::batch<double, A>& s,
-            xsimd::batch<double, A>& c) {
+[[gnu::always_inline]] inline void sincos(const xsimd::batch<double, A>& x,
+                                          xsimd::batch<double, A>& s, xsimd::batch<double, A>& c) {
   detail::sincos_kernel(x, s, c);
 }
 template <int N>

@@ -30,9 +30,9 @@
 #include "swc/core/scalar.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/integrate/step_block.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
-#include "swc/integrate/step_block.h"
 
 namespace swc {
 

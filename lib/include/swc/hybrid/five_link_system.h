@@ -34,9 +34,9 @@
 #include "swc/core/error.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/integrate/step_block.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
-#include "swc/integrate/step_block.h"
 
 namespace swc {
 

@@ -116,7 +116,7 @@ template <int W, class Sys>
 using Block = dop853::StepBlock<W, Sys::kDim, Sys::kMaxGuards>;
 
 /// Whether the library ships a compiled W-lane step kernel for Sys (declared next to the system,
-/// e.g. hybrid/compass_system.h; defined in lib/src/integrate/batch_kernels_<isa>.cc).
+/// e.g. hybrid/compass_system.h; defined in lib/src/integrate/batch_kernel_<system>_<isa>.cc).
 template <int W, class Sys>
 concept LibraryKernel = requires(const Sys& s, Block<W, Sys>& b) {
   library_batch_step(IsaOf<W>{}, s, 0.0, 0.0, b);
@@ -259,11 +259,11 @@ void run_scalar(const Sys& sys, const IntegratorOptions& opt, double t0,
 
 inline int resolve_width(int requested, int available, int compiled) {
   if (requested == 0) return available >= 4 ? available : 1;
-  const bool ok = requested == 1 || (requested == 4 && available >= 4) ||
-                  (requested == 8 && available >= 8);
+  const bool ok =
+      requested == 1 || (requested == 4 && available >= 4) || (requested == 8 && available >= 8);
   if (!ok) {
-    const std::string widths = std::string("1") + (available >= 4 ? ", 4" : "") +
-                               (available >= 8 ? ", 8" : "");
+    const std::string widths =
+        std::string("1") + (available >= 4 ? ", 4" : "") + (available >= 8 ? ", 8" : "");
     require(false, "width", requested,
             "0 (widest available) or one of the widths available here: " + widths +
                 " (kernels compiled for width up to " + std::to_string(compiled) +

@@ -38,8 +38,8 @@ struct alignas(64) StepBlock {
   alignas(64) double g0[kGuardRows][W];
 
   // Out.
-  alignas(64) double err[W];       ///< Hairer's error norm of the trial step
-  alignas(64) double h_factor[W];  ///< h_new / h (accept or reject factor, as StepOutcome)
+  alignas(64) double err[W];         ///< Hairer's error norm of the trial step
+  alignas(64) double h_factor[W];    ///< h_new / h (accept or reject factor, as StepOutcome)
   alignas(64) double finite[W];      ///< 1 where err and every y1[n] are finite, else 0
   alignas(64) double finite_k12[W];  ///< 1 where every k12[n] is finite, else 0
   /// 1 where no guard can have crossed in the step: for every guard i, each consecutive pair of
@@ -48,8 +48,8 @@ struct alignas(64) StepBlock {
   /// landing on zero); else 0. NaN samples count as possible crossings.
   alignas(64) double quiet[W];
   alignas(64) double y1[N][W];
-  alignas(64) double k12[N][W];  ///< f(t_new, y1)
-  alignas(64) double r[8][N][W];  ///< dense-output coefficients (DenseOutput::r)
+  alignas(64) double k12[N][W];            ///< f(t_new, y1)
+  alignas(64) double r[8][N][W];           ///< dense-output coefficients (DenseOutput::r)
   alignas(64) double g[M][kGuardRows][W];  ///< g[j-1]: at theta = j / M; g[M-1] at (t_new, y1)
 };
 
@@ -60,21 +60,21 @@ struct alignas(64) StepBlock {
 /// the CPU runs the width). A project can do the same for its own system: this macro next to the
 /// system, and SWC_DEFINE_BATCH_KERNEL in one translation unit per instruction set compiled with
 /// its flags (-mavx2 -mfma for IsaAvx2 / width 4, -mavx512f for IsaAvx512 / width 8).
-#define SWC_DECLARE_BATCH_KERNELS(SYS)                                                         \
-  namespace dop853 {                                                                           \
-  void library_batch_step(IsaAvx2, const SYS& sys, double rtol, double atol,                   \
-                          StepBlock<4, SYS::kDim, SYS::kMaxGuards>& block);                    \
-  void library_batch_step(IsaAvx512, const SYS& sys, double rtol, double atol,                 \
-                          StepBlock<8, SYS::kDim, SYS::kMaxGuards>& block);                    \
+#define SWC_DECLARE_BATCH_KERNELS(SYS)                                         \
+  namespace dop853 {                                                           \
+  void library_batch_step(IsaAvx2, const SYS& sys, double rtol, double atol,   \
+                          StepBlock<4, SYS::kDim, SYS::kMaxGuards>& block);    \
+  void library_batch_step(IsaAvx512, const SYS& sys, double rtol, double atol, \
+                          StepBlock<8, SYS::kDim, SYS::kMaxGuards>& block);    \
   }
 
 /// Defines, inside namespace swc, the W-lane kernel of SYS for ISA (IsaAvx2 with W = 4, IsaAvx512
 /// with W = 8) in a translation unit that includes integrate/batch_kernel.h and is compiled with
 /// that instruction set's flags.
-#define SWC_DEFINE_BATCH_KERNEL(SYS, ISA, W)                                                   \
-  namespace dop853 {                                                                           \
-  void library_batch_step(ISA, const SYS& sys, double rtol, double atol,                       \
-                          StepBlock<W, SYS::kDim, SYS::kMaxGuards>& block) {                   \
-    batch_step<W>(sys, rtol, atol, block);                                                     \
-  }                                                                                            \
+#define SWC_DEFINE_BATCH_KERNEL(SYS, ISA, W)                                 \
+  namespace dop853 {                                                         \
+  void library_batch_step(ISA, const SYS& sys, double rtol, double atol,     \
+                          StepBlock<W, SYS::kDim, SYS::kMaxGuards>& block) { \
+    batch_step<W>(sys, rtol, atol, block);                                   \
+  }                                                                          \
   }
