@@ -27,7 +27,7 @@ run_both() {  # run_both NAME ARGS...: runs both binaries, compares data rows an
   wn=$(grep -oE '\([0-9]+ lanes' "native_$name.err" || true)
   wp=$(grep -oE '\([0-9]+ lanes' "portable_$name.err" || true)
   [ "$wn" = "$wp" ] || fail "$name: lane width native '$wn', portable '$wp'"
-  echo "$name: $(rows "native_$name.csv" | wc -l) rows identical; ${wp:-width not reported}"
+  echo "$name: $(rows "native_$name.csv" | tail -n +2 | wc -l) data rows identical; ${wp:-width not reported}"
 }
 
 run_both compass batch --model "$SRC/data/models/fig3.json" --qbar 0.3 --tmax 2 \

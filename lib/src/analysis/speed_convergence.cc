@@ -245,9 +245,8 @@ std::vector<ConvergenceRecord> run_convergence(const Sys& sys,
   bo.integrator = convergence_integrator_options(o);
   bo.threads = o.threads;
   bo.width = o.width;
-  bo.chunk = 64;
   bo.keep_messages = false;
-  ConvergenceRunInfo used{resolve_batch_width(o.width), 1};
+  ConvergenceRunInfo used{resolve_batch_width<Sys>(o.width), 1};
   const std::span<const Sys::State<double>> all(x0s);
   for (std::size_t b = 0; b < x0s.size(); b += o.block) {
     const std::size_t e = std::min(x0s.size(), b + o.block);
