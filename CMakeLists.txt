@@ -16,6 +16,7 @@ option(SWC_BUILD_APPS "Build the swc command line" ON)
 option(SWC_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(SWC_BUILD_EXAMPLES "Build the bring-your-own-model examples (examples/)" ON)
 option(SWC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(SWC_MPI "Distribute batch, region, sweep, fix-surface and verify over MPI ranks (mpirun)" ON)
 
 include(GNUInstallDirs)
 
@@ -36,6 +37,21 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# MPI (Open MPI from Debian: openmpi-bin, libopenmpi-dev; scripts/setup installs them) is on when
+# CMake finds it; -DSWC_MPI=OFF builds without it (swc then refuses to run under mpirun with more
+# than one process).
+set(SWC_WITH_MPI OFF)
+if(SWC_MPI)
+  set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, from C++
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(SWC_WITH_MPI ON)
+  else()
+    message(WARNING "SWC_MPI: no MPI found (install openmpi-bin libopenmpi-dev); building without")
+  endif()
+endif()
+find_program(SWC_MPIRUN NAMES mpirun mpiexec)
+message(STATUS "swc: MPI transport ${SWC_WITH_MPI}")
 
 # ISA flags are a property of this build tree, not of the swc::swc target: every target built here
 # (library, command line, tests, benchmarks, in-tree examples) is compiled for this machine, while

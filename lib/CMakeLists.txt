@@ -1,5 +1,12 @@
 # The swc library: public headers in include/swc/<layer>/, sources in src/<layer>/.
 file(GLOB_RECURSE SWC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+# The MPI transport (run/mpi_transport.h): the real one with MPI, else the stub that says so.
+list(FILTER SWC_SOURCES EXCLUDE REGEX "/src/run/mpi_transport(_none)?\\.cc$")
+if(SWC_WITH_MPI)
+  list(APPEND SWC_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/run/mpi_transport.cc)
+else()
+  list(APPEND SWC_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/run/mpi_transport_none.cc)
+endif()
 add_library(swc ${SWC_SOURCES})
 add_library(swc::swc ALIAS swc)
 target_include_directories(swc PUBLIC
@@ -12,6 +19,14 @@ target_link_libraries(swc
           SUNDIALS::sunlinsoldense_shared NLopt::nlopt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           $<BUILD_INTERFACE:fmt::fmt>)
 target_compile_options(swc PRIVATE -Wall -Wextra -Wpedantic)
+# MPI's headers and flags for its one translation unit only (the others keep their flags and
+# their ccache entries); its libraries for whatever links swc.
+if(SWC_WITH_MPI)
+  get_target_property(SWC_MPI_INCLUDES MPI::MPI_CXX INTERFACE_INCLUDE_DIRECTORIES)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/run/mpi_transport.cc PROPERTIES
+                              INCLUDE_DIRECTORIES "${SWC_MPI_INCLUDES}")
+  target_link_libraries(swc PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+endif()
 # Eigen's fixed-size objects are aligned to what the compiler flags allow (16 bytes for SSE2,
 # 32 for AVX, 64 for AVX-512), which changes the layout of every public struct that holds one.
 # Fixing the bound here makes the layouts the same in the library and in a consumer compiled

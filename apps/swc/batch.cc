@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "run_control.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
@@ -368,7 +369,11 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "state) [-, -, s, rad, rad, rad/s, rad/s, -, -, J, J]")
       ->required()
       ->type_name("FILE");
-  cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
+  auto rc = std::make_shared<RunControl>();
+  add_run_control_options(*cmd, *rc);
+  cmd->callback([a, rc, cmd, &ctx, exit_code] {
+    *exit_code = run_in_session(*cmd, *rc, a->out, [&] { return run(*a, *cmd, ctx); });
+  });
 }
 
 }  // namespace swc::cli

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "run_control.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
@@ -182,7 +183,11 @@ void add_fix_surface_command(CLI::App& app, const Context& ctx, int* exit_code) 
                   "Route of the multipliers: jet (default), saltation or fd")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output CSV")->required()->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  auto rc = std::make_shared<RunControl>();
+  add_run_control_options(*cmd, *rc);
+  cmd->callback([a, rc, cmd, &ctx, exit_code] {
+    *exit_code = run_in_session(*cmd, *rc, a->out, [&] { return run(*a, ctx); });
+  });
 }
 
 }  // namespace swc::cli

@@ -2,8 +2,12 @@
 // exit codes and shared flag handling in common.h.
 #include <fmt/core.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "batch.h"
@@ -18,9 +22,12 @@
 #include "orbit.h"
 #include "reduced.h"
 #include "region.h"
+#include "run_control.h"
 #include "scenario.h"
 #include "simulate.h"
 #include "swc/core/error.h"
+#include "swc/io/output_policy.h"
+#include "swc/run/mpi_transport.h"
 #include "sweep.h"
 #include "verify.h"
 
@@ -40,6 +47,38 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success; 1 numerical failure; 2 bad input; 3 internal error.");
 
   const Context ctx{join_command_line(argc, argv)};
+  // Under mpirun or srun: one process of a distributed run (run_control.h). Ranks other than 0
+  // compute but write no files and print nothing (a failing rank still reports: mpi_transport.h).
+  std::unique_ptr<swc::run::Transport> mpi;
+  if (swc::run::launched_by_mpi()) {
+    if (!swc::run::mpi_available()) {
+      if (swc::run::launched_world_size() > 1) {
+        fmt::print(stderr,
+                   "swc: error: started by an MPI launcher with {} processes, but this swc was "
+                   "built without MPI (-DSWC_MPI=OFF): every process would write the same "
+                   "output; run one process, or rebuild with MPI\n",
+                   swc::run::launched_world_size());
+        return kExitBadInput;
+      }
+    } else {
+      try {
+        mpi = swc::run::make_mpi_transport(&argc, &argv);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "swc: internal error: {}\n", e.what());
+        return kExitInternal;
+      }
+      set_process_transport(mpi.get());
+      if (mpi->rank() != 0) {
+        swc::io::discard_outputs(true);
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) {
+          ::dup2(null, 1);
+          ::dup2(null, 2);
+          ::close(null);
+        }
+      }
+    }
+  }
   int exit_code = kExitOk;
   add_simulate_command(app, ctx, &exit_code);
   add_fix_surface_command(app, ctx, &exit_code);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "run_control.h"
 #include "swc/analysis/region.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -213,7 +214,11 @@ void add_region_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--out", a->out, "Output CSV, one row per initial state")
       ->required()
       ->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  auto rc = std::make_shared<RunControl>();
+  add_run_control_options(*cmd, *rc);
+  cmd->callback([a, rc, cmd, &ctx, exit_code] {
+    *exit_code = run_in_session(*cmd, *rc, a->out, [&] { return run(*a, ctx); });
+  });
 }
 
 }  // namespace swc::cli

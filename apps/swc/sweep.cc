@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "run_control.h"
 #include "swc/analysis/sweep.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -157,7 +158,11 @@ void add_sweep_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--threads", a->o.region.threads, "Worker threads, 0 = all cores")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output CSV, one row per qbar")->required()->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  auto rc = std::make_shared<RunControl>();
+  add_run_control_options(*cmd, *rc);
+  cmd->callback([a, rc, cmd, &ctx, exit_code] {
+    *exit_code = run_in_session(*cmd, *rc, a->out, [&] { return run(*a, ctx); });
+  });
 }
 
 }  // namespace swc::cli

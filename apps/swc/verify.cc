@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "run_control.h"
 #include "swc/analysis/theorems.h"
 #include "swc/core/error.h"
 #include "swc/io/csv_writer.h"
@@ -108,7 +109,11 @@ void add_verify_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--atol", o.atol, "Absolute tolerance")->capture_default_str();
   cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", a->out, "Output CSV (one row per check)")->type_name("FILE");
-  cmd->callback([a, &ctx, exit_code] { *exit_code = run(*a, ctx); });
+  auto rc = std::make_shared<RunControl>();
+  add_run_control_options(*cmd, *rc);
+  cmd->callback([a, rc, cmd, &ctx, exit_code] {
+    *exit_code = run_in_session(*cmd, *rc, a->out, [&] { return run(*a, ctx); });
+  });
 }
 
 }  // namespace swc::cli

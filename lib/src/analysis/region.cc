@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "swc/core/bytes.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
@@ -13,6 +14,7 @@
 #include "swc/io/number.h"
 #include "swc/models/compass_impact.h"
 #include "swc/models/contact_forces.h"
+#include "swc/run/session.h"
 
 namespace swc::analysis {
 
@@ -243,18 +245,55 @@ std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
   bo.integrator = region_integrator_options(o);
   bo.threads = o.threads;
   bo.keep_messages = true;
-  std::vector<RegionOutcome> out;
-  out.reserve(x0s.size());
-  for (std::size_t b = 0; b < x0s.size(); b += o.block) {
-    const std::size_t e = std::min(x0s.size(), b + o.block);
-    const auto part = x0s.subspan(b, e - b);
-    auto res =
-        integrate_batch(sys, 0.0, part, bo, [&](std::size_t i, const HybridRunResult<4>& run) {
-          return classify_run(sys, part[i], run, o);
-        });
-    for (auto& c : res.classes) out.push_back(std::move(c));
-  }
-  return out;
+  return run::map_items<RegionOutcome>(
+      "states", x0s.size(), o.block,
+      [&](std::size_t b, std::size_t e) {
+        const auto part = x0s.subspan(b, e - b);
+        auto res =
+            integrate_batch(sys, 0.0, part, bo, [&](std::size_t i, const HybridRunResult<4>& run) {
+              return classify_run(sys, part[i], run, o);
+            });
+        return std::move(res.classes);
+      },
+      [](ByteWriter& w, const RegionOutcome& r) { encode(w, r); }, decode_region_outcome);
+}
+
+void encode(ByteWriter& w, const RegionOutcome& r) {
+  w.put(r.x0);
+  w.put(r.cls);
+  w.put(r.termination);
+  w.put(r.forward_steps);
+  w.put(r.backward_steps);
+  w.put(r.rocking_exchanges);
+  w.put(r.time);
+  w.put(r.t_final);
+  w.put(r.Hc_final);
+  w.put(r.amplitude);
+  w.put(r.t_first_violation);
+  w.put(r.min_normal_force);
+  w.put(r.max_friction_ratio);
+  w.put(r.max_abs_tau);
+  w.put(r.detail);
+}
+
+RegionOutcome decode_region_outcome(ByteReader& rd) {
+  RegionOutcome r;
+  rd.get(r.x0);
+  rd.get(r.cls);
+  rd.get(r.termination);
+  rd.get(r.forward_steps);
+  rd.get(r.backward_steps);
+  rd.get(r.rocking_exchanges);
+  rd.get(r.time);
+  rd.get(r.t_final);
+  rd.get(r.Hc_final);
+  rd.get(r.amplitude);
+  rd.get(r.t_first_violation);
+  rd.get(r.min_normal_force);
+  rd.get(r.max_friction_ratio);
+  rd.get(r.max_abs_tau);
+  rd.get(r.detail);
+  return r;
 }
 
 void GridAxis::validate(const std::string& name) const {

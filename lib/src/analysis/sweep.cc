@@ -4,10 +4,12 @@
 #include <numbers>
 #include <string>
 
+#include "swc/core/bytes.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/integrate.h"
 #include "swc/models/compass_impact.h"
+#include "swc/run/session.h"
 
 namespace swc::analysis {
 
@@ -65,9 +67,10 @@ std::vector<SweepPoint> sweep_qbar(const CompassParams& P, const SwcGains& gains
                                    const SweepOptions& o) {
   P.validate();
   o.validate();
-  std::vector<SweepPoint> out;
   const double Mc = P.Mc(), G = P.Gc();
-  for (int iq = 0; iq < o.qbar.n; ++iq) {
+  // One switching angle: its reference runs, class grid and disturbance searches (their
+  // classify_states maps run inside the block, on this process).
+  const auto point = [&](int iq) {
     SweepPoint sp;
     sp.qbar = o.qbar.at(iq);
     CompassSystemConfig cfg;
@@ -155,9 +158,56 @@ std::vector<SweepPoint> sweep_qbar(const CompassParams& P, const SwcGains& gains
     if (sp.reference.cls == RegionClass::NumericalFailure)
       status = "reference run failed: " + sp.reference.detail;
     sp.status = status.empty() ? "ok" : status;
-    out.push_back(std::move(sp));
-  }
-  return out;
+    return sp;
+  };
+  const auto encode_point = [](ByteWriter& w, const SweepPoint& p) {
+    w.put(p.qbar);
+    w.put(p.contraction_closed_form);
+    w.put(p.contraction_exact);
+    w.put(p.contraction_pd);
+    w.put(p.dHc_closed_form);
+    w.put(p.dHc_pd);
+    w.put(p.impact_loss_pd);
+    encode(w, p.reference);
+    w.put(p.exchange_found);
+    w.put(p.grid.n);
+    w.put(p.grid.total);
+    w.put(p.dpc_plus);
+    w.put(p.dpc_minus);
+    w.put(p.dy_plus);
+    w.put(p.dy_minus);
+    w.put(p.capped);
+    w.put(p.status);
+  };
+  const auto decode_point = [](ByteReader& r) {
+    SweepPoint p;
+    r.get(p.qbar);
+    r.get(p.contraction_closed_form);
+    r.get(p.contraction_exact);
+    r.get(p.contraction_pd);
+    r.get(p.dHc_closed_form);
+    r.get(p.dHc_pd);
+    r.get(p.impact_loss_pd);
+    p.reference = decode_region_outcome(r);
+    r.get(p.exchange_found);
+    r.get(p.grid.n);
+    r.get(p.grid.total);
+    r.get(p.dpc_plus);
+    r.get(p.dpc_minus);
+    r.get(p.dy_plus);
+    r.get(p.dy_minus);
+    r.get(p.capped);
+    r.get(p.status);
+    return p;
+  };
+  return run::map_items<SweepPoint>(
+      "switching angles", static_cast<std::size_t>(o.qbar.n), 1,
+      [&](std::size_t b, std::size_t e) {
+        std::vector<SweepPoint> v;
+        for (std::size_t i = b; i < e; ++i) v.push_back(point(static_cast<int>(i)));
+        return v;
+      },
+      encode_point, decode_point);
 }
 
 }  // namespace swc::analysis

@@ -8,8 +8,10 @@
 #include <cstring>
 #include <filesystem>
 #include <system_error>
+#include <vector>
 
 #include "swc/core/error.h"
+#include "swc/io/output_policy.h"
 
 namespace swc::io {
 namespace {
@@ -32,7 +34,15 @@ void sync_directory(const std::string& dir) {
   ::close(fd);
 }
 
+bool g_discard = false;
+std::vector<std::string> g_run_provenance;
+
 }  // namespace
+
+void discard_outputs(bool discard) { g_discard = discard; }
+bool outputs_discarded() { return g_discard; }
+void set_run_provenance(std::vector<std::string> lines) { g_run_provenance = std::move(lines); }
+const std::vector<std::string>& run_provenance() { return g_run_provenance; }
 
 void require_writable_path(const std::string& path, std::string_view what) {
   const std::string w(what);
@@ -49,6 +59,11 @@ void require_writable_path(const std::string& path, std::string_view what) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   require_writable_path(path_, "output file");
+  if (g_discard) {  // io/output_policy.h: checked as usual, written nowhere (temp_ stays empty)
+    file_ = std::fopen("/dev/null", "wb");
+    if (file_ == nullptr) fail("cannot open", "/dev/null");
+    return;
+  }
   temp_ = path_ + ".tmp." + std::to_string(::getpid());
   file_ = std::fopen(temp_.c_str(), "wb");
   if (file_ == nullptr)
@@ -57,7 +72,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
 
 AtomicFile::~AtomicFile() {
   if (file_ != nullptr) std::fclose(file_);
-  if (!committed_) std::remove(temp_.c_str());
+  if (!committed_ && !temp_.empty()) std::remove(temp_.c_str());
 }
 
 void AtomicFile::write(std::string_view bytes) {
@@ -69,6 +84,12 @@ void AtomicFile::write(std::string_view bytes) {
 
 void AtomicFile::commit() {
   SWC_CHECK(file_ != nullptr && !committed_, "commit twice: " + path_);
+  if (temp_.empty()) {  // discarded output
+    std::fclose(file_);
+    file_ = nullptr;
+    committed_ = true;
+    return;
+  }
   if (std::fflush(file_) != 0) fail("cannot write", temp_);
   if (::fsync(::fileno(file_)) != 0) fail("cannot fsync", temp_);
   std::FILE* f = file_;

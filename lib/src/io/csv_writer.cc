@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "swc/core/error.h"
+#include "swc/io/output_policy.h"
 
 namespace swc::io {
 namespace {
@@ -52,6 +53,7 @@ std::string format_csv_number(double v) {
 
 CsvWriter::CsvWriter(const std::string& path, const Provenance& provenance) : file_(path) {
   comment(std::string("swc ") + SWC_VERSION);
+  for (const auto& line : run_provenance()) comment(line);
   if (!provenance.command_line.empty()) comment("command: " + provenance.command_line);
   if (!provenance.model_json.empty()) comment("model: " + provenance.model_json);
   for (const auto& line : provenance.extra) comment(line);

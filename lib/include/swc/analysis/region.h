@@ -66,6 +66,11 @@
 #include "swc/integrate/hybrid_run.h"
 #include "swc/models/compass.h"
 
+namespace swc {
+class ByteWriter;
+class ByteReader;
+}  // namespace swc
+
 namespace swc::analysis {
 
 enum class RegionClass {
@@ -132,7 +137,14 @@ RegionOutcome classify_run(const CompassSystem& sys, const State4<double>& x0,
 /// The integrator options classify_states uses (t_end = tmax, output_dt = sample_dt, ...).
 IntegratorOptions region_integrator_options(const RegionOptions& o);
 
-/// Runs and classifies every initial state (batched, all cores; results in input order).
+/// Exact encoding of an outcome (core/bytes.h: every field, doubles bit for bit), with which
+/// classify_states' results travel between processes and into journals (run/session.h).
+void encode(ByteWriter& w, const RegionOutcome& r);
+RegionOutcome decode_region_outcome(ByteReader& r);
+
+/// Runs and classifies every initial state (batched, all cores; results in input order). The
+/// states are a map of the current run::Session (run/session.h) in blocks of o.block: spread over
+/// the processes of a distributed run and journaled when the session says so.
 /// cfg must be an SWC controller (SwcPd or SwcExact); throws swc::InvalidArgument otherwise, and
 /// for a state beyond a guard (|q1| > qbar, the hip below the ground: hybrid/initial_state.h).
 std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
