@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "run_control.h"
+#include "swc/core/bytes.h"
 #include "swc/core/error.h"
+#include "swc/core/parallel.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/five_link_system.h"
@@ -23,6 +25,7 @@
 #include "swc/io/five_link_run_io.h"
 #include "swc/io/number.h"
 #include "swc/io/trajectory_io.h"
+#include "swc/run/session.h"
 
 namespace swc::cli {
 namespace {
@@ -129,6 +132,66 @@ std::vector<std::array<double, N>> read_named_states_csv(const std::string& path
   return states;
 }
 
+/// What a row of the table needs from one run (the run itself, with its events, stays in the
+/// block that computed it).
+template <int N>
+struct RunRow {
+  Termination termination = Termination::ReachedTEnd;
+  bool physical = true;
+  double t_final = 0.0;
+  std::array<double, N> x_final{};
+  long events = 0, heel_strikes = 0;
+  int steps = 0;
+};
+
+/// The runs of all states as a map of the current session (run/session.h): blocks of
+/// kBatchBlock trajectories, each integrated batched on all threads, spread over the processes
+/// of a distributed run and journaled for --resume. heel_strikes(run) fills the column of that
+/// name (five-link only).
+constexpr std::size_t kBatchBlock = 1024;
+template <class Sys, class HeelStrikes>
+std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys, std::span<const std::array<double, Sys::kDim>> x0,
+                                        const BatchOptions& bo, const HeelStrikes& heel_strikes) {
+  constexpr int N = Sys::kDim;
+  return run::map_items<RunRow<N>>(
+      "trajectories", x0.size(), kBatchBlock,
+      [&](std::size_t b, std::size_t e) {
+        auto r = integrate_batch(sys, 0.0, x0.subspan(b, e - b), bo,
+                                 [&](std::size_t, const HybridRunResult<N>& run) {
+                                   RunRow<N> row;
+                                   row.termination = run.termination;
+                                   row.physical = run.physical();
+                                   row.t_final = run.t_final;
+                                   row.x_final = run.x_final;
+                                   row.events = static_cast<long>(run.events.size());
+                                   row.heel_strikes = heel_strikes(run);
+                                   row.steps = run.steps;
+                                   return row;
+                                 });
+        return std::move(r.classes);
+      },
+      [](ByteWriter& w, const RunRow<N>& r) {
+        w.put(r.termination);
+        w.put(r.physical);
+        w.put(r.t_final);
+        w.put(r.x_final);
+        w.put(r.events);
+        w.put(r.heel_strikes);
+        w.put(r.steps);
+      },
+      [](ByteReader& rd) {
+        RunRow<N> r;
+        rd.get(r.termination);
+        rd.get(r.physical);
+        rd.get(r.t_final);
+        rd.get(r.x_final);
+        rd.get(r.events);
+        rd.get(r.heel_strikes);
+        rd.get(r.steps);
+        return r;
+      });
+}
+
 /// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.
 int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
                   const Context& ctx) {
@@ -166,7 +229,11 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = integrate_batch(sys, 0.0, std::span<const std::array<double, 10>>(x0), bo);
+  const auto rows = run_rows(sys, std::span<const std::array<double, 10>>(x0), bo,
+                            [&](const HybridRunResult<10>& run) {
+                              return static_cast<long>(
+                                  io::count_five_link_events(sys, run).heel_strikes);
+                            });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -178,29 +245,30 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   std::map<std::string, long> counts;
   bool all_physical = true;
   std::vector<io::CsvCell> cells;
-  for (std::size_t i = 0; i < r.runs.size(); ++i) {
-    const HybridRunResult<10>& run = r.runs[i];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RunRow<10>& run = rows[i];
     const std::string termination = to_string(run.termination);
     cells.clear();
     cells.emplace_back(static_cast<long>(i));
     cells.emplace_back(termination);
     cells.emplace_back(run.t_final);
     for (double v : run.x_final) cells.emplace_back(v);
-    cells.emplace_back(static_cast<long>(run.events.size()));
-    cells.emplace_back(io::count_five_link_events(sys, run).heel_strikes);
+    cells.emplace_back(run.events);
+    cells.emplace_back(run.heel_strikes);
     cells.emplace_back(run.steps);
     cells.emplace_back(five_link::energy(sys.robot(), x0[i]));
     cells.emplace_back(five_link::energy(sys.robot(), run.x_final));
     w.row(cells);
     ++counts[termination];
-    all_physical = all_physical && run.physical();
+    all_physical = all_physical && run.physical;
   }
   w.commit();
 
   std::vector<std::string> parts;
   for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
   fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             r.runs.size(), r.width, r.threads, seconds, fmt::join(parts, ", "), a.out);
+             rows.size(), resolve_batch_width<FiveLinkSystem>(bo.width), resolve_threads(bo.threads),
+             seconds, fmt::join(parts, ", "), a.out);
   return all_physical ? kExitOk : kExitNumerical;
 }
 
@@ -210,7 +278,8 @@ int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(p.x0), p.options);
+  const auto rows = run_rows(sys, std::span<const std::array<double, 4>>(p.x0), p.options,
+                            [](const HybridRunResult<4>&) { return 0L; });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -220,21 +289,21 @@ int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
       {"index", "termination", "t_final", "q1", "q2", "qd1", "qd2", "events", "steps", "H0", "Hc"});
   std::map<std::string, long> counts;
   bool all_physical = true;
-  for (std::size_t i = 0; i < r.runs.size(); ++i) {
-    const HybridRunResult<4>& run = r.runs[i];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RunRow<4>& run = rows[i];
     const auto& x = run.x_final;
     w.row({static_cast<long>(i), to_string(run.termination), run.t_final, x[0], x[1], x[2], x[3],
-           static_cast<long>(run.events.size()), run.steps, compass::energy(P, x),
-           compass::controlled_energy(P, x)});
+           run.events, run.steps, compass::energy(P, x), compass::controlled_energy(P, x)});
     ++counts[to_string(run.termination)];
-    all_physical = all_physical && run.physical();
+    all_physical = all_physical && run.physical;
   }
   w.commit();
 
   std::vector<std::string> parts;
   for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
   fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             r.runs.size(), r.width, r.threads, seconds, fmt::join(parts, ", "), a.out);
+             rows.size(), resolve_batch_width<CompassSystem>(p.options.width),
+             resolve_threads(p.options.threads), seconds, fmt::join(parts, ", "), a.out);
   return all_physical ? kExitOk : kExitNumerical;
 }
 

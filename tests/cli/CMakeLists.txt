@@ -38,3 +38,8 @@ swc_cli_test(orbit_controller orbit_controller_test.sh)
 swc_cli_test(paths paths_test.sh)
 swc_cli_test(csv_input csv_input_test.sh)
 swc_cli_test(convergence convergence_test.sh)
+swc_cli_test(resume resume_test.sh)
+# Distributed runs: 2-rank mpirun against one process (needs swc built with MPI and mpirun).
+if(SWC_WITH_MPI AND SWC_MPIRUN)
+  swc_cli_test(mpi mpi_test.sh ${SWC_MPIRUN})
+endif()
