@@ -189,7 +189,8 @@ std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys, std::span<const std::arr
         rd.get(r.heel_strikes);
         rd.get(r.steps);
         return r;
-      });
+      },
+      run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
 }
 
 /// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.

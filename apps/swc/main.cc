@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   // Under mpirun or srun: one process of a distributed run (run_control.h). Ranks other than 0
   // compute but write no files and print nothing (a failing rank still reports: mpi_transport.h).
   std::unique_ptr<swc::run::Transport> mpi;
+  int saved_stderr = -1;
   if (swc::run::launched_by_mpi()) {
     if (!swc::run::mpi_available()) {
       if (swc::run::launched_world_size() > 1) {
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
       set_process_transport(mpi.get());
       if (mpi->rank() != 0) {
         swc::io::discard_outputs(true);
+        saved_stderr = ::dup(2);
         const int null = ::open("/dev/null", O_WRONLY);
         if (null >= 0) {
           ::dup2(null, 1);
@@ -96,29 +98,48 @@ int main(int argc, char** argv) {
   add_floquet_command(app, ctx, &exit_code);
   add_scenario_command(app, ctx, &exit_code);
 
-  try {
-    app.parse(argc, argv);
-    if (app.get_subcommands().empty()) {
-      fmt::print(stderr,
-                 "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
-                 "verify, reduced, continue, fixed-point, floquet, scenario or bench (see swc "
-                 "--help)\n");
+  std::string error;  // the error line, printed below
+  const int code = [&]() -> int {
+    try {
+      app.parse(argc, argv);
+      if (app.get_subcommands().empty()) {
+        fmt::print(stderr,
+                   "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
+                   "verify, reduced, continue, fixed-point, floquet, scenario or bench (see swc "
+                   "--help)\n");
+        return kExitBadInput;
+      }
+      return exit_code;
+    } catch (const CLI::Success& e) {
+      return app.exit(e);  // --help, --help-all, --version
+    } catch (const CLI::ParseError& e) {
+      error = fmt::format("swc: error: {} (see swc --help)\n", e.what());
       return kExitBadInput;
+    } catch (const swc::InvalidArgument& e) {
+      error = fmt::format("swc: error: {}\n", e.what());
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      error = fmt::format("swc: internal error: {}\n", e.what());
+      return kExitInternal;
+    } catch (...) {
+      error = "swc: internal error: unknown exception\n";
+      return kExitInternal;
     }
-    return exit_code;
-  } catch (const CLI::Success& e) {
-    return app.exit(e);  // --help, --help-all, --version
-  } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "swc: error: {} (see swc --help)\n", e.what());
-    return kExitBadInput;
-  } catch (const swc::InvalidArgument& e) {
-    fmt::print(stderr, "swc: error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "swc: internal error: {}\n", e.what());
-    return kExitInternal;
-  } catch (...) {
-    fmt::print(stderr, "swc: internal error: unknown exception\n");
-    return kExitInternal;
+  }();
+  if (!error.empty()) fmt::print(stderr, "{}", error);
+  // A distributed run ends on every process at once. When every rank stopped with an error (the
+  // same bad input), they return normally; a rank that stopped alone (bad input only it saw, an
+  // output rank 0 could not write) would leave the others waiting for it: it says why and ends
+  // the run.
+  if (mpi && mpi->size() > 1 && (code == kExitBadInput || code == kExitInternal) &&
+      !swc::run::all_stopped(3.0)) {
+    if (mpi->rank() != 0) {
+      const std::string line = fmt::format("swc: rank {} of {}: {}", mpi->rank(), mpi->size(),
+                                           error.empty() ? "failed\n" : error);
+      if (saved_stderr >= 0 && ::write(saved_stderr, line.data(), line.size()) < 0) {
+      }
+    }
+    swc::run::abort_run(code);
   }
+  return code;
 }

@@ -90,7 +90,9 @@ int run(const RegionArgs& a, const Context& ctx) {
         x0s.push_back(analysis::state_from(P, at[0], at[1], ya.at(i), yda.at(j)));
       }
 
-  const auto res = analysis::classify_states(cfg, x0s, a.o);
+  analysis::RegionOptions o = a.o;
+  o.results_everywhere = false;  // rank 0 writes the table; the other ranks need no copy
+  const auto res = analysis::classify_states(cfg, x0s, o);
   const auto counts = analysis::count_classes(res);
   std::vector<std::string> notes = {
       fmt::format("controller: {}, reset: {}, qbar = {:.17g}, kp = {:.17g}, kd = {:.17g}",

@@ -255,7 +255,8 @@ std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
             });
         return std::move(res.classes);
       },
-      [](ByteWriter& w, const RegionOutcome& r) { encode(w, r); }, decode_region_outcome);
+      [](ByteWriter& w, const RegionOutcome& r) { encode(w, r); }, decode_region_outcome,
+      o.results_everywhere ? run::Results::Everywhere : run::Results::RootOnly);
 }
 
 void encode(ByteWriter& w, const RegionOutcome& r) {

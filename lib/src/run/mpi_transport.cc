@@ -253,6 +253,26 @@ class MpiTransport final : public Transport {
 
 bool mpi_available() { return true; }
 
+bool all_stopped(double timeout_s) {
+  int in = 1, out = 0;
+  MPI_Request r;
+  MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD, &r);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  Backoff b;
+  int done = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+    if (done) return true;
+    b.nap();
+  }
+  return false;  // the request stays pending: the caller aborts the run
+}
+
+void abort_run(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();
+}
+
 std::unique_ptr<Transport> make_mpi_transport(int* argc, char*** argv) {
   return std::make_unique<MpiTransport>(argc, argv);
 }

@@ -85,7 +85,7 @@ void Session::open_journal() {
 
 std::vector<std::string> Session::map_blocks(
     std::string_view what, std::uint64_t n_items, std::uint64_t block,
-    const std::function<std::string(std::uint64_t, std::uint64_t)>& compute) {
+    const std::function<std::string(std::uint64_t, std::uint64_t)>& compute, Results where) {
   if (block < 1) throw std::invalid_argument("map_blocks: block = 0: expected block >= 1");
   if (!impl_->opened) open_journal();
   const std::uint32_t map = maps_++;
@@ -123,7 +123,9 @@ std::vector<std::string> Session::map_blocks(
         impl_->progress.advance(items_of(b));
       });
   if (is_root()) impl_->progress.finish();
-  if (ranks() > 1) {
+  if (ranks() > 1 && where == Results::RootOnly) {
+    if (!is_root()) out.clear();
+  } else if (ranks() > 1) {
     std::string all;
     if (is_root()) {
       ByteWriter w;

@@ -104,6 +104,9 @@ struct RegionOptions {
   int max_events = 100000;  ///< event budget per run, >= 1
   int threads = 0;          ///< 0 = all cores
   std::size_t block = 256;  ///< runs integrated (and held in memory) at once, >= 1
+  /// In a distributed run (run/session.h): false = the outcomes are returned on rank 0 only
+  /// (the others get an empty vector and hold no copy), for a caller that only writes them.
+  bool results_everywhere = true;
 
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument naming the option

@@ -40,4 +40,14 @@ int launched_world_size();
 /// destroying it calls MPI_Finalize. At most one per process.
 std::unique_ptr<Transport> make_mpi_transport(int* argc, char*** argv);
 
+/// For a process that stops with an error: true when every process of the run reaches this call
+/// within timeout_s seconds (they all stopped, e.g. on the same bad input: each may then return
+/// normally); false when some process does not (it is still computing, or waits for this one),
+/// in which case the caller must end the run with abort_run. Without MPI, true.
+bool all_stopped(double timeout_s);
+
+/// Ends every process of the run now with exit status `code` (MPI_Abort on MPI_COMM_WORLD);
+/// without MPI, std::exit(code).
+[[noreturn]] void abort_run(int code);
+
 }  // namespace swc::run

@@ -88,6 +88,11 @@ struct SessionOptions {
   ProgressMode progress = ProgressMode::Off;
 };
 
+/// Where a map's results are needed: on every process (later maps or the output depend on them:
+/// the default), or on rank 0 only (it alone writes them; the others then get none, and do not
+/// hold a copy of every result: memory per process stays that of its own blocks).
+enum class Results { Everywhere, RootOnly };
+
 class Session {
  public:
   /// transport: nullptr = a LocalTransport owned by the session. Not owned otherwise.
@@ -102,10 +107,12 @@ class Session {
   const Transport& transport() const { return *t_; }
 
   /// Computes blocks [0, ceil(n_items / block)) of this map (see the header comment); returns
-  /// their bytes in block order on every process. block >= 1.
+  /// their bytes in block order on every process (Results::RootOnly: on rank 0; the others get
+  /// an empty vector). block >= 1.
   std::vector<std::string> map_blocks(
       std::string_view what, std::uint64_t n_items, std::uint64_t block,
-      const std::function<std::string(std::uint64_t begin, std::uint64_t end)>& compute);
+      const std::function<std::string(std::uint64_t begin, std::uint64_t end)>& compute,
+      Results where = Results::Everywhere);
 
   /// The run's outputs are committed: deletes the journal (rank 0). Without this call (an
   /// exception, a kill) the journal stays for --resume.
@@ -146,10 +153,12 @@ class ScopedSession {
 
 /// Typed map over items [0, n) of the current session: compute(begin, end) returns the block's
 /// results (end - begin of them, in order); encode(ByteWriter&, const R&) and
-/// decode(ByteReader&) -> R must round-trip every field exactly. Returns all n results in order.
+/// decode(ByteReader&) -> R must round-trip every field exactly. Returns all n results in order
+/// (Results::RootOnly: on rank 0 of a distributed run; an empty vector on the others).
 template <class R, class Compute, class Encode, class Decode>
 std::vector<R> map_items(std::string_view what, std::size_t n, std::size_t block,
-                         Compute&& compute, Encode&& encode, Decode&& decode) {
+                         Compute&& compute, Encode&& encode, Decode&& decode,
+                         Results where = Results::Everywhere) {
   const std::vector<std::string> blocks = current_session().map_blocks(
       what, n, block, [&](std::uint64_t b, std::uint64_t e) {
         const std::vector<R> r = compute(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
@@ -157,8 +166,10 @@ std::vector<R> map_items(std::string_view what, std::size_t n, std::size_t block
         w.put(static_cast<std::uint64_t>(r.size()));
         for (const R& x : r) encode(w, x);
         return std::move(w).str();
-      });
+      },
+      where);
   std::vector<R> out;
+  if (where == Results::RootOnly && !current_session().is_root()) return out;
   out.reserve(n);
   for (const std::string& s : blocks) {
     ByteReader rd(s);
