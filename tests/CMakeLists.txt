@@ -4,7 +4,10 @@ file(GLOB_RECURSE SWC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_executable(swc_tests ${SWC_TEST_SOURCES})
 target_include_directories(swc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swc_tests PRIVATE swc::swc GTest::gtest GTest::gtest_main)
-target_compile_options(swc_tests PRIVATE -Wall -Wextra)
+# -O1, not the build type's -O3: the unit tests build about a quarter faster (CI runs a cold
+# build), and give the same bits (IEEE arithmetic as written: -ffp-contract=off, no fast-math);
+# the library code they exercise keeps its own flags.
+target_compile_options(swc_tests PRIVATE -Wall -Wextra -O1)
 include(GoogleTest)
 gtest_discover_tests(swc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The five-link robot against an independent SymPy derivation (tests/models/five_link_oracle.py):

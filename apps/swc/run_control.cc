@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common.h"
+#include "swc/core/cpus.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/io/output_policy.h"
@@ -94,6 +95,15 @@ int run_in_session(const CLI::App& cmd, const RunControl& rc, const std::string&
     io::set_run_provenance({fmt::format("run: {} process{} ({}), {} threads each", t->size(),
                                         t->size() == 1 ? "" : "es", t->name(),
                                         resolve_threads(threads))});
+    // Open MPI binds each rank to one core by default for up to two ranks: threads beyond the
+    // binding share that core.
+    if (resolve_threads(threads) > usable_cpus())
+      fmt::print(stderr,
+                 "swc {}: warning: {} threads per process, but the launcher lets this process use "
+                 "{} CPU{}: they share it; give mpirun --bind-to none (or --map-by slot:PE={}), "
+                 "or use --threads {}\n",
+                 cmd.get_name(), resolve_threads(threads), usable_cpus(),
+                 usable_cpus() == 1 ? "" : "s", resolve_threads(threads), usable_cpus());
   }
   run::Session s(so, t);
   run::ScopedSession use(s);

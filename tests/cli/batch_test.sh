@@ -17,6 +17,14 @@ grep -qE '^swc batch: 6 trajectories \([0-9]+ lanes, [0-9]+ threads, .*\): [0-9]
   stderr.txt || fail "grid: report line: $(cat stderr.txt)"
 [ "$(header_of grid.csv)" = "$HEADER" ] || fail "grid header: $(header_of grid.csv)"
 head -1 grid.csv | grep -qE '^# swc [0-9]+\.[0-9]+\.[0-9]+$' || fail "grid.csv: no version line"
+# --threads 0 means the CPUs the process may use: one under `taskset -c 0`, the same rows.
+if command -v taskset >/dev/null; then
+  taskset -c 0 "$SWC" batch "${COMMON[@]}" --grid q1=-0.25:-0.125:2,qd1=0.5:1.5:3 --manifold \
+    --threads 0 --out pinned.csv 2>stderr.txt || fail "taskset run: $(cat stderr.txt)"
+  grep -qE '^swc batch: 6 trajectories \([0-9]+ lanes, 1 threads' stderr.txt ||
+    fail "taskset -c 0 --threads 0: not one thread: $(cat stderr.txt)"
+  cmp -s <(rows_of grid.csv) <(rows_of pinned.csv) || fail "taskset run: rows differ"
+fi
 contains grid.csv "# command: " || fail "grid.csv: no command line"
 [ "$(rows_of grid.csv | wc -l)" -eq 6 ] || fail "grid: expected 6 rows, got $(rows_of grid.csv | wc -l)"
 rows_of grid.csv | awk -F, '$1 != NR - 1 { exit 1 } NF != 11 { exit 1 }' ||

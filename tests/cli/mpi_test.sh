@@ -82,6 +82,14 @@ cmp -s <(grep -v '^#' ref.csv) <(grep -v '^#' killed.csv) ||
   fail "rows after a killed rank and --resume differ from an uninterrupted run"
 [ -e killed.csv.journal ] && fail "journal not deleted after the resumed run finished"
 
+# More threads than the launcher's binding leaves a rank (Open MPI binds one or two ranks to one
+# core each): a warning, and the same rows.
+mpi 1 --bind-to core "$SWC" region --model "$MODEL" --qbar 0.3 --q -0.27:0.27:30 --pc -3:3:30 \
+  --threads 2 --out bound.csv 2>bound.err || fail "bound run: $(cat bound.err)"
+contains bound.err "warning: 2 threads per process, but the launcher lets this process use 1 CPU" ||
+  fail "no binding warning: $(cat bound.err)"
+cmp -s <(rows_of region.1.csv) <(rows_of bound.csv) || fail "bound run: rows differ"
+
 # Bad input under mpirun: every rank refuses it, exit 2, nothing written.
 mkdir -p out
 mpi 2 "$SWC" region --model "$MODEL" --qbar 0.3 --q -0.5:0.5:3 --out out/bad.csv >/dev/null \

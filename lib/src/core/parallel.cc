@@ -1,5 +1,7 @@
 #include "swc/core/parallel.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -7,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "swc/core/cpus.h"
 #include "swc/core/error.h"
 
 namespace swc {
@@ -28,10 +31,20 @@ void require_threads(int n, std::string_view what) {
   if (const std::string r = threads_invalid_reason(n, what); !r.empty()) throw InvalidArgument(r);
 }
 
-int resolve_threads(int n_threads) {
-  if (n_threads > 0) return n_threads;
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof(set), &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
   const unsigned hc = std::thread::hardware_concurrency();
   return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+int resolve_threads(int n_threads) {
+  if (n_threads > 0) return n_threads;
+  return usable_cpus();
 }
 
 void parallel_for(std::size_t n_tasks, int n_threads,
