@@ -7,11 +7,13 @@
 #include <limits>
 #include <numeric>
 
+#include "swc/core/bytes.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/batch.h"
+#include "swc/run/session.h"
 
 namespace swc::orbits {
 
@@ -39,6 +41,64 @@ std::string SurfacePoint::status_text() const {
       return std::string("fixR_stride_") + to_string(stride_status);
     default: return to_string(status);
   }
+}
+
+void encode(ByteWriter& w, const SurfacePoint& p) {
+  w.put(p.z);
+  w.put(p.period);
+  w.put(p.H0);
+  w.put(p.family);
+  w.put(p.residual);
+  w.put(p.method);
+  w.put(p.status);
+  w.put(p.shooting_status);
+  w.put(p.stride_status);
+  w.put(p.converged);
+  w.put(p.iterations);
+  w.put(p.jacobian_rank);
+  w.put(p.column);
+  w.put(p.route_difference);
+  w.put(p.w_p);
+  w.put(p.floquet_status);
+  w.put(p.floquet_cause);
+  // std::complex<double> is array-compatible with double[2] (C++ [complex.numbers]): the parts
+  // are copied as they are, without arithmetic.
+  for (const std::complex<double>& l : p.lambda) {
+    const auto& parts = reinterpret_cast<const double(&)[2]>(l);
+    w.put(parts[0]);
+    w.put(parts[1]);
+  }
+  w.put(p.classification);
+  w.put(p.certificate);
+}
+
+SurfacePoint decode_surface_point(ByteReader& r) {
+  SurfacePoint p;
+  r.get(p.z);
+  r.get(p.period);
+  r.get(p.H0);
+  r.get(p.family);
+  r.get(p.residual);
+  r.get(p.method);
+  r.get(p.status);
+  r.get(p.shooting_status);
+  r.get(p.stride_status);
+  r.get(p.converged);
+  r.get(p.iterations);
+  r.get(p.jacobian_rank);
+  r.get(p.column);
+  r.get(p.route_difference);
+  r.get(p.w_p);
+  r.get(p.floquet_status);
+  r.get(p.floquet_cause);
+  for (std::complex<double>& l : p.lambda) {
+    auto& parts = reinterpret_cast<double(&)[2]>(l);
+    r.get(parts[0]);
+    r.get(parts[1]);
+  }
+  r.get(p.classification);
+  r.get(p.certificate);
+  return p;
 }
 
 namespace {
@@ -148,6 +208,24 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void encode_point(ByteWriter& w, const SurfacePoint& p) {
+  encode(w, p);
+}
+
+void encode_column(ByteWriter& w, const std::vector<SurfacePoint>& col) {
+  w.put(static_cast<std::uint64_t>(col.size()));
+  for (const SurfacePoint& p : col) encode(w, p);
+}
+
+std::vector<SurfacePoint> decode_column(ByteReader& r) {
+  const auto n = r.get<std::uint64_t>();
+  if (n > r.remaining()) throw std::runtime_error("truncated bytes: column length beyond end");
+  std::vector<SurfacePoint> col;
+  col.reserve(static_cast<std::size_t>(n));
+  for (std::uint64_t i = 0; i < n; ++i) col.push_back(decode_surface_point(r));
+  return col;
+}
+
 }  // namespace
 
 std::string SurfaceOptions::invalid_reason() const {
@@ -177,6 +255,11 @@ std::string SurfaceOptions::invalid_reason() const {
     return bad("scan_n2", scan_n2,
                "scan_n1 x scan_n2 <= 1e7 scan points (scan_n1 = " + std::to_string(scan_n1) + ")");
   if (n_cross_checks > kMaxGridPoints) return bad("n_cross_checks", n_cross_checks, "<= 1e7");
+  for (const auto& [name, v] : {std::pair{"scan_block", scan_block},
+                                {"grid_block", grid_block},
+                                {"floquet_block", floquet_block},
+                                {"cross_block", cross_block}})
+    if (v < 1) return bad(name, v, ">= 1");
   if (const std::string t = threads_invalid_reason(threads); !t.empty()) return t;
   const std::string s = shooting.invalid_reason();
   if (!s.empty()) return "shooting." + s;
@@ -213,8 +296,9 @@ SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
 
 std::vector<SurfacePoint> fixr_points(const CompassParams& P,
                                       const std::vector<std::array<double, 2>>& p,
-                                      const StrideOptions& stride, double residual_tol,
-                                      int threads) {
+                                      const StrideOptions& stride, double residual_tol, int threads,
+                                      int block) {
+  require(block >= 1, "block", block, ">= 1");
   CompassSystemConfig cfg;
   cfg.model = P;
   cfg.controller = ControllerKind::None;
@@ -232,19 +316,6 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
   io.record_events = true;
   io.event_time_tol = 1e-13;
 
-  std::vector<SurfacePoint> out(p.size());
-  std::vector<std::array<double, 4>> x0;
-  std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const State4<double> xw = compass::to_velocity(P, State4<double>{0.0, 0.0, p[i][0], p[i][1]});
-    if (!(xw[2] + xw[3] < 0.0)) {
-      out[i] = failed_point("fixR", SurfaceStatus::FixRStartRising);
-      out[i].w_p = p[i];
-      continue;
-    }
-    x0.push_back(xw);
-    idx.push_back(i);
-  }
   struct Landing {
     bool ok = false;
     SurfaceStatus why = SurfaceStatus::Converged;
@@ -274,28 +345,48 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
     l.t = e.t;
     return l;
   };
-  const auto res =
-      integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo, classify);
-  parallel_for(idx.size(), threads, [&](std::size_t j, int) {
-    const std::size_t i = idx[j];
-    const Landing& l = res.classes[j];
-    if (!l.ok) {
-      out[i] = failed_point("fixR", l.why);
-      out[i].w_p = p[i];
-      return;
+  // Starts [b, e): the batched flows, then the stride map from each landing (all threads).
+  const auto compute = [&](std::size_t b, std::size_t e) {
+    const std::span<const std::array<double, 2>> ps(p.data() + b, e - b);
+    std::vector<SurfacePoint> out(ps.size());
+    std::vector<std::array<double, 4>> x0;
+    std::vector<std::size_t> idx;  // the flowed starts, indices into ps
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const State4<double> xw =
+          compass::to_velocity(P, State4<double>{0.0, 0.0, ps[i][0], ps[i][1]});
+      if (!(xw[2] + xw[3] < 0.0)) {
+        out[i] = failed_point("fixR", SurfaceStatus::FixRStartRising);
+        out[i].w_p = ps[i];
+        continue;
+      }
+      x0.push_back(xw);
+      idx.push_back(i);
     }
-    SurfacePoint pt;
-    pt.method = "fixR";
-    pt.w_p = p[i];
-    pt.z = compass::to_canonical(P, l.x);
-    finish_fixr(P, stride, residual_tol, pt);
-    if (pt.converged && std::abs(pt.period - 2.0 * l.t) > 1e-8) {
-      pt.converged = false;
-      pt.status = SurfaceStatus::FixRNotSymmetric;
-    }
-    out[i] = pt;
-  });
-  return out;
+    const auto res =
+        integrate_batch(sys, 0.0, std::span<const std::array<double, 4>>(x0), bo, classify);
+    parallel_for(idx.size(), threads, [&](std::size_t j, int) {
+      const std::size_t i = idx[j];
+      const Landing& l = res.classes[j];
+      if (!l.ok) {
+        out[i] = failed_point("fixR", l.why);
+        out[i].w_p = ps[i];
+        return;
+      }
+      SurfacePoint pt;
+      pt.method = "fixR";
+      pt.w_p = ps[i];
+      pt.z = compass::to_canonical(P, l.x);
+      finish_fixr(P, stride, residual_tol, pt);
+      if (pt.converged && std::abs(pt.period - 2.0 * l.t) > 1e-8) {
+        pt.converged = false;
+        pt.status = SurfaceStatus::FixRNotSymmetric;
+      }
+      out[i] = pt;
+    });
+    return out;
+  };
+  return run::map_items<SurfacePoint>("Fix(R) starts", p.size(), static_cast<std::size_t>(block),
+                                      compute, encode_point, decode_surface_point);
 }
 
 SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& opt) {
@@ -322,7 +413,8 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
       const State4<double> z = compass::to_canonical(P, State4<double>{0.0, 0.0, qd1, qd2});
       starts.push_back({z[2], z[3]});
     }
-  const std::vector<SurfacePoint> scan = fixr_points(P, starts, stride, tol, opt.threads);
+  const std::vector<SurfacePoint> scan =
+      fixr_points(P, starts, stride, tol, opt.threads, opt.scan_block);
   out.scan_points = static_cast<int>(scan.size());
   GuessModel gm;
   double q_lo = std::numeric_limits<double>::infinity(), q_hi = -q_lo;
@@ -351,17 +443,16 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   gm.sq = std::max(q_hi - q_lo, 1e-3);
   gm.sp = std::max(p_hi - p_lo, 1e-3);
 
-  // 2. The grid, one task per column.
+  // 2. The grid: one item per column (its solves continue from each other).
   t0 = std::chrono::steady_clock::now();
   const bool automatic = opt.q1_min == 0.0 && opt.q1_max == 0.0;
   const double g_lo = automatic ? q_lo : opt.q1_min, g_hi = automatic ? q_hi : opt.q1_max;
   const double dq = (g_hi - g_lo) / opt.n_q1;
-  out.grid.assign(static_cast<std::size_t>(opt.n_q1) * opt.n_family, SurfacePoint{});
-  parallel_for(static_cast<std::size_t>(opt.n_q1), opt.threads, [&](std::size_t c, int) {
+  const auto column = [&](std::size_t c) {
     const double q1 = automatic
                           ? g_lo + (static_cast<double>(c) + 0.5) * dq
                           : (opt.n_q1 == 1 ? g_lo : g_lo + (g_hi - g_lo) * c / (opt.n_q1 - 1));
-    SurfacePoint* col = &out.grid[c * opt.n_family];
+    std::vector<SurfacePoint> col(static_cast<std::size_t>(opt.n_family));
     // The column's family range from the scan points near q1.
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (double width : {0.5, 1.0, 2.0}) {
@@ -382,7 +473,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
         col[i].z[1] = -q1;
         col[i].column = static_cast<int>(c);
       }
-      return;
+      return col;
     }
     const double a = lo + opt.edge_margin * (hi - lo), b = hi - opt.edge_margin * (hi - lo);
     for (int i = 0; i < opt.n_family; ++i) {
@@ -402,7 +493,22 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
       pt.column = static_cast<int>(c);
       col[i] = pt;
     }
-  });
+    return col;
+  };
+  const std::vector<std::vector<SurfacePoint>> columns = run::map_items<std::vector<SurfacePoint>>(
+      "grid columns", static_cast<std::size_t>(opt.n_q1), static_cast<std::size_t>(opt.grid_block),
+      [&](std::size_t b, std::size_t e) {
+        std::vector<std::vector<SurfacePoint>> v(e - b);
+        parallel_for(e - b, opt.threads, [&](std::size_t k, int) { v[k] = column(b + k); });
+        return v;
+      },
+      encode_column, decode_column);
+  out.grid.reserve(static_cast<std::size_t>(opt.n_q1) * opt.n_family);
+  for (const std::vector<SurfacePoint>& col : columns) {
+    if (col.size() != static_cast<std::size_t>(opt.n_family))
+      throw std::logic_error("symmetric_surface: a grid column of the wrong length");
+    out.grid.insert(out.grid.end(), col.begin(), col.end());
+  }
   out.seconds_grid = seconds_since(t0);
   out.grid_q1_min = std::numeric_limits<double>::infinity();
   out.grid_q1_max = -out.grid_q1_min;
@@ -422,19 +528,31 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
     FloquetOptions fo = opt.floquet;
     fo.stride = opt.shooting.stride;
     fo.closure_tol = std::max(fo.closure_tol, 10.0 * opt.shooting.residual_tol);
-    parallel_for(out.grid.size(), opt.threads, [&](std::size_t j, int) {
-      SurfacePoint& s = out.grid[j];
-      if (!s.converged) return;
-      const FloquetResult f = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
-      s.floquet_status = f.status;
-      s.floquet_cause = f.cause;
-      if (!f.ok) return;
-      int k = 0;
-      for (int i = 0; i < static_cast<int>(f.multipliers.size()) && k < 3; ++i)
-        if (i != f.trivial_index) s.lambda[k++] = f.multipliers[i];
-      s.classification = f.classification;
-      s.certificate = f.certificate;
-    });
+    std::vector<std::size_t> todo;  // the converged grid points
+    for (std::size_t j = 0; j < out.grid.size(); ++j)
+      if (out.grid[j].converged) todo.push_back(j);
+    const std::vector<SurfacePoint> analysed = run::map_items<SurfacePoint>(
+        "multipliers", todo.size(), static_cast<std::size_t>(opt.floquet_block),
+        [&](std::size_t b, std::size_t e) {
+          std::vector<SurfacePoint> v(e - b);
+          parallel_for(e - b, opt.threads, [&](std::size_t k, int) {
+            SurfacePoint s = out.grid[todo[b + k]];
+            const FloquetResult f = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
+            s.floquet_status = f.status;
+            s.floquet_cause = f.cause;
+            if (f.ok) {
+              int n = 0;
+              for (int i = 0; i < static_cast<int>(f.multipliers.size()) && n < 3; ++i)
+                if (i != f.trivial_index) s.lambda[n++] = f.multipliers[i];
+              s.classification = f.classification;
+              s.certificate = f.certificate;
+            }
+            v[k] = std::move(s);
+          });
+          return v;
+        },
+        encode_point, decode_surface_point);
+    for (std::size_t k = 0; k < todo.size(); ++k) out.grid[todo[k]] = analysed[k];
     for (const SurfacePoint& s : out.grid) {
       if (s.floquet_status != FloquetStatus::Ok) continue;
       ++out.floquet_ok;
@@ -460,17 +578,27 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   // 3. Cross-checks: Fix(R) points solved again by shooting.
   const std::size_t n_cc =
       std::min<std::size_t>(static_cast<std::size_t>(opt.n_cross_checks), gm.pts.size());
-  out.fixr.resize(n_cc);
-  out.cross_shoot.resize(n_cc);
-  parallel_for(n_cc, opt.threads, [&](std::size_t k, int) {
-    const std::size_t j = n_cc == 1 ? 0 : k * (gm.pts.size() - 1) / (n_cc - 1);
-    const SurfacePoint& f = *gm.pts[j];
-    SurfacePoint s = shoot(P, f.z[0], f.z[3], f.z[2] + 1e-3, opt.shooting);
-    s.route_difference = s.converged ? norm2(s.z, f.z) : -1.0;
-    out.fixr[k] = f;
-    out.fixr[k].route_difference = s.route_difference;
-    out.cross_shoot[k] = s;
-  });
+  const auto fixr_of = [&](std::size_t k) -> const SurfacePoint& {
+    return *gm.pts[n_cc == 1 ? 0 : k * (gm.pts.size() - 1) / (n_cc - 1)];
+  };
+  out.cross_shoot = run::map_items<SurfacePoint>(
+      "cross-checks", n_cc, static_cast<std::size_t>(opt.cross_block),
+      [&](std::size_t b, std::size_t e) {
+        std::vector<SurfacePoint> v(e - b);
+        parallel_for(e - b, opt.threads, [&](std::size_t i, int) {
+          const SurfacePoint& f = fixr_of(b + i);
+          SurfacePoint s = shoot(P, f.z[0], f.z[3], f.z[2] + 1e-3, opt.shooting);
+          s.route_difference = s.converged ? norm2(s.z, f.z) : -1.0;
+          v[i] = std::move(s);
+        });
+        return v;
+      },
+      encode_point, decode_surface_point);
+  out.fixr.reserve(n_cc);
+  for (std::size_t k = 0; k < n_cc; ++k) {
+    out.fixr.push_back(fixr_of(k));
+    out.fixr.back().route_difference = out.cross_shoot[k].route_difference;
+  }
   for (const SurfacePoint& s : out.cross_shoot)
     if (s.converged) {
       ++out.cross_converged;

@@ -41,6 +41,14 @@
 // the class is Parabolic. SurfaceResult counts the classes and the points with a multiplier
 // strictly inside the unit circle (|lambda| < 1 - unit_tol), which claim (1) of the paper
 // excludes.
+//
+// Distribution (run/session.h). Each phase is a map of the current run::Session: the Fix(R)
+// starts (blocks of scan_block), the grid columns (grid_block columns; a column is one item, its
+// solves depend on each other), the converged grid points' multipliers (floquet_block) and the
+// cross-checks (cross_block). A block is computed with all threads; the points travel between
+// processes and into journals encoded by encode / decode_surface_point, so the result is the
+// same bits whatever the blocks, their order and the processes. The seconds_* fields are the
+// calling process's wall time of each phase.
 #pragma once
 
 #include <array>
@@ -51,6 +59,11 @@
 #include "swc/models/compass.h"
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/shooting.h"
+
+namespace swc {
+class ByteWriter;
+class ByteReader;
+}  // namespace swc
 
 namespace swc::orbits {
 
@@ -69,6 +82,11 @@ struct SurfaceOptions {
   ShootingOptions shooting;   ///< its stride options are also used by the Fix(R) route
   bool multipliers = true;    ///< Floquet analysis of every converged grid point
   FloquetOptions floquet = jet_floquet();  ///< its route and tolerances (stride: shooting's)
+  // Items per block of the session maps (see Distribution above; results do not depend on them),
+  // each >= 1: Fix(R) starts, grid columns, converged grid points, cross-checks. A process runs
+  // one block at a time, so at most grid_block threads work on the grid; a journaled block costs
+  // one fdatasync (run/journal.h), so blocks are kept well above a few milliseconds of work.
+  int scan_block = 256, grid_block = 4, floquet_block = 32, cross_block = 8;
   static FloquetOptions jet_floquet() {
     FloquetOptions f;
     f.method = FloquetMethod::Jet;
@@ -123,8 +141,13 @@ struct SurfacePoint {
       {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}};  ///< section multipliers, decreasing modulus
   FloquetClass classification = FloquetClass::Undetermined;  ///< meaningful when floquet_status
                                                              ///< is Ok
-  double certificate = NAN;                   ///< floquet.h's certificate
+  double certificate = NAN;                                  ///< floquet.h's certificate
 };
+
+/// Exact encoding of a point (core/bytes.h: every field, doubles bit for bit, NaN payloads and
+/// signed zeros included), with which points travel between processes and into journals.
+void encode(ByteWriter& w, const SurfacePoint& p);
+SurfacePoint decode_surface_point(ByteReader& r);
 
 struct SurfaceResult {
   std::vector<SurfacePoint> grid;               ///< n_q1 * n_family rows, column by column
@@ -157,10 +180,11 @@ SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
                         const StrideOptions& stride, double residual_tol);
 
 /// Route 1 batched over many start momenta (all cores): one SurfacePoint per start, in order.
+/// A map of the current run::Session in blocks of `block` starts (>= 1).
 std::vector<SurfacePoint> fixr_points(const CompassParams& P,
                                       const std::vector<std::array<double, 2>>& p,
-                                      const StrideOptions& stride, double residual_tol,
-                                      int threads);
+                                      const StrideOptions& stride, double residual_tol, int threads,
+                                      int block = 256);
 
 /// The whole surface (see the top of this header). Throws swc::InvalidArgument for bad options
 /// or a sloped model (R is a reversing symmetry only on level ground).
