@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/bitwise.h"
+#include "common/reversed_transport.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/reduced_system.h"
 #include "swc/integrate/integrate.h"
+#include "swc/run/session.h"
 
 namespace swc::analysis {
 namespace {
@@ -123,6 +126,44 @@ TEST(Theorems, TheCriteriaCanFail) {
   EXPECT_FALSE(verify_theorems(t).checks.at(0).ok());
 }
 
+TEST(Theorems, SameResultsWhateverTheBlocksAndTheirOrder) {
+  TheoremOptions o;
+  o.model = kFig3;
+  o.qbar = 0.3;
+  o.samples = 40;
+  o.threads = 2;
+  const TheoremReport a = verify_theorems(o);  // the default (local) session: one block per map
+  // Blocks of 7 samples, computed last first, on one thread.
+  TheoremOptions s = o;
+  s.block = 7;
+  s.threads = 1;
+  swc::testing::ReversedTransport t;
+  run::Session session({}, &t);
+  run::ScopedSession use(session);
+  const TheoremReport b = verify_theorems(s);
+  // Per model: two return checks of 40 samples, the dissipation runs of 40 and the
+  // accumulation runs of 20, each a map in blocks of 7.
+  EXPECT_EQ(session.blocks_computed(), 2u * (6 + 6 + 6 + 3));
+  ASSERT_EQ(a.checks.size(), 14u);
+  ASSERT_EQ(b.checks.size(), a.checks.size());
+  for (std::size_t i = 0; i < a.checks.size(); ++i) {
+    const TheoremCheck &x = a.checks[i], &y = b.checks[i];
+    SCOPED_TRACE(x.theorem + " " + x.model + " " + x.claim);
+    EXPECT_EQ(x.theorem, y.theorem);
+    EXPECT_EQ(x.model, y.model);
+    EXPECT_EQ(x.claim, y.claim);
+    EXPECT_EQ(x.samples, y.samples);
+    EXPECT_EQ(x.passed, y.passed);
+    EXPECT_EQ(x.failed_runs, y.failed_runs);
+    EXPECT_TRUE(swc::testing::same_bits(x.max_value, y.max_value))
+        << swc::testing::bits_text(x.max_value) << " vs " << swc::testing::bits_text(y.max_value);
+    EXPECT_TRUE(swc::testing::same_bits(x.tolerance, y.tolerance));
+    EXPECT_EQ(x.events, y.events);
+    EXPECT_EQ(x.worst, y.worst);
+    EXPECT_GT(x.events, 0);
+  }
+}
+
 TEST(Theorems, RejectsBadOptions) {
   TheoremOptions o;
   o.qbar = 0.9;  // cos(2 qbar) < 0
@@ -132,6 +173,10 @@ TEST(Theorems, RejectsBadOptions) {
   EXPECT_THROW(verify_theorems(o), InvalidArgument);
   o.samples = 10;
   o.model.m1 = -1.0;
+  EXPECT_THROW(verify_theorems(o), InvalidArgument);
+  o.model = kFig3;
+  o.block = 0;
+  EXPECT_NE(o.invalid_reason().find("block"), std::string::npos);
   EXPECT_THROW(verify_theorems(o), InvalidArgument);
 }
 

@@ -12,12 +12,14 @@
 #include <span>
 #include <vector>
 
+#include "swc/core/bytes.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/reduced_system.h"
 #include "swc/integrate/batch.h"
+#include "swc/run/session.h"
 
 namespace swc::analysis {
 namespace {
@@ -212,6 +214,10 @@ BatchOptions batch_options(const TheoremOptions& o, bool record) {
   return bo;
 }
 
+std::size_t block_of(const TheoremOptions& o) {
+  return static_cast<std::size_t>(o.block);
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -250,26 +256,62 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
   c.claim = walk ? "M_i1_period_one_return" : "M_i2_period_two_return";
   c.tolerance = o.return_tol;
   c.samples = static_cast<int>(samples.size());
+  // Per sample: the run reduced to what the claim needs (no trajectory leaves the block).
+  struct Figures {
+    long events = 0;
+    bool physical = false, returned = false;
+    Termination termination = Termination::ReachedTEnd;
+    double residual = kNaN;
+  };
   const auto t0 = std::chrono::steady_clock::now();
-  const auto res = integrate_batch(wr, 0.0, std::span<const std::array<double, N + 3>>(x0),
-                                   batch_options(o, false));
+  const std::vector<Figures> fig = run::map_items<Figures>(
+      "samples", x0.size(), block_of(o),
+      [&](std::size_t b, std::size_t e) {
+        const std::span<const std::array<double, N + 3>> part(x0.data() + b, e - b);
+        auto res = integrate_batch(
+            wr, 0.0, part, batch_options(o, false),
+            [&](std::size_t i, const HybridRunResult<N + 3>& r) {
+              Figures f;
+              f.events = static_cast<long>(r.events.size());
+              f.physical = r.physical();
+              f.termination = r.termination;
+              f.returned = !r.events.empty() && r.events.back().guard == wr.return_guard();
+              if (f.returned) {
+                const auto& xr = r.events.back().x_minus;
+                f.residual = 0.0;
+                for (int j = 0; j < N; ++j)
+                  f.residual = std::max(f.residual, std::abs(xr[j] - part[i][j]));
+                if (std::lround(xr[N]) != k) f.residual = kNaN;  // more exchanges than claimed
+              }
+              return f;
+            });
+        return std::move(res.classes);
+      },
+      [](ByteWriter& w, const Figures& f) {
+        w.put(f.events);
+        w.put(f.physical);
+        w.put(f.returned);
+        w.put(f.termination);
+        w.put(f.residual);
+      },
+      [](ByteReader& r) {
+        Figures f;
+        r.get(f.events);
+        r.get(f.physical);
+        r.get(f.returned);
+        r.get(f.termination);
+        r.get(f.residual);
+        return f;
+      });
   c.seconds = seconds_since(t0);
   for (std::size_t i = 0; i < x0.size(); ++i) {
-    const auto& r = res.runs[i];
-    c.events += static_cast<long>(r.events.size());
-    if (!r.physical()) ++c.failed_runs;
-    const bool returned = !r.events.empty() && r.events.back().guard == wr.return_guard();
-    double residual = kNaN;
-    if (returned) {
-      const auto& xr = r.events.back().x_minus;
-      residual = 0.0;
-      for (int j = 0; j < N; ++j) residual = std::max(residual, std::abs(xr[j] - x0[i][j]));
-      if (std::lround(xr[N]) != k) residual = kNaN;  // more exchanges than the theorem says
-    }
-    note(c, residual, i,
-         fmt::format("q={:.17g} p_c={:.17g} events={} end={}", samples[i].q, samples[i].p,
-                     r.events.size(), returned ? "returned" : to_string(r.termination)));
-    if (returned && residual <= o.return_tol) ++c.passed;
+    const Figures& f = fig[i];
+    c.events += f.events;
+    if (!f.physical) ++c.failed_runs;
+    note(c, f.residual, i,
+         fmt::format("q={:.17g} p_c={:.17g} events={} end={}", samples[i].q, samples[i].p, f.events,
+                     f.returned ? "returned" : to_string(f.termination)));
+    if (f.returned && f.residual <= o.return_tol) ++c.passed;
   }
   return c;
 }
@@ -283,9 +325,83 @@ std::vector<TheoremCheck> check_dissipation(const TheoremOptions& o, const Model
   constexpr int N = Model::N;
   std::vector<std::array<double, N>> x0;
   for (const Sample& s : samples) x0.push_back(m.lift(s.q, s.p));
+  const double G = m.R.G, inv_mc = 1.0 / m.R.Mc;
+  const double c2 = std::pow(std::cos(2.0 * o.qbar), 2);
+  // Per sample: the recorded run reduced to the four claims' figures (no trajectory leaves the
+  // block).
+  struct Figures {
+    long events = 0;
+    bool physical = false;
+    Termination termination = Termination::ReachedTEnd;
+    double v_flat = 0.0, v_mono = 0.0, v_drop = 0.0, v_conv = kNaN;
+  };
+  const auto reduce = [&](const std::array<double, N>& x, const HybridRunResult<N>& r) {
+    Figures f;
+    f.events = static_cast<long>(r.events.size());
+    f.physical = r.physical();
+    f.termination = r.termination;
+    // (a) along the recorded steps; the event records come in pairs (x_minus, x_plus).
+    double h_ref = m.hc(x), v_flat = 0.0;
+    std::size_t e = 0;
+    for (std::size_t j = 0; j < r.x.size(); ++j) {
+      if (e < r.events.size() && r.t[j] == r.events[e].t && r.x[j] == r.events[e].x_minus) {
+        v_flat = std::max(v_flat, std::abs(m.hc(r.x[j]) - h_ref) / G);
+        if (j + 1 < r.x.size() && r.x[j + 1] == r.events[e].x_plus) ++j;
+        h_ref = m.hc(r.events[e].x_plus);
+        ++e;
+        continue;
+      }
+      v_flat = std::max(v_flat, std::abs(m.hc(r.x[j]) - h_ref) / G);
+    }
+    if (e != r.events.size()) v_flat = kNaN;  // the records did not contain every event
+    f.v_flat = v_flat;
+    // (b) at every exchange.
+    double v_mono = -std::numeric_limits<double>::infinity(), v_drop = 0.0;
+    for (const auto& ev : r.events) {
+      const double hm = m.hc(ev.x_minus), hp = m.hc(ev.x_plus);
+      v_mono = std::max(v_mono, (hp - hm) / G);
+      const double km = std::pow(m.pc(ev.x_minus), 2), kp = std::pow(m.pc(ev.x_plus), 2);
+      v_drop = std::max(v_drop, std::abs(kp - c2 * km) * 0.5 * inv_mc / G);
+    }
+    f.v_mono = v_mono;
+    f.v_drop = v_drop;
+    // (c) the limit set.
+    if (r.termination == Termination::StoppedAtLimitSet) {
+      f.v_conv = std::max(m.distance_to_lplus(r.accumulation_state, o.qbar),
+                          std::abs(m.hc(r.accumulation_state) - G * std::cos(o.qbar)) / G);
+    }
+    return f;
+  };
   const auto t0 = std::chrono::steady_clock::now();
-  const auto res =
-      integrate_batch(sys, 0.0, std::span<const std::array<double, N>>(x0), batch_options(o, true));
+  const std::vector<Figures> fig = run::map_items<Figures>(
+      "samples", x0.size(), block_of(o),
+      [&](std::size_t b, std::size_t e) {
+        const std::span<const std::array<double, N>> part(x0.data() + b, e - b);
+        auto res = integrate_batch(
+            sys, 0.0, part, batch_options(o, true),
+            [&](std::size_t i, const HybridRunResult<N>& r) { return reduce(part[i], r); });
+        return std::move(res.classes);
+      },
+      [](ByteWriter& w, const Figures& f) {
+        w.put(f.events);
+        w.put(f.physical);
+        w.put(f.termination);
+        w.put(f.v_flat);
+        w.put(f.v_mono);
+        w.put(f.v_drop);
+        w.put(f.v_conv);
+      },
+      [](ByteReader& r) {
+        Figures f;
+        r.get(f.events);
+        r.get(f.physical);
+        r.get(f.termination);
+        r.get(f.v_flat);
+        r.get(f.v_mono);
+        r.get(f.v_drop);
+        r.get(f.v_conv);
+        return f;
+      });
   const double secs = seconds_since(t0);
   const auto make = [&](const char* claim, double tol) {
     TheoremCheck c;
@@ -301,53 +417,22 @@ std::vector<TheoremCheck> check_dissipation(const TheoremOptions& o, const Model
   TheoremCheck mono = make("H_c_non_increasing_at_exchanges", o.energy_tol);
   TheoremCheck drop = make("H_c_drop_closed_form", o.energy_tol);
   TheoremCheck conv = make("converges_to_L+", o.limit_tol);
-  const double G = m.R.G, inv_mc = 1.0 / m.R.Mc;
-  const double c2 = std::pow(std::cos(2.0 * o.qbar), 2);
   for (std::size_t i = 0; i < x0.size(); ++i) {
-    const auto& r = res.runs[i];
-    const long ne = static_cast<long>(r.events.size());
-    for (TheoremCheck* c : {&flat, &mono, &drop, &conv}) c->events += ne;
-    const bool ok_run = r.physical();
+    const Figures& f = fig[i];
+    for (TheoremCheck* c : {&flat, &mono, &drop, &conv}) c->events += f.events;
+    const bool ok_run = f.physical;
     if (!ok_run)
       for (TheoremCheck* c : {&flat, &mono, &drop, &conv}) ++c->failed_runs;
     const std::string where = fmt::format("q={:.17g} p_c={:.17g} events={} end={}", samples[i].q,
-                                          samples[i].p, ne, to_string(r.termination));
-    // (a) along the recorded steps; the event records come in pairs (x_minus, x_plus).
-    double h_ref = m.hc(x0[i]), v_flat = 0.0;
-    std::size_t e = 0;
-    for (std::size_t j = 0; j < r.x.size(); ++j) {
-      if (e < r.events.size() && r.t[j] == r.events[e].t && r.x[j] == r.events[e].x_minus) {
-        v_flat = std::max(v_flat, std::abs(m.hc(r.x[j]) - h_ref) / G);
-        if (j + 1 < r.x.size() && r.x[j + 1] == r.events[e].x_plus) ++j;
-        h_ref = m.hc(r.events[e].x_plus);
-        ++e;
-        continue;
-      }
-      v_flat = std::max(v_flat, std::abs(m.hc(r.x[j]) - h_ref) / G);
-    }
-    if (e != r.events.size()) v_flat = kNaN;  // the records did not contain every event
-    note(flat, v_flat, i, where);
-    if (ok_run && v_flat <= o.energy_tol) ++flat.passed;
-    // (b) at every exchange.
-    double v_mono = -std::numeric_limits<double>::infinity(), v_drop = 0.0;
-    for (const auto& ev : r.events) {
-      const double hm = m.hc(ev.x_minus), hp = m.hc(ev.x_plus);
-      v_mono = std::max(v_mono, (hp - hm) / G);
-      const double km = std::pow(m.pc(ev.x_minus), 2), kp = std::pow(m.pc(ev.x_plus), 2);
-      v_drop = std::max(v_drop, std::abs(kp - c2 * km) * 0.5 * inv_mc / G);
-    }
-    note(mono, v_mono, i, where);
-    if (ok_run && v_mono <= o.energy_tol) ++mono.passed;
-    note(drop, v_drop, i, where);
-    if (ok_run && v_drop <= o.energy_tol) ++drop.passed;
-    // (c) the limit set.
-    double v_conv = kNaN;
-    if (r.termination == Termination::StoppedAtLimitSet) {
-      v_conv = std::max(m.distance_to_lplus(r.accumulation_state, o.qbar),
-                        std::abs(m.hc(r.accumulation_state) - G * std::cos(o.qbar)) / G);
-    }
-    note(conv, v_conv, i, where);
-    if (v_conv <= o.limit_tol) ++conv.passed;
+                                          samples[i].p, f.events, to_string(f.termination));
+    note(flat, f.v_flat, i, where);
+    if (ok_run && f.v_flat <= o.energy_tol) ++flat.passed;
+    note(mono, f.v_mono, i, where);
+    if (ok_run && f.v_mono <= o.energy_tol) ++mono.passed;
+    note(drop, f.v_drop, i, where);
+    if (ok_run && f.v_drop <= o.energy_tol) ++drop.passed;
+    note(conv, f.v_conv, i, where);
+    if (f.v_conv <= o.limit_tol) ++conv.passed;
   }
   return {flat, mono, drop, conv};
 }
@@ -371,21 +456,56 @@ TheoremCheck check_accumulation_time(const TheoremOptions& o, const Model& m, co
   c.claim = "accumulation_time_vs_closed_form";
   c.tolerance = o.accumulation_tol;
   c.samples = static_cast<int>(P0.size());
+  // Per sample: the run and the closed form reduced to the error (no trajectory leaves the
+  // block).
+  struct Figures {
+    long events = 0;
+    bool physical = false;
+    Termination termination = Termination::ReachedTEnd;
+    double err = kNaN;
+  };
   const auto t0 = std::chrono::steady_clock::now();
-  const auto res = integrate_batch(sys, 0.0, std::span<const std::array<double, N>>(x0),
-                                   batch_options(o, false));
+  const std::vector<Figures> fig = run::map_items<Figures>(
+      "samples", x0.size(), block_of(o),
+      [&](std::size_t b, std::size_t e) {
+        const std::span<const std::array<double, N>> part(x0.data() + b, e - b);
+        auto res = integrate_batch(
+            sys, 0.0, part, batch_options(o, false),
+            [&](std::size_t i, const HybridRunResult<N>& r) {
+              Figures f;
+              f.events = static_cast<long>(r.events.size());
+              f.physical = r.physical();
+              f.termination = r.termination;
+              if (r.termination == Termination::StoppedAtLimitSet)
+                f.err = std::abs(r.accumulation_time -
+                                 accumulation_time_closed_form(R, o.qbar, P0[b + i]));
+              return f;
+            });
+        return std::move(res.classes);
+      },
+      [](ByteWriter& w, const Figures& f) {
+        w.put(f.events);
+        w.put(f.physical);
+        w.put(f.termination);
+        w.put(f.err);
+      },
+      [](ByteReader& r) {
+        Figures f;
+        r.get(f.events);
+        r.get(f.physical);
+        r.get(f.termination);
+        r.get(f.err);
+        return f;
+      });
   c.seconds = seconds_since(t0);
   for (std::size_t i = 0; i < x0.size(); ++i) {
-    const auto& r = res.runs[i];
-    c.events += static_cast<long>(r.events.size());
-    if (!r.physical()) ++c.failed_runs;
-    double err = kNaN;
-    if (r.termination == Termination::StoppedAtLimitSet)
-      err = std::abs(r.accumulation_time - accumulation_time_closed_form(R, o.qbar, P0[i]));
-    note(c, err, i,
-         fmt::format("q={:.17g} p_c={:.17g} events={} end={}", -o.qbar, P0[i], r.events.size(),
-                     to_string(r.termination)));
-    if (err <= o.accumulation_tol) ++c.passed;
+    const Figures& f = fig[i];
+    c.events += f.events;
+    if (!f.physical) ++c.failed_runs;
+    note(c, f.err, i,
+         fmt::format("q={:.17g} p_c={:.17g} events={} end={}", -o.qbar, P0[i], f.events,
+                     to_string(f.termination)));
+    if (f.err <= o.accumulation_tol) ++c.passed;
   }
   return c;
 }
@@ -450,6 +570,7 @@ std::string TheoremOptions::invalid_reason() const {
     if (!(std::isfinite(v) && v > 0.0)) return bad(name, v, "a finite number > 0");
   if (!(rtol > 0.0 && rtol < 1.0)) return bad("rtol", rtol, "0 < rtol < 1");
   if (const std::string r = threads_invalid_reason(threads); !r.empty()) return r;
+  if (block < 1) return bad("block", block, ">= 1");
   return {};
 }
 

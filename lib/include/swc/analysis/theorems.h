@@ -37,6 +37,13 @@
 //       (the excursion from the surface and back, with momentum magnitude P at both ends),
 //       evaluated by Gauss–Legendre quadrature, to within accumulation_tol.
 //
+// Distribution (run/session.h). The runs of each check are a map of the current run::Session
+// over its samples in blocks of TheoremOptions::block: a block integrates its samples (all
+// threads) and reduces every run to the few figures its check needs (residual, event count,
+// termination, the energy and limit-set figures), so no trajectory leaves the process that
+// computed it; the checks then aggregate these in sample order. TheoremCheck::seconds is the
+// calling process's wall time of the map.
+//
 //   TheoremOptions o;  o.samples = 1000;
 //   TheoremReport rep = verify_theorems(o);
 //   for (const TheoremCheck& c : rep.checks) ...;  rep.all_passed();
@@ -85,6 +92,9 @@ struct TheoremOptions {
   double rtol = 1e-12, atol = 1e-12;
   int threads = 0;  ///< worker threads (0 = all cores)
   int width = 0;    ///< SIMD width (0 = widest)
+  /// Samples per block of the session maps (one map per check and model: see Distribution
+  /// above; results do not depend on it), >= 1.
+  int block = 256;
 
   std::string invalid_reason() const;
   void validate() const;
