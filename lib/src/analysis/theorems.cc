@@ -265,7 +265,7 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Figures> fig = run::map_items<Figures>(
-      "samples", x0.size(), block_of(o),
+      fmt::format("{} {} samples", model_name, c.claim), x0.size(), block_of(o),
       [&](std::size_t b, std::size_t e) {
         const std::span<const std::array<double, N + 3>> part(x0.data() + b, e - b);
         auto res = integrate_batch(
@@ -374,7 +374,7 @@ std::vector<TheoremCheck> check_dissipation(const TheoremOptions& o, const Model
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Figures> fig = run::map_items<Figures>(
-      "samples", x0.size(), block_of(o),
+      fmt::format("{} Theorem 3.2 samples", model_name), x0.size(), block_of(o),
       [&](std::size_t b, std::size_t e) {
         const std::span<const std::array<double, N>> part(x0.data() + b, e - b);
         auto res = integrate_batch(
@@ -466,7 +466,7 @@ TheoremCheck check_accumulation_time(const TheoremOptions& o, const Model& m, co
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Figures> fig = run::map_items<Figures>(
-      "samples", x0.size(), block_of(o),
+      fmt::format("{} {} samples", model_name, c.claim), x0.size(), block_of(o),
       [&](std::size_t b, std::size_t e) {
         const std::span<const std::array<double, N>> part(x0.data() + b, e - b);
         auto res = integrate_batch(
