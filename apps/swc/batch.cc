@@ -142,6 +142,17 @@ struct RunRow {
   std::array<double, N> x_final{};
   long events = 0, heel_strikes = 0;
   int steps = 0;
+  /// Every field of r (a RunRow or a const one), in one order, for encode and decode alike.
+  template <class Row, class F>
+  static void fields(Row& r, F&& f) {
+    f(r.termination);
+    f(r.physical);
+    f(r.t_final);
+    f(r.x_final);
+    f(r.events);
+    f(r.heel_strikes);
+    f(r.steps);
+  }
 };
 
 /// The runs of all states as a map of the current session (run/session.h): blocks of
@@ -171,23 +182,11 @@ std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys, std::span<const std::arr
         return std::move(r.classes);
       },
       [](ByteWriter& w, const RunRow<N>& r) {
-        w.put(r.termination);
-        w.put(r.physical);
-        w.put(r.t_final);
-        w.put(r.x_final);
-        w.put(r.events);
-        w.put(r.heel_strikes);
-        w.put(r.steps);
+        RunRow<N>::fields(r, [&](const auto& x) { w.put(x); });
       },
       [](ByteReader& rd) {
         RunRow<N> r;
-        rd.get(r.termination);
-        rd.get(r.physical);
-        rd.get(r.t_final);
-        rd.get(r.x_final);
-        rd.get(r.events);
-        rd.get(r.heel_strikes);
-        rd.get(r.steps);
+        RunRow<N>::fields(r, [&](auto& x) { rd.get(x); });
         return r;
       },
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy

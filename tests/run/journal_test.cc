@@ -56,15 +56,16 @@ TEST(Fnv1a64, MatchesTheReferenceValues) {
 TEST_F(JournalTest, BlocksWrittenAreTheBlocksResumed) {
   {
     Journal j = Journal::create(path_, id_);
-    j.append({0, 3, 2, std::string("block two\0x", 11)});
-    j.append({0, 3, 0, "block zero"});
-    j.append({1, 1, 0, ""});
+    j.append({0, 30, 10, 2, std::string("block two\0x", 11)});
+    j.append({0, 30, 10, 0, "block zero"});
+    j.append({1, 1, 1, 0, ""});
   }
   std::vector<JournalBlock> b;
   Journal j = Journal::resume(path_, id_, b);
   ASSERT_EQ(b.size(), 3u);
   EXPECT_EQ(b[0].map, 0u);
-  EXPECT_EQ(b[0].n_blocks, 3u);
+  EXPECT_EQ(b[0].n_items, 30u);
+  EXPECT_EQ(b[0].block_size, 10u);
   EXPECT_EQ(b[0].block, 2u);
   EXPECT_EQ(b[0].bytes, std::string("block two\0x", 11));
   EXPECT_EQ(b[1].bytes, "block zero");
@@ -95,8 +96,8 @@ TEST_F(JournalTest, AnotherIdentityIsRefusedNamingTheField) {
 TEST_F(JournalTest, ATornOrCorruptedLastRecordIsCutAndTheRestKept) {
   {
     Journal j = Journal::create(path_, id_);
-    j.append({0, 4, 0, "aaaa"});
-    j.append({0, 4, 1, "bbbb"});
+    j.append({0, 16, 4, 0, "aaaa"});
+    j.append({0, 16, 4, 1, "bbbb"});
   }
   const std::string good = read_file(path_);
   const std::string third = Journal::encode_record('B', std::string(20, 'c'));
@@ -124,7 +125,7 @@ TEST_F(JournalTest, ATornOrCorruptedLastRecordIsCutAndTheRestKept) {
   {
     std::vector<JournalBlock> b;
     Journal j = Journal::resume(path_, id_, b);
-    j.append({0, 4, 2, "cccc"});
+    j.append({0, 16, 4, 2, "cccc"});
   }
   std::vector<JournalBlock> b;
   Journal::resume(path_, id_, b);

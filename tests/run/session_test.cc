@@ -118,6 +118,23 @@ TEST_F(SessionJournal, ResumeComputesOnlyTheMissingBlocksOfEveryMap) {
   EXPECT_FALSE(fs::exists(o_.journal));
 }
 
+TEST_F(SessionJournal, BlocksOfAnotherCutAreComputedAgainNotReused) {
+  {
+    Session s(o_);
+    ScopedSession use(s);
+    squares(12, 6, nullptr);  // 2 blocks of 6
+  }
+  o_.resume = true;
+  Session s(o_);
+  ScopedSession use(s);
+  std::vector<std::size_t> calls;
+  const auto r = squares(12, 4, &calls);  // the same map cut in 3 blocks of 4
+  EXPECT_EQ(calls, (std::vector<std::size_t>{0, 4, 8}));
+  EXPECT_EQ(s.blocks_resumed(), 0u);
+  EXPECT_EQ(r.size(), 12u);
+  EXPECT_EQ(r[11], 121.0 / 7.0);
+}
+
 TEST_F(SessionJournal, AnExistingJournalWithoutResumeOrOfAnotherRunIsRefused) {
   {
     Session s(o_);

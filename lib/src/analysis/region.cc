@@ -259,41 +259,35 @@ std::vector<RegionOutcome> classify_states(const CompassSystemConfig& cfg,
       o.results_everywhere ? run::Results::Everywhere : run::Results::RootOnly);
 }
 
+namespace {
+/// Every field of an outcome, in one order, for encode and decode alike.
+template <class Outcome, class F>
+void outcome_fields(Outcome& r, F&& f) {
+  f(r.x0);
+  f(r.cls);
+  f(r.termination);
+  f(r.forward_steps);
+  f(r.backward_steps);
+  f(r.rocking_exchanges);
+  f(r.time);
+  f(r.t_final);
+  f(r.Hc_final);
+  f(r.amplitude);
+  f(r.t_first_violation);
+  f(r.min_normal_force);
+  f(r.max_friction_ratio);
+  f(r.max_abs_tau);
+  f(r.detail);
+}
+}  // namespace
+
 void encode(ByteWriter& w, const RegionOutcome& r) {
-  w.put(r.x0);
-  w.put(r.cls);
-  w.put(r.termination);
-  w.put(r.forward_steps);
-  w.put(r.backward_steps);
-  w.put(r.rocking_exchanges);
-  w.put(r.time);
-  w.put(r.t_final);
-  w.put(r.Hc_final);
-  w.put(r.amplitude);
-  w.put(r.t_first_violation);
-  w.put(r.min_normal_force);
-  w.put(r.max_friction_ratio);
-  w.put(r.max_abs_tau);
-  w.put(r.detail);
+  outcome_fields(r, [&](const auto& x) { w.put(x); });
 }
 
 RegionOutcome decode_region_outcome(ByteReader& rd) {
   RegionOutcome r;
-  rd.get(r.x0);
-  rd.get(r.cls);
-  rd.get(r.termination);
-  rd.get(r.forward_steps);
-  rd.get(r.backward_steps);
-  rd.get(r.rocking_exchanges);
-  rd.get(r.time);
-  rd.get(r.t_final);
-  rd.get(r.Hc_final);
-  rd.get(r.amplitude);
-  rd.get(r.t_first_violation);
-  rd.get(r.min_normal_force);
-  rd.get(r.max_friction_ratio);
-  rd.get(r.max_abs_tau);
-  rd.get(r.detail);
+  outcome_fields(r, [&](auto& x) { rd.get(x); });
   return r;
 }
 

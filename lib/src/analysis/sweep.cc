@@ -160,44 +160,35 @@ std::vector<SweepPoint> sweep_qbar(const CompassParams& P, const SwcGains& gains
     sp.status = status.empty() ? "ok" : status;
     return sp;
   };
-  const auto encode_point = [](ByteWriter& w, const SweepPoint& p) {
-    w.put(p.qbar);
-    w.put(p.contraction_closed_form);
-    w.put(p.contraction_exact);
-    w.put(p.contraction_pd);
-    w.put(p.dHc_closed_form);
-    w.put(p.dHc_pd);
-    w.put(p.impact_loss_pd);
-    encode(w, p.reference);
-    w.put(p.exchange_found);
-    w.put(p.grid.n);
-    w.put(p.grid.total);
-    w.put(p.dpc_plus);
-    w.put(p.dpc_minus);
-    w.put(p.dy_plus);
-    w.put(p.dy_minus);
-    w.put(p.capped);
-    w.put(p.status);
+  // Every field of a point, in one order, for encode and decode alike (the reference outcome
+  // through its own codec).
+  const auto fields = [](auto& p, auto&& f, auto&& outcome) {
+    f(p.qbar);
+    f(p.contraction_closed_form);
+    f(p.contraction_exact);
+    f(p.contraction_pd);
+    f(p.dHc_closed_form);
+    f(p.dHc_pd);
+    f(p.impact_loss_pd);
+    outcome(p.reference);
+    f(p.exchange_found);
+    f(p.grid.n);
+    f(p.grid.total);
+    f(p.dpc_plus);
+    f(p.dpc_minus);
+    f(p.dy_plus);
+    f(p.dy_minus);
+    f(p.capped);
+    f(p.status);
   };
-  const auto decode_point = [](ByteReader& r) {
+  const auto encode_point = [&](ByteWriter& w, const SweepPoint& p) {
+    fields(
+        p, [&](const auto& x) { w.put(x); }, [&](const RegionOutcome& r) { encode(w, r); });
+  };
+  const auto decode_point = [&](ByteReader& r) {
     SweepPoint p;
-    r.get(p.qbar);
-    r.get(p.contraction_closed_form);
-    r.get(p.contraction_exact);
-    r.get(p.contraction_pd);
-    r.get(p.dHc_closed_form);
-    r.get(p.dHc_pd);
-    r.get(p.impact_loss_pd);
-    p.reference = decode_region_outcome(r);
-    r.get(p.exchange_found);
-    r.get(p.grid.n);
-    r.get(p.grid.total);
-    r.get(p.dpc_plus);
-    r.get(p.dpc_minus);
-    r.get(p.dy_plus);
-    r.get(p.dy_minus);
-    r.get(p.capped);
-    r.get(p.status);
+    fields(
+        p, [&](auto& x) { r.get(x); }, [&](RegionOutcome& o) { o = decode_region_outcome(r); });
     return p;
   };
   return run::map_items<SweepPoint>(

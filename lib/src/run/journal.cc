@@ -138,11 +138,12 @@ Journal Journal::resume(const std::string& path, const std::string& identity,
       }
       header = false;
     } else {
-      if (kind != 'B' || len < 4 + 8 + 8) break;
+      if (kind != 'B' || len < 4 + 8 + 8 + 8) break;
       ByteReader p(payload);
       JournalBlock b;
       b.map = p.get<std::uint32_t>();
-      b.n_blocks = p.get<std::uint64_t>();
+      b.n_items = p.get<std::uint64_t>();
+      b.block_size = p.get<std::uint64_t>();
       b.block = p.get<std::uint64_t>();
       b.bytes = std::string(p.take(p.remaining()));
       blocks.push_back(std::move(b));
@@ -192,7 +193,8 @@ void Journal::write_all(std::string_view bytes) {
 void Journal::append(const JournalBlock& b) {
   ByteWriter p;
   p.put(b.map);
-  p.put(b.n_blocks);
+  p.put(b.n_items);
+  p.put(b.block_size);
   p.put(b.block);
   p.append(b.bytes);
   write_all(encode_record('B', p.view()));

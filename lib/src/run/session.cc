@@ -97,7 +97,10 @@ std::vector<std::string> Session::map_blocks(
   if (is_root()) {
     for (std::uint64_t b = 0; b < n_blocks; ++b) {
       auto it = impl_->resumed.find({map, b});
-      if (it != impl_->resumed.end() && it->second.n_blocks == n_blocks) {
+      // A record of the same map with another cut (a different block size or item count: a
+      // library caller that changed them) is computed again, never reused.
+      if (it != impl_->resumed.end() && it->second.n_items == n_items &&
+          it->second.block_size == block) {
         out[b] = std::move(it->second.bytes);
         impl_->resumed.erase(it);
         items_done += items_of(b);
@@ -117,7 +120,7 @@ std::vector<std::string> Session::map_blocks(
         return compute(b * block, b * block + items_of(b));
       },
       [&](std::uint64_t b, std::string&& bytes) {
-        if (impl_->journal) impl_->journal->append({map, n_blocks, b, bytes});
+        if (impl_->journal) impl_->journal->append({map, n_items, block, b, bytes});
         out[b] = std::move(bytes);
         ++computed_;
         impl_->progress.advance(items_of(b));

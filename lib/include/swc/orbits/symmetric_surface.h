@@ -84,9 +84,10 @@ struct SurfaceOptions {
   FloquetOptions floquet = jet_floquet();  ///< its route and tolerances (stride: shooting's)
   // Items per block of the session maps (see Distribution above; results do not depend on them),
   // each >= 1: Fix(R) starts, grid columns, converged grid points, cross-checks. A process runs
-  // one block at a time, so at most grid_block threads work on the grid; a journaled block costs
-  // one fdatasync (run/journal.h), so blocks are kept well above a few milliseconds of work.
-  int scan_block = 256, grid_block = 4, floquet_block = 32, cross_block = 8;
+  // one block at a time, so at most grid_block threads work on the grid (16: a 16-core process,
+  // or the default 50 columns in 4 blocks for up to 4 ranks); a journaled block costs one
+  // fdatasync (run/journal.h), so blocks are kept well above a few milliseconds of work.
+  int scan_block = 256, grid_block = 16, floquet_block = 32, cross_block = 8;
   static FloquetOptions jet_floquet() {
     FloquetOptions f;
     f.method = FloquetMethod::Jet;

@@ -14,7 +14,8 @@
 // where crc is the CRC-32 (IEEE 802.3, zlib's crc32) of kind, length and payload. The first
 // record is the header: its payload is the run's identity, a JSON object (swc version, build,
 // command and the arguments that determine the results: run/session.h). A block record's payload
-// is map (u32), n_blocks (u64), block (u64), then the block's encoded results.
+// is map (u32), n_items (u64), items per block (u64), block (u64), then the block's encoded
+// results.
 //
 // Durability. Each record is written with one write(2) and then fdatasync(2): after append()
 // returns, the record survives a kill of the process (SIGKILL included) and a crash of the
@@ -45,8 +46,9 @@ std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665
 /// One finished block of one map (the n-th map_blocks call of a run: run/session.h).
 struct JournalBlock {
   std::uint32_t map = 0;
-  std::uint64_t n_blocks = 0;
-  std::uint64_t block = 0;
+  std::uint64_t n_items = 0;     ///< items of the map
+  std::uint64_t block_size = 0;  ///< items per block
+  std::uint64_t block = 0;       ///< this block's index: items [block x block_size, ...)
   std::string bytes;
 };
 
