@@ -161,7 +161,8 @@ struct RunRow {
 /// name (five-link only).
 constexpr std::size_t kBatchBlock = 1024;
 template <class Sys, class HeelStrikes>
-std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys, std::span<const std::array<double, Sys::kDim>> x0,
+std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys,
+                                        std::span<const std::array<double, Sys::kDim>> x0,
                                         const BatchOptions& bo, const HeelStrikes& heel_strikes) {
   constexpr int N = Sys::kDim;
   return run::map_items<RunRow<N>>(
@@ -229,11 +230,10 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = run_rows(sys, std::span<const std::array<double, 10>>(x0), bo,
-                            [&](const HybridRunResult<10>& run) {
-                              return static_cast<long>(
-                                  io::count_five_link_events(sys, run).heel_strikes);
-                            });
+  const auto rows = run_rows(
+      sys, std::span<const std::array<double, 10>>(x0), bo, [&](const HybridRunResult<10>& run) {
+        return static_cast<long>(io::count_five_link_events(sys, run).heel_strikes);
+      });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -267,8 +267,8 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   std::vector<std::string> parts;
   for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
   fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             rows.size(), resolve_batch_width<FiveLinkSystem>(bo.width), resolve_threads(bo.threads),
-             seconds, fmt::join(parts, ", "), a.out);
+             rows.size(), resolve_batch_width<FiveLinkSystem>(bo.width),
+             resolve_threads(bo.threads), seconds, fmt::join(parts, ", "), a.out);
   return all_physical ? kExitOk : kExitNumerical;
 }
 
@@ -279,7 +279,7 @@ int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();
   const auto rows = run_rows(sys, std::span<const std::array<double, 4>>(p.x0), p.options,
-                            [](const HybridRunResult<4>&) { return 0L; });
+                             [](const HybridRunResult<4>&) { return 0L; });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -1,8 +1,7 @@
 // swc — command line of the swc toolkit. One small file per subcommand (simulate.cc, ...);
 // exit codes and shared flag handling in common.h.
-#include <fmt/core.h>
-
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -103,10 +102,11 @@ int main(int argc, char** argv) {
     try {
       app.parse(argc, argv);
       if (app.get_subcommands().empty()) {
-        fmt::print(stderr,
-                   "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
-                   "verify, reduced, continue, fixed-point, floquet, scenario or bench (see swc "
-                   "--help)\n");
+        fmt::print(
+            stderr,
+            "swc: error: a subcommand is required: simulate, batch, region, sweep, optimize, "
+            "verify, reduced, continue, fixed-point, floquet, scenario or bench (see swc "
+            "--help)\n");
         return kExitBadInput;
       }
       return exit_code;

@@ -20,7 +20,9 @@ namespace {
 
 run::Transport* g_transport = nullptr;
 
-std::string hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
+std::string hex(std::uint64_t h) {
+  return fmt::format("{:016x}", h);
+}
 
 /// FNV-1a of a file's bytes ("" if it cannot be read).
 std::string file_hash(const std::string& path) {
@@ -35,7 +37,7 @@ std::string file_hash(const std::string& path) {
   return hex(h);
 }
 
-const std::set<std::string> kNoEffect = {"--threads", "--width",    "--out",  "--resume",
+const std::set<std::string> kNoEffect = {"--threads",  "--width", "--out", "--resume",
                                          "--progress", "--quiet", "--help"};
 const std::set<std::string> kInputFiles = {"--model", "--x0-csv"};
 
@@ -52,8 +54,12 @@ void add_run_control_options(CLI::App& cmd, RunControl& rc) {
   p->excludes(q);
 }
 
-void set_process_transport(run::Transport* t) { g_transport = t; }
-run::Transport* process_transport() { return g_transport; }
+void set_process_transport(run::Transport* t) {
+  g_transport = t;
+}
+run::Transport* process_transport() {
+  return g_transport;
+}
 
 std::string run_identity(const CLI::App& cmd) {
   nlohmann::ordered_json j;
@@ -80,8 +86,9 @@ int run_in_session(const CLI::App& cmd, const RunControl& rc, const std::string&
     throw InvalidArgument("--resume needs --out: the journal is kept beside the output file");
   run::SessionOptions so;
   so.label = "swc " + cmd.get_name();
-  so.progress = rc.quiet ? run::ProgressMode::Off
-                         : rc.progress ? run::ProgressMode::On : run::ProgressMode::Auto;
+  so.progress = rc.quiet      ? run::ProgressMode::Off
+                : rc.progress ? run::ProgressMode::On
+                              : run::ProgressMode::Auto;
   so.resume = rc.resume;
   if (!out.empty()) {
     so.journal = out + ".journal";
@@ -92,9 +99,9 @@ int run_in_session(const CLI::App& cmd, const RunControl& rc, const std::string&
     int threads = 0;
     if (const CLI::Option* o = cmd.get_option_no_throw("--threads"); o && o->count() > 0)
       threads = o->as<int>();
-    io::set_run_provenance({fmt::format("run: {} process{} ({}), {} threads each", t->size(),
-                                        t->size() == 1 ? "" : "es", t->name(),
-                                        resolve_threads(threads))});
+    io::set_run_provenance(
+        {fmt::format("run: {} process{} ({}), {} threads each", t->size(),
+                     t->size() == 1 ? "" : "es", t->name(), resolve_threads(threads))});
     // Open MPI binds each rank to one core by default for up to two ranks: threads beyond the
     // binding share that core.
     if (resolve_threads(threads) > usable_cpus())

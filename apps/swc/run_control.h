@@ -2,8 +2,9 @@
 // over MPI ranks when started by mpirun or srun, journaled beside their output for --resume, with
 // a progress line on stderr (lib/include/swc/run/session.h has the model).
 //
-//   RunControl rc;  add_run_control_options(*cmd, rc);                  // --resume --progress --quiet
-//   cmd->callback([&] { *exit_code = run_in_session(*cmd, rc, a.out, [&] { return run(a, ctx); }); });
+//   RunControl rc;  add_run_control_options(*cmd, rc);                  // --resume --progress
+//   --quiet cmd->callback([&] { *exit_code = run_in_session(*cmd, rc, a.out, [&] { return run(a,
+//   ctx); }); });
 //
 // The journal is "<out>.journal". Its identity (the header a resumed journal must match) is the
 // swc version, a hash of the swc executable, the subcommand, every option given except those that

@@ -88,8 +88,8 @@ TEST_F(SessionJournal, ResumeComputesOnlyTheMissingBlocksOfEveryMap) {
   {
     Session s(o_);
     ScopedSession use(s);
-    first = squares(10, 3, nullptr);   // map 0: 4 blocks
-    second = squares(6, 2, nullptr);   // map 1: 3 blocks
+    first = squares(10, 3, nullptr);  // map 0: 4 blocks
+    second = squares(6, 2, nullptr);  // map 1: 3 blocks
     EXPECT_EQ(s.blocks_computed(), 7u);
     // no complete(): the run "was killed" before its output was written
   }

@@ -39,10 +39,18 @@ std::vector<std::string> g_run_provenance;
 
 }  // namespace
 
-void discard_outputs(bool discard) { g_discard = discard; }
-bool outputs_discarded() { return g_discard; }
-void set_run_provenance(std::vector<std::string> lines) { g_run_provenance = std::move(lines); }
-const std::vector<std::string>& run_provenance() { return g_run_provenance; }
+void discard_outputs(bool discard) {
+  g_discard = discard;
+}
+bool outputs_discarded() {
+  return g_discard;
+}
+void set_run_provenance(std::vector<std::string> lines) {
+  g_run_provenance = std::move(lines);
+}
+const std::vector<std::string>& run_provenance() {
+  return g_run_provenance;
+}
 
 void require_writable_path(const std::string& path, std::string_view what) {
   const std::string w(what);

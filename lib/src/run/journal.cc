@@ -155,7 +155,8 @@ Journal Journal::resume(const std::string& path, const std::string& identity,
                           "' has no readable header (not a swc journal, or damaged at its "
                           "start): delete it and run without --resume");
   j.damaged_ = data.size() - pos;
-  if (j.damaged_ > 0 && ::ftruncate(fd, static_cast<off_t>(pos)) != 0) fail("cannot truncate", path);
+  if (j.damaged_ > 0 && ::ftruncate(fd, static_cast<off_t>(pos)) != 0)
+    fail("cannot truncate", path);
   if (::lseek(fd, static_cast<off_t>(pos), SEEK_SET) < 0) fail("cannot seek in", path);
   return j;
 }

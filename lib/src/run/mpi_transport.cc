@@ -214,8 +214,8 @@ class MpiTransport final : public Transport {
         fail(std::current_exception());
       }
       if (s.size() > std::uint64_t(1) << 31)
-        fail(std::make_exception_ptr(std::runtime_error(
-            "a block's results exceed 2 GiB: use smaller blocks")));
+        fail(std::make_exception_ptr(
+            std::runtime_error("a block's results exceed 2 GiB: use smaller blocks")));
       ByteWriter w;
       w.put(b);
       w.append(s);
@@ -235,9 +235,10 @@ class MpiTransport final : public Transport {
       what = x.what();
     } catch (...) {
     }
-    const std::string line = fmt::format("swc: rank {} of {} failed: {}; ending the run (no output "
-                                         "is written; the journal, if any, is kept for --resume)\n",
-                                         rank_, size_, what);
+    const std::string line = fmt::format(
+        "swc: rank {} of {} failed: {}; ending the run (no output "
+        "is written; the journal, if any, is kept for --resume)\n",
+        rank_, size_, what);
     if (fatal_fd_ >= 0 && ::write(fatal_fd_, line.data(), line.size()) < 0) {
     }
     MPI_Abort(MPI_COMM_WORLD, code);
@@ -251,7 +252,9 @@ class MpiTransport final : public Transport {
 
 }  // namespace
 
-bool mpi_available() { return true; }
+bool mpi_available() {
+  return true;
+}
 
 bool all_stopped(double timeout_s) {
   int in = 1, out = 0;

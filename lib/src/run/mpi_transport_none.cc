@@ -6,11 +6,17 @@
 
 namespace swc::run {
 
-bool mpi_available() { return false; }
+bool mpi_available() {
+  return false;
+}
 
-bool all_stopped(double) { return true; }
+bool all_stopped(double) {
+  return true;
+}
 
-void abort_run(int code) { std::exit(code); }
+void abort_run(int code) {
+  std::exit(code);
+}
 
 std::unique_ptr<Transport> make_mpi_transport(int*, char***) {
   throw std::runtime_error("swc was built without MPI (configured with -DSWC_MPI=OFF)");

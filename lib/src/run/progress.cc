@@ -1,9 +1,9 @@
 #include "swc/run/progress.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 namespace swc::run {
 namespace {
@@ -11,7 +11,8 @@ namespace {
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0.0) return "?";
   if (s < 60.0) return fmt::format("{:.0f} s", s);
-  if (s < 3600.0) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60.0), std::fmod(s, 60.0));
+  if (s < 3600.0)
+    return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60.0), std::fmod(s, 60.0));
   return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600.0), std::fmod(s, 3600.0) / 60.0);
 }
 
@@ -31,13 +32,15 @@ Progress::Progress(std::string label, ProgressMode mode, int fd, double log_inte
   enabled_ = mode == ProgressMode::On || (mode == ProgressMode::Auto && tty_);
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 std::string Progress::format_line(const std::string& label, const std::string& what,
                                   std::uint64_t done, std::uint64_t total, double rate,
                                   double elapsed) {
-  const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total)
-                               : 100.0;
+  const double pct =
+      total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
   const double left = rate > 0.0 ? static_cast<double>(total - done) / rate : NAN;
   const std::string r = rate >= 100.0 ? fmt::format("{:.0f}", rate) : fmt::format("{:.3g}", rate);
   return fmt::format("{}: {} {}/{} ({:.1f} %), {}/s, elapsed {}, left {}", label, what, done, total,

@@ -63,9 +63,10 @@ void Session::open_journal() {
         std::string note = fmt::format("{}: resuming from {}: {} finished blocks", o_.label,
                                        o_.journal, impl_->resumed.size());
         if (impl_->journal->damaged_bytes() > 0)
-          note += fmt::format(" (a damaged last record, {} bytes, was cut off: its block is "
-                              "computed again)",
-                              impl_->journal->damaged_bytes());
+          note += fmt::format(
+              " (a damaged last record, {} bytes, was cut off: its block is "
+              "computed again)",
+              impl_->journal->damaged_bytes());
         fmt::print(stderr, "{}\n", note);
       } else {
         impl_->journal = Journal::create(o_.journal, o_.identity);
@@ -90,7 +91,9 @@ std::vector<std::string> Session::map_blocks(
   if (!impl_->opened) open_journal();
   const std::uint32_t map = maps_++;
   const std::uint64_t n_blocks = (n_items + block - 1) / block;
-  const auto items_of = [&](std::uint64_t b) { return std::min(n_items, (b + 1) * block) - b * block; };
+  const auto items_of = [&](std::uint64_t b) {
+    return std::min(n_items, (b + 1) * block) - b * block;
+  };
   std::vector<std::string> out(static_cast<std::size_t>(n_blocks));
   std::vector<std::uint64_t> todo;
   std::uint64_t items_done = 0;
@@ -161,7 +164,11 @@ Session& current_session() {
   return fallback;
 }
 
-ScopedSession::ScopedSession(Session& s) : previous_(g_current) { g_current = &s; }
-ScopedSession::~ScopedSession() { g_current = previous_; }
+ScopedSession::ScopedSession(Session& s) : previous_(g_current) {
+  g_current = &s;
+}
+ScopedSession::~ScopedSession() {
+  g_current = previous_;
+}
 
 }  // namespace swc::run

@@ -156,11 +156,11 @@ class ScopedSession {
 /// decode(ByteReader&) -> R must round-trip every field exactly. Returns all n results in order
 /// (Results::RootOnly: on rank 0 of a distributed run; an empty vector on the others).
 template <class R, class Compute, class Encode, class Decode>
-std::vector<R> map_items(std::string_view what, std::size_t n, std::size_t block,
-                         Compute&& compute, Encode&& encode, Decode&& decode,
-                         Results where = Results::Everywhere) {
+std::vector<R> map_items(std::string_view what, std::size_t n, std::size_t block, Compute&& compute,
+                         Encode&& encode, Decode&& decode, Results where = Results::Everywhere) {
   const std::vector<std::string> blocks = current_session().map_blocks(
-      what, n, block, [&](std::uint64_t b, std::uint64_t e) {
+      what, n, block,
+      [&](std::uint64_t b, std::uint64_t e) {
         const std::vector<R> r = compute(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
         ByteWriter w;
         w.put(static_cast<std::uint64_t>(r.size()));
