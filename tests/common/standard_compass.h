@@ -1,5 +1,6 @@
 // tests/common/standard_compass.h — the bench's standard workload system: the SWC-PD compass with
-// the Fig. 3 parameters, qbar = 0.3, Kp = 400, Kd = 40, physical impact (swc bench, docs/performance.md).
+// the Fig. 3 parameters, qbar = 0.3, Kp = 400, Kd = 40, physical impact (swc bench,
+// docs/performance.md).
 #pragma once
 
 #include "swc/hybrid/compass_system.h"

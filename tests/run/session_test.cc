@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/reversed_transport.h"
 #include "swc/core/error.h"
 #include "swc/run/journal.h"
 
@@ -15,19 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Computes the blocks last first and reports them in that order (as a distributed run may).
-class ReversedTransport final : public Transport {
- public:
-  int rank() const override { return 0; }
-  int size() const override { return 1; }
-  std::string name() const override { return "reversed"; }
-  void distribute(std::span<const std::uint64_t> todo,
-                  const std::function<std::string(std::uint64_t)>& compute,
-                  const std::function<void(std::uint64_t, std::string&&)>& done) override {
-    for (auto it = todo.rbegin(); it != todo.rend(); ++it) done(*it, compute(*it));
-  }
-  void broadcast(std::string&) override {}
-};
+using testing::ReversedTransport;
 
 std::vector<double> squares(std::size_t n, std::size_t block, std::vector<std::size_t>* calls) {
   return map_items<double>(

@@ -214,6 +214,62 @@ BatchOptions batch_options(const TheoremOptions& o, bool record) {
   return bo;
 }
 
+// What one sample's run is reduced to in its block, per check; fields(s, f) lists every member
+// once, in one order, for put_figures and get_figures alike.
+struct ReturnFigures {
+  long events = 0;
+  bool physical = false, returned = false;
+  Termination termination = Termination::ReachedTEnd;
+  double residual = kNaN;
+  template <class S, class F>
+  static void fields(S& s, F&& f) {
+    f(s.events);
+    f(s.physical);
+    f(s.returned);
+    f(s.termination);
+    f(s.residual);
+  }
+};
+struct DissipationFigures {
+  long events = 0;
+  bool physical = false;
+  Termination termination = Termination::ReachedTEnd;
+  double v_flat = 0.0, v_mono = 0.0, v_drop = 0.0, v_conv = kNaN;
+  template <class S, class F>
+  static void fields(S& s, F&& f) {
+    f(s.events);
+    f(s.physical);
+    f(s.termination);
+    f(s.v_flat);
+    f(s.v_mono);
+    f(s.v_drop);
+    f(s.v_conv);
+  }
+};
+struct AccumulationFigures {
+  long events = 0;
+  bool physical = false;
+  Termination termination = Termination::ReachedTEnd;
+  double err = kNaN;
+  template <class S, class F>
+  static void fields(S& s, F&& f) {
+    f(s.events);
+    f(s.physical);
+    f(s.termination);
+    f(s.err);
+  }
+};
+template <class T>
+void put_figures(ByteWriter& w, const T& t) {
+  T::fields(t, [&](const auto& x) { w.put(x); });
+}
+template <class T>
+T get_figures(ByteReader& r) {
+  T t;
+  T::fields(t, [&](auto& x) { r.get(x); });
+  return t;
+}
+
 std::size_t block_of(const TheoremOptions& o) {
   return static_cast<std::size_t>(o.block);
 }
@@ -257,12 +313,7 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
   c.tolerance = o.return_tol;
   c.samples = static_cast<int>(samples.size());
   // Per sample: the run reduced to what the claim needs (no trajectory leaves the block).
-  struct Figures {
-    long events = 0;
-    bool physical = false, returned = false;
-    Termination termination = Termination::ReachedTEnd;
-    double residual = kNaN;
-  };
+  using Figures = ReturnFigures;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Figures> fig = run::map_items<Figures>(
       fmt::format("{} {} samples", model_name, c.claim), x0.size(), block_of(o),
@@ -287,22 +338,7 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
             });
         return std::move(res.classes);
       },
-      [](ByteWriter& w, const Figures& f) {
-        w.put(f.events);
-        w.put(f.physical);
-        w.put(f.returned);
-        w.put(f.termination);
-        w.put(f.residual);
-      },
-      [](ByteReader& r) {
-        Figures f;
-        r.get(f.events);
-        r.get(f.physical);
-        r.get(f.returned);
-        r.get(f.termination);
-        r.get(f.residual);
-        return f;
-      });
+      put_figures<Figures>, get_figures<Figures>);
   c.seconds = seconds_since(t0);
   for (std::size_t i = 0; i < x0.size(); ++i) {
     const Figures& f = fig[i];
@@ -329,12 +365,7 @@ std::vector<TheoremCheck> check_dissipation(const TheoremOptions& o, const Model
   const double c2 = std::pow(std::cos(2.0 * o.qbar), 2);
   // Per sample: the recorded run reduced to the four claims' figures (no trajectory leaves the
   // block).
-  struct Figures {
-    long events = 0;
-    bool physical = false;
-    Termination termination = Termination::ReachedTEnd;
-    double v_flat = 0.0, v_mono = 0.0, v_drop = 0.0, v_conv = kNaN;
-  };
+  using Figures = DissipationFigures;
   const auto reduce = [&](const std::array<double, N>& x, const HybridRunResult<N>& r) {
     Figures f;
     f.events = static_cast<long>(r.events.size());
@@ -382,26 +413,7 @@ std::vector<TheoremCheck> check_dissipation(const TheoremOptions& o, const Model
             [&](std::size_t i, const HybridRunResult<N>& r) { return reduce(part[i], r); });
         return std::move(res.classes);
       },
-      [](ByteWriter& w, const Figures& f) {
-        w.put(f.events);
-        w.put(f.physical);
-        w.put(f.termination);
-        w.put(f.v_flat);
-        w.put(f.v_mono);
-        w.put(f.v_drop);
-        w.put(f.v_conv);
-      },
-      [](ByteReader& r) {
-        Figures f;
-        r.get(f.events);
-        r.get(f.physical);
-        r.get(f.termination);
-        r.get(f.v_flat);
-        r.get(f.v_mono);
-        r.get(f.v_drop);
-        r.get(f.v_conv);
-        return f;
-      });
+      put_figures<Figures>, get_figures<Figures>);
   const double secs = seconds_since(t0);
   const auto make = [&](const char* claim, double tol) {
     TheoremCheck c;
@@ -458,12 +470,7 @@ TheoremCheck check_accumulation_time(const TheoremOptions& o, const Model& m, co
   c.samples = static_cast<int>(P0.size());
   // Per sample: the run and the closed form reduced to the error (no trajectory leaves the
   // block).
-  struct Figures {
-    long events = 0;
-    bool physical = false;
-    Termination termination = Termination::ReachedTEnd;
-    double err = kNaN;
-  };
+  using Figures = AccumulationFigures;
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Figures> fig = run::map_items<Figures>(
       fmt::format("{} {} samples", model_name, c.claim), x0.size(), block_of(o),
@@ -483,20 +490,7 @@ TheoremCheck check_accumulation_time(const TheoremOptions& o, const Model& m, co
             });
         return std::move(res.classes);
       },
-      [](ByteWriter& w, const Figures& f) {
-        w.put(f.events);
-        w.put(f.physical);
-        w.put(f.termination);
-        w.put(f.err);
-      },
-      [](ByteReader& r) {
-        Figures f;
-        r.get(f.events);
-        r.get(f.physical);
-        r.get(f.termination);
-        r.get(f.err);
-        return f;
-      });
+      put_figures<Figures>, get_figures<Figures>);
   c.seconds = seconds_since(t0);
   for (std::size_t i = 0; i < x0.size(); ++i) {
     const Figures& f = fig[i];

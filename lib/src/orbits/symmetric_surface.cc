@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 
 #include "swc/core/bytes.h"
 #include "swc/core/error.h"
@@ -43,61 +44,47 @@ std::string SurfacePoint::status_text() const {
   }
 }
 
-void encode(ByteWriter& w, const SurfacePoint& p) {
-  w.put(p.z);
-  w.put(p.period);
-  w.put(p.H0);
-  w.put(p.family);
-  w.put(p.residual);
-  w.put(p.method);
-  w.put(p.status);
-  w.put(p.shooting_status);
-  w.put(p.stride_status);
-  w.put(p.converged);
-  w.put(p.iterations);
-  w.put(p.jacobian_rank);
-  w.put(p.column);
-  w.put(p.route_difference);
-  w.put(p.w_p);
-  w.put(p.floquet_status);
-  w.put(p.floquet_cause);
-  // std::complex<double> is array-compatible with double[2] (C++ [complex.numbers]): the parts
-  // are copied as they are, without arithmetic.
-  for (const std::complex<double>& l : p.lambda) {
-    const auto& parts = reinterpret_cast<const double(&)[2]>(l);
-    w.put(parts[0]);
-    w.put(parts[1]);
+namespace {
+/// Every field of a point (a SurfacePoint or a const one), in one order, for encode and decode
+/// alike. std::complex<double> is array-compatible with double[2] (C++ [complex.numbers]): the
+/// multipliers' parts are copied as they are, without arithmetic.
+template <class Point, class F>
+void point_fields(Point& p, F&& f) {
+  f(p.z);
+  f(p.period);
+  f(p.H0);
+  f(p.family);
+  f(p.residual);
+  f(p.method);
+  f(p.status);
+  f(p.shooting_status);
+  f(p.stride_status);
+  f(p.converged);
+  f(p.iterations);
+  f(p.jacobian_rank);
+  f(p.column);
+  f(p.route_difference);
+  f(p.w_p);
+  f(p.floquet_status);
+  f(p.floquet_cause);
+  using D = std::conditional_t<std::is_const_v<Point>, const double, double>;
+  for (auto& l : p.lambda) {
+    auto& parts = reinterpret_cast<D(&)[2]>(l);
+    f(parts[0]);
+    f(parts[1]);
   }
-  w.put(p.classification);
-  w.put(p.certificate);
+  f(p.classification);
+  f(p.certificate);
+}
+}  // namespace
+
+void encode(ByteWriter& w, const SurfacePoint& p) {
+  point_fields(p, [&](const auto& x) { w.put(x); });
 }
 
 SurfacePoint decode_surface_point(ByteReader& r) {
   SurfacePoint p;
-  r.get(p.z);
-  r.get(p.period);
-  r.get(p.H0);
-  r.get(p.family);
-  r.get(p.residual);
-  r.get(p.method);
-  r.get(p.status);
-  r.get(p.shooting_status);
-  r.get(p.stride_status);
-  r.get(p.converged);
-  r.get(p.iterations);
-  r.get(p.jacobian_rank);
-  r.get(p.column);
-  r.get(p.route_difference);
-  r.get(p.w_p);
-  r.get(p.floquet_status);
-  r.get(p.floquet_cause);
-  for (std::complex<double>& l : p.lambda) {
-    auto& parts = reinterpret_cast<double(&)[2]>(l);
-    r.get(parts[0]);
-    r.get(parts[1]);
-  }
-  r.get(p.classification);
-  r.get(p.certificate);
+  point_fields(p, [&](auto& x) { r.get(x); });
   return p;
 }
 
