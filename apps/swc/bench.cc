@@ -8,12 +8,16 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench_compare.h"
 #include "bench_count.h"
 #include "bench_five_link.h"
 #include "bench_five_link_swc.h"
@@ -57,6 +61,8 @@ struct BenchArgs {
   std::string system = "compass";
   std::uint64_t seed = FiveLinkBenchArgs{}.seed;  // five_link, five_link_swc
   double t_end = 0.0;  // five_link, five_link_swc; when not given, the system's default (2 s, 10 s)
+  std::string compare_binary;  // another swc build (a portable one) run on the same workload
+  bool batched_only = false;   // hidden: the batched all-core run only (what --compare-binary runs)
 };
 
 CompassSystem bench_system() {
@@ -102,7 +108,44 @@ std::size_t result_bytes(const HybridRunResult<4>& r) {
   return b;
 }
 
+/// `swc bench --batched-only`: the batched all-core run of the workload only, timed, with the
+/// digest of its results (bench_compare.h): what `--compare-binary` runs in the other build.
+int run_batched_only(const BenchArgs& a, const Context& ctx) {
+  require(a.n >= 2, "n", static_cast<double>(a.n), "n >= 2");
+  run_options(a.rtol, a.atol).validate();
+  if (a.out.empty()) throw InvalidArgument("--batched-only needs --out FILE");
+  require_outputs({{"--out", a.out}}, {});
+  const CompassSystem sys = bench_system();
+  const auto x0 = workload(a.n, sys.config().qbar);
+  const int cores = resolve_threads(0);
+  const int width = resolve_batch_width(BatchOptions{}.width);
+  bench_peer::print_machine(cores, width);
+  std::vector<HybridRunResult<4>> runs;
+  const Figure f = bench_peer::time_batch(sys, std::span<const std::array<double, 4>>(x0),
+                                          run_options(a.rtol, a.atol), 0, 0, "batched, all cores",
+                                          bench_peer::ErrorSet<4>{}, &runs);
+  const std::uint64_t d = bench_compare::digest(runs);
+  std::printf(
+      "batched, all cores: n = %ld, %d threads, W = %d, %.3f s wall, %.3f s CPU, digest %016llx\n",
+      f.n, f.threads, f.width, f.seconds, f.cpu_seconds, static_cast<unsigned long long>(d));
+  io::CsvWriter w(a.out, {ctx.command_line, "", {bench_peer::machine_provenance(cores, width)}});
+  w.header({"figure", "method", "n", "value", "unit"});
+  w.row({"wall", "batched_all_cores", f.n, f.seconds, "s"});
+  w.row({"cpu", "batched_all_cores", f.n, f.cpu_seconds, "s"});
+  w.row({"threads", "batched_all_cores", f.n, static_cast<double>(f.threads), ""});
+  w.row({"width", "batched_all_cores", f.n, static_cast<double>(f.width), "lanes"});
+  const std::string hex = fmt::format("{:016x}", d);
+  w.row({"digest", hex, f.n, 0.0, "fnv1a64"});
+  w.commit();
+  return kExitOk;
+}
+
+const char* isa_name(int width) {
+  return width == 8 ? "AVX-512" : width == 4 ? "AVX2" : "scalar";
+}
+
 int run(const BenchArgs& a, const Context& ctx) {
+  if (a.batched_only) return run_batched_only(a, ctx);
   require(a.n >= 2, "n", static_cast<double>(a.n), "n >= 2");
   require(a.cvodes_n >= 1 && a.cvodes_n <= a.n, "cvodes-n", static_cast<double>(a.cvodes_n),
           "1 <= cvodes-n <= n");
@@ -111,6 +154,7 @@ int run(const BenchArgs& a, const Context& ctx) {
           "0 (the sweep 1e-6 .. 1e-13) or 0 < cvodes-rtol < 1");
   run_options(a.rtol, a.atol).validate();
   if (!a.out.empty()) require_outputs({{"--out", a.out}}, {});
+  if (!a.compare_binary.empty()) bench_compare::require_executable(a.compare_binary);
 
   const CompassSystem sys = bench_system();
   const double qbar = sys.config().qbar;
@@ -135,6 +179,51 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::vector<HybridRunResult<4>> all_runs;
   Figure all_cores =
       bench_peer::time_batch(sys, all, base, 0, 0, "batched, all cores", es, &all_runs);
+  // The other build (--compare-binary) on the same workload, right after this one's run.
+  const std::uint64_t own_digest = bench_compare::digest(all_runs);
+  std::optional<Figure> other;
+  bool other_same_bits = false;
+  if (!a.compare_binary.empty()) {
+    std::printf("running %s bench --batched-only on the same workload ...\n",
+                a.compare_binary.c_str());
+    std::fflush(stdout);
+    char tmpl[] = "/tmp/swc-bench-XXXXXX";
+    const char* dir = ::mkdtemp(tmpl);
+    if (dir == nullptr) throw InternalError("--compare-binary: cannot create a directory in /tmp");
+    bench_compare::Other o;
+    try {
+      o = bench_compare::run_other(
+          a.compare_binary,
+          {"--n", std::to_string(a.n), "--rtol", fmt::format("{:.17g}", a.rtol), "--atol",
+           fmt::format("{:.17g}", a.atol)},
+          dir);
+    } catch (...) {
+      std::filesystem::remove_all(dir);
+      throw;
+    }
+    std::filesystem::remove_all(dir);
+    Figure f;
+    f.name = "batched, all cores, other build";
+    f.n = o.n;
+    f.threads = o.threads;
+    f.width = o.width;
+    f.rtol = a.rtol;
+    f.atol = a.atol;
+    f.seconds = o.seconds;
+    f.cpu_seconds = o.cpu_seconds;
+    other_same_bits = o.digest == own_digest && o.n == a.n;
+    f.steps = other_same_bits ? all_cores.steps : 0;  // the same runs, or unknown here
+    // Bit-identical results have the same error; otherwise it is unknown here.
+    f.err = all_cores.err;
+    if (!other_same_bits) f.err.max_abs = std::numeric_limits<double>::quiet_NaN();
+    std::printf(
+        "other build (%s): %d threads, W = %d (%s); results digest %016llx, this build's "
+        "%016llx: %s\n",
+        a.compare_binary.c_str(), o.threads, o.width, isa_name(o.width),
+        static_cast<unsigned long long>(o.digest), static_cast<unsigned long long>(own_digest),
+        other_same_bits ? "bit-identical results" : "RESULTS DIFFER");
+    other = f;
+  }
   Figure one_core = bench_peer::time_batch(sys, all, base, 1, 0, "batched, 1 core", es, nullptr);
   Figure scalar =
       bench_peer::time_batch(sys, all, base, 1, 1, "scalar DOP853 path, 1 core", es, nullptr);
@@ -189,7 +278,8 @@ int run(const BenchArgs& a, const Context& ctx) {
                                           *peer.cvodes, peer.rtol, nullptr);
   cvodes.name = "CVODES one at a time, 1 core";
   cvodes.err = peer.err;  // measured on the error set (the sweep)
-  const std::vector<Figure> methods = {all_cores, one_core, scalar, cvodes};
+  std::vector<Figure> methods = {all_cores, one_core, scalar, cvodes};
+  if (other) methods.insert(methods.begin() + 1, *other);
 
   std::printf("\n%-30s %7s %3s %2s %9s %11s %11s %10s %11s %9s\n", "method", "n", "thr", "W",
               "wall [s]", "wall/traj", "CPU/traj", "traj/s", "steps/s", "error");
@@ -215,12 +305,21 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::printf(
       "\nratios of per-trajectory time        wall     CPU-time x threads (idle-machine "
       "estimate)\n"
-      "  batched all cores / CVODES    %8.1fx  %8.1fx   (target >= 100x; CVODES = the peer%s)\n"
-      "  batched all cores / scalar    %8.2fx  %8.2fx   (target >= 8x)\n"
-      "  batched 1 core / scalar       %8.2fx  %8.2fx   (SIMD gain)\n"
+      "  batched all cores / CVODES    %8.1fx  %8.1fx   (CVODES = the peer%s)\n"
+      "  batched all cores / scalar    %8.2fx  %8.2fx\n"
+      "  batched 1 core / scalar       %8.2fx  %8.2fx   (SIMD gain, W = %d, %s)\n"
       "  batched all cores / 1 core    %8.2fx         -    (thread gain, %d cores)\n",
       r_cv, c_cv, peer_choice.matched ? "" : ", NOT at matched accuracy", r_sc, c_sc, r_1c, c_1c,
-      r_th, cores);
+      width, isa_name(width), r_th, cores);
+  double r_other = 0;
+  if (other) {
+    r_other = other->per_traj() / all_cores.per_traj();
+    std::printf(
+        "  other build / this build, batched all cores: %.3f (per-trajectory wall; CPU %.3f); "
+        "%s\n",
+        r_other, other->cpu_per_traj() / all_cores.cpu_per_traj(),
+        other_same_bits ? "bit-identical results" : "RESULTS DIFFER");
+  }
 
   const double mem_per_traj = static_cast<double>(bytes) / a.n;
   const long rss = peak_rss_kib();
@@ -235,6 +334,14 @@ int run(const BenchArgs& a, const Context& ctx) {
   const bench_peak::PeakReport peak = bench_peak::report_fraction_of_peak(
       "batched, all cores", bench_count::count_rhs(sys, x0[0]), static_cast<double>(all_cores.rhs),
       all_cores.seconds, all_cores.cpu_seconds, width, cores);
+  const double ceil_cv = bench_peak::cvodes_ratio_ceiling(r_cv, peak.fraction);
+  std::printf(
+      "  batched all cores / CVODES ceiling: %.1fx = the ratio / the trig-weighted fraction (the "
+      "batched run's\n  counted rhs work at the measured peak, nothing else costing time); "
+      "measured: %.0f%% of it\n",
+      ceil_cv, 100.0 * r_cv / ceil_cv);
+  const bench_peak::LaneGain gain = bench_peak::measure_lane_gain(width);
+  bench_peak::print_lane_gain(gain, width);
   std::fflush(stdout);
 
   struct Scale {
@@ -302,6 +409,15 @@ int run(const BenchArgs& a, const Context& ctx) {
     w.row({"memory_per_trajectory", "", a.n, mem_per_traj, "B"});
     w.row({"peak_rss", "", a.n, rss * 1024.0, "B"});
     bench_peak::csv_rows(w, a.n, peak);
+    bench_peak::csv_rows(w, gain);
+    w.row({"ceiling_batched_all_cores_over_cvodes", peer.name, a.n, ceil_cv, "x"});
+    if (other) {
+      w.row({"ratio_other_build_over_this_build", "batched_all_cores", a.n, r_other, "x"});
+      w.row(
+          {"other_build_bit_identical", "batched_all_cores", a.n, other_same_bits ? 1.0 : 0.0, ""});
+      w.row({"other_build_width", "batched_all_cores", a.n, static_cast<double>(other->width),
+             "lanes"});
+    }
     for (const auto& s : scale) {
       w.row({"scaling_wall", "batched_all_cores", s.n, s.seconds, "s"});
       w.row({"scaling_per_trajectory", "batched_all_cores", s.n, s.seconds / s.n, "s"});
@@ -318,7 +434,7 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Throughput benchmark (issue 3): batched SIMD integrator on all cores and on one core, the "
+      "Throughput benchmark: batched SIMD integrator on all cores and on one core, the "
       "scalar DOP853 path and CVODES, side by side at matched accuracy; memory and fraction of "
       "peak.");
   cmd->footer(
@@ -351,6 +467,15 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
                 "Also time the batched all-core path for n = 1e2 .. 1e6 (minutes)");
   cmd->add_option("--out", a->out, "CSV of the figures (figure,method,n,value,unit)")
       ->type_name("FILE");
+  cmd->add_option("--compare-binary", a->compare_binary,
+                  "compass: also run the batched all-core workload with this other swc build "
+                  "(e.g. a portable one, build-portable/bin/swc) right after this one's, and put "
+                  "its row in the table, with whether its results are bit-identical")
+      ->type_name("PATH");
+  cmd->add_flag("--batched-only", a->batched_only,
+                "The batched all-core run only, timed, with a digest of its results, to --out "
+                "(what --compare-binary runs)")
+      ->group("");
   cmd->add_option("--system", a->system,
                   "Workload: compass (the SWC-PD compass above), five_link (the passive "
                   "five-link robot of data/models/skipper.json, apps/swc/bench_five_link.h) or "
@@ -370,6 +495,10 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
           throw InvalidArgument(std::string(f) + " is not supported with --system " + a->system +
                                 ": the error set is the --cvodes-n trajectories; there is no "
                                 "scaling run");
+      for (const char* f : {"--compare-binary", "--batched-only"})
+        if (cmd->count(f) > 0)
+          throw InvalidArgument(std::string(f) + " is not supported with --system " + a->system +
+                                ": it runs the compass workload only");
     }
     // The five-link workloads: the options given replace the workload's defaults.
     const auto given = [&](auto& f) {

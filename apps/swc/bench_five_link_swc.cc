@@ -142,6 +142,12 @@ int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, con
   const bench_peak::PeakReport pk = bench_peak::report_fraction_of_peak(
       "batched, all cores", bench_count::count_rhs(sys, x0[0]), static_cast<double>(all_cores.rhs),
       all_cores.seconds, all_cores.cpu_seconds, width, cores);
+  const double r_peer = bench_peer::peer_ratios(peer, all_cores, one_core).wall_all_cores;
+  const double ceil_peer = bench_peak::cvodes_ratio_ceiling(r_peer, pk.fraction);
+  std::printf(
+      "  peer / batched all cores ceiling: %.1fx (the ratio %.1fx / the trig-weighted fraction: "
+      "the batched run's\n  counted rhs work at the measured peak, nothing else costing time)\n",
+      ceil_peer, r_peer);
   std::printf("\nload average at end %s\n", bench_util::load_average().c_str());
 
   if (!a.out.empty()) {
@@ -166,6 +172,7 @@ int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, con
     w.row({"exchanges_per_trajectory", "batched_all_cores", a.n,
            static_cast<double>(exchanges) / nd, ""});
     bench_peak::csv_rows(w, a.n, pk);
+    w.row({"ceiling_ratio_peer_over_batched_all_cores", peer.name, a.n, ceil_peer, "x"});
     w.commit();
     std::printf("wrote %s\n", a.out.c_str());
   }

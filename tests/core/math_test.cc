@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -95,6 +96,93 @@ TEST(Math, SincosIsBitwiseSinAndCos) {
   EXPECT_TRUE(testing::same_bits(sj.v[1], math::sin(xj).v[1]));
   EXPECT_TRUE(testing::same_bits(cj.v[1], math::cos(xj).v[1]));
   EXPECT_EQ(sj.v[0], 0.0);
+}
+
+// math::sincos_n runs K kernels interleaved: each angle's sin and cos must be exactly those of
+// its own math::sincos, whatever K and whatever the other angles (for double, every batch
+// width, and the value and derivative of Jets).
+bool SameBits(double a, double b) {
+  return testing::same_bits(a, b);
+}
+template <int N>
+bool SameBits(const ceres::Jet<double, N>& a, const ceres::Jet<double, N>& b) {
+  if (!testing::same_bits(a.a, b.a)) return false;
+  for (int i = 0; i < N; ++i)
+    if (!testing::same_bits(a.v[i], b.v[i])) return false;
+  return true;
+}
+template <class A>
+bool SameBits(const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b) {
+  constexpr std::size_t W = xsimd::batch<double, A>::size;
+  alignas(64) double x[W], y[W];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  for (std::size_t l = 0; l < W; ++l)
+    if (!testing::same_bits(x[l], y[l])) return false;
+  return true;
+}
+
+template <class T, std::size_t K, class Make>
+void CheckSincosN(Make make, int iterations) {
+  std::mt19937_64 rng(13 + K);
+  std::uniform_real_distribution<double> u(-12.0, 12.0);
+  const double special[] = {
+      0.0, -0.0, 1e-300,       -1e-300, 0.7853981633974483, -2.356194490192345,
+      1e5, -1e5, std::nan(""), INFINITY};
+  for (int it = 0; it < iterations; ++it) {
+    std::array<T, K> x, s, c;
+    for (std::size_t j = 0; j < K; ++j) x[j] = make(it < 10 && j == 0 ? special[it] : u(rng), rng);
+    math::sincos_n(x, s, c);
+    for (std::size_t j = 0; j < K; ++j) {
+      T s1, c1;
+      math::sincos(x[j], s1, c1);
+      ASSERT_TRUE(SameBits(s[j], s1)) << "K = " << K << ", angle " << j << ", it " << it;
+      ASSERT_TRUE(SameBits(c[j], c1)) << "K = " << K << ", angle " << j << ", it " << it;
+    }
+  }
+}
+
+TEST(Math, SincosNIsBitwiseTheSincosOfEachAngle) {
+  const auto d = [](double v, std::mt19937_64&) { return v; };
+  CheckSincosN<double, 1>(d, 20000);
+  CheckSincosN<double, 2>(d, 20000);
+  CheckSincosN<double, 3>(d, 20000);
+  CheckSincosN<double, 8>(d, 5000);
+  const auto jet = [](double v, std::mt19937_64& rng) {
+    ceres::Jet<double, 2> j(v, 0);
+    j.v[1] = std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+    return j;
+  };
+  CheckSincosN<ceres::Jet<double, 2>, 3>(jet, 5000);
+}
+
+template <int W>
+void CheckSincosNBatch() {
+  using B = Batch<W>;
+  const auto make = [](double v, std::mt19937_64& rng) {
+    alignas(64) double x[W];
+    std::uniform_real_distribution<double> u(-12.0, 12.0);
+    x[0] = v;
+    for (int l = 1; l < W; ++l) x[l] = u(rng);
+    return B::load_aligned(x);
+  };
+  CheckSincosN<B, 1>(make, 5000);
+  CheckSincosN<B, 3>(make, 5000);
+  CheckSincosN<B, 4>(make, 5000);
+}
+
+TEST(Math, SincosNIsBitwiseTheSincosOfEachAngleWidth4) {
+  SWC_SKIP_UNLESS_WIDTH(4);
+#if XSIMD_WITH_FMA3_AVX2
+  CheckSincosNBatch<4>();
+#endif
+}
+
+TEST(Math, SincosNIsBitwiseTheSincosOfEachAngleWidth8) {
+  SWC_SKIP_UNLESS_WIDTH(8);
+#if XSIMD_WITH_AVX512F
+  CheckSincosNBatch<8>();
+#endif
 }
 
 TEST(Math, JetsCarryExactDerivatives) {

@@ -4,6 +4,8 @@
 //   math::sincos(x, s, c)        both at the cost of one: s and c equal sin(x) and cos(x) bit
 //                                for bit (one kernel call computes both; call it when a formula
 //                                needs both of one angle).
+//   math::sincos_n(x, s, c)      the same for an array of angles, the kernels interleaved (faster
+//                                than one call after another); the same bits.
 //
 // Jets take their value from the double kernel and their derivative from the chain rule; other
 // scalar types use their own sin/cos. double and SIMD batches share one kernel, written
@@ -23,7 +25,9 @@
 
 #include <ceres/jet.h>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 #include "swc/core/simd.h"
@@ -62,11 +66,14 @@ xsimd::batch<double, A> floor(const xsimd::batch<double, A>& x) {
   return xsimd::floor(x);
 }
 
-/// sin and cos of x for T = double or a batch. Always inlined: a formula's independent calls then
-/// overlap in the pipeline (each alone is a chain of dependent multiply-adds), and a caller that
-/// needs only sin or only cos drops the other polynomial.
-template <class T>
-[[gnu::always_inline]] inline void sincos_kernel(const T& x, T& s, T& c) {
+/// sin and cos of x[0..K) for T = double or a batch, the K kernels interleaved step by step:
+/// each kernel alone is a chain of dependent multiply-adds, so that one after another they are
+/// latency-bound; interleaved, their independent steps fill the pipeline. Every value takes
+/// exactly the operations of the one-angle kernel, so s[j], c[j] do not depend on K or on the
+/// other angles. Always inlined: a caller that needs only sin or only cos drops the final
+/// selection of the other.
+template <class T, int K>
+[[gnu::always_inline]] inline void sincos_kernel_n(const T* x, T* s, T* c) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kP1 = 1.57079632679489655800e+00;  // the double nearest pi/2
   constexpr double kP2 = 6.12323399573676603587e-17;  // pi/2 - kP1
@@ -76,33 +83,52 @@ template <class T>
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const T k = nearest(x * T(kTwoOverPi));
-  T r = fma(-k, T(kP1), x);
-  r = fma(-k, T(kP2), r);
-  const T z = r * r;
-  T ps = fma(T(S6), z, T(S5));
-  ps = fma(ps, z, T(S4));
-  ps = fma(ps, z, T(S3));
-  ps = fma(ps, z, T(S2));
-  ps = fma(ps, z, T(S1));
-  const T sr = fma(r * z, ps, r);
-  T pc = fma(T(C6), z, T(C5));
-  pc = fma(pc, z, T(C4));
-  pc = fma(pc, z, T(C3));
-  pc = fma(pc, z, T(C2));
-  pc = fma(pc, z, T(C1));
-  const T hz = T(0.5) * z;
-  const T w = T(1.0) - hz;
-  const T cr = w + (((T(1.0) - w) - hz) + (z * z) * pc);
-  // Quadrant n = k mod 4 in {0, 1, 2, 3}, exactly, in floating point.
-  const T n = k - T(4.0) * floor(k * T(0.25));
-  const auto odd = (n == T(1.0)) | (n == T(3.0));
-  const auto sin_negative = n >= T(2.0);
-  const auto cos_negative = (n == T(1.0)) | (n == T(2.0));
-  const T s0 = swc::select(odd, cr, sr);
-  const T c0 = swc::select(odd, sr, cr);
-  s = swc::select(sin_negative, -s0, s0);
-  c = swc::select(cos_negative, -c0, c0);
+  T k[K], r[K], z[K], ps[K], pc[K];
+  for (int j = 0; j < K; ++j) k[j] = nearest(x[j] * T(kTwoOverPi));
+  for (int j = 0; j < K; ++j) r[j] = fma(-k[j], T(kP1), x[j]);
+  for (int j = 0; j < K; ++j) r[j] = fma(-k[j], T(kP2), r[j]);
+  for (int j = 0; j < K; ++j) z[j] = r[j] * r[j];
+  for (int j = 0; j < K; ++j) {
+    ps[j] = fma(T(S6), z[j], T(S5));
+    pc[j] = fma(T(C6), z[j], T(C5));
+  }
+  for (int j = 0; j < K; ++j) {
+    ps[j] = fma(ps[j], z[j], T(S4));
+    pc[j] = fma(pc[j], z[j], T(C4));
+  }
+  for (int j = 0; j < K; ++j) {
+    ps[j] = fma(ps[j], z[j], T(S3));
+    pc[j] = fma(pc[j], z[j], T(C3));
+  }
+  for (int j = 0; j < K; ++j) {
+    ps[j] = fma(ps[j], z[j], T(S2));
+    pc[j] = fma(pc[j], z[j], T(C2));
+  }
+  for (int j = 0; j < K; ++j) {
+    ps[j] = fma(ps[j], z[j], T(S1));
+    pc[j] = fma(pc[j], z[j], T(C1));
+  }
+  for (int j = 0; j < K; ++j) {
+    const T sr = fma(r[j] * z[j], ps[j], r[j]);
+    const T hz = T(0.5) * z[j];
+    const T w = T(1.0) - hz;
+    const T cr = w + (((T(1.0) - w) - hz) + (z[j] * z[j]) * pc[j]);
+    // Quadrant n = k mod 4 in {0, 1, 2, 3}, exactly, in floating point.
+    const T n = k[j] - T(4.0) * floor(k[j] * T(0.25));
+    const auto odd = (n == T(1.0)) | (n == T(3.0));
+    const auto sin_negative = n >= T(2.0);
+    const auto cos_negative = (n == T(1.0)) | (n == T(2.0));
+    const T s0 = swc::select(odd, cr, sr);
+    const T c0 = swc::select(odd, sr, cr);
+    s[j] = swc::select(sin_negative, -s0, s0);
+    c[j] = swc::select(cos_negative, -c0, c0);
+  }
+}
+
+/// sin and cos of one x: the kernel above with K = 1.
+template <class T>
+[[gnu::always_inline]] inline void sincos_kernel(const T& x, T& s, T& c) {
+  sincos_kernel_n<T, 1>(&x, &s, &c);
 }
 
 }  // namespace detail
@@ -169,6 +195,15 @@ void sincos(const ceres::Jet<double, N>& x, ceres::Jet<double, N>& s, ceres::Jet
   c = ceres::Jet<double, N>(cv, -sv * x.v);
 }
 
+/// sin and cos of K angles at once: s[j], c[j] equal sin(x[j]), cos(x[j]) bit for bit (every
+/// scalar type). For double and batches the K kernels run interleaved (detail::sincos_kernel_n),
+/// which is faster than K calls one after another; for Jets the values come from the
+/// interleaved kernel and the derivatives from the chain rule; any other type calls sincos K
+/// times.
+template <class T, std::size_t K>
+[[gnu::always_inline]] inline void sincos_n(const std::array<T, K>& x, std::array<T, K>& s,
+                                            std::array<T, K>& c);
+
 /// Any other scalar type (e.g. an operation counter): its own sin/cos, found by lookup; sincos
 /// is its own sincos(x, s, c) when it has one (found by argument-dependent lookup), else sin and
 /// cos.
@@ -189,6 +224,36 @@ void sincos(const T& x, T& s, T& c) {
   } else {
     s = math::sin(x);
     c = math::cos(x);
+  }
+}
+
+namespace detail {
+template <class T>
+inline constexpr bool kKernelScalar = std::is_same_v<T, double>;
+template <class A>
+inline constexpr bool kKernelScalar<xsimd::batch<double, A>> = true;
+template <class T>
+inline constexpr bool kDoubleJet = false;
+template <int N>
+inline constexpr bool kDoubleJet<ceres::Jet<double, N>> = true;
+}  // namespace detail
+
+template <class T, std::size_t K>
+[[gnu::always_inline]] inline void sincos_n(const std::array<T, K>& x, std::array<T, K>& s,
+                                            std::array<T, K>& c) {
+  constexpr int k = static_cast<int>(K);
+  if constexpr (detail::kKernelScalar<T>) {
+    detail::sincos_kernel_n<T, k>(x.data(), s.data(), c.data());
+  } else if constexpr (detail::kDoubleJet<T>) {
+    double a[K], sv[K], cv[K];
+    for (std::size_t j = 0; j < K; ++j) a[j] = x[j].a;
+    detail::sincos_kernel_n<double, k>(a, sv, cv);
+    for (std::size_t j = 0; j < K; ++j) {
+      s[j] = T(sv[j], cv[j] * x[j].v);
+      c[j] = T(cv[j], -sv[j] * x[j].v);
+    }
+  } else {
+    for (std::size_t j = 0; j < K; ++j) math::sincos(x[j], s[j], c[j]);
   }
 }
 

@@ -120,11 +120,18 @@ T potential(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
          param_cast<T>(P.m2 * P.g * P.b) * (math::cos(q1) + math::cos(q2));
 }
 
+/// dU/dq from s1 = sin q1, s2 = sin q2.
+template <class T, class S>
+std::array<T, 2> potential_gradient_of_sin(const BasicCompassParams<S>& P, const T& s1,
+                                           const T& s2) {
+  const S G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
+  return {param_cast<T>(-G1) * s1, param_cast<T>(P.m2 * P.g * P.b) * s2};
+}
+
 /// dU/dq.
 template <class T, class S>
 std::array<T, 2> potential_gradient(const BasicCompassParams<S>& P, const T& q1, const T& q2) {
-  const S G1 = (P.m1 + 2.0 * P.m2) * P.g * P.L - P.m2 * P.g * P.b;
-  return {param_cast<T>(-G1) * math::sin(q1), param_cast<T>(P.m2 * P.g * P.b) * math::sin(q2)};
+  return potential_gradient_of_sin(P, math::sin(q1), math::sin(q2));
 }
 
 /// Kinetic energy 1/2 qd^T M qd.
@@ -156,27 +163,29 @@ State4<T> to_velocity(const BasicCompassParams<S>& P, const State4<T>& z) {
 
 /// The velocity-dependent and gravity terms h(q, qd) of  M qdd + h = Q:
 ///   h1 = -k sin(q1-q2) qd2^2 + dU/dq1,   h2 = k sin(q1-q2) qd1^2 + dU/dq2,   k = m2 b L.
-/// s12 = sin(q1 - q2) given (bias_forces_of_sin) or computed (bias_forces).
+/// From s12 = sin(q1 - q2), s1 = sin q1, s2 = sin q2 (bias_forces_of_sin), or computed
+/// (bias_forces).
 template <class T, class S>
 std::array<T, 2> bias_forces_of_sin(const BasicCompassParams<S>& P, const State4<T>& x,
-                                    const T& s12) {
+                                    const T& s12, const T& s1, const T& s2) {
   const T ks = param_cast<T>(P.m2 * P.b * P.L) * s12;
-  const auto dU = potential_gradient(P, x[0], x[1]);
+  const auto dU = potential_gradient_of_sin(P, s1, s2);
   return {-ks * x[3] * x[3] + dU[0], ks * x[2] * x[2] + dU[1]};
 }
 template <class T, class S>
 std::array<T, 2> bias_forces(const BasicCompassParams<S>& P, const State4<T>& x) {
-  return bias_forces_of_sin(P, x, math::sin(x[0] - x[1]));
+  return bias_forces_of_sin(P, x, math::sin(x[0] - x[1]), math::sin(x[0]), math::sin(x[1]));
 }
 
-/// Accelerations qdd for hip torque tau (generalised force (-tau, tau)). sin and cos of q1 - q2
-/// come from one sincos (the same bits as the separate calls of mass_matrix and bias_forces).
+/// Accelerations qdd for hip torque tau (generalised force (-tau, tau)). The three angles' sin
+/// and cos (q1 - q2, q1, q2) come from one interleaved kernel call (math::sincos_n: the same
+/// bits as the separate calls of mass_matrix and bias_forces, in less time).
 template <class T, class S>
 std::array<T, 2> accelerations(const BasicCompassParams<S>& P, const State4<T>& x, const T& tau) {
-  T s12, c12;
-  math::sincos(x[0] - x[1], s12, c12);
-  const Mass2<T> M = mass_matrix_of_cos(P, c12);
-  const auto h = bias_forces_of_sin(P, x, s12);
+  std::array<T, 3> s, c;
+  math::sincos_n(std::array<T, 3>{x[0] - x[1], x[0], x[1]}, s, c);
+  const Mass2<T> M = mass_matrix_of_cos(P, c[0]);
+  const auto h = bias_forces_of_sin(P, x, s[0], s[1], s[2]);
   return M.solve(-tau - h[0], tau - h[1]);
 }
 
