@@ -5,3 +5,6 @@ set_target_properties(swc_cli PROPERTIES OUTPUT_NAME swc)
 target_link_libraries(swc_cli PRIVATE swc::swc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(swc_cli PRIVATE -Wall -Wextra)
 install(TARGETS swc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The scalar peak of `swc bench` measures scalar arithmetic: its loops must not be vectorised.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/swc/bench_peak_scalar.cc PROPERTIES
+  COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
