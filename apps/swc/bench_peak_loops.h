@@ -56,21 +56,29 @@ template <class B, int K>
   return lane_sum(s);
 }
 
+/// Runs chains(task) once on each of `threads` threads (each does `ops` lane operations) and
+/// returns the operations per wall second and per process-CPU second.
+template <class Chains>
+Rate lane_rate(int threads, double ops, Chains chains) {
+  const auto t0 = Clock::now();
+  const double c0 = process_cpu_seconds();
+  parallel_for(static_cast<std::size_t>(threads), threads, [&](std::size_t task, int) {
+    const double v = chains(static_cast<double>(task));
+    g_sink = g_sink + v;
+  });
+  const double dt = seconds_since(t0), dc = process_cpu_seconds() - c0;
+  const double total = static_cast<double>(threads) * ops;
+  return {total / dt, total / dc};
+}
+
 /// Fused multiply-adds per second on all threads (lanes counted: one FMA on Batch<8> is 8).
 template <class B>
 Rate fma_lane_rate(int threads, long iters) {
   // Independent accumulators, enough to cover FMA latency x pipes. For double, 12: with 16 the
   // accumulators (plus a and c) would not fit in the 16 registers.
   constexpr int K = std::is_same_v<B, double> ? 12 : 16;
-  const auto t0 = Clock::now();
-  const double c0 = process_cpu_seconds();
-  parallel_for(static_cast<std::size_t>(threads), threads, [&](std::size_t task, int) {
-    const double v = fma_chains<B, K>(iters, 0.001 * static_cast<double>(task));
-    g_sink = g_sink + v;
-  });
-  const double dt = seconds_since(t0), dc = process_cpu_seconds() - c0;
-  const double ops = static_cast<double>(threads) * iters * K * lanes<B>();
-  return {ops / dt, ops / dc};
+  return lane_rate(threads, static_cast<double>(iters) * K * lanes<B>(),
+                   [&](double task) { return fma_chains<B, K>(iters, 0.001 * task); });
 }
 
 /// 8 independent chains x <- sin(x) / 2 + 0.3 of m steps each, G kernels at a time through
@@ -102,16 +110,8 @@ template <class B, int G>
 /// evaluations per second on all threads, G kernels at a time.
 template <class B, int G>
 Rate sin_lane_rate(int threads, long iters) {
-  constexpr int K = 8;
-  const auto t0 = Clock::now();
-  const double c0 = process_cpu_seconds();
-  parallel_for(static_cast<std::size_t>(threads), threads, [&](std::size_t task, int) {
-    const double v = sin_chains<B, G>(iters, 0.01 * static_cast<double>(task));
-    g_sink = g_sink + v;
-  });
-  const double dt = seconds_since(t0), dc = process_cpu_seconds() - c0;
-  const double ops = static_cast<double>(threads) * iters * K * lanes<B>();
-  return {ops / dt, ops / dc};
+  return lane_rate(threads, static_cast<double>(iters) * 8 * lanes<B>(),
+                   [&](double task) { return sin_chains<B, G>(iters, 0.01 * task); });
 }
 
 /// The kernel's peak: the best of one call after another and 2, 4 or 8 interleaved (its
