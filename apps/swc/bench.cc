@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -140,10 +139,6 @@ int run_batched_only(const BenchArgs& a, const Context& ctx) {
   return kExitOk;
 }
 
-const char* isa_name(int width) {
-  return width == 8 ? "AVX-512" : width == 4 ? "AVX2" : "scalar";
-}
-
 int run(const BenchArgs& a, const Context& ctx) {
   if (a.batched_only) return run_batched_only(a, ctx);
   require(a.n >= 2, "n", static_cast<double>(a.n), "n >= 2");
@@ -180,28 +175,17 @@ int run(const BenchArgs& a, const Context& ctx) {
   Figure all_cores =
       bench_peer::time_batch(sys, all, base, 0, 0, "batched, all cores", es, &all_runs);
   // The other build (--compare-binary) on the same workload, right after this one's run.
-  const std::uint64_t own_digest = bench_compare::digest(all_runs);
   std::optional<Figure> other;
   bool other_same_bits = false;
   if (!a.compare_binary.empty()) {
     std::printf("running %s bench --batched-only on the same workload ...\n",
                 a.compare_binary.c_str());
     std::fflush(stdout);
-    char tmpl[] = "/tmp/swc-bench-XXXXXX";
-    const char* dir = ::mkdtemp(tmpl);
-    if (dir == nullptr) throw InternalError("--compare-binary: cannot create a directory in /tmp");
-    bench_compare::Other o;
-    try {
-      o = bench_compare::run_other(
-          a.compare_binary,
-          {"--n", std::to_string(a.n), "--rtol", fmt::format("{:.17g}", a.rtol), "--atol",
-           fmt::format("{:.17g}", a.atol)},
-          dir);
-    } catch (...) {
-      std::filesystem::remove_all(dir);
-      throw;
-    }
-    std::filesystem::remove_all(dir);
+    const bench_compare::Other o = bench_compare::run_other(
+        a.compare_binary, {"--n", std::to_string(a.n), "--rtol", fmt::format("{:.17g}", a.rtol),
+                           "--atol", fmt::format("{:.17g}", a.atol)});
+    const std::uint64_t own_digest = bench_compare::digest(all_runs);
+    other_same_bits = o.digest == own_digest && o.n == a.n;
     Figure f;
     f.name = "batched, all cores, other build";
     f.n = o.n;
@@ -211,15 +195,16 @@ int run(const BenchArgs& a, const Context& ctx) {
     f.atol = a.atol;
     f.seconds = o.seconds;
     f.cpu_seconds = o.cpu_seconds;
-    other_same_bits = o.digest == own_digest && o.n == a.n;
-    f.steps = other_same_bits ? all_cores.steps : 0;  // the same runs, or unknown here
-    // Bit-identical results have the same error; otherwise it is unknown here.
-    f.err = all_cores.err;
-    if (!other_same_bits) f.err.max_abs = std::numeric_limits<double>::quiet_NaN();
+    if (other_same_bits) {  // the same runs: the same steps and error
+      f.steps = all_cores.steps;
+      f.err = all_cores.err;
+    } else {  // unknown here
+      f.err.max_abs = std::numeric_limits<double>::quiet_NaN();
+    }
     std::printf(
         "other build (%s): %d threads, W = %d (%s); results digest %016llx, this build's "
         "%016llx: %s\n",
-        a.compare_binary.c_str(), o.threads, o.width, isa_name(o.width),
+        a.compare_binary.c_str(), o.threads, o.width, bench_peer::isa_name(o.width),
         static_cast<unsigned long long>(o.digest), static_cast<unsigned long long>(own_digest),
         other_same_bits ? "bit-identical results" : "RESULTS DIFFER");
     other = f;
@@ -310,7 +295,7 @@ int run(const BenchArgs& a, const Context& ctx) {
       "  batched 1 core / scalar       %8.2fx  %8.2fx   (SIMD gain, W = %d, %s)\n"
       "  batched all cores / 1 core    %8.2fx         -    (thread gain, %d cores)\n",
       r_cv, c_cv, peer_choice.matched ? "" : ", NOT at matched accuracy", r_sc, c_sc, r_1c, c_1c,
-      width, isa_name(width), r_th, cores);
+      width, bench_peer::isa_name(width), r_th, cores);
   double r_other = 0;
   if (other) {
     r_other = other->per_traj() / all_cores.per_traj();

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -33,6 +34,27 @@ std::string tail(const std::string& path, std::size_t max_chars) {
   const std::string s = ss.str();
   return s.size() <= max_chars ? s : s.substr(s.size() - max_chars);
 }
+
+/// A new directory under /tmp, removed with everything in it when this goes out of scope.
+class TempDir {
+ public:
+  TempDir() {
+    char tmpl[] = "/tmp/swc-bench-XXXXXX";
+    if (::mkdtemp(tmpl) == nullptr)
+      throw InternalError("--compare-binary: cannot create a directory in /tmp");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 }  // namespace
 
@@ -68,8 +90,9 @@ void require_executable(const std::string& path) {
                           "build-portable/bin/swc)");
 }
 
-Other run_other(const std::string& path, const std::vector<std::string>& args,
-                const std::string& dir) {
+Other run_other(const std::string& path, const std::vector<std::string>& args) {
+  const TempDir tmp;
+  const std::string& dir = tmp.path();
   const std::string csv = dir + "/other.csv", txt = dir + "/other.txt";
   std::vector<std::string> argv_s = {path, "bench", "--batched-only"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());

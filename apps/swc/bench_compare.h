@@ -10,7 +10,7 @@
 // whose digests agree gave bit-identical results.
 //
 //   const std::uint64_t d = bench_compare::digest(runs);
-//   const bench_compare::Other o = bench_compare::run_other(path, {"--n", "10000", ...}, tmp);
+//   const bench_compare::Other o = bench_compare::run_other(path, {"--n", "10000", ...});
 #pragma once
 
 #include <cstdint>
@@ -35,10 +35,10 @@ struct Other {
 /// Throws InvalidArgument naming --compare-binary unless path is an executable file.
 void require_executable(const std::string& path);
 
-/// Runs `path bench --batched-only <args> --out <dir>/other.csv` (its report to
-/// <dir>/other.txt), waits and parses its CSV. Throws InternalError when the child fails (its
-/// exit code and the end of its report in the message) or its CSV lacks a figure.
-Other run_other(const std::string& path, const std::vector<std::string>& args,
-                const std::string& dir);
+/// Runs `path bench --batched-only <args> --out DIR/other.csv` (its report to DIR/other.txt, DIR
+/// a new directory under /tmp, removed afterwards), waits and parses its CSV. Throws
+/// InternalError when the child fails (its exit code and the end of its report in the message)
+/// or its CSV lacks a figure.
+Other run_other(const std::string& path, const std::vector<std::string>& args);
 
 }  // namespace swc::cli::bench_compare

@@ -117,12 +117,13 @@ void csv_peer_rows(io::CsvWriter& w, const Peer& p, const Figure& peer, const Fi
   w.row({"cpu_ratio_peer_over_batched_all_cores", peer.name, n, r.cpu_all_cores, "x"});
 }
 
+const char* isa_name(int width) {
+  return width == 8 ? "AVX-512" : width == 4 ? "AVX2" : "none";
+}
+
 void print_machine(int cores, int width) {
   std::printf("machine: %s, %d cores, SIMD width %d (%s); load average at start %s\n",
-              bench_util::cpu_model().c_str(), cores, width,
-              width == 8   ? "AVX-512"
-              : width == 4 ? "AVX2"
-                           : "none",
+              bench_util::cpu_model().c_str(), cores, width, isa_name(width),
               bench_util::load_average().c_str());
 }
 

@@ -287,6 +287,8 @@ Comparison compare_with_cvodes(const Sys& sys, const ErrorSet<Sys::kDim>& es,
 }
 
 /// "machine: <cpu>, <cores> cores, SIMD width <w> (<isa>); load average at start <load>".
+/// "AVX-512", "AVX2" or "none" for SIMD width 8, 4 or anything else.
+const char* isa_name(int width);
 void print_machine(int cores, int width);
 /// The CSV provenance line of the machine.
 std::string machine_provenance(int cores, int width);
