@@ -23,10 +23,32 @@ include(GNUInstallDirs)
 # Rebuilds go through ccache when it is installed (scripts/setup installs it) and the user did not
 # choose a launcher: a header change recompiles most of swc, and the cache makes the rebuild that
 # follows a revert or a branch switch nearly free.
+option(SWC_PCH "Precompile the third-party headers (Eigen, Ceres' Jet, CLI11, GoogleTest, ...)" ON)
 find_program(SWC_CCACHE ccache)
 if(SWC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${SWC_CCACHE})
+  if(SWC_PCH)
+    # ccache caches a file compiled with a precompiled header only under this sloppiness (the
+    # header's own contents are still hashed: the ccache manual, "Precompiled headers").
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+        ${SWC_CCACHE})
+  else()
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${SWC_CCACHE})
+  endif()
 endif()
+# Precompiled headers: every file of the library, the command line and the unit tests parses the
+# same third-party headers (about 4 s a file: Eigen, Ceres' Jet, CLI11, nlohmann-json, fmt,
+# GoogleTest), and a cold build, which CI runs, has some 160 files. Each of those targets
+# precompiles its list once (swc_precompile_headers); files compiled with other flags (the per-ISA
+# kernels, the MPI transport) skip it. The headers of swc itself stay out of the lists, so a file
+# that forgets an include of ours still fails to build. -DSWC_PCH=OFF builds without.
+function(swc_precompile_headers target)
+  if(SWC_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+set(SWC_PCH_STD <algorithm> <array> <cmath> <functional> <limits> <memory> <optional> <string>
+    <vector> <Eigen/Dense> <ceres/jet.h>)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)

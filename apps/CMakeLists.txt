@@ -6,5 +6,6 @@ target_link_libraries(swc_cli PRIVATE swc::swc CLI11::CLI11 nlohmann_json::nlohm
 target_compile_options(swc_cli PRIVATE -Wall -Wextra)
 install(TARGETS swc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The scalar peak of `swc bench` measures scalar arithmetic: its loops must not be vectorised.
+swc_precompile_headers(swc_cli ${SWC_PCH_STD} <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp>)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/swc/bench_peak_scalar.cc PROPERTIES
-  COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
+  COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize" SKIP_PRECOMPILE_HEADERS ON)

@@ -45,6 +45,10 @@ target_compile_definitions(swc PUBLIC SWC_VERSION="${PROJECT_VERSION}")
 # (tests/integrate/batch_kernel_symbols_test.sh), so none can stand in for baseline code.
 file(GLOB SWC_KERNELS_AVX2 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/integrate/batch_kernel_*_avx2.cc)
 file(GLOB SWC_KERNELS_AVX512 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/integrate/batch_kernel_*_avx512.cc)
+swc_precompile_headers(swc ${SWC_PCH_STD} <fmt/format.h> <nlohmann/json.hpp>)
+set_source_files_properties(${SWC_KERNELS_AVX2} ${SWC_KERNELS_AVX512}
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/run/mpi_transport.cc
+                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set_source_files_properties(${SWC_KERNELS_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 # -Wno-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd, GCC bug
 # 105593), not about swc code.
