@@ -25,16 +25,21 @@ include(GNUInstallDirs)
 # follows a revert or a branch switch nearly free.
 option(SWC_PCH "Precompile the third-party headers (Eigen, Ceres' Jet, CLI11, GoogleTest, ...)" ON)
 find_program(SWC_CCACHE ccache)
+set(SWC_CCACHE_LAUNCHER "")
 if(SWC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  if(SWC_PCH)
-    # ccache caches a file compiled with a precompiled header only under this sloppiness (the
-    # header's own contents are still hashed: the ccache manual, "Precompiled headers").
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
-        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${SWC_CCACHE})
-  else()
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${SWC_CCACHE})
-  endif()
+  set(SWC_CCACHE_LAUNCHER ${SWC_CCACHE})
+elseif(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "(^|/)ccache$")  # -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+  set(SWC_CCACHE_LAUNCHER ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
+if(SWC_CCACHE_LAUNCHER AND SWC_PCH)
+  # ccache caches a file compiled with a precompiled header only under this sloppiness (the
+  # header's own contents are still hashed: the ccache manual, "Precompiled headers"); without it
+  # every such compile is "uncacheable". ccache 4.7 takes no settings on its command line.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${SWC_CCACHE_LAUNCHER})
+elseif(SWC_CCACHE_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SWC_CCACHE_LAUNCHER})
 endif()
 # Precompiled headers: every file of the library, the command line and the unit tests parses the
 # same third-party headers (about 4 s a file: Eigen, Ceres' Jet, CLI11, nlohmann-json, fmt,
