@@ -21,8 +21,8 @@ option(SWC_MPI "Distribute batch, region, sweep, fix-surface and verify over MPI
 include(GNUInstallDirs)
 
 # Rebuilds go through ccache when it is installed (scripts/setup installs it) and the user did not
-# choose a launcher: a header change recompiles most of swc, and the cache makes the rebuild that
-# follows a revert or a branch switch nearly free.
+# choose another launcher: a header change recompiles most of swc, and the cache makes the rebuild
+# that follows a revert or a branch switch nearly free.
 option(SWC_PCH "Precompile the third-party headers (Eigen, Ceres' Jet, CLI11, GoogleTest, ...)" ON)
 find_program(SWC_CCACHE ccache)
 set(SWC_CCACHE_LAUNCHER "")
