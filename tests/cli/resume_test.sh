@@ -14,19 +14,17 @@ duration=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
 [ -e ref.csv.journal ] && fail "a finished run left its journal"
 
 # kill_at SECONDS ARGS...: starts swc ARGS, SIGKILLs it after SECONDS unless it finished first;
-# returns 0 if it was killed.
+# returns 0 if the kill ended it. That is read from the exit status (128 + 9), not from kill's
+# own: kill succeeds also on a run that has finished but not yet been reaped.
 kill_at() {
   local t="$1"
   shift
   "$SWC" "$@" >/dev/null 2>>kills.err &
   local pid=$!
   sleep "$t"
-  if kill -KILL "$pid" 2>/dev/null; then
-    wait "$pid" 2>/dev/null
-    return 0
-  fi
-  wait "$pid"
-  return 1
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  [ $? -eq 137 ]
 }
 
 # Several kills at random fractions of the run's duration, each resuming the last.
@@ -40,7 +38,11 @@ for k in 1 2 3 4; do
   rm -f out.csv  # a run that finished before its kill wrote it
   if kill_at "$t" "${args[@]}"; then
     killed=$((killed + 1))
-    [ -e out.csv ] && fail "kill $k (at $t s): the output exists after a kill"
+    # The output appears whole or not at all: a kill after its rename leaves it complete.
+    if [ -e out.csv ]; then
+      cmp -s <(rows_of ref.csv) <(rows_of out.csv) ||
+        fail "kill $k (at $t s): a partial output after a kill"
+    fi
   fi
 done
 grep -q "resuming from out.csv.journal: [1-9]" kills.err && resumed_with_blocks=1
