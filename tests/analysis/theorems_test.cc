@@ -60,7 +60,9 @@ TEST(Theorems, ExcursionTimeMatchesIntegrationAndItsAsymptote) {
       ASSERT_EQ(r.termination, Termination::MaxEvents) << r.message;
       const double T = excursion_time(R, qbar, P);
       EXPECT_NEAR(r.events.at(0).t, T, 1e-10 * std::max(1.0, T)) << qbar << " " << f;
-      if (f == 1e-3) EXPECT_NEAR(T / (2.0 * P / (R.G * std::sin(qbar))), 1.0, 1e-5);
+      if (f == 1e-3) {
+        EXPECT_NEAR(T / (2.0 * P / (R.G * std::sin(qbar))), 1.0, 1e-5);
+      }
     }
   }
   EXPECT_THROW(excursion_time(R, 0.3, 2.0 * reduced::separatrix_momentum(R, 0.3)), InvalidArgument);
@@ -105,6 +107,28 @@ TEST(Theorems, BothTheoremsHoldOnTheFullModel) {
     EXPECT_EQ(c.samples, c.claim == "accumulation_time_vs_closed_form" ? 500 : 1000);
     EXPECT_EQ(c.failed_runs, 0);
   }
+}
+
+TEST(Theorems, StatesNearATurningPointReturn) {
+  // With margin 0.005, 3000 states per region include states of M_i2 just above a turning
+  // point: their orbits dip below q1(0) for a few milliseconds only, so a return section
+  // q1 = q1(0) is crossed twice within one step's guard samples and was missed (these runs
+  // rocked to t_max). The section transverse to the flow catches every return.
+  TheoremOptions o;
+  o.model = kFig3;
+  o.qbar = 0.3;
+  o.samples = 3000;
+  o.margin = 0.005;
+  const TheoremReport rep = verify_theorems(o);
+  int seen = 0;
+  for (const auto& c : rep.checks) {
+    if (c.theorem != "3.1") continue;
+    ++seen;
+    EXPECT_TRUE(c.ok()) << c.model << " " << c.claim << ": " << c.passed << "/" << c.samples
+                        << ", worst " << c.worst;
+    EXPECT_LE(c.max_value, c.tolerance) << c.model << " " << c.claim;
+  }
+  EXPECT_EQ(seen, 4);
 }
 
 TEST(Theorems, TheCriteriaCanFail) {

@@ -79,13 +79,19 @@ double integrate(const std::function<double(double)>& f, double a, double b, dou
 
 // ---- the return guard of Theorem 3.1 -------------------------------------------------------
 
-/// Base with three extra state components (zero rate): the exchange count n, a = sign(qd1(0)) and
-/// b = a q1(0). Extra guard "return": g = a q1 - b, Rising, terminal, admissible once n >= k.
+/// Base with NB + 2 extra state components (zero rate): the exchange count n, the section's
+/// normal w (NB components) and its offset c = w . x0. Extra guard "return": g = w . x - c,
+/// Rising, terminal, admissible once n >= k. check_return takes w = sign(f_s(x0)) e_s with s the
+/// component of the vector field f(x0) largest in magnitude: the section is transverse at x0, a
+/// location error d in g moves every other component by at most d (|f_j / f_s| <= 1), and the
+/// flow does not graze it near x0. (The section q1 = q1(0) grazes at a turning point: a sample of
+/// M_i2 just above one crosses it twice within a few milliseconds, which a step's guard samples
+/// can miss.)
 template <class Base>
 class WithReturn {
  public:
   static constexpr int NB = Base::kDim;
-  static constexpr int kDim = NB + 3;
+  static constexpr int kDim = 2 * NB + 2;
   static constexpr int kMaxGuards = Base::kMaxGuards + 1;
 
   WithReturn(const Base& base, int k) : base_(base), k_(k), ret_(base.num_guards()) {
@@ -96,6 +102,20 @@ class WithReturn {
   int num_guards() const { return ret_ + 1; }
   int return_guard() const { return ret_; }
   const GuardSpec& guard(int i) const { return specs_[i]; }
+
+  /// The augmented start state of x0: n = 0 and the section through x0 described above.
+  std::array<double, kDim> start(const std::array<double, NB>& x0) const {
+    const auto f = base_.rhs(0.0, x0);
+    int s = 0;
+    for (int j = 1; j < NB; ++j)
+      if (std::abs(f[j]) > std::abs(f[s])) s = j;
+    std::array<double, kDim> z{};
+    for (int j = 0; j < NB; ++j) z[j] = x0[j];
+    z[NB] = 0.0;
+    z[NB + 1 + s] = f[s] > 0.0 ? 1.0 : -1.0;
+    z[2 * NB + 1] = z[NB + 1 + s] * x0[s];
+    return z;
+  }
 
   template <class T>
   std::array<T, kDim> rhs(const T& t, const std::array<T, kDim>& x) const {
@@ -111,7 +131,9 @@ class WithReturn {
     std::array<T, kMaxGuards> y;
     for (int i = 0; i < kMaxGuards; ++i) y[i] = T(-1.0);
     for (int i = 0; i < ret_; ++i) y[i] = g[i];
-    y[ret_] = x[NB + 1] * x[0] - x[NB + 2];
+    T section = -x[2 * NB + 1];
+    for (int j = 0; j < NB; ++j) section += x[NB + 1 + j] * x[j];
+    y[ret_] = section;
     return y;
   }
   bool admissible(int i, double t, const std::array<double, kDim>& x) const {
@@ -295,17 +317,9 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
   constexpr int N = Model::N;
   const int k = walk ? 1 : 2;
   const WithReturn<Sys> wr(sys, k);
-  std::vector<std::array<double, N + 3>> x0;
-  for (const Sample& s : samples) {
-    const auto x = m.lift(s.q, s.p);
-    std::array<double, N + 3> z{};
-    for (int i = 0; i < N; ++i) z[i] = x[i];
-    const double a = s.p > 0.0 ? 1.0 : -1.0;  // qd1 has the sign of p_c (M_c > 0)
-    z[N] = 0.0;
-    z[N + 1] = a;
-    z[N + 2] = a * x[0];
-    x0.push_back(z);
-  }
+  using Z = std::array<double, WithReturn<Sys>::kDim>;
+  std::vector<Z> x0;
+  for (const Sample& s : samples) x0.push_back(wr.start(m.lift(s.q, s.p)));
   TheoremCheck c;
   c.theorem = "3.1";
   c.model = model_name;
@@ -318,10 +332,10 @@ TheoremCheck check_return(const TheoremOptions& o, const Model& m, const Sys& sy
   const std::vector<Figures> fig = run::map_items<Figures>(
       fmt::format("{} {} samples", model_name, c.claim), x0.size(), block_of(o),
       [&](std::size_t b, std::size_t e) {
-        const std::span<const std::array<double, N + 3>> part(x0.data() + b, e - b);
+        const std::span<const Z> part(x0.data() + b, e - b);
         auto res = integrate_batch(
             wr, 0.0, part, batch_options(o, false),
-            [&](std::size_t i, const HybridRunResult<N + 3>& r) {
+            [&](std::size_t i, const HybridRunResult<WithReturn<Sys>::kDim>& r) {
               Figures f;
               f.events = static_cast<long>(r.events.size());
               f.physical = r.physical();

@@ -18,7 +18,9 @@
 //
 // Theorem 3.1 (ideal reset R, exact output zeroing): a state of M_i1 returns to itself after one
 // exchange, a state of M_i2 after two. Checked by integrating each sample, with a terminal
-// "return" guard (q1 crosses q1(0) in the direction of qd1(0), admissible only after the
+// "return" guard (the section x_s = x_s(0) crossed in the direction of the flow there, s the
+// state component whose rate at x0 is largest in magnitude, so that the section is transverse
+// and the residual no larger than the error of the event's location; admissible only after the
 // required number of exchanges), and measuring the return residual |x(t_return) - x0|_inf in the
 // model's state (reduced: (q, p_c); full: (q1, q2, qd1, qd2)); a sample passes when the return
 // guard fired after exactly 1 (resp. 2) exchanges and the residual is <= return_tol.
