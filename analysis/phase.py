@@ -147,6 +147,11 @@ def fig5(outdir, notes):
 def verify_section(outdir, name, label, lines):
     path = os.path.join(outdir, f"theorems_verify_{name}.csv")
     t = pc.read_csv(path)
+    prefix = "seconds per check (row order):"
+    times = [c[len(prefix):].split(",") for c in t.comments if c.startswith(prefix)]
+    if len(times) != 1 or len(times[0]) != len(t):
+        pc.fail(f"{path}: expected one '# {prefix}' line with {len(t)} values")
+    seconds = [float(v) for v in times[0]]
     lines.append(f"\n**{label}** (`{os.path.basename(path)}`):\n")
     lines.append("| theorem | model | claim | passed / samples | max | tolerance | events | s |")
     lines.append("|---|---|---|---|---|---|---|---|")
@@ -154,7 +159,7 @@ def verify_section(outdir, name, label, lines):
         lines.append(
             f"| {t['theorem'][i]} | {t['model'][i]} | {t['claim'][i]} | "
             f"{int(t['passed'][i])} / {int(t['samples'][i])} | {t['max_value'][i]:.2e} | "
-            f"{t['tolerance'][i]:.0e} | {int(t['events'][i])} | {t['seconds'][i]:.2f} |")
+            f"{t['tolerance'][i]:.0e} | {int(t['events'][i])} | {seconds[i]:.2f} |")
     ok = int(np.sum(t["ok"]))
     lines.append(f"\n{ok} of {len(t)} checks passed.")
 

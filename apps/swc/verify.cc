@@ -42,11 +42,18 @@ int run(VerifyArgs a, const Context& ctx) {
                             {fmt::format("qbar: {:.17g}", a.o.qbar),
                              fmt::format("samples: {} per region, seed {}", a.o.samples, a.o.seed),
                              fmt::format("rtol: {:.3g}, atol: {:.3g}", a.o.rtol, a.o.atol)}});
+    // The wall time of each check is not a result (it differs between any two runs): it goes
+    // into the provenance, so that the data rows of any two runs with the same arguments are
+    // byte-identical (resumed, or on any number of processes).
+    std::string times;
+    for (const auto& c : rep.checks)
+      times += fmt::format("{}{:.3f}", times.empty() ? "" : ",", c.seconds);
+    w.comment("seconds per check (row order): " + times);
     w.header({"theorem", "model", "claim", "samples", "passed", "failed_runs", "max_value",
-              "tolerance", "ok", "events", "seconds", "worst"});
+              "tolerance", "ok", "events", "worst"});
     for (const auto& c : rep.checks)
       w.row({c.theorem, c.model, c.claim, c.samples, c.passed, c.failed_runs, c.max_value,
-             c.tolerance, c.ok() ? 1 : 0, c.events, c.seconds, c.worst});
+             c.tolerance, c.ok() ? 1 : 0, c.events, c.worst});
     w.commit();
   }
   for (const auto& c : rep.checks)
@@ -80,7 +87,8 @@ void add_verify_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Regions (derived): M_i1 = {|q| <= qbar, H_c > G}, M_i2 = {|q| <= qbar, H_c < G}, "
       "separatrix p_c^2 = 2 M_c G (1 - cos q).\n"
       "Columns: theorem,model,claim,samples,passed,failed_runs,max_value,tolerance,ok,events,"
-      "seconds,worst.\n"
+      "worst; the time of each check is the comment line '# seconds per check (row order): "
+      "...'.\n"
       "Exit codes: 0 every check passed; 1 some check failed (file still written); 2 bad input; "
       "3 internal error.");
   add_model_options(*cmd, a->model);

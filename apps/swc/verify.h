@@ -2,8 +2,9 @@
 // the reduced and/or the full model (analysis/theorems.h), with a report.
 //
 // CSV (--out): one row per check: theorem,model,claim,samples,passed,failed_runs,max_value,
-// tolerance,ok,events,seconds,worst. Exit codes: 0 every check passed; 1 some check failed (the
-// file is still written); 2 bad input; 3 internal error.
+// tolerance,ok,events,worst; the checks' wall times in the comment line "seconds per check (row
+// order): ...". Exit codes: 0 every check passed; 1 some check failed (the file is still
+// written); 2 bad input; 3 internal error.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -12,14 +12,8 @@ if [ "$(id -u)" -eq 0 ]; then  # Open MPI refuses root unless told (docs/cluster
 fi
 mpi() { "$MPIRUN" --oversubscribe -np "$@"; }
 
-# data FILE: the data rows of FILE, without the columns named in $DROP (timings).
-data() {
-  awk -F, -v drop="${DROP:-}" 'BEGIN { OFS = ","; n = split(drop, d, " "); for (i = 1; i <= n; i++) skip[d[i]] = 1 }
-    /^#/ { next }
-    !h { for (i = 1; i <= NF; i++) if ($i in skip) gone[i] = 1; h = 1 }
-    { line = ""; sep = ""; for (i = 1; i <= NF; i++) if (!(i in gone)) { line = line sep $i; sep = "," }
-      print line }' "$1"
-}
+# data FILE: the header and the data rows of FILE (every line but the '#' provenance).
+data() { grep -v '^#' "$1"; }
 
 # same_rows NAME ARGS...: swc ARGS --out one.csv in one process, then on 2 ranks x 1 thread.
 same_rows() {
@@ -46,8 +40,7 @@ same_rows sweep sweep --model "$MODEL" --qbar-range 0.15:0.35:3 --q-frac -0.5:0.
   --search-points 3 --search-rounds 1 --tmax 2
 same_rows batch batch --model "$SRC/data/models/fig5.json" --qbar 0.2 \
   --grid q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold
-# verify's `seconds` column is the time a check took: the one column that differs between runs.
-DROP=seconds same_rows verify verify --model "$MODEL" --qbar 0.3 --samples 40
+same_rows verify verify --model "$MODEL" --qbar 0.3 --samples 40
 
 # A rank killed in the middle: the run fails, rank 0 writes nothing, the journal stays; a
 # one-process --resume completes it with the rows of an uninterrupted run.

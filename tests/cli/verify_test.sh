@@ -5,7 +5,7 @@
 # and swc reduced (Fig. 4 start with R1 ends stopped_at_L+ with the accumulation in the comments).
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
-HEADER="theorem,model,claim,samples,passed,failed_runs,max_value,tolerance,ok,events,seconds,worst"
+HEADER="theorem,model,claim,samples,passed,failed_runs,max_value,tolerance,ok,events,worst"
 
 "$SWC" verify --model "$MODEL" --qbar 0.3 --samples 40 --out v.csv 2>stderr.txt
 rc=$?
@@ -13,10 +13,17 @@ rc=$?
 grep -qE '^swc verify: 14 of 14 checks passed' stderr.txt || fail "verify report: $(cat stderr.txt)"
 [ "$(header_of v.csv)" = "$HEADER" ] || fail "header: $(header_of v.csv)"
 [ "$(rows_of v.csv | wc -l)" -eq 14 ] || fail "expected 14 check rows"
-rows_of v.csv | awk -F, 'NF != 12 || $9 != 1 || !($7 <= $8) || $4 < 20 || $5 != $4 { exit 1 }' ||
+rows_of v.csv | awk -F, 'NF != 11 || $9 != 1 || !($7 <= $8) || $4 < 20 || $5 != $4 { exit 1 }' ||
   fail "a check row is not passed or is malformed: $(rows_of v.csv)"
 [ "$(rows_of v.csv | awk -F, '$1 == "3.1"' | wc -l)" -eq 4 ] || fail "expected 4 Theorem 3.1 rows"
 contains v.csv "# command: " || fail "no provenance"
+# The checks' wall times: one comment line, one value per row (not in the rows: not results).
+[ "$(grep -c '^# seconds per check (row order): ' v.csv)" -eq 1 ] || fail "no timing line"
+[ "$(grep '^# seconds per check' v.csv | cut -d: -f2 | tr ',' '\n' | grep -cE '^ ?[0-9]+\.[0-9]{3}$')" \
+  -eq 14 ] || fail "timing line: $(grep '^# seconds' v.csv)"
+# Two runs with the same arguments: byte-identical rows.
+"$SWC" verify --model "$MODEL" --qbar 0.3 --samples 40 --out v2.csv 2>/dev/null || fail "second run"
+cmp -s <(rows_of v.csv) <(rows_of v2.csv) || fail "two runs' rows differ"
 
 # A return tolerance no integrator meets: the check fails, exit 1, the file says so.
 "$SWC" verify --model "$MODEL" --samples 10 --dynamics reduced --return-tol 1e-18 --out f.csv \
