@@ -67,8 +67,17 @@ m=$(last5 out_fig9/events.csv 16 30 0.5 0.05) || fail "fig9: after the removal $
 contains short/summary.json '"t_final": 2.0' || fail "--tmax 2: $(grep t_final short/summary.json)"
 
 # The wall, short: walking at 0.5 m/s from x = 0, a wall at 1.09 m (0.1 m ahead of the sixth
-# stance foot, as fig9's), removed at 8 s, 13 s in all.
+# stance foot, as fig9's), removed at 8 s, 13 s in all. At the model's mu = 0.7 the exchange next
+# to this wall needs |ft| = 0.92 fn of the new stance foot: the run ends there with slip.
 "$SWC" simulate --model "$MODEL" --controller swc-exact --speed-control torso --speed 0.5 \
+  --qbar 0.25 --x0 0,0,0.4,0.36,0,1,-1,0,0,0 --tmax 13 --dt 0.01 --wall 1.09,8 \
+  --events-out s_ev.csv --summary-out s_run.json >/dev/null 2>s_err.txt
+contains s_run.json "guard 'slip' fired" || fail "mu 0.7 wall run: $(grep -E 'termination|message' s_run.json)"
+[ "$(rows_of s_ev.csv | tail -1 | cut -d, -f1,2)" = "$(rows_of s_ev.csv | tail -2 | head -1 | cut -d, -f1),slip" ] &&
+  rows_of s_ev.csv | tail -2 | head -1 | grep -q ',exchange+,' ||
+  fail "mu 0.7 wall run: the slip is not at an exchange: $(rows_of s_ev.csv | tail -2)"
+# With mu = 1 the robot is stopped and held by the wall.
+"$SWC" simulate --model "$MODEL" --set mu=1 --controller swc-exact --speed-control torso --speed 0.5 \
   --qbar 0.25 --x0 0,0,0.4,0.36,0,1,-1,0,0,0 --tmax 13 --dt 0.01 --wall 1.09,8 \
   --out w_traj.csv --events-out w_ev.csv --summary-out w_run.json >/dev/null 2>w_err.txt
 rc=$?

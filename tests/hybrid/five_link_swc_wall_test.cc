@@ -228,6 +228,25 @@ TEST(FiveLinkWallSystem, ExactLawKeepsYZeroedAtTheWallAndTheRemovalIsAnEvent) {
   FiveLinkSwcWallConfig w;
   w.wall.x = 1.09;  // 0.1 m ahead of the sixth stance foot (5 steps of 2 r0 sin qbar)
   w.t_remove = 6.0;
+  {
+    // At the default mu = 0.7 the exchange next to the wall needs |ft| = 0.92 fn of the new
+    // stance foot (the wall pushes the hip back as it lands): the slip constraint ends the run
+    // at that exchange. The wall's mechanics are checked below with mu = 1.
+    const W at07(c, w);
+    const auto r = integrate_dop853(at07, 0.0, at07.extend(at07.base().on_manifold(0.0, 1.0, 0.45)),
+                                    wall_options(7.0));
+    ASSERT_EQ(r.termination, Termination::Fell) << r.message;
+    ASSERT_GE(r.events.size(), 2u);
+    const auto& slip = r.events.back();
+    const auto& exchange = r.events[r.events.size() - 2];
+    EXPECT_EQ(slip.guard, Base::kSlip);
+    EXPECT_EQ(exchange.guard, Base::kExchangeForward);
+    EXPECT_EQ(slip.t, exchange.t);
+    bool touched = false;
+    for (const auto& ev : r.events) touched |= ev.guard == W::kWallContact;
+    EXPECT_TRUE(touched);
+  }
+  c.model.mu = 1.0;
   const W sys(c, w);
   const Base& b = sys.base();
   const X18 x0 = sys.extend(b.on_manifold(0.0, 1.0, 0.45));

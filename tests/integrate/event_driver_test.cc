@@ -11,6 +11,8 @@
 #include "common/canonical_systems.h"
 #include "swc/core/error.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/integrate/batch.h"
+#include "swc/integrate/cvodes.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/orbits/event_map.h"
 #include "swc/orbits/section_map.h"
@@ -103,8 +105,45 @@ struct Cubic {
   }
 };
 
+/// A ball under gravity (x'' = -1) that bounces at the floor x = 0 with restitution e, and a
+/// terminal guard "too_fast" g = v - v_max (Rising): the ball must never move up faster than
+/// v_max. Dropped from x0 = 1 it reaches the floor at t = sqrt(2) with v = -sqrt(2), and the
+/// bounce gives v = e sqrt(2). With e sqrt(2) > v_max the bounce leaves the state beyond the
+/// guard without a crossing (v only decreases in flight): as a constraint the guard ends the run
+/// at the bounce; as a plain guard it never fires and the ball bounces on to t_end.
+struct BallUnderALimit {
+  static constexpr int kDim = 2;
+  static constexpr int kMaxGuards = 2;
+  double e = 1.0, v_max = 1.2;
+  bool constraint = true;
+  int num_guards() const { return 2; }
+  const GuardSpec& guard(int i) const {
+    static const GuardSpec floor{"floor", Direction::Falling, GuardAction::Reset,
+                                 Termination::Fell};
+    static const GuardSpec limit{"too_fast", Direction::Rising, GuardAction::Terminate,
+                                 Termination::Fell, true};
+    static const GuardSpec plain{"too_fast", Direction::Rising, GuardAction::Terminate,
+                                 Termination::Fell, false};
+    return i == 0 ? floor : constraint ? limit : plain;
+  }
+  template <class T>
+  std::array<T, 2> rhs(const T&, const std::array<T, 2>& x) const {
+    return {x[1], T(-1.0)};
+  }
+  template <class T>
+  std::array<T, 2> guards(const T&, const std::array<T, 2>& x) const {
+    return {x[0], x[1] - T(v_max)};
+  }
+  bool admissible(int, double, const std::array<double, 2>&) const { return true; }
+  template <class T>
+  std::array<T, 2> reset(int, const T&, const std::array<T, 2>& x) const {
+    return {x[0], T(-e) * x[1]};
+  }
+};
+
 static_assert(DifferentiableSystem<MirrorOscillator>);
 static_assert(DifferentiableSystem<RampClock>);
+static_assert(DifferentiableSystem<BallUnderALimit>);
 static_assert(DifferentiableSystem<testing::BouncingBall>);
 
 IntegratorOptions tight(double t_end) {
@@ -243,6 +282,64 @@ TEST(EventDriver, TheEarliestEventWinsOverATerminalGuardCrossedLaterInTheSameSte
       orbits::flow_to_event(sys, 0.0, std::array<double, 1>{0.0}, std::nullopt, map_tight(5.0));
   EXPECT_EQ(fell.status, SectionStatus::Terminal) << fell.message;
   EXPECT_NEAR(fell.t, 0.999, 1e-14);
+}
+
+TEST(EventDriver, AConstraintGuardLeftViolatedByAResetEndsTheRunThere) {
+  // Every backend: DOP853 (scalar, batched lanes), CVODES, and the orbit maps from a start
+  // beyond the constraint. A reset guard beyond zero at a segment start is not affected.
+  const std::array<double, 2> x0{1.0, 0.0};
+  const double t_bounce = std::sqrt(2.0);
+  BallUnderALimit sys;
+  const auto check_ends = [&](const HybridRunResult<2>& r, const char* what) {
+    EXPECT_EQ(r.termination, Termination::Fell) << what << ": " << r.message;
+    ASSERT_EQ(r.events.size(), 2u) << what;
+    EXPECT_EQ(r.events[0].guard, 0) << what;
+    EXPECT_EQ(r.events[1].guard, 1) << what;
+    EXPECT_NEAR(r.events[0].t, t_bounce, 1e-9) << what;
+    EXPECT_EQ(r.events[1].t, r.events[0].t) << what;  // at the bounce, not later
+    EXPECT_EQ(r.t_final, r.events[0].t) << what;
+    EXPECT_NEAR(r.x_final[1], std::sqrt(2.0), 1e-9) << what;
+  };
+  check_ends(integrate_dop853(sys, 0.0, x0, tight(10.0)), "dop853");
+  IntegratorOptions cv = tight(10.0);
+  cv.rtol = 1e-10;
+  cv.atol = 1e-12;
+  check_ends(integrate_cvodes(sys, 0.0, x0, cv), "cvodes");
+  BatchOptions bo;
+  bo.integrator = tight(10.0);
+  bo.integrator.record_events = true;
+  bo.threads = 1;
+  const std::vector<std::array<double, 2>> many(5, x0);
+  for (const int width : {1, 4}) {
+    bo.width = width;
+    for (const auto& r : integrate_batch(sys, 0.0, std::span(many), bo).runs)
+      check_ends(r, width == 1 ? "batch, width 1" : "batch, width 4");
+  }
+
+  // The same guard as a plain (crossing) guard never fires: v only falls in flight.
+  sys.constraint = false;
+  const auto plain = integrate_dop853(sys, 0.0, x0, tight(10.0));
+  EXPECT_EQ(plain.termination, Termination::ReachedTEnd) << plain.message;
+  ASSERT_GE(plain.events.size(), 3u);
+  for (const auto& e : plain.events) EXPECT_EQ(e.guard, 0);
+
+  // A bounce that keeps the constraint (e sqrt(2) < v_max) is not stopped.
+  sys.constraint = true;
+  sys.e = 0.8;
+  const auto kept = integrate_dop853(sys, 0.0, x0, tight(3.0));
+  EXPECT_EQ(kept.termination, Termination::ReachedTEnd) << kept.message;
+  for (const auto& e : kept.events) EXPECT_EQ(e.guard, 0);
+
+  // A start beyond the constraint ends at t0, in the integrators and in the orbit maps.
+  sys.e = 1.0;
+  const std::array<double, 2> fast{1.0, 1.5};
+  const auto at_start = integrate_dop853(sys, 0.0, fast, tight(10.0));
+  EXPECT_EQ(at_start.termination, Termination::Fell) << at_start.message;
+  EXPECT_EQ(at_start.t_final, 0.0);
+  const auto ev = orbits::flow_to_event(sys, 0.0, fast, std::nullopt, map_tight(10.0));
+  EXPECT_EQ(ev.status, SectionStatus::EventAtStart) << ev.message;
+  EXPECT_EQ(ev.guard, 1);
+  EXPECT_EQ(ev.t, 0.0);
 }
 
 TEST(EventDriver, FirstEventMapValidatesItsOptionsAndGuard) {

@@ -103,8 +103,9 @@ const std::vector<GuardSpec>& guard_specs() {
       {"exchange-", Direction::Rising, GuardAction::Reset, Termination::Fell},
       {"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell},
       {"torso_fall", Direction::Rising, GuardAction::Terminate, Termination::Fell},
-      {"lift_off", Direction::Rising, GuardAction::Terminate, Termination::Fell},
-      {"slip", Direction::Rising, GuardAction::Terminate, Termination::Fell},
+      // Constraints: an exchange that leaves fn < 0 or |ft| > mu fn ends the run at once.
+      {"lift_off", Direction::Rising, GuardAction::Terminate, Termination::Fell, true},
+      {"slip", Direction::Rising, GuardAction::Terminate, Termination::Fell, true},
   };
   return specs;
 }

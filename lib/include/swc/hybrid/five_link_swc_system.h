@@ -29,7 +29,9 @@
 //   3 "torso_fall"  -torso_com_height       the torso CoM reaches the ground  terminal (Fell)
 //   4 "lift_off"    -fn, Rising             the stance foot would be pulled   terminal (Fell)
 //   5 "slip"        |ft| - mu fn, Rising    the stance foot would slide       terminal (Fell)
-// (fn, ft: the stance-foot ground reaction with the controller's actual inputs.) With
+// (fn, ft: the stance-foot ground reaction with the controller's actual inputs.) lift_off and
+// slip are constraints (hybrid/guard.h): an exchange that leaves fn < 0 or |ft| > mu fn ends the
+// run at the exchange, as does a start outside the friction cone. With
 // ground_guards = false, lift_off and slip are held at -1 (never fire): the foot stays pinned
 // whatever force it needs, so that the orbit tools can follow a gait past the ground-reaction limit
 // and report where it needs the ground to pull (fn <= 0) or to hold more than mu fn

@@ -8,6 +8,13 @@
 // with the swing foot ahead of the stance foot, which excludes the legs-together crossing). When a
 // guard fires, its action is taken: apply the reset and continue, or end the run with the
 // guard's termination reason.
+//
+// A terminal guard may be a constraint (GuardSpec::constraint): the firing side of g is a state
+// the run must not be in at all, such as a stance foot that the ground would have to pull
+// (g = -fn). Such a guard also fires where a segment starts (t0, or just after a reset) strictly
+// on its firing side: a reset that leaves the state outside its constraint ends the run there,
+// with no crossing to detect. A section (a Poincare return, a time to stop at) is no constraint:
+// where it starts says nothing.
 #pragma once
 
 #include <string>
@@ -41,6 +48,9 @@ struct GuardSpec {
   Direction direction = Direction::Rising;
   GuardAction action = GuardAction::Reset;
   Termination termination = Termination::Fell;  ///< used when action == Terminate
+  /// A constraint (see the top of this header): fires also at a segment start strictly beyond
+  /// zero on its firing side. Only with action == Terminate and direction Rising or Falling.
+  bool constraint = false;
 };
 
 }  // namespace swc

@@ -13,6 +13,9 @@
 //    its first leg exchange. The rate is computed exactly by a one-direction Jet. Right after a
 //    reset, the guard whose reset it was is excluded (a reset that leaves the state on its own
 //    guard, such as a velocity reversal at a wall, must not fire again at the same instant).
+//    A constraint guard (GuardSpec::constraint, terminal) that is admissible and strictly on its
+//    firing side there (beyond kOnGuardTol) fires at once as well: the state is outside the
+//    constraint without having crossed it (a contact force that an impact left negative).
 // 3. Simultaneous events. When several guards fire at the same time (to event_time_tol), the one
 //    with the smallest index is taken; a terminal guard takes precedence over a reset guard.
 // 4. Zeno. When the last IntegratorOptions::zeno_events events span less than zeno_window
@@ -80,6 +83,15 @@ std::optional<int> fires_at_segment_start(const Sys& sys, double t,
   std::optional<int> best;
   for (int i = 0; i < sys.num_guards(); ++i) {
     if (just_fired && *just_fired == i) continue;
+    const GuardSpec& spec = sys.guard(i);
+    if (spec.constraint && spec.action == GuardAction::Terminate) {
+      const bool beyond = (spec.direction == Direction::Rising && g[i] > kOnGuardTol) ||
+                          (spec.direction == Direction::Falling && g[i] < -kOnGuardTol);
+      if (beyond && sys.admissible(i, t, x)) {
+        if (!best || sys.guard(*best).action != GuardAction::Terminate) best = i;
+        continue;
+      }
+    }
     if (!(std::abs(g[i]) <= kOnGuardTol)) continue;
     if (!rates_ready) {
       r = guard_rates(sys, t, x);
