@@ -116,8 +116,11 @@ TEST(Floquet, SymmetricOrbitsAreParabolicWithAntiSymplecticPair) {
     EXPECT_LE(r.pair_defect, 1e-9);  // lambda_a lambda_b = -1 (R is anti-symplectic)
     EXPECT_NEAR(r.det_full, -1.0, 1e-9);
     EXPECT_LE(r.certificate, 1e-9);
-    for (int i = 0; i < 4; ++i)
-      if (i != r.trivial_index) EXPECT_NEAR(std::abs(r.multipliers[i]), 1.0, 1e-9) << i;
+    for (int i = 0; i < 4; ++i) {
+      if (i != r.trivial_index) {
+        EXPECT_NEAR(std::abs(r.multipliers[i]), 1.0, 1e-9) << i;
+      }
+    }
     EXPECT_EQ(r.classification, FloquetClass::Parabolic);
   }
 }
