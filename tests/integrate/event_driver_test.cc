@@ -116,8 +116,12 @@ struct BallUnderALimit {
   static constexpr int kMaxGuards = 2;
   double e = 1.0, v_max = 1.2;
   bool constraint = true;
+  bool misuse = false;  // the floor (a reset guard) marked as a constraint: refused
   int num_guards() const { return 2; }
   const GuardSpec& guard(int i) const {
+    static const GuardSpec bad_floor{"floor", Direction::Falling, GuardAction::Reset,
+                                     Termination::Fell, true};
+    if (misuse && i == 0) return bad_floor;
     static const GuardSpec floor{"floor", Direction::Falling, GuardAction::Reset,
                                  Termination::Fell};
     static const GuardSpec limit{"too_fast", Direction::Rising, GuardAction::Terminate,
@@ -305,6 +309,16 @@ TEST(EventDriver, AConstraintGuardLeftViolatedByAResetEndsTheRunThere) {
   cv.rtol = 1e-10;
   cv.atol = 1e-12;
   check_ends(integrate_cvodes(sys, 0.0, x0, cv), "cvodes");
+  // With sensitivities: the run ends where the bounce left it, x+ = (0, e sqrt(v0^2 + 2 h)) from
+  // x0 = (h, v0), so dx+/dx0 = [[0, 0], [e / sqrt(2 h), 0]] at (1, 0): no saltation of the
+  // constraint, which was not crossed.
+  const auto sens = integrate_cvodes_sensitivity(sys, 0.0, x0, cv);
+  check_ends(sens, "cvodes with sensitivities");
+  EXPECT_TRUE(sens.sensitivity_ok) << sens.sensitivity_message;
+  EXPECT_NEAR(sens.dx_dx0(0, 0), 0.0, 1e-7);
+  EXPECT_NEAR(sens.dx_dx0(0, 1), 0.0, 1e-7);
+  EXPECT_NEAR(sens.dx_dx0(1, 0), 1.0 / std::sqrt(2.0), 1e-7);
+  EXPECT_NEAR(sens.dx_dx0(1, 1), 0.0, 1e-7);
   BatchOptions bo;
   bo.integrator = tight(10.0);
   bo.integrator.record_events = true;
@@ -340,6 +354,10 @@ TEST(EventDriver, AConstraintGuardLeftViolatedByAResetEndsTheRunThere) {
   EXPECT_EQ(ev.status, SectionStatus::EventAtStart) << ev.message;
   EXPECT_EQ(ev.guard, 1);
   EXPECT_EQ(ev.t, 0.0);
+
+  // A reset guard marked as a constraint is a mistake in the system: refused, naming the guard.
+  sys.misuse = true;
+  EXPECT_THROW(integrate_dop853(sys, 0.0, x0, tight(10.0)), InvalidArgument);
 }
 
 TEST(EventDriver, FirstEventMapValidatesItsOptionsAndGuard) {

@@ -203,6 +203,7 @@ class Loop {
 
   double t_ = 0.0;          // the current point: segment start or the end of the last accepted step
   Vec x_, s_;               // x(t_), and S(t_) (n x n) when sensitivities are on
+  Vec reset_tau_;           // dt*/dx0 of the last applied reset (empty before the first)
   Vec g_;                   // the guards at (t_, x_)
   std::vector<int> side_;   // rule (a): the side a guard on its surface at the start counts as
   std::vector<char> left_;  // whether a guard with a side has really left its surface (find_event)
@@ -506,8 +507,23 @@ bool Loop::fire(int i, double t, const Vec& xm, const Vec& sm, bool at_start) {
     return false;
   }
   Vec e, tau;
-  if (lo_.sensitivities) event_sensitivity(i, t, xm, sm, e, tau);
   const bool terminal = g.action == GuardAction::Terminate;
+  if (lo_.sensitivities) {
+    // A constraint that fires at a segment start was not crossed, so no saltation of its own:
+    // the run ends at x0 (at t0) or at the state the last reset left, at that reset's time,
+    // which moves with x0: E = S+ + f(t, x+) tau_reset, the derivative of R(x-(t*(x0))).
+    if (at_start && terminal && g.constraint) {
+      e = sm;
+      if (!reset_tau_.empty()) {
+        Vec fp(n_);
+        sys_.rhs(t, xm.data(), fp.data());
+        for (int c = 0; c < n_; ++c)
+          for (int r = 0; r < n_; ++r) e[r + n_ * c] += fp[r] * reset_tau_[c];
+      }
+    } else {
+      event_sensitivity(i, t, xm, sm, e, tau);
+    }
+  }
   if (terminal || lo_.stop_at_event) {
     if (opt_.record_events) r_.events.push_back({t, i, xm, xm});
     record(t, xm);
@@ -539,6 +555,7 @@ bool Loop::fire(int i, double t, const Vec& xm, const Vec& sm, bool at_start) {
       for (int r = 0; r < n_; ++r) sp[r + n_ * c] += (rt[r] - fp[r]) * tau[c];
     }
     s_ = std::move(sp);
+    reset_tau_ = tau;
   }
   ++num_events_;
   if (opt_.record_events) r_.events.push_back({t, i, xm, xp});

@@ -6,8 +6,9 @@
 //                                      controller states: integrators, filters, ...);
 //   static constexpr int kMaxGuards    G >= 0, the length of the guard array;
 //   int num_guards() const             how many of the G guards are live (<= G);
-//   const GuardSpec& guard(int i)      name, crossing direction, action (reset or terminal) and the
-//                                      termination reason of a terminal guard (hybrid/guard.h);
+//   const GuardSpec& guard(int i)      name, crossing direction, action (reset or terminal), the
+//                                      termination reason of a terminal guard and whether it is a
+//                                      constraint (hybrid/guard.h);
 //   rhs(t, x) -> std::array<T, N>      the flow dx/dt = f(t, x); t may enter (commands in time);
 //   guards(t, x) -> std::array<T, G>   the guard functions; guard i fires where g_i crosses zero in
 //                                      guard(i).direction (integrate/event_rules.h, rule 1);

@@ -41,7 +41,7 @@ namespace swc {
 
 struct ErasedSystem {
   int dim = 0;                   ///< n, the state dimension
-  std::vector<GuardSpec> specs;  ///< the m guards: name, direction, action, termination
+  std::vector<GuardSpec> specs;  ///< the m guards: name, direction, action, termination, constraint
 
   std::function<void(double t, const double* x, double* f)> rhs;
   std::function<void(double t, const double* x, double* jac)> jacobian;

@@ -32,8 +32,10 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "swc/core/error.h"
 #include "swc/hybrid/guard.h"
 #include "swc/integrate/hybrid_run.h"
 
@@ -84,7 +86,12 @@ std::optional<int> fires_at_segment_start(const Sys& sys, double t,
   for (int i = 0; i < sys.num_guards(); ++i) {
     if (just_fired && *just_fired == i) continue;
     const GuardSpec& spec = sys.guard(i);
-    if (spec.constraint && spec.action == GuardAction::Terminate) {
+    if (spec.constraint &&
+        (spec.action != GuardAction::Terminate || spec.direction == Direction::Either))
+      throw InvalidArgument("guard '" + spec.name +
+                            "' is marked as a constraint: expected a terminal guard with "
+                            "direction Rising or Falling");
+    if (spec.constraint) {
       const bool beyond = (spec.direction == Direction::Rising && g[i] > kOnGuardTol) ||
                           (spec.direction == Direction::Falling && g[i] < -kOnGuardTol);
       if (beyond && sys.admissible(i, t, x)) {

@@ -11,8 +11,8 @@
 // integrate/event_rules.h and their segment-start refinement (hybrid_lane.h, mark_start_sides):
 //   * segment start: a guard on its surface (|g| <= kOnGuardTol) counts as being on the side its
 //     rate points to; `just_fired` (the guard whose reset produced x0) is excluded from rule 2;
-//     any other admissible guard on its surface moving in its firing direction fires at once
-//     (status EventAtStart);
+//     any other admissible guard on its surface moving in its firing direction fires at once, as
+//     does an admissible constraint guard strictly beyond zero (status EventAtStart);
 //   * crossings are sampled at kGuardSubintervals points of each step's dense output, located by
 //     false position on the value part to event_time_tol, skipped when inadmissible; the earliest
 //     wins (terminal on ties); the last step is clipped at t0 + t_max (no event after it: status
