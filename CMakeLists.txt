@@ -45,8 +45,9 @@ endif()
 # same third-party headers (about 4 s a file: Eigen, Ceres' Jet, CLI11, nlohmann-json, fmt,
 # GoogleTest), and a cold build, which CI runs, has some 160 files. Each of those targets
 # precompiles its list once (swc_precompile_headers); files compiled with other flags (the per-ISA
-# kernels, the MPI transport, the bench's scalar peak) skip it. The headers of swc itself stay out of the lists, so a file
-# that forgets an include of ours still fails to build. -DSWC_PCH=OFF builds without.
+# kernels, the MPI transport, the bench's scalar peak) skip it. The headers of swc itself stay out
+# of the lists, so a file that forgets an include of ours still fails to build. -DSWC_PCH=OFF
+# builds without.
 function(swc_precompile_headers target)
   if(SWC_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})

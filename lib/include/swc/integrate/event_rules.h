@@ -91,25 +91,24 @@ std::optional<int> fires_at_segment_start(const Sys& sys, double t,
       throw InvalidArgument("guard '" + spec.name +
                             "' is marked as a constraint: expected a terminal guard with "
                             "direction Rising or Falling");
-    if (spec.constraint) {
-      const bool beyond = (spec.direction == Direction::Rising && g[i] > kOnGuardTol) ||
-                          (spec.direction == Direction::Falling && g[i] < -kOnGuardTol);
-      if (beyond && sys.admissible(i, t, x)) {
-        if (!best || sys.guard(*best).action != GuardAction::Terminate) best = i;
-        continue;
+    const bool beyond = (spec.direction == Direction::Rising && g[i] > kOnGuardTol) ||
+                        (spec.direction == Direction::Falling && g[i] < -kOnGuardTol);
+    // A constraint strictly outside fires where admissible, whatever its rate; any other guard
+    // only on its surface, moving in its firing direction.
+    if (!(spec.constraint && beyond)) {
+      if (!(std::abs(g[i]) <= kOnGuardTol)) continue;
+      if (!rates_ready) {
+        r = guard_rates(sys, t, x);
+        rates_ready = 1;
       }
+      const Direction d = spec.direction;
+      const bool outward = (d == Direction::Rising && r[i] > 0.0) ||
+                           (d == Direction::Falling && r[i] < 0.0) ||
+                           (d == Direction::Either && r[i] != 0.0);
+      if (!outward) continue;
     }
-    if (!(std::abs(g[i]) <= kOnGuardTol)) continue;
-    if (!rates_ready) {
-      r = guard_rates(sys, t, x);
-      rates_ready = 1;
-    }
-    const Direction d = sys.guard(i).direction;
-    const bool outward = (d == Direction::Rising && r[i] > 0.0) ||
-                         (d == Direction::Falling && r[i] < 0.0) ||
-                         (d == Direction::Either && r[i] != 0.0);
-    if (!outward || !sys.admissible(i, t, x)) continue;
-    const bool terminal = sys.guard(i).action == GuardAction::Terminate;
+    if (!sys.admissible(i, t, x)) continue;
+    const bool terminal = spec.action == GuardAction::Terminate;
     if (!best || (terminal && sys.guard(*best).action != GuardAction::Terminate)) best = i;
   }
   return best;
