@@ -81,6 +81,43 @@ endif()
 find_program(SWC_MPIRUN NAMES mpirun mpiexec)
 message(STATUS "swc: MPI transport ${SWC_WITH_MPI}")
 
+# Warnings of swc's own targets (SWC_WARNINGS, used by lib/, apps/, tests/, bench/): -Wall -Wextra,
+# and with -DSWC_WERROR=ON (what scripts/test, and so CI, configures) every warning is an error.
+# The third-party headers are system headers (imported targets), so their own code is not
+# diagnosed, with one exception that no include flag reaches: GCC 12's AVX-512 intrinsics
+# (avx512fintrin.h, avx512dqintrin.h) initialise their placeholders from themselves
+# (`__m512d __Y = __Y;` in _mm512_undefined_pd), and every inlined use of them in Eigen's and
+# xsimd's AVX-512 code reports -Wmaybe-uninitialized at the intrinsic (GCC bug 105593, fixed in
+# GCC 13; a #pragma GCC diagnostic around the include does not survive a precompiled header).
+# So with GCC < 13 that one warning is off where AVX-512 code is compiled: every file when
+# -march=native enables AVX-512, else only the AVX-512 kernels (SWC_AVX512_KERNEL_FLAGS). On an
+# AVX2 machine, with GCC >= 13 or with clang it stays on for all of swc's code.
+option(SWC_WERROR "Treat warnings in swc's own targets as errors" OFF)
+set(SWC_WARNINGS -Wall -Wextra)
+if(SWC_WERROR)
+  list(APPEND SWC_WARNINGS -Werror)
+endif()
+set(SWC_GCC_AVX512_BUG OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set(SWC_GCC_AVX512_BUG ON)
+endif()
+set(SWC_AVX512_KERNEL_FLAGS -mavx512f -mavx2 -mfma)
+if(SWC_GCC_AVX512_BUG)
+  list(APPEND SWC_AVX512_KERNEL_FLAGS -Wno-uninitialized -Wno-maybe-uninitialized)
+  if(SWC_NATIVE)
+    include(CheckCXXSourceCompiles)
+    set(CMAKE_REQUIRED_FLAGS -march=native)
+    check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                              SWC_NATIVE_HAS_AVX512)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(SWC_NATIVE_HAS_AVX512)
+      # and -Warray-bounds, which the same GCC raises inside avx512fintrin.h for Eigen's 512-bit
+      # packet loads of small fixed-size objects
+      list(APPEND SWC_WARNINGS -Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
+    endif()
+  endif()
+endif()
+
 # ISA flags are a property of this build tree, not of the swc::swc target: every target built here
 # (library, command line, tests, benchmarks, in-tree examples) is compiled for this machine, while
 # a project that links an installed swc::swc keeps its own -march. The library resolves the batch

@@ -7,7 +7,7 @@ target_link_libraries(swc_tests PRIVATE swc::swc GTest::gtest GTest::gtest_main)
 # -O1, not the build type's -O3: the unit tests build about a quarter faster (CI runs a cold
 # build), and give the same bits (IEEE arithmetic as written: -ffp-contract=off, no fast-math);
 # the library code they exercise keeps its own flags.
-target_compile_options(swc_tests PRIVATE -Wall -Wextra -O1)
+target_compile_options(swc_tests PRIVATE ${SWC_WARNINGS} -O1)
 swc_precompile_headers(swc_tests ${SWC_PCH_STD} <gtest/gtest.h>)
 include(GoogleTest)
 gtest_discover_tests(swc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

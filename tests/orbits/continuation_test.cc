@@ -75,8 +75,11 @@ TEST(Continuation, QuadraticMapFoldAndPeriodDoubling) {
   // stability changes at the PD: stable (|-2x| < 1 for x < 1/2) before, unstable after.
   EXPECT_EQ(up.points.front().stability, Stability::Stable);
   EXPECT_EQ(up.points.back().stability, Stability::Unstable);
-  for (const auto& q : up.points)
-    if (q.converged()) EXPECT_NEAR(q.x[0], 0.5 * (-1.0 + std::sqrt(1.0 + 4.0 * q.mu)), 1e-10);
+  for (const auto& q : up.points) {
+    if (q.converged()) {
+      EXPECT_NEAR(q.x[0], 0.5 * (-1.0 + std::sqrt(1.0 + 4.0 * q.mu)), 1e-10);
+    }
+  }
 
   o.direction = -1;
   const ContinuationResult down = continue_branch(p, VectorXd::Constant(1, 0.1), 0.0, o);

@@ -31,4 +31,4 @@ set_source_files_properties(${src}/integrate/batch_kernel_compass_avx2.cc
 set_source_files_properties(${src}/integrate/batch_kernel_compass_avx512.cc
                             ${src}/integrate/batch_kernel_five_link_avx512.cc
                             DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                            PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-uninitialized")
+                            PROPERTIES COMPILE_OPTIONS "${SWC_AVX512_KERNEL_FLAGS}")

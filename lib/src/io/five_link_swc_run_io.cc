@@ -80,8 +80,12 @@ Provenance five_link_swc_provenance(const FiveLinkSwcSystem& sys, const Integrat
   p.command_line = command_line;
   p.model_json = to_json(c.model);
   std::string profile;
-  for (const auto& b : c.speed_profile)
-    profile += (profile.empty() ? "" : ",") + format_double(b.t) + ":" + format_double(b.speed);
+  for (const auto& b : c.speed_profile) {  // appended piece by piece: GCC 12 misreads
+    if (!profile.empty()) profile += ',';  // "literal" + std::string (-Wstringop-overflow)
+    profile += format_double(b.t);
+    profile += ':';
+    profile += format_double(b.speed);
+  }
   p.extra = {std::string("controller: ") + to_string(c.law) + ", qbar " +
                  format_double(c.shape.qbar) + ", retraction " + format_double(c.shape.retraction) +
                  " m",

@@ -30,7 +30,14 @@ std::string num(double v) {
   return os.str();
 }
 std::string vec(const Vec3<double>& a) {
-  return "(" + num(a.x) + ", " + num(a.y) + ", " + num(a.z) + ")";
+  std::string s = "(";  // appended: GCC 12 misreads "literal" + std::string (-Wstringop-overflow)
+  s += num(a.x);
+  s += ", ";
+  s += num(a.y);
+  s += ", ";
+  s += num(a.z);
+  s += ")";
+  return s;
 }
 std::string label(const Body<double>& b, int i) {
   return "body " + std::to_string(i) + (b.name.empty() ? "" : " '" + b.name + "'");

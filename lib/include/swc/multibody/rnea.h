@@ -23,7 +23,7 @@ template <class T, class S, int N>
 Vector<T, N> inverse_dynamics(const Model<S, N>& model, const Vector<T, N>& q,
                               const Vector<T, N>& qd, const Vector<T, N>& qdd) {
   std::array<Transform<T>, N> Xup;
-  std::array<Motion<T>, N> v, a;
+  std::array<Motion<T>, N> v{}, a{};  // every entry is set below (value-initialised for GCC)
   std::array<Force<T>, N> f;
   const Motion<T> a0{zero_vec3<T>(), -detail::cast<T>(model.gravity)};
   for (int i = 0; i < N; ++i) {

@@ -276,7 +276,7 @@ bool floquet_jacobian(FloquetMethod method, const std::array<double, N>& z, doub
     using Jet = ceres::Jet<double, N>;
     std::array<Jet, N> zj;
     for (int k = 0; k < N; ++k) zj[k] = Jet(z[k], k);
-    std::array<Jet, N> out;
+    std::array<Jet, N> out{};
     if (!map(zj, out, why)) return false;
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) J(i, j) = out[i].v[j];

@@ -47,6 +47,7 @@
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "swc/core/error.h"
@@ -114,7 +115,11 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
   ContinuationProblem pr;
   pr.n = n;
   pr.param_name = param;
-  for (int j = 0; j < N; ++j) pr.state_names.push_back("x" + std::to_string(j));
+  for (int j = 0; j < N; ++j) {
+    std::string name = "x";  // appended: GCC 12 misreads "x" + std::string (-Wstringop-overflow)
+    name += std::to_string(j);
+    pr.state_names.push_back(std::move(name));
+  }
   pr.fixed_point_form = opt.fixed.empty();
   pr.period = opt.k;
   pr.trivial_multipliers = opt.trivial_multipliers;
