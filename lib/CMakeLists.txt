@@ -18,7 +18,7 @@ target_link_libraries(swc
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared NLopt::nlopt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           $<BUILD_INTERFACE:fmt::fmt>)
-target_compile_options(swc PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(swc PRIVATE ${SWC_WARNINGS} -Wpedantic)
 # MPI's headers and flags for its one translation unit only (the others keep their flags and
 # their ccache entries); its libraries for whatever links swc.
 if(SWC_WITH_MPI)
@@ -50,7 +50,44 @@ set_source_files_properties(${SWC_KERNELS_AVX2} ${SWC_KERNELS_AVX512}
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/run/mpi_transport.cc
                             PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set_source_files_properties(${SWC_KERNELS_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-# -Wno-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd, GCC bug
-# 105593), not about swc code.
+# SWC_AVX512_KERNEL_FLAGS (top-level CMakeLists.txt): the ISA, and with GCC 12 the warnings its
+# own avx512fintrin.h raises (GCC bug 105593), not about swc code.
 set_source_files_properties(${SWC_KERNELS_AVX512} PROPERTIES COMPILE_OPTIONS
-                            "-mavx512f;-mavx2;-mfma;-Wno-uninitialized")
+                            "${SWC_AVX512_KERNEL_FLAGS}")
+# The orbit tools of trees (registry/tree_ops.h): one translation unit per joint count, so that
+# the instantiations (about a minute each) build in parallel and a change recompiles one size.
+# SWC_MAX_TREE_JOINTS must equal kMaxTreeJoints (models/tree_robot.h).
+set(SWC_MAX_TREE_JOINTS 12)
+foreach(SWC_TREE_N RANGE 1 ${SWC_MAX_TREE_JOINTS})
+  set(SWC_TREE_OPS_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/tree_ops_${SWC_TREE_N}.cc)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/registry/tree_ops_n.cc.in ${SWC_TREE_OPS_SOURCE}
+                 @ONLY)
+  target_sources(swc PRIVATE ${SWC_TREE_OPS_SOURCE})
+  set_source_files_properties(${SWC_TREE_OPS_SOURCE} PROPERTIES INCLUDE_DIRECTORIES
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/registry)
+  # The batched runs (registry/tree_batch.h) and their step kernels for AVX2 and AVX-512.
+  set(SWC_TREE_BATCH_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/tree_batch_${SWC_TREE_N}.cc)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/registry/tree_batch_n.cc.in
+                 ${SWC_TREE_BATCH_SOURCE} @ONLY)
+  target_sources(swc PRIVATE ${SWC_TREE_BATCH_SOURCE})
+  foreach(SWC_TREE_ISA IsaAvx2 IsaAvx512)
+    if(SWC_TREE_ISA STREQUAL "IsaAvx2")
+      set(SWC_TREE_W 4)
+      set(SWC_TREE_SUFFIX avx2)
+      set(SWC_TREE_FLAGS -mavx2 -mfma)
+    else()
+      set(SWC_TREE_W 8)
+      set(SWC_TREE_SUFFIX avx512)
+      set(SWC_TREE_FLAGS ${SWC_AVX512_KERNEL_FLAGS})
+    endif()
+    set(SWC_TREE_KERNEL
+        ${CMAKE_CURRENT_BINARY_DIR}/generated/batch_kernel_tree_${SWC_TREE_N}_${SWC_TREE_SUFFIX}.cc)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/registry/batch_kernel_tree_n.cc.in
+                   ${SWC_TREE_KERNEL} @ONLY)
+    target_sources(swc PRIVATE ${SWC_TREE_KERNEL})
+    set_source_files_properties(${SWC_TREE_KERNEL} PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+                                COMPILE_OPTIONS "${SWC_TREE_FLAGS}")
+  endforeach()
+endforeach()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/registry/tree_ops.cc PROPERTIES
+                            COMPILE_DEFINITIONS SWC_MAX_TREE_JOINTS=${SWC_MAX_TREE_JOINTS})

@@ -25,6 +25,9 @@
 #include "swc/io/five_link_run_io.h"
 #include "swc/io/number.h"
 #include "swc/io/trajectory_io.h"
+#include "swc/models/tree_robot.h"
+#include "swc/registry/tree_batch.h"
+#include "swc/registry/tree_ops.h"
 #include "swc/run/session.h"
 
 namespace swc::cli {
@@ -116,19 +119,28 @@ Plan plan(const BatchArgs& a) {
 }
 
 /// The states of a CSV file with the columns `names` (by header name, any order).
+std::vector<std::vector<double>> read_named_states(const std::string& path,
+                                                   const std::vector<std::string>& names) {
+  const io::CsvTable t = io::read_csv(path, "--x0-csv '" + path + "'");
+  std::string expected = "columns ";
+  for (std::size_t k = 0; k < names.size(); ++k) expected += (k ? "," : "") + names[k];
+  expected += " (any order)";
+  std::vector<int> col(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) col[k] = t.require_column(names[k], expected);
+  t.require_rows();
+  std::vector<std::vector<double>> states(t.rows.size(), std::vector<double>(names.size()));
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    for (std::size_t k = 0; k < names.size(); ++k) states[r][k] = t.number(r, col[k]);
+  return states;
+}
 template <int N>
 std::vector<std::array<double, N>> read_named_states_csv(const std::string& path,
                                                          const std::vector<std::string>& names) {
-  const io::CsvTable t = io::read_csv(path, "--x0-csv '" + path + "'");
-  std::string expected = "columns ";
-  for (int k = 0; k < N; ++k) expected += (k ? "," : "") + names[k];
-  expected += " (any order)";
-  std::array<int, N> col{};
-  for (int k = 0; k < N; ++k) col[k] = t.require_column(names[k], expected);
-  t.require_rows();
-  std::vector<std::array<double, N>> states(t.rows.size());
-  for (std::size_t r = 0; r < t.rows.size(); ++r)
-    for (int k = 0; k < N; ++k) states[r][k] = t.number(r, col[k]);
+  std::vector<std::array<double, N>> states;
+  for (const auto& v : read_named_states(path, names)) {
+    states.emplace_back();
+    std::copy(v.begin(), v.end(), states.back().begin());
+  }
   return states;
 }
 
@@ -272,9 +284,104 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   return all_physical ? kExitOk : kExitNumerical;
 }
 
+/// A robot described as a tree (kind tree): states named by its joints from --x0-csv, run
+/// passive on the batched integrator (registry/tree_batch.h).
+int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
+             const Context& ctx) {
+  const TreeRobotSpec& ts = spec.tree("swc batch");
+  const std::vector<std::string> names = registry::tree_state_names(ts);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
+  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar"}, spec.kind(),
+               "a tree runs passive (--controller none), with its own heel-strike impact");
+  refuse_flags(cmd, {"--grid", "--manifold", "--x0"}, spec.kind(),
+               "give the initial states as --x0-csv FILE with columns " + list);
+  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
+    throw InvalidArgument("--controller " + a.loop.controller +
+                          " is not supported for kind tree: expected none (the robot runs "
+                          "passive, its joint springs and dampers acting)");
+  if (a.x0_csv.empty())
+    throw InvalidArgument("missing initial states: give --x0-csv FILE with columns " + list +
+                          " (kind tree)");
+  const std::vector<std::vector<double>> x0 = read_named_states(a.x0_csv, names);
+  for (std::size_t i = 0; i < x0.size(); ++i)
+    registry::require_tree_initial_state(ts, x0[i], "--x0-csv state " + std::to_string(i));
+  BatchOptions bo;
+  bo.integrator = integration_options(a.run);
+  bo.integrator.record_trajectory = false;
+  bo.integrator.record_events = true;  // the events column counts them
+  bo.threads = a.threads;
+  bo.width = a.width;
+  bo.keep_messages = false;
+  bo.validate();
+  const int width = registry::tree_batch_width(ts, bo.width);
+  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::span<const std::vector<double>> all(x0);
+  const auto rows = run::map_items<registry::TreeRunRow>(
+      "trajectories", x0.size(), kBatchBlock,
+      [&](std::size_t b, std::size_t e) {
+        return registry::tree_batch(ts, all.subspan(b, e - b), bo).rows;
+      },
+      [](ByteWriter& w, const registry::TreeRunRow& r) {
+        registry::TreeRunRow::fields(r, [&](const auto& x) { w.put(x); });
+      },
+      [](ByteReader& rd) {
+        registry::TreeRunRow r;
+        registry::TreeRunRow::fields(r, [&](auto& x) { rd.get(x); });
+        return r;
+      },
+      run::Results::RootOnly);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  io::CsvWriter w(a.out, {ctx.command_line,
+                          io::to_json(spec),
+                          {std::string("integrator: ") + to_string(bo.integrator.backend) +
+                               " (batched), rtol " + format_double(bo.integrator.rtol) + ", atol " +
+                               format_double(bo.integrator.atol),
+                           "controller: none (passive: joint springs and dampers only)",
+                           "x_final: the state at t_final; E0, E: the energy T + V_g + V_s at "
+                           "the start and at t_final [J]"}});
+  std::vector<std::string> head{"index", "termination", "t_final"};
+  head.insert(head.end(), names.begin(), names.end());
+  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
+  w.header(head);
+  std::map<std::string, long> counts;
+  bool all_physical = true;
+  std::vector<io::CsvCell> cells;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const registry::TreeRunRow& run = rows[i];
+    const std::string termination = to_string(run.termination);
+    cells.clear();
+    cells.emplace_back(static_cast<long>(i));
+    cells.emplace_back(termination);
+    cells.emplace_back(run.t_final);
+    for (double v : run.x_final) cells.emplace_back(v);
+    cells.emplace_back(run.events);
+    cells.emplace_back(run.heel_strikes);
+    cells.emplace_back(run.steps);
+    cells.emplace_back(run.E0);
+    cells.emplace_back(run.E);
+    w.row(cells);
+    ++counts[termination];
+    all_physical = all_physical && run.physical;
+  }
+  w.commit();
+
+  std::vector<std::string> parts;
+  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
+  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
+             rows.size(), width, resolve_threads(bo.threads), seconds, fmt::join(parts, ", "),
+             a.out);
+  return all_physical ? kExitOk : kExitNumerical;
+}
+
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
+  if (spec.kind() == io::ModelKind::Tree) return run_tree(a, spec, cmd, ctx);
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();

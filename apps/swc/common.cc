@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -85,8 +88,9 @@ void add_loop_options(CLI::App& cmd, LoopArgs& a) {
   cmd.add_option("--kp", a.gains.kp, "Proportional gain [N m/rad]")->capture_default_str();
   cmd.add_option("--kd", a.gains.kd, "Derivative gain [N m s/rad]")->capture_default_str();
   cmd.add_option("--reset", a.reset,
-                 "Reset at leg exchange: ideal (mirror R, eq. 9) or impact (heel strike R1, "
-                 "eq. 16)")
+                 "Reset at leg exchange: ideal (the mirror R of eq. 9; also spelled mirror, as "
+                 "in the orbit commands) or impact (heel strike R1, eq. 16)")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"mirror", "ideal"}}))
       ->check(CLI::IsMember({"ideal", "impact"}))
       ->capture_default_str();
   cmd.add_option("--qbar", a.qbar, "Switching angle of SWC, 0 < qbar < pi/2 [rad]")
@@ -234,6 +238,22 @@ void require_outputs(const std::vector<FileOption>& outputs,
     io::require_writable_path(path, option);
     seen.emplace_back(&f, resolved);
   }
+}
+
+std::string shipped_data_file(const std::string& relative) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> places;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) places.push_back(exe.parent_path().parent_path() / "share" / "swc" / relative);
+  places.push_back(fs::path(SWC_SOURCE_DATA_DIR) / relative);
+  std::string looked;
+  for (const auto& p : places) {
+    if (fs::is_regular_file(p, ec)) return p.string();
+    looked += (looked.empty() ? "" : ", ") + p.string();
+  }
+  throw InvalidArgument("the shipped data file " + relative + " is not at " + looked +
+                        ": give the file explicitly (e.g. --model FILE)");
 }
 
 }  // namespace swc::cli

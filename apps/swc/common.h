@@ -106,6 +106,12 @@ void require_sample_interval(std::string_view option, double dt, double tmax);
 void require_passive_state(const CompassParams& P, const State4<double>& x, std::string_view what,
                            GuardsChecked which = GuardsChecked::All);
 
+/// The path of a file swc ships under data/ (e.g. "models/skipper.json"), wherever the command is
+/// run from: <prefix>/share/swc/<relative> beside an installed swc (<prefix>/bin/swc), else the
+/// source tree's data/<relative> that this build was configured from. Throws
+/// swc::InvalidArgument naming the places looked at when neither exists.
+std::string shipped_data_file(const std::string& relative);
+
 /// (option, path) of a file a command reads or writes, e.g. {"--model", "m.json"}.
 using FileOption = std::pair<std::string, std::string>;
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -14,6 +15,7 @@
 
 #include "five_link_orbit.h"
 #include "five_link_swc_orbit.h"
+#include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_reader.h"
@@ -426,97 +428,132 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
                           branches);
 }
 
-/// The five-link robot (--legs springy | locked): its gait on the heel-strike guard, continued
-/// in any of its 16 parameters (exact G_mu for the springy robot, a JetParametrisedSystem;
-/// central differences for the locked one).
-int run_five_link(const ContinueArgs& a, const io::ModelSpec& spec, const ContinuationOptions& o,
-                  const CLI::App& cmd, const Context& ctx) {
-  FiveLinkParams P = spec.five_link("swc continue");
+/// A kind with its own orbit tools (registry/orbit_ops.h) at the start's parameter value.
+struct OpsAt {
+  registry::OrbitOps ops;
+  std::vector<int> hold;
+  std::string description, kind, model_json;
+};
+
+/// The five-link robot (--legs springy | locked; exact G_mu for the springy robot, a
+/// JetParametrisedSystem, central differences for the locked one) or a tree (g, slope, mu;
+/// central differences), with --param set to --from; nullopt for the other kinds.
+std::optional<OpsAt> ops_at(const ContinueArgs& a, const io::ModelSpec& spec, const CLI::App& cmd) {
+  const bool five_link = spec.kind() == io::ModelKind::FiveLink;
+  if (!five_link && spec.kind() != io::ModelKind::Tree) return std::nullopt;
+  const std::string kind = io::to_string(spec.kind());
   refuse_flags(cmd, {"--reset"}, spec.kind(),
-               "the five-link robot has its own reset (the heel-strike impact)");
+               five_link ? "the five-link robot has its own reset (the heel-strike impact)"
+                         : "a tree has its own reset (the heel strike of its impact section)");
   refuse_flags(cmd, {"--fixed"}, spec.kind(),
                "it is the compass families' (--param q1, H0); hold components with --hold");
   refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
-               "the five-link orbits here are the passive robot's");
+               five_link ? "the five-link orbits here are the passive robot's"
+                         : "the tree's orbits here are the passive robot's");
   refuse_flags(cmd, {"--start"}, spec.kind(), "give --x0 (the state just after the heel strike)");
-  if (a.legs != "springy" && a.legs != "locked")
-    throw InvalidArgument("--legs = " + a.legs + ": expected springy or locked");
-  const bool locked = a.legs == "locked";
-  const auto names = five_link_state_names(locked);
-  double* field = P.find(a.param);
-  if (!field)
-    throw InvalidArgument("param = " + a.param +
-                          " is invalid for kind five_link: expected one of " +
-                          five_link_parameter_list());
-  *field = *a.from;
-  P.validate();
-  const std::vector<int> hold = resolve_five_link_hold(a.hold, P, locked);
+  OpsAt r;
+  r.kind = kind;
+  if (five_link) {
+    FiveLinkParams P = spec.five_link("swc continue");
+    if (a.legs != "springy" && a.legs != "locked")
+      throw InvalidArgument("--legs = " + a.legs + ": expected springy or locked");
+    const bool locked = a.legs == "locked";
+    double* field = P.find(a.param);
+    if (!field)
+      throw InvalidArgument("param = " + a.param +
+                            " is invalid for kind five_link: expected one of " +
+                            five_link_parameter_list());
+    *field = *a.from;
+    P.validate();
+    r.hold = resolve_five_link_hold(a.hold, P, locked);
+    r.ops = registry::five_link_orbit_ops(P, locked);
+    r.description = "five-link robot, legs " + a.legs;
+    r.model_json = io::to_json(P);
+    return r;
+  }
+  refuse_flags(cmd, {"--legs"}, spec.kind(), "it is the five-link robot's");
+  io::ModelSpec at = spec;
+  const registry::OrbitOps base = tree_ops(spec, "swc continue");
+  const auto& pn = base.parameter_names;
+  if (std::find(pn.begin(), pn.end(), a.param) == pn.end()) {
+    std::string list;
+    for (const auto& n : pn) list += (list.empty() ? "" : ", ") + n;
+    throw InvalidArgument("param = " + a.param + " is invalid for kind tree: expected one of " +
+                          list);
+  }
+  io::apply_override(at, a.param + "=" + fmt::format("{:.17g}", *a.from));
+  at.validate();
+  r.ops = tree_ops(at, "swc continue");
+  r.hold = resolve_hold(a.hold == "auto" ? std::string("none") : a.hold, r.ops.state_names,
+                        "auto, none");
+  r.description = "tree robot";
+  r.model_json = io::to_json(at);
+  return r;
+}
+
+/// The gait of a kind with its own orbit tools on its return guard, continued in the parameter.
+int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
+            const Context& ctx) {
+  const registry::OrbitOps& ops = k.ops;
+  const std::vector<std::string>& names = ops.state_names;
+  const int N = ops.dim();
   if (a.x0.empty())
-    throw InvalidArgument("missing start: give --x0 " + [&] {
-      std::string l;
-      for (const auto& n : names) l += (l.empty() ? "" : ",") + n;
-      return l;
-    }() + " (just after the heel strike) for kind five_link");
+    throw InvalidArgument("missing start: give --x0 " + joined_names(names) +
+                          " (just after the heel strike) for kind " + k.kind);
   const std::vector<double> x_given = parse_state(a.x0, "--x0", names);
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--start", a.start}});
 
-  return with_five_link_system(P, locked, [&](const auto& sys) -> int {
-    using Sys = std::decay_t<decltype(sys)>;
-    constexpr int N = Sys::kDim;
-    orbits::StrideOptions map;
-    std::array<double, N> x_pre;
-    std::copy(x_given.begin(), x_given.end(), x_pre.begin());
-    std::string start_failure;
-    if (!a.before_reset) {
-      const PreState<N> p = pre_of_post(sys, x_pre, 0, map);
-      x_pre = p.x;
-      if (!p.ok) start_failure = p.status;
+  orbits::StrideOptions map;
+  std::vector<double> x_pre = x_given;
+  std::string start_failure;
+  if (!a.before_reset) {
+    const registry::PreStateX p = ops.pre_of_post(x_pre, map);
+    x_pre = p.x;
+    if (!p.ok) start_failure = p.status;
+  }
+  int relaxed = 0;
+  for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
+    const auto r = ops.section_map(x_pre, a.period, map);
+    if (!r.ok) break;
+    x_pre = r.x;
+  }
+  orbits::ReturnMapProblemOptions po;
+  po.k = a.period;
+  po.map = map;
+  po.fixed = k.hold;
+  const ContinuationProblem problem = ops.problem(a.param, *a.from, x_pre, po);
+  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+    orbits::ReturnMapProblemOptions p2 = po;
+    p2.k = 2 * a.period;
+    return ops.problem(a.param, *a.from, x_pre, p2);
+  };
+  Layout layout;
+  layout.multipliers = N;
+  std::vector<double> free;
+  std::string held;
+  for (int i = 0; i < N; ++i) {
+    layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
+    if (std::find(k.hold.begin(), k.hold.end(), i) != k.hold.end()) {
+      held += (held.empty() ? "" : ",") + names[static_cast<std::size_t>(i)];
+      continue;
     }
-    int relaxed = 0;
-    for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
-      const auto r = orbits::section_map(sys, x_pre, 0, a.period, map);
-      if (!r.ok()) break;
-      x_pre = r.x;
-    }
-    orbits::ReturnMapProblemOptions po;
-    po.k = a.period;
-    po.map = map;
-    po.fixed = hold;
-    const ContinuationProblem problem = orbits::return_map_problem(sys, a.param, 0, x_pre, po);
-    const auto doubled = [&]() -> std::optional<ContinuationProblem> {
-      orbits::ReturnMapProblemOptions p2 = po;
-      p2.k = 2 * a.period;
-      return orbits::return_map_problem(sys, a.param, 0, x_pre, p2);
-    };
-    Layout layout;
-    layout.multipliers = N;
-    std::vector<double> free;
-    std::string held;
-    for (int i = 0; i < N; ++i) {
-      layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
-      if (std::find(hold.begin(), hold.end(), i) != hold.end()) {
-        held += (held.empty() ? "" : ",") + names[static_cast<std::size_t>(i)];
-        continue;
-      }
-      free.push_back(x_pre[i]);
-    }
-    const Eigen::VectorXd x0v =
-        Eigen::Map<const Eigen::VectorXd>(free.data(), static_cast<Eigen::Index>(free.size()));
-    const std::vector<Branch> branches =
-        follow(a, o, problem, x0v, *a.from, start_failure, doubled);
-    std::vector<std::string> notes = {
-        fmt::format("five-link robot, legs {}: continuation in {} from {:.17g} to {:.17g}, "
-                    "period {}, return map on the heel strike; held at the start: {}",
-                    a.legs, a.param, *a.from, *a.to, a.period, held.empty() ? "none" : held),
-        fmt::format("*_minus: the state just before the strike (held components at the start's "
-                    "values); "
-                    "multipliers: the {} eigenvalues of the return map's Jacobian, decreasing "
-                    "modulus (one is the section's 0)",
-                    N)};
-    if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-    return write_and_report(a, ctx, io::to_json(P), notes, layout, branches);
-  });
+    free.push_back(x_pre[static_cast<std::size_t>(i)]);
+  }
+  const Eigen::VectorXd x0v =
+      Eigen::Map<const Eigen::VectorXd>(free.data(), static_cast<Eigen::Index>(free.size()));
+  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+  std::vector<std::string> notes = {
+      fmt::format("{}: continuation in {} from {:.17g} to {:.17g}, period {}, return map on the "
+                  "heel strike; held at the start: {}",
+                  k.description, a.param, *a.from, *a.to, a.period, held.empty() ? "none" : held),
+      fmt::format("*_minus: the state just before the strike (held components at the start's "
+                  "values); "
+                  "multipliers: the {} eigenvalues of the return map's Jacobian, decreasing "
+                  "modulus (one is the section's 0)",
+                  N)};
+  if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
+  return write_and_report(a, ctx, k.model_json, notes, layout, branches);
 }
 
 /// The five-link robot under SWC with speed control (--controller swc-exact | swc-pd,
@@ -750,7 +787,7 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, o, cmd, ctx);
-  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, o, cmd, ctx);
+  if (const auto k = ops_at(a, spec, cmd)) return run_ops(a, *k, o, ctx);
   CompassParams P = spec.compass("swc continue");
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.reset != "impact" && a.reset != "mirror")
@@ -905,7 +942,10 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "First converged row of a fixed-point CSV (the state just after the reset) or "
                   "of a continue branch CSV (the touchdown state) as the start")
       ->type_name("FILE");
-  cmd->add_option("--reset", a->reset, "Reset before each stride: impact (R1) or mirror (R)")
+  cmd->add_option("--reset", a->reset,
+                  "Reset before each stride: impact (R1) or mirror (R; also spelled ideal, as in "
+                  "simulate)")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"ideal", "mirror"}}))
       ->capture_default_str();
   cmd->add_option("--controller", a->controller,
                   "Orbits of: none (the passive stride map) or the SWC closed loop, swc-exact or "

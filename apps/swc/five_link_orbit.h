@@ -22,27 +22,21 @@
 #include <vector>
 
 #include "fixed_point.h"
+#include "ops_orbit.h"
 #include "swc/io/model_file.h"
 #include "swc/models/five_link.h"
-#include "swc/orbits/floquet.h"
-#include "swc/orbits/periodic_orbit.h"
+#include "swc/registry/five_link_ops.h"
+#include "swc/registry/orbit_ops.h"
 
 namespace swc::cli {
 
 /// A validated set of orbit options for kind five_link.
 struct FiveLinkOrbitSetup {
   FiveLinkParams P;
-  bool locked = false;             ///< --legs locked
-  std::vector<std::string> names;  ///< the state's names (10 springy, 6 locked)
-  std::vector<int> hold;           ///< held component indices (resolved --hold)
-  std::vector<double> guess;       ///< --x0 (after the reset); empty when not given
-  int period = 1;
-  orbits::FixedPointOptions solve;
-  orbits::FloquetOptions floquet;
+  bool locked = false;     ///< --legs locked
+  registry::OrbitOps ops;  ///< its orbit tools (registry/five_link_ops.h); state names in ops
+  OpsOrbitSetup orbit;     ///< hold, guess, period, solve and Floquet options
 };
-
-/// The state names of --legs springy | locked.
-std::vector<std::string> five_link_state_names(bool locked);
 
 /// Validates the shared orbit flags for kind five_link (throws swc::InvalidArgument naming the
 /// flag): --legs, --hold, --period, --max-iterations, --tol, --rtol, --method (saltation, jet,
@@ -58,23 +52,4 @@ std::vector<int> resolve_five_link_hold(const std::string& hold, const FiveLinkP
 /// FloquetMethod of a --method name (saltation, jet, fd, cvodes).
 orbits::FloquetMethod five_link_floquet_method(const std::string& name);
 
-/// `swc fixed-point` on kind five_link (see fixed_point.cc for the columns).
-int run_five_link_fixed_point(const OrbitSolveArgs& a, const std::string& out,
-                              const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx);
-
-/// Calls f(sys) with the system of s (FiveLinkSystem or FiveLinkRigidLegSystem).
-template <class F>
-auto with_five_link_system(const FiveLinkParams& P, bool locked, F&& f);
-
-}  // namespace swc::cli
-
-#include "swc/hybrid/five_link_rigid_leg_system.h"
-#include "swc/hybrid/five_link_system.h"
-
-namespace swc::cli {
-template <class F>
-auto with_five_link_system(const FiveLinkParams& P, bool locked, F&& f) {
-  if (locked) return f(FiveLinkRigidLegSystem(P));
-  return f(FiveLinkSystem(P));
-}
 }  // namespace swc::cli

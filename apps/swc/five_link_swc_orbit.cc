@@ -476,10 +476,10 @@ int run_five_link_swc_floquet(
                       : std::vector<std::string>{a.method};
   r.method_of = five_link_floquet_method;
   r.compare = compare;
-  return report_floquet<N>(
-      r, o,
+  return report_floquet(
+      r, found_x(o),
       [&](const orbits::FloquetOptions& fo) {
-        return five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo);
+        return registry::to_dynamic(five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
       },
       out, spec, ctx);
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "five_link_orbit.h"
 #include "five_link_swc_orbit.h"
+#include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
@@ -29,11 +31,14 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
                  "Guess: the state just after the reset, q1,q2,qd1,qd2 [rad, rad/s] (compass, "
                  "required); phi,omega [rad, rad/s] (rimless wheel, default: the closed form of "
                  "the energy balance); q1,q2,q3,q4,q5,qd1,..,qd5 (five_link, required; with "
-                 "--legs locked q1,q2,q5,qd1,qd2,qd5)")
+                 "--legs locked q1,q2,q5,qd1,qd2,qd5); the joints, then <joint>_dot (tree, "
+                 "required)")
       ->type_name("X0");
   cmd.add_option("--reset", a.reset,
-                 "Reset before each flow: impact (heel strike R1, eq. 16), mirror (R, eq. 9) or "
-                 "none (compass only; the rimless wheel has its own heel strike)")
+                 "Reset before each flow: impact (heel strike R1, eq. 16), mirror (R, eq. 9; also "
+                 "spelled ideal, as in simulate) or none (compass only; the rimless wheel has its "
+                 "own heel strike)")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"ideal", "mirror"}}))
       ->capture_default_str();
   cmd.add_option("--period", a.period, "Strides k of the period-k orbit, 1..16")
       ->capture_default_str();
@@ -57,7 +62,8 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
       ->capture_default_str();
   cmd.add_option("--hold", a.hold,
                  "five_link: components held at the guess: auto (q5,qd5 when the torso is a free "
-                 "rotor, m_t c = 0; else none), none, or a list of state names")
+                 "rotor, m_t c = 0; else none), none, or a list of state names; tree: none (auto) "
+                 "or a list of state names")
       ->capture_default_str();
   cmd.add_option("--method", a.method,
                  "Multipliers by: saltation (variational equations + saltation, periodic QR), "
@@ -71,7 +77,7 @@ orbits::StrideReset parse_reset(const std::string& name) {
   if (name == "impact") return orbits::StrideReset::Impact;
   if (name == "mirror") return orbits::StrideReset::Mirror;
   if (name == "none") return orbits::StrideReset::None;
-  throw InvalidArgument("--reset = " + name + ": expected impact, mirror or none");
+  throw InvalidArgument("--reset = " + name + ": expected impact, mirror (or ideal) or none");
 }
 
 void validate_solver_options(const OrbitSolveArgs& a) {
@@ -348,8 +354,10 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::FiveLink)
-    return run_five_link_fixed_point(a.orbit, a.out, spec, cmd, ctx);
+  if (const auto k = kind_orbit(a.orbit, spec, cmd, true)) {
+    require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+    return run_ops_fixed_point(k->ops, k->orbit, a.orbit.method, a.out, spec, ctx);
+  }
   (void)spec.compass(a.orbit.model.command);
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.orbit.x0.empty())
@@ -470,8 +478,8 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
   CLI::App* cmd = app.add_subcommand(
       "fixed-point",
       "Find a period-k periodic gait from a guess --x0 (the state just after the reset), with "
-      "its Floquet multipliers: the passive compass's stride map, or the rimless wheel's or the "
-      "five-link robot's return map on the heel strike.");
+      "its Floquet multipliers: the passive compass's stride map, or the rimless wheel's, the "
+      "five-link robot's or a tree's return map on the heel strike.");
   cmd->footer(
       "Example (passive compass gait on a 3 degree slope):\n"
       "  swc fixed-point --model data/models/compass_slope.json --reset impact "
@@ -490,6 +498,10 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "state names just after the heel strike (q1..q5,qd1..qd5; locked q1,q2,q5,qd1,qd2,qd5),T,"
       "residual,status,lambda{1..N-1}_{re,im},modulus{1..N-1},classification,certificate,"
       "floquet_status,iterations,rank (over the free components),method.\n"
+      "Tree (kind tree, a heel strike with impact.relabel; --x0 required) columns: the joints "
+      "and <joint>_dot just after the heel strike, then as for the five-link robot, e.g.\n"
+      "  swc fixed-point --model data/models/compass_slope_tree.json --x0=-0.2,0.5,1.0,-0.7 "
+      "--out gait.csv\n"
       "Five-link SWC closed loop (kind five_link with --controller swc-exact|swc-pd, "
       "docs/speed-limit-cycles.md), e.g.\n"
       "  swc fixed-point --model data/models/skipper.json --controller swc-exact --speed-control "

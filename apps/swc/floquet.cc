@@ -12,6 +12,7 @@
 #include "five_link_orbit.h"
 #include "five_link_swc_orbit.h"
 #include "fixed_point.h"
+#include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/io/csv_reader.h"
@@ -86,36 +87,32 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI
   return run_system_floquet(s.wheel, r, a.out, spec, ctx);
 }
 
-/// The five-link robot (--legs springy | locked): the orbit from --from (a fixed-point CSV of
-/// this model: its state columns just after the heel strike) or solved from --x0.
-int run_five_link(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                  const Context& ctx) {
-  if (a.from.empty() == a.orbit.x0.empty())
-    throw InvalidArgument(
-        "--from / --x0: expected exactly one of them for kind five_link (an orbit from a "
-        "file, or a guess to solve from)");
+/// A kind with its own orbit tools (the five-link robot with --legs springy | locked, a tree):
+/// the orbit from --from (a fixed-point CSV of this model: its state columns just after the
+/// heel strike) or solved from --x0.
+int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
+            const Context& ctx) {
   if (!a.from.empty() && a.row < 0)
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
-  FiveLinkOrbitSetup s = five_link_orbit_setup(a.orbit, spec, cmd, false);
-  if (!a.from.empty()) s.guess = read_state(a.from, a.row, s.names);
+  std::vector<double> guess = k.orbit.guess;
+  if (!a.from.empty()) guess = read_state(a.from, a.row, k.ops.state_names);
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
 
   SystemFloquetRun r;
-  r.description = "five-link robot, legs " + a.orbit.legs;
-  r.event = "heel strike";
-  r.names = s.names;
-  r.guess = s.guess;
+  r.description = k.orbit.description;
+  r.event = k.orbit.event;
+  r.names = k.ops.state_names;
+  r.guess = guess;
   r.from = a.from;
-  r.period = s.period;
-  r.solve = s.solve;
-  r.floquet = s.floquet;
+  r.guard = k.ops.guard;
+  r.period = k.orbit.period;
+  r.solve = k.orbit.solve;
+  r.floquet = k.orbit.floquet;
   r.methods = a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
                         : std::vector<std::string>{a.orbit.method};
   r.method_of = five_link_floquet_method;
   r.compare = a.compare;
-  return with_five_link_system(s.P, s.locked, [&](const auto& sys) -> int {
-    return run_system_floquet(sys, r, a.out, spec, ctx);
-  });
+  return run_ops_floquet(k.ops, r, a.out, spec, ctx);
 }
 
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
@@ -132,7 +129,11 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
   if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
+  if (a.from.empty() == a.orbit.x0.empty() && spec.kind() != io::ModelKind::Compass)
+    throw InvalidArgument("--from / --x0: expected exactly one of them for kind " +
+                          std::string(io::to_string(spec.kind())) +
+                          " (an orbit from a file, or a guess to solve from)");
+  if (const auto k = kind_orbit(a.orbit, spec, cmd, false)) return run_ops(a, *k, spec, ctx);
   refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   const OrbitSetup s = orbit_setup(a.orbit);
   if (a.from.empty() == a.orbit.x0.empty())

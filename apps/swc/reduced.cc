@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -89,7 +90,9 @@ void add_reduced_command(CLI::App& app, const Context& ctx, int* exit_code) {
   add_model_options(*cmd, a->model);
   cmd->add_option("--qbar", a->qbar, "Switching angle [rad], 0 < qbar < pi/2")
       ->capture_default_str();
-  cmd->add_option("--reset", a->reset, "ideal (R) or impact (R1)")->capture_default_str();
+  cmd->add_option("--reset", a->reset, "ideal (R; also spelled mirror) or impact (R1)")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"mirror", "ideal"}}))
+      ->capture_default_str();
   cmd->add_option("--q0", a->q0, "Initial q [rad], |q0| <= qbar")->capture_default_str();
   cmd->add_option("--p0", a->p0, "Initial p_c [kg m^2/s]")->capture_default_str();
   a->run.tmax = 10.0;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "common.h"
 #include "simulate_five_link_swc.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -16,7 +17,7 @@ namespace {
 struct ScenarioArgs {
   std::string name;
   std::string out;
-  std::string model = "data/models/skipper.json";
+  std::string model;  // empty: the shipped data/models/skipper.json (shipped_data_file)
   double tmax = 0.0;  // 0: the preset's
 };
 
@@ -66,7 +67,9 @@ Preset preset(const std::string& name, const FiveLinkParams& model) {
   return p;
 }
 
-int run(const ScenarioArgs& a, const CLI::App& cmd, const Context& ctx) {
+int run(const ScenarioArgs& args, const CLI::App& cmd, const Context& ctx) {
+  ScenarioArgs a = args;
+  if (a.model.empty()) a.model = shipped_data_file("models/skipper.json");
   const io::ModelSpec spec = io::load_model_spec(a.model, {});
   Preset p = preset(a.name, spec.five_link("swc scenario"));
   if (cmd.count("--tmax") > 0) {
@@ -133,8 +136,9 @@ void add_scenario_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "written); 3 internal error.");
   cmd->add_option("name", a->name, "fig7a, fig7b or fig9")->required();
   cmd->add_option("--out", a->out, "Output directory (created if missing)")->required();
-  cmd->add_option("--model", a->model, "Five-link model file (kind five_link)")
-      ->capture_default_str();
+  cmd->add_option("--model", a->model,
+                  "Five-link model file (kind five_link); default: the shipped "
+                  "data/models/skipper.json (of the installation, else of the source tree)");
   cmd->add_option("--tmax", a->tmax, "End time [s] (default: the preset's)");
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/floquet.h"
+#include "swc/registry/orbit_ops.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -117,136 +119,44 @@ FoundOrbit<Sys::kDim> find_floquet_orbit(const Sys& sys, const SystemFloquetRun&
   return o;
 }
 
-/// The routes of r on the orbit o (route(FloquetOptions) computes one: the system's
-/// return_map_floquet on o.x_pre), written to `out` and printed; the exit code.
-template <int N, class Route>
-int report_floquet(const SystemFloquetRun& r, const FoundOrbit<N>& o, Route&& route,
-                   const std::string& out, const io::ModelSpec& spec, const Context& ctx) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  const bool orbit_ok = o.ok;
-  const std::string& orbit_status = o.status;
-  const std::string& orbit_message = o.message;
-  const std::array<double, N>& x_post = o.x_post;
-  std::vector<orbits::HybridFloquetResult<N>> res;
-  if (orbit_ok)
-    for (const auto& m : r.methods) {
-      orbits::FloquetOptions fo = r.floquet;
-      fo.method = r.method_of(m);
-      res.push_back(route(fo));
-    }
-
-  if (!out.empty()) {
-    std::string names, xs;
-    for (int i = 0; i < N; ++i) {
-      names += fmt::format("{}{}", i ? ", " : "", r.names[i]);
-      xs += fmt::format("{}{}", i ? ", " : "", x_post[i]);
-    }
-    const std::vector<std::string> notes = {
-        fmt::format("{}: Floquet multipliers of the return map on the {}, k = {}, orbit through "
-                    "({}) = ({}) just after the {}{}",
-                    r.description, r.event, r.period, names, xs, r.event,
-                    r.from.empty() ? " (solved)" : " (from " + r.from + ")"),
-        "the section's trivial 0 left out; exponent log(lambda)/T; v_*: the unit right "
-        "eigenvector in the state before the " +
-            r.event};
-    io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-    std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
-                                       "exponent_re", "exponent_im", "method", "classification",
-                                       "certificate", "period",      "status"};
-    for (const auto& n : r.names) {
-      header.push_back("v_" + n + "_re");
-      header.push_back("v_" + n + "_im");
-    }
-    w.header(header);
-    const auto failed_row = [&](const std::string& method, double period,
-                                const std::string& status) {
-      std::vector<io::CsvCell> row = {0,      kNaN,   kNaN, kNaN,   kNaN,  kNaN,
-                                      method, "none", kNaN, period, status};
-      for (int i = 0; i < 2 * N; ++i) row.push_back(kNaN);
-      w.row(row);
-    };
-    if (!orbit_ok) failed_row(r.methods.front(), kNaN, orbit_status);
-    for (std::size_t k = 0; k < res.size(); ++k) {
-      const auto& f = res[k];
-      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
-      if (!f.ok) {
-        failed_row(r.methods[k], f.period, f_status);
-        continue;
-      }
-      int idx = 0;
-      for (int i : nontrivial_multipliers(f)) {
-        const auto& l = f.multipliers[i];
-        const auto& e = f.exponents[i];
-        const auto v = f.eigenvectors.col(i);
-        std::vector<io::CsvCell> row = {++idx,
-                                        l.real(),
-                                        l.imag(),
-                                        std::abs(l),
-                                        e.real(),
-                                        e.imag(),
-                                        r.methods[k],
-                                        orbits::to_string(f.classification),
-                                        f.section_trivial,
-                                        f.period,
-                                        f_status};
-        for (int c = 0; c < N; ++c) {
-          row.push_back(v[c].real());
-          row.push_back(v[c].imag());
-        }
-        w.row(row);
-      }
-    }
-    w.commit();
-  }
-
-  if (!orbit_ok) {
-    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
-    return kExitNumerical;
-  }
-  std::string xs;
-  for (int i = 0; i < N; ++i) xs += fmt::format("{}{:.12g}", i ? ", " : "", x_post[i]);
-  fmt::print(
-      "orbit: x* = ({}) just after the {}, k = {}, T = {:.12g} s, closure |P(x) - x| = "
-      "{:.2e}\n",
-      xs, r.event, r.period, res.empty() ? kNaN : res[0].period,
-      res.empty() ? kNaN : res[0].closure);
-  int code = kExitOk;
-  std::vector<std::complex<double>> ref;
-  for (std::size_t k = 0; k < res.size(); ++k) {
-    const auto& f = res[k];
-    if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", r.methods[k], f.status_text(), f.message);
-      code = kExitNumerical;
-      continue;
-    }
-    std::vector<std::complex<double>> lam;
-    double max_abs = 0.0;
-    for (int i : nontrivial_multipliers(f)) {
-      lam.push_back(f.multipliers[i]);
-      max_abs = std::max(max_abs, std::abs(f.multipliers[i]));
-    }
-    fmt::print("{:>10}: {}, max |lambda| = {:.12f}, certificate {:.2e} (trivial |lambda_0|)",
-               r.methods[k], orbits::to_string(f.classification), max_abs, f.section_trivial);
-    if (ref.empty())
-      ref = lam;
-    else if (r.compare)
-      fmt::print(", max |lambda - lambda_{}| = {:.2e}", r.methods[0],
-                 max_multiplier_difference(lam, ref));
-    fmt::print("\n");
-    print_nontrivial_multipliers(f);
-  }
-  return code;
+/// FoundOrbit at run-time size (what report_floquet takes).
+struct FoundOrbitX {
+  bool ok = true;
+  std::string status = "ok", message;
+  std::vector<double> x_pre, x_post;
+};
+template <int N>
+FoundOrbitX found_x(const FoundOrbit<N>& o) {
+  return {o.ok, o.status, o.message, std::vector<double>(o.x_pre.begin(), o.x_pre.end()),
+          std::vector<double>(o.x_post.begin(), o.x_post.end())};
 }
+
+/// One route's multipliers on the orbit (the system's return_map_floquet on o.x_pre).
+using FloquetRoute = std::function<registry::FloquetX(const orbits::FloquetOptions&)>;
+
+/// The routes of r on the orbit o (route computes one), written to `out` and printed; the exit
+/// code.
+int report_floquet(const SystemFloquetRun& r, const FoundOrbitX& o, const FloquetRoute& route,
+                   const std::string& out, const io::ModelSpec& spec, const Context& ctx);
+
+/// The orbit of r through a kind's orbit tools (registry/orbit_ops.h): flowed from its
+/// post-reset state (--from) or solved from the guess (--x0); r.guard is ops.guard.
+FoundOrbitX find_floquet_orbit(const registry::OrbitOps& ops, const SystemFloquetRun& r);
+
+/// find_floquet_orbit through ops, then report_floquet with ops.floquet.
+int run_ops_floquet(const registry::OrbitOps& ops, const SystemFloquetRun& r,
+                    const std::string& out, const io::ModelSpec& spec, const Context& ctx);
 
 /// find_floquet_orbit, then report_floquet with the system's return_map_floquet.
 template <DifferentiableSystem Sys>
 int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::string& out,
                        const io::ModelSpec& spec, const Context& ctx) {
   const FoundOrbit<Sys::kDim> o = find_floquet_orbit(sys, r);
-  return report_floquet<Sys::kDim>(
-      r, o,
+  return report_floquet(
+      r, found_x(o),
       [&](const orbits::FloquetOptions& fo) {
-        return orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo);
+        return registry::to_dynamic(
+            orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
       },
       out, spec, ctx);
 }

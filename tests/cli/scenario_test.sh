@@ -65,6 +65,12 @@ m=$(last5 out_fig9/events.csv 16 30 0.5 0.05) || fail "fig9: after the removal $
 # --tmax shortens a preset.
 "$SWC" scenario fig9 --model "$MODEL" --out short --tmax 2 >/dev/null 2>err.txt || fail "--tmax 2: $(cat err.txt)"
 contains short/summary.json '"t_final": 2.0' || fail "--tmax 2: $(grep t_final short/summary.json)"
+# Without --model, from a directory outside the checkout (this test's own), the shipped
+# skipper.json: the same rows as with it.
+"$SWC" scenario fig9 --out short_default --tmax 2 >/dev/null 2>err.txt ||
+  fail "no --model outside the checkout: $(cat err.txt)"
+cmp -s <(rows_of short/traj.csv) <(rows_of short_default/traj.csv) ||
+  fail "the default model's run differs from --model data/models/skipper.json"
 
 # The wall, short: walking at 0.5 m/s from x = 0, a wall at 1.09 m (0.1 m ahead of the sixth
 # stance foot, as fig9's), removed at 8 s, 13 s in all. At the model's mu = 0.7 the exchange next

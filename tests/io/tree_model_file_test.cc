@@ -113,8 +113,12 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
   EXPECT_INVALID(load(with([](json& j) { j["bodies"][0].erase("mass"); })),
                  "missing required key 'mass' in bodies[0]");
   // Types.
-  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["mass"] = "6.2"; })),
-                 "bodies[0].mass must be a number", "\"6.2\"");
+  // (A string is an expression of the file's parameters: see BadExpressionsAndParametersAreNamed.)
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["mass"] = true; })),
+                 "bodies[0].mass must be a number, got true");
+  EXPECT_INVALID(load(with([](json& j) { j["bodies"][0]["mass"] = "6.2 kg"; })),
+                 "bodies[0].mass = \"6.2 kg\" is invalid: unexpected 'k' at character 5",
+                 "the file has no parameters");
   EXPECT_INVALID(load(with([](json& j) {
                    j["bodies"][0]["com"] = {0, 1};
                  })),
@@ -233,6 +237,111 @@ TEST(TreeModelFile, EveryBadInputIsNamed) {
   // leg about the in-plane axes: the 3-D check sees it.
   EXPECT_INVALID(load(with([](json& j) { j["planar"] = false; })), "rotational inertia",
                  "entry (0, 0)");
+}
+
+/// compass_tree.json with its numbers written as expressions of m1, m2, L, b.
+json parametrised_compass() {
+  json j = file_json(kCompass);
+  j["parameters"] = {{"m1", 5}, {"m2", 1.2}, {"L", 0.4}, {"b", 0.2}};
+  j["bodies"][0]["mass"] = "m1 + m2";
+  j["bodies"][0]["com"] = json::array({0, "(m1 * L + m2 * (L - b)) / (m1 + m2)", 0});
+  j["bodies"][0]["inertia"] = "m1 * m2 * b * b / (m1 + m2)";
+  j["bodies"][1]["joint"]["origin"] = json::array({0, "L", 0});
+  j["bodies"][1]["mass"] = "m2";
+  j["bodies"][1]["com"] = json::array({0, "-b", 0});
+  j["swing_foot"]["point"] = json::array({0, "-L", 0});
+  j["fall_points"][0]["point"] = json::array({0, "+L", 0});
+  return j;
+}
+
+TEST(TreeModelFile, NamedParametersInExpressionsGiveTheSameTree) {
+  const TreeRobotSpec plain = read_tree_model(kCompass);
+  const TreeRobotSpec s = parse_tree_model(parametrised_compass().dump(), "p.json");
+  EXPECT_NO_THROW(s.validate());
+  ASSERT_EQ(s.parameters.size(), 4u);  // by name
+  EXPECT_EQ(s.parameters[0].first, "L");
+  EXPECT_EQ(tree_parameter_names(s),
+            (std::vector<std::string>{"g", "slope", "mu", "L", "b", "m1", "m2"}));
+  EXPECT_EQ(tree_parameter(s, "b"), 0.2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(s.bodies[i].mass, plain.bodies[i].mass, 1e-15) << i;
+    EXPECT_NEAR(s.bodies[i].com.y, plain.bodies[i].com.y, 1e-15) << i;
+    EXPECT_NEAR(s.bodies[i].inertia(2, 2), plain.bodies[i].inertia(2, 2), 1e-15) << i;
+    EXPECT_EQ(s.bodies[i].origin.y, plain.bodies[i].origin.y) << i;
+  }
+  EXPECT_EQ(s.swing_foot.point.y, -0.4);
+  EXPECT_EQ(s.fall_points[0].point.y, 0.4);
+  const auto a = tree_model<2>(s), b = tree_model<2>(plain);
+  const multibody::Vector<double, 2> q{0.1, 0.42};
+  const auto Ma = multibody::mass_matrix(a, q), Mb = multibody::mass_matrix(b, q);
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(Ma[r][c], Mb[r][c], 1e-14);
+}
+
+TEST(TreeModelFile, SetTakesTheNamedParametersAndReadsTheFileAgain) {
+  TempDir dir;
+  const std::string path = dir.file("p.json");
+  write_all(path, parametrised_compass().dump(1));
+  const ModelSpec m = load_model_spec(path, {"slope=0.05", "b=0.25"});
+  const TreeRobotSpec& s = m.tree("t");
+  EXPECT_EQ(s.slope, 0.05);  // kept when the file is read again for b
+  EXPECT_EQ(tree_parameter(s, "b"), 0.25);
+  EXPECT_EQ(s.bodies[1].com.y, -0.25);
+  EXPECT_NEAR(s.bodies[0].inertia(2, 2), 5 * 1.2 * 0.25 * 0.25 / 6.2, 1e-15);
+  EXPECT_EQ(m.key_list().rfind("g, slope, mu, L, b, m1, m2", 0), 0u) << m.key_list();
+  // The model line parses back to the same tree, its parameters at their set values.
+  const std::string line = to_json(m);
+  EXPECT_NE(line.find("\"parameters\":{\"L\":0.4,\"b\":0.25,"), std::string::npos) << line;
+  EXPECT_EQ(to_json(parse_model_spec(line, "line")), line);
+  const TreeRobotSpec again = with_tree_parameter(s, "b", 0.2);
+  EXPECT_EQ(again.bodies[1].com.y, -0.2);
+  EXPECT_EQ(again.slope, 0.05);
+  EXPECT_INVALID(load_model_spec(path, {"c=1"}), "unknown key 'c' for kind tree",
+                 "g, slope, mu, L, b, m1, m2");
+  EXPECT_INVALID(load_model_spec(path, {"m2=-1"}), "mass = -1 is invalid");  // validated after
+  EXPECT_INVALID(with_tree_parameter(read_tree_model(kCompass), "b", 1.0),
+                 "parameter b is not one of the tree's: expected one of g, slope, mu");
+}
+
+TEST(TreeModelFile, BadExpressionsAndParametersAreNamed) {
+  const json base = parametrised_compass();
+  auto bad = [&](auto change) {
+    json j = base;
+    change(j);
+    return j;
+  };
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = "m1 +"; })),
+                 "bodies[0].mass = \"m1 +\" is invalid: missing a number or name at character 5",
+                 "expression of L, b, m1, m2, pi");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = "m1 * x"; })),
+                 "bodies[0].mass = \"m1 * x\" is invalid: 'x' is not a parameter of the file at "
+                 "character 6");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["com"][1] = "(L - b"; })),
+                 "bodies[0].com[1] = \"(L - b\" is invalid: missing ')'");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = "m1 m2"; })), "unexpected 'm'");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = "m1 / (b - 0.2)"; })),
+                 "bodies[0].mass = \"m1 / (b - 0.2)\" is ", ": expected a finite number");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = ""; })),
+                 "missing a number or name");
+  EXPECT_INVALID(load(bad([](json& j) { j["bodies"][0]["mass"] = "1e400"; })),
+                 "expected a number, a name or '('");
+  EXPECT_INVALID(load(bad([](json& j) { j["parameters"]["2a"] = 1; })),
+                 "parameters.2a is an invalid name");
+  EXPECT_INVALID(load(bad([](json& j) { j["parameters"]["g"] = 1; })),
+                 "parameters.g is an invalid name", "other than g, slope, mu");
+  EXPECT_INVALID(load(bad([](json& j) { j["parameters"]["pi"] = 3; })),
+                 "parameters.pi is an invalid name");
+  EXPECT_INVALID(load(bad([](json& j) { j["parameters"]["L"] = "0.4"; })),
+                 "parameters.L must be a number");
+  EXPECT_INVALID(load(bad([](json& j) { j["parameters"] = json::array({1}); })),
+                 "parameters must be an object");
+  EXPECT_INVALID(load(bad([](json& j) { j["slope"] = "0.1 * L"; })), "slope must be a number");
+  // pi and unary signs.
+  json ok = base;
+  ok["bodies"][0]["joint"]["angle"] = "-pi / 2 + pi / 2";
+  EXPECT_NO_THROW(load(ok));
+  EXPECT_INVALID(parse_tree_model(base.dump(), "p.json", {{"c", 1.0}}),
+                 "parameter c is not one of the file's (expected one of L, b, m1, m2)");
 }
 
 TEST(TreeModelFile, MissingFileIsNamed) {

@@ -1,5 +1,6 @@
 #include "swc/io/model_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -72,10 +73,14 @@ bool set_parameter(ModelSpec& m, std::string_view key, double v, const std::stri
     return true;
   }
   if (auto* t = std::get_if<TreeModelRef>(&m.params)) {
-    if (key != "g" && key != "slope" && key != "mu") return false;
-    auto copy = std::make_shared<TreeRobotSpec>(*t->spec);
-    (key == "g" ? copy->g : key == "slope" ? copy->slope : copy->mu) = v;
-    t->spec = std::move(copy);
+    const auto names = tree_parameter_names(*t->spec);
+    if (std::find(names.begin(), names.end(), key) == names.end()) return false;
+    try {
+      t->spec =
+          std::make_shared<const TreeRobotSpec>(with_tree_parameter(*t->spec, std::string(key), v));
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(where + std::string(key) + " = " + format_double(v) + ": " + e.what());
+    }
     return true;
   }
   auto& w = std::get<RimlessWheelModel>(m.params);
@@ -96,7 +101,10 @@ bool has_parameter(const ModelSpec& m, std::string_view key) {
     return field(p, key) != nullptr;
   }
   if (m.kind() == ModelKind::FiveLink) return FiveLinkParams{}.find(key) != nullptr;
-  if (m.kind() == ModelKind::Tree) return key == "g" || key == "slope" || key == "mu";
+  if (const auto* t = std::get_if<TreeModelRef>(&m.params)) {
+    const auto names = tree_parameter_names(*t->spec);
+    return std::find(names.begin(), names.end(), key) != names.end();
+  }
   RimlessWheelModel w;
   return key == "spokes" || field(w, key) != nullptr;
 }
@@ -167,13 +175,18 @@ ModelKind ModelSpec::kind() const {
   return ModelKind::RimlessWheel;
 }
 
-const char* ModelSpec::key_list() const {
-  static const std::string five_link_keys = five_link_parameter_list();
+std::string ModelSpec::key_list() const {
   switch (kind()) {
     case ModelKind::Compass: return kCompassKeys;
     case ModelKind::RimlessWheel: return kWheelKeys;
-    case ModelKind::FiveLink: return five_link_keys.c_str();
-    case ModelKind::Tree: return kTreeKeys;
+    case ModelKind::FiveLink: return five_link_parameter_list();
+    case ModelKind::Tree: {
+      const auto& t = std::get<TreeModelRef>(params);
+      if (t.spec->parameters.empty()) return kTreeKeys;
+      std::string l = "g, slope, mu";
+      for (const auto& p : t.spec->parameters) l += ", " + p.first;
+      return l + " (the file's parameters; the rest of a tree is set in its file)";
+    }
   }
   return "";
 }

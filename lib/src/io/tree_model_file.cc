@@ -1,15 +1,18 @@
 #include "swc/io/tree_model_file.h"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/io/number.h"
 
 namespace swc::io {
 namespace {
@@ -17,6 +20,106 @@ namespace {
 using multibody::Mat3;
 using multibody::Vec3;
 using nlohmann::json;
+
+/// A number written as an expression of named parameters: numbers, names, pi, + - * /,
+/// parentheses (see io/tree_model_file.h). Evaluated left to right with the usual precedence;
+/// a failure throws the reason (without the key's path).
+class Expression {
+ public:
+  Expression(std::string_view text, const std::map<std::string, double>& names)
+      : text_(text), names_(names) {}
+
+  double value() {
+    const double v = sum();
+    blanks();
+    if (pos_ != text_.size()) fail("unexpected '" + std::string(1, text_[pos_]) + "'");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InvalidArgument(why + " at character " + std::to_string(pos_ + 1));
+  }
+  void blanks() {
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t')) ++pos_;
+  }
+  bool take(char c) {
+    blanks();
+    if (pos_ < text_.size() && text_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  double sum() {
+    double v = product();
+    for (;;) {
+      if (take('+'))
+        v += product();
+      else if (take('-'))
+        v -= product();
+      else
+        return v;
+    }
+  }
+  double product() {
+    double v = unary();
+    for (;;) {
+      if (take('*'))
+        v *= unary();
+      else if (take('/'))
+        v /= unary();
+      else
+        return v;
+    }
+  }
+  double unary() {
+    if (take('-')) return -unary();
+    if (take('+')) return unary();
+    return primary();
+  }
+  static bool name_char(char c, bool first) {
+    return std::isalpha(static_cast<unsigned char>(c)) || c == '_' ||
+           (!first && std::isdigit(static_cast<unsigned char>(c)));
+  }
+  double primary() {
+    blanks();
+    if (take('(')) {
+      const double v = sum();
+      if (!take(')')) fail("missing ')'");
+      return v;
+    }
+    if (pos_ >= text_.size()) fail("missing a number or name");
+    const std::size_t start = pos_;
+    if (name_char(text_[pos_], true)) {
+      while (pos_ < text_.size() && name_char(text_[pos_], false)) ++pos_;
+      const std::string n(text_.substr(start, pos_ - start));
+      if (n == "pi") return std::numbers::pi;
+      const auto it = names_.find(n);
+      if (it == names_.end()) {
+        pos_ = start;
+        fail("'" + n + "' is not a parameter of the file");
+      }
+      return it->second;
+    }
+    while (pos_ < text_.size() &&
+           (std::isdigit(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '.' ||
+            ((text_[pos_] == 'e' || text_[pos_] == 'E') && pos_ > start) ||
+            ((text_[pos_] == '+' || text_[pos_] == '-') && pos_ > start &&
+             (text_[pos_ - 1] == 'e' || text_[pos_ - 1] == 'E'))))
+      ++pos_;
+    const auto v = to_double(text_.substr(start, pos_ - start));
+    if (pos_ == start || !v) {
+      pos_ = start;
+      fail("expected a number, a name or '('");
+    }
+    return *v;
+  }
+
+  std::string_view text_;
+  const std::map<std::string, double>& names_;
+  std::size_t pos_ = 0;
+};
 
 /// The reader's state: the source for messages and the names seen so far.
 class Reader {
@@ -41,10 +144,34 @@ class Reader {
         fail("missing required key '" + std::string(r) + "' in " + path + " (keys: " + list + ")");
   }
 
+  /// A number, or an expression of the named parameters as a string.
   double number(const json& v, const std::string& path) const {
+    if (v.is_string()) {
+      const std::string& e = v.get_ref<const std::string&>();
+      double x = 0.0;
+      try {
+        x = Expression(e, parameters).value();
+      } catch (const InvalidArgument& why) {
+        fail(
+            path + " = \"" + e + "\" is invalid: " + why.what() + " (expected a number or an " +
+            "expression of " +
+            (parameter_list.empty() ? "pi (the file has no parameters)" : parameter_list + ", pi") +
+            " with + - * / and parentheses)");
+      }
+      if (!std::isfinite(x))
+        fail(path + " = \"" + e + "\" is " + format_double(x) + ": expected a finite number");
+      return x;
+    }
     if (!v.is_number()) fail(path + " must be a number, got " + v.dump());
     return v.get<double>();
   }
+  /// A plain number (no expression): g, slope, mu and the parameters' values.
+  double plain_number(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path + " must be a number, got " + v.dump());
+    return v.get<double>();
+  }
+  /// Whether v is a number or an expression (a string).
+  static bool scalar(const json& v) { return v.is_number() || v.is_string(); }
   std::string string(const json& v, const std::string& path) const {
     if (!v.is_string()) fail(path + " must be a string, got " + v.dump());
     return v.get<std::string>();
@@ -74,6 +201,8 @@ class Reader {
 
   std::map<std::string, int> bodies, joints;
   std::string body_list, joint_list;
+  std::map<std::string, double> parameters;  ///< the named numbers of expressions
+  std::string parameter_list;                ///< their names, for messages
 
   int body(const json& v, const std::string& path) const {
     const std::string n = string(v, path);
@@ -168,9 +297,9 @@ void read_body(const Reader& rd, const json& b, int i, int n, TreeBodySpec& out)
     const json& I = b["inertia"];
     const std::string ip = path + ".inertia";
     out.inertia = multibody::zero_mat3<double>();
-    if (I.is_number()) {
-      out.inertia(2, 2) = I.get<double>();
-    } else if (I.is_array() && I.size() == 3 && I[0].is_number()) {
+    if (Reader::scalar(I)) {
+      out.inertia(2, 2) = rd.number(I, ip);
+    } else if (I.is_array() && I.size() == 3 && Reader::scalar(I[0])) {
       const Vec3<double> d = rd.vec3(I, ip);
       out.inertia(0, 0) = d.x;
       out.inertia(1, 1) = d.y;
@@ -187,7 +316,8 @@ void read_body(const Reader& rd, const json& b, int i, int n, TreeBodySpec& out)
 
 }  // namespace
 
-TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source) {
+TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source,
+                               const std::vector<std::pair<std::string, double>>& values) {
   const Reader rd(source);
   // Duplicate keys (legal JSON; nlohmann keeps the last silently) at every depth.
   std::vector<std::set<std::string>> open;
@@ -211,8 +341,8 @@ TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source) {
   if (!duplicate.empty()) rd.fail("key '" + duplicate + "' appears more than once in an object");
   Reader r(source);
   r.keys(j, "the model",
-         {"kind", "description", "planar", "g", "slope", "mu", "bodies", "stance_foot",
-          "swing_foot", "fall_points", "springs", "actuated", "impact"},
+         {"kind", "description", "planar", "g", "slope", "mu", "parameters", "bodies",
+          "stance_foot", "swing_foot", "fall_points", "springs", "actuated", "impact"},
          {"kind", "bodies", "stance_foot", "swing_foot"});
   if (r.string(j["kind"], "kind") != "tree")
     r.fail("kind = " + j["kind"].dump() + " is invalid here: expected \"tree\"");
@@ -223,9 +353,41 @@ TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source) {
       r.fail("planar must be true or false, got " + j["planar"].dump());
     s.planar = j["planar"].get<bool>();
   }
-  if (j.contains("g")) s.g = r.number(j["g"], "g");
-  if (j.contains("slope")) s.slope = r.number(j["slope"], "slope");
-  if (j.contains("mu")) s.mu = r.number(j["mu"], "mu");
+  if (j.contains("g")) s.g = r.plain_number(j["g"], "g");
+  if (j.contains("slope")) s.slope = r.plain_number(j["slope"], "slope");
+  if (j.contains("mu")) s.mu = r.plain_number(j["mu"], "mu");
+  if (j.contains("parameters")) {
+    const json& p = j["parameters"];
+    if (!p.is_object())
+      r.fail("parameters must be an object {\"NAME\": number, ...}, got " + p.dump());
+    for (const auto& [name, v] : p.items()) {
+      const std::string path = "parameters." + name;
+      bool ident = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+      for (char c : name)
+        ident = ident && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+      if (!ident || name == "g" || name == "slope" || name == "mu" || name == "pi")
+        r.fail(path +
+               " is an invalid name: expected a name of letters, digits and '_' not "
+               "starting with a digit, other than g, slope, mu (set at the top) and pi");
+      const double x = r.plain_number(v, path);
+      if (!std::isfinite(x))
+        r.fail(path + " = " + format_double(x) + " is invalid: expected a finite number");
+      r.parameters[name] = x;
+      r.parameter_list += (r.parameter_list.empty() ? "" : ", ") + name;
+    }
+  }
+  for (const auto& [name, v] : values) {
+    const auto it = r.parameters.find(name);
+    if (it == r.parameters.end())
+      r.fail("parameter " + name + " is not one of the file's (expected one of " +
+             (r.parameter_list.empty() ? std::string("none: the file has no parameters")
+                                       : r.parameter_list) +
+             ")");
+    it->second = v;
+  }
+  for (const auto& [name, v] : r.parameters) s.parameters.emplace_back(name, v);
+  s.source_text = std::string(text);
+  s.source_name = std::string(source);
 
   // Bodies: names first (parents may be named before they are read), then the rest.
   const json& bodies = r.array(j["bodies"], "bodies");
@@ -312,6 +474,51 @@ TreeRobotSpec read_tree_model(const std::string& path) {
   return s;
 }
 
+std::vector<std::string> tree_parameter_names(const TreeRobotSpec& spec) {
+  std::vector<std::string> n = {"g", "slope", "mu"};
+  for (const auto& p : spec.parameters) n.push_back(p.first);
+  return n;
+}
+
+namespace {
+[[noreturn]] void unknown_parameter(const TreeRobotSpec& spec, const std::string& name) {
+  std::string list;
+  for (const auto& n : tree_parameter_names(spec)) list += (list.empty() ? "" : ", ") + n;
+  throw InvalidArgument("parameter " + name + " is not one of the tree's: expected one of " + list);
+}
+}  // namespace
+
+double tree_parameter(const TreeRobotSpec& spec, const std::string& name) {
+  if (name == "g") return spec.g;
+  if (name == "slope") return spec.slope;
+  if (name == "mu") return spec.mu;
+  for (const auto& [n, v] : spec.parameters)
+    if (n == name) return v;
+  unknown_parameter(spec, name);
+}
+
+TreeRobotSpec with_tree_parameter(const TreeRobotSpec& spec, const std::string& name,
+                                  double value) {
+  TreeRobotSpec s = spec;
+  if (name == "g" || name == "slope" || name == "mu") {
+    (name == "g" ? s.g : name == "slope" ? s.slope : s.mu) = value;
+    return s;
+  }
+  bool found = false;
+  std::vector<std::pair<std::string, double>> values = spec.parameters;
+  for (auto& [n, v] : values)
+    if (n == name) {
+      v = value;
+      found = true;
+    }
+  if (!found || spec.source_text.empty()) unknown_parameter(spec, name);
+  s = parse_tree_model(spec.source_text, spec.source_name, values);
+  s.g = spec.g;
+  s.slope = spec.slope;
+  s.mu = spec.mu;
+  return s;
+}
+
 std::string to_json(const TreeRobotSpec& s) {
   using oj = nlohmann::ordered_json;
   auto v3 = [](const Vec3<double>& a) { return oj::array({a.x, a.y, a.z}); };
@@ -328,6 +535,11 @@ std::string to_json(const TreeRobotSpec& s) {
   j["g"] = s.g;
   j["slope"] = s.slope;
   j["mu"] = s.mu;
+  if (!s.parameters.empty()) {
+    oj p = oj::object();
+    for (const auto& [name, v] : s.parameters) p[name] = v;
+    j["parameters"] = p;
+  }
   oj bodies = oj::array();
   for (const auto& b : s.bodies) {
     oj o = oj::object();

@@ -18,6 +18,9 @@
 // lifts off g turns negative, so no crossing fires. The impact's own admissibility (friction
 // cone, lift-off) is reported, not a guard condition (tree_robot::admissible).
 //
+// Its parameters (g, slope, mu and the file's named ones) are those of registry::TreeFamily
+// (lib/src/registry/tree_family.h), which the orbit tools take.
+//
 // rhs, guards and reset are templates on T (double, ceres::Jet; rhs and guards also on
 // swc::Batch<W>), branch-free in T.
 //

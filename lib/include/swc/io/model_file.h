@@ -29,7 +29,8 @@
 //     A walking robot described as a kinematic tree: bodies, joints, feet, springs, actuated
 //     joints, impact (io/tree_model_file.h; docs/bring-your-own-model.md). Read by
 //     io::parse_tree_model (keys, types, names at every depth), validated by
-//     TreeRobotSpec::validate (models/tree_robot.h). --set takes g, slope and mu.
+//     TreeRobotSpec::validate (models/tree_robot.h). --set takes g, slope, mu and the names of
+//     the file's "parameters" object (the file is then read again with that value).
 // Keys are case-sensitive. Unknown keys (for the file's kind), duplicate keys, non-number values,
 // a non-string or unknown kind are rejected.
 //
@@ -96,8 +97,9 @@ struct ModelSpec {
   std::string source;  ///< where it came from (file name), for messages
 
   ModelKind kind() const;
-  /// The parameter names of this kind, in file order ("m1, m2, L, b, g, slope").
-  const char* key_list() const;
+  /// The parameter names of this kind, in file order ("m1, m2, L, b, g, slope"); for a tree
+  /// g, slope, mu and the file's named parameters.
+  std::string key_list() const;
   /// Validates the parameters of its kind (throws swc::InvalidArgument).
   void validate() const;
   /// The compass parameters. Throws swc::InvalidArgument("<who> needs a compass model (kind

@@ -17,6 +17,12 @@
 //   "springs": [ {"joint"*: joint name, "stiffness"*, "natural", "damping"} ]
 //   "actuated": [joint names]                                (input order)
 //   "impact": {"locked": [joint names], "relabel": N rows of N numbers (theta+ = R theta-)}
+//   "parameters": {"NAME": number, ...}  named numbers (NAME a C identifier, not g, slope, mu
+//                              or pi); wherever the file writes a number below (not g, slope, mu,
+//                              which are parameters themselves) it may write an expression of
+//                              them as a string: numbers, names, pi, + - * /, parentheses, e.g.
+//                              "mass": "m1 + m2", "com": [0, "(m1 * L + m2 * (L - b)) / (m1 + m2)",
+//                              0]
 // Parents must be listed before their children (the joint coordinates follow the file's order).
 //
 // parse_tree_model rejects malformed JSON (line and column), duplicate keys at any depth, unknown
@@ -33,6 +39,8 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "swc/models/tree_robot.h"
 #include "swc/multibody/tree.h"
@@ -40,8 +48,18 @@
 namespace swc::io {
 
 /// Parses the JSON text of a tree model ("kind": "tree"); `source` names it in messages. Checks
-/// keys, types and names, not the ranges (call TreeRobotSpec::validate).
-TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source);
+/// keys, types and names, not the ranges (call TreeRobotSpec::validate). `values` replaces the
+/// values of named parameters of the file (each name must be one of them).
+TreeRobotSpec parse_tree_model(std::string_view text, std::string_view source,
+                               const std::vector<std::pair<std::string, double>>& values = {});
+/// The names --set and continuation take: g, slope, mu, then the file's named parameters.
+std::vector<std::string> tree_parameter_names(const TreeRobotSpec& spec);
+/// The current value of parameter `name` (throws swc::InvalidArgument for an unknown name).
+double tree_parameter(const TreeRobotSpec& spec, const std::string& name);
+/// spec with parameter `name` = value: g, slope and mu set directly; a named parameter by reading
+/// the file's text again with the other parameters' current values (g, slope, mu kept). Not
+/// validated. Throws swc::InvalidArgument naming an unknown parameter.
+TreeRobotSpec with_tree_parameter(const TreeRobotSpec& spec, const std::string& name, double value);
 /// Reads, parses and validates the tree model file at `path`.
 TreeRobotSpec read_tree_model(const std::string& path);
 /// The description as one line of JSON ("kind": "tree" first); numbers round-trip exactly.

@@ -130,6 +130,12 @@ struct TreeRobotSpec {
   double g = 9.81;                                          ///< [m/s^2], > 0
   double slope = 0.0;                                       ///< [rad], |slope| < pi/4
   double mu = 0.7;                                          ///< friction coefficient, > 0
+  /// The file's named numbers ("parameters"), by name: the file may write an expression of them
+  /// wherever it writes a number (io/tree_model_file.h). Their current values.
+  std::vector<std::pair<std::string, double>> parameters;
+  /// The file's text and name, kept to read it again with other parameter values
+  /// (io::with_tree_parameter); empty for a description built in code.
+  std::string source_text, source_name;
 
   int dof() const { return static_cast<int>(bodies.size()); }
   /// The joint names, in coordinate order.
