@@ -1,4 +1,4 @@
-"""Bifurcation diagrams from `swc continue` (issue 6).
+"""Bifurcation diagrams from `swc continue`.
 
 Usage:  /usr/bin/python3 analysis/bifurcation.py OUTDIR
 
@@ -165,7 +165,7 @@ def special_lines(b, unit_deg=False):
 
 
 def report(outdir):
-    r = ["## Continuation and bifurcations (issue 6)", ""]
+    r = ["## Continuation and bifurcations", ""]
     t = pc.read_csv(os.path.join(outdir, "cont_slope.csv"))
     b = pc.read_csv(os.path.join(outdir, "cont_slope_bif.csv"))
     pd = [i for i in range(len(b)) if b["type"][i] == "period_doubling" and b["branch"][i] == 0]

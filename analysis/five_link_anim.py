@@ -2,7 +2,7 @@
 
 Usage:
   /usr/bin/python3 analysis/five_link_anim.py RUN [options]
-RUN is a trajectory CSV (issue 13's contract, analysis/five_link_common.py) or a directory holding
+RUN is a trajectory CSV (the contract of analysis/five_link_common.py) or a directory holding
 one (`swc scenario NAME --out DIR`: traj.csv / *traj*.csv, events.csv / *events*.csv,
 summary.json / *summary*.json). Options:
   --events CSV      the exchange events (default: beside the trajectory, see above); without them

@@ -1,5 +1,5 @@
 """The five-link robot's geometry and the trajectory bookkeeping shared by five_link_anim.py and
-speed.py (issue 13's trajectory/event CSV contract).
+speed.py (the trajectory/event CSV contract).
 
 Geometry (docs/five-link-model.md §1, lib/include/swc/models/five_link.h): every angle from the
 upward vertical, positive towards +x; e(a) = (sin a, cos a); with the stance foot at F,
@@ -15,7 +15,7 @@ so the centre of mass relative to the stance foot is, with m = m_h + m_t + 2 m_u
 The ground is the line through the world origin descending by `slope` in +x:
 y = -x tan(slope).
 
-Trajectory CSV (issue 13): '#' comment lines, then a header with at least
+Trajectory CSV: '#' comment lines, then a header with at least
   t,x,xdot,xdot_d,q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5,q5d,rho1,rho2,tau1,tau2,E,fn,ft
 x, xdot: the CoM's absolute horizontal position and velocity. Optional columns stance_x (and
 stance_y): the stance foot's absolute position; without stance_x the foot is reconstructed as

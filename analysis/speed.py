@@ -1,4 +1,4 @@
-"""Speed control on the five-link robot (issue 13; Hyon & Emura Sec. IV-V, Figs. 8-10): time
+"""Speed control on the five-link robot (Hyon & Emura Sec. IV-V, Figs. 8-10): time
 series, the limit-cycle family in the commanded speed, the global-convergence statistics.
 
 Usage:
@@ -52,7 +52,7 @@ import five_link_common as fl  # noqa: E402
 import plot_common as pc  # noqa: E402
 from plot_common import plt  # noqa: E402
 
-LAST_STEPS = 5  # steps averaged for a plateau's speed (issue 13: 5 consecutive steps)
+LAST_STEPS = 5  # steps averaged for a plateau's speed (5 consecutive steps)
 
 
 # --- one trajectory ----------------------------------------------------------------------------

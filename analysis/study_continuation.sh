@@ -1,4 +1,4 @@
-# Study "continuation" (issue 6), sourced by scripts/demo: defines study_continuation only.
+# Study "continuation", sourced by scripts/demo: defines study_continuation only.
 #
 # (a) Passive walking: the compass gait (m1 = 10, m2 = 5, L = 1, b = 0.5, g = 9.81,
 #     data/models/compass_slope.json) with the heel-strike impact R1, continued in the slope.
@@ -12,7 +12,7 @@ study_continuation() {
   local m=data/models/compass_slope.json f=data/models/fig3.json
   local s3=0.05235987755982988 s05=0.008726646259971648 s65=0.11344640137963143
   # (a)
-  run cont_down "$SWC" continue --model "$m" --x0=-0.2,0.3,1.1,0.3 --after-reset --relax 60 \
+  run cont_down "$SWC" continue --model "$m" --x0=-0.2,0.3,1.1,0.3 --relax 60 \
     --param slope --from "$s3" --to "$s05" --ds 0.02 --ds-max 0.5 \
     --out "$OUT/cont_slope_down.csv"
   # the converged point at 0.5 deg (the last converged row) as the start of the upward run: a
