@@ -26,11 +26,6 @@ std::vector<int> resolve_five_link_hold(const std::string& hold, const FiveLinkP
   return {index("q5"), index("qd5")};
 }
 
-orbits::FloquetMethod five_link_floquet_method(const std::string& name) {
-  if (name == "cvodes") return orbits::FloquetMethod::Cvodes;
-  return floquet_method(name);
-}
-
 FiveLinkOrbitSetup five_link_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
                                          const CLI::App& cmd, bool require_x0) {
   FiveLinkOrbitSetup s;

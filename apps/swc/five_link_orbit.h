@@ -49,7 +49,4 @@ FiveLinkOrbitSetup five_link_orbit_setup(const OrbitSolveArgs& a, const io::Mode
 std::vector<int> resolve_five_link_hold(const std::string& hold, const FiveLinkParams& P,
                                         bool locked);
 
-/// FloquetMethod of a --method name (saltation, jet, fd, cvodes).
-orbits::FloquetMethod five_link_floquet_method(const std::string& name);
-
 }  // namespace swc::cli

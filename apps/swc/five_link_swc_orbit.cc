@@ -53,7 +53,7 @@ SwcOrbitSetup swc_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec
   s.solve.map.rtol = a.rtol;
   s.solve.map.atol = a.rtol;
   s.solve.validate(Sys::kDim);
-  s.floquet.method = five_link_floquet_method(a.method);
+  s.floquet.method = floquet_method(a.method);
   s.floquet.stride = s.solve.map;
   s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
   s.floquet.validate();
@@ -474,7 +474,7 @@ int run_five_link_swc_floquet(
   r.floquet = s.floquet;
   r.methods = compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
                       : std::vector<std::string>{a.method};
-  r.method_of = five_link_floquet_method;
+  r.method_of = floquet_method;
   r.compare = compare;
   return report_floquet(
       r, found_x(o),

@@ -106,10 +106,6 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
     if (s.reset == orbits::StrideReset::None)
       throw InvalidArgument("--reset = none is invalid with --controller " + a.controller +
                             ": expected impact or mirror (the reset at the exchange)");
-    if (a.method == "cvodes")
-      throw InvalidArgument("--method cvodes is invalid with --controller " + a.controller +
-                            ": expected saltation, jet or fd (the CVODES route is the passive "
-                            "stride map's)");
     CompassSystemConfig c;
     c.model = s.P;
     c.controller = a.controller == "swc-exact" ? ControllerKind::SwcExact : ControllerKind::SwcPd;
@@ -235,9 +231,10 @@ std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResul
 }
 
 orbits::FloquetMethod floquet_method(const std::string& name) {
-  return name == "jet"  ? orbits::FloquetMethod::Jet
-         : name == "fd" ? orbits::FloquetMethod::CentralDifference
-                        : orbits::FloquetMethod::Saltation;
+  return name == "jet"      ? orbits::FloquetMethod::Jet
+         : name == "fd"     ? orbits::FloquetMethod::CentralDifference
+         : name == "cvodes" ? orbits::FloquetMethod::Cvodes
+                            : orbits::FloquetMethod::Saltation;
 }
 
 WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,

@@ -130,7 +130,7 @@ struct WheelOrbitSetup {
 /// those in `refused`) are refused when given on cmd.
 WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
                                   const CLI::App& cmd);
-/// FloquetMethod of a --method name other than cvodes.
+/// FloquetMethod of a --method name: saltation, jet, fd or cvodes.
 orbits::FloquetMethod floquet_method(const std::string& name);
 
 void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code);

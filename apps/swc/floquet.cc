@@ -110,7 +110,7 @@ int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
   r.floquet = k.orbit.floquet;
   r.methods = a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
                         : std::vector<std::string>{a.orbit.method};
-  r.method_of = five_link_floquet_method;
+  r.method_of = floquet_method;
   r.compare = a.compare;
   return run_ops_floquet(k.ops, r, a.out, spec, ctx);
 }
@@ -184,8 +184,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
 
   std::vector<std::string> methods;
   if (a.compare)
-    methods = s.loop ? std::vector<std::string>{"saltation", "jet", "fd"}
-                     : std::vector<std::string>{"saltation", "jet", "fd", "cvodes"};
+    methods = {"saltation", "jet", "fd", "cvodes"};
   else
     methods = {a.orbit.method};
   std::vector<orbits::FloquetResult> res;

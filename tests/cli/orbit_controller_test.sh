@@ -40,18 +40,27 @@ for k in q1 q2 p1 p2; do
     fail "after one exchange $k = $got, the orbit has $want"
 done
 
-# floquet --compare on it: three routes that agree, one multiplier 1 (the family).
+# floquet --compare on it: four routes that agree, one multiplier 1 (the family).
 "$SWC" floquet "${LOOP[@]}" --from loop.csv --compare --out fl.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "closed-loop floquet: exit $rc: $(cat stderr.txt) $(cat stdout.txt)"
-[ "$(rows_of fl.csv | wc -l)" -eq 9 ] || fail "closed-loop floquet: expected 3 routes x 3 rows"
-[ "$(rows_of fl.csv | cut -d, -f7 | sort -u | tr '\n' ' ')" = "fd jet saltation " ] ||
+[ "$(rows_of fl.csv | wc -l)" -eq 12 ] || fail "closed-loop floquet: expected 4 routes x 3 rows"
+[ "$(rows_of fl.csv | cut -d, -f7 | sort -u | tr '\n' ' ')" = "cvodes fd jet saltation " ] ||
   fail "closed-loop floquet routes: $(rows_of fl.csv | cut -d, -f7 | sort -u)"
 rows_of fl.csv | awk -F, '$7 == "saltation" { d = $2 - 1; if (d * d + $3 * $3 < 1e-12) n++ }
   END { exit !(n == 1) }' || fail "no multiplier 1 by saltation: $(rows_of fl.csv)"
 paste -d, <(rows_of fl.csv | awk -F, '$7 == "saltation"') <(rows_of fl.csv | awk -F, '$7 == "jet"') |
   awk -F, '{ d = $2 - $21; e = $3 - $22; if (d * d + e * e > 1e-12) exit 1 }' ||
   fail "saltation and jet multipliers differ: $(rows_of fl.csv)"
+paste -d, <(rows_of fl.csv | awk -F, '$7 == "saltation"') <(rows_of fl.csv | awk -F, '$7 == "cvodes"') |
+  awk -F, '{ d = $2 - $21; e = $3 - $22; if (d * d + e * e > 1e-12) exit 1 }' ||
+  fail "saltation and cvodes multipliers differ: $(rows_of fl.csv)"
+# --method cvodes in fixed-point: the same orbit, multipliers by CVODES sensitivities.
+"$SWC" fixed-point "${LOOP[@]}" --x0=-0.3,0.31,2.5,-2.4 --method cvodes --out loop_cv.csv 2>stderr.txt ||
+  fail "closed-loop fixed-point --method cvodes: $(cat stderr.txt)"
+[ "$(col loop_cv.csv floquet_status)" = ok ] || fail "cvodes route: $(col loop_cv.csv floquet_status)"
+near "$(col loop_cv.csv modulus1)" "$(col loop.csv modulus1)" 1e-6 ||
+  fail "cvodes route: modulus1 $(col loop_cv.csv modulus1) vs $(col loop.csv modulus1)"
 
 # Bad input: exit 2, one error line, nothing written.
 bad() {
@@ -61,7 +70,6 @@ bad() {
 }
 X=--x0=-0.3,0.3,2.5,-2.5
 bad "--reset = none is invalid with --controller swc-pd" fixed-point --model "$FIG3" --controller swc-pd --reset none $X
-bad "--method cvodes is invalid with --controller swc-exact" fixed-point "${LOOP[@]}" --method cvodes $X
 bad "--controller = hip: expected none, swc-exact or swc-pd" fixed-point --model "$FIG3" --controller hip $X
 bad "qbar = 2 is invalid" fixed-point --model "$FIG3" --controller swc-pd --qbar 2 $X
 bad "param = H0 is invalid with --controller swc-exact" continue "${LOOP[@]}" $X --param H0 --from 1 --to 2
