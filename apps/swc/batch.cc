@@ -205,6 +205,47 @@ std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys,
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
 }
 
+/// The table of a robot's passive runs (kinds five_link and tree): one row per start, the state
+/// at t_final named by `names`, the events and heel strikes, the energy at the start and the end;
+/// then the report line. The exit code.
+int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
+                      const std::vector<std::string>& names,
+                      const std::vector<registry::TreeRunRow>& rows, int width, int threads,
+                      double seconds) {
+  io::CsvWriter w(a.out, provenance);
+  std::vector<std::string> head{"index", "termination", "t_final"};
+  head.insert(head.end(), names.begin(), names.end());
+  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
+  w.header(head);
+  std::map<std::string, long> counts;
+  bool all_physical = true;
+  std::vector<io::CsvCell> cells;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const registry::TreeRunRow& run = rows[i];
+    const std::string termination = to_string(run.termination);
+    cells.clear();
+    cells.emplace_back(static_cast<long>(i));
+    cells.emplace_back(termination);
+    cells.emplace_back(run.t_final);
+    for (double v : run.x_final) cells.emplace_back(v);
+    cells.emplace_back(run.events);
+    cells.emplace_back(run.heel_strikes);
+    cells.emplace_back(run.steps);
+    cells.emplace_back(run.E0);
+    cells.emplace_back(run.E);
+    w.row(cells);
+    ++counts[termination];
+    all_physical = all_physical && run.physical;
+  }
+  w.commit();
+
+  std::vector<std::string> parts;
+  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
+  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
+             rows.size(), width, threads, seconds, fmt::join(parts, ", "), a.out);
+  return all_physical ? kExitOk : kExitNumerical;
+}
+
 /// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.
 int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
                   const Context& ctx) {
@@ -249,39 +290,22 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  io::CsvWriter w(a.out, io::five_link_provenance(sys, bo.integrator, ctx.command_line));
-  std::vector<std::string> head{"index", "termination", "t_final"};
-  head.insert(head.end(), names.begin(), names.end());
-  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
-  w.header(head);
-  std::map<std::string, long> counts;
-  bool all_physical = true;
-  std::vector<io::CsvCell> cells;
+  std::vector<registry::TreeRunRow> table(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RunRow<10>& run = rows[i];
-    const std::string termination = to_string(run.termination);
-    cells.clear();
-    cells.emplace_back(static_cast<long>(i));
-    cells.emplace_back(termination);
-    cells.emplace_back(run.t_final);
-    for (double v : run.x_final) cells.emplace_back(v);
-    cells.emplace_back(run.events);
-    cells.emplace_back(run.heel_strikes);
-    cells.emplace_back(run.steps);
-    cells.emplace_back(five_link::energy(sys.robot(), x0[i]));
-    cells.emplace_back(five_link::energy(sys.robot(), run.x_final));
-    w.row(cells);
-    ++counts[termination];
-    all_physical = all_physical && run.physical;
+    table[i] = {run.termination,
+                run.physical,
+                run.t_final,
+                std::vector<double>(run.x_final.begin(), run.x_final.end()),
+                run.events,
+                run.heel_strikes,
+                run.steps,
+                five_link::energy(sys.robot(), x0[i]),
+                five_link::energy(sys.robot(), run.x_final)};
   }
-  w.commit();
-
-  std::vector<std::string> parts;
-  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
-  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             rows.size(), resolve_batch_width<FiveLinkSystem>(bo.width),
-             resolve_threads(bo.threads), seconds, fmt::join(parts, ", "), a.out);
-  return all_physical ? kExitOk : kExitNumerical;
+  return write_robot_table(a, io::five_link_provenance(sys, bo.integrator, ctx.command_line), names,
+                           table, resolve_batch_width<FiveLinkSystem>(bo.width),
+                           resolve_threads(bo.threads), seconds);
 }
 
 /// A robot described as a tree (kind tree): states named by its joints from --x0-csv, run
@@ -336,46 +360,16 @@ int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  io::CsvWriter w(a.out, {ctx.command_line,
-                          io::to_json(spec),
-                          {std::string("integrator: ") + to_string(bo.integrator.backend) +
-                               " (batched), rtol " + format_double(bo.integrator.rtol) + ", atol " +
-                               format_double(bo.integrator.atol),
-                           "controller: none (passive: joint springs and dampers only)",
-                           "x_final: the state at t_final; E0, E: the energy T + V_g + V_s at "
-                           "the start and at t_final [J]"}});
-  std::vector<std::string> head{"index", "termination", "t_final"};
-  head.insert(head.end(), names.begin(), names.end());
-  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
-  w.header(head);
-  std::map<std::string, long> counts;
-  bool all_physical = true;
-  std::vector<io::CsvCell> cells;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const registry::TreeRunRow& run = rows[i];
-    const std::string termination = to_string(run.termination);
-    cells.clear();
-    cells.emplace_back(static_cast<long>(i));
-    cells.emplace_back(termination);
-    cells.emplace_back(run.t_final);
-    for (double v : run.x_final) cells.emplace_back(v);
-    cells.emplace_back(run.events);
-    cells.emplace_back(run.heel_strikes);
-    cells.emplace_back(run.steps);
-    cells.emplace_back(run.E0);
-    cells.emplace_back(run.E);
-    w.row(cells);
-    ++counts[termination];
-    all_physical = all_physical && run.physical;
-  }
-  w.commit();
-
-  std::vector<std::string> parts;
-  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
-  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             rows.size(), width, resolve_threads(bo.threads), seconds, fmt::join(parts, ", "),
-             a.out);
-  return all_physical ? kExitOk : kExitNumerical;
+  return write_robot_table(
+      a,
+      {ctx.command_line,
+       io::to_json(spec),
+       {std::string("integrator: ") + to_string(bo.integrator.backend) + " (batched), rtol " +
+            format_double(bo.integrator.rtol) + ", atol " + format_double(bo.integrator.atol),
+        "controller: none (passive: joint springs and dampers only)",
+        "x_final: the state at t_final; E0, E: the energy T + V_g + V_s at the start and at "
+        "t_final [J]"}},
+      names, rows, width, resolve_threads(bo.threads), seconds);
 }
 
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {

@@ -395,11 +395,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
                st.min_fn <= 0.0 || st.max_ft_over_fn > s.config.model.mu
                    ? ": the gait needs the ground to pull or to hold more than mu fn"
                    : "");
-  if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
-               f.message, out);
-    return kExitNumerical;
-  }
+  if (!f.ok) return report_multipliers_failed(f_status, f.message, out);
   std::string ls;
   for (const auto& l : lam) ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
   fmt::print(stderr,

@@ -230,6 +230,22 @@ std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResul
   return l;
 }
 
+int report_not_converged(const std::string& status, double residual, int iterations,
+                         const std::string& message, const std::string& out) {
+  fmt::print(stderr,
+             "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
+             "wrote {}\n",
+             status, residual, iterations, message.empty() ? "" : ": ", message, out);
+  return kExitNumerical;
+}
+
+int report_multipliers_failed(const std::string& status, const std::string& message,
+                              const std::string& out) {
+  fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", status, message,
+             out);
+  return kExitNumerical;
+}
+
 orbits::FloquetMethod floquet_method(const std::string& name) {
   return name == "jet"      ? orbits::FloquetMethod::Jet
          : name == "fd"     ? orbits::FloquetMethod::CentralDifference
@@ -317,25 +333,16 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
          f_status, o.solve.iterations, o.solve.jacobian_rank, a.orbit.method});
   w.commit();
 
-  if (!o.converged) {
-    fmt::print(stderr,
-               "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
-               "wrote {}\n",
-               o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
-               o.solve.message, a.out);
-    return kExitNumerical;
-  }
+  if (!o.converged)
+    return report_not_converged(o.status, o.solve.residual, o.solve.iterations, o.solve.message,
+                                a.out);
   fmt::print(stderr,
              "swc fixed-point: converged, x* = ({:.10f}, {:.10f}) just after the impact, x- = "
              "({:.10f}, {:.10f}), T = {:.10f} s, |P(x) - x| = {:.2e}, rank {} of 2, {} "
              "iterations\n",
              o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
              o.solve.jacobian_rank, o.solve.iterations);
-  if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
-               f.message, a.out);
-    return kExitNumerical;
-  }
+  if (!f.ok) return report_multipliers_failed(f_status, f.message, a.out);
   fmt::print(stderr,
              "swc fixed-point: multiplier ({}): {:.10f}{:+.10f}i (|.| {:.10f}); {}, certificate "
              "{:.2e}; wrote {}\n",
@@ -455,11 +462,7 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
              "s, |S(z) - z| = {:.2e}, rank {} of 4, {} iterations\n",
              o.x_post[0], o.x_post[1], o.x_post[2], o.x_post[3], o.shooting.period,
              o.shooting.residual, o.shooting.jacobian_rank, o.shooting.iterations);
-  if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
-               f.message, a.out);
-    return kExitNumerical;
-  }
+  if (!f.ok) return report_multipliers_failed(f_status, f.message, a.out);
   std::string ls;
   for (const auto& l : lam)
     ls += fmt::format(" {:.10f}{:+.10f}i (|.| {:.10f})", l.real(), l.imag(), std::abs(l));

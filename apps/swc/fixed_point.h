@@ -130,6 +130,13 @@ struct WheelOrbitSetup {
 /// those in `refused`) are refused when given on cmd.
 WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
                                   const CLI::App& cmd);
+/// `swc fixed-point`'s line for an orbit that did not converge, and for multipliers that failed
+/// (the row was written to `out`); both return kExitNumerical.
+int report_not_converged(const std::string& status, double residual, int iterations,
+                         const std::string& message, const std::string& out);
+int report_multipliers_failed(const std::string& status, const std::string& message,
+                              const std::string& out);
+
 /// FloquetMethod of a --method name: saltation, jet, fd or cvodes.
 orbits::FloquetMethod floquet_method(const std::string& name);
 

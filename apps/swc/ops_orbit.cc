@@ -165,14 +165,9 @@ int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,
   w.row(row);
   w.commit();
 
-  if (!o.converged) {
-    fmt::print(stderr,
-               "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
-               "wrote {}\n",
-               o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
-               o.solve.message, out);
-    return kExitNumerical;
-  }
+  if (!o.converged)
+    return report_not_converged(o.status, o.solve.residual, o.solve.iterations, o.solve.message,
+                                out);
   std::string xs;
   for (int i = 0; i < N; ++i)
     xs += fmt::format("{}{:.10f}", i ? ", " : "", o.x_post[static_cast<std::size_t>(i)]);
@@ -181,11 +176,7 @@ int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,
              "|P(x) - x| = {:.2e}, rank {} of {}, {} iterations\n",
              xs, s.event, o.solve.period, o.solve.residual, o.solve.jacobian_rank,
              N - static_cast<int>(s.hold.size()), o.solve.iterations);
-  if (!f.ok) {
-    fmt::print(stderr, "swc fixed-point: multipliers failed ({}): {}; wrote {}\n", f_status,
-               f.message, out);
-    return kExitNumerical;
-  }
+  if (!f.ok) return report_multipliers_failed(f_status, f.message, out);
   std::string ls;
   for (const auto& l : lam) ls += fmt::format(" {:.9f}{:+.9f}i", l.real(), l.imag());
   fmt::print(stderr, "swc fixed-point: multipliers ({}):{}; {}, certificate {:.2e}; wrote {}\n",

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "common.h"
+#include "fixed_point.h"
 #include "swc/orbits/instances.h"
 #include "swc/orbits/post_reset.h"
 
@@ -21,12 +22,7 @@ using orbits::solve_from_post;
 /// returns kExitNumerical.
 template <int N>
 int report_not_converged(const PostResetOrbit<N>& o, const std::string& out) {
-  fmt::print(stderr,
-             "swc fixed-point: not converged ({}): |P(x) - x| = {:.3e} after {} iterations{}{}; "
-             "wrote {}\n",
-             o.status, o.solve.residual, o.solve.iterations, o.solve.message.empty() ? "" : ": ",
-             o.solve.message, out);
-  return kExitNumerical;
+  return report_not_converged(o.status, o.solve.residual, o.solve.iterations, o.solve.message, out);
 }
 
 }  // namespace swc::cli
