@@ -103,7 +103,9 @@ TEST(SpeedConvergence, TerminalGuardsWinAndFailuresAreKept) {
   const SettlingCriterion c;
   const std::vector<double> on(6, 0.5);
   const auto ended = [&](int guard) {
-    SpeedRun r = run_with_speeds(on, Termination::Fell);
+    SpeedRun r = run_with_speeds(on, guard == Sys::kSlip      ? Termination::Slipped
+                                     : guard == Sys::kLiftOff ? Termination::LiftedOff
+                                                              : Termination::Fell);
     EventRecord<Sys::kDim> e{};
     e.t = r.t_final;
     e.guard = guard;

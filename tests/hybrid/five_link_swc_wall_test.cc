@@ -235,7 +235,7 @@ TEST(FiveLinkWallSystem, ExactLawKeepsYZeroedAtTheWallAndTheRemovalIsAnEvent) {
     const W at07(c, w);
     const auto r = integrate_dop853(at07, 0.0, at07.extend(at07.base().on_manifold(0.0, 1.0, 0.45)),
                                     wall_options(7.0));
-    ASSERT_EQ(r.termination, Termination::Fell) << r.message;
+    ASSERT_EQ(r.termination, Termination::Slipped) << r.message;
     ASSERT_GE(r.events.size(), 2u);
     const auto& slip = r.events.back();
     const auto& exchange = r.events[r.events.size() - 2];

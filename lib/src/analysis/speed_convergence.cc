@@ -167,7 +167,8 @@ ConvergenceRecord classify_speed_run(const HybridRunResult<Sys::kDim>& run, doub
   r.held = run.termination == Termination::ReachedTEnd && streak >= c.steps;
   if (!run.physical()) {
     r.outcome = SpeedOutcome::NumericalFailure;
-  } else if (run.termination == Termination::Fell) {
+  } else if (run.termination == Termination::Fell || run.termination == Termination::Slipped ||
+             run.termination == Termination::LiftedOff) {
     r.outcome = r.last_guard == Sys::kLiftOff ? SpeedOutcome::LiftOff
                 : r.last_guard == Sys::kSlip  ? SpeedOutcome::Slip
                                               : SpeedOutcome::Fell;
@@ -229,7 +230,7 @@ std::vector<ConvergenceRecord> run_convergence(const Sys& sys,
     const int g = guard_beyond(sys, 0.0, x0, GuardsChecked::TerminalOnly);
     if (g >= 0) {
       HybridRunResult<Sys::kDim> r;
-      r.termination = Termination::Fell;
+      r.termination = sys.guard(g).termination;
       r.t_final = 0.0;
       r.x_final = x0;
       r.events.push_back({0.0, g, x0, x0});

@@ -104,8 +104,8 @@ const std::vector<GuardSpec>& guard_specs() {
       {"fall", Direction::Rising, GuardAction::Terminate, Termination::Fell},
       {"torso_fall", Direction::Rising, GuardAction::Terminate, Termination::Fell},
       // Constraints: an exchange that leaves fn < 0 or |ft| > mu fn ends the run at once.
-      {"lift_off", Direction::Rising, GuardAction::Terminate, Termination::Fell, true},
-      {"slip", Direction::Rising, GuardAction::Terminate, Termination::Fell, true},
+      {"lift_off", Direction::Rising, GuardAction::Terminate, Termination::LiftedOff, true},
+      {"slip", Direction::Rising, GuardAction::Terminate, Termination::Slipped, true},
   };
   return specs;
 }

@@ -14,6 +14,8 @@ const char* to_string(Termination t) {
     case Termination::SolverFailure: return "solver_failure";
     case Termination::StoppedAtLimitSet: return "stopped_at_L+";
     case Termination::EventTimeFailure: return "event_time_failure";
+    case Termination::Slipped: return "slipped";
+    case Termination::LiftedOff: return "lifted_off";
   }
   return "unknown";
 }

@@ -27,8 +27,8 @@
 //   1 "exchange-"   -q1 - qbar, Rising      backward step completes           reset
 //   2 "fall"        -hip_height, Rising     the hip reaches the ground        terminal (Fell)
 //   3 "torso_fall"  -torso_com_height       the torso CoM reaches the ground  terminal (Fell)
-//   4 "lift_off"    -fn, Rising             the stance foot would be pulled   terminal (Fell)
-//   5 "slip"        |ft| - mu fn, Rising    the stance foot would slide       terminal (Fell)
+//   4 "lift_off"    -fn, Rising             the stance foot would be pulled   terminal (LiftedOff)
+//   5 "slip"        |ft| - mu fn, Rising    the stance foot would slide       terminal (Slipped)
 // (fn, ft: the stance-foot ground reaction with the controller's actual inputs.) lift_off and
 // slip are constraints (hybrid/guard.h): an exchange that leaves fn < 0 or |ft| > mu fn ends the
 // run at the exchange, as does a start outside the friction cone. With

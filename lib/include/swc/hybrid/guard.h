@@ -36,9 +36,12 @@ enum class Termination {
   StoppedAtLimitSet,  ///< reserved for the Zeno accumulation detector (stopped_at_L+)
   EventTimeFailure,   ///< the refined event time failed its checks (non-transversal crossing,
                       ///< a Newton step outside the bracket, or a non-finite value)
+  Slipped,            ///< a contact guard fired: the stance foot would slide (|ft| > mu fn)
+  LiftedOff,          ///< a contact guard fired: the ground would have to pull (fn < 0)
 };
 
-/// snake_case name used in CSV and JSON ("reached_t_end", "fell", "zeno", ...).
+/// snake_case name used in CSV and JSON ("reached_t_end", "fell", "zeno", ..., "slipped",
+/// "lifted_off").
 const char* to_string(Termination t);
 
 enum class GuardAction { Reset, Terminate };

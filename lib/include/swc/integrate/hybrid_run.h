@@ -91,6 +91,7 @@ struct HybridRunResult {
   /// system's behaviour. False for numerical failures (underflow, non-finite, budgets, solver).
   bool physical() const {
     return termination == Termination::ReachedTEnd || termination == Termination::Fell ||
+           termination == Termination::Slipped || termination == Termination::LiftedOff ||
            termination == Termination::Zeno || termination == Termination::StoppedAtLimitSet;
   }
 };
