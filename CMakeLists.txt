@@ -111,11 +111,13 @@ if(SWC_GCC_AVX512_BUG)
                               SWC_NATIVE_HAS_AVX512)
     unset(CMAKE_REQUIRED_FLAGS)
     if(SWC_NATIVE_HAS_AVX512)
-      # and -Warray-bounds, which the same GCC raises inside avx512fintrin.h for Eigen's 512-bit
-      # packet loads of small fixed-size objects
-      list(APPEND SWC_WARNINGS -Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
+      list(APPEND SWC_WARNINGS -Wno-maybe-uninitialized -Wno-uninitialized)
     endif()
   endif()
+  # GCC 12's -Warray-bounds also misreads Eigen's packet loads of small dynamic-size maps as reads
+  # past the end (inside avxintrin.h or avx512fintrin.h, whatever the -march: seen with
+  # -march=znver1 and with native AVX-512): off for GCC < 13.
+  list(APPEND SWC_WARNINGS -Wno-array-bounds)
 endif()
 
 # ISA flags are a property of this build tree, not of the swc::swc target: every target built here

@@ -278,8 +278,18 @@ bool floquet_jacobian(FloquetMethod method, const std::array<double, N>& z, doub
     for (int k = 0; k < N; ++k) zj[k] = Jet(z[k], k);
     std::array<Jet, N> out{};
     if (!map(zj, out, why)) return false;
+      // out is value-initialised (every Jet zero) and then written by map; GCC 12 at -O3 still
+      // reports the vectorised copy of its derivative parts as maybe-uninitialised (a false
+      // positive seen with -march=znver1), so that one warning is off for these lines.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) J(i, j) = out[i].v[j];
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
     return true;
   }
   // Fourth-order central stencil: (8 (S(z + h) - S(z - h)) - (S(z + 2h) - S(z - 2h))) / (12 h).
