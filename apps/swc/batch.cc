@@ -205,6 +205,20 @@ std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys,
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
 }
 
+/// The batch options of a robot's passive runs (kinds five_link and tree): the integrator of the
+/// flags, events recorded (the events column counts them), no trajectories; validated.
+BatchOptions robot_batch_options(const BatchArgs& a) {
+  BatchOptions bo;
+  bo.integrator = integration_options(a.run);
+  bo.integrator.record_trajectory = false;
+  bo.integrator.record_events = true;
+  bo.threads = a.threads;
+  bo.width = a.width;
+  bo.keep_messages = false;
+  bo.validate();
+  return bo;
+}
+
 /// The table of a robot's passive runs (kinds five_link and tree): one row per start, the state
 /// at t_final named by `names`, the events and heel strikes, the energy at the start and the end;
 /// then the report line. The exit code.
@@ -272,14 +286,7 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
     require(x0[i][3] > 0.0, what + " q4", x0[i][3], "q4 > 0 [m] (the swing-leg length)");
     require_initial_state(sys, 0.0, x0[i], what + " (q1,...,qd5)");
   }
-  BatchOptions bo;
-  bo.integrator = integration_options(a.run);
-  bo.integrator.record_trajectory = false;
-  bo.integrator.record_events = true;  // the events column counts them
-  bo.threads = a.threads;
-  bo.width = a.width;
-  bo.keep_messages = false;
-  bo.validate();
+  const BatchOptions bo = robot_batch_options(a);
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -330,14 +337,7 @@ int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
   const std::vector<std::vector<double>> x0 = read_named_states(a.x0_csv, names);
   for (std::size_t i = 0; i < x0.size(); ++i)
     registry::require_tree_initial_state(ts, x0[i], "--x0-csv state " + std::to_string(i));
-  BatchOptions bo;
-  bo.integrator = integration_options(a.run);
-  bo.integrator.record_trajectory = false;
-  bo.integrator.record_events = true;  // the events column counts them
-  bo.threads = a.threads;
-  bo.width = a.width;
-  bo.keep_messages = false;
-  bo.validate();
+  const BatchOptions bo = robot_batch_options(a);
   const int width = registry::tree_batch_width(ts, bo.width);
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 

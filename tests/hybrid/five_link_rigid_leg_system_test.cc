@@ -16,6 +16,7 @@
 #include <random>
 #include <vector>
 
+#include "common/five_link_reduction.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/integrate/flow_map.h"
@@ -42,24 +43,8 @@ CompassParams compass_slope() {
   return io::read_model_file(std::string(SWC_SOURCE_DIR) + "/data/models/compass_slope.json");
 }
 
-/// The five-link parameters of the reduction (docs/five-link-model.md §7): massless thighs and
-/// torso, point shanks m2 at L - b above the feet, the hip mass m1, r0 = L; the torso a free rotor
-/// of inertia I_t about the hip.
 FiveLinkParams reduction(const CompassParams& C) {
-  FiveLinkParams P;
-  P.m_u = 0.0;
-  P.I_u = 0.0;
-  P.I_l = 0.0;
-  P.c = 0.0;
-  P.m_t = 0.0;
-  P.I_t = 0.1;
-  P.m_h = C.m1;
-  P.m_l = C.m2;
-  P.d_l = C.L - C.b;
-  P.r0 = C.L;
-  P.g = C.g;
-  P.slope = C.slope;
-  return P;
+  return testing::five_link_reduction(C);
 }
 
 // --------------------------------------------------------------------- the locked-leg dynamics

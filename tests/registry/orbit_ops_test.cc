@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/five_link_reduction.h"
 #include "io/expect_invalid.h"
 #include "swc/hybrid/five_link_rigid_leg_system.h"
 #include "swc/io/model_file.h"
@@ -26,20 +27,10 @@ namespace {
 
 const std::string kTree = SWC_SOURCE_DIR "/data/models/compass_slope_tree.json";
 
-/// The locked five-link robot that is the compass of compass_slope.json (m1 10, m2 5, L 1, b 0.5,
-/// 3 degrees): massless thighs and torso, the hip mass m1, point shanks m2 at L - b above the feet.
+/// The locked five-link robot that is the compass of compass_slope.json.
 FiveLinkParams compass_reduction() {
-  const CompassParams C = io::read_model_file(SWC_SOURCE_DIR "/data/models/compass_slope.json");
-  FiveLinkParams P;
-  P.m_u = P.I_u = P.I_l = P.c = P.m_t = 0.0;
-  P.I_t = 0.1;
-  P.m_h = C.m1;
-  P.m_l = C.m2;
-  P.d_l = C.L - C.b;
-  P.r0 = C.L;
-  P.g = C.g;
-  P.slope = C.slope;
-  return P;
+  return testing::five_link_reduction(
+      io::read_model_file(SWC_SOURCE_DIR "/data/models/compass_slope.json"));
 }
 
 orbits::FixedPointOptions solve_options(std::vector<int> fixed = {}) {
