@@ -240,9 +240,9 @@ int run(const BenchArgs& a, const Context& ctx) {
   // The CVODES sweep on the error set, the peer chosen from it, then the peer timed on the
   // cvodes_n trajectories (the figures of the method table).
   std::printf(
-      "\nCVODES sweep: BDF + Newton, Adams + Newton, Adams + fixed point at rtol %s, atol = "
-      "rtol/100,\n  each one trajectory at a time (1 core), timed on the %d error-set "
-      "trajectories:\n",
+      "\nCVODES sweep: BDF + Newton, Adams + Newton, Adams + fixed point at rtol %s, each with "
+      "atol = rtol/100\n  and with atol = rtol, one trajectory at a time (1 core), timed on the "
+      "%d error-set trajectories:\n",
       a.cvodes_rtol > 0 ? fmt::format("{:g} (--cvodes-rtol)", a.cvodes_rtol).c_str()
                         : "1e-6 .. 1e-13",
       a.ref_n);
@@ -260,7 +260,7 @@ int run(const BenchArgs& a, const Context& ctx) {
   std::vector<std::array<double, 4>> cv_x0;
   for (auto i : cv_idx) cv_x0.push_back(x0[i]);
   Figure cvodes = bench_peer::time_cvodes(sys, std::span<const std::array<double, 4>>(cv_x0), base,
-                                          *peer.cvodes, peer.rtol, nullptr);
+                                          *peer.cvodes, *peer.atol_rule, peer.rtol, nullptr);
   cvodes.name = "CVODES one at a time, 1 core";
   cvodes.err = peer.err;  // measured on the error set (the sweep)
   std::vector<Figure> methods = {all_cores, one_core, scalar, cvodes};
@@ -391,6 +391,7 @@ int run(const BenchArgs& a, const Context& ctx) {
     w.row({"cpu_ratio_batched_all_cores_over_scalar", "", a.n, c_sc, "x"});
     w.row({"cpu_ratio_batched_1_core_over_scalar", "", a.n, c_1c, "x"});
     w.row({"cvodes_rtol", peer.name, a.n, peer.rtol, ""});
+    w.row({"cvodes_atol", peer.name, a.n, peer.atol, ""});
     w.row({"memory_per_trajectory", "", a.n, mem_per_traj, "B"});
     w.row({"peak_rss", "", a.n, rss * 1024.0, "B"});
     bench_peak::csv_rows(w, a.n, peak);
@@ -425,10 +426,10 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->footer(
       "Workload: SWC-PD compass of Fig. 3, qbar=0.3, Kp=400, Kd=40, impact reset, "
       "x0=(-qbar,qbar,v,-v), v evenly spaced over [0.5,3.5], t_end=5 s. CVODES: BDF + Newton, "
-      "Adams + Newton and Adams + fixed point at rtol 1e-6..1e-13 (atol = rtol/100), timed on "
-      "the --ref-n error set; the peer = the fastest whose error <= the batched error (no "
-      "termination differing), else the most accurate (flagged), timed again on --cvodes-n "
-      "trajectories. The report goes to stdout. Run on an idle machine: other load disturbs the "
+      "Adams + Newton and Adams + fixed point at rtol 1e-6..1e-13, each with atol = rtol/100 and "
+      "with atol = rtol, timed on the --ref-n error set; the peer = the fastest of them whose "
+      "error <= the batched error (no termination differing), else the most accurate (flagged), "
+      "timed again on --cvodes-n trajectories (compass). The report goes to stdout. Run on an idle machine: other load disturbs the "
       "timings.");
   cmd->add_option("--n", a->n, "Trajectories of the workload, >= 2 (five_link_swc: default 1000)")
       ->capture_default_str();
@@ -436,8 +437,8 @@ void add_bench_command(CLI::App& app, const Context& ctx, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--atol", a->atol, "DOP853 absolute tolerance")->capture_default_str();
   cmd->add_option("--cvodes-rtol", a->cvodes_rtol,
-                  "Restrict the CVODES sweep to this relative tolerance (every configuration; "
-                  "atol = rtol/100); 0 = the sweep 1e-6..1e-13")
+                  "Restrict the CVODES sweep to this relative tolerance (every configuration, "
+                  "with atol = rtol/100 and with atol = rtol); 0 = the sweep 1e-6..1e-13")
       ->capture_default_str();
   cmd->add_option("--cvodes-n", a->cvodes_n,
                   "CVODES runs on this many trajectories spread over the workload (one at a "

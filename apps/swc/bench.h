@@ -10,12 +10,12 @@
 // (one core). For each: wall time, trajectories/s, accepted steps/s, final-state error against a
 // tight reference (scalar DOP853, rtol 1e-13, atol 1e-15) on the error set, --ref-n (64)
 // trajectories spread over the range. CVODES: the sweep of bench_peer.h (BDF + Newton, Adams +
-// Newton, Adams + fixed point, each at rtol 1e-6 .. 1e-13 with atol = rtol/100; --cvodes-rtol
-// restricts it to one rtol) timed on the error set; the peer = the fastest configuration whose
-// error is at most the batched one's with no termination differing, else the most accurate
-// (flagged); the peer alone is then timed again on --cvodes-n (200) trajectories spread over the
-// range, and that time is the CVODES row and the headline ratio. Every configuration's row goes
-// to the report and the CSV. Then memory per trajectory, peak RSS, and the fraction of the
+// Newton, Adams + fixed point, each at rtol 1e-6 .. 1e-13 with atol = rtol/100 and with
+// atol = rtol; --cvodes-rtol restricts it to one rtol, both atol rules) timed on the error set;
+// the peer = the fastest of them whose error is at most the batched one's with no termination
+// differing, else the most accurate (flagged); the peer alone is then timed again on --cvodes-n
+// (200) trajectories spread over the range, and that time is the CVODES row and the headline
+// ratio. Every configuration's row goes to the report and the CSV. Then memory per trajectory, peak RSS, and the fraction of the
 // machine's SIMD peak (bench_peak.h, README "Performance").
 // Output goes to stdout (the report) and optionally a CSV of the figures (--out).
 // --system five_link runs the passive five-link workload instead (bench_five_link.h),

@@ -18,14 +18,15 @@
 // guard or at t_end.
 // Methods: integrate_batch at the widest SIMD width on all cores and on one core (DOP853 at
 // --rtol/--atol), and the CVODES sweep of bench_peer.h (BDF + Newton with the exact Jacobian,
-// Adams + Newton, Adams + fixed-point iteration, each at rtol = 1e-6 .. 1e-13, atol = rtol / 100;
-// --cvodes-rtol gives one rtol instead) one trajectory at a time on --cvodes-n trajectories
-// spread over the n. Error of every method = max over those cvodes-n trajectories of
-// max(|x_final - x_ref|_inf, |t_final - t_ref|), reference = scalar DOP853 at rtol 1e-13, atol
-// 1e-15; a trajectory whose termination differs from the reference's is counted (and marks the
-// configuration as not matched). The peer (bench_peer.h) is the fastest CVODES configuration
-// whose error is at most the batched one's with no termination differing; when none reaches it,
-// the most accurate one, and the report says so.
+// Adams + Newton, Adams + fixed-point iteration, each at rtol = 1e-6 .. 1e-13 with
+// atol = rtol / 100 and with atol = rtol; --cvodes-rtol gives one rtol instead) one trajectory at
+// a time on --cvodes-n trajectories spread over the n. Error of every method = max over those
+// cvodes-n trajectories of max(|x_final - x_ref|_inf, |t_final - t_ref|), reference = scalar
+// DOP853 at rtol 1e-13, atol 1e-15; a trajectory whose termination differs from the reference's
+// is counted (and marks the configuration as not matched). The peer (bench_peer.h) is the
+// fastest CVODES configuration, over both atol rules, whose error is at most the batched one's
+// with no termination differing; when none reaches it, the most accurate one, and the report
+// says so.
 #pragma once
 
 #include <cstdint>

@@ -16,8 +16,8 @@
 // an event chatter that CVODES and DOP853 resolve differently.) Every run: t in [0, --t-end]
 // (10 s), events recorded, no trajectory.
 // Methods: integrate_batch at the widest SIMD width on all cores and on one core (DOP853 at
-// --rtol/--atol), and the CVODES sweep of bench_peer.h
-// (three configurations x rtol 1e-6 .. 1e-13, atol = rtol/100) one trajectory at a time on
+// --rtol/--atol), and the CVODES sweep of bench_peer.h (three configurations, each with
+// atol = rtol/100 and with atol = rtol, at rtol 1e-6 .. 1e-13) one trajectory at a time on
 // --cvodes-n starts spread over the n: that set is the error set too (reference scalar DOP853 at
 // 1e-13/1e-15), and the peer is chosen on it by the rule of bench_peer.h. Also: each run classified
 // by the convergence study's criterion (5 steps within 5 % of the command), the rhs counted on a

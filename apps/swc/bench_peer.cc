@@ -40,6 +40,11 @@ std::span<const CvodesConfig> cvodes_configs() {
   return kConfigs;
 }
 
+std::span<const AtolRule> atol_rules() {
+  static constexpr AtolRule kRules[] = {{1e-2, "rtol/100"}, {1.0, "rtol"}};
+  return kRules;
+}
+
 std::vector<double> sweep_rtols(double cvodes_rtol) {
   if (cvodes_rtol > 0.0) return {cvodes_rtol};
   std::vector<double> r;
@@ -47,20 +52,23 @@ std::vector<double> sweep_rtols(double cvodes_rtol) {
   return r;
 }
 
-std::string cvodes_name(const CvodesConfig& c, double rtol) {
-  return fmt::format("cvodes_{}_rtol_{:g}", c.label, rtol);
+std::string cvodes_name(const CvodesConfig& c, double rtol, double atol) {
+  return fmt::format("cvodes_{}_rtol_{:g}_atol_{:g}", c.label, rtol, atol);
 }
 
 void print_head() {
-  std::printf("%-36s %6s %3s %2s %9s %11s %11s %9s %6s %10s %10s\n", "method", "n", "thr", "W",
-              "wall [s]", "wall/traj", "CPU/traj", "error", "differ", "steps/traj", "rhs/traj");
+  std::printf("%-46s %8s %6s %3s %2s %9s %11s %11s %9s %6s %10s %10s\n", "method", "atol", "n",
+              "thr", "W", "wall [s]", "wall/traj", "CPU/traj", "error", "differ", "steps/traj",
+              "rhs/traj");
 }
 
 void print_row(const Figure& f) {
   const double n = static_cast<double>(f.n);
-  std::printf("%-36s %6ld %3d %2d %9.3f %11.3e %11.3e %9.2e %6ld %10.0f %10.0f\n", f.name.c_str(),
-              f.n, f.threads, f.width, f.seconds, f.per_traj(), f.cpu_per_traj(), f.err.max_abs,
-              f.err.mismatched, static_cast<double>(f.steps) / n, static_cast<double>(f.rhs) / n);
+  const std::string atol = f.atol_rule ? f.atol_rule->label : fmt::format("{:g}", f.atol);
+  std::printf("%-46s %8s %6ld %3d %2d %9.3f %11.3e %11.3e %9.2e %6ld %10.0f %10.0f\n",
+              f.name.c_str(), atol.c_str(), f.n, f.threads, f.width, f.seconds, f.per_traj(),
+              f.cpu_per_traj(), f.err.max_abs, f.err.mismatched, static_cast<double>(f.steps) / n,
+              static_cast<double>(f.rhs) / n);
 }
 
 Peer choose_peer(std::span<const Figure> sweep, double target) {
@@ -139,6 +147,7 @@ void csv_rows(io::CsvWriter& w, const Figure& f, double batched_all_cores_per_tr
   w.row({"terminations_differing", f.name, f.n, static_cast<double>(f.err.mismatched), ""});
   w.row({"rtol", f.name, f.n, f.rtol, ""});
   w.row({"atol", f.name, f.n, f.atol, ""});
+  if (f.atol_rule) w.row({"atol_rule", f.name, f.n, f.atol_rule->atol_over_rtol, "atol/rtol"});
   w.row({"ratio_over_batched_all_cores", f.name, f.n, f.per_traj() / batched_all_cores_per_traj,
          "x"});
 }

@@ -10,14 +10,15 @@
 //
 // The CVODES sweep: every configuration of cvodes_configs() (BDF + Newton with the exact Jet
 // Jacobian, Adams–Moulton + Newton, Adams–Moulton + fixed-point iteration; integrate/
-// cvodes_solver.h) at every rtol of sweep_rtols (1e-6, 1e-7, ..., 1e-13, or the one rtol given),
-// atol = kCvodesAtolOverRtol rtol = rtol / 100, each timed one trajectory at a time on one core
-// over the error set, its error against the reference.
+// cvodes_solver.h) under both atol rules of atol_rules() (atol = rtol / 100 and atol = rtol) at
+// every rtol of sweep_rtols (1e-6, 1e-7, ..., 1e-13, or the one rtol given): 3 x 2 x 8 = 48 runs,
+// or 6 at one rtol. Each is timed one trajectory at a time on one core over the error set, its
+// error against the reference.
 //
-// The peer (choose_peer): the fastest configuration (wall time per trajectory on the error set)
-// whose error is at most the batched one's with no termination differing ("matched"); when none
-// is, the one with the fewest terminations differing and then the smallest error, flagged as not
-// matched. One rule for every workload.
+// The peer (choose_peer): the fastest of all those runs (wall time per trajectory on the error
+// set) whose error is at most the batched one's with no termination differing ("matched"); when
+// none is, the one with the fewest terminations differing and then the smallest error, flagged
+// as not matched. One rule for every workload.
 //
 //   const auto es = bench_peer::make_error_set(sys, all, m, base);
 //   Figure b = bench_peer::time_batch(sys, all, base, 0, 0, "batched_all_cores", es, &runs);
@@ -44,11 +45,17 @@
 namespace swc::cli::bench_peer {
 
 inline constexpr double kReferenceRtol = 1e-13, kReferenceAtol = 1e-15;
-/// atol = this * rtol in every CVODES configuration: the one atol rule, atol = rtol / 100, the
-/// ratio of the DOP853 runs (1e-12 / 1e-10). Looser (atol = rtol) is cheaper on the compass but
-/// cannot reach the batched error where the robot comes to rest (rates -> 0) on the SWC workload:
-/// docs/performance.md, "The atol rule".
-inline constexpr double kCvodesAtolOverRtol = 1e-2;
+
+/// An atol rule of the CVODES sweep: atol = atol_over_rtol * rtol.
+struct AtolRule {
+  double atol_over_rtol;
+  const char* label;  ///< the report's atol column: "rtol/100", "rtol"
+};
+/// The sweep's two rules: atol = rtol / 100 (the ratio of the DOP853 runs, 1e-12 / 1e-10) and
+/// atol = rtol. Neither is the kinder to CVODES on every workload: atol = rtol is cheaper on the
+/// compass, but cannot reach the batched error where the robot comes to rest (rates -> 0) on the
+/// SWC workload (docs/performance.md, "The atol rules"); so the sweep runs both.
+std::span<const AtolRule> atol_rules();
 
 /// The options of every bench run: t in [0, t_end], DOP853 at (rtol, atol), events recorded, no
 /// trajectory.
@@ -94,6 +101,7 @@ struct Figure {
   long steps = 0, rhs = 0;              ///< accepted steps, rhs evaluations (sums over the n)
   ErrorFigure err;
   const CvodesConfig* cvodes = nullptr;  ///< CVODES figures: the configuration
+  const AtolRule* atol_rule = nullptr;   ///< CVODES figures: the atol rule
   double per_traj() const { return seconds / static_cast<double>(n); }
   double cpu_per_traj() const { return cpu_seconds / static_cast<double>(n); }
   double traj_per_s() const { return static_cast<double>(n) / seconds; }
@@ -181,21 +189,24 @@ Figure time_batch(const Sys& sys, std::span<const std::array<double, Sys::kDim>>
 std::span<const CvodesConfig> cvodes_configs();
 /// {cvodes_rtol} when it is > 0, else 1e-6, 1e-7, ..., 1e-13.
 std::vector<double> sweep_rtols(double cvodes_rtol);
-/// "cvodes_<label>_rtol_<rtol>", e.g. cvodes_adams_newton_rtol_1e-11.
-std::string cvodes_name(const CvodesConfig& c, double rtol);
+/// "cvodes_<label>_rtol_<rtol>_atol_<atol>", e.g. cvodes_adams_newton_rtol_1e-11_atol_1e-13
+/// (atol = rtol / 100) and cvodes_adams_newton_rtol_1e-11_atol_1e-11 (atol = rtol).
+std::string cvodes_name(const CvodesConfig& c, double rtol, double atol);
 
-/// CVODES in configuration c at rtol (atol by the rule) from every start of x0s, one at a time on
-/// this thread, timed; its error against ref when ref is given (else err is left at zero).
+/// CVODES in configuration c at rtol, atol = rule.atol_over_rtol * rtol, from every start of
+/// x0s, one at a time on this thread, timed; its error against ref when ref is given (else err
+/// is left at zero).
 template <class Sys>
 Figure time_cvodes(const Sys& sys, std::span<const std::array<double, Sys::kDim>> x0s,
-                   IntegratorOptions o, const CvodesConfig& c, double rtol,
+                   IntegratorOptions o, const CvodesConfig& c, const AtolRule& rule, double rtol,
                    const std::vector<HybridRunResult<Sys::kDim>>* ref) {
   Figure f;
-  f.name = cvodes_name(c, rtol);
   f.n = static_cast<long>(x0s.size());
   f.rtol = rtol;
-  f.atol = kCvodesAtolOverRtol * rtol;
+  f.atol = rule.atol_over_rtol * rtol;
+  f.name = cvodes_name(c, f.rtol, f.atol);
   f.cvodes = &c;
+  f.atol_rule = &rule;
   o.backend = Backend::Cvodes;
   o.rtol = f.rtol;
   o.atol = f.atol;
@@ -213,23 +224,25 @@ Figure time_cvodes(const Sys& sys, std::span<const std::array<double, Sys::kDim>
 
 /// Prints the sweep's table head (print_row for each row).
 void print_head();
-/// One row of the method table: name, n, threads, width, wall, wall/traj, CPU/traj, error,
-/// terminations differing, steps/traj, rhs/traj.
+/// One row of the method table: name, atol (the CVODES rule, e.g. "rtol/100"; the value for a
+/// DOP853 row), n, threads, width, wall, wall/traj, CPU/traj, error, terminations differing,
+/// steps/traj, rhs/traj.
 void print_row(const Figure& f);
 
-/// Every configuration at every rtol on the error set (see the top), each row printed as it is
-/// measured (stdout, flushed: the sweep takes minutes).
+/// Every configuration under every atol rule at every rtol on the error set (see the top), each
+/// row printed as it is measured (stdout, flushed: the sweep takes minutes).
 template <class Sys>
 std::vector<Figure> cvodes_sweep(const Sys& sys, const ErrorSet<Sys::kDim>& es,
                                  const IntegratorOptions& base, const std::vector<double>& rtols) {
   std::vector<Figure> out;
   const std::span<const std::array<double, Sys::kDim>> sub(es.x0);
   for (const auto& c : cvodes_configs())
-    for (double rt : rtols) {
-      out.push_back(time_cvodes(sys, sub, base, c, rt, &es.ref));
-      print_row(out.back());
-      std::fflush(stdout);
-    }
+    for (const auto& rule : atol_rules())
+      for (double rt : rtols) {
+        out.push_back(time_cvodes(sys, sub, base, c, rule, rt, &es.ref));
+        print_row(out.back());
+        std::fflush(stdout);
+      }
   return out;
 }
 
@@ -272,7 +285,7 @@ Comparison compare_with_cvodes(const Sys& sys, const ErrorSet<Sys::kDim>& es,
       "\naccuracy: error = max over the %zu error-set trajectories (spread over the n) of "
       "max(|x_final - x_ref|_inf, |t_final - t_ref|)\n  over %s; reference = scalar DOP853 at "
       "rtol 1e-13, atol 1e-15.\n  CVODES runs one trajectory at a time on the same %zu (1 core), "
-      "atol = rtol/100.\n\n",
+      "with atol = rtol/100 and with atol = rtol.\n\n",
       es.x0.size(), states, es.x0.size());
   print_head();
   print_row(all_cores);
@@ -294,7 +307,8 @@ void print_machine(int cores, int width);
 std::string machine_provenance(int cores, int width);
 
 /// The CSV rows of one figure, as every bench writes them: wall, cpu, per_trajectory,
-/// final_state_error, terminations_differing, rtol, atol, ratio_over_batched_all_cores.
+/// final_state_error, terminations_differing, rtol, atol, ratio_over_batched_all_cores, and for
+/// a CVODES figure atol_rule (value atol / rtol of its rule: 0.01 or 1, unit "atol/rtol").
 void csv_rows(io::CsvWriter& w, const Figure& f, double batched_all_cores_per_traj);
 
 }  // namespace swc::cli::bench_peer

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # swc bench (the compass workload) on a tiny workload, the CVODES sweep restricted to one rtol:
-# every method and every CVODES configuration in the CSV, the batched and scalar errors equal
+# every method and every CVODES configuration under both atol rules in the CSV, the batched and scalar errors equal
 # (the paths are bitwise equal), the peer the one the rule picks from the CSV's own sweep rows,
 # the headline ratio against that peer's re-timed row; --compare-binary puts another build's row
 # in the table and tells whether its results are bit-identical (this binary: yes; a wrapper that
@@ -18,13 +18,22 @@ for m in batched__all_cores batched__all_cores__other_build batched__1_core scal
     [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
   done
 done
+# Both atol rules at the one rtol: atol = rtol / 100 (1e-11) and atol = rtol (1e-09).
 for c in bdf_newton adams_newton adams_fixed_point; do
-  for f in wall cpu per_trajectory final_state_error terminations_differing rtol atol ratio_over_batched_all_cores; do
-    [ -n "$(val "$f" "cvodes_${c}_rtol_1e-09")" ] || fail "no $f row for cvodes_${c}_rtol_1e-09"
+  for atol in 1e-11 1e-09; do
+    m="cvodes_${c}_rtol_1e-09_atol_${atol}"
+    for f in wall cpu per_trajectory final_state_error terminations_differing rtol atol atol_rule ratio_over_batched_all_cores; do
+      [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
+    done
+    near "$(val atol "$m")" "$atol" 1e-24 || fail "atol of $m = $(val atol "$m"), expected $atol"
   done
+  [ "$(val atol_rule "cvodes_${c}_rtol_1e-09_atol_1e-11")" = 0.01 ] || fail "atol_rule of $c (rtol/100) is not 0.01"
+  [ "$(val atol_rule "cvodes_${c}_rtol_1e-09_atol_1e-09")" = 1 ] || fail "atol_rule of $c (rtol) is not 1"
 done
+rows=$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 ~ /^cvodes_/' out/b.csv | wc -l)
+[ "$rows" -eq 6 ] || fail "the sweep has $rows CVODES rows, expected 3 configurations x 2 atol rules"
 # The sweep is timed on the error set (--ref-n 3), the peer again on --cvodes-n 2.
-[ "$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 == "cvodes_adams_newton_rtol_1e-09" { print $3 }' out/b.csv)" = 3 ] ||
+[ "$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 == "cvodes_adams_newton_rtol_1e-09_atol_1e-11" { print $3 }' out/b.csv)" = 3 ] ||
   fail "the sweep rows are not on the 3 error-set trajectories"
 [ "$(awk -F, '!/^#/ && $1 == "per_trajectory" && $2 == "CVODES_one_at_a_time__1_core" { print $3 }' out/b.csv)" = 2 ] ||
   fail "the CVODES row is not on the 2 --cvodes-n trajectories"
@@ -42,6 +51,8 @@ near "$ratio" "$want" "$(awk "BEGIN { print 1e-6 * $want }")" ||
   fail "ratio_batched_all_cores_over_cvodes = $ratio (method $peer?), expected CVODES / batched = $want"
 near "$(awk -F, -v p="$peer" '!/^#/ && $1 == "cvodes_rtol" && $2 == p { print $4 }' out/b.csv)" 1e-9 1e-24 ||
   fail "no cvodes_rtol row of 1e-9 for the peer $peer"
+[ "$(awk -F, -v p="$peer" '!/^#/ && $1 == "cvodes_atol" && $2 == p { print $4 }' out/b.csv)" = "$(val atol "$peer")" ] ||
+  fail "the cvodes_atol row is not the peer's ($peer) atol"
 for f in ratio_batched_all_cores_over_scalar ratio_batched_1_core_over_scalar \
   cpu_ratio_batched_all_cores_over_cvodes memory_per_trajectory rhs_flops fraction_of_peak_trig_weighted \
   ceiling_batched_all_cores_over_cvodes peak_sin_one_after_another peak_flops_scalar peak_sin_scalar \
@@ -49,8 +60,9 @@ for f in ratio_batched_all_cores_over_scalar ratio_batched_1_core_over_scalar \
   [ -n "$(awk -F, -v f="$f" '!/^#/ && $1 == f { print $4 }' out/b.csv)" ] || fail "no $f row"
 done
 grep -q "^peer at matched accuracy: cvodes_" stdout.txt || fail "no peer line in the report"
-grep -q "^cvodes_adams_fixed_point_rtol_1e-09 " stdout.txt || fail "no Adams fixed-point row in the report"
-grep -q "^cvodes_bdf_newton_rtol_1e-09 " stdout.txt || fail "no BDF row in the report"
+grep -qE "^cvodes_adams_fixed_point_rtol_1e-09_atol_1e-11 +rtol/100 " stdout.txt ||
+  fail "no Adams fixed-point row (atol = rtol/100) in the report"
+grep -qE "^cvodes_bdf_newton_rtol_1e-09_atol_1e-09 +rtol " stdout.txt || fail "no BDF row (atol = rtol) in the report"
 grep -q "load average at start" stdout.txt || fail "no load average in the report"
 [ "$(val other_build_bit_identical batched_all_cores)" = 1 ] || fail "this binary against itself: not bit-identical"
 width=$(grep -o 'SIMD width [0-9]*' stdout.txt | head -1 | awk '{ print $3 }')

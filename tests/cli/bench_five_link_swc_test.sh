@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # swc bench --system five_link_swc on a tiny workload (short runs, one CVODES rtol): every method
-# and CVODES configuration in the CSV, the batched error the same on all cores and on one
+# and CVODES configuration under both atol rules in the CSV, the batched error the same on all cores and on one
 # (bitwise), the peer the one the rule picks from the CSV's own rows, the rates and the fraction
 # of peak, the outcomes adding up to n; bad input exits 2 naming the parameter, nothing written.
 source "$(dirname "$0")/lib.sh" "$@"
@@ -10,8 +10,11 @@ mkdir out
 rc=$?
 [ "$rc" -eq 0 ] || fail "bench --system five_link_swc: exit $rc: $(cat stderr.txt)"
 val() { awk -F, -v f="$1" -v m="$2" '!/^#/ && $1 == f && $2 == m { print $4 }' out/b.csv; }
-for m in batched_all_cores batched_1_core cvodes_bdf_newton_rtol_1e-08 cvodes_adams_newton_rtol_1e-08 \
-  cvodes_adams_fixed_point_rtol_1e-08; do
+cv=()
+for c in bdf_newton adams_newton adams_fixed_point; do
+  cv+=("cvodes_${c}_rtol_1e-08_atol_1e-10" "cvodes_${c}_rtol_1e-08_atol_1e-08")
+done
+for m in batched_all_cores batched_1_core "${cv[@]}"; do
   for f in wall cpu per_trajectory final_state_error terminations_differing rtol atol ratio_over_batched_all_cores; do
     [ -n "$(val "$f" "$m")" ] || fail "no $f row for $m"
   done
@@ -22,10 +25,14 @@ for m in batched_all_cores batched_1_core; do
     awk -v v="$v" 'BEGIN { exit !(v + 0 > 0) }' || fail "$f of $m = '$v', expected > 0"
   done
 done
-# The atol rule of the sweep: atol = rtol / 100.
+# The atol rules of the sweep: atol = rtol / 100 and atol = rtol, each named in the atol_rule row.
 for c in bdf_newton adams_newton adams_fixed_point; do
-  m="cvodes_${c}_rtol_1e-08"
+  m="cvodes_${c}_rtol_1e-08_atol_1e-10"
   near "$(val atol "$m")" 1e-10 1e-24 || fail "atol of $m = $(val atol "$m"), expected rtol / 100 = 1e-10"
+  [ "$(val atol_rule "$m")" = 0.01 ] || fail "atol_rule of $m = $(val atol_rule "$m"), expected 0.01"
+  m="cvodes_${c}_rtol_1e-08_atol_1e-08"
+  [ "$(val atol "$m")" = 1e-08 ] || fail "atol of $m = $(val atol "$m"), expected rtol = 1e-08"
+  [ "$(val atol_rule "$m")" = 1 ] || fail "atol_rule of $m = $(val atol_rule "$m"), expected 1"
 done
 e1=$(val final_state_error batched_all_cores)
 e2=$(val final_state_error batched_1_core)
