@@ -1,5 +1,5 @@
-// apps/swc/bench_count.h — a scalar type that counts its operations, for the "fraction of peak"
-// figures of `swc bench`.
+// bench/harness/bench_count.h — a scalar type that counts its operations, for the "fraction of
+// peak" figures of `swc bench`.
 //
 // Instantiating a system's rhs on Counted gives the exact number of floating-point operations and
 // transcendental calls of one rhs evaluation: the physics is a template on the scalar type, so the

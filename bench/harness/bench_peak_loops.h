@@ -1,6 +1,7 @@
-// apps/swc/bench_peak_loops.h — the loops that measure the machine's peak rates (bench_peak.h),
-// for one lane type B (double or a Batch<W>): fused multiply-adds on independent accumulators and
-// swc::math's sin/cos kernel on independent chains, one call after another or interleaved.
+// bench/harness/bench_peak_loops.h — the loops that measure the machine's peak rates
+// (bench_peak.h), for one lane type B (double or a Batch<W>): fused multiply-adds on independent
+// accumulators and swc::math's sin/cos kernel on independent chains, one call after another or
+// interleaved.
 // Included by bench_peak.cc (the batches) and bench_peak_scalar.cc (double, compiled without
 // auto-vectorisation so that its loops measure scalar arithmetic, not SIMD).
 #pragma once

@@ -1,5 +1,5 @@
 // The scalar peak of bench_peak.h. This file is compiled without auto-vectorisation
-// (apps/CMakeLists.txt): otherwise GCC packs the independent scalar chains of
+// (bench/harness/CMakeLists.txt): otherwise GCC packs the independent scalar chains of
 // bench_peak_loops.h into vectors, and the "scalar" peak would be a SIMD one.
 #include "bench_peak_loops.h"
 

@@ -1,4 +1,4 @@
-// apps/swc/bench_peer.h — what every `swc bench` workload measures the same way: the timed
+// bench/harness/bench_peer.h — what every `swc bench` workload measures the same way: the timed
 // batched runs, the error set and its reference, the CVODES sweep, and the peer chosen from it.
 // Templates on the system; included only by the bench workloads (bench*.cc), the non-template
 // part (the peer rule, the table rows, the CSV rows) is in bench_peer.cc.

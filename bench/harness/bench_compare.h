@@ -1,9 +1,10 @@
-// apps/swc/bench_compare.h — the compass workload's batched all-core run by another swc build (a
-// portable one, -DSWC_NATIVE=OFF), in the same `swc bench` run, and whether it gives the same
-// bits.
+// bench/harness/bench_compare.h — the compass workload's batched all-core run by another swc
+// build (a portable one, -DSWC_NATIVE=OFF), in the same `swc bench` run, and whether it gives
+// the same bits.
 //
 // `swc bench --compare-binary PATH` starts `PATH bench --batched-only ...` (the same workload,
-// tolerances and n) right after its own batched all-core run, reads the child's CSV (its wall and
+// tolerances and n; PATH is a swc, whose `bench` runs the swc-bench beside it) right after its
+// own batched all-core run, reads the child's CSV (its wall and
 // CPU time, thread count, lane width and a digest of every result) and puts the child's row into
 // the method table. The digest is FNV-1a over each run's termination, final time and state,
 // step counts and events (time, guard, states before and after), in workload order: two builds

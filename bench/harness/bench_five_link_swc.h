@@ -1,5 +1,5 @@
-// apps/swc/bench_five_link_swc.h — `swc bench --system five_link_swc`: the batched integrator
-// against CVODES on the speed-controlled five-link robot, at matched accuracy.
+// bench/harness/bench_five_link_swc.h — `swc bench --system five_link_swc`: the batched
+// integrator against CVODES on the speed-controlled five-link robot, at matched accuracy.
 //
 // Workload: the five-link robot of data/models/skipper.json (= FiveLinkParams{}) under symmetric
 // walking control with the exact output-zeroing law (Kp = 400, Kd = 40, qbar = 0.25, the

@@ -1,5 +1,5 @@
-// apps/swc/bench_peak.h — the machine's peak rates and the "fraction of peak" of a batched run,
-// for `swc bench`.
+// bench/harness/bench_peak.h — the machine's peak rates and the "fraction of peak" of a batched
+// run, for `swc bench`.
 //
 // Peak, measured on Batch<W> (the run's lane width) on `threads` threads: fused multiply-adds with
 // 16 independent accumulators (peak_flops = 2 flops per lane per FMA) and swc::math's sin/cos

@@ -1,5 +1,6 @@
-// apps/swc/bench_five_link.h — `swc bench --system five_link`: the batched integrator against
-// CVODES in its strongest configuration, at matched accuracy, on passive five-link trajectories.
+// bench/harness/bench_five_link.h — `swc bench --system five_link`: the batched integrator
+// against CVODES in its strongest configuration, at matched accuracy, on passive five-link
+// trajectories.
 //
 // Workload: the passive five-link robot (hybrid/five_link_system.h) with the parameters of
 // data/models/skipper.json (= FiveLinkParams{}: r0 0.4, m_h 1, m_t 3, c 0.2, I_t 0.04, m_u 0.8,
