@@ -96,5 +96,6 @@ set_source_files_properties(hybrid/five_link_rigid_leg_system_test.cc PROPERTIES
 # The tree-model tests read data/models/*_tree.json (and the compass they stand for) from the
 # source tree.
 set_source_files_properties(io/tree_model_file_test.cc models/tree_robot_test.cc registry/orbit_ops_test.cc
+                            registry/registry_test.cc
                             hybrid/tree_system_test.cc PROPERTIES
                             COMPILE_DEFINITIONS SWC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

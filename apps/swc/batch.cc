@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dispatch.h"
 #include "run_control.h"
 #include "swc/core/bytes.h"
 #include "swc/core/error.h"
@@ -261,19 +262,8 @@ int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
 }
 
 /// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.
-int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                  const Context& ctx) {
+int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   const FiveLinkSystem sys(spec.five_link("swc batch"));
-  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar"}, spec.kind(),
-               "the five-link robot runs passive (--controller none), with its own heel-strike "
-               "impact");
-  refuse_flags(cmd, {"--grid", "--manifold", "--x0"}, spec.kind(),
-               "give the initial states as --x0-csv FILE with columns "
-               "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5");
-  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
-    throw InvalidArgument("--controller " + a.loop.controller +
-                          " is not supported for kind five_link: expected none (the robot runs "
-                          "passive, its leg springs k_l, r0 and dampers c_l acting)");
   if (a.x0_csv.empty())
     throw InvalidArgument(
         "missing initial states: give --x0-csv FILE with columns "
@@ -317,20 +307,11 @@ int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App&
 
 /// A robot described as a tree (kind tree): states named by its joints from --x0-csv, run
 /// passive on the batched integrator (registry/tree_batch.h).
-int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-             const Context& ctx) {
+int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   const TreeRobotSpec& ts = spec.tree("swc batch");
   const std::vector<std::string> names = registry::tree_state_names(ts);
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
-  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar"}, spec.kind(),
-               "a tree runs passive (--controller none), with its own heel-strike impact");
-  refuse_flags(cmd, {"--grid", "--manifold", "--x0"}, spec.kind(),
-               "give the initial states as --x0-csv FILE with columns " + list);
-  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
-    throw InvalidArgument("--controller " + a.loop.controller +
-                          " is not supported for kind tree: expected none (the robot runs "
-                          "passive, its joint springs and dampers acting)");
   if (a.x0_csv.empty())
     throw InvalidArgument("missing initial states: give --x0-csv FILE with columns " + list +
                           " (kind tree)");
@@ -374,8 +355,14 @@ int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
 
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
-  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::Tree) return run_tree(a, spec, cmd, ctx);
+  const Dispatch d = dispatch(spec, registry::Command::Batch, cmd, a.loop.controller);
+  switch (d.route) {
+    case registry::Route::FiveLink: return run_five_link(a, spec, ctx);
+    case registry::Route::Tree: return run_tree(a, spec, ctx);
+    case registry::Route::Compass: break;
+    default:
+      throw InternalError(std::string("swc batch has no route ") + registry::to_string(d.route));
+  }
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();

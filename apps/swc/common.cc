@@ -70,11 +70,11 @@ CompassParams load_model(const ModelArgs& args) {
   return load_model_spec(args).compass(args.command.empty() ? "swc" : args.command);
 }
 
-void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, io::ModelKind kind,
+void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, std::string_view kind,
                   std::string_view why) {
   for (const auto& f : flags)
     if (cmd.count(f) > 0)
-      throw InvalidArgument(f + " is not supported for kind " + io::to_string(kind) + ": " +
+      throw InvalidArgument(f + " is not supported for kind " + std::string(kind) + ": " +
                             std::string(why));
 }
 

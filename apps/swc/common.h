@@ -52,7 +52,7 @@ io::ModelSpec load_model_spec(const ModelArgs& args);
 CompassParams load_model(const ModelArgs& args);
 /// Throws swc::InvalidArgument "<flag> is not supported for kind <kind>: <why>" for the first of
 /// `flags` given on cmd's command line.
-void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, io::ModelKind kind,
+void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, std::string_view kind,
                   std::string_view why);
 
 /// The closed loop of one run: model, controller, gains, reset, switching angle.

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "five_link_orbit.h"
+#include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "ops_orbit.h"
 #include "swc/core/error.h"
@@ -345,16 +345,8 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
 
 /// The rimless wheel: its gait on the heel-strike guard, continued in slope, l or g.
 int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
-                      const ContinuationOptions& o, const CLI::App& cmd, const Context& ctx) {
+                      const ContinuationOptions& o, const Context& ctx) {
   io::RimlessWheelModel m = spec.rimless_wheel("swc continue");
-  refuse_flags(cmd, {"--reset"}, spec.kind(),
-               "the rimless wheel has its own reset (the heel strike of the next spoke)");
-  refuse_flags(cmd, {"--fixed"}, spec.kind(), "it is the compass families' (--param q1, H0)");
-  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
-               "the rimless wheel is passive");
-  refuse_flags(cmd, {"--start"}, spec.kind(),
-               "give --x0 phi,omega (just after the impact) or nothing (the closed form)");
-  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   // The model file's names for the wheel's parameters (models/rimless_wheel.h).
   std::string sys_param;
   double* field = nullptr;
@@ -435,58 +427,26 @@ struct OpsAt {
   std::string description, kind, model_json;
 };
 
-/// The five-link robot (--legs springy | locked; exact G_mu for the springy robot, a
-/// JetParametrisedSystem, central differences for the locked one) or a tree (g, slope, mu;
-/// central differences), with --param set to --from; nullopt for the other kinds.
-std::optional<OpsAt> ops_at(const ContinueArgs& a, const io::ModelSpec& spec, const CLI::App& cmd) {
-  const bool five_link = spec.kind() == io::ModelKind::FiveLink;
-  if (!five_link && spec.kind() != io::ModelKind::Tree) return std::nullopt;
-  const std::string kind = io::to_string(spec.kind());
-  refuse_flags(cmd, {"--reset"}, spec.kind(),
-               five_link ? "the five-link robot has its own reset (the heel-strike impact)"
-                         : "a tree has its own reset (the heel strike of its impact section)");
-  refuse_flags(cmd, {"--fixed"}, spec.kind(),
-               "it is the compass families' (--param q1, H0); hold components with --hold");
-  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
-               five_link ? "the five-link orbits here are the passive robot's"
-                         : "the tree's orbits here are the passive robot's");
-  refuse_flags(cmd, {"--start"}, spec.kind(), "give --x0 (the state just after the heel strike)");
-  OpsAt r;
-  r.kind = kind;
-  if (five_link) {
-    FiveLinkParams P = spec.five_link("swc continue");
-    if (a.legs != "springy" && a.legs != "locked")
-      throw InvalidArgument("--legs = " + a.legs + ": expected springy or locked");
-    const bool locked = a.legs == "locked";
-    double* field = P.find(a.param);
-    if (!field)
-      throw InvalidArgument("param = " + a.param +
-                            " is invalid for kind five_link: expected one of " +
-                            five_link_parameter_list());
-    *field = *a.from;
-    P.validate();
-    r.hold = resolve_five_link_hold(a.hold, P, locked);
-    r.ops = registry::five_link_orbit_ops(P, locked);
-    r.description = "five-link robot, legs " + a.legs;
-    r.model_json = io::to_json(P);
-    return r;
-  }
-  refuse_flags(cmd, {"--legs"}, spec.kind(), "it is the five-link robot's");
-  io::ModelSpec at = spec;
-  const registry::OrbitOps base = tree_ops(spec, "swc continue");
-  const auto& pn = base.parameter_names;
+/// The orbit tools of spec's kind (Route::Generic) with --param set to --from: the five-link
+/// robot (--legs springy | locked; exact G_mu for the springy robot, a JetParametrisedSystem,
+/// central differences for the locked one) or a tree (g, slope, mu and the file's named
+/// parameters; central differences).
+OpsAt ops_at(const ContinueArgs& a, const io::ModelSpec& spec, const registry::Kind& kind) {
+  const registry::OrbitTools& tools = *kind.orbits;
+  const std::vector<std::string> pn = tools.parameter_names(spec);
   if (std::find(pn.begin(), pn.end(), a.param) == pn.end()) {
     std::string list;
     for (const auto& n : pn) list += (list.empty() ? "" : ", ") + n;
-    throw InvalidArgument("param = " + a.param + " is invalid for kind tree: expected one of " +
-                          list);
+    throw InvalidArgument("param = " + a.param + " is invalid for kind " + kind.name +
+                          ": expected one of " + list);
   }
-  io::apply_override(at, a.param + "=" + fmt::format("{:.17g}", *a.from));
-  at.validate();
-  r.ops = tree_ops(at, "swc continue");
-  r.hold = resolve_hold(a.hold == "auto" ? std::string("none") : a.hold, r.ops.state_names,
-                        "auto, none");
-  r.description = "tree robot";
+  const io::ModelSpec at = tools.with_parameter(spec, a.param, *a.from);
+  OpsAt r;
+  r.kind = kind.name;
+  std::map<std::string, std::string> variants;
+  r.ops = registry::make_orbit_ops(kind, at, orbit_variants(kind, a.legs), &variants);
+  r.hold = resolve_orbit_hold(a.hold, kind, at, variants, r.ops.state_names);
+  r.description = tools.description(variants);
   r.model_json = io::to_json(at);
   return r;
 }
@@ -565,11 +525,6 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
   const FiveLinkParams P = spec.five_link("swc continue");
   const FiveLinkSwcConfig c =
       five_link_swc_orbit_config(a.controller, a.qbar, a.gains.kp, a.gains.kd, a.swc_orbit, P, cmd);
-  refuse_flags(cmd, {"--fixed"}, spec.kind(),
-               "it is the compass families' (--param q1, H0); the SWC orbits solve for every "
-               "component");
-  refuse_flags(cmd, {"--start"}, spec.kind(),
-               "give --x0 (the state just after the exchange) or nothing (a settled run)");
   const FiveLinkSwcSystem base(c);
   const auto pnames = base.parameter_names();
   if (std::find(pnames.begin(), pnames.end(), a.param) == pnames.end()) {
@@ -781,15 +736,19 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
 int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.model);
   const ContinuationOptions o = continuation_options(a);
-  if (spec.kind() == io::ModelKind::FiveLink && a.controller != "none")
-    return run_five_link_swc(a, spec, o, cmd, ctx);
-  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+  const Dispatch d = dispatch(spec, registry::Command::Continue, cmd, a.controller);
+  if (d.route == registry::Route::FiveLinkSwc) return run_five_link_swc(a, spec, o, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
-  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, o, cmd, ctx);
-  if (const auto k = ops_at(a, spec, cmd)) return run_ops(a, *k, o, ctx);
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, o, ctx);
+    case registry::Route::Generic: return run_ops(a, ops_at(a, spec, *d.kind), o, ctx);
+    case registry::Route::Compass: break;
+    default:
+      throw InternalError(std::string("swc continue has no route ") + registry::to_string(d.route));
+  }
   CompassParams P = spec.compass("swc continue");
-  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.reset != "impact" && a.reset != "mirror")
     throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
   if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")

@@ -21,6 +21,7 @@
 #include "swc/io/five_link_swc_run_io.h"
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
+#include "swc/registry/registry.h"
 
 namespace swc::cli {
 namespace {
@@ -78,9 +79,7 @@ struct LawResult {
 int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
   using namespace bench_util;
   const io::ModelSpec spec = load_model_spec(a.model);
-  if (spec.kind() != io::ModelKind::FiveLink)
-    throw InvalidArgument("swc convergence needs a five-link model (kind five_link); " +
-                          a.model.file + " is kind " + io::to_string(spec.kind()));
+  registry::require_entry(registry::kind_of(spec), registry::Command::Convergence, a.controller);
   // Each law keeps a record (its final state included) per start: at most 1e6 starts.
   require(a.n >= 1 && a.n <= 1'000'000, "--n", static_cast<double>(a.n), "1 <= n <= 1e6 starts");
   require(std::isfinite(a.swc.speed) && a.swc.speed != 0.0, "--speed", a.swc.speed,

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "five_link_orbit.h"
+#include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/integrate/integrate.h"
@@ -115,13 +115,6 @@ FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, doub
     throw InvalidArgument("--controller = " + controller +
                           ": expected swc-exact or swc-pd for kind five_link (or none: the "
                           "passive robot)");
-  refuse_flags(cmd, {"--reset"}, io::ModelKind::FiveLink,
-               "the SWC closed loop has its own exchange (push-off, heel strike, projection)");
-  refuse_flags(cmd, {"--legs", "--hold"}, io::ModelKind::FiveLink,
-               "they are the passive robot's (the SWC closed loop has springy legs and solves "
-               "for every component)");
-  refuse_flags(cmd, {"--lean0"}, io::ModelKind::FiveLink,
-               "it is `swc simulate`'s standstill start; give --x0 (or none: a settled run)");
   FiveLinkSwcConfig c = five_link_swc_config(a.swc, controller, qbar, kp, kd, P, cmd);
   if (c.speed_profile.size() != 1)
     throw InvalidArgument("--speed-profile = \"" + a.swc.speed_profile + "\" has " +

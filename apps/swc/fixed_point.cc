@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "five_link_orbit.h"
+#include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "ops_orbit.h"
 #include "swc/core/error.h"
@@ -253,15 +253,9 @@ orbits::FloquetMethod floquet_method(const std::string& name) {
                             : orbits::FloquetMethod::Saltation;
 }
 
-WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
-                                  const CLI::App& cmd) {
+WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec) {
   WheelOrbitSetup s;
   s.model = spec.rimless_wheel(a.model.command);
-  refuse_flags(cmd, {"--reset"}, spec.kind(),
-               "the rimless wheel has its own reset (the heel strike of the next spoke)");
-  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
-               "the rimless wheel is passive");
-  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   validate_solver_options(a);
   if (a.method == "cvodes")
     throw InvalidArgument(
@@ -302,9 +296,8 @@ struct FixedPointArgs {
   std::string out;
 };
 
-int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                      const Context& ctx) {
-  const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec, cmd);
+int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const Context& ctx) {
+  const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec);
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
   const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
   orbits::HybridFloquetResult<2> f;
@@ -352,18 +345,24 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
-  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none")
+  const Dispatch d = dispatch(spec, registry::Command::FixedPoint, cmd, a.orbit.controller);
+  if (d.route == registry::Route::FiveLinkSwc)
     return run_five_link_swc_fixed_point(a.orbit, a.out, spec, cmd, ctx);
-  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
-  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  if (const auto k = kind_orbit(a.orbit, spec, cmd, true)) {
-    require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
-    return run_ops_fixed_point(k->ops, k->orbit, a.orbit.method, a.out, spec, ctx);
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
+    case registry::Route::Generic: {
+      const KindOrbit k = kind_orbit(a.orbit, spec, *d.kind, true);
+      require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+      return run_ops_fixed_point(k.ops, k.orbit, a.orbit.method, a.out, spec, ctx);
+    }
+    case registry::Route::Compass: break;
+    default:
+      throw InternalError(std::string("swc fixed-point has no route ") +
+                          registry::to_string(d.route));
   }
-  (void)spec.compass(a.orbit.model.command);
-  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
   if (a.orbit.x0.empty())
     throw InvalidArgument(
         "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "

@@ -26,9 +26,9 @@
 // system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
 // Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
 // omega) just after the impact; --x0 is optional (the closed form of the energy balance).
-// Kind five_link: its return map on the heel strike, springy or locked legs (five_link_orbit.h);
-// with --controller swc-exact|swc-pd the SWC closed loop with speed control, its return map on
-// the exchange (five_link_swc_orbit.h).
+// Kind five_link: its return map on the heel strike, springy or locked legs (ops_orbit.h, the
+// five-link registration lib/src/registry/kinds/five_link.cc); with --controller swc-exact|swc-pd
+// the SWC closed loop with speed control, its return map on the exchange (five_link_swc_orbit.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -126,10 +126,9 @@ struct WheelOrbitSetup {
   std::array<double, 2> guess{};  ///< --x0, or the closed form (gamma - alpha, cos(2 alpha) w*)
   bool guess_given = false;
 };
-/// Validates the flags for the wheel; the flags it does not have (--reset, --method cvodes and
-/// those in `refused`) are refused when given on cmd.
-WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec,
-                                  const CLI::App& cmd);
+/// Validates the flags for the wheel (--method cvodes refused); the options it does not take
+/// were refused by dispatch() (dispatch.h, the wheel's registration).
+WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec);
 /// `swc fixed-point`'s line for an orbit that did not converge, and for multipliers that failed
 /// (the row was written to `out`); both return kExitNumerical.
 int report_not_converged(const std::string& status, double residual, int iterations,

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "five_link_orbit.h"
+#include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "fixed_point.h"
 #include "ops_orbit.h"
@@ -59,13 +59,12 @@ std::vector<double> read_state(const std::string& path, int row,
 }
 
 /// The rimless wheel: the orbit from --from (phi, omega), --x0 or the closed-form guess.
-int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                      const Context& ctx) {
+int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   if (!a.from.empty() && !a.orbit.x0.empty())
     throw InvalidArgument("--from / --x0: expected at most one of them for kind rimless_wheel");
   if (!a.from.empty() && a.row < 0)
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
-  WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec, cmd);
+  WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec);
   if (!a.from.empty()) {
     const auto v = read_state(a.from, a.row, {"phi", "omega"});
     s.guess = {v[0], v[1]};
@@ -117,7 +116,8 @@ int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
 
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
-  if (spec.kind() == io::ModelKind::FiveLink && a.orbit.controller != "none") {
+  const Dispatch d = dispatch(spec, registry::Command::Floquet, cmd, a.orbit.controller);
+  if (d.route == registry::Route::FiveLinkSwc) {
     if (!a.from.empty() && a.row < 0)
       throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
     return run_five_link_swc_floquet(
@@ -125,16 +125,20 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
         [&](const std::vector<std::string>& names) { return read_state(a.from, a.row, names); },
         a.compare, a.out, spec, cmd, ctx);
   }
-  refuse_flags(cmd, five_link_swc_orbit_flags(), spec.kind(),
+  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
                "it is the five-link SWC closed loop's (kind five_link with --controller "
                "swc-exact|swc-pd)");
-  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  if (a.from.empty() == a.orbit.x0.empty() && spec.kind() != io::ModelKind::Compass)
-    throw InvalidArgument("--from / --x0: expected exactly one of them for kind " +
-                          std::string(io::to_string(spec.kind())) +
-                          " (an orbit from a file, or a guess to solve from)");
-  if (const auto k = kind_orbit(a.orbit, spec, cmd, false)) return run_ops(a, *k, spec, ctx);
-  refuse_flags(cmd, {"--legs", "--hold"}, spec.kind(), "they are the five-link robot's");
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
+    case registry::Route::Generic:
+      if (a.from.empty() == a.orbit.x0.empty())
+        throw InvalidArgument("--from / --x0: expected exactly one of them for kind " +
+                              d.kind->name + " (an orbit from a file, or a guess to solve from)");
+      return run_ops(a, kind_orbit(a.orbit, spec, *d.kind, false), spec, ctx);
+    case registry::Route::Compass: break;
+    default:
+      throw InternalError(std::string("swc floquet has no route ") + registry::to_string(d.route));
+  }
   const OrbitSetup s = orbit_setup(a.orbit);
   if (a.from.empty() == a.orbit.x0.empty())
     throw InvalidArgument(

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "five_link_orbit.h"
 #include "swc/core/error.h"
 #include "swc/io/csv_writer.h"
-#include "swc/registry/tree_ops.h"
+#include "swc/registry/registry.h"
 
 namespace swc::cli {
 
@@ -84,27 +84,42 @@ OpsOrbitSetup ops_orbit_setup(const registry::OrbitOps& ops, const OrbitSolveArg
   return s;
 }
 
-registry::OrbitOps tree_ops(const io::ModelSpec& spec, const std::string& who) {
-  return registry::tree_orbit_ops(spec.tree(who));
+std::map<std::string, std::string> orbit_variants(const registry::Kind& kind,
+                                                  const std::string& legs) {
+  std::map<std::string, std::string> v;
+  if (!kind.orbits) return v;
+  for (const registry::OrbitVariantOption& o : kind.orbits->variants) {
+    if (o.name != "legs")
+      throw InternalError("kind " + kind.name + " has an orbit variant --" + o.name +
+                          " that the orbit commands do not offer");
+    v[o.name] = legs;
+  }
+  return v;
 }
 
-std::optional<KindOrbit> kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec,
-                                    const CLI::App& cmd, bool require_x0) {
-  if (spec.kind() == io::ModelKind::FiveLink) {
-    FiveLinkOrbitSetup s = five_link_orbit_setup(a, spec, cmd, require_x0);
-    return KindOrbit{std::move(s.ops), std::move(s.orbit)};
+std::vector<int> resolve_orbit_hold(const std::string& hold, const registry::Kind& kind,
+                                    const io::ModelSpec& spec,
+                                    const std::map<std::string, std::string>& variants,
+                                    const std::vector<std::string>& names) {
+  if (hold != "auto") return resolve_hold(hold, names, "auto, none");
+  std::vector<int> held;
+  for (const std::string& n : kind.orbits->auto_hold(spec, variants)) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end())
+      throw InternalError("kind " + kind.name + " holds " + n + ", which is not a state name");
+    held.push_back(static_cast<int>(it - names.begin()));
   }
-  if (spec.kind() != io::ModelKind::Tree) return std::nullopt;
-  refuse_flags(cmd, {"--reset"}, spec.kind(),
-               "a tree has its own reset (the heel strike of its impact section)");
-  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--qbar"}, spec.kind(),
-               "the tree's orbits here are the passive robot's");
-  refuse_flags(cmd, {"--legs"}, spec.kind(), "it is the five-link robot's");
+  return held;
+}
+
+KindOrbit kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
+                     bool require_x0) {
+  std::map<std::string, std::string> variants;
   KindOrbit k;
-  k.ops = tree_ops(spec, a.model.command);
-  std::vector<int> hold = resolve_hold(a.hold == "auto" ? std::string("none") : a.hold,
-                                       k.ops.state_names, "auto, none");
-  k.orbit = ops_orbit_setup(k.ops, a, std::move(hold), "tree robot", "tree", require_x0);
+  k.ops = registry::make_orbit_ops(kind, spec, orbit_variants(kind, a.legs), &variants);
+  std::vector<int> hold = resolve_orbit_hold(a.hold, kind, spec, variants, k.ops.state_names);
+  k.orbit = ops_orbit_setup(k.ops, a, std::move(hold), kind.orbits->description(variants),
+                            kind.name, require_x0);
   return k;
 }
 

@@ -1,6 +1,6 @@
 // apps/swc/ops_orbit.h — `swc fixed-point`, `swc floquet` and `swc continue` on any model kind that
-// hands out its orbit tools (swc/registry/orbit_ops.h): today the passive five-link robot
-// (registry/five_link_ops.h) and robots described as trees (registry/tree_ops.h). The state is
+// hands out its orbit tools (registry::OrbitTools of its registration, swc/registry/registry.h;
+// Route::Generic): today the passive five-link robot and robots described as trees. The state is
 // named by ops.state_names in every input (--x0, --from columns) and output column, and is the
 // one just AFTER the reset of the return guard (swc/orbits/post_reset.h).
 //
@@ -10,6 +10,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "fixed_point.h"
 #include "swc/io/model_file.h"
 #include "swc/registry/orbit_ops.h"
+#include "swc/registry/registry.h"
 
 namespace swc::cli {
 
@@ -51,16 +53,24 @@ struct KindOrbit {
   OpsOrbitSetup orbit;
 };
 
-/// The orbit tools of spec's kind when it hands them out: kind five_link without --controller
-/// (five_link_orbit.h: --legs, --hold) and kind tree (--hold none or state names); nullopt for the
-/// other kinds. Refuses the flags the kind does not take and validates the solve's flags (throws
-/// swc::InvalidArgument naming the flag); `require_x0` makes --x0 mandatory.
-std::optional<KindOrbit> kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec,
-                                    const CLI::App& cmd, bool require_x0);
+/// The values of the kind's orbit variants from the orbit commands' flags (--legs); empty for
+/// a kind without variants.
+std::map<std::string, std::string> orbit_variants(const registry::Kind& kind,
+                                                  const std::string& legs);
 
-/// The orbit tools of a tree (kind tree), its --hold resolved (none or state names; auto is
-/// none). Throws swc::InvalidArgument for a tree without an impact relabelling.
-registry::OrbitOps tree_ops(const io::ModelSpec& spec, const std::string& who);
+/// Resolves --hold for the kind's orbit tools: "auto" is what the kind holds by default
+/// (registry::OrbitTools::auto_hold), else none or a list of the state names.
+std::vector<int> resolve_orbit_hold(const std::string& hold, const registry::Kind& kind,
+                                    const io::ModelSpec& spec,
+                                    const std::map<std::string, std::string>& variants,
+                                    const std::vector<std::string>& names);
+
+/// The orbit tools of spec's kind (Route::Generic: the kind's registry::OrbitTools) with the
+/// variant flags and --hold resolved and the solve's flags validated (throws
+/// swc::InvalidArgument naming the flag); `require_x0` makes --x0 mandatory. The flags the kind
+/// does not take were refused by dispatch() (dispatch.h).
+KindOrbit kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
+                     bool require_x0);
 
 /// `swc fixed-point` on ops (the columns above); the exit code.
 int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,

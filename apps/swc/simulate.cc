@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dispatch.h"
 #include "simulate_five_link_swc.h"
 #include "simulate_tree.h"
 #include "swc/core/error.h"
@@ -78,12 +79,8 @@ Plan plan(const SimulateArgs& a) {
 }
 
 /// The rimless wheel (io/model_file.h): state (phi, omega), no controller.
-int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                      const Context& ctx) {
+int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   const io::RimlessWheelModel& m = spec.rimless_wheel("swc simulate");
-  refuse_flags(cmd, {"--controller", "--kp", "--kd", "--reset", "--qbar", "--z0"}, spec.kind(),
-               "the rimless wheel is passive, with its own heel-strike reset, and its state is "
-               "--x0 phi,omega");
   if (a.x0.empty())
     throw InvalidArgument(
         "missing initial state: give --x0 phi,omega (stance-spoke angle from "
@@ -141,16 +138,8 @@ int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const CL
 
 /// The passive five-link robot (kind five_link, hybrid/five_link_system.h): state
 /// (q1..q5, qd1..qd5), no hip controller.
-int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::App& cmd,
-                  const Context& ctx) {
+int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   const FiveLinkParams& P = spec.five_link("swc simulate");
-  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar", "--z0"}, spec.kind(),
-               "the five-link robot runs passive (--controller none), with its own heel-strike "
-               "impact, and its state is --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5");
-  if (cmd.count("--controller") > 0 && a.loop.controller != "none")
-    throw InvalidArgument("--controller " + a.loop.controller +
-                          " is not supported for kind five_link: expected none (the robot runs "
-                          "passive, its leg springs k_l, r0 and dampers c_l acting)");
   const auto& names = io::five_link_state_names();
   if (a.x0.empty())
     throw InvalidArgument(
@@ -211,12 +200,9 @@ int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const CLI::A
 
 int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
-  if (spec.kind() == io::ModelKind::FiveLink && cmd.count("--controller") > 0 &&
-      a.loop.controller != "none") {
-    refuse_flags(cmd, {"--reset", "--z0"}, spec.kind(),
-                 "the five-link SWC robot has its own exchange (push-off, heel strike, "
-                 "projection) and its state is --x0 q1,...,qd5 (or the standstill)");
-    FiveLinkSwcRunArgs r{a.loop.controller,
+  const Dispatch d = dispatch(spec, registry::Command::Simulate, cmd, a.loop.controller);
+  if (d.route == registry::Route::FiveLinkSwc) {
+    FiveLinkSwcRunArgs r{d.controller,
                          a.x0,
                          a.loop.model.file,
                          a.loop.qbar,
@@ -229,14 +215,18 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
                          a.summary_out};
     return run_five_link_swc(a.swc, r, spec, cmd, ctx);
   }
-  refuse_flags(cmd, five_link_swc_flags(), spec.kind(),
+  refuse_flags(cmd, five_link_swc_flags(), d.kind->name,
                "speed control is for kind five_link with --controller swc-exact or swc-pd");
-  if (spec.kind() == io::ModelKind::RimlessWheel) return run_rimless_wheel(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::FiveLink) return run_five_link(a, spec, cmd, ctx);
-  if (spec.kind() == io::ModelKind::Tree)
-    return run_tree_simulate(spec, cmd, ctx,
-                             {a.loop.controller, a.x0, a.run, a.dt, a.out, a.events_out,
-                              a.summary_out, a.loop.model.file});
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
+    case registry::Route::FiveLink: return run_five_link(a, spec, ctx);
+    case registry::Route::Tree:
+      return run_tree_simulate(
+          spec, ctx, {a.x0, a.run, a.dt, a.out, a.events_out, a.summary_out, a.loop.model.file});
+    case registry::Route::Compass: break;
+    default:
+      throw InternalError(std::string("swc simulate has no route ") + registry::to_string(d.route));
+  }
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);

@@ -176,16 +176,8 @@ int run_n(const io::ModelSpec& spec, const Context& ctx, const TreeSimulateArgs&
 
 }  // namespace
 
-int run_tree_simulate(const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx,
-                      const TreeSimulateArgs& a) {
+int run_tree_simulate(const io::ModelSpec& spec, const Context& ctx, const TreeSimulateArgs& a) {
   const TreeRobotSpec& ts = spec.tree("swc simulate");
-  refuse_flags(cmd, {"--kp", "--kd", "--reset", "--qbar", "--z0"}, spec.kind(),
-               "a tree robot runs passive (--controller none), with its own heel-strike impact, "
-               "and its state is --x0 with the joint coordinates and rates named in the file");
-  if (cmd.count("--controller") > 0 && a.controller != "none")
-    throw InvalidArgument("--controller " + a.controller +
-                          " is not supported for kind tree: expected none (the robot runs "
-                          "passive, its joint springs and dampers acting)");
   if (a.x0.empty()) {
     std::string list;
     for (const auto& s : state_names(ts)) list += (list.empty() ? "" : ",") + s;

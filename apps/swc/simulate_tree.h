@@ -23,7 +23,6 @@ namespace swc::cli {
 
 /// What `swc simulate` passes on for a tree model.
 struct TreeSimulateArgs {
-  std::string controller;  ///< only "none" (or the flag omitted)
   std::string x0;
   IntegrationArgs run;
   double dt = 0.0;
@@ -33,7 +32,6 @@ struct TreeSimulateArgs {
 
 /// Runs the tree model of spec (kind tree); throws swc::InvalidArgument on bad input before
 /// anything is written. Returns the exit code.
-int run_tree_simulate(const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx,
-                      const TreeSimulateArgs& a);
+int run_tree_simulate(const io::ModelSpec& spec, const Context& ctx, const TreeSimulateArgs& a);
 
 }  // namespace swc::cli

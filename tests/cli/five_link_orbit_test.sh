@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The orbit subcommands on kind five_link (apps/swc/five_link_orbit.h): fixed-point, floquet and
+# The orbit subcommands on kind five_link (the five-link registration, lib/src/registry/kinds/five_link.cc): fixed-point, floquet and
 # continue on
 #   * the locked-leg robot (--legs locked) of the compass reduction on 3 degrees, whose gait and
 #     multipliers are the compass's Goswami gait (README, docs/five-link-orbits.md §2: the values

@@ -173,7 +173,7 @@ expect_bad "qbar = 2 is invalid" continue "${SWCLOOP[@]}" --param qbar --from 2 
 expect_bad "--ground = maybe: expected check or ignore" fixed-point "${SWCLOOP[@]}" --ground maybe \
   --out out/p.csv
 expect_bad "--x0 '0,0,0.4' has 3 values: expected 16" fixed-point "${SWCLOOP[@]}" --x0=0,0,0.4 --out out/p.csv
-expect_bad "--controller = swc: expected swc-exact or swc-pd" fixed-point --model "$MODEL" --controller swc \
+expect_bad "--controller swc is not supported for kind five_link in swc fixed-point: expected none, swc-exact or swc-pd" fixed-point --model "$MODEL" --controller swc \
   --out out/p.csv
 expect_bad "--reset is not supported for kind five_link" fixed-point "${SWCLOOP[@]}" --reset mirror --out out/p.csv
 expect_bad "--settle = 0 is invalid" fixed-point "${SWCLOOP[@]}" --settle 0 --out out/p.csv

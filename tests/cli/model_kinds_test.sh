@@ -60,7 +60,7 @@ expect_bad "swc verify $NEEDS" verify --model "$RW" --out out/v.csv
 expect_bad "swc reduced $NEEDS" reduced --model "$RW" --out out/d.csv
 expect_bad "swc fix-surface $NEEDS" fix-surface --model "$RW" --out out/f.csv
 expect_bad "swc orbit $NEEDS" orbit --model "$RW" --out out/o.csv
-expect_bad "swc batch $NEEDS" batch --model "$RW" --x0 0.2,-0.2,1.2,-0.2 --out out/b.csv
+expect_bad "swc batch does not take kind rimless_wheel: expected a model of kind compass, five_link or tree" batch --model "$RW" --x0 0.2,-0.2,1.2,-0.2 --out out/b.csv
 # simulate: the compass-only flags are refused for the wheel.
 expect_bad "--controller is not supported for kind rimless_wheel" simulate --model "$RW" \
   --x0=-0.3,1.2 --controller none --out out/t.csv

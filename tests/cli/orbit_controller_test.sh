@@ -70,7 +70,7 @@ bad() {
 }
 X=--x0=-0.3,0.3,2.5,-2.5
 bad "--reset = none is invalid with --controller swc-pd" fixed-point --model "$FIG3" --controller swc-pd --reset none $X
-bad "--controller = hip: expected none, swc-exact or swc-pd" fixed-point --model "$FIG3" --controller hip $X
+bad "--controller hip is not supported for kind compass in swc fixed-point: expected none, swc-exact or swc-pd" fixed-point --model "$FIG3" --controller hip $X
 bad "qbar = 2 is invalid" fixed-point --model "$FIG3" --controller swc-pd --qbar 2 $X
 bad "param = H0 is invalid with --controller swc-exact" continue "${LOOP[@]}" $X --param H0 --from 1 --to 2
 bad "--start is not supported" continue "${LOOP[@]}" --start loop.csv --param kp --from 400 --to 500

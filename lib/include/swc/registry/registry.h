@@ -1,0 +1,173 @@
+// swc/registry/registry.h — the model registry: what each model kind is, what it supports, and
+// the kind's own tools behind type-erased interfaces, so that a front end (the command line, the
+// Python module) asks the registry instead of branching on the kind.
+//
+// Each kind registers itself ONCE, in one file next to its physics' translation units:
+// lib/src/registry/kinds/<kind>.cc, ending in SWC_REGISTER_KIND(<kind>, make). The build collects
+// every file of that folder (lib/CMakeLists.txt), so a new kind adds a file and edits nothing
+// shared. A registration says
+//   - its name (the model file's "kind") and a one-line summary;
+//   - its state names for a model value (the names of --x0 and of every state column);
+//   - per subcommand, whether the kind goes through it, the --controller values it accepts there
+//     (the first is the default) and the route that serves it (Route below);
+//   - the options of the shared option sets it does not take, each with the reason given to a
+//     user who passes one ("--reset is not supported for kind tree: a tree has its own reset");
+//   - its passive orbit tools (registry/orbit_ops.h): the variants it offers (the five-link
+//     robot's legs springy or locked), the components held by default, its continuation
+//     parameters and how a parameter is set.
+//
+// Routes. A route names the code that serves a subcommand for a kind. Route::Generic is the one
+// every new kind takes: the subcommand runs on the registration's type-erased tools alone
+// (orbit tools for fixed-point, floquet and continue) and no code outside the registration knows
+// the kind. The other routes are the hand-written paths of the kinds that predate the registry
+// (the compass's symmetric orbits in canonical coordinates, the rimless wheel's closed forms, the
+// five-link robot under SWC with speed control, the per-kind writers and batch kernels); they
+// are kept while their outputs are the reference the generic path is checked against.
+//
+//   const registry::Kind& k = registry::kind_of(spec);
+//   registry::refuse_options(k, spec, registry::Command::FixedPoint, "none", given);  // throws
+//   if (k.route(registry::Command::FixedPoint, "none") == registry::Route::Generic) {
+//     registry::OrbitOps ops = k.orbits->make(spec, {{"legs", "springy"}});
+//     ...
+//   }
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swc/io/model_file.h"
+#include "swc/registry/orbit_ops.h"
+
+namespace swc::registry {
+
+/// The subcommands a kind may go through.
+enum class Command { Simulate, Batch, FixedPoint, Floquet, Continue, Region, Convergence };
+/// "simulate", "batch", "fixed-point", "floquet", "continue", "region", "convergence".
+const char* to_string(Command c);
+
+/// The code that serves a subcommand for a kind (see the top of this header).
+enum class Route {
+  Generic,       ///< the registration's type-erased tools (no kind-specific code elsewhere)
+  Compass,       ///< the compass biped's hand-written path (canonical coordinates, Fix(F∘R))
+  RimlessWheel,  ///< the rimless wheel's hand-written path (closed-form checks)
+  FiveLink,      ///< the passive five-link robot's writers and batch kernels
+  FiveLinkSwc,   ///< the five-link robot under SWC with speed control
+  Tree,          ///< a tree's simulate and batch (joint-count dispatch)
+};
+const char* to_string(Route r);
+
+/// How a kind goes through one subcommand under a set of controllers.
+struct CommandEntry {
+  Command command;
+  /// The --controller values of this entry; the first is the kind's default for the command.
+  /// "none" is the passive robot.
+  std::vector<std::string> controllers;
+  Route route = Route::Generic;
+};
+
+/// Options of the shared option sets (spelled as on the command line, "--reset") that a kind
+/// does not take in some subcommands, and why.
+struct Refusal {
+  std::vector<Command> commands;  ///< where it applies; empty: every subcommand
+  /// Applies only under these controllers; empty: under every controller.
+  std::vector<std::string> controllers;
+  std::vector<std::string> options;
+  /// Completes "--X is not supported for kind K: <why>"; "{states}" is replaced by the model's
+  /// state names joined with ",".
+  std::string why;
+};
+
+/// A variant option of the orbit tools ("legs": "springy" or "locked"), with its default.
+struct OrbitVariantOption {
+  std::string name;                 ///< as on the command line without "--", e.g. "legs"
+  std::vector<std::string> values;  ///< the first is the default
+};
+
+/// The passive orbit tools of a kind (Route::Generic for fixed-point, floquet, continue).
+struct OrbitTools {
+  std::vector<OrbitVariantOption> variants;
+  /// The orbit tools for the model and the variant values (every variant named; registry
+  /// fills in defaults before calling).
+  std::function<OrbitOps(const io::ModelSpec&, const std::map<std::string, std::string>&)> make;
+  /// What `--hold auto` holds for this model (state names); empty when nothing must be held.
+  std::function<std::vector<std::string>(const io::ModelSpec&,
+                                         const std::map<std::string, std::string>&)>
+      auto_hold;
+  /// One phrase for the reports, e.g. "five-link robot, legs springy".
+  std::function<std::string(const std::map<std::string, std::string>&)> description;
+  /// The names `continue --param` takes.
+  std::function<std::vector<std::string>(const io::ModelSpec&)> parameter_names;
+  /// The model with parameter `name` set to `value` (validated: swc::InvalidArgument naming it).
+  std::function<io::ModelSpec(const io::ModelSpec&, const std::string& name, double value)>
+      with_parameter;
+};
+
+/// One registered model kind.
+struct Kind {
+  std::string name;     ///< the model file's "kind"
+  std::string summary;  ///< e.g. "the rimless wheel (a point mass on spokes)"
+  std::vector<CommandEntry> commands;
+  std::vector<Refusal> refusals;
+  /// Said after "expected none" when a command takes only the passive robot and another
+  /// --controller is given, e.g. "the robot runs passive, its joint springs and dampers acting";
+  /// may be empty.
+  std::string controller_note;
+  /// The state names of a model of this kind (the names of --x0 and of the state columns).
+  std::function<std::vector<std::string>(const io::ModelSpec&)> state_names;
+  /// The passive orbit tools, when the kind has them.
+  std::optional<OrbitTools> orbits;
+
+  /// The entry of `command` that accepts `controller`; nullptr when there is none.
+  const CommandEntry* entry(Command command, std::string_view controller) const;
+  /// The --controller values `command` accepts for this kind, in entry order (the first is the
+  /// default); empty when the kind does not go through `command`.
+  std::vector<std::string> controllers(Command command) const;
+  /// The default --controller of `command` for this kind ("none" when it has no entry).
+  std::string default_controller(Command command) const;
+  bool supports(Command command) const { return !controllers(command).empty(); }
+};
+
+/// Every registered kind, in name order.
+const std::vector<const Kind*>& kinds();
+/// The kind named `name`, or nullptr.
+const Kind* find_kind(std::string_view name);
+/// The kind of a model read from a file (io/model_file.h).
+const Kind& kind_of(const io::ModelSpec& spec);
+
+/// The entry that serves `command` for `kind` under `controller`. Throws swc::InvalidArgument,
+/// naming the command, the kind and what is expected, when the kind does not go through the
+/// command ("swc convergence does not take kind tree: expected a model of kind five_link") or
+/// not under that controller ("--controller swc-pd is not supported for kind tree in swc batch:
+/// expected none").
+const CommandEntry& require_entry(const Kind& kind, Command command, std::string_view controller);
+
+/// Throws swc::InvalidArgument("--X is not supported for kind K: why") for the first option of
+/// kind's refusals for (command, controller) that `given` reports as given on the command line.
+void refuse_options(const Kind& kind, const io::ModelSpec& spec, Command command,
+                    std::string_view controller,
+                    const std::function<bool(const std::string&)>& given);
+
+/// The orbit tools of `spec` with the variant values in `variants` (names the kind does not
+/// offer refused, values checked, defaults filled in). Throws swc::InvalidArgument naming the
+/// option ("--legs = bent: expected springy or locked"), or when the kind has no orbit tools.
+OrbitOps make_orbit_ops(const Kind& kind, const io::ModelSpec& spec,
+                        std::map<std::string, std::string> variants,
+                        std::map<std::string, std::string>* resolved = nullptr);
+
+namespace detail {
+/// The registration hook (SWC_REGISTER_KIND); one per file in lib/src/registry/kinds/.
+using KindFactory = Kind (*)();
+}  // namespace detail
+
+}  // namespace swc::registry
+
+/// Defines the registration function of kind `id` (an identifier, e.g. rimless_wheel) from
+/// `factory`, a function returning the registry::Kind; lib/src/registry/registry.cc collects it.
+#define SWC_REGISTER_KIND(id, factory)             \
+  ::swc::registry::Kind swc_registry_kind_##id() { \
+    return factory();                              \
+  }

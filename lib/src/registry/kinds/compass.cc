@@ -1,0 +1,35 @@
+// The compass biped's registration (registry/registry.h): the paper's two-link walker under
+// symmetric walking control (models/compass.h, hybrid/compass_system.h). Its subcommands keep
+// their hand-written path (Route::Compass): canonical coordinates (q, p), the stride convention,
+// the Fix(F∘R) surface and the compass-only region, sweep and design commands.
+#include "swc/registry/registry.h"
+
+namespace {
+
+using namespace swc::registry;
+
+Kind make() {
+  Kind k;
+  k.name = "compass";
+  k.summary = "the compass biped: two legs and a hip mass, under symmetric walking control";
+  k.state_names = [](const swc::io::ModelSpec&) {
+    return std::vector<std::string>{"q1", "q2", "qd1", "qd2"};
+  };
+  // simulate and batch default to the paper's PD law (22); the orbit commands to the passive robot.
+  for (Command c : {Command::Simulate, Command::Batch})
+    k.commands.push_back({c, {"swc-pd", "swc-exact", "none"}, Route::Compass});
+  for (Command c : {Command::FixedPoint, Command::Floquet, Command::Continue})
+    k.commands.push_back({c, {"none", "swc-exact", "swc-pd"}, Route::Compass});
+  k.commands.push_back({Command::Region, {"swc-pd", "swc-exact"}, Route::Compass});
+  k.refusals = {
+      {{Command::FixedPoint, Command::Floquet, Command::Continue},
+       {},
+       {"--legs", "--hold"},
+       "they are the five-link robot's"},
+  };
+  return k;
+}
+
+}  // namespace
+
+SWC_REGISTER_KIND(compass, make)

@@ -1,0 +1,87 @@
+// The registration of robots described as kinematic trees (registry/registry.h): a model file of
+// bodies, joints, feet, springs and an impact section (io/tree_model_file.h,
+// docs/bring-your-own-model.md). The orbit commands run on its orbit tools (registry/tree_ops.h,
+// Route::Generic); simulate and batch dispatch on the joint count (Route::Tree).
+#include <fmt/format.h>
+
+#include <string>
+
+#include "swc/io/tree_model_file.h"
+#include "swc/registry/registry.h"
+#include "swc/registry/tree_ops.h"
+
+namespace {
+
+using namespace swc::registry;
+
+OrbitTools orbit_tools() {
+  OrbitTools t;
+  t.make = [](const swc::io::ModelSpec& spec, const std::map<std::string, std::string>&) {
+    return tree_orbit_ops(spec.tree("the tree orbit tools"));
+  };
+  t.auto_hold = [](const swc::io::ModelSpec&, const std::map<std::string, std::string>&) {
+    return std::vector<std::string>{};
+  };
+  t.description = [](const std::map<std::string, std::string>&) {
+    return std::string("tree robot");
+  };
+  // g, slope, mu and the names of the file's "parameters" object.
+  t.parameter_names = [](const swc::io::ModelSpec& spec) {
+    return tree_orbit_ops(spec.tree("the tree orbit tools")).parameter_names;
+  };
+  t.with_parameter = [](const swc::io::ModelSpec& spec, const std::string& name, double value) {
+    swc::io::ModelSpec at = spec;
+    swc::io::apply_override(at, name + "=" + fmt::format("{:.17g}", value));
+    at.validate();
+    return at;
+  };
+  return t;
+}
+
+Kind make() {
+  Kind k;
+  k.name = "tree";
+  k.summary = "a walking robot described as a kinematic tree in its model file";
+  k.controller_note = "the robot runs passive, its joint springs and dampers acting";
+  k.state_names = [](const swc::io::ModelSpec& spec) {
+    return tree_state_names(spec.tree("the tree's state names"));
+  };
+  k.commands = {
+      {Command::Simulate, {"none"}, Route::Tree},      {Command::Batch, {"none"}, Route::Tree},
+      {Command::FixedPoint, {"none"}, Route::Generic}, {Command::Floquet, {"none"}, Route::Generic},
+      {Command::Continue, {"none"}, Route::Generic},
+  };
+  const std::vector<Command> orbit = {Command::FixedPoint, Command::Floquet, Command::Continue};
+  k.refusals = {
+      {{Command::Simulate},
+       {},
+       {"--kp", "--kd", "--reset", "--qbar", "--z0"},
+       "a tree robot runs passive (--controller none), with its own heel-strike impact, and its "
+       "state is --x0 with the joint coordinates and rates named in the file"},
+      {{Command::Batch},
+       {},
+       {"--kp", "--kd", "--reset", "--qbar"},
+       "a tree runs passive (--controller none), with its own heel-strike impact"},
+      {{Command::Batch},
+       {},
+       {"--grid", "--manifold", "--x0"},
+       "give the initial states as --x0-csv FILE with columns {states}"},
+      {orbit, {}, {"--reset"}, "a tree has its own reset (the heel strike of its impact section)"},
+      {{Command::Continue},
+       {},
+       {"--fixed"},
+       "it is the compass families' (--param q1, H0); hold components with --hold"},
+      {orbit,
+       {},
+       {"--controller", "--kp", "--kd", "--qbar"},
+       "the tree's orbits here are the passive robot's"},
+      {{Command::Continue}, {}, {"--start"}, "give --x0 (the state just after the heel strike)"},
+      {orbit, {}, {"--legs"}, "it is the five-link robot's"},
+  };
+  k.orbits = orbit_tools();
+  return k;
+}
+
+}  // namespace
+
+SWC_REGISTER_KIND(tree, make)
