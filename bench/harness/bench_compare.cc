@@ -6,13 +6,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
+#include <system_error>
 
 #include "swc/core/error.h"
+#include "swc/io/csv_reader.h"
 #include "swc/run/journal.h"
 
 extern char** environ;
@@ -121,36 +123,37 @@ Other run_other(const std::string& path, const std::vector<std::string>& args) {
                                            : std::string("was killed")) +
                         "; the end of its report:\n" + tail(txt, 2000));
 
-  // figure,method,n,value,unit
-  std::ifstream in(csv);
-  std::map<std::string, std::pair<std::string, std::string>> rows;  // figure -> (method, value)
-  std::string line;
-  long n = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line.rfind("figure,", 0) == 0) continue;
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() < 4) continue;
-    rows[f[0]] = {f[1], f[3]};
-    n = std::stol(f[2]);
+  // The child's CSV (figure,method,n,value,unit: run_batched_only in bench_command.cc), read by
+  // the one CSV reader. A file it cannot read is this build's failure or the other's, not bad
+  // input: InternalError.
+  const std::string source = "--compare-binary: the CSV of " + path + " (" + csv + ")";
+  try {
+    const io::CsvTable t = io::read_csv(csv, source);
+    constexpr const char* kLayout = "figure,method,n,value,unit";
+    const int c_figure = t.require_column("figure", kLayout);
+    const int c_method = t.require_column("method", kLayout);
+    const int c_n = t.require_column("n", kLayout);
+    const int c_value = t.require_column("value", kLayout);
+    const auto row_of = [&](const char* figure) {
+      for (std::size_t r = 0; r < t.rows.size(); ++r)
+        if (t.rows[r].cells[static_cast<std::size_t>(c_figure)] == figure) return r;
+      throw InternalError(source + " has no '" + figure + "' row");
+    };
+    Other o;
+    const std::size_t wall = row_of("wall");
+    o.n = static_cast<long>(t.number(wall, c_n));
+    o.seconds = t.number(wall, c_value);
+    o.cpu_seconds = t.number(row_of("cpu"), c_value);
+    o.threads = static_cast<int>(t.number(row_of("threads"), c_value));
+    o.width = static_cast<int>(t.number(row_of("width"), c_value));
+    const std::string& hex = t.rows[row_of("digest")].cells[static_cast<std::size_t>(c_method)];
+    const auto [end, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), o.digest, 16);
+    if (ec != std::errc() || end != hex.data() + hex.size() || hex.empty())
+      throw InternalError(source + ": digest = '" + hex + "' is not a hexadecimal number");
+    return o;
+  } catch (const InvalidArgument& e) {
+    throw InternalError(e.what());
   }
-  const auto get = [&](const char* figure) {
-    const auto it = rows.find(figure);
-    if (it == rows.end())
-      throw InternalError(std::string("--compare-binary: ") + path + " wrote no '" + figure +
-                          "' row to its CSV (" + csv + ")");
-    return it->second;
-  };
-  Other o;
-  o.n = n;
-  o.seconds = std::stod(get("wall").second);
-  o.cpu_seconds = std::stod(get("cpu").second);
-  o.threads = static_cast<int>(std::stod(get("threads").second));
-  o.width = static_cast<int>(std::stod(get("width").second));
-  o.digest = std::stoull(get("digest").first, nullptr, 16);
-  return o;
 }
 
 }  // namespace swc::cli::bench_compare

@@ -4,9 +4,9 @@
 //
 // `swc bench --compare-binary PATH` starts `PATH bench --batched-only ...` (the same workload,
 // tolerances and n; PATH is a swc, whose `bench` runs the swc-bench beside it) right after its
-// own batched all-core run, reads the child's CSV (its wall and
-// CPU time, thread count, lane width and a digest of every result) and puts the child's row into
-// the method table. The digest is FNV-1a over each run's termination, final time and state,
+// own batched all-core run, reads the child's CSV (its wall and CPU time, thread count, lane
+// width and a digest of every result: io/csv_reader.h) and puts the child's row into the method
+// table. The digest is FNV-1a over each run's termination, final time and state,
 // step counts and events (time, guard, states before and after), in workload order: two builds
 // whose digests agree gave bit-identical results.
 //
