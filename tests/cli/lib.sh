@@ -63,7 +63,7 @@ finish() {
 }
 
 # check_peer CSV BATCHED: the bench CSV's `peer` row names the CVODES configuration that the peer
-# rule of apps/swc/bench_peer.h picks from the CSV's own sweep rows (cvodes_*): the fastest
+# rule of bench/harness/bench_peer.h picks from the CSV's own sweep rows (cvodes_*): the fastest
 # (per_trajectory) with terminations_differing 0 and final_state_error <= that of method BATCHED,
 # value 1; when there is none, value 0 and the one with the fewest terminations differing, then
 # the smallest error. Prints nothing; fails with what differs.
