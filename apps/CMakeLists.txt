@@ -1,10 +1,9 @@
 # The swc command line: apps/swc/main.cc and one small file per subcommand.
 file(GLOB SWC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/swc/*.cc)
-# The subcommands are compiled at -O2: their heavy numerics mostly run in the library, which keeps
-# -O3, and what they instantiate themselves (one run of an integrator in simulate, the tree
-# robot's twelve sizes) compiles in a third less time (simulate_tree.cc: 165 -> 110 s) with the
-# same bits (IEEE arithmetic as written: -ffp-contract=off, no fast-math). The benchmark, which
-# times its own loops, is an executable of its own at the build type's -O3 (swc-bench,
+# The subcommands are compiled at -O2: their heavy numerics run in the library, which keeps -O3,
+# and what they instantiate themselves (one run of an integrator in simulate) compiles in a third
+# less time with the same bits (IEEE arithmetic as written: -ffp-contract=off, no fast-math). The
+# benchmark, which times its own loops, is an executable of its own at the build type's -O3 (swc-bench,
 # bench/harness/; `swc bench` execs it). The precompiled headers carry the optimisation level they
 # were built with, so each executable has its own.
 set(SWC_APP_PCH ${SWC_PCH_STD} <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp>)

@@ -76,17 +76,22 @@ struct LawResult {
   long integrated = 0;
 };
 
-int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
-  using namespace bench_util;
-  const io::ModelSpec spec = load_model_spec(a.model);
+/// Every law's closed loop and the starts, validated before anything runs.
+struct Plan {
+  std::vector<std::string> laws;
+  std::vector<Sys> systems;  ///< one per law
+  std::vector<analysis::ConvergenceStart> starts;
+};
+
+Plan plan(ConvergenceArgs& a, const io::ModelSpec& spec, const CLI::App& cmd) {
   registry::require_entry(registry::kind_of(spec), registry::Command::Convergence, a.controller);
   // Each law keeps a record (its final state included) per start: at most 1e6 starts.
   require(a.n >= 1 && a.n <= 1'000'000, "--n", static_cast<double>(a.n), "1 <= n <= 1e6 starts");
   require(std::isfinite(a.swc.speed) && a.swc.speed != 0.0, "--speed", a.swc.speed,
           "a finite commanded speed != 0 [m/s] (the settling criterion is relative to it)");
-  const std::vector<std::string> laws = a.law == "all"
-                                            ? std::vector<std::string>{"torso", "leg", "both"}
-                                            : std::vector<std::string>{a.law};
+  Plan p;
+  p.laws = a.law == "all" ? std::vector<std::string>{"torso", "leg", "both"}
+                          : std::vector<std::string>{a.law};
   const auto mix = parse_mix(a.mix);
   a.dist.standstill_weight = mix[0];
   a.dist.forward_weight = mix[1];
@@ -96,76 +101,73 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
     a.dist.rate_min = r[0];
     a.dist.rate_max = r[1];
   }
-  // Every law's closed loop (validated) before anything runs.
   const FiveLinkSwcRunArgs ra{a.controller,      "",  a.model.file, a.qbar, a.kp, a.kd,
                               IntegrationArgs{}, 0.0, "",           "",     ""};
-  std::vector<Sys> systems;
-  for (const auto& law : laws) {
+  for (const auto& law : p.laws) {
     FiveLinkSwcArgs s = a.swc;
     s.speed_control = law;
-    systems.emplace_back(five_link_swc_config(s, ra, spec, cmd, "swc convergence"));
+    p.systems.emplace_back(five_link_swc_config(s, ra, spec, cmd, "swc convergence"));
   }
-  const auto& c0 = systems.front().config();
+  const auto& c0 = p.systems.front().config();
   a.dist.validate(c0.q5_max);
   a.o.validate();
   require_outputs({{"--out", a.out}, {"--summary-out", a.summary_out}},
                   {{"--model", a.model.file}});
-
-  const auto starts =
+  p.starts =
       analysis::sample_starts(a.dist, c0.shape.qbar, c0.q5_max, static_cast<std::size_t>(a.n),
                               static_cast<std::uint64_t>(a.seed));
-  const std::string load_start = load_average();
-  std::vector<LawResult> results;
-  for (std::size_t k = 0; k < laws.size(); ++k) {
-    LawResult lr;
-    lr.name = laws[k];
-    const auto t0 = Clock::now();
-    const double c_start = process_cpu_seconds();
-    lr.records = analysis::run_convergence(systems[k], starts, a.o, &lr.info);
-    lr.wall = seconds_since(t0);
-    lr.cpu = process_cpu_seconds() - c_start;
-    lr.summary = analysis::summarise(lr.records);
-    for (const auto& r : lr.records) lr.integrated += r.integrated ? 1 : 0;
-    const auto& s = lr.summary;
-    std::string line = fmt::format("swc convergence: {} law, {} starts:", lr.name, s.n);
-    for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o)
-      line += fmt::format(" {} {:.4f}", analysis::to_string(static_cast<SpeedOutcome>(o)),
-                          s.fraction(static_cast<SpeedOutcome>(o)));
-    line += fmt::format(
-        "; settling time median {:.3g} s, 90% {:.3g} s, max {:.3g} s; {:.1f} s "
-        "wall, {:.1f} s CPU (width {}, {} threads, {:.0f} runs/s)",
-        s.settling_median, s.settling_p90, s.settling_max, lr.wall, lr.cpu, lr.info.width,
-        lr.info.threads, static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9));
-    fmt::print(stderr, "{}\n", line);
-    results.push_back(std::move(lr));
-  }
-  const std::string load_end = load_average();
+  return p;
+}
 
-  const Sys& sys0 = systems.front();
-  const io::Provenance base = io::five_link_swc_provenance(
-      sys0, analysis::convergence_integrator_options(a.o), ctx.command_line);
-  const std::string dist_line = fmt::format(
+/// One law over every start, timed, with its one-line report.
+LawResult run_law(const std::string& name, const Sys& sys,
+                  const std::vector<analysis::ConvergenceStart>& starts,
+                  const analysis::ConvergenceOptions& o) {
+  using namespace bench_util;
+  LawResult lr;
+  lr.name = name;
+  const auto t0 = Clock::now();
+  const double c_start = process_cpu_seconds();
+  lr.records = analysis::run_convergence(sys, starts, o, &lr.info);
+  lr.wall = seconds_since(t0);
+  lr.cpu = process_cpu_seconds() - c_start;
+  lr.summary = analysis::summarise(lr.records, starts);
+  for (const auto& r : lr.records) lr.integrated += r.integrated ? 1 : 0;
+  const auto& s = lr.summary;
+  std::string line = fmt::format("swc convergence: {} law, {} starts:", lr.name, s.n);
+  for (int k = 0; k < analysis::kNumSpeedOutcomes; ++k)
+    line += fmt::format(" {} {:.4f}", analysis::to_string(static_cast<SpeedOutcome>(k)),
+                        s.fraction(static_cast<SpeedOutcome>(k)));
+  line += fmt::format(
+      "; settling time median {:.3g} s, 90% {:.3g} s, max {:.3g} s; {:.1f} s "
+      "wall, {:.1f} s CPU (width {}, {} threads, {:.0f} runs/s)",
+      s.settling_median, s.settling_p90, s.settling_max, lr.wall, lr.cpu, lr.info.width,
+      lr.info.threads, static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9));
+  fmt::print(stderr, "{}\n", line);
+  return lr;
+}
+
+/// The provenance of the table: the first law's loop, the start distribution, the criterion.
+io::Provenance provenance(const ConvergenceArgs& a, const Plan& p, const Context& ctx) {
+  io::Provenance prov = io::five_link_swc_provenance(
+      p.systems.front(), analysis::convergence_integrator_options(a.o), ctx.command_line);
+  prov.extra.push_back(fmt::format(
       "starts: n {}, seed {} (std::mt19937_64), kinds standstill:forward:backward = {}, "
       "standstill lean |q5| <= {} rad, walking |q1| <= {} qbar, |qd1| in [{}, {}] rad/s, "
       "leg disturbance {} m, torso disturbance {} rad",
       a.n, a.seed, a.mix, format_double(a.dist.standstill_lean), format_double(a.dist.q1_fraction),
       format_double(a.dist.rate_min), format_double(a.dist.rate_max),
-      format_double(a.dist.leg_disturbance), format_double(a.dist.torso_disturbance));
-  const std::string crit_line = fmt::format(
+      format_double(a.dist.leg_disturbance), format_double(a.dist.torso_disturbance)));
+  prov.extra.push_back(fmt::format(
       "criterion: {} consecutive steps with |X/s - xdot_d| <= {} |xdot_d|, xdot_d = {} m/s; "
       "laws {} (the speed control line above is the first law's)",
       a.o.criterion.steps, format_double(a.o.criterion.rel_tol), format_double(a.swc.speed),
-      fmt::format("{}", fmt::join(laws, ", ")));
-  io::Provenance prov = base;
-  prov.extra.push_back(dist_line);
-  prov.extra.push_back(crit_line);
+      fmt::format("{}", fmt::join(p.laws, ", "))));
+  return prov;
+}
 
-  int failures = 0;
-  for (const auto& lr : results)
-    failures +=
-        static_cast<int>(lr.summary.counts[static_cast<int>(SpeedOutcome::NumericalFailure)]);
-
-  io::CsvWriter w(a.out, prov);
+/// The table: one row per law and start (see convergence.h for the columns).
+void write_rows(io::CsvWriter& w, const Plan& p, const std::vector<LawResult>& results) {
   w.header({"index",
             "law",
             "kind",
@@ -191,9 +193,9 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
             "q5d_final",
             "v_final"});
   for (std::size_t k = 0; k < results.size(); ++k) {
-    const Sys& sys = systems[k];
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      const auto& s = starts[i];
+    const Sys& sys = p.systems[k];
+    for (std::size_t i = 0; i < p.starts.size(); ++i) {
+      const auto& s = p.starts[i];
       const auto& r = results[k].records[i];
       const auto x0 = analysis::start_state(sys, s);
       const five_link::State10<double> x10{x0[0], x0[1], x0[2], x0[3], x0[4],
@@ -225,80 +227,103 @@ int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
              r.x_final[Sys::kV]});
     }
   }
+}
 
-  nlohmann::json j;
-  if (!a.summary_out.empty()) {
-    j["kind"] = "speed_convergence";
-    j["command"] = ctx.command_line;
-    j["model"] = nlohmann::json::parse(io::to_json(c0.model));
-    j["controller"] = a.controller;
-    j["qbar"] = c0.shape.qbar;
-    j["speed"] = a.swc.speed;
-    j["push"] = a.swc.push;
-    j["n"] = a.n;
-    j["seed"] = a.seed;
-    j["tmax"] = a.o.tmax;
-    j["rtol"] = a.o.rtol;
-    j["atol"] = a.o.atol;
-    j["criterion"] = {{"rel_tol", a.o.criterion.rel_tol}, {"steps", a.o.criterion.steps}};
-    j["distribution"] = {{"standstill_weight", a.dist.standstill_weight},
-                         {"forward_weight", a.dist.forward_weight},
-                         {"backward_weight", a.dist.backward_weight},
-                         {"standstill_lean", a.dist.standstill_lean},
-                         {"q1_fraction", a.dist.q1_fraction},
-                         {"rate_min", a.dist.rate_min},
-                         {"rate_max", a.dist.rate_max},
-                         {"leg_disturbance", a.dist.leg_disturbance},
-                         {"torso_disturbance", a.dist.torso_disturbance}};
-    j["machine"] = {{"cpu", cpu_model()},
-                    {"cores", resolve_threads(0)},
-                    {"load_average_start", load_start},
-                    {"load_average_end", load_end}};
-    double total_wall = 0.0;
-    for (const auto& lr : results) {
-      const auto& s = lr.summary;
-      nlohmann::json l;
-      l["n"] = s.n;
-      nlohmann::json counts, fractions;
-      for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o) {
-        const auto oc = static_cast<SpeedOutcome>(o);
-        counts[analysis::to_string(oc)] = s.counts[o];
-        fractions[analysis::to_string(oc)] = s.fraction(oc);
-      }
-      l["counts"] = counts;
-      l["fractions"] = fractions;
-      nlohmann::json by_kind;
-      for (int kk = 0; kk < analysis::kNumStartKinds; ++kk) {
-        const auto kind = static_cast<analysis::StartKind>(kk);
-        std::array<long, analysis::kNumSpeedOutcomes> ck{};
-        long nk = 0;
-        for (std::size_t i = 0; i < starts.size(); ++i)
-          if (starts[i].kind == kind) {
-            ++nk;
-            ++ck[static_cast<int>(lr.records[i].outcome)];
-          }
-        nlohmann::json kj;
-        kj["n"] = nk;
-        for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o)
-          kj[analysis::to_string(static_cast<SpeedOutcome>(o))] = ck[o];
-        by_kind[analysis::to_string(kind)] = kj;
-      }
-      l["by_start_kind"] = by_kind;
-      l["held_at_tmax"] = s.held;
-      l["settling_time"] = {{"median", finite_or_null(s.settling_median)},
-                            {"p90", finite_or_null(s.settling_p90)},
-                            {"max", finite_or_null(s.settling_max)}};
-      l["integrated"] = lr.integrated;
-      l["wall_seconds"] = lr.wall;
-      l["cpu_seconds"] = lr.cpu;
-      l["width"] = lr.info.width;
-      l["threads"] = lr.info.threads;
-      l["trajectories_per_second"] = static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9);
-      j["laws"][lr.name] = l;
-      total_wall += lr.wall;
-    }
-    j["total_wall_seconds"] = total_wall;
+/// One law's part of the JSON summary.
+nlohmann::json law_json(const LawResult& lr) {
+  const auto& s = lr.summary;
+  nlohmann::json l;
+  l["n"] = s.n;
+  nlohmann::json counts, fractions;
+  for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o) {
+    const auto oc = static_cast<SpeedOutcome>(o);
+    counts[analysis::to_string(oc)] = s.counts[o];
+    fractions[analysis::to_string(oc)] = s.fraction(oc);
   }
+  l["counts"] = counts;
+  l["fractions"] = fractions;
+  nlohmann::json by_kind;
+  for (int kk = 0; kk < analysis::kNumStartKinds; ++kk) {
+    const auto& bk = s.by_start_kind[static_cast<std::size_t>(kk)];
+    nlohmann::json kj;
+    kj["n"] = bk.n;
+    for (int o = 0; o < analysis::kNumSpeedOutcomes; ++o)
+      kj[analysis::to_string(static_cast<SpeedOutcome>(o))] = bk.counts[o];
+    by_kind[analysis::to_string(static_cast<analysis::StartKind>(kk))] = kj;
+  }
+  l["by_start_kind"] = by_kind;
+  l["held_at_tmax"] = s.held;
+  l["settling_time"] = {{"median", finite_or_null(s.settling_median)},
+                        {"p90", finite_or_null(s.settling_p90)},
+                        {"max", finite_or_null(s.settling_max)}};
+  l["integrated"] = lr.integrated;
+  l["wall_seconds"] = lr.wall;
+  l["cpu_seconds"] = lr.cpu;
+  l["width"] = lr.info.width;
+  l["threads"] = lr.info.threads;
+  l["trajectories_per_second"] = static_cast<double>(lr.integrated) / std::max(lr.wall, 1e-9);
+  return l;
+}
+
+/// The JSON summary (--summary-out).
+nlohmann::json summary_json(const ConvergenceArgs& a, const Plan& p,
+                            const std::vector<LawResult>& results, const std::string& load_start,
+                            const std::string& load_end, const Context& ctx) {
+  using namespace bench_util;
+  const auto& c0 = p.systems.front().config();
+  nlohmann::json j;
+  j["kind"] = "speed_convergence";
+  j["command"] = ctx.command_line;
+  j["model"] = nlohmann::json::parse(io::to_json(c0.model));
+  j["controller"] = a.controller;
+  j["qbar"] = c0.shape.qbar;
+  j["speed"] = a.swc.speed;
+  j["push"] = a.swc.push;
+  j["n"] = a.n;
+  j["seed"] = a.seed;
+  j["tmax"] = a.o.tmax;
+  j["rtol"] = a.o.rtol;
+  j["atol"] = a.o.atol;
+  j["criterion"] = {{"rel_tol", a.o.criterion.rel_tol}, {"steps", a.o.criterion.steps}};
+  j["distribution"] = {{"standstill_weight", a.dist.standstill_weight},
+                       {"forward_weight", a.dist.forward_weight},
+                       {"backward_weight", a.dist.backward_weight},
+                       {"standstill_lean", a.dist.standstill_lean},
+                       {"q1_fraction", a.dist.q1_fraction},
+                       {"rate_min", a.dist.rate_min},
+                       {"rate_max", a.dist.rate_max},
+                       {"leg_disturbance", a.dist.leg_disturbance},
+                       {"torso_disturbance", a.dist.torso_disturbance}};
+  j["machine"] = {{"cpu", cpu_model()},
+                  {"cores", resolve_threads(0)},
+                  {"load_average_start", load_start},
+                  {"load_average_end", load_end}};
+  double total_wall = 0.0;
+  for (const auto& lr : results) {
+    j["laws"][lr.name] = law_json(lr);
+    total_wall += lr.wall;
+  }
+  j["total_wall_seconds"] = total_wall;
+  return j;
+}
+
+int run(ConvergenceArgs a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.model);
+  const Plan p = plan(a, spec, cmd);
+  const std::string load_start = bench_util::load_average();
+  std::vector<LawResult> results;
+  for (std::size_t k = 0; k < p.laws.size(); ++k)
+    results.push_back(run_law(p.laws[k], p.systems[k], p.starts, a.o));
+  const std::string load_end = bench_util::load_average();
+
+  int failures = 0;
+  for (const auto& lr : results)
+    failures +=
+        static_cast<int>(lr.summary.counts[static_cast<int>(SpeedOutcome::NumericalFailure)]);
+  io::CsvWriter w(a.out, provenance(a, p, ctx));
+  write_rows(w, p, results);
+  nlohmann::json j;
+  if (!a.summary_out.empty()) j = summary_json(a, p, results, load_start, load_end, ctx);
   w.commit();
   std::vector<std::string> written{a.out};
   if (!a.summary_out.empty()) {

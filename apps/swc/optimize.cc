@@ -22,6 +22,7 @@ struct OptimizeArgs {
   std::string qbar_bounds = "0.1:0.5", kp_bounds = "5:800", kd_bounds = "0.2:80",
               start = "0.3,100,4", q_frac = "-0.8:0.8:5", pc = "-2.5:2.5:7";
   analysis::DesignOptions o;
+  std::string algorithm = "cobyla";  ///< --algorithm, parsed once into o.algorithm
   std::string out, history_out;
 };
 
@@ -47,6 +48,10 @@ std::vector<double> parse_list(const std::string& text, char sep, std::size_t n,
 
 int run(OptimizeArgs a, const Context& ctx) {
   const CompassParams P = load_model(a.model);
+  const auto alg = analysis::parse_design_algorithm(a.algorithm);
+  if (!alg)
+    throw InvalidArgument("--algorithm = " + a.algorithm + ": expected cobyla, bobyqa or sbplx");
+  a.o.algorithm = *alg;
   const auto qb = parse_list(a.qbar_bounds, ':', 2, "--qbar-bounds", "LO:HI");
   const auto kp = parse_list(a.kp_bounds, ':', 2, "--kp-bounds", "LO:HI");
   const auto kd = parse_list(a.kd_bounds, ':', 2, "--kd-bounds", "LO:HI");
@@ -65,8 +70,8 @@ int run(OptimizeArgs a, const Context& ctx) {
       fmt::format("maximise the safe fraction of the grid q = f qbar (f on {}), p_c on {}, "
                   "subject to max |tau| <= tau_max = {:.17g} N m; algorithm {}, {} evaluations at "
                   "most; mu = {:.17g}, tmax = {:.17g}",
-                  a.q_frac, a.pc, a.o.tau_max, a.o.algorithm, a.o.max_evaluations, a.o.region.mu,
-                  a.o.region.tmax),
+                  a.q_frac, a.pc, a.o.tau_max, analysis::to_string(a.o.algorithm),
+                  a.o.max_evaluations, a.o.region.mu, a.o.region.tmax),
       fmt::format("bounds qbar [{}], kp [{}], kd [{}], start ({})", a.qbar_bounds, a.kp_bounds,
                   a.kd_bounds, a.start)};
   const std::vector<std::string> eval_cols = {"qbar",          "kp",          "kd",
@@ -133,7 +138,7 @@ void add_optimize_command(CLI::App& app, const Context& ctx, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--tau-max", a->o.tau_max, "Torque bound on max |tau| along the runs [N m]")
       ->capture_default_str();
-  cmd->add_option("--algorithm", a->o.algorithm,
+  cmd->add_option("--algorithm", a->algorithm,
                   "cobyla (torque bound as a constraint), bobyqa or sbplx (as a penalty)")
       ->check(CLI::IsMember({"cobyla", "bobyqa", "sbplx"}))
       ->capture_default_str();

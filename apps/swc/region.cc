@@ -36,11 +36,33 @@ std::string csv_text(std::string s) {
   return s;
 }
 
-int run(const RegionArgs& a, const Context& ctx) {
-  const CompassSystemConfig cfg = loop_config(a.loop);
-  if (cfg.controller == ControllerKind::None)
-    throw InvalidArgument("controller = none is invalid: expected swc-pd or swc-exact");
-  a.o.validate();
+/// One initial state of the grid and where it came from.
+struct Row {
+  const char* grid;
+  double q, pc, y, ydot;
+};
+
+/// Parses --at Q,PC (two finite numbers).
+std::array<double, 2> parse_at(const std::string& at) {
+  const auto c = at.find(',');
+  if (c == std::string::npos || at.find(',', c + 1) != std::string::npos)
+    throw InvalidArgument("--at = '" + at + "' is invalid: expected Q,PC");
+  const auto num = [&](const std::string& s) {
+    const auto v = io::to_double(s);
+    if (!v)
+      throw InvalidArgument("--at = '" + at + "' is invalid: expected two finite numbers Q,PC");
+    return *v;
+  };
+  return {num(at.substr(0, c)), num(at.substr(c + 1))};
+}
+
+/// The grid of initial states (--q x --pc on the manifold y = ydot = 0, then --y x --ydot off it
+/// at --at), validated; throws swc::InvalidArgument naming the option.
+struct Grid {
+  std::vector<Row> rows;
+  std::vector<State4<double>> x0s;  ///< one per row
+};
+Grid grid(const RegionArgs& a, const CompassSystemConfig& cfg) {
   const CompassParams& P = cfg.model;
   const double qb = cfg.qbar;
   const analysis::GridAxis qa =
@@ -53,60 +75,30 @@ int run(const RegionArgs& a, const Context& ctx) {
       a.y.empty() ? analysis::GridAxis{} : analysis::parse_axis(a.y, "--y");
   const analysis::GridAxis yda =
       a.ydot.empty() ? analysis::GridAxis{} : analysis::parse_axis(a.ydot, "--ydot");
-  const auto at = [&] {
-    const auto c = a.at.find(',');
-    if (c == std::string::npos || a.at.find(',', c + 1) != std::string::npos)
-      throw InvalidArgument("--at = '" + a.at + "' is invalid: expected Q,PC");
-    const auto num = [&](const std::string& s) {
-      const auto v = io::to_double(s);
-      if (!v)
-        throw InvalidArgument("--at = '" + a.at + "' is invalid: expected two finite numbers Q,PC");
-      return *v;
-    };
-    return std::array<double, 2>{num(a.at.substr(0, c)), num(a.at.substr(c + 1))};
-  }();
+  const std::array<double, 2> at = parse_at(a.at);
   if (offsets) require(std::abs(at[0]) < qb, "--at q", at[0], "|q| < qbar = " + format_double(qb));
   const double points =
       static_cast<double>(qa.n) * pa.n + (offsets ? static_cast<double>(ya.n) * yda.n : 0.0);
   require(points <= kMaxGridPoints, "grid size", points,
           "--q n x --pc n (+ --y n x --ydot n) <= 1e7 initial states");
-  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}});
-
-  struct Row {
-    const char* grid;
-    double q, pc, y, ydot;
-  };
-  std::vector<Row> rows;
-  std::vector<State4<double>> x0s;
+  Grid g;
   for (int i = 0; i < qa.n; ++i)
     for (int j = 0; j < pa.n; ++j) {
-      rows.push_back({"manifold", qa.at(i), pa.at(j), 0.0, 0.0});
-      x0s.push_back(analysis::state_from(P, qa.at(i), pa.at(j)));
+      g.rows.push_back({"manifold", qa.at(i), pa.at(j), 0.0, 0.0});
+      g.x0s.push_back(analysis::state_from(P, qa.at(i), pa.at(j)));
     }
   if (offsets)
     for (int i = 0; i < ya.n; ++i)
       for (int j = 0; j < yda.n; ++j) {
-        rows.push_back({"offset", at[0], at[1], ya.at(i), yda.at(j)});
-        x0s.push_back(analysis::state_from(P, at[0], at[1], ya.at(i), yda.at(j)));
+        g.rows.push_back({"offset", at[0], at[1], ya.at(i), yda.at(j)});
+        g.x0s.push_back(analysis::state_from(P, at[0], at[1], ya.at(i), yda.at(j)));
       }
+  return g;
+}
 
-  analysis::RegionOptions o = a.o;
-  o.results_everywhere = false;  // rank 0 writes the table; the other ranks need no copy
-  const auto res = analysis::classify_states(cfg, x0s, o);
-  const auto counts = analysis::count_classes(res);
-  std::vector<std::string> notes = {
-      fmt::format("controller: {}, reset: {}, qbar = {:.17g}, kp = {:.17g}, kd = {:.17g}",
-                  to_string(cfg.controller), to_string(cfg.reset), cfg.qbar, cfg.gains.kp,
-                  cfg.gains.kd),
-      fmt::format("mu = {:.17g}, tmax = {:.17g}, sample_dt = {:.17g}, stop_amplitude = {:.17g}, "
-                  "rtol = {:.3g}, atol = {:.3g}",
-                  a.o.mu, a.o.tmax, a.o.sample_dt, a.o.stop_amplitude, a.o.rtol, a.o.atol)};
-  std::string summary = "classes:";
-  for (int c = 0; c < analysis::kNumRegionClasses; ++c)
-    summary += fmt::format(" {}={}", analysis::to_string(static_cast<analysis::RegionClass>(c)),
-                           counts.n[c]);
-  notes.push_back(summary);
-  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
+/// The table (see region.h for the columns); the number of numerical failures.
+int write_table(io::CsvWriter& w, const std::vector<Row>& rows,
+                const std::vector<analysis::RegionOutcome>& res) {
   w.header({"grid",
             "q",
             "pc",
@@ -160,6 +152,36 @@ int run(const RegionArgs& a, const Context& ctx) {
            r.max_abs_tau,
            detail});
   }
+  return failures;
+}
+
+int run(const RegionArgs& a, const Context& ctx) {
+  const CompassSystemConfig cfg = loop_config(a.loop);
+  if (cfg.controller == ControllerKind::None)
+    throw InvalidArgument("controller = none is invalid: expected swc-pd or swc-exact");
+  a.o.validate();
+  const CompassParams& P = cfg.model;
+  const Grid g = grid(a, cfg);
+  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}});
+
+  analysis::RegionOptions o = a.o;
+  o.results_everywhere = false;  // rank 0 writes the table; the other ranks need no copy
+  const auto res = analysis::classify_states(cfg, g.x0s, o);
+  const auto counts = analysis::count_classes(res);
+  std::vector<std::string> notes = {
+      fmt::format("controller: {}, reset: {}, qbar = {:.17g}, kp = {:.17g}, kd = {:.17g}",
+                  to_string(cfg.controller), to_string(cfg.reset), cfg.qbar, cfg.gains.kp,
+                  cfg.gains.kd),
+      fmt::format("mu = {:.17g}, tmax = {:.17g}, sample_dt = {:.17g}, stop_amplitude = {:.17g}, "
+                  "rtol = {:.3g}, atol = {:.3g}",
+                  a.o.mu, a.o.tmax, a.o.sample_dt, a.o.stop_amplitude, a.o.rtol, a.o.atol)};
+  std::string summary = "classes:";
+  for (int c = 0; c < analysis::kNumRegionClasses; ++c)
+    summary += fmt::format(" {}={}", analysis::to_string(static_cast<analysis::RegionClass>(c)),
+                           counts.n[c]);
+  notes.push_back(summary);
+  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
+  const int failures = write_table(w, g.rows, res);
   w.commit();
   fmt::print(stderr, "swc region: {} initial states, {}; safe fraction {:.4f}; wrote {}\n",
              res.size(), summary, counts.safe_fraction(), a.out);

@@ -12,20 +12,16 @@
 
 #include "dispatch.h"
 #include "simulate_five_link_swc.h"
-#include "simulate_tree.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
-#include "swc/hybrid/five_link_system.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
-#include "swc/io/five_link_run_io.h"
 #include "swc/io/model_file.h"
+#include "swc/io/run_record.h"
 #include "swc/io/run_summary.h"
-#include "swc/io/system_run_io.h"
 #include "swc/io/trajectory_io.h"
-#include "swc/models/rimless_wheel.h"
 
 namespace swc::cli {
 namespace {
@@ -78,124 +74,56 @@ Plan plan(const SimulateArgs& a) {
   return p;
 }
 
-/// The rimless wheel (io/model_file.h): state (phi, omega), no controller.
-int run_rimless_wheel(const SimulateArgs& a, const io::ModelSpec& spec, const Context& ctx) {
-  const io::RimlessWheelModel& m = spec.rimless_wheel("swc simulate");
-  if (a.x0.empty())
-    throw InvalidArgument(
-        "missing initial state: give --x0 phi,omega (stance-spoke angle from "
-        "the vertical [rad], its rate [rad/s])");
-  const std::vector<double> v = parse_state(a.x0, "--x0", {"phi", "omega"});
-  const RimlessWheel wheel(m.params());
-  const std::array<double, 2> x0{v[0], v[1]};
-  const double alpha = wheel.params().alpha, gamma = wheel.params().gamma;
-  require(x0[0] >= gamma - alpha && x0[0] < gamma + alpha, "--x0 phi", x0[0],
-          "slope - pi/spokes <= phi < slope + pi/spokes, [" + format_double(gamma - alpha) + ", " +
-              format_double(gamma + alpha) +
-              ") [rad]: the stance spoke between the touchdowns of its neighbours");
-  IntegratorOptions o = integration_options(a.run);
-  require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
-  o.output_dt = a.dt;
-  o.record_trajectory = !a.out.empty();
-  o.record_events = true;
-  o.validate();
-  require_outputs(
-      {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}},
-      {{"--model", a.loop.model.file}});
-  require_initial_state(wheel, 0.0, x0, "--x0");
-
-  const HybridRunResult<2> r = swc::integrate(wheel, 0.0, x0, o);
-  const io::SystemRunInfo info =
-      io::system_run_info(wheel, {"phi", "omega"}, io::to_json(spec), "rimless_wheel");
-  const io::RunView view = io::run_view(r, 0.0, x0, o);
-  const io::Provenance prov{
-      ctx.command_line, io::to_json(spec), {std::string("integrator: ") + to_string(o.backend)}};
-  std::vector<std::string> written;
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!a.out.empty()) {
-    io::write_system_trajectory_csv(a.out, info, view, prov);
-    written.push_back(a.out);
-    outputs.emplace_back("trajectory", a.out);
+/// Any kind on the generic route (its registration's simulate, registry/registry.h): --x0 in its
+/// state names, the files from the one writer set of io/run_record.h.
+int run_generic(const SimulateArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
+                const Context& ctx) {
+  const std::vector<std::string> names = kind.state_names(spec);
+  if (a.x0.empty()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
+    throw InvalidArgument("missing initial state: give --x0 " + list +
+                          (kind.state_help.empty() ? "" : " " + kind.state_help));
   }
-  if (!a.events_out.empty()) {
-    io::write_system_events_csv(a.events_out, info, view, prov);
-    written.push_back(a.events_out);
-    outputs.emplace_back("events", a.events_out);
-  }
-  if (!a.summary_out.empty()) {
-    outputs.emplace_back("summary", a.summary_out);
-    io::write_text_atomic(a.summary_out,
-                          io::system_run_summary_json(info, view, ctx.command_line, outputs));
-    written.push_back(a.summary_out);
-  }
-  std::string line = fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)",
-                                 to_string(r.termination), r.t_final, r.events.size(), r.steps);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
-  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
-  fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
-}
-
-/// The passive five-link robot (kind five_link, hybrid/five_link_system.h): state
-/// (q1..q5, qd1..qd5), no hip controller.
-int run_five_link(const SimulateArgs& a, const io::ModelSpec& spec, const Context& ctx) {
-  const FiveLinkParams& P = spec.five_link("swc simulate");
-  const auto& names = io::five_link_state_names();
-  if (a.x0.empty())
-    throw InvalidArgument(
-        "missing initial state: give --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5 (leg angles "
-        "[rad], leg lengths [m], torso angle [rad], their rates)");
-  const std::vector<double> v = parse_state(a.x0, "--x0", names);
-  std::array<double, 10> x0{};
-  std::copy(v.begin(), v.end(), x0.begin());
-  require(x0[2] > 0.0, "--x0 q3", x0[2], "q3 > 0 [m] (the stance-leg length)");
-  require(x0[3] > 0.0, "--x0 q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
-  const FiveLinkSystem sys(P);
+  const std::vector<double> x0 = parse_state(a.x0, "--x0", names);
   IntegratorOptions o = integration_options(a.run);
   require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
   require_sample_interval("dt", a.dt, a.run.tmax);
   o.output_dt = a.dt;
   o.record_trajectory = !a.out.empty();
-  o.record_events = true;
+  o.record_events = true;  // the summary counts them
   o.validate();
   require_outputs(
       {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}},
       {{"--model", a.loop.model.file}});
-  require_initial_state(sys, 0.0, x0, "--x0");
 
-  const HybridRunResult<10> r = swc::integrate(sys, 0.0, x0, o);
-  const io::Provenance prov = io::five_link_provenance(sys, o, ctx.command_line);
+  const io::RunRecord rec = kind.simulate(spec, x0, o, "--x0");
   std::vector<std::string> written;
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!a.out.empty()) {
-    io::write_five_link_trajectory_csv(a.out, sys, r, prov);
+    io::write_run_trajectory_csv(a.out, rec, ctx.command_line);
     written.push_back(a.out);
     outputs.emplace_back("trajectory", a.out);
   }
   if (!a.events_out.empty()) {
-    io::write_five_link_events_csv(a.events_out, sys, r, prov);
+    io::write_run_events_csv(a.events_out, rec, ctx.command_line);
     written.push_back(a.events_out);
     outputs.emplace_back("events", a.events_out);
   }
   if (!a.summary_out.empty()) {
     outputs.emplace_back("summary", a.summary_out);
-    io::write_text_atomic(a.summary_out, io::five_link_run_summary_json(sys, o, r, 0.0, x0,
-                                                                        ctx.command_line, outputs));
+    io::write_text_atomic(a.summary_out, io::run_summary_json(rec, ctx.command_line, outputs));
     written.push_back(a.summary_out);
   }
-  const io::FiveLinkEventCounts n = io::count_five_link_events(sys, r);
-  std::string line = fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)",
-                                 to_string(r.termination), r.t_final, n.events, r.steps);
-  if (n.outside_friction_cone > 0)
-    line += fmt::format("; {} of {} heel strikes outside the friction cone",
-                        n.outside_friction_cone, n.heel_strikes);
-  if (n.without_liftoff > 0)
-    line +=
-        fmt::format("; {} of {} heel strikes without lift-off", n.without_liftoff, n.heel_strikes);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
+  const io::RunView& r = rec.view;
+  std::string line =
+      fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)", to_string(r.termination),
+                  r.t_final, rec.reported_events(), r.steps);
+  for (const std::string& note : rec.notes) line += "; " + note;
+  if (!r.physical) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
   if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
   fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
+  return r.physical ? kExitOk : kExitNumerical;
 }
 
 int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
@@ -218,11 +146,7 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   refuse_flags(cmd, five_link_swc_flags(), d.kind->name,
                "speed control is for kind five_link with --controller swc-exact or swc-pd");
   switch (d.route) {
-    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
-    case registry::Route::FiveLink: return run_five_link(a, spec, ctx);
-    case registry::Route::Tree:
-      return run_tree_simulate(
-          spec, ctx, {a.x0, a.run, a.dt, a.out, a.events_out, a.summary_out, a.loop.model.file});
+    case registry::Route::Generic: return run_generic(a, spec, *d.kind, ctx);
     case registry::Route::Compass: break;
     default:
       throw InternalError(std::string("swc simulate has no route ") + registry::to_string(d.route));

@@ -25,13 +25,13 @@ DesignOptions small() {
 
 TEST(Design, ResultIsBestFeasibleEvaluationOfHistory) {
   const CompassParams P;
-  for (const char* alg : {"cobyla", "sbplx"}) {
+  for (DesignAlgorithm alg : {DesignAlgorithm::Cobyla, DesignAlgorithm::Sbplx}) {
     DesignOptions o = small();
     o.algorithm = alg;
     const DesignResult r = optimize_design(P, o);
-    std::cout << "[ measured ] " << alg << ": " << r.status << " after " << r.history.size()
-              << " evaluations: qbar " << r.qbar << " kp " << r.kp << " kd " << r.kd << " safe "
-              << r.safe_fraction << " max|tau| " << r.max_abs_tau << "\n";
+    std::cout << "[ measured ] " << to_string(alg) << ": " << r.status << " after "
+              << r.history.size() << " evaluations: qbar " << r.qbar << " kp " << r.kp << " kd "
+              << r.kd << " safe " << r.safe_fraction << " max|tau| " << r.max_abs_tau << "\n";
     ASSERT_GE(r.history.size(), 1u);
     EXPECT_LE(static_cast<int>(r.history.size()), o.max_evaluations);
     EXPECT_GE(r.nlopt_code, 0);
@@ -79,8 +79,9 @@ TEST(Design, EvaluationMatchesItsParts) {
 // normally, so it freed its work arrays: the heap in use is the same before and after (unwinding
 // through the C frames skips NLopt's free() calls and leaks them).
 TEST(Design, EvaluatorExceptionStopsNloptAndIsRethrownAfter) {
-  for (const char* alg : {"cobyla", "bobyqa", "sbplx"}) {
-    SCOPED_TRACE(alg);
+  for (DesignAlgorithm alg :
+       {DesignAlgorithm::Cobyla, DesignAlgorithm::Bobyqa, DesignAlgorithm::Sbplx}) {
+    SCOPED_TRACE(to_string(alg));
     DesignOptions o;
     o.algorithm = alg;
     o.max_evaluations = 50;
@@ -117,8 +118,11 @@ TEST(Design, EvaluatorExceptionStopsNloptAndIsRethrownAfter) {
 
 TEST(Design, BadOptions) {
   DesignOptions o;
-  o.algorithm = "lbfgs";
-  EXPECT_THROW(o.validate(), InvalidArgument);
+  EXPECT_FALSE(parse_design_algorithm("lbfgs").has_value());
+  EXPECT_EQ(parse_design_algorithm("bobyqa"), DesignAlgorithm::Bobyqa);
+  for (DesignAlgorithm a :
+       {DesignAlgorithm::Cobyla, DesignAlgorithm::Bobyqa, DesignAlgorithm::Sbplx})
+    EXPECT_EQ(parse_design_algorithm(to_string(a)), a);
   o = {};
   o.start = {0.9, 400, 40};
   EXPECT_THROW(o.validate(), InvalidArgument);

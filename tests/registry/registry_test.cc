@@ -8,7 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,6 +64,9 @@ TEST(Registry, RegistrationsAreConsistent) {
                          e.command == Command::Continue;
       if (e.route == Route::Generic && orbit) {
         EXPECT_TRUE(k->orbits.has_value()) << "the generic route needs the orbit tools";
+      }
+      if (e.route == Route::Generic && e.command == Command::Simulate) {
+        EXPECT_TRUE(static_cast<bool>(k->simulate)) << "the generic simulate needs the hook";
       }
     }
     for (const Refusal& r : k->refusals) {
@@ -176,6 +182,46 @@ TEST(Registry, ParametersAreSetThroughTheKind) {
             io::to_json(io::load_model_spec(kModels + "compass_slope_tree.json", {"slope=0.05"})));
   EXPECT_TRUE(tree.orbits->auto_hold(compass_tree, {}).empty());
   EXPECT_EQ(tree.state_names(compass_tree), tree_state_names(compass_tree.tree("test")));
+}
+
+TEST(Registry, GenericSimulateRecordsTheKindsColumns) {
+  // The rimless wheel through its registration: every heel strike maps omega- to
+  // cos(2 alpha) omega- (models/rimless_wheel.h), phi- = slope + alpha to phi+ = slope - alpha.
+  const Kind& wheel = *find_kind("rimless_wheel");
+  const io::ModelSpec rw = io::parse_model_spec(
+      R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8, "slope": 0.08})", "rw");
+  IntegratorOptions o;
+  o.t_end = 5.0;
+  o.record_trajectory = true;
+  o.record_events = true;
+  const io::RunRecord rec = wheel.simulate(rw, {-0.3, 1.2}, o, "--x0");
+  EXPECT_NO_THROW(io::check_record(rec));
+  EXPECT_EQ(rec.info.state_names, (std::vector<std::string>{"phi", "omega"}));
+  ASSERT_GE(rec.view.events.size(), 3u);
+  const double alpha = std::numbers::pi / 8;
+  for (const auto& e : rec.view.events) {
+    if (rec.info.guard_names[static_cast<std::size_t>(e.guard)] != "heelstrike") continue;
+    EXPECT_NEAR(e.x_minus[0], 0.08 + alpha, 1e-9);
+    EXPECT_NEAR(e.x_plus[0], 0.08 - alpha, 1e-9);
+    EXPECT_NEAR(e.x_plus[1], std::cos(2 * alpha) * e.x_minus[1], 1e-12);
+  }
+  EXPECT_INVALID(wheel.simulate(rw, {-0.5, 1.2}, o, "--x0"), "--x0 phi = -0.5",
+                 "slope - pi/spokes <= phi < slope + pi/spokes");
+
+  // The five-link robot's hook columns: E, fn, ft per sample; the impact per event.
+  const Kind& five = *find_kind("five_link");
+  o.t_end = 1.0;
+  const io::RunRecord r5 = five.simulate(
+      model("skipper.json"), {0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0, 0, 0, 0}, o, "--x0");
+  EXPECT_NO_THROW(io::check_record(r5));
+  EXPECT_EQ(r5.trajectory_columns, (std::vector<std::string>{"E", "fn", "ft"}));
+  EXPECT_EQ(r5.event_values.size(), r5.view.events.size() * r5.event_columns.size());
+  EXPECT_INVALID(five.simulate(model("skipper.json"), {0.12, -0.08, 0, 0.38, 0.05, 0.3, 0, 0, 0, 0},
+                               o, "--x0"),
+                 "--x0 q3 = 0", "q3 > 0");
+  io::RunRecord broken = r5;
+  broken.trajectory_values.pop_back();
+  EXPECT_THROW(io::check_record(broken), std::logic_error);
 }
 
 }  // namespace

@@ -16,6 +16,22 @@
 
 namespace swc::analysis {
 
+const char* to_string(DesignAlgorithm a) {
+  switch (a) {
+    case DesignAlgorithm::Cobyla: return "cobyla";
+    case DesignAlgorithm::Bobyqa: return "bobyqa";
+    case DesignAlgorithm::Sbplx: return "sbplx";
+  }
+  return "?";
+}
+
+std::optional<DesignAlgorithm> parse_design_algorithm(std::string_view name) {
+  for (DesignAlgorithm a :
+       {DesignAlgorithm::Cobyla, DesignAlgorithm::Bobyqa, DesignAlgorithm::Sbplx})
+    if (name == to_string(a)) return a;
+  return std::nullopt;
+}
+
 std::string DesignOptions::invalid_reason() const {
   const char* names[3] = {"qbar", "kp", "kd"};
   for (int i = 0; i < 3; ++i) {
@@ -33,8 +49,6 @@ std::string DesignOptions::invalid_reason() const {
     return "qbar upper bound = " + format_double(upper[0]) + " is invalid: expected < pi/4";
   if (!(std::isfinite(tau_max) && tau_max > 0.0))
     return "tau_max = " + format_double(tau_max) + " is invalid: expected tau_max > 0 [N m]";
-  if (algorithm != "cobyla" && algorithm != "bobyqa" && algorithm != "sbplx")
-    return "algorithm = '" + algorithm + "' is invalid: expected cobyla, bobyqa or sbplx";
   if (max_evaluations < 1)
     return "max_evaluations = " + std::to_string(max_evaluations) + " is invalid: expected >= 1";
   if (!(std::isfinite(penalty) && penalty >= 0.0))
@@ -181,14 +195,14 @@ DesignResult optimize_design(const CompassParams& P, const DesignOptions& o) {
 DesignResult optimize_design(const DesignOptions& o, const DesignEvaluator& evaluate) {
   o.validate();
   DesignResult res;
-  const nlopt_algorithm alg = o.algorithm == "cobyla"   ? NLOPT_LN_COBYLA
-                              : o.algorithm == "bobyqa" ? NLOPT_LN_BOBYQA
-                                                        : NLOPT_LN_SBPLX;
+  const nlopt_algorithm alg = o.algorithm == DesignAlgorithm::Cobyla   ? NLOPT_LN_COBYLA
+                              : o.algorithm == DesignAlgorithm::Bobyqa ? NLOPT_LN_BOBYQA
+                                                                       : NLOPT_LN_SBPLX;
   Problem prob;
   prob.evaluate = &evaluate;
   prob.o = &o;
   prob.history = &res.history;
-  prob.constrained = o.algorithm == "cobyla";
+  prob.constrained = o.algorithm == DesignAlgorithm::Cobyla;
   Opt opt(alg, 3);
   prob.handle = opt.get();
   const double lb[3] = {0.0, 0.0, 0.0}, ub[3] = {1.0, 1.0, 1.0};

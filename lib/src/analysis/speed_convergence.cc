@@ -287,4 +287,18 @@ ConvergenceSummary summarise(std::span<const ConvergenceRecord> records) {
   return s;
 }
 
+ConvergenceSummary summarise(std::span<const ConvergenceRecord> records,
+                             std::span<const ConvergenceStart> starts) {
+  if (records.size() != starts.size())
+    throw InvalidArgument("summarise: " + std::to_string(records.size()) + " records for " +
+                          std::to_string(starts.size()) + " starts: expected one per start");
+  ConvergenceSummary s = summarise(records);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    auto& k = s.by_start_kind[static_cast<std::size_t>(starts[i].kind)];
+    ++k.n;
+    ++k.counts[static_cast<int>(records[i].outcome)];
+  }
+  return s;
+}
+
 }  // namespace swc::analysis

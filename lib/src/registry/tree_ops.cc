@@ -23,4 +23,17 @@ OrbitOps tree_orbit_ops(const TreeRobotSpec& spec) {
                        [&](auto n) { return tree_orbit_ops_n<decltype(n)::value>(spec); });
 }
 
+io::RunRecord tree_simulate(const TreeRobotSpec& spec, const std::string& model_json,
+                            const std::vector<double>& x0, const IntegratorOptions& options,
+                            const std::string& what) {
+  spec.validate();
+  const std::size_t n = 2 * static_cast<std::size_t>(spec.dof());
+  if (x0.size() != n)
+    throw InvalidArgument(what + ": " + std::to_string(x0.size()) + " values, expected " +
+                          std::to_string(n) + " (the joint coordinates, then their rates)");
+  return with_tree_dof(spec.dof(), [&](auto k) {
+    return tree_simulate_n<decltype(k)::value>(spec, model_json, x0, options, what);
+  });
+}
+
 }  // namespace swc::registry

@@ -27,7 +27,9 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "swc/analysis/region.h"
@@ -35,17 +37,25 @@
 
 namespace swc::analysis {
 
+/// The NLopt algorithm of the design search: COBYLA takes the torque bound as a constraint,
+/// BOBYQA and Sbplx as a penalty.
+enum class DesignAlgorithm { Cobyla, Bobyqa, Sbplx };
+/// "cobyla", "bobyqa", "sbplx".
+const char* to_string(DesignAlgorithm a);
+/// The algorithm named `name` (as to_string spells it), or nullopt.
+std::optional<DesignAlgorithm> parse_design_algorithm(std::string_view name);
+
 struct DesignOptions {
   std::array<double, 3> lower{0.1, 5.0, 0.2};     ///< (qbar [rad], Kp [N m/rad], Kd [N m s/rad])
   std::array<double, 3> upper{0.5, 800.0, 80.0};  ///< upper > lower; qbar < pi/4; Kp, Kd > 0
   std::array<double, 3> start{0.3, 100.0, 4.0};   ///< inside the box
   double tau_max = 40.0;                          ///< torque bound [N m], > 0
-  std::string algorithm = "cobyla";               ///< cobyla, bobyqa or sbplx
-  int max_evaluations = 20;                       ///< >= 1
-  double penalty = 1.0;                           ///< weight of the torque excess (bobyqa, sbplx)
-  double initial_step = 0.15;                     ///< first step in the scaled box, (0, 1]
-  GridAxis q_frac{-0.8, 0.8, 5};                  ///< design grid, q = f qbar
-  GridAxis pc{-2.5, 2.5, 7};                      ///< design grid, p_c [kg m^2/s]
+  DesignAlgorithm algorithm = DesignAlgorithm::Cobyla;
+  int max_evaluations = 20;       ///< >= 1
+  double penalty = 1.0;           ///< weight of the torque excess (bobyqa, sbplx)
+  double initial_step = 0.15;     ///< first step in the scaled box, (0, 1]
+  GridAxis q_frac{-0.8, 0.8, 5};  ///< design grid, q = f qbar
+  GridAxis pc{-2.5, 2.5, 7};      ///< design grid, p_c [kg m^2/s]
   RegionOptions region = [] {
     RegionOptions r;
     r.tmax = 3.0;

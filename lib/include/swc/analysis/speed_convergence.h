@@ -185,8 +185,19 @@ struct ConvergenceSummary {
   double fraction(SpeedOutcome o) const {
     return n == 0 ? 0.0 : static_cast<double>(counts[static_cast<int>(o)]) / static_cast<double>(n);
   }
+  /// Per kind of start (StartKind order): how many, and their outcome counts; filled by the
+  /// overload of summarise that takes the starts (zeros otherwise).
+  struct ByStartKind {
+    std::size_t n = 0;
+    std::array<std::size_t, kNumSpeedOutcomes> counts{};
+  };
+  std::array<ByStartKind, kNumStartKinds> by_start_kind{};
 };
 ConvergenceSummary summarise(std::span<const ConvergenceRecord> records);
+/// The same with the counts per kind of start; records[i] is the run from starts[i] (sizes
+/// equal, else swc::InvalidArgument).
+ConvergenceSummary summarise(std::span<const ConvergenceRecord> records,
+                             std::span<const ConvergenceStart> starts);
 
 /// The nearest-rank p-quantile (0 < p <= 1) of the values (any order): the ceil(p m)-th smallest
 /// of m; NaN for none.

@@ -1,6 +1,6 @@
-// swc/io/five_link_run_io.h — the output files of one run of the passive five-link robot
-// (hybrid/five_link_system.h): trajectory CSV, events CSV and JSON summary.
-//
+// swc/io/five_link_run_io.h — the columns of one run of the passive five-link robot
+// (hybrid/five_link_system.h), the kind's hooks into the one writer set of io/run_record.h (the
+// five-link registration, lib/src/registry/kinds/five_link.cc, fills the RunRecord):
 // Trajectory table, one row per recorded sample (HybridRunResult::t, ::x):
 //   t,q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5,E,fn,ft
 //   t [s]; q1, q2, q5 [rad]; q3, q4 [m]; qd [rad/s, m/s] (state order of models/five_link.h);
@@ -27,13 +27,8 @@
 // q1..qd5) with, in "counts", "heel_strikes", "impacts_outside_friction_cone" and
 // "impacts_without_liftoff", and the energies "E0" (at x0) and "E_final" (at x_final) [J].
 //
-// Every file carries the provenance comments (command line, "# model: {...}", integrator) and is
-// written atomically.
-//
-//   const FiveLinkSystem sys(params);
-//   const auto r = swc::integrate(sys, 0.0, x0, opt);
-//   io::write_five_link_trajectory_csv("traj.csv", sys, r, io::five_link_provenance(sys, opt,
-//   cmd));
+// Every file carries the provenance comments (command line, "# model: {...}", the controller and
+// integrator lines of five_link_provenance) and is written atomically.
 #pragma once
 
 #include <array>
@@ -74,18 +69,5 @@ FiveLinkEventCounts count_five_link_events(const FiveLinkSystem& sys, const Hybr
 /// Provenance: the command line, the model and one line for the integrator options.
 Provenance five_link_provenance(const FiveLinkSystem& sys, const IntegratorOptions& opt,
                                 const std::string& command_line);
-
-/// Throws swc::InvalidArgument for a failed write (see CsvWriter).
-void write_five_link_trajectory_csv(const std::string& path, const FiveLinkSystem& sys,
-                                    const HybridRunResult<10>& r, const Provenance& provenance);
-void write_five_link_events_csv(const std::string& path, const FiveLinkSystem& sys,
-                                const HybridRunResult<10>& r, const Provenance& provenance);
-
-/// The summary as pretty-printed JSON text (ends with a newline); outputs e.g.
-/// {"trajectory", "traj.csv"}.
-std::string five_link_run_summary_json(
-    const FiveLinkSystem& sys, const IntegratorOptions& opt, const HybridRunResult<10>& r,
-    double t0, const std::array<double, 10>& x0, const std::string& command_line,
-    const std::vector<std::pair<std::string, std::string>>& outputs);
 
 }  // namespace swc::io

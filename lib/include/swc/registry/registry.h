@@ -14,15 +14,18 @@
 //     user who passes one ("--reset is not supported for kind tree: a tree has its own reset");
 //   - its passive orbit tools (registry/orbit_ops.h): the variants it offers (the five-link
 //     robot's legs springy or locked), the components held by default, its continuation
-//     parameters and how a parameter is set.
+//     parameters and how a parameter is set;
+//   - its simulate: one run from an initial state as an io::RunRecord (io/run_record.h), with the
+//     kind's own trajectory and event columns, summary fields and report clauses.
 //
 // Routes. A route names the code that serves a subcommand for a kind. Route::Generic is the one
 // every new kind takes: the subcommand runs on the registration's type-erased tools alone
-// (orbit tools for fixed-point, floquet and continue) and no code outside the registration knows
-// the kind. The other routes are the hand-written paths of the kinds that predate the registry
-// (the compass's symmetric orbits in canonical coordinates, the rimless wheel's closed forms, the
-// five-link robot under SWC with speed control, the per-kind writers and batch kernels); they
-// are kept while their outputs are the reference the generic path is checked against.
+// (simulate for simulate, the orbit tools for fixed-point, floquet and continue) and no code
+// outside the registration knows the kind. The other routes are the hand-written paths of the kinds
+// that predate the registry (the compass's symmetric orbits in canonical coordinates, the rimless
+// wheel's closed forms, the five-link robot under SWC with speed control, the per-kind writers and
+// batch kernels); they are kept while their outputs are the reference the generic path is checked
+// against.
 //
 //   const registry::Kind& k = registry::kind_of(spec);
 //   registry::refuse_options(k, spec, registry::Command::FixedPoint, "none", given);  // throws
@@ -39,7 +42,9 @@
 #include <string_view>
 #include <vector>
 
+#include "swc/integrate/hybrid_run.h"
 #include "swc/io/model_file.h"
+#include "swc/io/run_record.h"
 #include "swc/registry/orbit_ops.h"
 
 namespace swc::registry {
@@ -118,8 +123,18 @@ struct Kind {
   std::string controller_note;
   /// The state names of a model of this kind (the names of --x0 and of the state columns).
   std::function<std::vector<std::string>(const io::ModelSpec&)> state_names;
+  /// What the state means, completing "missing initial state: give --x0 <names> <state_help>",
+  /// e.g. "(the stance spoke's angle from the vertical [rad], its rate [rad/s])".
+  std::string state_help;
   /// The passive orbit tools, when the kind has them.
   std::optional<OrbitTools> orbits;
+  /// `swc simulate` on Route::Generic: the run from x0 (state_names order) with the kind's
+  /// columns, summary fields and report clauses (io/run_record.h). Validates x0 first (throws
+  /// swc::InvalidArgument naming `what`, e.g. "--x0", before integrating); `options` are
+  /// validated by the caller. Empty when the kind's simulate has another route.
+  std::function<io::RunRecord(const io::ModelSpec&, const std::vector<double>& x0,
+                              const IntegratorOptions& options, const std::string& what)>
+      simulate;
 
   /// The entry of `command` that accepts `controller`; nullptr when there is none.
   const CommandEntry* entry(Command command, std::string_view controller) const;

@@ -1,12 +1,20 @@
 // The five-link robot's registration (registry/registry.h): the planar robot of the paper's
-// Fig. 6 (models/five_link.h). The passive robot's orbit commands run on its orbit tools
-// (registry/five_link_ops.h, Route::Generic); its simulate and batch keep their writers and batch
-// kernels (Route::FiveLink); under SWC with speed control (--controller swc-exact | swc-pd) the
+// Fig. 6 (models/five_link.h). The passive robot's simulate (below) and orbit commands
+// (registry/five_link_ops.h) run generically (Route::Generic); its batch keeps its kernels and
+// table (Route::FiveLink); under SWC with speed control (--controller swc-exact | swc-pd) the
 // closed loop keeps its hand-written path (Route::FiveLinkSwc, hybrid/five_link_swc_system.h).
+#include <fmt/format.h>
+
+#include <array>
 #include <string>
 #include <variant>
 
 #include "swc/core/error.h"
+#include "swc/core/validate.h"
+#include "swc/hybrid/five_link_system.h"
+#include "swc/hybrid/initial_state.h"
+#include "swc/integrate/integrate.h"
+#include "swc/io/five_link_run_io.h"
 #include "swc/registry/five_link_ops.h"
 #include "swc/registry/registry.h"
 
@@ -17,6 +25,62 @@ using swc::FiveLinkParams;
 
 bool locked(const std::map<std::string, std::string>& v) {
   return v.at("legs") == "locked";
+}
+
+/// One passive run from x0 = (q1..q5, qd1..qd5): the state, then E = T + V_g + V_s and the
+/// stance foot's ground reaction fn, ft (u = 0); in the events E before and after and the
+/// heel strike's impact (io/five_link_run_io.h: five_link_impact_columns).
+swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<double>& v,
+                            const swc::IntegratorOptions& o, const std::string& what) {
+  const swc::FiveLinkSystem sys(spec.five_link("swc simulate"));
+  std::array<double, 10> x0{};
+  std::copy(v.begin(), v.end(), x0.begin());
+  swc::require(x0[2] > 0.0, what + " q3", x0[2], "q3 > 0 [m] (the stance-leg length)");
+  swc::require(x0[3] > 0.0, what + " q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
+  swc::require_initial_state(sys, 0.0, x0, what);
+  const swc::HybridRunResult<10> r = swc::integrate(sys, 0.0, x0, o);
+
+  swc::io::RunRecord rec;
+  const swc::io::Provenance prov = swc::io::five_link_provenance(sys, o, "");
+  rec.info =
+      swc::io::system_run_info(sys, swc::io::five_link_state_names(), prov.model_json, "five_link");
+  rec.view = swc::io::run_view(r, 0.0, x0, o);
+  rec.options = o;
+  rec.provenance = prov.extra;
+  const auto energy = [&](const std::array<double, 10>& x) {
+    return swc::five_link::energy(sys.robot(), x);
+  };
+  rec.trajectory_columns = {"E", "fn", "ft"};
+  const swc::five_link::Input4<double> u{0.0, 0.0, 0.0, 0.0};
+  for (const auto& x : r.x) {
+    const auto f = swc::five_link::ground_reaction(sys.robot(), swc::five_link::positions(x),
+                                                   swc::five_link::rates(x), u);
+    rec.trajectory_values.insert(rec.trajectory_values.end(), {energy(x), f.normal, f.tangent});
+  }
+  rec.event_columns = {"E_minus",          "E_plus",
+                       "impulse_n",        "impulse_t",
+                       "lock_impulse_q3",  "lock_impulse_q4",
+                       "in_friction_cone", "trailing_foot_vn",
+                       "liftoff",          "kinetic_energy_loss"};
+  for (const auto& ev : r.events) {
+    const swc::io::FiveLinkImpactColumns k = swc::io::five_link_impact_columns(sys, ev);
+    rec.event_values.insert(rec.event_values.end(),
+                            {energy(ev.x_minus), energy(ev.x_plus), k.impulse_n, k.impulse_t,
+                             k.lock_impulse_q3, k.lock_impulse_q4, k.in_friction_cone,
+                             k.trailing_foot_vn, k.liftoff, k.kinetic_energy_loss});
+  }
+  const swc::io::FiveLinkEventCounts n = swc::io::count_five_link_events(sys, r);
+  rec.summary_fields = {{"E0", energy(x0)}, {"E_final", energy(r.x_final)}};
+  rec.summary_counts = {{"heel_strikes", n.heel_strikes},
+                        {"impacts_outside_friction_cone", n.outside_friction_cone},
+                        {"impacts_without_liftoff", n.without_liftoff}};
+  if (n.outside_friction_cone > 0)
+    rec.notes.push_back(fmt::format("{} of {} heel strikes outside the friction cone",
+                                    n.outside_friction_cone, n.heel_strikes));
+  if (n.without_liftoff > 0)
+    rec.notes.push_back(
+        fmt::format("{} of {} heel strikes without lift-off", n.without_liftoff, n.heel_strikes));
+  return rec;
 }
 
 OrbitTools orbit_tools() {
@@ -58,9 +122,11 @@ Kind make() {
   k.summary = "the five-link robot of the paper's Fig. 6: telescopic spring legs and a torso";
   k.controller_note = "the robot runs passive, its leg springs k_l, r0 and dampers c_l acting";
   k.state_names = [](const swc::io::ModelSpec&) { return five_link_state_names(false); };
+  k.state_help = "(leg angles [rad], leg lengths [m], torso angle [rad], their rates)";
+  k.simulate = simulate;
   const std::vector<std::string> swc = {"swc-exact", "swc-pd"};
   k.commands = {
-      {Command::Simulate, {"none"}, Route::FiveLink},
+      {Command::Simulate, {"none"}, Route::Generic},
       {Command::Simulate, swc, Route::FiveLinkSwc},
       {Command::Batch, {"none"}, Route::FiveLink},
       {Command::FixedPoint, {"none"}, Route::Generic},

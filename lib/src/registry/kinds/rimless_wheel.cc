@@ -1,11 +1,43 @@
 // The rimless wheel's registration (registry/registry.h): a point mass on massless spokes
-// (models/rimless_wheel.h, io/model_file.h). Its subcommands keep their hand-written path, with
-// the closed forms of one step checked in every report (Route::RimlessWheel).
+// (models/rimless_wheel.h, io/model_file.h). `swc simulate` runs it generically (the file's
+// simulate below, Route::Generic); the orbit commands keep their hand-written path, with the
+// closed forms of one step checked in every report (Route::RimlessWheel).
+#include "swc/models/rimless_wheel.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "swc/core/validate.h"
+#include "swc/hybrid/initial_state.h"
+#include "swc/integrate/integrate.h"
 #include "swc/registry/registry.h"
 
 namespace {
 
 using namespace swc::registry;
+using swc::format_double;
+
+/// One run of the wheel from x0 = (phi, omega): the state columns only.
+swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<double>& v,
+                            const swc::IntegratorOptions& o, const std::string& what) {
+  const swc::RimlessWheel wheel(spec.rimless_wheel("swc simulate").params());
+  const std::array<double, 2> x0{v.at(0), v.at(1)};
+  const double alpha = wheel.params().alpha, gamma = wheel.params().gamma;
+  swc::require(x0[0] >= gamma - alpha && x0[0] < gamma + alpha, what + " phi", x0[0],
+               "slope - pi/spokes <= phi < slope + pi/spokes, [" + format_double(gamma - alpha) +
+                   ", " + format_double(gamma + alpha) +
+                   ") [rad]: the stance spoke between the touchdowns of its neighbours");
+  swc::require_initial_state(wheel, 0.0, x0, what);
+  const swc::HybridRunResult<2> r = swc::integrate(wheel, 0.0, x0, o);
+  swc::io::RunRecord rec;
+  rec.info =
+      swc::io::system_run_info(wheel, {"phi", "omega"}, swc::io::to_json(spec), "rimless_wheel");
+  rec.view = swc::io::run_view(r, 0.0, x0, o);
+  rec.options = o;
+  rec.provenance = {std::string("integrator: ") + swc::to_string(o.backend)};
+  return rec;
+}
 
 Kind make() {
   Kind k;
@@ -14,7 +46,10 @@ Kind make() {
   k.state_names = [](const swc::io::ModelSpec&) {
     return std::vector<std::string>{"phi", "omega"};
   };
-  for (Command c : {Command::Simulate, Command::FixedPoint, Command::Floquet, Command::Continue})
+  k.state_help = "(stance-spoke angle from the vertical [rad], its rate [rad/s])";
+  k.simulate = simulate;
+  k.commands.push_back({Command::Simulate, {"none"}, Route::Generic});
+  for (Command c : {Command::FixedPoint, Command::Floquet, Command::Continue})
     k.commands.push_back({c, {"none"}, Route::RimlessWheel});
   const std::vector<Command> orbit = {Command::FixedPoint, Command::Floquet, Command::Continue};
   k.refusals = {

@@ -1,7 +1,7 @@
 // The registration of robots described as kinematic trees (registry/registry.h): a model file of
 // bodies, joints, feet, springs and an impact section (io/tree_model_file.h,
-// docs/bring-your-own-model.md). The orbit commands run on its orbit tools (registry/tree_ops.h,
-// Route::Generic); simulate and batch dispatch on the joint count (Route::Tree).
+// docs/bring-your-own-model.md). Simulate and the orbit commands run on its tools
+// (registry/tree_ops.h, Route::Generic); batch keeps its SIMD path per joint count (Route::Tree).
 #include <fmt/format.h>
 
 #include <string>
@@ -46,8 +46,13 @@ Kind make() {
   k.state_names = [](const swc::io::ModelSpec& spec) {
     return tree_state_names(spec.tree("the tree's state names"));
   };
+  k.state_help = "(the joint coordinates [rad or m] and their rates, in the file's body order)";
+  k.simulate = [](const swc::io::ModelSpec& spec, const std::vector<double>& x0,
+                  const swc::IntegratorOptions& o, const std::string& what) {
+    return tree_simulate(spec.tree("swc simulate"), swc::io::to_json(spec), x0, o, what);
+  };
   k.commands = {
-      {Command::Simulate, {"none"}, Route::Tree},      {Command::Batch, {"none"}, Route::Tree},
+      {Command::Simulate, {"none"}, Route::Generic},   {Command::Batch, {"none"}, Route::Tree},
       {Command::FixedPoint, {"none"}, Route::Generic}, {Command::Floquet, {"none"}, Route::Generic},
       {Command::Continue, {"none"}, Route::Generic},
   };

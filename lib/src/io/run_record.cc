@@ -1,0 +1,97 @@
+#include "swc/io/run_record.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "swc/io/csv_writer.h"
+
+namespace swc::io {
+namespace {
+
+Provenance provenance_of(const RunRecord& r, const std::string& command_line) {
+  return {command_line, r.info.model_json, r.provenance};
+}
+
+}  // namespace
+
+void check_record(const RunRecord& r) {
+  const std::size_t n = r.info.state_names.size();
+  if (r.view.x.size() != r.view.t.size() * n)
+    throw std::logic_error("RunRecord: samples do not match the state names");
+  if (r.trajectory_values.size() != r.view.t.size() * r.trajectory_columns.size())
+    throw std::logic_error("RunRecord: trajectory hook values do not match its columns");
+  if (r.event_values.size() != r.view.events.size() * r.event_columns.size())
+    throw std::logic_error("RunRecord: event hook values do not match its columns");
+}
+
+void write_run_trajectory_csv(const std::string& path, const RunRecord& r,
+                              const std::string& command_line) {
+  check_record(r);
+  const std::size_t n = r.info.state_names.size(), m = r.trajectory_columns.size();
+  CsvWriter w(path, provenance_of(r, command_line));
+  std::vector<std::string> head{"t"};
+  head.insert(head.end(), r.info.state_names.begin(), r.info.state_names.end());
+  head.insert(head.end(), r.trajectory_columns.begin(), r.trajectory_columns.end());
+  w.header(head);
+  std::vector<CsvCell> cells;
+  for (std::size_t k = 0; k < r.view.t.size(); ++k) {
+    cells.clear();
+    cells.emplace_back(r.view.t[k]);
+    for (std::size_t i = 0; i < n; ++i) cells.emplace_back(r.view.x[k * n + i]);
+    for (std::size_t i = 0; i < m; ++i) cells.emplace_back(r.trajectory_values[k * m + i]);
+    w.row(cells);
+  }
+  w.commit();
+}
+
+void write_run_events_csv(const std::string& path, const RunRecord& r,
+                          const std::string& command_line) {
+  check_record(r);
+  const std::size_t m = r.event_columns.size();
+  CsvWriter w(path, provenance_of(r, command_line));
+  std::vector<std::string> head{"t", "guard"};
+  for (const auto& s : r.info.state_names) head.push_back(s + "_minus");
+  for (const auto& s : r.info.state_names) head.push_back(s + "_plus");
+  head.insert(head.end(), r.event_columns.begin(), r.event_columns.end());
+  w.header(head);
+  std::vector<std::string> names;
+  for (const auto& e : r.view.events)
+    names.push_back(e.guard >= 0 && e.guard < static_cast<int>(r.info.guard_names.size())
+                        ? r.info.guard_names[static_cast<std::size_t>(e.guard)]
+                        : "guard" + std::to_string(e.guard));
+  std::vector<CsvCell> cells;
+  for (std::size_t k = 0; k < r.view.events.size(); ++k) {
+    const auto& e = r.view.events[k];
+    cells.clear();
+    cells.emplace_back(e.t);
+    cells.emplace_back(names[k]);
+    for (double v : e.x_minus) cells.emplace_back(v);
+    for (double v : e.x_plus) cells.emplace_back(v);
+    for (std::size_t i = 0; i < m; ++i) cells.emplace_back(r.event_values[k * m + i]);
+    w.row(cells);
+  }
+  w.commit();
+}
+
+std::string run_summary_json(const RunRecord& r, const std::string& command_line,
+                             const std::vector<std::pair<std::string, std::string>>& outputs) {
+  using Json = nlohmann::ordered_json;
+  RunView view = r.view;
+  view.options = &r.options;
+  if (r.summary_fields.empty() && r.summary_counts.empty())
+    return system_run_summary_json(r.info, view, command_line, outputs);
+  const Json base = Json::parse(system_run_summary_json(r.info, view, command_line, outputs));
+  Json j = Json::object();
+  for (const auto& [key, value] : base.items()) {
+    j[key] = value;
+    if (key == "x_final")
+      for (const auto& [name, v] : r.summary_fields)
+        j[name] = std::isfinite(v) ? Json(v) : Json(nullptr);
+    if (key == "counts")
+      for (const auto& [name, n] : r.summary_counts) j[key][name] = n;
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace swc::io
