@@ -34,7 +34,6 @@ namespace {
 
 constexpr double kUround = std::numeric_limits<double>::epsilon();
 constexpr int kSubintervals = dop853::kGuardSubintervals;  // guard samples per step, as DOP853
-constexpr double kGrazingTol = 1e-10;  // |gdot| relative to |dg/dx| |f| + |dg/dt|
 
 using sundials::all_finite;
 using sundials::check_created;
@@ -470,11 +469,13 @@ bool Loop::event_sensitivity(int i, double t, const Vec& xm, const Vec& sm, Vec&
   double gt = 0.0;
   sys_.guard_gradient(i, t, xm.data(), gx.data(), &gt);
   sys_.rhs(t, xm.data(), f.data());
-  double gdot = gt, scale = std::abs(gt);
+  double gdot = gt, g2 = 0.0, f2 = 0.0;
   for (int k = 0; k < n_; ++k) {
     gdot += gx[k] * f[k];
-    scale += std::abs(gx[k] * f[k]);
+    g2 += gx[k] * gx[k];
+    f2 += f[k] * f[k];
   }
+  const double scale = std::sqrt(g2) * std::sqrt(f2) + std::abs(gt);  // events::kGrazingTol
   tau.assign(n_, 0.0);
   for (int c = 0; c < n_; ++c) {
     double v = 0.0;
@@ -484,7 +485,7 @@ bool Loop::event_sensitivity(int i, double t, const Vec& xm, const Vec& sm, Vec&
   e = sm;
   for (int c = 0; c < n_; ++c)
     for (int r = 0; r < n_; ++r) e[r + n_ * c] += f[r] * tau[c];
-  if (!(std::abs(gdot) > kGrazingTol * scale) || !all_finite(e.data(), n_ * n_)) {
+  if (!events::is_transversal(gdot, scale) || !all_finite(e.data(), n_ * n_)) {
     if (r_.sensitivity_ok) {
       r_.sensitivity_ok = false;
       r_.sensitivity_message = "guard '" + sys_.specs[i].name + "' is crossed tangentially at " +

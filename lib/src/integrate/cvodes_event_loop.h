@@ -15,9 +15,10 @@
 // and, when the reset x+ = R(t*, x-) is applied,
 //   S+  = dR/dx E + dR/dt tau - f(t*, x+) tau (the saltation: S just after the event, t fixed).
 // Where the loop stops at an event (a terminal guard, or any guard with stop_at_event), the
-// returned sensitivity is E, the derivative of x_final = x- along the event. |gdot| at or below
-// 1e-10 (|dg/dx| |f| + |dg/dt|) is a grazing event: the derivative does not exist, and
-// sensitivity_ok is false with a message naming the guard and the time.
+// returned sensitivity is E, the derivative of x_final = x- along the event. A crossing that is
+// not transversal (events::is_transversal: |gdot| <= kGrazingTol (|dg/dx| |f| + |dg/dt|), the
+// one grazing threshold of integrate/event_rules.h) is a grazing event: the derivative does not
+// exist, and sensitivity_ok is false with a message naming the guard and the time.
 #pragma once
 
 #include <string>

@@ -25,6 +25,9 @@
 //    whose remaining sum is at most accumulation_window, the run ends with
 //    Termination::StoppedAtLimitSet, with the accumulation time and state estimated
 //    (integrate/zeno_accumulation.h).
+// Grazing. Where a derivative through an event is taken (the orbit maps' event-time refinement,
+// the CVODES sensitivities, the saltation matrices of orbits/monodromy.h), the crossing must be
+// transversal (is_transversal, kGrazingTol); a grazing crossing is reported, never used.
 #pragma once
 
 #include <ceres/jet.h>
@@ -41,7 +44,24 @@
 
 namespace swc::events {
 
+/// A guard is on its surface where |g| <= kOnGuardTol (rule 2): the rounding of g at a state that
+/// a reset put on the guard. In the units of g.
 inline constexpr double kOnGuardTol = 1e-12;
+
+/// The one grazing threshold. A crossing of guard g at (t, x) with rate
+///   gdot = grad_x g . f(t, x) + dg/dt|_x
+/// is transversal when |gdot| > kGrazingTol (|grad_x g| |f(t, x)| + |dg/dt|_x|): relative to the
+/// largest rate the guard could have for this speed of the flow, i.e. (for a guard that does not
+/// depend on t) the cosine of the angle between the flow and the guard's normal. Dimensionless.
+/// Below it the event time's derivative -(grad_x g . dx) / gdot amplifies a state perturbation
+/// more than 1e10 times the guard's own sensitivity, and a crossing tangential to rounding
+/// (an inflection, a turning point on the surface) has no derivative at all.
+inline constexpr double kGrazingTol = 1e-10;
+
+/// The grazing test above: rate = gdot, scale = |grad_x g| |f| + |dg/dt|_x|.
+inline bool is_transversal(double rate, double scale) {
+  return std::isfinite(rate) && std::abs(rate) > kGrazingTol * scale;
+}
 
 /// True when g moved from the non-firing side to the firing side (or onto zero) between a and b.
 inline bool crosses(Direction d, double ga, double gb) {
@@ -71,6 +91,39 @@ std::array<double, Sys::kMaxGuards> guard_rates(const Sys& sys, double t,
   std::array<double, Sys::kMaxGuards> r{};
   for (int i = 0; i < Sys::kMaxGuards; ++i) r[i] = gj[i].v[0];
   return r;
+}
+
+/// The rate of guard i at (t, x) and the scale of the grazing test (kGrazingTol): rate is
+/// guard_rates(sys, t, x)[i] (bit for bit), scale = |grad_x g_i| |f(t, x)| + |dg_i/dt|_x|, by a
+/// kDim-direction Jet (x) and a one-direction Jet (t).
+struct CrossingRate {
+  double rate = 0.0, scale = 0.0;
+  bool transversal() const { return is_transversal(rate, scale); }
+};
+template <class Sys>
+CrossingRate crossing_rate(const Sys& sys, int i, double t,
+                           const std::array<double, Sys::kDim>& x) {
+  constexpr int n = Sys::kDim;
+  using Jn = ceres::Jet<double, n>;
+  using J1 = ceres::Jet<double, 1>;
+  CrossingRate c;
+  c.rate = guard_rates(sys, t, x)[i];
+  std::array<Jn, n> xn;
+  std::array<J1, n> x1;
+  for (int k = 0; k < n; ++k) {
+    xn[k] = Jn(x[k], k);
+    x1[k] = J1(x[k]);
+  }
+  const Jn gx = sys.guards(Jn(t), xn)[i];
+  const J1 gt = sys.guards(J1(t, 0), x1)[i];
+  const auto f = sys.rhs(t, x);
+  double g2 = 0.0, f2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    g2 += gx.v[k] * gx.v[k];
+    f2 += f[k] * f[k];
+  }
+  c.scale = std::sqrt(g2) * std::sqrt(f2) + std::abs(gt.v[0]);
+  return c;
 }
 
 /// Rule 2: the guard that fires at a segment start, if any (terminal guards first). just_fired is

@@ -386,9 +386,6 @@ class HybridLane {
     return true;
   }
 
-  /// refine_event's transversality threshold (see there).
-  static constexpr double kTransversality = 1e-8;
-
   /// The implicit-function step for the event time. With theta_r = (t_r - t_a) / h the located
   /// point on the step's dense output x(theta) and the value rate r = dg/dtheta at theta_r
   /// (event_rules.h, guard_rates, times h), one Newton correction in T arithmetic
@@ -396,15 +393,16 @@ class HybridLane {
   ///   x_minus = x(theta*)   (dense output at the T-valued theta*),
   /// which for a Jet gives dt*/dx0 = -(dg/dx . dx/dx0 + dg/dt dt_a/dx0) / gdot and
   /// dx_minus/dx0 = dx/dx0 + f dt*/dx0, first-order exact. Checked: the crossing transversal
-  /// (|r| > kTransversality max_j |g(theta_j)|, the largest guard sample of the step), g
-  /// finite, theta* finite and t* inside the located bracket widened by
+  /// (events::is_transversal: |dg/dt| > kGrazingTol (|grad_x g| |f| + |dg/dt|_x|) at the
+  /// located point), g finite, theta* finite and t* inside the located bracket widened by
   /// max(event_time_tol, 1e-10 |h|) on each side (a larger step means a grazing or
   /// ill-conditioned crossing). A failed check ends the run with Termination::EventTimeFailure.
   bool refine_event(const StepRequest<N, T>& rq, const StepOutcome<N, G, T>& out, const Found& ev,
                     T& t_event, State& x_minus) {
     const double h = rq.h;
     const double theta_r = (ev.t - rq.t) / h;
-    const double rate = events::guard_rates(*sys_, ev.t, ev.x)[ev.guard] * h;
+    const events::CrossingRate cr = events::crossing_rate(*sys_, ev.guard, ev.t, ev.x);
+    const double rate = cr.rate * h;
     const std::array<T, N> xr = out.dense.at_theta(theta_r);
     const T gr = sys_->guards(T(ev.t) + shift_, xr)[ev.guard];
     const GuardSpec& spec = sys_->guard(ev.guard);
@@ -414,15 +412,10 @@ class HybridLane {
                  " could not be refined: " + why + " (after " + counts() + ")");
       return false;
     };
-    // Transversality: over the step the guard varies by about its samples' size; a crossing
-    // whose rate (per unit theta) is below kTransversality of that is tangential to rounding.
-    double scale = std::abs(g_[ev.guard]);
-    for (int j = 0; j < M; ++j) scale = std::max(scale, std::abs(out.g[j][ev.guard]));
-    if (!(std::isfinite(rate) && std::abs(rate) > kTransversality * scale))
-      return failed("the crossing is not transversal: dg/dt = " + format_double(rate / h) +
-                    " (|dg/dtheta| = " + format_double(std::abs(rate)) +
-                    " <= " + format_double(kTransversality) + " x the guard's size " +
-                    format_double(scale) + " over the step)");
+    if (!cr.transversal())
+      return failed("the crossing is not transversal: dg/dt = " + format_double(cr.rate) +
+                    ", |dg/dt| <= " + format_double(events::kGrazingTol) +
+                    " x (|grad_x g| |f| + |dg/dt|_x|) = " + format_double(cr.scale));
     if (!std::isfinite(value_of(gr))) return failed("g is not finite at the located time");
     const T theta = T(theta_r) - gr / T(rate);
     const double t_star = rq.t + value_of(theta) * h;

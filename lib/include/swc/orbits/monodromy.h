@@ -215,7 +215,8 @@ bool linearise_event(const Sys& sys, int i, HybridEvent<Sys::kDim>& e) {
     e.f_plus[r] = fp[r];
   }
   e.gdot = e.grad_g.dot(e.f_minus);
-  if (!(std::abs(e.gdot) > 1e-12 * e.grad_g.norm() * e.f_minus.norm())) return false;
+  // The one grazing test (event_rules.h, kGrazingTol); the guards here do not depend on t.
+  if (!events::is_transversal(e.gdot, e.grad_g.norm() * e.f_minus.norm())) return false;
   const MatN<N> fn = e.f_minus * e.grad_g.transpose() / e.gdot;
   e.Pi = MatN<N>::Identity() - fn;
   e.S = e.DR + (e.f_plus - e.DR * e.f_minus) * e.grad_g.transpose() / e.gdot;
