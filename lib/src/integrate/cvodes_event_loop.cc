@@ -26,8 +26,10 @@
 #include "sundials_handles.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
-#include "swc/integrate/hybrid_lane.h"  // dop853::locate_crossing, kGuardSubintervals
-#include "swc/integrate/zeno_accumulation.h"
+#include "swc/integrate/event_application.h"
+#include "swc/integrate/event_rules.h"
+#include "swc/integrate/event_search.h"
+#include "swc/integrate/step_block.h"  // kGuardSubintervals
 
 namespace swc::cvodes_detail {
 namespace {
@@ -48,9 +50,7 @@ using sundials::NonlinearSolver;
 using sundials::Vector;
 using sundials::VectorArray;
 
-std::string at(double t) {
-  return "t = " + format_double(t);
-}
+using events::at_time;
 
 // ---------------------------------------------------------------------------------------------
 // Callbacks: CVODES calls these with user_data = Callbacks*. No exception crosses into C.
@@ -64,7 +64,7 @@ struct Callbacks {
   std::vector<double> jac;   ///< n x n scratch for the sensitivity right-hand side
 
   void note_non_finite(const char* what, double t) {
-    if (non_finite.empty()) non_finite = std::string(what) + " is not finite at " + at(t);
+    if (non_finite.empty()) non_finite = std::string(what) + " is not finite at " + at_time(t);
   }
 };
 
@@ -141,9 +141,8 @@ void error_callback(int code, const char* module, const char* function, char* ms
 
 class Loop {
  public:
-  Loop(const ErasedSystem& sys, const IntegratorOptions& opt, const LoopOptions& lo,
-       const ZenoRule& zeno)
-      : sys_(sys), opt_(opt), lo_(lo), zeno_(zeno), n_(sys.dim), m_(sys.num_guards()) {
+  Loop(const ErasedSystem& sys, const IntegratorOptions& opt, const LoopOptions& lo)
+      : sys_(sys), opt_(opt), lo_(lo), n_(sys.dim), m_(sys.num_guards()) {
     cb_.sys = &sys_;
     cb_.jac.assign(static_cast<std::size_t>(n_) * n_, 0.0);
   }
@@ -152,11 +151,9 @@ class Loop {
 
  private:
   using Vec = std::vector<double>;
-  struct Found {
-    int guard;
-    double t;
-    Vec x;
-  };
+  using Found = events::Candidate<Vec>;
+  struct StepView;
+  struct Apply;
 
   void set_up(double t0);
   void restart(double t);
@@ -179,9 +176,8 @@ class Loop {
   const ErasedSystem& sys_;
   const IntegratorOptions& opt_;
   const LoopOptions& lo_;
-  const ZenoRule& zeno_;
   const int n_, m_;
-  events::AccumulationDetector accumulation_{n_};  // rule 5
+  events::EventBook book_{n_};  // applied resets, rules 4 and 5 (event_application.h)
 
   // Declaration order is destruction order in reverse: CVODES memory goes first, the context last.
   Context ctx_;
@@ -195,17 +191,15 @@ class Loop {
 
   LoopResult r_;
   bool done_ = false;
-  int num_events_ = 0;
   long steps_ = 0, rejected_ = 0, rhs_evals_ = 0, sens_evals_ = 0;  // of finished segments
   double t0_ = 0.0;
   long next_sample_ = 1;  // index k of the next output sample t0 + k output_dt
 
-  double t_ = 0.0;          // the current point: segment start or the end of the last accepted step
-  Vec x_, s_;               // x(t_), and S(t_) (n x n) when sensitivities are on
-  Vec reset_tau_;           // dt*/dx0 of the last applied reset (empty before the first)
-  Vec g_;                   // the guards at (t_, x_)
-  std::vector<int> side_;   // rule (a): the side a guard on its surface at the start counts as
-  std::vector<char> left_;  // whether a guard with a side has really left its surface (find_event)
+  double t_ = 0.0;  // the current point: segment start or the end of the last accepted step
+  Vec x_, s_;       // x(t_), and S(t_) (n x n) when sensitivities are on
+  Vec reset_tau_;   // dt*/dx0 of the last applied reset (empty before the first)
+  Vec g_;           // the guards at (t_, x_)
+  events::StartSides<std::vector<signed char>> sides_;  // rule 2's sides (event_search.h)
 };
 
 void Loop::set_up(double t0) {
@@ -319,28 +313,54 @@ void Loop::sensitivity_at(double t, Vec& s) {
   for (int j = 0; j < n_; ++j) std::copy_n(workS_->col(j), n_, s.data() + j * n_);
 }
 
-/// Rule (a): at a segment start every guard on its surface (|g| <= kOnGuardTol) counts as being
-/// on the side its rate dg/dt points to (Either guards included); 0 when not on the surface or
-/// when the rate is zero (the value itself is used).
+/// Rule 2's sides at a segment start (event_search.h, StartSides).
 void Loop::start_sides() {
   g_.assign(std::max(m_, 1), 0.0);
-  side_.assign(std::max(m_, 1), 0);
-  left_.assign(std::max(m_, 1), 0);
-  if (m_ == 0) return;
-  sys_.guards(t_, x_.data(), g_.data());
-  bool any = false;
-  for (int i = 0; i < m_; ++i) any |= std::abs(g_[i]) <= events::kOnGuardTol;
-  if (!any) return;
-  Vec rate(m_);
-  sys_.guard_rates(t_, x_.data(), rate.data());
-  for (int i = 0; i < m_; ++i)
-    if (std::abs(g_[i]) <= events::kOnGuardTol)
-      side_[i] = rate[i] > 0.0 ? 1 : rate[i] < 0.0 ? -1 : 0;
+  if (m_ > 0) sys_.guards(t_, x_.data(), g_.data());
+  sides_.mark(m_, g_.data(), [&] {
+    Vec rate(m_);
+    sys_.guard_rates(t_, x_.data(), rate.data());
+    return rate;
+  });
 }
 
-/// The earliest admissible crossing in the accepted step [ta, tb] (rules 1 and 3): guards
-/// sampled at ta + j (tb - ta) / M on the interpolant, crossings located by
-/// dop853::locate_crossing to event_time_tol. Inadmissible crossings are counted and skipped.
+/// The loop's view of an accepted step for events::earliest_event: the guard samples gs[j] at
+/// ts[j] and CVODES' interpolant, the step's end state yb at tb.
+struct Loop::StepView {
+  Loop& loop;
+  const std::vector<Vec>& gs;
+  double tb;
+  const double* yb;
+  std::vector<double> skipped_at;  // times of the inadmissible crossings (rule 1)
+  Vec x, g;                        // scratch
+
+  int num_guards() const { return loop.m_; }
+  const GuardSpec& spec(int i) const { return loop.sys_.specs[i]; }
+  double sample(int j, int i) const { return gs[j][i]; }
+  Vec state(double t) {
+    Vec xr;
+    if (t == tb) {
+      xr.assign(yb, yb + loop.n_);
+    } else {
+      loop.interpolate(t, xr);
+    }
+    return xr;
+  }
+  double value(int i, double t) {
+    x = state(t);
+    g.resize(loop.m_);
+    loop.sys_.guards(t, x.data(), g.data());
+    return g[i];
+  }
+  bool admissible(int i, double t, const Vec& xr) const {
+    return loop.sys_.admissible(i, t, xr.data());
+  }
+  void skipped(double t) { skipped_at.push_back(t); }
+};
+
+/// The earliest admissible crossing in the accepted step [ta, tb] (event_search.h): guards
+/// sampled at ta + j (tb - ta) / M on the interpolant. Inadmissible crossings before it are
+/// counted (LoopResult::skipped_crossings).
 std::optional<Loop::Found> Loop::find_event(double ta, double tb, const double* yb, const Vec& gb) {
   constexpr int M = kSubintervals;
   std::array<double, M + 1> ts;
@@ -356,91 +376,10 @@ std::optional<Loop::Found> Loop::find_event(double ta, double tb, const double* 
     gs[j].assign(m_, 0.0);
     sys_.guards(ts[j], xs.data(), gs[j].data());
   }
-  Vec gtmp(m_);
-  const auto state_at = [&](double t, Vec& x) {
-    if (t == tb) {
-      x.assign(yb, yb + n_);
-    } else {
-      interpolate(t, x);
-    }
-  };
-  const double tol = opt_.event_time_tol;
-  std::optional<Found> best;
-  std::vector<double> skipped;
-  for (int i = 0; i < m_; ++i) {
-    const Direction d = sys_.specs[i].direction;
-    const bool terminal = sys_.specs[i].action == GuardAction::Terminate;
-    const auto gi = [&](double t) {
-      Vec x;
-      state_at(t, x);
-      sys_.guards(t, x.data(), gtmp.data());
-      return gtmp[i];
-    };
-    // The values the crossing test sees. A guard with a side (rule (a)) counts as being on that
-    // side while it stays on its surface (|g| <= kOnGuardTol) on the other one: the state has
-    // not yet moved past the rounding of g (CVODES' first steps after a reset can be shorter than
-    // that offset divided by the rate). It has left once a sample is really on its side.
-    std::array<double, M + 1> ge;
-    std::array<bool, M + 1> fake{};
-    for (int j = 0; j <= M; ++j) ge[j] = gs[j][i];
-    if (side_[i] != 0) {
-      const double side = side_[i];
-      ge[0] = side;
-      fake[0] = true;
-      for (int j = 1; j <= M && !left_[i]; ++j) {
-        if (!events::crosses(d, side, ge[j])) {
-          left_[i] = 1;
-        } else if (std::abs(ge[j]) <= events::kOnGuardTol) {
-          ge[j] = side;
-          fake[j] = true;
-        } else {
-          break;  // crossed beyond the surface: a real return, located below
-        }
-      }
-    }
-    for (int j = 0; j < M; ++j) {
-      if (best && ts[j] > best->t + tol) break;  // cannot be earlier or simultaneous
-      double a = ts[j], ga = ge[j];
-      if (!events::crosses(d, ga, ge[j + 1])) continue;
-      if (fake[j]) {
-        // A return from the side the rate points to: locate it from a point that really is on
-        // that side, found by halving towards t_j (a return below the rounding of g fires where
-        // the halving ends).
-        const double side = side_[i];
-        double tau = ts[j + 1] - ts[j];
-        for (int k = 0; k < 60; ++k) {
-          tau *= 0.5;
-          a = ts[j] + tau;
-          ga = gi(a);
-          if (!events::crosses(d, side, ga)) break;
-        }
-        if (events::crosses(d, side, ga)) {
-          Vec xr;
-          state_at(a, xr);
-          if (!sys_.admissible(i, a, xr.data())) {
-            skipped.push_back(a);
-          } else if (!best || a < best->t - tol) {
-            best = Found{i, a, std::move(xr)};
-          }
-          break;
-        }
-      }
-      const double tr = dop853::locate_crossing(gi, d, a, ga, ts[j + 1], ge[j + 1], tol);
-      Vec xr;
-      state_at(tr, xr);
-      if (!sys_.admissible(i, tr, xr.data())) {
-        skipped.push_back(tr);
-        continue;
-      }
-      bool take = !best || tr < best->t - tol;
-      if (best && std::abs(tr - best->t) <= tol)
-        take = terminal && sys_.specs[best->guard].action != GuardAction::Terminate;
-      if (take) best = Found{i, tr, std::move(xr)};
-      break;
-    }
-  }
-  for (const double ts_skip : skipped)
-    if (!best || ts_skip < best->t) ++r_.skipped_crossings;
+  StepView step{*this, gs, tb, yb, {}, {}, {}};
+  std::optional<Found> best = events::earliest_event(ts, opt_.event_time_tol, sides_, step);
+  for (const double t : step.skipped_at)
+    if (!best || t < best->t) ++r_.skipped_crossings;
   return best;
 }
 
@@ -489,7 +428,7 @@ bool Loop::event_sensitivity(int i, double t, const Vec& xm, const Vec& sm, Vec&
     if (r_.sensitivity_ok) {
       r_.sensitivity_ok = false;
       r_.sensitivity_message = "guard '" + sys_.specs[i].name + "' is crossed tangentially at " +
-                               at(t) + " (dg/dt = " + format_double(gdot) +
+                               at_time(t) + " (dg/dt = " + format_double(gdot) +
                                "): the sensitivity does not exist there";
     }
     return false;
@@ -497,89 +436,97 @@ bool Loop::event_sensitivity(int i, double t, const Vec& xm, const Vec& sm, Vec&
   return true;
 }
 
-/// Applies the event of guard i at (t, x-), S- = sm (sensitivities only). Returns false when the
-/// loop ends.
-bool Loop::fire(int i, double t, const Vec& xm, const Vec& sm, bool at_start) {
-  const GuardSpec& g = sys_.specs[i];
-  if (num_events_ >= opt_.max_events) {
-    finish(Termination::MaxEvents, t, xm, sm,
-           "max_events = " + std::to_string(opt_.max_events) + " used up: guard '" + g.name +
-               "' would fire again at " + at(t));
-    return false;
-  }
-  Vec e, tau;
-  const bool terminal = g.action == GuardAction::Terminate;
-  if (lo_.sensitivities) {
+/// The loop's part of events::apply_event (event_application.h) for one event of guard i at
+/// (t, x-), S- = sm (sensitivities only).
+struct Loop::Apply {
+  Loop& loop;
+  int i;
+  double t;
+  const Vec& xm;
+  const Vec& sm;
+  bool at_start;
+  Vec e, tau, xp;
+  bool e_ready = false;
+
+  /// E = dx-(t*(x0))/dx0 and tau = dt*/dx0 (sensitivities only).
+  void event_derivatives() {
+    if (!loop.lo_.sensitivities || e_ready) return;
+    e_ready = true;
+    const GuardSpec& g = loop.sys_.specs[i];
     // A constraint that fires at a segment start was not crossed, so no saltation of its own:
     // the run ends at x0 (at t0) or at the state the last reset left, at that reset's time,
     // which moves with x0: E = S+ + f(t, x+) tau_reset, the derivative of R(x-(t*(x0))).
-    if (at_start && terminal && g.constraint) {
+    if (at_start && g.action == GuardAction::Terminate && g.constraint) {
       e = sm;
-      if (!reset_tau_.empty()) {
-        Vec fp(n_);
-        sys_.rhs(t, xm.data(), fp.data());
-        for (int c = 0; c < n_; ++c)
-          for (int r = 0; r < n_; ++r) e[r + n_ * c] += fp[r] * reset_tau_[c];
+      if (!loop.reset_tau_.empty()) {
+        const int n = loop.n_;
+        Vec fp(n);
+        loop.sys_.rhs(t, xm.data(), fp.data());
+        for (int c = 0; c < n; ++c)
+          for (int r = 0; r < n; ++r) e[r + n * c] += fp[r] * loop.reset_tau_[c];
       }
     } else {
-      event_sensitivity(i, t, xm, sm, e, tau);
+      loop.event_sensitivity(i, t, xm, sm, e, tau);
     }
   }
-  if (terminal || lo_.stop_at_event) {
-    if (opt_.record_events) r_.events.push_back({t, i, xm, xm});
-    record(t, xm);
-    r_.stop_guard = i;
-    r_.stopped_at_start = at_start;
-    finish(terminal ? g.termination : Termination::ReachedTEnd, t, xm, e,
-           "guard '" + g.name + "' fired at " + at(t) +
-               (terminal ? std::string() : std::string(" (stopped before its reset)")));
-    return false;
+  void end_at_event(Termination why, std::string message) {
+    event_derivatives();
+    if (loop.opt_.record_events) loop.r_.events.push_back({t, i, xm, xm});
+    loop.record(t, xm);
+    loop.r_.stop_guard = i;
+    loop.r_.stopped_at_start = at_start;
+    loop.finish(why, t, xm, e, std::move(message));
   }
-  Vec xp(n_);
-  sys_.reset(i, t, xm.data(), xp.data());
-  if (!all_finite(xp.data(), n_)) {
-    finish(Termination::NonFiniteState, t, xm, e,
-           "the reset of guard '" + g.name + "' gave a non-finite state at " + at(t));
-    return false;
+  void end_before(Termination why, std::string message) {
+    loop.finish(why, t, xm, e_ready ? e : sm, std::move(message));
   }
-  if (lo_.sensitivities) {
-    // S+ = dR/dx E + dR/dt tau - f(t, x+) tau.
-    Vec rx(static_cast<std::size_t>(n_) * n_), rt(n_), fp(n_);
-    sys_.reset_jacobian(i, t, xm.data(), rx.data(), rt.data());
-    sys_.rhs(t, xp.data(), fp.data());
-    Vec sp(static_cast<std::size_t>(n_) * n_, 0.0);
-    for (int c = 0; c < n_; ++c) {
-      for (int k = 0; k < n_; ++k) {
-        const double ekc = e[k + n_ * c];
-        for (int r = 0; r < n_; ++r) sp[r + n_ * c] += rx[r + n_ * k] * ekc;
+  bool reset() {
+    event_derivatives();
+    xp.assign(loop.n_, 0.0);
+    loop.sys_.reset(i, t, xm.data(), xp.data());
+    return all_finite(xp.data(), loop.n_);
+  }
+  void apply() {
+    const int n = loop.n_;
+    if (loop.lo_.sensitivities) {
+      // S+ = dR/dx E + dR/dt tau - f(t, x+) tau.
+      Vec rx(static_cast<std::size_t>(n) * n), rt(n), fp(n);
+      loop.sys_.reset_jacobian(i, t, xm.data(), rx.data(), rt.data());
+      loop.sys_.rhs(t, xp.data(), fp.data());
+      Vec sp(static_cast<std::size_t>(n) * n, 0.0);
+      for (int c = 0; c < n; ++c) {
+        for (int k = 0; k < n; ++k) {
+          const double ekc = e[k + n * c];
+          for (int r = 0; r < n; ++r) sp[r + n * c] += rx[r + n * k] * ekc;
+        }
+        for (int r = 0; r < n; ++r) sp[r + n * c] += (rt[r] - fp[r]) * tau[c];
       }
-      for (int r = 0; r < n_; ++r) sp[r + n_ * c] += (rt[r] - fp[r]) * tau[c];
+      loop.s_ = std::move(sp);
+      loop.reset_tau_ = tau;
     }
-    s_ = std::move(sp);
-    reset_tau_ = tau;
+    if (loop.opt_.record_events) loop.r_.events.push_back({t, i, xm, xp});
+    loop.record(t, xm);
+    loop.record(t, xp);
+    loop.t_ = t;
+    loop.x_ = xp;
   }
-  ++num_events_;
-  if (opt_.record_events) r_.events.push_back({t, i, xm, xp});
-  record(t, xm);
-  record(t, xp);
-  t_ = t;
-  x_ = xp;
-  if (accumulation_.push(t, xp.data(), opt_)) {
-    r_.accumulation_time = accumulation_.time();
-    r_.accumulation_ratio = accumulation_.ratio();
-    r_.accumulation_state = accumulation_.state();
-    finish(Termination::StoppedAtLimitSet, t, xp, s_,
-           events::accumulation_message(accumulation_, g.name, at(t)));
-    return false;
+  const double* post_reset_values() const { return xp.data(); }
+  void end_after(Termination why, std::string message) {
+    loop.finish(why, t, xp, loop.s_, std::move(message));
   }
-  if (zeno_(t, i)) {
-    finish(Termination::Zeno, t, xp, s_,
-           std::to_string(opt_.zeno_events) +
-               " events within zeno_window = " + format_double(opt_.zeno_window) +
-               " s, the last (guard '" + g.name + "') at " + at(t));
-    return false;
+  void note_accumulation(const events::AccumulationDetector& a) {
+    loop.r_.accumulation_time = a.time();
+    loop.r_.accumulation_ratio = a.ratio();
+    loop.r_.accumulation_state = a.state();
   }
-  return true;
+  std::string counters() const { return ""; }
+};
+
+/// Applies the event of guard i at (t, x-), S- = sm (sensitivities only). Returns false when the
+/// loop ends.
+bool Loop::fire(int i, double t, const Vec& xm, const Vec& sm, bool at_start) {
+  Apply b{*this, i, t, xm, sm, at_start, {}, {}, {}};
+  return events::apply_event(book_, opt_, sys_.specs[i], t, at_start, lo_.stop_at_event, b);
 }
 
 void Loop::finish(Termination why, double t, const Vec& x, const Vec& s, std::string message) {
@@ -616,7 +563,7 @@ void Loop::fail(int flag) {
     what =
         "the step size fell to h_min = " + format_double(hmin) + " s; CVODES failed with " + name;
   }
-  finish(why, t_, x_, s_, what + " after " + at(t_) + detail);
+  finish(why, t_, x_, s_, what + " after " + at_time(t_) + detail);
 }
 
 LoopResult Loop::execute(double t0, const double* x0_ptr) {
@@ -658,14 +605,14 @@ LoopResult Loop::execute(double t0, const double* x0_ptr) {
       if (attempts() >= opt_.max_steps) {
         finish(Termination::MaxSteps, t_, x_, s_,
                "max_steps = " + std::to_string(opt_.max_steps) +
-                   " (accepted + rejected steps) used up at " + at(t_));
+                   " (accepted + rejected steps) used up at " + at_time(t_));
         break;
       }
       const double h_min = opt_.h_min * std::max(1.0, std::abs(t_));
       if (opt_.h_max > 0.0 && opt_.h_max < h_min) {
         finish(Termination::StepSizeUnderflow, t_, x_, s_,
                "h_max = " + format_double(opt_.h_max) +
-                   " is below h_min max(1, |t|) = " + format_double(h_min) + " at " + at(t_));
+                   " is below h_min max(1, |t|) = " + format_double(h_min) + " at " + at_time(t_));
         break;
       }
       check_flag(CVodeSetMinStep(mem_.get(), h_min), "CVodeSetMinStep");
@@ -681,7 +628,7 @@ LoopResult Loop::execute(double t0, const double* x0_ptr) {
       const double* yp = N_VGetArrayPointer(y_.get());
       if (!all_finite(yp, n_)) {
         finish(Termination::NonFiniteState, t_, x_, s_,
-               "the state became non-finite after " + at(t_));
+               "the state became non-finite after " + at_time(t_));
         break;
       }
       const bool at_end = flag == CV_TSTOP_RETURN || tret >= t_end;
@@ -689,7 +636,7 @@ LoopResult Loop::execute(double t0, const double* x0_ptr) {
         sys_.guards(tret, yp, gb.data());
         if (!all_finite(gb.data(), m_)) {
           finish(Termination::NonFiniteState, t_, x_, s_,
-                 "a guard value is not finite at " + at(tret));
+                 "a guard value is not finite at " + at_time(tret));
           break;
         }
         if (std::optional<Found> ev = find_event(t_, tret, yp, gb)) {
@@ -705,8 +652,7 @@ LoopResult Loop::execute(double t0, const double* x0_ptr) {
       x_.assign(yp, yp + n_);
       if (lo_.sensitivities) sensitivity_at(tret, s_);
       g_.assign(gb.begin(), gb.end());
-      for (int i = 0; i < m_; ++i)
-        if (left_[i]) side_[i] = 0;  // the others are still on their surface, on their side
+      sides_.end_of_step(m_);  // the guards still on their surface keep their side
       sample_until(t_, true);
       if (opt_.output_dt == 0.0 || (at_end && (r_.t.empty() || r_.t.back() != t_))) record(t_, x_);
       if (at_end)
@@ -724,7 +670,7 @@ LoopResult Loop::execute(double t0, const double* x0_ptr) {
 }  // namespace
 
 LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
-                      const IntegratorOptions& opt, const LoopOptions& lo, const ZenoRule& zeno) {
+                      const IntegratorOptions& opt, const LoopOptions& lo) {
   opt.validate();
   require_finite("t0", t0);
   require(opt.t_end > t0, "t_end", opt.t_end, "t_end > t0 = " + format_double(t0));
@@ -733,7 +679,7 @@ LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
           "0 (unbounded) or h_max >= h_min max(1, |t0|) = " + format_double(h_min) + " [s]");
   for (int k = 0; k < sys.dim; ++k) require_finite("x0[" + std::to_string(k) + "]", x0[k]);
   SWC_CHECK(sys.dim > 0 && sys.rhs && sys.guards && sys.admissible && sys.reset &&
-                sys.segment_start && sys.guard_rates && zeno,
+                sys.segment_start && sys.guard_rates,
             "incomplete ErasedSystem");
   require(lo.just_fired >= -1 && lo.just_fired < sys.num_guards(), "just_fired", lo.just_fired,
           "-1 or a guard index of the system");
@@ -748,31 +694,29 @@ LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
     require(sundials::all_finite(lo.s0.data(), static_cast<int>(lo.s0.size())), "s0", 0.0,
             "finite entries");
   }
-  Loop loop(sys, opt, lo, zeno);
+  Loop loop(sys, opt, lo);
   return loop.execute(t0, x0);
 }
 
-RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const ZenoRule& zeno) {
-  return run(sys, t0, x0, opt, CvodesSolver{}, zeno);
+RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt) {
+  return run(sys, t0, x0, opt, CvodesSolver{});
 }
 
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const CvodesSolver& solver, const ZenoRule& zeno) {
+              const CvodesSolver& solver) {
   LoopOptions lo;
   lo.method = solver.method;
   lo.iteration = solver.iteration;
-  LoopResult r = event_loop(sys, t0, x0, opt, lo, zeno);
+  LoopResult r = event_loop(sys, t0, x0, opt, lo);
   return std::move(static_cast<RunResult&>(r));
 }
 
 SensitivityRun run_sensitivity(const ErasedSystem& sys, double t0, const double* x0,
-                               const IntegratorOptions& opt, CvodesMethod method,
-                               const ZenoRule& zeno) {
+                               const IntegratorOptions& opt, CvodesMethod method) {
   LoopOptions lo;
   lo.method = method;
   lo.sensitivities = true;
-  LoopResult r = event_loop(sys, t0, x0, opt, lo, zeno);
+  LoopResult r = event_loop(sys, t0, x0, opt, lo);
   SensitivityRun s;
   static_cast<RunResult&>(s) = std::move(static_cast<RunResult&>(r));
   s.sensitivity = std::move(r.sensitivity);

@@ -4,8 +4,9 @@
 //
 // The loop integrates dx/dt = f(t, x) step by step with CVode (CV_ONE_STEP), samples the guards
 // on each accepted step's interpolant and takes the first admissible crossing in its direction
-// (integrate/event_rules.h with the segment-start sides), then resets and re-initialises CVODES,
-// or stops. The full statement of the rules is at the top of swc/integrate/cvodes.h.
+// (events::earliest_event of integrate/event_search.h, with the segment-start sides), then
+// applies it (events::apply_event, integrate/event_application.h: resets and re-initialises
+// CVODES, or stops). The full statement of the rules is at the top of swc/integrate/cvodes.h.
 //
 // Sensitivities (LoopOptions::sensitivities). The loop also integrates S = dx/dx0 (n x n, from
 // S(t0) = LoopOptions::s0) by CVodeSensInit (CV_STAGGERED, S in the error test, tolerances from
@@ -53,6 +54,6 @@ struct LoopResult : RunResult {
 /// loop options (swc::InvalidArgument); SUNDIALS set-up failures throw swc::InternalError naming
 /// the function; integration failures are terminations.
 LoopResult event_loop(const ErasedSystem& sys, double t0, const double* x0,
-                      const IntegratorOptions& opt, const LoopOptions& lo, const ZenoRule& zeno);
+                      const IntegratorOptions& opt, const LoopOptions& lo);
 
 }  // namespace swc::cvodes_detail

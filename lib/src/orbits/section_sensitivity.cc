@@ -89,8 +89,7 @@ Erased event_jacobian(const ErasedSystem& sys, double t0, const double* x0, int 
   lo.stop_at_event = true;
   const std::size_t nn = static_cast<std::size_t>(sys.dim) * sys.dim;
   if (s0 != nullptr) lo.s0.assign(s0, s0 + nn);
-  const cvodes_detail::ZenoRule no_zeno = [](double, int) { return false; };
-  cvodes_detail::LoopResult r = cvodes_detail::event_loop(sys, t0, x0, io, lo, no_zeno);
+  cvodes_detail::LoopResult r = cvodes_detail::event_loop(sys, t0, x0, io, lo);
 
   Erased e;
   e.x = std::move(r.x_final);

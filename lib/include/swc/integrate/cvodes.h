@@ -30,23 +30,21 @@
 //   * t_end is CVODES' stop time: no step passes it, the last one ends exactly there, and no
 //     event after t_end is accepted.
 //
-// Events follow integrate/event_rules.h. After every accepted CVODES step [t_a, t_b] the guards
-// are sampled at t_a + j (t_b - t_a) / M, j = 0..M (M = dop853::kGuardSubintervals, as DOP853),
-// on CVODES' interpolating polynomial (the Nordsieck history, CVodeGetDky); a sign change in a
-// guard's direction (events::crosses) is located on the same polynomial by
-// dop853::locate_crossing to event_time_tol, and the end of the final bracket, where the guard
-// has crossed, is the event (so g(x_minus) lies on the firing side, rule 1). Inadmissible
-// crossings are skipped and the search goes on; the earliest admissible crossing wins, ties
-// within event_time_tol by rule 3. CVODES' own rootfinder (CVodeRootInit) is not used: it takes a
+// Events follow integrate/event_rules.h, by the code the DOP853 driver runs too. After every
+// accepted CVODES step [t_a, t_b] the guards are sampled at t_a + j (t_b - t_a) / M, j = 0..M
+// (M = dop853::kGuardSubintervals, as DOP853), on CVODES' interpolating polynomial (the Nordsieck
+// history, CVodeGetDky), and events::earliest_event (integrate/event_search.h) searches the step
+// on that polynomial: crossings in a guard's direction located by events::locate_crossing to
+// event_time_tol (the end of the final bracket, where the guard has crossed, is the event, so
+// g(x_minus) lies on the firing side), inadmissible crossings skipped, the earliest admissible
+// one taken, ties within event_time_tol by rule 3, and the segment-start sides: every guard on
+// its surface at a segment start counts as being on the side its rate points to until it has
+// left the surface (events::StartSides). Rule 2 (a guard on its surface moving in its firing
+// direction, admissible, and not the one just reset, fires at once) is
+// events::fires_at_segment_start, and an event is applied by events::apply_event
+// (integrate/event_application.h). CVODES' own rootfinder (CVodeRootInit) is not used: it takes a
 // guard's side at a segment start from its rounded value (1e-17 of either sign after a reset)
-// and masks exact zeros by a rule of its own, so it cannot state rule (a) below. Segment starts
-// (t0 and after every reset):
-//   (a) every guard on its surface (|g| <= events::kOnGuardTol) counts as being on the side its
-//       rate dg/dt points to, Either guards included (side = sign of the rate), so a start never
-//       fires spuriously and a return to the surface is seen as a crossing (located from a point
-//       that really is on that side, found by halving towards the start);
-//   (b) rule 2: a guard on its surface moving in its firing direction, admissible, and not the
-//       one just reset, fires at once.
+// and masks exact zeros by a rule of its own, so it cannot state the segment-start sides.
 // At an accepted event the reset is applied and CVODES is re-initialised at the event time
 // (CVodeReInit, and CVodeSensReInit with the saltation-corrected S; the stop/modify/re-init
 // pattern of SUNDIALS' cvDisc example). The event time is exact to event_time_tol for the
@@ -77,7 +75,6 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
-#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -120,13 +117,8 @@ struct RunResult {
   std::vector<double> accumulation_state;  ///< empty unless StoppedAtLimitSet
 };
 
-/// Rule 4, supplied by the typed caller: told of every accepted event (time, guard), it returns
-/// true when the run must end with Termination::Zeno.
-using ZenoRule = std::function<bool(double t, int guard)>;
-
 /// The backend proper (lib/src/integrate/cvodes_event_loop.cc). x0 has sys.dim entries.
-RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const ZenoRule& zeno);
+RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt);
 
 /// A run with sensitivities: RunResult and dx_final/dx0 (n x n column-major).
 struct SensitivityRun : RunResult {
@@ -135,8 +127,7 @@ struct SensitivityRun : RunResult {
   std::string sensitivity_message;
 };
 SensitivityRun run_sensitivity(const ErasedSystem& sys, double t0, const double* x0,
-                               const IntegratorOptions& opt, CvodesMethod method,
-                               const ZenoRule& zeno);
+                               const IntegratorOptions& opt, CvodesMethod method);
 
 template <int N>
 HybridRunResult<N> typed_run(RunResult&& d) {
@@ -173,13 +164,7 @@ template <class Sys>
 HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
                                             const std::array<double, Sys::kDim>& x0,
                                             const IntegratorOptions& opt) {
-  events::RecentEvents recent;  // rule 4
-  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
-    recent.push(t);
-    return recent.is_zeno(opt);
-  };
-  return cvodes_detail::typed_run<Sys::kDim>(
-      cvodes_detail::run(erase(sys), t0, x0.data(), opt, zeno));
+  return cvodes_detail::typed_run<Sys::kDim>(cvodes_detail::run(erase(sys), t0, x0.data(), opt));
 }
 
 /// A hybrid run with forward sensitivities: the run of integrate_cvodes (same rules, same
@@ -200,13 +185,8 @@ SensitivityRunResult<Sys::kDim> integrate_cvodes_sensitivity(
     const Sys& sys, double t0, const std::array<double, Sys::kDim>& x0,
     const IntegratorOptions& opt, CvodesMethod method = CvodesMethod::Bdf) {
   constexpr int n = Sys::kDim;
-  events::RecentEvents recent;  // rule 4
-  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
-    recent.push(t);
-    return recent.is_zeno(opt);
-  };
   cvodes_detail::SensitivityRun d =
-      cvodes_detail::run_sensitivity(erase(sys), t0, x0.data(), opt, method, zeno);
+      cvodes_detail::run_sensitivity(erase(sys), t0, x0.data(), opt, method);
   SensitivityRunResult<n> r;
   static_cast<HybridRunResult<n>&>(r) =
       cvodes_detail::typed_run<n>(std::move(static_cast<cvodes_detail::RunResult&>(d)));

@@ -41,7 +41,7 @@ struct CvodesSolver {
 namespace cvodes_detail {
 /// The backend with a configuration (lib/src/integrate/cvodes_event_loop.cc).
 RunResult run(const ErasedSystem& sys, double t0, const double* x0, const IntegratorOptions& opt,
-              const CvodesSolver& solver, const ZenoRule& zeno);
+              const CvodesSolver& solver);
 }  // namespace cvodes_detail
 
 /// A hybrid run of sys from (t0, x0) to opt.t_end with CVODES configured by `solver`.
@@ -50,13 +50,8 @@ HybridRunResult<Sys::kDim> integrate_cvodes(const Sys& sys, double t0,
                                             const std::array<double, Sys::kDim>& x0,
                                             const IntegratorOptions& opt,
                                             const CvodesSolver& solver) {
-  events::RecentEvents recent;  // rule 4
-  const auto zeno = [&recent, &opt](double t, int /*guard*/) {
-    recent.push(t);
-    return recent.is_zeno(opt);
-  };
   return cvodes_detail::typed_run<Sys::kDim>(
-      cvodes_detail::run(erase(sys), t0, x0.data(), opt, solver, zeno));
+      cvodes_detail::run(erase(sys), t0, x0.data(), opt, solver));
 }
 
 }  // namespace swc

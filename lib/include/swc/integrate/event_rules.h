@@ -1,7 +1,11 @@
-// swc/integrate/event_rules.h — the event semantics shared by every backend. The one DOP853 event
-// driver that implements them for the scalar, batched and Jet runs is integrate/hybrid_lane.h;
-// the CVODES backend's one event loop (lib/src/integrate/cvodes_event_loop.h) follows the same
-// rules, sampling the guards on CVODES' interpolant at the same points of every step.
+// swc/integrate/event_rules.h — the event semantics shared by every backend, and the pieces of
+// them that are not tied to a step: the tolerances, the crossing test, guard rates, rule 2 at a
+// segment start and rule 4's ring. The rest is written once beside it: the search of a step
+// (segment-start sides, location, the earliest admissible candidate: integrate/event_search.h)
+// and the application of an event (reset, terminal, rules 3-5: integrate/event_application.h).
+// The DOP853 driver (integrate/hybrid_lane.h: the scalar, batched and Jet runs) and the CVODES
+// event loop (lib/src/integrate/cvodes_event_loop.h) both call them; they differ only in how a
+// step is taken and sampled (docs/event-rules.md).
 //
 // 1. Crossing. Guard i fires in a step [t_a, t_b] at the first t* in (t_a, t_b] where g_i crosses
 //    zero in its direction (guard.h) and sys.admissible(i, t*, x(t*)) holds. Inadmissible
@@ -16,6 +20,8 @@
 //    A constraint guard (GuardSpec::constraint, terminal) that is admissible and strictly on its
 //    firing side there (beyond kOnGuardTol) fires at once as well: the state is outside the
 //    constraint without having crossed it (a contact force that an impact left negative).
+//    Every other guard on its surface counts as being on the side its rate points to until it
+//    has left the surface (event_search.h, StartSides).
 // 3. Simultaneous events. When several guards fire at the same time (to event_time_tol), the one
 //    with the smallest index is taken; a terminal guard takes precedence over a reset guard.
 // 4. Zeno. When the last IntegratorOptions::zeno_events events span less than zeno_window

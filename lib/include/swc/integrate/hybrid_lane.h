@@ -3,8 +3,10 @@
 // integrator (integrate_dop853), every lane of the batched integrator (integrate_batch), and the
 // stride, section and first-event maps of the orbit tools on double and on ceres::Jet
 // (orbits/section_map.h: flow_to_event runs a HybridLane<Sys, Jet> with stop_at_first_event and
-// refine_event_time). One rule set for all of them: event_rules.h, with the segment-start sides
-// of mark_start_sides, h_min and max_steps from IntegratorOptions, the last step clipped at t_end.
+// refine_event_time). One rule set for all of them, and for the CVODES loop too: event_rules.h,
+// the step's search of event_search.h (segment-start sides, the earliest admissible candidate)
+// and the application of event_application.h; h_min and max_steps from IntegratorOptions, the
+// last step clipped at t_end.
 //
 // A HybridLane is one trajectory's state machine: step-size control, the clipping of the last
 // step, guard crossings, their location on the dense output, resets, the event rules of
@@ -35,10 +37,11 @@
 // Hairer's controller (safety 0.9, h_new/h in [0.333, 6]); Hairer's initial step at every segment
 // start; the last step clipped to end exactly at t_end (stretched when it would end within 1 % of
 // its length before t_end); a non-finite trial retried with h / 10; guards sampled at the step's
-// ends and kGuardSubintervals - 1 interior points; crossings located by Anderson–Björck false
-// position to event_time_tol; inadmissible crossings skipped; simultaneous crossings resolved by
-// rule 3; resets, rule 2 at segment starts (the guard that just fired excluded), the Zeno
-// accumulation detector (rule 5, zeno_accumulation.h), Zeno (rule 4), max_events, max_steps,
+// ends and kGuardSubintervals - 1 interior points; the search of event_search.h (crossings
+// located by Anderson–Björck false position to event_time_tol, inadmissible crossings skipped,
+// simultaneous crossings resolved by rule 3, the segment-start sides); rule 2 at segment starts
+// (the guard that just fired excluded); events applied by event_application.h (resets, terminal
+// guards, max_events, the Zeno accumulation detector of rule 5, Zeno of rule 4); max_steps,
 // step-size underflow, non-finite states.
 #pragma once
 
@@ -56,58 +59,14 @@
 #include "swc/hybrid/guard.h"
 #include "swc/integrate/dop853.h"
 #include "swc/integrate/dop853_flow.h"
+#include "swc/integrate/event_application.h"
 #include "swc/integrate/event_rules.h"
+#include "swc/integrate/event_search.h"
 #include "swc/integrate/hybrid_run.h"
 #include "swc/integrate/step_block.h"  // kGuardSubintervals
 #include "swc/integrate/zeno_accumulation.h"
 
 namespace swc::dop853 {
-
-/// Locates a crossing of a guard g in direction d inside [a, b], given ga = g(a) and gb = g(b)
-/// with events::crosses(d, ga, gb). Returns t in (a, b] with crosses(d, ga, g(t)) (the firing side)
-/// at most tol (or one ulp) after a point found on the non-firing side. Anderson–Björck false
-/// position; every trial point keeps tol/4 from the bracket's ends (so a one-sided approach
-/// closes the bracket), and bisection is used whenever two iterations have not halved it.
-template <class G>
-double locate_crossing(const G& g, Direction d, double a, double ga, double b, double gb,
-                       double tol, double* a_out = nullptr) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double g_left = ga;
-  double fa = ga, fb = gb;
-  int side = 0;                 // which end moved last: -1 a, +1 b
-  double w1 = kInf, w2 = kInf;  // the bracket's width one and two iterations ago
-  for (int it = 0; it < 400 && b - a > tol; ++it) {
-    const double width = b - a, margin = 0.25 * tol;
-    double c = a + 0.5 * width;
-    if (width <= 0.5 * w2 && fb != fa) {
-      const double s = b - fb * (width / (fb - fa));
-      if (s > a && s < b) c = std::clamp(s, a + margin, b - margin);
-    }
-    if (!(c > a && c < b)) break;  // a and b are neighbouring doubles
-    const double gc = g(c);
-    if (events::crosses(d, g_left, gc)) {
-      if (side == +1) {  // a kept twice: scale its value
-        const double m = 1.0 - gc / fb;
-        fa *= m > 0.0 ? m : 0.5;
-      }
-      b = c;
-      fb = gc;
-      side = +1;
-    } else {
-      if (side == -1) {
-        const double m = 1.0 - gc / fa;
-        fb *= m > 0.0 ? m : 0.5;
-      }
-      a = c;
-      fa = gc;
-      side = -1;
-    }
-    w2 = w1;
-    w1 = width;
-  }
-  if (a_out != nullptr) *a_out = a;
-  return b;
-}
 
 /// The step a lane asks for: length h from (t, x) with k0 = f(t, x); t_new is where it ends
 /// (t + h, or exactly t_end for the last step). T is the lane's state scalar (double, or a
@@ -141,10 +100,10 @@ struct StepOutcome {
   std::array<std::array<double, G>, kGuardSubintervals> g;  ///< g[j-1]: at theta = j / M
   long rhs_evaluations = 0;  ///< evaluations of f the driver spent on this step
   /// false: the driver has checked that no guard can have crossed in this step (every
-  /// consecutive pair of the samples guard_values(), g[0..M-1] has a product > 0) and that the
-  /// lane is not departing() a guard; the lane then skips the event search, and `dense` (unless
-  /// output_dt > 0) and g[0..M-2] need not be set. The search would have found nothing, so the
-  /// result is the same either way; true (the default) always searches.
+  /// consecutive pair of the samples guard_values(), g[0..M-1] has a product > 0) and that no
+  /// guard of the lane counts as on a side (departing()); the lane then skips the event search, and
+  /// `dense` (unless output_dt > 0) and g[0..M-2] need not be set. The search would have found
+  /// nothing, so the result is the same either way; true (the default) always searches.
   bool search = true;
 
   const DenseOutput<double, N>& value_dense() const {
@@ -214,11 +173,10 @@ class HybridLane {
   const State& final_state() const { return x_final_; }
   /// The guard values at (t(), x()): the first of a step's guard samples.
   const std::array<double, G>& guard_values() const { return g_; }
-  /// Whether the next step starts on a guard that it departs from (event rule 2's side marks):
-  /// such a step always needs the event search (StepOutcome::search).
-  bool departing() const {
-    return std::any_of(departing_.begin(), departing_.end(), [](bool d) { return d; });
-  }
+  /// Whether some guard still counts as on the side its rate pointed to at the segment start
+  /// (event_search.h, StartSides): such a step always needs the event search
+  /// (StepOutcome::search).
+  bool departing() const { return sides_.active(); }
 
   /// Fills rq with the next step, or ends the run (budgets, underflow) and returns false.
   bool begin_step(StepRequest<N, T>& rq) {
@@ -300,7 +258,7 @@ class HybridLane {
         dense_ = nullptr;
         return;
       }
-      departing_.fill(false);
+      sides_.end_of_step(sys_->num_guards());
     }
     if (opt_->output_dt > 0.0)
       sample_until(t_new, true, t_new, values(out.y1));
@@ -323,12 +281,7 @@ class HybridLane {
   }
 
  private:
-  struct Found {
-    int guard;
-    double t;       ///< located time: the bracket's end on the firing side
-    double t_left;  ///< the bracket's end on the non-firing side (t_left <= t)
-    Values x;       ///< the value state at t
-  };
+  using Found = events::Candidate<Values>;  ///< guard, located t, t_left, the value state at t
 
   static Values values(const State& x) {
     if constexpr (kIsDouble)
@@ -341,7 +294,7 @@ class HybridLane {
 
   std::string counts() const {
     return std::to_string(r_.steps) + " steps (" + std::to_string(r_.rejected_steps) +
-           " rejected), " + std::to_string(applied_) + " resets";
+           " rejected), " + std::to_string(book_.applied()) + " resets";
   }
 
   void finish(Termination why, double t, const State& x, std::string message) {
@@ -429,64 +382,62 @@ class HybridLane {
     return true;
   }
 
+  /// The lane's part of events::apply_event (event_application.h) for one event.
+  struct Apply {
+    HybridLane* lane;
+    int i;
+    double t;
+    const T& t_event;
+    const State& x_minus;
+    bool at_start;
+    State x_plus{};
+    Values xp{};
+
+    void end_at_event(Termination why, std::string message) {
+      HybridLane& l = *lane;
+      const Values xm = values(x_minus);
+      if (l.ctl_.stop_at_first_event) l.first_ = FirstEvent<N, T>{i, t_event, x_minus, at_start};
+      if (l.opt_->record_events) l.r_.events.push_back({t, i, xm, xm});
+      l.record(t, xm);
+      l.finish(why, t, x_minus, std::move(message));
+    }
+    void end_before(Termination why, std::string message) {
+      lane->finish(why, t, x_minus, std::move(message));
+    }
+    bool reset() {
+      x_plus = lane->sys_->reset(i, t_event, x_minus);
+      xp = values(x_plus);
+      return all_finite(xp);
+    }
+    void apply() {
+      HybridLane& l = *lane;
+      const Values xm = values(x_minus);
+      if (l.opt_->record_events) l.r_.events.push_back(EventRecord<N>{t, i, xm, xp});
+      l.record(t, xm);
+      l.record(t, xp);
+      l.t_ = t;
+      l.x_ = x_plus;
+      if constexpr (!kIsDouble) l.shift_ = t_event - T(t);
+    }
+    const double* post_reset_values() const { return xp.data(); }
+    void end_after(Termination why, std::string message) {
+      lane->finish(why, t, x_plus, std::move(message));
+    }
+    void note_accumulation(const events::AccumulationDetector& a) {
+      HybridRunResult<N>& r = lane->r_;
+      r.accumulation_time = a.time();
+      r.accumulation_ratio = a.ratio();
+      for (int k = 0; k < N; ++k) r.accumulation_state[k] = a.state()[k];
+    }
+    std::string counters() const { return " after " + lane->counts(); }
+  };
+
   /// Applies the event of guard i at time t (t_event in T) with the state x_minus just before
-  /// it. Returns false when the run ends.
+  /// it (event_application.h). Returns false when the run ends.
   bool fire(int i, double t, const T& t_event, const State& x_minus, bool at_start) {
-    const GuardSpec& g = sys_->guard(i);
-    if (ctl_.stop_at_first_event) {
-      first_ = FirstEvent<N, T>{i, t_event, x_minus, at_start};
-      if (opt_->record_events) r_.events.push_back({t, i, values(x_minus), values(x_minus)});
-      record(t, values(x_minus));
-      const bool terminal = g.action == GuardAction::Terminate;
-      finish(terminal ? g.termination : Termination::ReachedTEnd, t, x_minus,
-             "guard '" + g.name + "' fired at " + at(t) + (at_start ? " (segment start)" : "") +
-                 " after " + counts() + (terminal ? "" : "; stopped before its reset"));
-      return false;
-    }
-    if (applied_ >= opt_->max_events) {
-      finish(Termination::MaxEvents, t, x_minus,
-             "max_events = " + std::to_string(opt_->max_events) + " used up: guard '" + g.name +
-                 "' would fire again at " + at(t) + " after " + counts());
-      return false;
-    }
-    if (g.action == GuardAction::Terminate) {
-      if (opt_->record_events) r_.events.push_back({t, i, values(x_minus), values(x_minus)});
-      record(t, values(x_minus));
-      finish(g.termination, t, x_minus,
-             "guard '" + g.name + "' fired at " + at(t) + " after " + counts());
-      return false;
-    }
-    const State x_plus = sys_->reset(i, t_event, x_minus);
-    const Values xm = values(x_minus), xp = values(x_plus);
-    if (!all_finite(xp)) {
-      finish(Termination::NonFiniteState, t, x_minus,
-             "the reset of guard '" + g.name + "' gave a state that is not finite at " + at(t));
-      return false;
-    }
-    ++applied_;
-    if (opt_->record_events) r_.events.push_back(EventRecord<N>{t, i, xm, xp});
-    recent_.push(t);
-    record(t, xm);
-    record(t, xp);
-    t_ = t;
-    x_ = x_plus;
-    if constexpr (!kIsDouble) shift_ = t_event - T(t);
-    if (accumulation_.push(t, xp.data(), *opt_)) {
-      r_.accumulation_time = accumulation_.time();
-      r_.accumulation_ratio = accumulation_.ratio();
-      for (int k = 0; k < N; ++k) r_.accumulation_state[k] = accumulation_.state()[k];
-      finish(Termination::StoppedAtLimitSet, t, x_plus,
-             events::accumulation_message(accumulation_, g.name, at(t)));
-      return false;
-    }
-    if (recent_.is_zeno(*opt_)) {
-      finish(Termination::Zeno, t, x_plus,
-             std::to_string(opt_->zeno_events) +
-                 " events within zeno_window = " + format_double(opt_->zeno_window) +
-                 " s, the last (guard '" + g.name + "') at " + at(t));
-      return false;
-    }
-    return true;
+    Apply b{this, i, t, t_event, x_minus, at_start};
+    return events::apply_event(book_, *opt_, sys_->guard(i), t, at_start, ctl_.stop_at_first_event,
+                               b);
   }
 
   /// f(t, x) in the lane's scalar, at the segment's (possibly derivative-carrying) time.
@@ -514,7 +465,7 @@ class HybridLane {
       return;
     }
     g_ = sys_->guards(t_, xv);
-    mark_start_sides(xv);
+    sides_.mark(sys_->num_guards(), g_.data(), [&] { return events::guard_rates(*sys_, t_, xv); });
     h_max_ = opt_->h_max > 0.0 ? opt_->h_max : opt_->t_end - t0_;
     if (first && opt_->h_initial > 0.0) {
       h_ = opt_->h_initial;
@@ -530,95 +481,38 @@ class HybridLane {
     if (t_ >= opt_->t_end) finish_at_end();
   }
 
-  /// A guard on its surface (|g| <= kOnGuardTol) at a segment start counts as being on the side
-  /// its rate dg/dt points to (Either guards included), whatever the sign of its rounded value:
-  ///  * towards the firing side (Rising: up, Falling: down): its start value is set on the firing
-  ///    side, so the start itself is never a crossing (rule 2 has already fired such a guard when
-  ///    it could: it is the guard just reset, or inadmissible there);
-  ///  * towards a non-firing side (Rising: down, Falling: up, Either: either way) it is departing:
-  ///    in the first accepted step the start counts as that side, so that a return to the
-  ///    surface inside the first subinterval (a short excursion, as in the accumulating leg
-  ///    exchanges near L+) is seen as a crossing (see find_event).
-  /// A zero rate (grazing start) leaves the rounded value as it is.
-  void mark_start_sides(const Values& xv) {
-    departing_.fill(false);
-    start_side_.fill(0.0);
-    bool any = false;
-    for (int i = 0; i < sys_->num_guards(); ++i) any |= std::abs(g_[i]) <= events::kOnGuardTol;
-    if (!any) return;
-    const auto rate = events::guard_rates(*sys_, t_, xv);
-    for (int i = 0; i < sys_->num_guards(); ++i) {
-      if (!(std::abs(g_[i]) <= events::kOnGuardTol) || rate[i] == 0.0) continue;
-      const double side = rate[i] > 0.0 ? 1.0 : -1.0;
-      const Direction d = sys_->guard(i).direction;
-      const bool firing_side =
-          (d == Direction::Rising && side > 0.0) || (d == Direction::Falling && side < 0.0);
-      if (firing_side) {
-        g_[i] = side * std::max(std::abs(g_[i]), std::numeric_limits<double>::min());
-      } else {
-        departing_[i] = true;
-        start_side_[i] = side;
-      }
-    }
-  }
-
   void finish_at_end() {
     finish(Termination::ReachedTEnd, opt_->t_end, x_,
            "reached t_end = " + format_double(opt_->t_end) + " after " + counts());
   }
 
-  /// Earliest admissible crossing in the accepted step (rules 1 and 3), on the value part.
-  std::optional<Found> find_event(const StepRequest<N, T>& rq,
-                                  const StepOutcome<N, G, T>& out) const {
-    const DenseOutput<double, N>& dense = out.value_dense();
+  /// The lane's view of an accepted step for events::earliest_event (event_search.h), on the
+  /// value part of its dense output.
+  struct StepView {
+    const HybridLane* lane;
+    const StepRequest<N, T>& rq;
+    const StepOutcome<N, G, T>& out;
+    const DenseOutput<double, N>& dense;
+
+    int num_guards() const { return lane->sys_->num_guards(); }
+    const GuardSpec& spec(int i) const { return lane->sys_->guard(i); }
+    double sample(int j, int i) const { return j == 0 ? lane->g_[i] : out.g[j - 1][i]; }
+    double value(int i, double t) const { return lane->sys_->guards(t, dense.at_time(t))[i]; }
+    Values state(double t) const { return t == rq.t_new ? values(out.y1) : dense.at_time(t); }
+    bool admissible(int i, double t, const Values& x) const {
+      return lane->sys_->admissible(i, t, x);
+    }
+    void skipped(double) const {}
+  };
+
+  /// Earliest admissible crossing in the accepted step (rules 1-3, event_search.h).
+  std::optional<Found> find_event(const StepRequest<N, T>& rq, const StepOutcome<N, G, T>& out) {
     std::array<double, M + 1> ts;
     ts[0] = rq.t;
     for (int j = 1; j < M; ++j) ts[j] = rq.t + rq.h * (static_cast<double>(j) / M);
     ts[M] = rq.t_new;
-    const auto g_at = [&](int j, int i) { return j == 0 ? g_[i] : out.g[j - 1][i]; };
-    const double tol = opt_->event_time_tol;
-    std::optional<Found> best;
-    for (int i = 0; i < sys_->num_guards(); ++i) {
-      const Direction d = sys_->guard(i).direction;
-      const bool terminal = sys_->guard(i).action == GuardAction::Terminate;
-      const auto gi = [&](double t) { return sys_->guards(t, dense.at_time(t))[i]; };
-      for (int j = 0; j < M; ++j) {
-        if (best && ts[j] > best->t + tol) break;  // cannot be earlier or simultaneous
-        double a = ts[j], ga = g_at(j, i);
-        if (j == 0 && departing_[i]) {
-          // The start counts as the side it departs to; find a sampled point that really is on
-          // it by halving towards the start (within 60 halvings it is, unless the excursion is
-          // below the rounding of g, in which case the guard fires at once).
-          const double side = start_side_[i];
-          if (!events::crosses(d, side, g_at(1, i))) continue;
-          double tau = ts[1] - ts[0];
-          for (int k = 0; k < 60; ++k) {
-            tau *= 0.5;
-            ga = gi(ts[0] + tau);
-            a = ts[0] + tau;
-            if (!events::crosses(d, side, ga)) break;
-          }
-          if (events::crosses(d, side, ga)) {
-            const Values xr = dense.at_time(a);
-            if (sys_->admissible(i, a, xr) && (!best || a < best->t - tol))
-              best = Found{i, a, ts[0], xr};
-            break;
-          }
-        } else if (!events::crosses(d, ga, g_at(j + 1, i))) {
-          continue;
-        }
-        double t_left = a;
-        const double tr = locate_crossing(gi, d, a, ga, ts[j + 1], g_at(j + 1, i), tol, &t_left);
-        const Values xr = tr == rq.t_new ? values(out.y1) : dense.at_time(tr);
-        if (!sys_->admissible(i, tr, xr)) continue;
-        bool take = !best || tr < best->t - tol;
-        if (best && std::abs(tr - best->t) <= tol)
-          take = terminal && sys_->guard(best->guard).action != GuardAction::Terminate;
-        if (take) best = Found{i, tr, t_left, xr};
-        break;
-      }
-    }
-    return best;
+    StepView step{this, rq, out, out.value_dense()};
+    return events::earliest_event(ts, opt_->event_time_tol, sides_, step);
   }
 
   const Sys* sys_;
@@ -627,18 +521,15 @@ class HybridLane {
   double t0_;
   double t_;
   State x_;
-  T shift_ = T(0.0);                               ///< derivative part of the segment start time
-  State k0_{};                                     ///< f(t_, x_)
-  std::array<double, G> g_{};                      ///< guard values at (t_, x_)
-  std::array<bool, G> departing_{};                ///< see mark_start_sides
-  std::array<double, G> start_side_{};             ///< the side a departing guard moves to
-  const DenseOutput<double, N>* dense_ = nullptr;  ///< the current step's, inside end_step
+  T shift_ = T(0.0);           ///< derivative part of the segment start time
+  State k0_{};                 ///< f(t_, x_)
+  std::array<double, G> g_{};  ///< guard values at (t_, x_)
+  events::StartSides<std::array<signed char, G>> sides_;  ///< rule 2's sides (event_search.h)
+  const DenseOutput<double, N>* dense_ = nullptr;         ///< the current step's, inside end_step
   double h_ = 0.0, h_max_ = 0.0, err_old_ = 1e-4;
   bool last_rejected_ = false, non_finite_ = false, done_ = false;
-  int applied_ = 0;
   long next_sample_ = 1;
-  events::RecentEvents recent_;                   ///< times of the last applied events (rule 4)
-  events::AccumulationDetector accumulation_{N};  ///< rule 5
+  events::EventBook book_{N};  ///< applied resets, rules 4 and 5 (event_application.h)
   std::optional<FirstEvent<N, T>> first_;
   State x_final_{};
   HybridRunResult<N> r_;

@@ -8,11 +8,12 @@
 // flow_to_event(sys, t0, x0, just_fired, opt): the flow of sys from (t0, x0) to its first event,
 // by the one event driver of every swc run (integrate/hybrid_lane.h, HybridLane with
 // stop_at_first_event and refine_event_time) on the scalar T, with the event rules of
-// integrate/event_rules.h and their segment-start refinement (hybrid_lane.h, mark_start_sides):
+// integrate/event_rules.h and their segment-start sides (integrate/event_search.h, StartSides):
 //   * segment start: a guard on its surface (|g| <= kOnGuardTol) counts as being on the side its
-//     rate points to; `just_fired` (the guard whose reset produced x0) is excluded from rule 2;
-//     any other admissible guard on its surface moving in its firing direction fires at once, as
-//     does an admissible constraint guard strictly beyond zero (status EventAtStart);
+//     rate points to until it leaves the surface; `just_fired` (the guard whose reset produced x0)
+//     is excluded from rule 2; any other admissible guard on its surface moving in its firing
+//     direction fires at once, as does an admissible constraint guard strictly beyond zero (status
+//     EventAtStart);
 //   * crossings are sampled at kGuardSubintervals points of each step's dense output, located by
 //     false position on the value part to event_time_tol, skipped when inadmissible; the earliest
 //     wins (terminal on ties); the last step is clipped at t0 + t_max (no event after it: status
