@@ -4,7 +4,8 @@ Usage:  /usr/bin/python3 analysis/fig5.py OUTDIR
 
 Reads, from OUTDIR, for CASE in (ideal, impact):
   fig5_CASE_traj.csv     columns t,q1,q2,p1,p2,qd1,qd2,H0,Hc,y,tau   [s, rad, kg m^2/s, rad/s, J, rad, N m]
-  fig5_CASE_events.csv   columns t,kind,...  (kind "exchange+", "exchange-", ... ; terminal kinds too)
+  fig5_CASE_events.csv   columns t,guard,...  (guard "exchange+", "exchange-", ... ; terminal guards too;
+                         files written before the column was named guard call it kind)
   fig5_CASE_summary.json optional: termination, message, qbar
 and writes into OUTDIR:
   fig5_trajectory.png  q1, q2 vs t with the leg exchanges marked          (paper Fig. 5 (a),(b))
@@ -42,7 +43,8 @@ class Case:
         if len(self.traj) == 0:
             pc.fail(f"{self.traj.path}: no data rows")
         self.t = self.traj["t"]
-        kinds = self.events["kind"] if len(self.events) else np.array([], dtype=str)
+        column = "guard" if "guard" in self.events.columns else "kind"
+        kinds = self.events[column] if len(self.events) else np.array([], dtype=str)
         times = self.events["t"] if len(self.events) else np.array([], dtype=float)
         is_exchange = np.array(
             [("exchange" in str(k)) or ("touchdown" in str(k)) for k in kinds], dtype=bool)

@@ -15,8 +15,8 @@ speed_convergence() {
   local csv=$OUT/speed_convergence.csv json=$OUT/speed_convergence.json rc=0 start=$SECONDS
   local n=${SPEED_CONVERGENCE_N:-400}
   rm -f "$csv" "$json"
-  log "speed_convergence: swc convergence --law all --n $n --tmax 20 --out $csv"
-  "$SWC" convergence --model data/models/skipper.json --controller swc-exact --law all \
+  log "speed_convergence: swc convergence --speed-control all --n $n --tmax 20 --out $csv"
+  "$SWC" convergence --model data/models/skipper.json --controller swc-exact --speed-control all \
     --speed 0.5 --n "$n" --tmax 20 --seed 1 --out "$csv" --summary-out "$json" || rc=$?
   case $rc in
     0) log "speed_convergence: done in $((SECONDS - start)) s" ;;

@@ -353,7 +353,8 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "speed law, the fraction that reaches the commanded speed, falls, lifts off, slips, stops "
       "or does none of these by tmax, and the settling times (batched integrator).");
   cmd->footer(
-      "Example: swc convergence --model data/models/skipper.json --controller swc-exact --law all "
+      "Example: swc convergence --model data/models/skipper.json --controller swc-exact "
+      "--speed-control all "
       "--speed 0.5 --n 10000 --tmax 20 --seed 1 --out speed_convergence.csv --summary-out "
       "convergence.json\n"
       "Reached: --steps consecutive steps (exchange to exchange) with mean speed X/s within "
@@ -373,13 +374,14 @@ void add_convergence_command(CLI::App& app, const Context& ctx, int* exit_code) 
   cmd->add_option("--qbar", a->qbar, "Switching angle of SWC, 0 < qbar < pi/2 [rad]")
       ->capture_default_str();
   add_five_link_swc_options(*cmd, a->swc);
-  // The law and the starts are this command's own: --law replaces --speed-control, the
-  // distribution replaces --lean0, and the criterion needs one constant --speed.
+  // The laws and the starts are this command's own: --speed-control takes "all" too (and is
+  // also spelled --law), the distribution replaces --lean0, and the criterion needs one constant
+  // --speed.
   for (const char* name : {"--speed-control", "--speed-profile", "--lean0"})
     cmd->remove_option(cmd->get_option(name));
-  cmd->add_option("--law", a->law,
-                  "Speed law: torso (lean, eq. 21), leg (push-off, eqs. 19-20), both, or all "
-                  "(the three, one after the other)")
+  cmd->add_option("--speed-control,--law", a->law,
+                  "Speed law, as in swc simulate: torso (lean, eq. 21), leg (push-off, eqs. "
+                  "19-20), both, or all (the three, one after the other); also spelled --law")
       ->check(CLI::IsMember({"torso", "leg", "both", "all"}))
       ->capture_default_str();
   cmd->add_option("--n", a->n, "Random starts per law, 1 <= n <= 1e6")->capture_default_str();

@@ -63,8 +63,7 @@ int run(const FixSurfaceArgs& args, const Context& ctx) {
   else if (a.floquet_method == "fd")
     a.opt.floquet.method = orbits::FloquetMethod::CentralDifference;
   else
-    throw InvalidArgument("--floquet-method = " + a.floquet_method +
-                          ": expected jet, saltation or fd");
+    throw InvalidArgument("--method = " + a.floquet_method + ": expected jet, saltation or fd");
   const CompassParams P = load_model(a.model);
   a.opt.validate();
   require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
@@ -179,8 +178,9 @@ void add_fix_surface_command(CLI::App& app, const Context& ctx, int* exit_code) 
   cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_flag("!--no-multipliers", o.multipliers,
                 "Skip the Floquet multipliers of the converged grid points");
-  cmd->add_option("--floquet-method", a->floquet_method,
-                  "Route of the multipliers: jet (default), saltation or fd")
+  cmd->add_option("--method,--floquet-method", a->floquet_method,
+                  "Route of the multipliers: jet (default), saltation or fd (the name of the "
+                  "orbit commands' --method; also spelled --floquet-method)")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output CSV")->required()->type_name("FILE");
   auto rc = std::make_shared<RunControl>();

@@ -248,7 +248,7 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "J, rad, N m]")
       ->type_name("FILE");
   cmd->add_option("--events-out", a->events_out,
-                  "Events CSV: t,kind,x_minus and x_plus in canonical form, Hc before/after, "
+                  "Events CSV: t,guard,x_minus and x_plus in canonical form, Hc before/after, "
                   "impulse_n,impulse_t [N s],trailing_foot_vn [m/s],liftoff")
       ->type_name("FILE");
   cmd->add_option("--summary-out", a->summary_out,

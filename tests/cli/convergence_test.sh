@@ -9,7 +9,7 @@ MODEL="$SRC/data/models/skipper.json"
 HEADER="index,law,kind,outcome,settling_time,confirmed_time,held,termination,last_guard,t_final,exchanges,forward_exchanges,backward_exchanges,last_speed,q1,qd1,lean,d3,d4,d5,E0,xdot0,q5d_final,v_final"
 OUTCOMES="reached fell lift_off slip stopped not_reached numerical_failure"
 
-"$SWC" convergence --model "$MODEL" --law all --n 8 --tmax 2 --seed 5 --out c.csv \
+"$SWC" convergence --model "$MODEL" --speed-control all --n 8 --tmax 2 --seed 5 --out c.csv \
   --summary-out s.json 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "convergence: exit $rc: $(cat stderr.txt)"
@@ -77,7 +77,7 @@ done < <(rows_of w.csv)
 cp "$MODEL" m.json
 for args in "--n 0" "--n -3" "--n 1000001" "--law walk" "--speed nan" "--speed 0" "--tmax 0" "--mix 0,0,0" \
   "--mix 1,1" "--rate-range 2:1" "--rate-range 1" "--rel-tol 1" "--steps 0" "--standstill-lean 1.3" \
-  "--leg-disturbance 0.2" "--width 3" "--controller none" "--gamma1 -1" "--speed-control torso" \
+  "--leg-disturbance 0.2" "--width 3" "--controller none" "--gamma1 -1" "--speed-control none" \
   "--lean0 0.2" "--speed-profile 0:0.5" "--controller swc-pd --kp 100" "--out m.json" \
   "--out out/c.csv --summary-out out/c.csv" "--model $SRC/data/models/fig3.json"; do
   rm -rf out && mkdir out

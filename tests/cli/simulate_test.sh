@@ -35,7 +35,7 @@ check_csv() {
   [ "$(grep -vc '^#' "$file")" -ge 2 ] || fail "$file has no data rows"
 }
 check_csv traj.csv "t,q1,q2,p1,p2,qd1,qd2,H0,Hc,y,tau"
-check_csv events.csv "t,kind,q1_minus,q2_minus,p1_minus,p2_minus,q1_plus,q2_plus,p1_plus,p2_plus,Hc_minus,Hc_plus,impulse_n,impulse_t,trailing_foot_vn,liftoff"
+check_csv events.csv "t,guard,q1_minus,q2_minus,p1_minus,p2_minus,q1_plus,q2_plus,p1_plus,p2_plus,Hc_minus,Hc_plus,impulse_n,impulse_t,trailing_foot_vn,liftoff"
 
 # The first trajectory row is the initial state, with 17 significant digits.
 first="$(awk '!/^#/ { n++ } n == 2 { print; exit }' traj.csv)"

@@ -116,7 +116,7 @@ TEST(TrajectoryIo, EventsWithImpactColumns) {
   const auto r = fake_run(sys);
   write_events_csv(dir.file("e.csv"), sys, r, {});
   const Table t = read_table(dir.file("e.csv"));
-  EXPECT_EQ(t.header, (std::vector<std::string>{"t", "kind", "q1_minus", "q2_minus", "p1_minus",
+  EXPECT_EQ(t.header, (std::vector<std::string>{"t", "guard", "q1_minus", "q2_minus", "p1_minus",
                                                 "p2_minus", "q1_plus", "q2_plus", "p1_plus",
                                                 "p2_plus", "Hc_minus", "Hc_plus", "impulse_n",
                                                 "impulse_t", "trailing_foot_vn", "liftoff"}));
@@ -198,8 +198,8 @@ TEST(RunSummary, RecordsTerminationCountsAndOptions) {
   EXPECT_EQ(j["counts"]["steps"], 123);
   EXPECT_EQ(j["counts"]["events"], 2);
   EXPECT_EQ(j["counts"]["resets"], 1);
-  EXPECT_EQ(j["counts"]["events_by_kind"]["exchange+"], 1);
-  EXPECT_EQ(j["counts"]["events_by_kind"]["exchange-"], 0);
+  EXPECT_EQ(j["counts"]["events_by_guard"]["exchange+"], 1);
+  EXPECT_EQ(j["counts"]["events_by_guard"]["exchange-"], 0);
   EXPECT_TRUE(j["counts"].contains("impacts_without_liftoff"));
   EXPECT_EQ(j["model"]["m1"].get<double>(), 5.0);
   EXPECT_EQ(j["controller"], "swc-pd");

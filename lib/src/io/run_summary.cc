@@ -59,7 +59,7 @@ std::string run_summary_json(const CompassSystem& sys, const IntegratorOptions& 
                  {"resets", ec.resets},
                  {"impacts", ec.impacts},
                  {"impacts_without_liftoff", ec.impacts_without_liftoff},
-                 {"events_by_kind", by_kind}};
+                 {"events_by_guard", by_kind}};
 
   j["model"] = {{"m1", number(P.m1)}, {"m2", number(P.m2)}, {"L", number(P.L)},
                 {"b", number(P.b)},   {"g", number(P.g)},   {"slope", number(P.slope)}};

@@ -97,7 +97,7 @@ void write_events_csv(const std::string& path, const CompassSystem& sys,
                       const HybridRunResult<4>& r, const Provenance& provenance) {
   const CompassParams& P = sys.model();
   CsvWriter w(path, provenance);
-  w.header({"t", "kind", "q1_minus", "q2_minus", "p1_minus", "p2_minus", "q1_plus", "q2_plus",
+  w.header({"t", "guard", "q1_minus", "q2_minus", "p1_minus", "p2_minus", "q1_plus", "q2_plus",
             "p1_plus", "p2_plus", "Hc_minus", "Hc_plus", "impulse_n", "impulse_t",
             "trailing_foot_vn", "liftoff"});
   for (const auto& ev : r.events) {

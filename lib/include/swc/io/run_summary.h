@@ -6,7 +6,7 @@
 //     "t0": 0, "t_final": 5, "x_final": [q1, q2, qd1, qd2], "z_final": [q1, q2, p1, p2],
 //     "x0": [...], "z0": [...],
 //     "counts": {"steps", "rejected_steps", "rhs_evaluations", "samples", "events", "resets",
-//                "impacts", "impacts_without_liftoff", "events_by_kind": {"exchange+": 9, ...}},
+//                "impacts", "impacts_without_liftoff", "events_by_guard": {"exchange+": 9, ...}},
 //     "model": {"m1", "m2", "L", "b", "g", "slope"},
 //     "controller": "swc-pd", "reset": "impact", "qbar": 0.3, "kp": 400, "kd": 40,
 //     "integrator": {"backend", "t_end", "rtol", "atol", "h_initial", "h_max", "h_min",

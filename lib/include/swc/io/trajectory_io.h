@@ -8,9 +8,9 @@
 //   controller at that state [N m] (CompassSystem::torque).
 //
 // Event table, one row per event (HybridRunResult::events):
-//   t,kind,q1_minus,q2_minus,p1_minus,p2_minus,q1_plus,q2_plus,p1_plus,p2_plus,Hc_minus,Hc_plus,
+//   t,guard,q1_minus,q2_minus,p1_minus,p2_minus,q1_plus,q2_plus,p1_plus,p2_plus,Hc_minus,Hc_plus,
 //   impulse_n,impulse_t,trailing_foot_vn,liftoff
-//   kind = the guard's name ("touchdown", "exchange+", "exchange-", "fall"); "minus"/"plus" =
+//   guard = the guard's name ("touchdown", "exchange+", "exchange-", "fall"); "minus"/"plus" =
 //   just before / after the reset (equal for terminal events). The last four columns describe the
 //   heel-strike impact R1 at x_minus (compass::impact_report): ground impulse along the normal
 //   and the tangent [N s], normal velocity of the trailing foot after impact [m/s], and
