@@ -21,6 +21,7 @@
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "swc/orbits/branch_switching.h"
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/parametrised_map.h"
 #include "swc/orbits/return_map_problem.h"
@@ -164,13 +165,6 @@ void bif_row(io::CsvWriter& w, const Layout& layout, int branch, const Continuat
   w.row(cells);
 }
 
-struct Branch {
-  int id = 0;
-  ContinuationProblem problem;
-  ContinuationResult result;
-  std::string origin;  ///< "start" or "switch at <type> mu = ..."
-};
-
 /// The continuation options of the flags (the parameter range from --from, --to, --lo, --hi).
 ContinuationOptions continuation_options(const ContinueArgs& a) {
   if (!a.from || !a.to) throw InvalidArgument("--from and --to are required");
@@ -196,90 +190,82 @@ ContinuationOptions continuation_options(const ContinueArgs& a) {
   return o;
 }
 
-/// The main branch from (x0, mu0), then with --switch the branches switched onto at its period
-/// doublings (make_doubled() gives the problem of the doubled period, or nullopt when there is
-/// none) and branch points. A start_failure (non-empty) replaces the main branch by its failed
-/// start.
-std::vector<Branch> follow(
-    const ContinueArgs& a, const ContinuationOptions& o, const ContinuationProblem& problem,
-    const Eigen::VectorXd& x0, double mu0, const std::string& start_failure,
-    const std::function<std::optional<ContinuationProblem>()>& make_doubled) {
-  std::vector<Branch> branches;
-  Branch main;
-  main.problem = problem;
-  if (start_failure.empty()) {
-    main.result = orbits::continue_branch(main.problem, x0, mu0, o);
-  } else {
-    // The guess never reached its touchdown: the branch is its failed start.
-    BranchPoint bp;
-    bp.x = x0;
-    bp.mu = mu0;
-    bp.type = orbits::PointType::Start;
-    bp.status = orbits::CorrectorStatus::StartFailure;
-    bp.failure = start_failure;
-    bp.residual = NAN;
-    bp.map_residual = NAN;
-    main.result.points.push_back(bp);
-    main.result.status = orbits::BranchStatus::StartFailure;
-    main.result.message =
-        "the flow from --x0 (just after the reset) did not reach the reset "
-        "guard: " +
-        start_failure + " (--before-reset if --x0 is the state before it)";
-  }
-  main.origin = "start";
-  branches.push_back(main);
-  if (!a.do_switch) return branches;
-  const std::size_t n_main = branches[0].result.special.size();
-  for (std::size_t i = 0; i < n_main && branches.size() < 9; ++i) {
-    const SpecialPoint sp = branches[0].result.special[i];
-    Branch b;
-    b.id = static_cast<int>(branches.size());
-    orbits::SwitchResult sw;
-    std::optional<ContinuationProblem> doubled;
-    if (sp.type == orbits::PointType::PeriodDoubling && branches[0].problem.fixed_point_form &&
-        a.period <= 8)
-      doubled = make_doubled();
-    if (doubled) {
-      b.problem = *doubled;
-      sw = orbits::switch_at_period_doubling(b.problem, sp, o);
-    } else if (sp.type == orbits::PointType::BranchPoint) {
-      b.problem = branches[0].problem;
-      sw = orbits::switch_at_branch_point(b.problem, sp, o);
-    } else {
-      continue;
-    }
-    b.origin = fmt::format("switch at {} {} = {:.17g}: {}", orbits::to_string(sp.type), a.param,
-                           sp.point.mu, sw.status_text());
-    if (sw.ok && sp.type == orbits::PointType::PeriodDoubling) {
-      // Not a doubled period-k orbit: |S^k(x) - x| must be well above the tolerance.
-      const auto e1 = branches[0].problem.eval(sw.start.x, sw.start.mu);
-      b.origin += fmt::format(", |S^k(z) - z| = {:.3e} at the start", e1.G.norm());
-      if (!(e1.ok() && e1.G.norm() > 100.0 * o.residual_tol)) {
-        b.origin += " (collapsed onto the period-k branch: not continued)";
-        sw.ok = false;
-      }
-    }
-    if (sw.ok) {
-      b.result = orbits::continue_from_point(b.problem, sw.start, sw.tangent, o);
-    } else {
-      b.result.status = orbits::BranchStatus::SwitchFailure;
-      b.result.message = b.origin;
-    }
-    branches.push_back(b);
-  }
-  return branches;
+/// The library's options for the flags: the continuation of every branch (continuation_options)
+/// and, with --switch, the switching at the main branch's period doublings and branch points
+/// (the library's defaults otherwise: at most 9 branches, doubled periods up to 16).
+orbits::BranchSwitchingOptions switching_options(const ContinueArgs& a,
+                                                 const ContinuationOptions& o) {
+  orbits::BranchSwitchingOptions so;
+  so.continuation = o;
+  so.switch_branches = a.do_switch;
+  return so;
 }
 
-/// Writes --out and --bifurcations-out, prints the summary; the exit code.
-int write_and_report(const ContinueArgs& a, const Context& ctx, const std::string& model_json,
-                     std::vector<std::string> notes, const Layout& layout,
-                     const std::vector<Branch>& branches) {
-  for (const auto& b : branches)
-    notes.push_back(fmt::format("branch {} ({}): {} points, {} special, status {} {} ({:.2f} s)",
-                                b.id, b.origin, b.result.points.size(), b.result.special.size(),
-                                orbits::to_string(b.result.status), b.result.message,
-                                b.result.seconds));
-  io::CsvWriter w(a.out, {ctx.command_line, model_json, notes});
+/// The branches of a start whose guess never reached its touchdown: the main branch is its failed
+/// start alone.
+orbits::BranchSwitchingResult failed_start(const ContinuationProblem& problem,
+                                           const Eigen::VectorXd& x0, double mu0,
+                                           const std::string& start_failure) {
+  BranchPoint bp;
+  bp.x = x0;
+  bp.mu = mu0;
+  bp.type = orbits::PointType::Start;
+  bp.status = orbits::CorrectorStatus::StartFailure;
+  bp.failure = start_failure;
+  bp.residual = NAN;
+  bp.map_residual = NAN;
+  orbits::ContinuedBranch main;
+  main.problem = problem;
+  main.result.points.push_back(bp);
+  main.result.status = orbits::BranchStatus::StartFailure;
+  main.result.message =
+      "the flow from --x0 (just after the reset) did not reach the reset "
+      "guard: " +
+      start_failure + " (--before-reset if --x0 is the state before it)";
+  orbits::BranchSwitchingResult r;
+  r.branches.push_back(main);
+  return r;
+}
+
+/// The main branch from (x0, mu0), then with --switch the branches switched onto at its period
+/// doublings (with_period(2k): the problem of the doubled period) and branch points
+/// (orbits/branch_switching.h). A start_failure (non-empty) replaces the main branch by its
+/// failed start.
+orbits::BranchSwitchingResult follow(const ContinueArgs& a, const ContinuationOptions& o,
+                                     const ContinuationProblem& problem, const Eigen::VectorXd& x0,
+                                     double mu0, const std::string& start_failure,
+                                     const orbits::ProblemOfPeriod& with_period) {
+  if (!start_failure.empty()) return failed_start(problem, x0, mu0, start_failure);
+  return orbits::continue_with_switching(problem, x0, mu0, switching_options(a, o), with_period);
+}
+
+/// How branch b was reached, for the report: "start", or "switch at <type> <param> = <mu>:
+/// <switch status>" with, after a period doubling, the start's |S^k(z) - z|.
+std::string origin_text(const orbits::BranchSwitchingResult& r, const orbits::ContinuedBranch& b,
+                        const std::string& param) {
+  if (b.origin == orbits::BranchOrigin::Start) return "start";
+  const SpecialPoint& sp = r.origin_point(b);
+  std::string s = fmt::format("switch at {} {} = {:.17g}: {}", orbits::to_string(sp.type), param,
+                              sp.point.mu, b.switch_result.status_text());
+  if (b.switch_result.ok && b.origin == orbits::BranchOrigin::PeriodDoubling) {
+    s += fmt::format(", |S^k(z) - z| = {:.3e} at the start", b.period_k_residual);
+    if (b.outcome == orbits::SwitchOutcome::Collapsed)
+      s += " (collapsed onto the period-k branch: not continued)";
+  }
+  return s;
+}
+
+/// The message of branch b for the report: its result's, or for a switch that was not continued,
+/// how it was reached (origin_text).
+std::string branch_message(const orbits::ContinuedBranch& b, const std::string& origin) {
+  const bool continued = b.outcome == orbits::SwitchOutcome::NotSwitched ||
+                         b.outcome == orbits::SwitchOutcome::Continued;
+  return continued ? b.result.message : origin;
+}
+
+/// The header of --out: branch, index, param, the state, the point's numbers, the multipliers and
+/// the layout's extra columns.
+std::vector<std::string> branch_header(const Layout& layout) {
   std::vector<std::string> head = {"branch", "index", "param"};
   head.insert(head.end(), layout.state.begin(), layout.state.end());
   for (const char* c :
@@ -290,57 +276,78 @@ int write_and_report(const ContinueArgs& a, const Context& ctx, const std::strin
     head.push_back(fmt::format("lambda{}_im", i));
   }
   head.insert(head.end(), layout.extra.begin(), layout.extra.end());
-  w.header(head);
-  for (const auto& b : branches)
+  return head;
+}
+
+/// The --bifurcations-out rows: every special point of every branch, with the stability before
+/// and after it.
+void write_bifurcations(io::CsvWriter& w, const Layout& layout,
+                        const orbits::BranchSwitchingResult& r) {
+  std::vector<std::string> bh = {"param", "type", "branch"};
+  bh.insert(bh.end(), layout.state.begin(), layout.state.end());
+  for (const char* c : {"period", "T", "mult1_re", "mult1_im", "mult2_re", "mult2_im", "symmetry",
+                        "symmetry_breaking", "accuracy", "located", "residual", "map_residual",
+                        "stability_before", "stability_after"})
+    bh.emplace_back(c);
+  w.header(bh);
+  for (const auto& b : r.branches)
+    for (const auto& s : b.result.special) {
+      const auto& pts = b.result.points;
+      const std::string before = s.index >= 0 && s.index < static_cast<int>(pts.size())
+                                     ? orbits::to_string(pts[s.index].stability)
+                                     : "n/a";
+      std::string after = "n/a";
+      for (std::size_t k = s.index + 1; k < pts.size(); ++k)
+        if (pts[k].type == orbits::PointType::Regular || pts[k].type == orbits::PointType::End) {
+          // A failed end point has no stability: an empty cell (as before the enums).
+          after = pts[k].converged() ? orbits::to_string(pts[k].stability) : "";
+          break;
+        }
+      bif_row(w, layout, b.id, b.problem, s, before, after);
+    }
+}
+
+/// Writes --out and --bifurcations-out, prints the summary; the exit code.
+int write_and_report(const ContinueArgs& a, const Context& ctx, const std::string& model_json,
+                     std::vector<std::string> notes, const Layout& layout,
+                     const orbits::BranchSwitchingResult& r) {
+  std::vector<std::string> origin;
+  for (const auto& b : r.branches) origin.push_back(origin_text(r, b, a.param));
+  for (const auto& b : r.branches)
+    notes.push_back(fmt::format("branch {} ({}): {} points, {} special, status {} {} ({:.2f} s)",
+                                b.id, origin[b.id], b.result.points.size(), b.result.special.size(),
+                                orbits::to_string(b.result.status), branch_message(b, origin[b.id]),
+                                b.result.seconds));
+  io::CsvWriter w(a.out, {ctx.command_line, model_json, notes});
+  w.header(branch_header(layout));
+  for (const auto& b : r.branches)
     for (std::size_t i = 0; i < b.result.points.size(); ++i)
       branch_row(w, layout, b.id, static_cast<int>(i), b.problem, b.result.points[i]);
   std::unique_ptr<io::CsvWriter> wb;
   if (!a.bif_out.empty()) {
     wb = std::make_unique<io::CsvWriter>(a.bif_out,
                                          io::Provenance{ctx.command_line, model_json, notes});
-    std::vector<std::string> bh = {"param", "type", "branch"};
-    bh.insert(bh.end(), layout.state.begin(), layout.state.end());
-    for (const char* c : {"period", "T", "mult1_re", "mult1_im", "mult2_re", "mult2_im", "symmetry",
-                          "symmetry_breaking", "accuracy", "located", "residual", "map_residual",
-                          "stability_before", "stability_after"})
-      bh.emplace_back(c);
-    wb->header(bh);
-    for (const auto& b : branches)
-      for (const auto& s : b.result.special) {
-        const auto& pts = b.result.points;
-        const std::string before = s.index >= 0 && s.index < static_cast<int>(pts.size())
-                                       ? orbits::to_string(pts[s.index].stability)
-                                       : "n/a";
-        std::string after = "n/a";
-        for (std::size_t k = s.index + 1; k < pts.size(); ++k)
-          if (pts[k].type == orbits::PointType::Regular || pts[k].type == orbits::PointType::End) {
-            // A failed end point has no stability: an empty cell (as before the enums).
-            after = pts[k].converged() ? orbits::to_string(pts[k].stability) : "";
-            break;
-          }
-        bif_row(*wb, layout, b.id, b.problem, s, before, after);
-      }
+    write_bifurcations(*wb, layout, r);
   }
   w.commit();
   if (wb) wb->commit();
 
-  bool any = false;
-  for (const auto& b : branches) {
-    any |= b.result.any_converged();
+  for (const auto& b : r.branches) {
     std::string sp;
     for (const auto& s : b.result.special)
       sp += fmt::format(" {} at {} = {:.12g} (+-{:.1e});", orbits::to_string(s.type), a.param,
                         s.point.mu, s.accuracy);
-    fmt::print(stderr, "swc continue: branch {} ({}): {} points, status {}.{}\n", b.id, b.origin,
-               b.result.points.size(), orbits::to_string(b.result.status), sp);
+    fmt::print(stderr, "swc continue: branch {} ({}): {} points, status {}.{}\n", b.id,
+               origin[b.id], b.result.points.size(), orbits::to_string(b.result.status), sp);
   }
   fmt::print(stderr, "swc continue: wrote {}{}\n", a.out,
              a.bif_out.empty() ? std::string() : " and " + a.bif_out);
-  if (!branches[0].result.any_converged()) {
-    fmt::print(stderr, "swc continue: {}\n", branches[0].result.message);
+  const orbits::ContinuedBranch& main = r.branches[0];
+  if (!main.result.any_converged()) {
+    fmt::print(stderr, "swc continue: {}\n", main.result.message);
     return kExitNumerical;
   }
-  return any ? kExitOk : kExitNumerical;
+  return r.any_converged() ? kExitOk : kExitNumerical;
 }
 
 /// The rimless wheel: its gait on the heel-strike guard, continued in slope, l or g.
@@ -401,13 +408,13 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
   po.k = a.period;
   po.map = map;
   const ContinuationProblem problem = orbits::return_map_problem(wheel, sys_param, 0, x_pre, po);
-  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+  const auto with_period = [&](int k) {
     orbits::ReturnMapProblemOptions p2 = po;
-    p2.k = 2 * a.period;
+    p2.k = k;
     return orbits::return_map_problem(wheel, sys_param, 0, x_pre, p2);
   };
-  const std::vector<Branch> branches =
-      follow(a, o, problem, Eigen::Vector2d(x_pre[0], x_pre[1]), *a.from, start_failure, doubled);
+  const orbits::BranchSwitchingResult r = follow(a, o, problem, Eigen::Vector2d(x_pre[0], x_pre[1]),
+                                                 *a.from, start_failure, with_period);
 
   std::vector<std::string> notes = {
       fmt::format("rimless wheel: continuation in {} from {:.17g} to {:.17g}, period {}, return "
@@ -417,7 +424,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
       "the 2x2 return-map Jacobian, decreasing modulus (lambda2 is the section's trivial 0)"};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
   return write_and_report(a, ctx, io::to_json(spec), notes, Layout{{"phi_minus", "omega_minus"}, 2},
-                          branches);
+                          r);
 }
 
 /// A kind with its own orbit tools (registry/orbit_ops.h) at the start's parameter value.
@@ -483,9 +490,9 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
   po.map = map;
   po.fixed = k.hold;
   const ContinuationProblem problem = ops.problem(a.param, *a.from, x_pre, po);
-  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+  const auto with_period = [&](int k) {
     orbits::ReturnMapProblemOptions p2 = po;
-    p2.k = 2 * a.period;
+    p2.k = k;
     return ops.problem(a.param, *a.from, x_pre, p2);
   };
   Layout layout;
@@ -502,7 +509,8 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
   }
   const Eigen::VectorXd x0v =
       Eigen::Map<const Eigen::VectorXd>(free.data(), static_cast<Eigen::Index>(free.size()));
-  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+  const orbits::BranchSwitchingResult r =
+      follow(a, o, problem, x0v, *a.from, start_failure, with_period);
   std::vector<std::string> notes = {
       fmt::format("{}: continuation in {} from {:.17g} to {:.17g}, period {}, return map on the "
                   "heel strike; held at the start: {}",
@@ -513,7 +521,106 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
                   "modulus (one is the section's 0)",
                   N)};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-  return write_and_report(a, ctx, k.model_json, notes, layout, branches);
+  return write_and_report(a, ctx, k.model_json, notes, layout, r);
+}
+
+/// The step of every converged gait of every branch (ground reaction, means, Froude number), the
+/// loop set to the gait's parameter value; a default (not ok) entry for the other points.
+std::vector<std::vector<FiveLinkSwcStepStats>> step_stats_of(
+    const ContinueArgs& a, const FiveLinkSwcSystem& base, int guard,
+    const orbits::BranchSwitchingResult& r) {
+  std::vector<std::vector<FiveLinkSwcStepStats>> stats(r.branches.size());
+  for (std::size_t b = 0; b < r.branches.size(); ++b)
+    for (const auto& q : r.branches[b].result.points) {
+      FiveLinkSwcStepStats st;
+      if (q.converged() && q.state.size() == 16) {
+        try {
+          const FiveLinkSwcSystem at = base.with_parameter(a.param, q.mu);
+          std::array<double, 16> z;
+          for (int i = 0; i < 16; ++i) z[i] = q.state[i];
+          st = five_link_swc_step_stats(at, z, guard, a.swc_orbit.samples);
+        } catch (const InvalidArgument& e) {
+          st.message = e.what();
+        }
+      }
+      stats[b].push_back(st);
+    }
+  return stats;
+}
+
+/// The columns of the five-link SWC branches: the 16 states before the exchange, 16 multipliers,
+/// then the command, the step's statistics and the largest multiplier (extra_cells reads r and
+/// stats, which must outlive the layout).
+Layout five_link_swc_layout(const ContinueArgs& a, const FiveLinkSwcConfig& c,
+                            const orbits::BranchSwitchingResult& r,
+                            const std::vector<std::vector<FiveLinkSwcStepStats>>& stats) {
+  Layout layout;
+  layout.multipliers = 16;
+  for (const auto& n : five_link_swc_state_names()) layout.state.push_back(n + "_minus");
+  layout.extra = {"xdot_d", "step_length",        "mean_speed", "froude",        "q5_mean",
+                  "q5d",    "max_abs_multiplier", "min_fn",     "max_ft_over_fn"};
+  const double xdot_d = c.speed_profile.front().speed;
+  const bool speed = a.param == "speed";
+  layout.extra_cells = [&r, &stats, xdot_d, speed](int b, int i) {
+    const auto& q =
+        r.branches[static_cast<std::size_t>(b)].result.points[static_cast<std::size_t>(i)];
+    const auto& st = stats[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)];
+    const double xd = speed ? q.mu : xdot_d;
+    double lam = NAN;
+    if (q.converged() && !q.multipliers.empty()) {
+      lam = 0.0;
+      for (const auto& l : q.multipliers) lam = std::max(lam, std::abs(l));
+    }
+    const double q5d = q.state.size() == 16 ? q.state[FiveLinkSwcSystem::kQ5d] : NAN;
+    if (!st.ok) return std::vector<double>{xd, NAN, NAN, NAN, NAN, q5d, lam, NAN, NAN};
+    return std::vector<double>{xd,  st.step_length, st.mean_speed,    st.froude, st.q5_mean, q5d,
+                               lam, st.min_fn,      st.max_ft_over_fn};
+  };
+  return layout;
+}
+
+/// Prints the ground-reaction limit along the main branch (in the order of the branch): the first
+/// gait that needs the ground to pull or to hold more than mu_friction fn, and the last one
+/// before it that does not.
+void report_ground_reaction_limit(const ContinueArgs& a, const orbits::ContinuedBranch& main,
+                                  const std::vector<FiveLinkSwcStepStats>& stats,
+                                  double mu_friction) {
+  const auto& pts = main.result.points;
+  int last_ok = -1, first_bad = -1;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto& st = stats[i];
+    if (!pts[i].converged() || !st.ok) continue;
+    if (st.min_fn <= 0.0 || st.max_ft_over_fn > mu_friction) {
+      first_bad = static_cast<int>(i);
+      break;
+    }
+    last_ok = static_cast<int>(i);
+  }
+  if (first_bad >= 0) {
+    const auto& st = stats[static_cast<std::size_t>(first_bad)];
+    std::string prev;
+    if (last_ok >= 0) {
+      const auto& sp = stats[static_cast<std::size_t>(last_ok)];
+      prev = fmt::format(
+          "; the last admissible gait: {} = {:.6g}, mean speed {:.6g} m/s (Froude "
+          "{:.4g}), min fn {:.6g} N, max |ft|/fn {:.4g}",
+          a.param, pts[static_cast<std::size_t>(last_ok)].mu, sp.mean_speed, sp.froude, sp.min_fn,
+          sp.max_ft_over_fn);
+    }
+    fmt::print(stderr,
+               "swc continue: ground-reaction limit: the first gait that needs the ground to {} "
+               "is at {} = {:.6g}, mean speed {:.6g} m/s (Froude {:.4g}; min fn {:.6g} N, max "
+               "|ft|/fn {:.4g}, mu = {:g}){}\n",
+               st.min_fn <= 0.0 ? "pull (fn <= 0)" : "hold more than mu fn", a.param,
+               pts[static_cast<std::size_t>(first_bad)].mu, st.mean_speed, st.froude, st.min_fn,
+               st.max_ft_over_fn, mu_friction, prev);
+  } else if (last_ok >= 0) {
+    fmt::print(stderr,
+               "swc continue: ground-reaction limit: none on the branch (every gait has fn > 0 "
+               "and |ft|/fn <= mu = {:g}; the last: {} = {:.6g}, mean speed {:.6g} m/s)\n",
+               mu_friction, a.param, pts[static_cast<std::size_t>(last_ok)].mu,
+               stats[static_cast<std::size_t>(last_ok)].mean_speed);
+  }
 }
 
 /// The five-link robot under SWC with speed control (--controller swc-exact | swc-pd,
@@ -561,52 +668,18 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
   po.k = a.period;
   po.map = map;
   const ContinuationProblem problem = five_link_swc_problem(sys, a.param, guard, x_pre, po);
-  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+  const auto with_period = [&](int k) {
     orbits::ReturnMapProblemOptions p2 = po;
-    p2.k = 2 * a.period;
+    p2.k = k;
     return five_link_swc_problem(sys, a.param, guard, x_pre, p2);
   };
   const Eigen::VectorXd x0v = Eigen::Map<const Eigen::VectorXd>(x_pre.data(), 16);
-  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+  const orbits::BranchSwitchingResult r =
+      follow(a, o, problem, x0v, *a.from, start_failure, with_period);
 
-  // The step of every converged gait: ground reaction, means, Froude number.
   const double mu_friction = P.mu;
-  std::vector<std::vector<FiveLinkSwcStepStats>> stats(branches.size());
-  for (std::size_t b = 0; b < branches.size(); ++b)
-    for (const auto& q : branches[b].result.points) {
-      FiveLinkSwcStepStats st;
-      if (q.converged() && q.state.size() == 16) {
-        try {
-          const FiveLinkSwcSystem at = base.with_parameter(a.param, q.mu);
-          std::array<double, 16> z;
-          for (int i = 0; i < 16; ++i) z[i] = q.state[i];
-          st = five_link_swc_step_stats(at, z, guard, a.swc_orbit.samples);
-        } catch (const InvalidArgument& e) {
-          st.message = e.what();
-        }
-      }
-      stats[b].push_back(st);
-    }
-  Layout layout;
-  layout.multipliers = 16;
-  for (const auto& n : five_link_swc_state_names()) layout.state.push_back(n + "_minus");
-  layout.extra = {"xdot_d", "step_length",        "mean_speed", "froude",        "q5_mean",
-                  "q5d",    "max_abs_multiplier", "min_fn",     "max_ft_over_fn"};
-  layout.extra_cells = [&](int b, int i) {
-    const auto& q =
-        branches[static_cast<std::size_t>(b)].result.points[static_cast<std::size_t>(i)];
-    const auto& st = stats[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)];
-    const double xd = a.param == "speed" ? q.mu : c.speed_profile.front().speed;
-    double lam = NAN;
-    if (q.converged() && !q.multipliers.empty()) {
-      lam = 0.0;
-      for (const auto& l : q.multipliers) lam = std::max(lam, std::abs(l));
-    }
-    const double q5d = q.state.size() == 16 ? q.state[FiveLinkSwcSystem::kQ5d] : NAN;
-    if (!st.ok) return std::vector<double>{xd, NAN, NAN, NAN, NAN, q5d, lam, NAN, NAN};
-    return std::vector<double>{xd,  st.step_length, st.mean_speed,    st.froude, st.q5_mean, q5d,
-                               lam, st.min_fn,      st.max_ft_over_fn};
-  };
+  const auto stats = step_stats_of(a, base, guard, r);
+  const Layout layout = five_link_swc_layout(a, c, r, stats);
   std::vector<std::string> notes = {
       fmt::format("five-link SWC closed loop ({}, speed control {}, xdot_d = {} m/s, qbar = {}, "
                   "ground {}): continuation in {} from {:.17g} to {:.17g}, period {}, return map "
@@ -621,45 +694,8 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
                   "samples of the step; mu = {}",
                   a.swc_orbit.samples, mu_friction)};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-  const int code = write_and_report(a, ctx, io::to_json(spec), notes, layout, branches);
-
-  // The ground-reaction limit along the main branch (in the order of the branch).
-  const auto& pts = branches[0].result.points;
-  int last_ok = -1, first_bad = -1;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto& st = stats[0][i];
-    if (!pts[i].converged() || !st.ok) continue;
-    if (st.min_fn <= 0.0 || st.max_ft_over_fn > mu_friction) {
-      first_bad = static_cast<int>(i);
-      break;
-    }
-    last_ok = static_cast<int>(i);
-  }
-  if (first_bad >= 0) {
-    const auto& st = stats[0][static_cast<std::size_t>(first_bad)];
-    std::string prev;
-    if (last_ok >= 0) {
-      const auto& sp = stats[0][static_cast<std::size_t>(last_ok)];
-      prev = fmt::format(
-          "; the last admissible gait: {} = {:.6g}, mean speed {:.6g} m/s (Froude "
-          "{:.4g}), min fn {:.6g} N, max |ft|/fn {:.4g}",
-          a.param, pts[static_cast<std::size_t>(last_ok)].mu, sp.mean_speed, sp.froude, sp.min_fn,
-          sp.max_ft_over_fn);
-    }
-    fmt::print(stderr,
-               "swc continue: ground-reaction limit: the first gait that needs the ground to {} "
-               "is at {} = {:.6g}, mean speed {:.6g} m/s (Froude {:.4g}; min fn {:.6g} N, max "
-               "|ft|/fn {:.4g}, mu = {:g}){}\n",
-               st.min_fn <= 0.0 ? "pull (fn <= 0)" : "hold more than mu fn", a.param,
-               pts[static_cast<std::size_t>(first_bad)].mu, st.mean_speed, st.froude, st.min_fn,
-               st.max_ft_over_fn, mu_friction, prev);
-  } else if (last_ok >= 0) {
-    fmt::print(stderr,
-               "swc continue: ground-reaction limit: none on the branch (every gait has fn > 0 "
-               "and |ft|/fn <= mu = {:g}; the last: {} = {:.6g}, mean speed {:.6g} m/s)\n",
-               mu_friction, a.param, pts[static_cast<std::size_t>(last_ok)].mu,
-               stats[0][static_cast<std::size_t>(last_ok)].mean_speed);
-  }
+  const int code = write_and_report(a, ctx, io::to_json(spec), notes, layout, r);
+  report_ground_reaction_limit(a, r.branches[0], stats[0], mu_friction);
   return code;
 }
 
@@ -714,13 +750,14 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
   po.k = a.period;
   po.map = map;
   const ContinuationProblem problem = orbits::return_map_problem(loop, a.param, 0, x_pre, po);
-  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
+  const auto with_period = [&](int k) {
     orbits::ReturnMapProblemOptions p2 = po;
-    p2.k = 2 * a.period;
+    p2.k = k;
     return orbits::return_map_problem(loop, a.param, 0, x_pre, p2);
   };
   const Eigen::Vector4d x0v(x_pre[0], x_pre[1], x_pre[2], x_pre[3]);
-  const std::vector<Branch> branches = follow(a, o, problem, x0v, *a.from, start_failure, doubled);
+  const orbits::BranchSwitchingResult r =
+      follow(a, o, problem, x0v, *a.from, start_failure, with_period);
   std::vector<std::string> notes = {
       fmt::format("closed loop: controller {}, reset {}, qbar {}, kp {}, kd {}; continuation in {} "
                   "from {:.17g} to {:.17g}, period {}, return map on exchange+ (q1 = qbar)",
@@ -729,25 +766,55 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
       "q1,q2,qd1,qd2: the state just before the exchange (velocity form); multipliers: the four "
       "eigenvalues of the return map's Jacobian, decreasing modulus (one is the section's 0)"};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "qd1", "qd2"}, 4},
-                          branches);
+  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "qd1", "qd2"}, 4}, r);
 }
 
-int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
-  const io::ModelSpec spec = load_model_spec(a.model);
-  const ContinuationOptions o = continuation_options(a);
-  const Dispatch d = dispatch(spec, registry::Command::Continue, cmd, a.controller);
-  if (d.route == registry::Route::FiveLinkSwc) return run_five_link_swc(a, spec, o, cmd, ctx);
-  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
-               "it is the five-link SWC closed loop's (kind five_link with --controller "
-               "swc-exact|swc-pd)");
-  switch (d.route) {
-    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, o, ctx);
-    case registry::Route::Generic: return run_ops(a, ops_at(a, spec, *d.kind), o, ctx);
-    case registry::Route::Compass: break;
-    default:
-      throw InternalError(std::string("swc continue has no route ") + registry::to_string(d.route));
+/// The passive compass's start: canonical, on its touchdown (the state before the reset), relaxed
+/// by --relax strides; `failure` non-empty when the flow from the post-reset state did not reach
+/// the touchdown.
+struct CompassStart {
+  State4<double> z0{};
+  std::string failure;
+  int relaxed = 0;
+};
+
+/// The start from --x0 or --start (checked against the guards), flowed to its touchdown when it
+/// is the state just after the reset, then relaxed.
+CompassStart compass_start(const ContinueArgs& a, const CompassParams& P,
+                           const orbits::CompassMapOptions& mo) {
+  CompassStart s;
+  bool post_reset = !a.before_reset;
+  if (!a.x0.empty()) {
+    const auto x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+    s.z0 = compass::to_canonical(P, x);
+  } else {
+    s.z0 = read_start(a.start, P, &post_reset);
   }
+  // A touchdown state lies on the touchdown guard by construction: only the terminal guard
+  // (the hip below the ground) is checked unless the state is the one just after the reset.
+  require_passive_state(P, compass::to_velocity(P, s.z0), a.x0.empty() ? "--start state" : "--x0",
+                        post_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
+  if (post_reset) {
+    // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
+    // touchdown first.
+    const auto r = orbits::stride_map(P, s.z0, orbits::StrideReset::None, mo.stride, 1);
+    if (r.ok())
+      s.z0 = r.z;
+    else
+      s.failure = std::string("guess_flow_") + orbits::to_string(r.status);
+  }
+  for (; s.failure.empty() && s.relaxed < a.relax; ++s.relaxed) {
+    const auto r = orbits::stride_map(P, s.z0, mo.reset, mo.stride, a.period);
+    if (!r.ok()) break;
+    s.z0 = r.z;
+  }
+  return s;
+}
+
+/// The passive compass (fixed points of (F∘pre)^k in a model parameter, or the symmetric families
+/// of F∘R in q1 or H0) and, with --controller, its SWC closed loop (run_closed_loop).
+int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const ContinuationOptions& o,
+                const CLI::App& cmd, const Context& ctx) {
   CompassParams P = spec.compass("swc continue");
   if (a.reset != "impact" && a.reset != "mirror")
     throw InvalidArgument("reset = " + a.reset + " is invalid: expected impact or mirror");
@@ -777,39 +844,12 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--start", a.start}});
 
-  // The start state, canonical.
-  State4<double> z0;
-  bool start_post_reset = !a.before_reset;
-  if (!a.x0.empty()) {
-    const auto x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-    z0 = compass::to_canonical(P, x);
-  } else {
-    z0 = read_start(a.start, P, &start_post_reset);
-  }
-  // A touchdown state lies on the touchdown guard by construction: only the terminal guard
-  // (the hip below the ground) is checked unless the state is the one just after the reset.
-  require_passive_state(P, compass::to_velocity(P, z0), a.x0.empty() ? "--start state" : "--x0",
-                        start_post_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
   orbits::CompassMapOptions mo;
   mo.reset = a.reset == "impact" ? orbits::StrideReset::Impact : orbits::StrideReset::Mirror;
   mo.strides = a.period;
   mo.validate();
-  std::string start_failure;
-  if (start_post_reset) {
-    // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
-    // touchdown first.
-    const auto r = orbits::stride_map(P, z0, orbits::StrideReset::None, mo.stride, 1);
-    if (r.ok())
-      z0 = r.z;
-    else
-      start_failure = std::string("guess_flow_") + orbits::to_string(r.status);
-  }
-  int relaxed = 0;
-  for (; start_failure.empty() && relaxed < a.relax; ++relaxed) {
-    const auto r = orbits::stride_map(P, z0, mo.reset, mo.stride, a.period);
-    if (!r.ok()) break;
-    z0 = r.z;
-  }
+  const CompassStart start = compass_start(a, P, mo);
+  const State4<double>& z0 = start.z0;
 
   ContinuationProblem problem;
   Eigen::VectorXd x0;
@@ -826,12 +866,16 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
     problem = orbits::compass_fixed_point_problem(P, *mp, mo);
     x0 = orbits::section_of(z0);
   }
-  const auto doubled = [&]() -> std::optional<ContinuationProblem> {
-    orbits::CompassMapOptions m2 = mo;
-    m2.strides = 2 * a.period;
-    return orbits::compass_fixed_point_problem(P, *mp, m2);
-  };
-  const std::vector<Branch> branches = follow(a, o, problem, x0, mu0, start_failure, doubled);
+  // The doubled-period problem (for the stride map's period doublings; a family has none).
+  orbits::ProblemOfPeriod with_period;
+  if (!family)
+    with_period = [&](int k) {
+      orbits::CompassMapOptions m2 = mo;
+      m2.strides = k;
+      return orbits::compass_fixed_point_problem(P, *mp, m2);
+    };
+  const orbits::BranchSwitchingResult r =
+      follow(a, o, problem, x0, mu0, start.failure, with_period);
 
   // Output.
   std::vector<std::string> notes = {
@@ -843,9 +887,25 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
     notes.push_back(
         "symmetric family: trivial multipliers {1, 1, -1} ((F∘R)^2 = id) excluded "
         "from stability and PD/NS tests; residual = |G|, map_residual = |S(z) - z|");
-  if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} strides", relaxed));
-  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "p1", "p2"}, 3},
-                          branches);
+  if (start.relaxed > 0) notes.push_back(fmt::format("start relaxed by {} strides", start.relaxed));
+  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "p1", "p2"}, 3}, r);
+}
+
+int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.model);
+  const ContinuationOptions o = continuation_options(a);
+  const Dispatch d = dispatch(spec, registry::Command::Continue, cmd, a.controller);
+  if (d.route == registry::Route::FiveLinkSwc) return run_five_link_swc(a, spec, o, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, o, ctx);
+    case registry::Route::Generic: return run_ops(a, ops_at(a, spec, *d.kind), o, ctx);
+    case registry::Route::Compass: return run_compass(a, spec, o, cmd, ctx);
+    default:
+      throw InternalError(std::string("swc continue has no route ") + registry::to_string(d.route));
+  }
 }
 
 }  // namespace
