@@ -302,9 +302,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
   FiveLinkSwcStepStats st;
   if (o.converged) st = five_link_swc_step_stats(sys, o.x_pre, guard, a.swc_orbit.samples);
   std::vector<std::complex<double>> lam;
-  if (f.ok)
-    for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-      if (i != f.trivial_index) lam.push_back(f.multipliers[i]);
+  if (f.ok) lam = orbits::section_multipliers(f);
   double max_abs = f.ok ? 0.0 : kNaN;
   for (const auto& l : lam) max_abs = std::max(max_abs, std::abs(l));
   lam.resize(N - 1, std::complex<double>(kNaN, kNaN));
@@ -465,12 +463,14 @@ int run_five_link_swc_floquet(
                       : std::vector<std::string>{a.method};
   r.method_of = floquet_method;
   r.compare = compare;
-  return report_floquet(
-      r, found_x(o),
-      [&](const orbits::FloquetOptions& fo) {
-        return registry::to_dynamic(five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
-      },
-      out, spec, ctx);
+  FloquetRoutes routes;
+  if (o.ok)
+    routes = orbits::compare_floquet_routes(
+        [&](const orbits::FloquetOptions& fo) {
+          return registry::to_dynamic(five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
+        },
+        r.floquet, r.route_methods());
+  return report_floquet(r, found_x(o), routes, out, spec, ctx);
 }
 
 // The orbit tools on the 16-state loop: their templates are compiled once, in the library

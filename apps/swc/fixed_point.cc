@@ -17,6 +17,7 @@
 #include "swc/core/validate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "swc/orbits/floquet_routes.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -208,26 +209,14 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
 }
 
 orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pre,
-                                 const std::string& method) {
-  if (s.loop) {
-    orbits::FloquetOptions fo = s.floquet;
-    fo.method = floquet_method(method);
-    return orbits::system_floquet(*s.loop, compass::to_velocity(s.P, z_pre), 0, s.period, fo);
-  }
-  if (method == "cvodes")
-    return orbits::stride_floquet_cvodes(s.P, z_pre, s.reset, s.period, s.floquet, s.sensitivity);
+                                 orbits::FloquetMethod method) {
   orbits::FloquetOptions fo = s.floquet;
-  fo.method = method == "jet"  ? orbits::FloquetMethod::Jet
-              : method == "fd" ? orbits::FloquetMethod::CentralDifference
-                               : orbits::FloquetMethod::Saltation;
+  fo.method = method;
+  if (s.loop)
+    return orbits::system_floquet(*s.loop, compass::to_velocity(s.P, z_pre), 0, s.period, fo);
+  if (method == orbits::FloquetMethod::Cvodes)
+    return orbits::stride_floquet_cvodes(s.P, z_pre, s.reset, s.period, s.floquet, s.sensitivity);
   return orbits::stride_floquet(s.P, z_pre, s.reset, s.period, fo);
-}
-
-std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f) {
-  std::vector<std::complex<double>> l;
-  for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-    if (i != f.trivial_index) l.push_back(f.multipliers[i]);
-  return l;
 }
 
 int report_not_converged(const std::string& status, double residual, int iterations,
@@ -343,40 +332,11 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
   return kExitOk;
 }
 
-int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
-  const io::ModelSpec spec = load_model_spec(a.orbit.model);
-  const Dispatch d = dispatch(spec, registry::Command::FixedPoint, cmd, a.orbit.controller);
-  if (d.route == registry::Route::FiveLinkSwc)
-    return run_five_link_swc_fixed_point(a.orbit, a.out, spec, cmd, ctx);
-  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
-               "it is the five-link SWC closed loop's (kind five_link with --controller "
-               "swc-exact|swc-pd)");
-  switch (d.route) {
-    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
-    case registry::Route::Generic: {
-      const KindOrbit k = kind_orbit(a.orbit, spec, *d.kind, true);
-      require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
-      return run_ops_fixed_point(k.ops, k.orbit, a.orbit.method, a.out, spec, ctx);
-    }
-    case registry::Route::Compass: break;
-    default:
-      throw InternalError(std::string("swc fixed-point has no route ") +
-                          registry::to_string(d.route));
-  }
-  if (a.orbit.x0.empty())
-    throw InvalidArgument(
-        "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "
-        "just after the reset");
-  const OrbitSetup s = orbit_setup(a.orbit);
-  const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_passive_state(s.P, x0, "--x0");
-  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
-
-  const SolvedOrbit o = solve_orbit(s, x0);
-  orbits::FloquetResult f;
-  if (o.converged) f = floquet_by(s, o.z_pre, a.orbit.method);
-  const auto lam = section_multipliers(f);
-
+/// The compass's --out row: the orbit after the reset, its touchdown momenta, the solve and the
+/// three section multipliers (NaN where there are none).
+void write_compass_row(const FixedPointArgs& a, const Context& ctx, const OrbitSetup& s,
+                       const SolvedOrbit& o, const orbits::FloquetResult& f,
+                       const std::vector<std::complex<double>>& lam) {
   std::vector<std::string> notes = {
       s.loop ? fmt::format("fixed point of the closed loop's return map on exchange+ (q1 = qbar "
                            "= {}), controller {}, kp {}, kd {}, reset {}, k = {}; state just "
@@ -420,7 +380,7 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   for (int i = 0; i < 3; ++i)
     l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : std::complex<double>(kNaN, kNaN);
   const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
-  const std::string f_status = f.status_text();
+  const std::string f_status = f.status_text();  // a CsvCell does not copy its text
   w.row({o.x_post[0],
          o.x_post[1],
          o.x_post[2],
@@ -447,6 +407,27 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
          o.shooting.jacobian_rank,
          a.orbit.method});
   w.commit();
+}
+
+/// The passive compass or its SWC closed loop (OrbitSetup): the fixed point from --x0 and its
+/// multipliers by --method.
+int run_compass(const FixedPointArgs& a, const Context& ctx) {
+  if (a.orbit.x0.empty())
+    throw InvalidArgument(
+        "--x0 is required for kind compass: expected the guess q1,q2,qd1,qd2 "
+        "just after the reset");
+  const OrbitSetup s = orbit_setup(a.orbit);
+  const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  require_passive_state(s.P, x0, "--x0");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+
+  const SolvedOrbit o = solve_orbit(s, x0);
+  orbits::FloquetResult f;
+  if (o.converged) f = floquet_by(s, o.z_pre, floquet_method(a.orbit.method));
+  const auto lam = orbits::section_multipliers(f);
+  const char* cls = f.ok ? orbits::to_string(f.classification) : "none";
+  const std::string f_status = f.status_text();
+  write_compass_row(a, ctx, s, o, f, lam);
 
   if (!o.converged) {
     fmt::print(stderr,
@@ -468,6 +449,28 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
   fmt::print(stderr, "swc fixed-point: multipliers ({}):{}; {}, certificate {:.2e}; wrote {}\n",
              a.orbit.method, ls, cls, f.certificate, a.out);
   return kExitOk;
+}
+
+int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
+  const io::ModelSpec spec = load_model_spec(a.orbit.model);
+  const Dispatch d = dispatch(spec, registry::Command::FixedPoint, cmd, a.orbit.controller);
+  if (d.route == registry::Route::FiveLinkSwc)
+    return run_five_link_swc_fixed_point(a.orbit, a.out, spec, cmd, ctx);
+  refuse_flags(cmd, five_link_swc_orbit_flags(), d.kind->name,
+               "it is the five-link SWC closed loop's (kind five_link with --controller "
+               "swc-exact|swc-pd)");
+  switch (d.route) {
+    case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
+    case registry::Route::Generic: {
+      const KindOrbit k = kind_orbit(a.orbit, spec, *d.kind, true);
+      require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+      return run_ops_fixed_point(k.ops, k.orbit, a.orbit.method, a.out, spec, ctx);
+    }
+    case registry::Route::Compass: return run_compass(a, ctx);
+    default:
+      throw InternalError(std::string("swc fixed-point has no route ") +
+                          registry::to_string(d.route));
+  }
 }
 
 }  // namespace

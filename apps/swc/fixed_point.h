@@ -108,12 +108,10 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post);
 /// post-reset state; ok = false with a status when the flow fails.
 orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post);
 
-/// The Floquet analysis by one route: "saltation", "jet", "fd" or "cvodes".
+/// The Floquet analysis by one route (saltation, Jets, central differences or CVODES), with the
+/// options of s.
 orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pre,
-                                 const std::string& method);
-
-/// The section map's nontrivial multipliers (the trivial 0 removed), in order.
-std::vector<std::complex<double>> section_multipliers(const orbits::FloquetResult& f);
+                                 orbits::FloquetMethod method);
 
 /// The rimless wheel (kind rimless_wheel) under the same flags: its return map on the heel-strike
 /// guard, state (phi, omega) just after the impact.

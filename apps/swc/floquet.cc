@@ -114,6 +114,173 @@ int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
   return run_ops_floquet(k.ops, r, a.out, spec, ctx);
 }
 
+/// The compass orbit floquet works on: its touchdown state z (before the reset) and its state
+/// just after the reset; on failure ok = false with the CSV status and a message.
+struct CompassOrbit {
+  bool ok = true;
+  std::string status = "ok", message;  // status: the CSV cell
+  State4<double> z{kNaN, kNaN, kNaN, kNaN};
+  State4<double> x_post{};
+};
+
+/// The orbit through the --from row's post-reset state (flowed to its touchdown), or solved from
+/// the --x0 guess.
+CompassOrbit compass_orbit(const FloquetArgs& a, const OrbitSetup& s,
+                           const State4<double>& x_given) {
+  CompassOrbit c;
+  c.x_post = x_given;
+  if (!a.from.empty()) {
+    if (s.reset == orbits::StrideReset::None) {
+      c.z = compass::to_canonical(s.P, x_given);
+    } else {
+      const auto f = touchdown_of(s, x_given);
+      if (f.ok())
+        c.z = f.z;
+      else {
+        c.ok = false;
+        c.status = std::string("stride_") + orbits::to_string(f.status);
+        c.message = f.message;
+      }
+    }
+    return c;
+  }
+  const SolvedOrbit o = solve_orbit(s, x_given);
+  c.x_post = o.x_post;
+  if (o.converged)
+    c.z = o.z_pre;
+  else {
+    c.ok = false;
+    c.status = o.status;
+    c.message = fmt::format("|S(z) - z| = {:.3e} after {} iterations {}", o.shooting.residual,
+                            o.shooting.iterations, o.shooting.message);
+  }
+  return c;
+}
+
+using CompassRoutes = orbits::FloquetRouteComparison<orbits::FloquetResult>;
+
+/// The compass's --out CSV: one row per section multiplier and route (eigenvectors in canonical
+/// coordinates), one failed row per failed route or for the orbit that was not found.
+void write_compass_csv(const FloquetArgs& a, const Context& ctx, const OrbitSetup& s,
+                       const CompassOrbit& c, const std::vector<std::string>& methods,
+                       const CompassRoutes& routes) {
+  const State4<double>& x_post = c.x_post;
+  std::vector<std::string> notes = {
+      fmt::format("Floquet multipliers of x -> {}(F(x)), k = {}, orbit through x = ({}, {}, {}, "
+                  "{}) just after the reset{}",
+                  a.orbit.reset, s.period, x_post[0], x_post[1], x_post[2], x_post[3],
+                  a.from.empty() ? " (solved from --x0)" : " (from " + a.from + ")"),
+      "section multipliers (the trivial 0 left out), decreasing modulus; exponents "
+      "log(lambda)/T; v_*: the unit right eigenvector in canonical coordinates (q1, q2, p1, p2)"};
+  io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
+  w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
+            "classification", "certificate", "period", "status", "v_q1_re", "v_q1_im", "v_q2_re",
+            "v_q2_im", "v_p1_re", "v_p1_im", "v_p2_re", "v_p2_im"});
+  const auto no_vector = [](std::vector<io::CsvCell> cells) {
+    for (int k = 0; k < 8; ++k) cells.emplace_back(kNaN);
+    return cells;
+  };
+  if (!c.ok)
+    w.row(
+        no_vector({0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, c.status}));
+  for (std::size_t r = 0; r < routes.routes.size(); ++r) {
+    const auto& f = routes.routes[r].result;
+    const std::string f_status = f.status_text();  // a CsvCell does not copy its text
+    if (!f.ok) {
+      w.row(no_vector(
+          {0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f_status}));
+      continue;
+    }
+    int idx = 0;
+    for (int i : orbits::section_multiplier_indices(f)) {
+      const auto& l = f.multipliers[i];
+      const auto& e = f.exponents[i];
+      std::vector<io::CsvCell> cells{
+          ++idx,         l.real(), l.imag(),   std::abs(l),
+          e.real(),      e.imag(), methods[r], orbits::to_string(f.classification),
+          f.certificate, f.period, f_status};
+      for (int k = 0; k < 4; ++k) {
+        const bool have = f.eigenvectors.rows() == 4 && f.eigenvectors.cols() > i;
+        cells.emplace_back(have ? f.eigenvectors(k, i).real() : kNaN);
+        cells.emplace_back(have ? f.eigenvectors(k, i).imag() : kNaN);
+      }
+      w.row(cells);
+    }
+  }
+  w.commit();
+}
+
+/// Prints the orbit and each route (with --compare its difference from the saltation route); the
+/// exit code.
+int print_compass_routes(const FloquetArgs& a, const OrbitSetup& s, const CompassOrbit& c,
+                         const std::vector<std::string>& methods, const CompassRoutes& routes) {
+  const auto& res = routes.routes;
+  const State4<double>& x_post = c.x_post;
+  fmt::print(
+      "orbit: x* = ({:.12g}, {:.12g}, {:.12g}, {:.12g}) just after the reset ({}), k = {}, "
+      "T = {:.12g} s, closure |S(z) - z| = {:.2e}\n",
+      x_post[0], x_post[1], x_post[2], x_post[3], a.orbit.reset, s.period,
+      res.empty() ? kNaN : res[0].result.period, res.empty() ? kNaN : res[0].result.closure);
+  int code = kExitOk;
+  for (std::size_t r = 0; r < res.size(); ++r) {
+    const auto& f = res[r].result;
+    if (!f.ok) {
+      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
+      code = kExitNumerical;
+      continue;
+    }
+    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0| {:.2e}", methods[r],
+               orbits::to_string(f.classification), f.certificate, f.section_trivial);
+    if (f.conservative)
+      fmt::print(", |lambda_E - 1| {:.2e}, |lambda_a lambda_b + 1| {:.2e}", f.energy_trivial,
+                 f.pair_defect);
+    fmt::print(")");
+    if (a.compare && r > 0)
+      fmt::print(", max |lambda - lambda_saltation| = {:.2e}", res[r].difference);
+    fmt::print("\n");
+    print_nontrivial_multipliers(f);
+  }
+  return code;
+}
+
+/// The passive compass or its SWC closed loop: the orbit from --from or --x0, its multipliers by
+/// --method or (--compare) by every route.
+int run_compass(const FloquetArgs& a, const Context& ctx) {
+  const OrbitSetup s = orbit_setup(a.orbit);
+  if (a.from.empty() == a.orbit.x0.empty())
+    throw InvalidArgument(
+        "--from / --x0: expected exactly one of them (an orbit from a file, or "
+        "a guess to solve from)");
+  if (!a.from.empty() && a.row < 0)
+    throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
+  State4<double> x_given{};
+  if (!a.from.empty()) {
+    const auto v = read_state(a.from, a.row, {"q1", "q2", "qd1", "qd2"});
+    x_given = {v[0], v[1], v[2], v[3]};
+  } else
+    x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--from row state");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
+
+  const CompassOrbit c = compass_orbit(a, s, x_given);
+  const std::vector<std::string> methods =
+      a.compare ? std::vector<std::string>{"saltation", "jet", "fd", "cvodes"}
+                : std::vector<std::string>{a.orbit.method};
+  std::vector<orbits::FloquetMethod> route_methods;
+  for (const auto& m : methods) route_methods.push_back(floquet_method(m));
+  CompassRoutes routes;
+  if (c.ok)
+    routes = orbits::compare_floquet_routes(
+        [&](const orbits::FloquetOptions& fo) { return floquet_by(s, c.z, fo.method); }, s.floquet,
+        route_methods);
+  if (!a.out.empty()) write_compass_csv(a, ctx, s, c, methods, routes);
+  if (!c.ok) {
+    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", c.status, c.message);
+    return kExitNumerical;
+  }
+  return print_compass_routes(a, s, c, methods, routes);
+}
+
 int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
   const Dispatch d = dispatch(spec, registry::Command::Floquet, cmd, a.orbit.controller);
@@ -135,145 +302,10 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
         throw InvalidArgument("--from / --x0: expected exactly one of them for kind " +
                               d.kind->name + " (an orbit from a file, or a guess to solve from)");
       return run_ops(a, kind_orbit(a.orbit, spec, *d.kind, false), spec, ctx);
-    case registry::Route::Compass: break;
+    case registry::Route::Compass: return run_compass(a, ctx);
     default:
       throw InternalError(std::string("swc floquet has no route ") + registry::to_string(d.route));
   }
-  const OrbitSetup s = orbit_setup(a.orbit);
-  if (a.from.empty() == a.orbit.x0.empty())
-    throw InvalidArgument(
-        "--from / --x0: expected exactly one of them (an orbit from a file, or "
-        "a guess to solve from)");
-  if (!a.from.empty() && a.row < 0)
-    throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
-  State4<double> x_given{};
-  if (!a.from.empty()) {
-    const auto v = read_state(a.from, a.row, {"q1", "q2", "qd1", "qd2"});
-    x_given = {v[0], v[1], v[2], v[3]};
-  } else
-    x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--from row state");
-  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
-
-  // The orbit's touchdown state z (before the reset).
-  bool orbit_ok = true;
-  std::string orbit_status = "ok", orbit_message;  // orbit_status: the CSV cell
-  State4<double> z{kNaN, kNaN, kNaN, kNaN};
-  State4<double> x_post = x_given;
-  if (!a.from.empty()) {
-    if (s.reset == orbits::StrideReset::None) {
-      z = compass::to_canonical(s.P, x_given);
-    } else {
-      const auto f = touchdown_of(s, x_given);
-      if (f.ok())
-        z = f.z;
-      else {
-        orbit_ok = false;
-        orbit_status = std::string("stride_") + orbits::to_string(f.status);
-        orbit_message = f.message;
-      }
-    }
-  } else {
-    const SolvedOrbit o = solve_orbit(s, x_given);
-    x_post = o.x_post;
-    if (o.converged)
-      z = o.z_pre;
-    else {
-      orbit_ok = false;
-      orbit_status = o.status;
-      orbit_message = fmt::format("|S(z) - z| = {:.3e} after {} iterations {}", o.shooting.residual,
-                                  o.shooting.iterations, o.shooting.message);
-    }
-  }
-
-  std::vector<std::string> methods;
-  if (a.compare)
-    methods = {"saltation", "jet", "fd", "cvodes"};
-  else
-    methods = {a.orbit.method};
-  std::vector<orbits::FloquetResult> res;
-  if (orbit_ok)
-    for (const auto& m : methods) res.push_back(floquet_by(s, z, m));
-
-  int code = orbit_ok ? kExitOk : kExitNumerical;
-  if (!a.out.empty()) {
-    std::vector<std::string> notes = {
-        fmt::format("Floquet multipliers of x -> {}(F(x)), k = {}, orbit through x = ({}, {}, {}, "
-                    "{}) just after the reset{}",
-                    a.orbit.reset, s.period, x_post[0], x_post[1], x_post[2], x_post[3],
-                    a.from.empty() ? " (solved from --x0)" : " (from " + a.from + ")"),
-        "section multipliers (the trivial 0 left out), decreasing modulus; exponents "
-        "log(lambda)/T; v_*: the unit right eigenvector in canonical coordinates (q1, q2, p1, p2)"};
-    io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
-    w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
-              "classification", "certificate", "period", "status", "v_q1_re", "v_q1_im", "v_q2_re",
-              "v_q2_im", "v_p1_re", "v_p1_im", "v_p2_re", "v_p2_im"});
-    const auto no_vector = [](std::vector<io::CsvCell> cells) {
-      for (int c = 0; c < 8; ++c) cells.emplace_back(kNaN);
-      return cells;
-    };
-    if (!orbit_ok)
-      w.row(no_vector(
-          {0, kNaN, kNaN, kNaN, kNaN, kNaN, a.orbit.method, "none", kNaN, kNaN, orbit_status}));
-    for (std::size_t r = 0; r < res.size(); ++r) {
-      const auto& f = res[r];
-      const std::string f_status = f.status_text();  // a CsvCell does not copy its text
-      if (!f.ok) {
-        w.row(no_vector(
-            {0, kNaN, kNaN, kNaN, kNaN, kNaN, methods[r], "none", kNaN, f.period, f_status}));
-        continue;
-      }
-      int idx = 0;
-      for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i) {
-        if (i == f.trivial_index) continue;
-        const auto& l = f.multipliers[i];
-        const auto& e = f.exponents[i];
-        std::vector<io::CsvCell> cells{
-            ++idx,         l.real(), l.imag(),   std::abs(l),
-            e.real(),      e.imag(), methods[r], orbits::to_string(f.classification),
-            f.certificate, f.period, f_status};
-        for (int c = 0; c < 4; ++c) {
-          const bool have = f.eigenvectors.rows() == 4 && f.eigenvectors.cols() > i;
-          cells.emplace_back(have ? f.eigenvectors(c, i).real() : kNaN);
-          cells.emplace_back(have ? f.eigenvectors(c, i).imag() : kNaN);
-        }
-        w.row(cells);
-      }
-    }
-    w.commit();
-  }
-
-  if (!orbit_ok) {
-    fmt::print(stderr, "swc floquet: no orbit ({}): {}\n", orbit_status, orbit_message);
-    return kExitNumerical;
-  }
-  fmt::print(
-      "orbit: x* = ({:.12g}, {:.12g}, {:.12g}, {:.12g}) just after the reset ({}), k = {}, "
-      "T = {:.12g} s, closure |S(z) - z| = {:.2e}\n",
-      x_post[0], x_post[1], x_post[2], x_post[3], a.orbit.reset, s.period,
-      res.empty() ? kNaN : res[0].period, res.empty() ? kNaN : res[0].closure);
-  std::vector<std::complex<double>> ref;
-  for (std::size_t r = 0; r < res.size(); ++r) {
-    const auto& f = res[r];
-    if (!f.ok) {
-      fmt::print("{:>10}: failed ({}): {}\n", methods[r], f.status_text(), f.message);
-      code = kExitNumerical;
-      continue;
-    }
-    const auto lam = section_multipliers(f);
-    if (r == 0) ref = lam;
-    fmt::print("{:>10}: {}, certificate {:.2e} (trivial |lambda_0| {:.2e}", methods[r],
-               orbits::to_string(f.classification), f.certificate, f.section_trivial);
-    if (f.conservative)
-      fmt::print(", |lambda_E - 1| {:.2e}, |lambda_a lambda_b + 1| {:.2e}", f.energy_trivial,
-                 f.pair_defect);
-    fmt::print(")");
-    if (a.compare && r > 0)
-      fmt::print(", max |lambda - lambda_saltation| = {:.2e}", max_multiplier_difference(lam, ref));
-    fmt::print("\n");
-    print_nontrivial_multipliers(f);
-  }
-  return code;
 }
 
 }  // namespace

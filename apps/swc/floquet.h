@@ -6,7 +6,7 @@
 // (orbits/stride_sensitivity.h).
 // --compare runs all four and prints each route's multipliers and its largest difference from the
 // saltation route (multipliers matched to the nearest, so a reordering of equal moduli does not
-// count as a difference).
+// count as a difference): orbits::compare_floquet_routes (orbits/floquet_routes.h).
 //
 // --out CSV: one row per multiplier of the section map (the trivial 0 left out) and route:
 //   index,re,im,modulus,exponent_re,exponent_im,method,classification,certificate,period,status

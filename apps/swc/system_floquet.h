@@ -2,8 +2,9 @@
 // wheel, the five-link robot, the speed-controlled five-link robot), in the post-reset
 // convention of system_orbit.h: the orbit from a fixed-point CSV row (--from: flowed from its
 // post-reset state to the guard) or solved from a guess (--x0), then the return map's Floquet
-// multipliers by each route asked for, written as one CSV row per non-trivial multiplier and
-// route and printed with the routes' agreement.
+// multipliers by each route asked for (orbits::compare_floquet_routes, orbits/floquet_routes.h),
+// written as one CSV row per non-trivial multiplier and route and printed with the routes'
+// agreement.
 //
 // CSV columns: index,re,im,modulus,exponent_re,exponent_im,method,classification,certificate,
 // period,status, then v_<name>_re, v_<name>_im for each state name (the unit right eigenvector in
@@ -29,27 +30,17 @@
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/floquet.h"
+#include "swc/orbits/floquet_routes.h"
 #include "swc/registry/orbit_ops.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
 
-/// The indices of f's multipliers other than the trivial one (the flow direction); F is any
-/// Floquet result with multipliers, exponents and trivial_index (FloquetResult,
-/// HybridFloquetResult<N>).
-template <class F>
-std::vector<int> nontrivial_multipliers(const F& f) {
-  std::vector<int> idx;
-  for (int i = 0; i < static_cast<int>(f.multipliers.size()); ++i)
-    if (i != f.trivial_index) idx.push_back(i);
-  return idx;
-}
-
 /// One line per non-trivial multiplier: lambda, |lambda| and the exponent.
 template <class F>
 void print_nontrivial_multipliers(const F& f) {
   int idx = 0;
-  for (int i : nontrivial_multipliers(f)) {
+  for (int i : orbits::section_multiplier_indices(f)) {
     const auto& l = f.multipliers[i];
     const auto& e = f.exponents[i];
     fmt::print(
@@ -58,10 +49,6 @@ void print_nontrivial_multipliers(const F& f) {
         ++idx, l.real(), l.imag(), std::abs(l), e.real(), e.imag());
   }
 }
-
-/// Largest |a_i - b_(matched)|, nearest-neighbour matching (greedy); nan for different sizes.
-double max_multiplier_difference(const std::vector<std::complex<double>>& a,
-                                 const std::vector<std::complex<double>>& b);
 
 /// Everything a generic floquet run needs besides the system.
 struct SystemFloquetRun {
@@ -77,6 +64,8 @@ struct SystemFloquetRun {
   std::vector<std::string> methods;  ///< the routes, the first the reference of the comparison
   orbits::FloquetMethod (*method_of)(const std::string&) = nullptr;
   bool compare = false;  ///< print each route's difference from the first
+  /// The routes as the library's methods (method_of of each of `methods`).
+  std::vector<orbits::FloquetMethod> route_methods() const;
 };
 
 /// The orbit a floquet run works on: its state just before (x_pre) and after (x_post) the reset
@@ -131,34 +120,37 @@ FoundOrbitX found_x(const FoundOrbit<N>& o) {
           std::vector<double>(o.x_post.begin(), o.x_post.end())};
 }
 
-/// One route's multipliers on the orbit (the system's return_map_floquet on o.x_pre).
-using FloquetRoute = std::function<registry::FloquetX(const orbits::FloquetOptions&)>;
+/// The routes of r on an orbit, compared (orbits/floquet_routes.h; empty when there is no orbit).
+using FloquetRoutes = orbits::FloquetRouteComparison<registry::FloquetX>;
 
-/// The routes of r on the orbit o (route computes one), written to `out` and printed; the exit
-/// code.
-int report_floquet(const SystemFloquetRun& r, const FoundOrbitX& o, const FloquetRoute& route,
+/// The routes of r on the orbit o, written to `out` and printed; the exit code.
+int report_floquet(const SystemFloquetRun& r, const FoundOrbitX& o, const FloquetRoutes& routes,
                    const std::string& out, const io::ModelSpec& spec, const Context& ctx);
 
 /// The orbit of r through a kind's orbit tools (registry/orbit_ops.h): flowed from its
 /// post-reset state (--from) or solved from the guess (--x0); r.guard is ops.guard.
 FoundOrbitX find_floquet_orbit(const registry::OrbitOps& ops, const SystemFloquetRun& r);
 
-/// find_floquet_orbit through ops, then report_floquet with ops.floquet.
+/// find_floquet_orbit through ops, the routes compared on it (orbits::compare_floquet_routes over
+/// ops), then report_floquet.
 int run_ops_floquet(const registry::OrbitOps& ops, const SystemFloquetRun& r,
                     const std::string& out, const io::ModelSpec& spec, const Context& ctx);
 
-/// find_floquet_orbit, then report_floquet with the system's return_map_floquet.
+/// find_floquet_orbit, the routes of the system's return_map_floquet compared on it, then
+/// report_floquet.
 template <DifferentiableSystem Sys>
 int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::string& out,
                        const io::ModelSpec& spec, const Context& ctx) {
   const FoundOrbit<Sys::kDim> o = find_floquet_orbit(sys, r);
-  return report_floquet(
-      r, found_x(o),
-      [&](const orbits::FloquetOptions& fo) {
-        return registry::to_dynamic(
-            orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
-      },
-      out, spec, ctx);
+  FloquetRoutes routes;
+  if (o.ok)
+    routes = orbits::compare_floquet_routes(
+        [&](const orbits::FloquetOptions& fo) {
+          return registry::to_dynamic(
+              orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
+        },
+        r.floquet, r.route_methods());
+  return report_floquet(r, found_x(o), routes, out, spec, ctx);
 }
 
 }  // namespace swc::cli
