@@ -18,17 +18,13 @@
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/compass_system.h"
-#include "swc/hybrid/five_link_system.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
-#include "swc/io/five_link_run_io.h"
 #include "swc/io/number.h"
 #include "swc/io/trajectory_io.h"
-#include "swc/models/tree_robot.h"
-#include "swc/registry/tree_batch.h"
-#include "swc/registry/tree_ops.h"
+#include "swc/registry/run_row.h"
 #include "swc/run/session.h"
 
 namespace swc::cli {
@@ -206,7 +202,7 @@ std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys,
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
 }
 
-/// The batch options of a robot's passive runs (kinds five_link and tree): the integrator of the
+/// The batch options of a robot's passive runs (the generic route): the integrator of the
 /// flags, events recorded (the events column counts them), no trajectories; validated.
 BatchOptions robot_batch_options(const BatchArgs& a) {
   BatchOptions bo;
@@ -220,12 +216,12 @@ BatchOptions robot_batch_options(const BatchArgs& a) {
   return bo;
 }
 
-/// The table of a robot's passive runs (kinds five_link and tree): one row per start, the state
+/// The table of a robot's passive runs (the generic route): one row per start, the state
 /// at t_final named by `names`, the events and heel strikes, the energy at the start and the end;
 /// then the report line. The exit code.
 int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
                       const std::vector<std::string>& names,
-                      const std::vector<registry::TreeRunRow>& rows, int width, int threads,
+                      const std::vector<registry::RunRowX>& rows, int width, int threads,
                       double seconds) {
   io::CsvWriter w(a.out, provenance);
   std::vector<std::string> head{"index", "termination", "t_final"};
@@ -236,7 +232,7 @@ int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
   bool all_physical = true;
   std::vector<io::CsvCell> cells;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const registry::TreeRunRow& run = rows[i];
+    const registry::RunRowX& run = rows[i];
     const std::string termination = to_string(run.termination);
     cells.clear();
     cells.emplace_back(static_cast<long>(i));
@@ -261,104 +257,49 @@ int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
   return all_physical ? kExitOk : kExitNumerical;
 }
 
-/// The passive five-link robot (kind five_link): states (q1..q5, qd1..qd5) from --x0-csv.
-int run_five_link(const BatchArgs& a, const io::ModelSpec& spec, const Context& ctx) {
-  const FiveLinkSystem sys(spec.five_link("swc batch"));
-  if (a.x0_csv.empty())
-    throw InvalidArgument(
-        "missing initial states: give --x0-csv FILE with columns "
-        "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5 (kind five_link)");
-  const auto& names = io::five_link_state_names();
-  const std::vector<std::array<double, 10>> x0 = read_named_states_csv<10>(a.x0_csv, names);
-  for (std::size_t i = 0; i < x0.size(); ++i) {
-    const std::string what = "--x0-csv state " + std::to_string(i);
-    require(x0[i][2] > 0.0, what + " q3", x0[i][2], "q3 > 0 [m] (the stance-leg length)");
-    require(x0[i][3] > 0.0, what + " q4", x0[i][3], "q4 > 0 [m] (the swing-leg length)");
-    require_initial_state(sys, 0.0, x0[i], what + " (q1,...,qd5)");
-  }
-  const BatchOptions bo = robot_batch_options(a);
-  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = run_rows(
-      sys, std::span<const std::array<double, 10>>(x0), bo, [&](const HybridRunResult<10>& run) {
-        return static_cast<long>(io::count_five_link_events(sys, run).heel_strikes);
-      });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  std::vector<registry::TreeRunRow> table(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const RunRow<10>& run = rows[i];
-    table[i] = {run.termination,
-                run.physical,
-                run.t_final,
-                std::vector<double>(run.x_final.begin(), run.x_final.end()),
-                run.events,
-                run.heel_strikes,
-                run.steps,
-                five_link::energy(sys.robot(), x0[i]),
-                five_link::energy(sys.robot(), run.x_final)};
-  }
-  return write_robot_table(a, io::five_link_provenance(sys, bo.integrator, ctx.command_line), names,
-                           table, resolve_batch_width<FiveLinkSystem>(bo.width),
-                           resolve_threads(bo.threads), seconds);
-}
-
-/// A robot described as a tree (kind tree): states named by its joints from --x0-csv, run
-/// passive on the batched integrator (registry/tree_batch.h).
-int run_tree(const BatchArgs& a, const io::ModelSpec& spec, const Context& ctx) {
-  const TreeRobotSpec& ts = spec.tree("swc batch");
-  const std::vector<std::string> names = registry::tree_state_names(ts);
+/// Any kind on the generic route (its registration's batch, registry/registry.h): starts from
+/// --x0-csv with the kind's state names as columns, run passive on the batched integrator.
+int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
+                const Context& ctx) {
+  const registry::BatchTools& tools = *kind.batch;
+  const std::vector<std::string> names = kind.state_names(spec);
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
   if (a.x0_csv.empty())
     throw InvalidArgument("missing initial states: give --x0-csv FILE with columns " + list +
-                          " (kind tree)");
+                          " (kind " + kind.name + ")");
   const std::vector<std::vector<double>> x0 = read_named_states(a.x0_csv, names);
   for (std::size_t i = 0; i < x0.size(); ++i)
-    registry::require_tree_initial_state(ts, x0[i], "--x0-csv state " + std::to_string(i));
+    tools.check_state(spec, x0[i], "--x0-csv state " + std::to_string(i));
   const BatchOptions bo = robot_batch_options(a);
-  const int width = registry::tree_batch_width(ts, bo.width);
+  const int width = tools.width(spec, bo.width);
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::span<const std::vector<double>> all(x0);
-  const auto rows = run::map_items<registry::TreeRunRow>(
+  const auto rows = run::map_items<registry::RunRowX>(
       "trajectories", x0.size(), kBatchBlock,
-      [&](std::size_t b, std::size_t e) {
-        return registry::tree_batch(ts, all.subspan(b, e - b), bo).rows;
-      },
-      [](ByteWriter& w, const registry::TreeRunRow& r) {
-        registry::TreeRunRow::fields(r, [&](const auto& x) { w.put(x); });
+      [&](std::size_t b, std::size_t e) { return tools.run(spec, all.subspan(b, e - b), bo); },
+      [](ByteWriter& w, const registry::RunRowX& r) {
+        registry::RunRowX::fields(r, [&](const auto& x) { w.put(x); });
       },
       [](ByteReader& rd) {
-        registry::TreeRunRow r;
-        registry::TreeRunRow::fields(r, [&](auto& x) { rd.get(x); });
+        registry::RunRowX r;
+        registry::RunRowX::fields(r, [&](auto& x) { rd.get(x); });
         return r;
       },
-      run::Results::RootOnly);
+      run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  return write_robot_table(
-      a,
-      {ctx.command_line,
-       io::to_json(spec),
-       {std::string("integrator: ") + to_string(bo.integrator.backend) + " (batched), rtol " +
-            format_double(bo.integrator.rtol) + ", atol " + format_double(bo.integrator.atol),
-        "controller: none (passive: joint springs and dampers only)",
-        "x_final: the state at t_final; E0, E: the energy T + V_g + V_s at the start and at "
-        "t_final [J]"}},
-      names, rows, width, resolve_threads(bo.threads), seconds);
+  return write_robot_table(a, {ctx.command_line, io::to_json(spec), tools.provenance(spec, bo)},
+                           names, rows, width, resolve_threads(bo.threads), seconds);
 }
 
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   const Dispatch d = dispatch(spec, registry::Command::Batch, cmd, a.loop.controller);
   switch (d.route) {
-    case registry::Route::FiveLink: return run_five_link(a, spec, ctx);
-    case registry::Route::Tree: return run_tree(a, spec, ctx);
+    case registry::Route::Generic: return run_generic(a, spec, *d.kind, ctx);
     case registry::Route::Compass: break;
     default:
       throw InternalError(std::string("swc batch has no route ") + registry::to_string(d.route));

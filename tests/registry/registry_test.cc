@@ -68,6 +68,11 @@ TEST(Registry, RegistrationsAreConsistent) {
       if (e.route == Route::Generic && e.command == Command::Simulate) {
         EXPECT_TRUE(static_cast<bool>(k->simulate)) << "the generic simulate needs the hook";
       }
+      if (e.route == Route::Generic && e.command == Command::Batch) {
+        ASSERT_TRUE(k->batch.has_value()) << "the generic batch needs the batch tools";
+        EXPECT_TRUE(k->batch->check_state && k->batch->run && k->batch->width &&
+                    k->batch->provenance);
+      }
     }
     for (const Refusal& r : k->refusals) {
       EXPECT_FALSE(r.options.empty());

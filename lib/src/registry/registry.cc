@@ -31,9 +31,7 @@ const char* to_string(Route r) {
     case Route::Generic: return "generic";
     case Route::Compass: return "compass";
     case Route::RimlessWheel: return "rimless_wheel";
-    case Route::FiveLink: return "five_link";
     case Route::FiveLinkSwc: return "five_link_swc";
-    case Route::Tree: return "tree";
   }
   return "?";
 }

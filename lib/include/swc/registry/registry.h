@@ -20,12 +20,12 @@
 //
 // Routes. A route names the code that serves a subcommand for a kind. Route::Generic is the one
 // every new kind takes: the subcommand runs on the registration's type-erased tools alone
-// (simulate for simulate, the orbit tools for fixed-point, floquet and continue) and no code
-// outside the registration knows the kind. The other routes are the hand-written paths of the kinds
-// that predate the registry (the compass's symmetric orbits in canonical coordinates, the rimless
-// wheel's closed forms, the five-link robot under SWC with speed control, the per-kind writers and
-// batch kernels); they are kept while their outputs are the reference the generic path is checked
-// against.
+// (simulate for simulate, batch for batch, the orbit tools for fixed-point, floquet and continue)
+// and no code outside the registration knows the kind. The other routes are the hand-written paths
+// of the kinds that predate the registry (the compass's symmetric orbits in canonical coordinates,
+// the rimless wheel's closed forms, the five-link robot under SWC with speed control, the per-kind
+// writers and batch kernels); they are kept while their outputs are the reference the generic path
+// is checked against.
 //
 //   const registry::Kind& k = registry::kind_of(spec);
 //   registry::refuse_options(k, spec, registry::Command::FixedPoint, "none", given);  // throws
@@ -38,6 +38,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,11 @@
 #include "swc/io/model_file.h"
 #include "swc/io/run_record.h"
 #include "swc/registry/orbit_ops.h"
+#include "swc/registry/run_row.h"
+
+namespace swc {
+struct BatchOptions;  // integrate/batch.h
+}
 
 namespace swc::registry {
 
@@ -59,9 +65,7 @@ enum class Route {
   Generic,       ///< the registration's type-erased tools (no kind-specific code elsewhere)
   Compass,       ///< the compass biped's hand-written path (canonical coordinates, Fix(F∘R))
   RimlessWheel,  ///< the rimless wheel's hand-written path (closed-form checks)
-  FiveLink,      ///< the passive five-link robot's writers and batch kernels
   FiveLinkSwc,   ///< the five-link robot under SWC with speed control
-  Tree,          ///< a tree's simulate and batch (joint-count dispatch)
 };
 const char* to_string(Route r);
 
@@ -111,6 +115,22 @@ struct OrbitTools {
       with_parameter;
 };
 
+/// `swc batch` on Route::Generic: many passive runs on the batched integrator, one table row
+/// each (registry/run_row.h).
+struct BatchTools {
+  /// Checks one start (throws swc::InvalidArgument naming `what`).
+  std::function<void(const io::ModelSpec&, const std::vector<double>& x0, const std::string& what)>
+      check_state;
+  /// The runs of one block of starts, in input order; bitwise the scalar runs.
+  std::function<std::vector<RunRowX>(const io::ModelSpec&, std::span<const std::vector<double>>,
+                                     const BatchOptions&)>
+      run;
+  /// The lane width `requested` resolves to (0: the widest the CPU runs).
+  std::function<int(const io::ModelSpec&, int requested)> width;
+  /// The table's provenance lines after the model (the integrator, the controller, the columns).
+  std::function<std::vector<std::string>(const io::ModelSpec&, const BatchOptions&)> provenance;
+};
+
 /// One registered model kind.
 struct Kind {
   std::string name;     ///< the model file's "kind"
@@ -135,6 +155,8 @@ struct Kind {
   std::function<io::RunRecord(const io::ModelSpec&, const std::vector<double>& x0,
                               const IntegratorOptions& options, const std::string& what)>
       simulate;
+  /// `swc batch` on Route::Generic, when the kind has it.
+  std::optional<BatchTools> batch;
 
   /// The entry of `command` that accepts `controller`; nullptr when there is none.
   const CommandEntry* entry(Command command, std::string_view controller) const;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "swc/integrate/batch.h"
+#include "swc/registry/run_row.h"
 
 namespace swc {
 struct TreeRobotSpec;
@@ -25,36 +26,10 @@ struct TreeRobotSpec;
 
 namespace swc::registry {
 
-/// What one run gives a table row.
-struct TreeRunRow {
-  Termination termination = Termination::ReachedTEnd;
-  bool physical = true;  ///< HybridRunResult::physical()
-  double t_final = 0.0;
-  std::vector<double> x_final;  ///< 2N
-  long events = 0;              ///< every event (the integrator must record them)
-  long heel_strikes = 0;        ///< of them, heel strikes
-  int steps = 0;
-  double E0 = std::numeric_limits<double>::quiet_NaN();  ///< energy at the start [J]
-  double E = std::numeric_limits<double>::quiet_NaN();   ///< at the end [J]
-  /// Every field of r, in one order, for encode and decode alike.
-  template <class Row, class F>
-  static void fields(Row& r, F&& f) {
-    f(r.termination);
-    f(r.physical);
-    f(r.t_final);
-    f(r.x_final);
-    f(r.events);
-    f(r.heel_strikes);
-    f(r.steps);
-    f(r.E0);
-    f(r.E);
-  }
-};
-
 struct TreeBatch {
-  std::vector<TreeRunRow> rows;  ///< in input order
-  int width = 1;                 ///< lanes used
-  int threads = 1;               ///< worker threads used
+  std::vector<RunRowX> rows;  ///< in input order
+  int width = 1;              ///< lanes used
+  int threads = 1;            ///< worker threads used
 };
 
 /// Throws swc::InvalidArgument naming `what` for a state of another size than 2N, a non-finite

@@ -1,8 +1,8 @@
 // The five-link robot's registration (registry/registry.h): the planar robot of the paper's
-// Fig. 6 (models/five_link.h). The passive robot's simulate (below) and orbit commands
-// (registry/five_link_ops.h) run generically (Route::Generic); its batch keeps its kernels and
-// table (Route::FiveLink); under SWC with speed control (--controller swc-exact | swc-pd) the
-// closed loop keeps its hand-written path (Route::FiveLinkSwc, hybrid/five_link_swc_system.h).
+// Fig. 6 (models/five_link.h). The passive robot's simulate and batch (below) and orbit commands
+// (registry/five_link_ops.h) run generically (Route::Generic); under SWC with speed control
+// (--controller swc-exact | swc-pd) the closed loop keeps its hand-written path
+// (Route::FiveLinkSwc, hybrid/five_link_swc_system.h).
 #include <fmt/format.h>
 
 #include <array>
@@ -13,6 +13,7 @@
 #include "swc/core/validate.h"
 #include "swc/hybrid/five_link_system.h"
 #include "swc/hybrid/initial_state.h"
+#include "swc/integrate/batch.h"
 #include "swc/integrate/integrate.h"
 #include "swc/io/five_link_run_io.h"
 #include "swc/registry/five_link_ops.h"
@@ -83,6 +84,59 @@ swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<do
   return rec;
 }
 
+/// The starts of `swc batch`: legs of positive length, no guard beyond its surface.
+void check_state(const swc::FiveLinkSystem& sys, const std::array<double, 10>& x,
+                 const std::string& what) {
+  swc::require(x[2] > 0.0, what + " q3", x[2], "q3 > 0 [m] (the stance-leg length)");
+  swc::require(x[3] > 0.0, what + " q4", x[3], "q4 > 0 [m] (the swing-leg length)");
+  swc::require_initial_state(sys, 0.0, x, what + " (q1,...,qd5)");
+}
+
+std::array<double, 10> state10(const std::vector<double>& v) {
+  std::array<double, 10> x{};
+  std::copy(v.begin(), v.end(), x.begin());
+  return x;
+}
+
+BatchTools batch_tools() {
+  BatchTools b;
+  b.check_state = [](const swc::io::ModelSpec& spec, const std::vector<double>& x,
+                     const std::string& what) {
+    check_state(swc::FiveLinkSystem(spec.five_link("swc batch")), state10(x), what);
+  };
+  b.run = [](const swc::io::ModelSpec& spec, std::span<const std::vector<double>> starts,
+             const swc::BatchOptions& bo) {
+    const swc::FiveLinkSystem sys(spec.five_link("swc batch"));
+    std::vector<std::array<double, 10>> x0;
+    for (const auto& v : starts) x0.push_back(state10(v));
+    auto r = swc::integrate_batch(sys, 0.0, std::span<const std::array<double, 10>>(x0), bo,
+                                  [&](std::size_t i, const swc::HybridRunResult<10>& run) {
+                                    RunRowX row;
+                                    row.termination = run.termination;
+                                    row.physical = run.physical();
+                                    row.t_final = run.t_final;
+                                    row.x_final.assign(run.x_final.begin(), run.x_final.end());
+                                    row.events = static_cast<long>(run.events.size());
+                                    row.heel_strikes =
+                                        swc::io::count_five_link_events(sys, run).heel_strikes;
+                                    row.steps = run.steps;
+                                    row.E0 = swc::five_link::energy(sys.robot(), x0[i]);
+                                    row.E = swc::five_link::energy(sys.robot(), run.x_final);
+                                    return row;
+                                  });
+    return std::move(r.classes);
+  };
+  b.width = [](const swc::io::ModelSpec&, int requested) {
+    return swc::resolve_batch_width<swc::FiveLinkSystem>(requested);
+  };
+  b.provenance = [](const swc::io::ModelSpec& spec, const swc::BatchOptions& bo) {
+    return swc::io::five_link_provenance(swc::FiveLinkSystem(spec.five_link("swc batch")),
+                                         bo.integrator, "")
+        .extra;
+  };
+  return b;
+}
+
 OrbitTools orbit_tools() {
   OrbitTools t;
   t.variants = {{"legs", {"springy", "locked"}}};
@@ -128,7 +182,7 @@ Kind make() {
   k.commands = {
       {Command::Simulate, {"none"}, Route::Generic},
       {Command::Simulate, swc, Route::FiveLinkSwc},
-      {Command::Batch, {"none"}, Route::FiveLink},
+      {Command::Batch, {"none"}, Route::Generic},
       {Command::FixedPoint, {"none"}, Route::Generic},
       {Command::FixedPoint, swc, Route::FiveLinkSwc},
       {Command::Floquet, {"none"}, Route::Generic},
@@ -196,6 +250,7 @@ Kind make() {
        "give --x0 (the state just after the exchange) or nothing (a settled run)"},
   };
   k.orbits = orbit_tools();
+  k.batch = batch_tools();
   return k;
 }
 

@@ -1,13 +1,16 @@
 // The registration of robots described as kinematic trees (registry/registry.h): a model file of
 // bodies, joints, feet, springs and an impact section (io/tree_model_file.h,
-// docs/bring-your-own-model.md). Simulate and the orbit commands run on its tools
-// (registry/tree_ops.h, Route::Generic); batch keeps its SIMD path per joint count (Route::Tree).
+// docs/bring-your-own-model.md). Simulate, batch and the orbit commands run on its tools
+// (registry/tree_ops.h, registry/tree_batch.h; Route::Generic).
 #include <fmt/format.h>
 
 #include <string>
 
+#include "swc/core/validate.h"
+#include "swc/integrate/batch.h"
 #include "swc/io/tree_model_file.h"
 #include "swc/registry/registry.h"
+#include "swc/registry/tree_batch.h"
 #include "swc/registry/tree_ops.h"
 
 namespace {
@@ -38,6 +41,31 @@ OrbitTools orbit_tools() {
   return t;
 }
 
+BatchTools batch_tools() {
+  BatchTools b;
+  b.check_state = [](const swc::io::ModelSpec& spec, const std::vector<double>& x,
+                     const std::string& what) {
+    require_tree_initial_state(spec.tree("swc batch"), x, what);
+  };
+  b.run = [](const swc::io::ModelSpec& spec, std::span<const std::vector<double>> x0,
+             const swc::BatchOptions& bo) {
+    return tree_batch(spec.tree("swc batch"), x0, bo).rows;
+  };
+  b.width = [](const swc::io::ModelSpec& spec, int requested) {
+    return tree_batch_width(spec.tree("swc batch"), requested);
+  };
+  b.provenance = [](const swc::io::ModelSpec&, const swc::BatchOptions& bo) {
+    return std::vector<std::string>{
+        std::string("integrator: ") + swc::to_string(bo.integrator.backend) + " (batched), rtol " +
+            swc::format_double(bo.integrator.rtol) + ", atol " +
+            swc::format_double(bo.integrator.atol),
+        "controller: none (passive: joint springs and dampers only)",
+        "x_final: the state at t_final; E0, E: the energy T + V_g + V_s at the start and at "
+        "t_final [J]"};
+  };
+  return b;
+}
+
 Kind make() {
   Kind k;
   k.name = "tree";
@@ -52,7 +80,7 @@ Kind make() {
     return tree_simulate(spec.tree("swc simulate"), swc::io::to_json(spec), x0, o, what);
   };
   k.commands = {
-      {Command::Simulate, {"none"}, Route::Generic},   {Command::Batch, {"none"}, Route::Tree},
+      {Command::Simulate, {"none"}, Route::Generic},   {Command::Batch, {"none"}, Route::Generic},
       {Command::FixedPoint, {"none"}, Route::Generic}, {Command::Floquet, {"none"}, Route::Generic},
       {Command::Continue, {"none"}, Route::Generic},
   };
@@ -84,6 +112,7 @@ Kind make() {
       {orbit, {}, {"--legs"}, "it is the five-link robot's"},
   };
   k.orbits = orbit_tools();
+  k.batch = batch_tools();
   return k;
 }
 
