@@ -143,60 +143,20 @@ std::vector<std::array<double, N>> read_named_states_csv(const std::string& path
 
 /// What a row of the table needs from one run (the run itself, with its events, stays in the
 /// block that computed it).
-template <int N>
-struct RunRow {
-  Termination termination = Termination::ReachedTEnd;
-  bool physical = true;
-  double t_final = 0.0;
-  std::array<double, N> x_final{};
-  long events = 0, heel_strikes = 0;
-  int steps = 0;
-  /// Every field of r (a RunRow or a const one), in one order, for encode and decode alike.
-  template <class Row, class F>
-  static void fields(Row& r, F&& f) {
-    f(r.termination);
-    f(r.physical);
-    f(r.t_final);
-    f(r.x_final);
-    f(r.events);
-    f(r.heel_strikes);
-    f(r.steps);
-  }
-};
-
 /// The runs of all states as a map of the current session (run/session.h): blocks of
-/// kBatchBlock trajectories, each integrated batched on all threads, spread over the processes
-/// of a distributed run and journaled for --resume. heel_strikes(run) fills the column of that
-/// name (five-link only).
+/// kBatchBlock trajectories, each integrated batched on all threads by `block`, spread over the
+/// processes of a distributed run and journaled for --resume.
 constexpr std::size_t kBatchBlock = 1024;
-template <class Sys, class HeelStrikes>
-std::vector<RunRow<Sys::kDim>> run_rows(const Sys& sys,
-                                        std::span<const std::array<double, Sys::kDim>> x0,
-                                        const BatchOptions& bo, const HeelStrikes& heel_strikes) {
-  constexpr int N = Sys::kDim;
-  return run::map_items<RunRow<N>>(
-      "trajectories", x0.size(), kBatchBlock,
-      [&](std::size_t b, std::size_t e) {
-        auto r = integrate_batch(sys, 0.0, x0.subspan(b, e - b), bo,
-                                 [&](std::size_t, const HybridRunResult<N>& run) {
-                                   RunRow<N> row;
-                                   row.termination = run.termination;
-                                   row.physical = run.physical();
-                                   row.t_final = run.t_final;
-                                   row.x_final = run.x_final;
-                                   row.events = static_cast<long>(run.events.size());
-                                   row.heel_strikes = heel_strikes(run);
-                                   row.steps = run.steps;
-                                   return row;
-                                 });
-        return std::move(r.classes);
-      },
-      [](ByteWriter& w, const RunRow<N>& r) {
-        RunRow<N>::fields(r, [&](const auto& x) { w.put(x); });
+template <class Block>
+std::vector<registry::RunRowX> map_rows(std::size_t n, const Block& block) {
+  return run::map_items<registry::RunRowX>(
+      "trajectories", n, kBatchBlock, block,
+      [](ByteWriter& w, const registry::RunRowX& r) {
+        registry::RunRowX::fields(r, [&](const auto& x) { w.put(x); });
       },
       [](ByteReader& rd) {
-        RunRow<N> r;
-        RunRow<N>::fields(r, [&](auto& x) { rd.get(x); });
+        registry::RunRowX r;
+        registry::RunRowX::fields(r, [&](auto& x) { rd.get(x); });
         return r;
       },
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
@@ -277,18 +237,9 @@ int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::K
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::span<const std::vector<double>> all(x0);
-  const auto rows = run::map_items<registry::RunRowX>(
-      "trajectories", x0.size(), kBatchBlock,
-      [&](std::size_t b, std::size_t e) { return tools.run(spec, all.subspan(b, e - b), bo); },
-      [](ByteWriter& w, const registry::RunRowX& r) {
-        registry::RunRowX::fields(r, [&](const auto& x) { w.put(x); });
-      },
-      [](ByteReader& rd) {
-        registry::RunRowX r;
-        registry::RunRowX::fields(r, [&](auto& x) { rd.get(x); });
-        return r;
-      },
-      run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
+  const auto rows = map_rows(x0.size(), [&](std::size_t b, std::size_t e) {
+    return tools.run(spec, all.subspan(b, e - b), bo);
+  });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return write_robot_table(a, {ctx.command_line, io::to_json(spec), tools.provenance(spec, bo)},
@@ -307,8 +258,21 @@ int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const Plan p = plan(a);  // throws on bad input before anything is computed or written
   const CompassSystem sys(p.config);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = run_rows(sys, std::span<const std::array<double, 4>>(p.x0), p.options,
-                             [](const HybridRunResult<4>&) { return 0L; });
+  const std::span<const std::array<double, 4>> x0(p.x0);
+  const auto rows = map_rows(x0.size(), [&](std::size_t b, std::size_t e) {
+    auto r = integrate_batch(sys, 0.0, x0.subspan(b, e - b), p.options,
+                             [](std::size_t, const HybridRunResult<4>& run) {
+                               registry::RunRowX row;
+                               row.termination = run.termination;
+                               row.physical = run.physical();
+                               row.t_final = run.t_final;
+                               row.x_final.assign(run.x_final.begin(), run.x_final.end());
+                               row.events = static_cast<long>(run.events.size());
+                               row.steps = run.steps;
+                               return row;
+                             });
+    return std::move(r.classes);
+  });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -319,8 +283,8 @@ int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   std::map<std::string, long> counts;
   bool all_physical = true;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const RunRow<4>& run = rows[i];
-    const auto& x = run.x_final;
+    const registry::RunRowX& run = rows[i];
+    const State4<double> x{run.x_final[0], run.x_final[1], run.x_final[2], run.x_final[3]};
     w.row({static_cast<long>(i), to_string(run.termination), run.t_final, x[0], x[1], x[2], x[3],
            run.events, run.steps, compass::energy(P, x), compass::controlled_energy(P, x)});
     ++counts[to_string(run.termination)];
