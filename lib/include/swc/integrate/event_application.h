@@ -71,10 +71,11 @@ template <class Backend>
 bool apply_event(EventBook& book, const IntegratorOptions& opt, const GuardSpec& spec, double t,
                  bool at_start, bool stop_before_reset, Backend& b) {
   const bool terminal = spec.action == GuardAction::Terminate;
-  const std::string fired = "guard '" + spec.name + "' fired at " + at_time(t);
+  // Messages are composed only where a run ends (an applied reset costs no formatting).
+  const auto fired = [&] { return "guard '" + spec.name + "' fired at " + at_time(t); };
   if (stop_before_reset) {
     b.end_at_event(terminal ? spec.termination : Termination::ReachedTEnd,
-                   fired + (at_start ? " (segment start)" : "") + b.counters() +
+                   fired() + (at_start ? " (segment start)" : "") + b.counters() +
                        (terminal ? "" : "; stopped before its reset"));
     return false;
   }
@@ -85,7 +86,7 @@ bool apply_event(EventBook& book, const IntegratorOptions& opt, const GuardSpec&
     return false;
   }
   if (terminal) {
-    b.end_at_event(spec.termination, fired + b.counters());
+    b.end_at_event(spec.termination, fired() + b.counters());
     return false;
   }
   if (!b.reset()) {
