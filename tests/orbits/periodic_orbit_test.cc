@@ -10,11 +10,15 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <numbers>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
+#include "swc/orbits/periodic_orbit_multiple.h"
 
 namespace swc::orbits {
 namespace {
@@ -156,6 +160,43 @@ TEST(PeriodicOrbit, FailuresAreReportedWithTheirStatus) {
   EXPECT_EQ(b.status, FixedPointStatus::NoConvergence);
   EXPECT_GT(b.residual, 1e-6);
   EXPECT_TRUE(std::isfinite(b.residual));
+}
+
+/// The rimless wheel whose flow throws when Ceres evaluates it (on Jets); on doubles (the start
+/// and the final residual) it is the wheel. Counts the throws.
+struct ThrowingWheel : RimlessWheel {
+  explicit ThrowingWheel(const RimlessWheel& w) : RimlessWheel(w) {}
+  std::shared_ptr<int> throws = std::make_shared<int>(0);
+  template <class T>
+  std::array<T, 2> rhs(const T& t, const std::array<T, 2>& x) const {
+    if constexpr (!std::is_same_v<T, double>) {
+      ++*throws;
+      throw std::runtime_error("the flow failed on a Jet");
+    }
+    return RimlessWheel::rhs(t, x);
+  }
+};
+
+// What a system throws during the solve comes back to the caller as itself (the solve does not
+// turn it into a status, and Ceres does not evaluate the system again after it).
+TEST(PeriodicOrbit, ExceptionsFromTheMapAreRethrownAfterTheSolve) {
+  const ThrowingWheel w(wheel());
+  const auto xs = w.fixed_point();
+  try {
+    (void)return_map_fixed_point(w, {xs[0], 1.3 * xs[1]}, 0, {});
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the flow failed on a Jet");
+  }
+  EXPECT_EQ(*w.throws, 1);
+  *w.throws = 0;
+  try {
+    (void)return_map_orbit(w, {std::array<double, 2>{xs[0], 1.3 * xs[1]}}, 0, {});
+    ADD_FAILURE() << "no exception (multiple shooting)";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the flow failed on a Jet");
+  }
+  EXPECT_EQ(*w.throws, 1);
 }
 
 TEST(PeriodicOrbit, RejectsBadOptionsByName) {

@@ -30,8 +30,15 @@ StrideResult<Jet4> stride_with_jacobian(const CompassParams& P, const double* z,
 /// when the stride is not admissible (Ceres then rejects the step).
 class StrideBlock final : public ceres::SizedCostFunction<4, 4, 4> {
  public:
-  StrideBlock(const CompassParams* P, const MultipleShootingOptions* opt) : P_(P), opt_(opt) {}
+  StrideBlock(const CompassParams* P, const MultipleShootingOptions* opt,
+              const detail::EvaluationGuard* errors)
+      : P_(P), opt_(opt), errors_(errors) {}
   bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    return (*errors_)([&] { return evaluate(x, r, jac); });
+  }
+
+ private:
+  bool evaluate(double const* const* x, double* r, double** jac) const {
     const StrideResult<Jet4> s = stride_with_jacobian(*P_, x[0], *opt_);
     if (!s.ok()) return false;
     for (int i = 0; i < 4; ++i) r[i] = s.z[i].a - x[1][i];
@@ -46,16 +53,23 @@ class StrideBlock final : public ceres::SizedCostFunction<4, 4, 4> {
     return true;
   }
 
- private:
   const CompassParams* P_;
   const MultipleShootingOptions* opt_;
+  const detail::EvaluationGuard* errors_;
 };
 
 /// k = 1: r_0 = S(z_0) - z_0 on the single block z_0 (Ceres forbids a block twice in one residual).
 class FixedPointBlock final : public ceres::SizedCostFunction<4, 4> {
  public:
-  FixedPointBlock(const CompassParams* P, const MultipleShootingOptions* opt) : P_(P), opt_(opt) {}
+  FixedPointBlock(const CompassParams* P, const MultipleShootingOptions* opt,
+                  const detail::EvaluationGuard* errors)
+      : P_(P), opt_(opt), errors_(errors) {}
   bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    return (*errors_)([&] { return evaluate(x, r, jac); });
+  }
+
+ private:
+  bool evaluate(double const* const* x, double* r, double** jac) const {
     const StrideResult<Jet4> s = stride_with_jacobian(*P_, x[0], *opt_);
     if (!s.ok()) return false;
     for (int i = 0; i < 4; ++i) r[i] = s.z[i].a - x[0][i];
@@ -65,9 +79,9 @@ class FixedPointBlock final : public ceres::SizedCostFunction<4, 4> {
     return true;
   }
 
- private:
   const CompassParams* P_;
   const MultipleShootingOptions* opt_;
+  const detail::EvaluationGuard* errors_;
 };
 
 /// Stops as soon as the cost is far below the tolerance (as in shooting.cc), rather than letting
@@ -264,12 +278,13 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  const detail::EvaluationGuard errors;  // outlives the problem that holds the blocks
   ceres::Problem problem(po);
   for (int i = 0; i < k; ++i) {
     if (k == 1) {
-      problem.AddResidualBlock(new FixedPointBlock(&P, &opt), nullptr, z[0].data());
+      problem.AddResidualBlock(new FixedPointBlock(&P, &opt, &errors), nullptr, z[0].data());
     } else {
-      problem.AddResidualBlock(new StrideBlock(&P, &opt), nullptr, z[i].data(),
+      problem.AddResidualBlock(new StrideBlock(&P, &opt, &errors), nullptr, z[i].data(),
                                z[(i + 1) % k].data());
     }
   }
@@ -286,7 +301,7 @@ MultipleShootingSummary solve_periodic_orbit(const CompassParams& P,
 
   detail::set_lm_options(opt.max_iterations, so);
   const ceres::Solver::Summary cs =
-      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out, errors);
 
   out.linear_solver = ceres::LinearSolverTypeToString(cs.linear_solver_type_used);
   out.solve_seconds = cs.total_time_in_seconds;

@@ -18,13 +18,16 @@ namespace {
 struct FixedPointResidual {
   const CompassParams* P;
   const ShootingOptions* opt;
+  const detail::EvaluationGuard* errors;  ///< catches what the stride throws
   template <class T>
   bool operator()(const T* z, T* r) const {
-    const State4<T> zz{z[0], z[1], z[2], z[3]};
-    const StrideResult<T> s = stride_map(*P, zz, opt->reset, opt->stride, opt->strides);
-    if (!s.ok()) return false;
-    for (int i = 0; i < 4; ++i) r[i] = s.z[i] - zz[i];
-    return true;
+    return (*errors)([&] {
+      const State4<T> zz{z[0], z[1], z[2], z[3]};
+      const StrideResult<T> s = stride_map(*P, zz, opt->reset, opt->stride, opt->strides);
+      if (!s.ok()) return false;
+      for (int i = 0; i < 4; ++i) r[i] = s.z[i] - zz[i];
+      return true;
+    });
   }
 };
 
@@ -105,8 +108,9 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  auto* cost =
-      new ceres::AutoDiffCostFunction<FixedPointResidual, 4, 4>(new FixedPointResidual{&P, &opt});
+  const detail::EvaluationGuard errors;
+  auto* cost = new ceres::AutoDiffCostFunction<FixedPointResidual, 4, 4>(
+      new FixedPointResidual{&P, &opt, &errors});
   problem.AddResidualBlock(cost, nullptr, z.data());
   std::vector<int> fixed;
   for (int k = 0; k < 4; ++k)
@@ -117,7 +121,7 @@ ShootingSummary solve_fixed_point(const CompassParams& P, const State4<double>& 
   detail::set_lm_options(opt.max_iterations, so);
   so.linear_solver_type = ceres::DENSE_QR;
   const ceres::Solver::Summary cs =
-      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out, errors);
 
   out.z = z;
   State4<double> r;

@@ -47,8 +47,8 @@
 #include "swc/core/validate.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/orbits/detail/ceres_lm.h"
-#include "swc/orbits/fixed_point_status.h"
 #include "swc/orbits/fixed_components.h"
+#include "swc/orbits/fixed_point_status.h"
 #include "swc/orbits/section_map.h"
 
 namespace swc::orbits {
@@ -108,14 +108,17 @@ struct ReturnMapResidual {
   const Sys* sys;
   int guard, k;
   const StrideOptions* map;
+  const EvaluationGuard* errors;  ///< catches what the map throws (detail/ceres_lm.h)
   template <class T>
   bool operator()(const T* x, T* r) const {
-    std::array<T, Sys::kDim> xx;
-    for (int i = 0; i < Sys::kDim; ++i) xx[i] = x[i];
-    const auto s = section_map(*sys, xx, guard, k, *map);
-    if (!s.ok()) return false;
-    for (int i = 0; i < Sys::kDim; ++i) r[i] = s.x[i] - xx[i];
-    return true;
+    return (*errors)([&] {
+      std::array<T, Sys::kDim> xx;
+      for (int i = 0; i < Sys::kDim; ++i) xx[i] = x[i];
+      const auto s = section_map(*sys, xx, guard, k, *map);
+      if (!s.ok()) return false;
+      for (int i = 0; i < Sys::kDim; ++i) r[i] = s.x[i] - xx[i];
+      return true;
+    });
   }
 };
 
@@ -175,15 +178,16 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   using Residual = detail::ReturnMapResidual<Sys>;
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<Residual, N, N>(new Residual{&sys, guard, opt.k, &opt.map}),
-      nullptr, x.data());
+  const detail::EvaluationGuard errors;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, N, N>(
+                               new Residual{&sys, guard, opt.k, &opt.map, &errors}),
+                           nullptr, x.data());
   if (!opt.fixed.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(N, opt.fixed));
   ceres::Solver::Options so;
   detail::set_lm_options(opt.max_iterations, so);
   so.linear_solver_type = ceres::DENSE_QR;
   const ceres::Solver::Summary cs =
-      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out, errors);
 
   out.x = x;
   SectionResult<double, N> s;

@@ -75,13 +75,20 @@ template <class Sys>
 class SegmentCost : public ceres::CostFunction {
  public:
   static constexpr int N = Sys::kDim;
-  SegmentCost(const Sys* sys, int guard, const StrideOptions* map, bool closed)
-      : sys_(sys), guard_(guard), map_(map), closed_(closed) {
+  SegmentCost(const Sys* sys, int guard, const StrideOptions* map, bool closed,
+              const EvaluationGuard* errors)
+      : sys_(sys), guard_(guard), map_(map), closed_(closed), errors_(errors) {
     set_num_residuals(N);
     mutable_parameter_block_sizes()->push_back(N);
     if (!closed_) mutable_parameter_block_sizes()->push_back(N);
   }
   bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    return (*errors_)([&] { return evaluate(p, r, jac); });
+  }
+
+ private:
+  /// Evaluate's work; exceptions are caught by errors_ (detail/ceres_lm.h).
+  bool evaluate(double const* const* p, double* r, double** jac) const {
     std::array<double, N> xi;
     for (int n = 0; n < N; ++n) xi[n] = p[0][n];
     const double* xj = closed_ ? p[0] : p[1];
@@ -105,11 +112,11 @@ class SegmentCost : public ceres::CostFunction {
     return true;
   }
 
- private:
   const Sys* sys_;
   int guard_;
   const StrideOptions* map_;
   bool closed_;
+  const EvaluationGuard* errors_;
 };
 
 }  // namespace detail
@@ -170,10 +177,11 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
   std::vector<std::array<double, N>> x = x0;
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  const detail::EvaluationGuard errors;  // outlives the problem that holds the costs
   ceres::Problem problem(po);
   for (int i = 0; i < k; ++i) {
     const bool closed = k == 1;
-    auto* cost = new detail::SegmentCost<Sys>(&sys, guard, &opt.map, closed);
+    auto* cost = new detail::SegmentCost<Sys>(&sys, guard, &opt.map, closed, &errors);
     if (closed)
       problem.AddResidualBlock(cost, nullptr, x[0].data());
     else
@@ -187,7 +195,7 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
   so.linear_solver_type = sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   if (sparse) so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   const ceres::Solver::Summary cs =
-      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out);
+      detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out, errors);
   out.linear_solver = ceres::LinearSolverTypeToString(cs.linear_solver_type_used);
   out.x = x;
   if (!evaluate()) {

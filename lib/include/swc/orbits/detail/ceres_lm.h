@@ -10,6 +10,8 @@
 
 #include <ceres/ceres.h>
 
+#include <exception>
+
 #include "swc/orbits/fixed_point_status.h"
 
 namespace swc::orbits::detail {
@@ -25,6 +27,33 @@ class StopWhenSmall : public ceres::IterationCallback {
 
  private:
   double cost_stop_;
+};
+
+/// What a cost functor threw. ceres::Solve is not written for exceptions unwinding through it (a
+/// throw from a functor leaves its state and the problem's buffers half-updated), so every
+/// functor of the shooting solves evaluates through a guard: an exception is caught and the
+/// evaluation reports failure (Ceres rejects the step; every later evaluation fails at once, which
+/// ends the solve), and solve_to_residual rethrows the first exception after Solve returns. The
+/// solves run on one thread (set_lm_options), so the guard needs no lock.
+class EvaluationGuard {
+ public:
+  /// f() (a bool: the evaluation succeeded), or false after an exception, now or before.
+  template <class F>
+  bool operator()(F&& f) const noexcept {
+    if (error_) return false;
+    try {
+      return f();
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+  void rethrow_if_thrown() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  mutable std::exception_ptr error_;
 };
 
 /// Trust-region LM, silent, one thread, at most max_iterations, with the tolerances above. The
@@ -45,13 +74,16 @@ inline void set_lm_options(int max_iterations, ceres::Solver::Options& so) {
 /// Solves `problem` with the options `so` plus a StopWhenSmall(r_stop) callback, and records in
 /// `out` what every shooting summary keeps of it: out.termination (Ceres' name of the termination
 /// type), out.message and out.iterations (successful + unsuccessful steps). Returns Ceres' summary.
+/// Rethrows what a cost functor threw through `errors` (the guard its functors evaluate through).
 template <class Summary>
 ceres::Solver::Summary solve_to_residual(ceres::Solver::Options so, ceres::Problem& problem,
-                                         double r_stop, Summary& out) {
+                                         double r_stop, Summary& out,
+                                         const EvaluationGuard& errors) {
   StopWhenSmall stop(r_stop);
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
+  errors.rethrow_if_thrown();
   out.termination = ceres::TerminationTypeToString(cs.termination_type);
   out.message = cs.message;
   out.iterations = cs.num_successful_steps + cs.num_unsuccessful_steps;
