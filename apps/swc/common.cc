@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -68,6 +70,27 @@ io::ModelSpec load_model_spec(const ModelArgs& args) {
 
 CompassParams load_model(const ModelArgs& args) {
   return load_model_spec(args).compass(args.command.empty() ? "swc" : args.command);
+}
+
+int exit_code_for(std::exception_ptr e, const CLI::App& app, std::string_view help,
+                  std::string& error) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const CLI::Success& s) {
+    return app.exit(s);  // --help, --help-all, --version
+  } catch (const CLI::ParseError& p) {
+    error = fmt::format("swc: error: {} (see {})\n", p.what(), help);
+    return kExitBadInput;
+  } catch (const InvalidArgument& i) {
+    error = fmt::format("swc: error: {}\n", i.what());
+    return kExitBadInput;
+  } catch (const std::exception& x) {
+    error = fmt::format("swc: internal error: {}\n", x.what());
+    return kExitInternal;
+  } catch (...) {
+    error = "swc: internal error: unknown exception\n";
+    return kExitInternal;
+  }
 }
 
 void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, std::string_view kind,

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <exception>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -52,6 +53,12 @@ io::ModelSpec load_model_spec(const ModelArgs& args);
 CompassParams load_model(const ModelArgs& args);
 /// Throws swc::InvalidArgument "<flag> is not supported for kind <kind>: <why>" for the first of
 /// `flags` given on cmd's command line.
+/// The exit code for the exception `e` that parsing or running `app` threw, and in `error` the
+/// line to print (empty for --help, which app.exit prints): a parse error or swc::InvalidArgument
+/// is bad input (2; a parse error's line ends "(see HELP)"), anything else an internal error (3).
+int exit_code_for(std::exception_ptr e, const CLI::App& app, std::string_view help,
+                  std::string& error);
+
 void refuse_flags(const CLI::App& cmd, const std::vector<std::string>& flags, std::string_view kind,
                   std::string_view why);
 

@@ -110,20 +110,8 @@ int main(int argc, char** argv) {
         return kExitBadInput;
       }
       return exit_code;
-    } catch (const CLI::Success& e) {
-      return app.exit(e);  // --help, --help-all, --version
-    } catch (const CLI::ParseError& e) {
-      error = fmt::format("swc: error: {} (see swc --help)\n", e.what());
-      return kExitBadInput;
-    } catch (const swc::InvalidArgument& e) {
-      error = fmt::format("swc: error: {}\n", e.what());
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      error = fmt::format("swc: internal error: {}\n", e.what());
-      return kExitInternal;
     } catch (...) {
-      error = "swc: internal error: unknown exception\n";
-      return kExitInternal;
+      return exit_code_for(std::current_exception(), app, "swc --help", error);
     }
   }();
   if (!error.empty()) fmt::print(stderr, "{}", error);

@@ -25,20 +25,8 @@ int main(int argc, char** argv) {
     try {
       app.parse(argc, argv);
       return exit_code;
-    } catch (const CLI::Success& e) {
-      return app.exit(e);  // --help
-    } catch (const CLI::ParseError& e) {
-      error = fmt::format("swc: error: {} (see swc bench --help)\n", e.what());
-      return kExitBadInput;
-    } catch (const swc::InvalidArgument& e) {
-      error = fmt::format("swc: error: {}\n", e.what());
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      error = fmt::format("swc: internal error: {}\n", e.what());
-      return kExitInternal;
     } catch (...) {
-      error = "swc: internal error: unknown exception\n";
-      return kExitInternal;
+      return exit_code_for(std::current_exception(), app, "swc bench --help", error);
     }
   }();
   if (!error.empty()) fmt::print(stderr, "{}", error);
