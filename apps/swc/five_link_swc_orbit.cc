@@ -54,7 +54,7 @@ SwcOrbitSetup swc_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec
   s.solve.map.atol = a.rtol;
   s.solve.validate(Sys::kDim);
   s.floquet.method = floquet_method(a.method);
-  s.floquet.stride = s.solve.map;
+  s.floquet.map = s.solve.map;
   s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
   s.floquet.validate();
   return s;
@@ -297,7 +297,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
     o.x_post = g.x;
     o.x_pre.fill(kNaN);
   }
-  orbits::HybridFloquetResult<N> f;
+  orbits::FloquetResult f;
   if (o.converged) f = five_link_swc_floquet(sys, o.x_pre, guard, s.period, s.floquet);
   FiveLinkSwcStepStats st;
   if (o.converged) st = five_link_swc_step_stats(sys, o.x_pre, guard, a.swc_orbit.samples);
@@ -467,7 +467,7 @@ int run_five_link_swc_floquet(
   if (o.ok)
     routes = orbits::compare_floquet_routes(
         [&](const orbits::FloquetOptions& fo) {
-          return registry::to_dynamic(five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
+          return (five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
         },
         r.floquet, r.route_methods());
   return report_floquet(r, found_x(o), routes, out, spec, ctx);
@@ -483,12 +483,12 @@ PostResetOrbit<16> five_link_swc_solve(const FiveLinkSwcSystem& sys,
 
 PreState<16> five_link_swc_pre_of_post(const FiveLinkSwcSystem& sys,
                                        const std::array<double, 16>& x_post, int guard,
-                                       const orbits::StrideOptions& map) {
+                                       const orbits::MapOptions& map) {
   return pre_of_post(sys, x_post, guard, map);
 }
 
 bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x_pre, int guard,
-                         int k, int times, const orbits::StrideOptions& map) {
+                         int k, int times, const orbits::MapOptions& map) {
   for (int i = 0; i < times; ++i) {
     const auto r = orbits::section_map(sys, x_pre, guard, k, map);
     if (!r.ok()) return false;
@@ -497,7 +497,7 @@ bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x
   return true;
 }
 
-orbits::HybridFloquetResult<16> five_link_swc_floquet(const FiveLinkSwcSystem& sys,
+orbits::FloquetResult five_link_swc_floquet(const FiveLinkSwcSystem& sys,
                                                       const std::array<double, 16>& x_pre,
                                                       int guard, int k,
                                                       const orbits::FloquetOptions& opt) {

@@ -99,12 +99,12 @@ PostResetOrbit<16> five_link_swc_solve(const FiveLinkSwcSystem& sys,
                                        const orbits::FixedPointOptions& opt);
 PreState<16> five_link_swc_pre_of_post(const FiveLinkSwcSystem& sys,
                                        const std::array<double, 16>& x_post, int guard,
-                                       const orbits::StrideOptions& map);
+                                       const orbits::MapOptions& map);
 /// x_pre through `times` k-fold return maps (false, x unchanged after a failing one).
 bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x_pre, int guard,
-                         int k, int times, const orbits::StrideOptions& map);
+                         int k, int times, const orbits::MapOptions& map);
 /// return_map_floquet.
-orbits::HybridFloquetResult<16> five_link_swc_floquet(const FiveLinkSwcSystem& sys,
+orbits::FloquetResult five_link_swc_floquet(const FiveLinkSwcSystem& sys,
                                                       const std::array<double, 16>& x_pre,
                                                       int guard, int k,
                                                       const orbits::FloquetOptions& opt);

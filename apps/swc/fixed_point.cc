@@ -15,9 +15,11 @@
 #include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/hybrid/compass_charts.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/floquet_routes.h"
+#include "swc/orbits/post_reset.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
@@ -74,10 +76,10 @@ void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a) {
   add_five_link_swc_orbit_options(cmd, a.swc_orbit);
 }
 
-orbits::StrideReset parse_reset(const std::string& name) {
-  if (name == "impact") return orbits::StrideReset::Impact;
-  if (name == "mirror") return orbits::StrideReset::Mirror;
-  if (name == "none") return orbits::StrideReset::None;
+ResetKind parse_reset(const std::string& name) {
+  if (name == "impact") return ResetKind::Impact;
+  if (name == "mirror") return ResetKind::Ideal;
+  if (name == "none") return ResetKind::None;
   throw InvalidArgument("--reset = " + name + ": expected impact, mirror (or ideal) or none");
 }
 
@@ -103,14 +105,20 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
   if (a.controller != "none" && a.controller != "swc-exact" && a.controller != "swc-pd")
     throw InvalidArgument("--controller = " + a.controller +
                           ": expected none, swc-exact or swc-pd");
+  {
+    CompassSystemConfig c;
+    c.model = s.P;
+    c.reset = s.reset;
+    s.passive.emplace(c);
+  }
   if (a.controller != "none") {
-    if (s.reset == orbits::StrideReset::None)
+    if (s.reset == ResetKind::None)
       throw InvalidArgument("--reset = none is invalid with --controller " + a.controller +
                             ": expected impact or mirror (the reset at the exchange)");
     CompassSystemConfig c;
     c.model = s.P;
     c.controller = a.controller == "swc-exact" ? ControllerKind::SwcExact : ControllerKind::SwcPd;
-    c.reset = s.reset == orbits::StrideReset::Impact ? ResetKind::Impact : ResetKind::Ideal;
+    c.reset = s.reset;
     require(a.qbar > 0.0 && a.qbar < std::numbers::pi / 2, "qbar", a.qbar, "0 < qbar < pi/2 [rad]");
     require_finite("kp", a.gains.kp);
     require_finite("kd", a.gains.kd);
@@ -120,46 +128,46 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
     s.loop.emplace(c);
   }
   s.period = a.period;
-  s.shooting.reset = s.reset;
-  s.shooting.strides = a.period;
-  s.shooting.free = {true, true, true, true};
-  s.shooting.max_iterations = a.max_iterations;
-  s.shooting.residual_tol = a.tol;
-  s.shooting.stride.rtol = a.rtol;
-  s.shooting.stride.atol = a.rtol;
-  s.shooting.validate();
-  s.floquet.stride = s.shooting.stride;
+  s.solve.k = a.period;
+  s.solve.max_iterations = a.max_iterations;
+  s.solve.residual_tol = a.tol;
+  s.solve.map.rtol = a.rtol;
+  s.solve.map.atol = a.rtol;
+  s.solve.validate(4);
+  s.floquet.map = s.solve.map;
   s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
   s.floquet.validate();
-  s.sensitivity.validate();
   return s;
 }
 
-namespace {
-orbits::FixedPointOptions loop_options(const OrbitSetup& s) {
-  orbits::FixedPointOptions o;
-  o.k = s.period;
-  o.max_iterations = s.shooting.max_iterations;
-  o.residual_tol = s.shooting.residual_tol;
-  o.map = s.shooting.stride;
-  return o;
-}
-}  // namespace
-
-orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post) {
+Touchdown touchdown_of(const OrbitSetup& s, const State4<double>& x_post) {
+  Touchdown t;
   if (s.loop) {
     // The closed loop: the state just before the next exchange, in canonical form.
-    const PreState<4> p = pre_of_post(*s.loop, x_post, 0, s.shooting.stride);
-    orbits::StrideResult<double> r;
-    r.z = compass::to_canonical(s.P, p.x);
+    const orbits::PreState<4> p = orbits::pre_of_post(*s.loop, x_post, 0, s.solve.map);
+    t.z = compass::to_canonical(s.P, p.x);
+    t.ok = p.ok;
     if (!p.ok) {
-      r.status = orbits::StrideStatus::NoTouchdown;
-      r.message = p.status + ": " + p.message;
+      t.status = p.status;
+      t.message = p.message;
     }
-    return r;
+    return t;
   }
-  return orbits::stride_map(s.P, compass::to_canonical(s.P, x_post), orbits::StrideReset::None,
-                            s.shooting.stride, 1);
+  // The passive flow from x_post to the touchdown (no reset first: the map F of the robot with
+  // ResetKind::None), in canonical coordinates.
+  CompassSystemConfig c;
+  c.model = s.P;
+  c.reset = ResetKind::None;
+  const CompassSystem flow(c);
+  const auto r = orbits::chart_map(flow, CompassCanonicalChart{},
+                                   compass::to_canonical(s.P, x_post), 0, 1, s.solve.map, &t.z);
+  t.ok = r.ok();
+  if (!t.ok) {
+    t.z = compass::to_canonical(s.P, r.x);
+    t.status = std::string("guess_flow_") + orbits::to_string(r.status);
+    t.message = r.message;
+  }
+  return t;
 }
 
 SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
@@ -167,27 +175,20 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
   o.x_post = {kNaN, kNaN, kNaN, kNaN};
   o.z_post = o.x_post;
   if (s.loop) {
-    const PostResetOrbit<4> r = solve_from_post(*s.loop, x0_post, 0, loop_options(s));
+    const orbits::PostResetOrbit<4> r = orbits::solve_from_post(*s.loop, x0_post, 0, s.solve);
     o.converged = r.converged;
     o.status = r.status;
-    o.shooting.converged = r.converged;
-    o.shooting.status = r.solve.status;  // the text is o.status (r.status)
-    o.shooting.message = r.solve.message;
-    o.shooting.residual = r.solve.residual;
-    o.shooting.period = r.solve.period;
-    o.shooting.iterations = r.solve.iterations;
-    o.shooting.jacobian_rank = r.solve.jacobian_rank;
+    o.shooting = r.solve;
     o.z_pre = compass::to_canonical(s.P, r.x_pre);
-    o.shooting.z = o.z_pre;
     o.x_post = r.x_post;
     o.z_post = compass::to_canonical(s.P, r.x_post);
     return o;
   }
   State4<double> z0 = compass::to_canonical(s.P, x0_post);
-  if (s.reset != orbits::StrideReset::None) {
-    const orbits::StrideResult<double> f = touchdown_of(s, x0_post);
-    if (!f.ok()) {
-      o.status = std::string("guess_stride_") + orbits::to_string(f.status);
+  if (s.reset != ResetKind::None) {
+    const Touchdown f = touchdown_of(s, x0_post);
+    if (!f.ok) {
+      o.status = f.status;
       o.shooting.message = f.message;
       o.shooting.residual = std::numeric_limits<double>::infinity();
       o.x_post = x0_post;
@@ -196,15 +197,12 @@ SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post) {
     }
     z0 = f.z;
   }
-  o.shooting = orbits::solve_fixed_point(s.P, z0, s.shooting);
-  o.z_pre = o.shooting.z;
-  o.converged = o.shooting.converged;
-  o.status = o.shooting.status_text();
-  State4<double> x = compass::to_velocity(s.P, o.z_pre);
-  if (s.reset == orbits::StrideReset::Mirror) x = compass::mirror_reset(s.P, x);
-  if (s.reset == orbits::StrideReset::Impact) x = compass::impact_reset(s.P, x);
-  o.x_post = x;
-  o.z_post = compass::to_canonical(s.P, x);
+  o.shooting = orbits::return_map_fixed_point(*s.passive, z0, 0, s.solve, CompassCanonicalChart{});
+  o.z_pre = o.shooting.x;
+  o.converged = o.shooting.converged();
+  o.status = orbits::to_string(o.shooting.status);
+  o.x_post = s.passive->reset(0, 0.0, compass::to_velocity(s.P, o.z_pre));
+  o.z_post = compass::to_canonical(s.P, o.x_post);
   return o;
 }
 
@@ -212,11 +210,9 @@ orbits::FloquetResult floquet_by(const OrbitSetup& s, const State4<double>& z_pr
                                  orbits::FloquetMethod method) {
   orbits::FloquetOptions fo = s.floquet;
   fo.method = method;
-  if (s.loop)
-    return orbits::system_floquet(*s.loop, compass::to_velocity(s.P, z_pre), 0, s.period, fo);
-  if (method == orbits::FloquetMethod::Cvodes)
-    return orbits::stride_floquet_cvodes(s.P, z_pre, s.reset, s.period, s.floquet, s.sensitivity);
-  return orbits::stride_floquet(s.P, z_pre, s.reset, s.period, fo);
+  if (s.loop)  // in velocity coordinates
+    return orbits::return_map_floquet(*s.loop, compass::to_velocity(s.P, z_pre), 0, s.period, fo);
+  return orbits::return_map_floquet(*s.passive, z_pre, 0, s.period, fo, CompassCanonicalChart{});
 }
 
 int report_not_converged(const std::string& status, double residual, int iterations,
@@ -262,7 +258,7 @@ WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& 
   s.solve.map.atol = a.rtol;
   s.solve.validate(2);
   s.floquet.method = floquet_method(a.method);
-  s.floquet.stride = s.solve.map;
+  s.floquet.map = s.solve.map;
   s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
   s.floquet.validate();
   if (!a.x0.empty()) {
@@ -289,7 +285,7 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
   const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec);
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
   const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
-  orbits::HybridFloquetResult<2> f;
+  orbits::FloquetResult f;
   if (o.converged) f = orbits::return_map_floquet(s.wheel, o.x_pre, 0, s.period, s.floquet);
   std::complex<double> lam(kNaN, kNaN);
   if (f.ok)

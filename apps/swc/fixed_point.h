@@ -4,26 +4,27 @@
 // The map. With the reset pre (--reset impact: R1 of eq. 16, the physical heel strike; mirror: R
 // of eq. 9; none) and the passive flow F to touchdown (eq. 10), the user's state x is the one
 // just AFTER the reset (velocity form (q1, q2, qd1, qd2)); the stride map on it is
-// x -> pre(F(x)), k times. The solve works on the conjugate map S = (F∘pre)^k of
-// orbits/stride_map.h on the touchdown state z = F(x) (canonical, BEFORE the reset): the guess is
+// x -> pre(F(x)), k times. The solve works on the conjugate map S = (F∘pre)^k on the touchdown
+// state z = F(x) (canonical, BEFORE the reset): the return map of CompassSystem's touchdown guard
+// (controller None, reset pre) in the canonical chart (hybrid/compass_charts.h). The guess is
 // z0 = F(x0) (one flow from --x0), the solution z* gives x* = pre(z*) in velocity form. Both maps
 // have the same multipliers.
 //
-// The solve (orbits/shooting.h): Ceres Levenberg–Marquardt on r(z) = S(z) - z over all four
-// components of z. Since S maps into the section q1 + q2 = 2 slope, r1 + r2 = 2 slope - (z1 + z2)
-// enforces the section; the rank of dr/dz = J - I at z* is 4 minus the number of multipliers
-// equal to 1: 4 for an isolated (dissipative) gait, 2 on the conservative Fix(F∘R) surface (the
-// energy and the family directions), where LM's minimum-norm steps converge to a nearby point of
-// the family. The rank is reported.
+// The solve (orbits/periodic_orbit.h with the chart): Ceres Levenberg–Marquardt on r(z) = S(z) - z
+// over all four components of z. Since S maps into the section q1 + q2 = 2 slope, r1 + r2 = 2 slope
+// - (z1 + z2) enforces the section; the rank of dr/dz = J - I at z* is 4 minus the number of
+// multipliers equal to 1: 4 for an isolated (dissipative) gait, 2 on the conservative Fix(F∘R)
+// surface (the energy and the family directions), where LM's minimum-norm steps converge to a
+// nearby point of the family. The rank is reported.
 //
-// Multipliers: orbits/floquet.h (saltation | jet | fd) or orbits/stride_sensitivity.h (cvodes) at
-// z*; the three of the section map (the trivial 0 of the 4x4 Jacobian is left out, its modulus is
-// part of the certificate), decreasing modulus.
+// Multipliers: return_map_floquet (orbits/floquet.h; saltation | jet | fd | cvodes) at z* in the
+// canonical chart; the three of the section map (the trivial 0 of the 4x4 Jacobian is left out,
+// its modulus is part of the certificate), decreasing modulus.
 //
 // --controller swc-exact|swc-pd: the SWC closed loop (hybrid/compass_system.h) instead, its
 // return map on the exchange guard q1 = qbar with the reset of --reset (impact: R1, mirror: the
-// ideal R), solved by orbits/periodic_orbit.h from the same post-reset --x0 and analysed by
-// system_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
+// ideal R), solved by orbits/post_reset.h from the same post-reset --x0 and analysed by
+// return_map_floquet (orbits/floquet.h; eigenvectors then in velocity coordinates).
 // Kind rimless_wheel: its return map on the heel strike (WheelOrbitSetup below), state (phi,
 // omega) just after the impact; --x0 is optional (the closed form of the energy balance).
 // Kind five_link: its return map on the heel strike, springy or locked legs (ops_orbit.h, the
@@ -44,8 +45,6 @@
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/periodic_orbit.h"
-#include "swc/orbits/shooting.h"
-#include "swc/orbits/stride_sensitivity.h"
 
 namespace swc::cli {
 
@@ -72,7 +71,8 @@ struct OrbitSolveArgs {
 /// (five_link_swc_orbit_args.h).
 void add_orbit_solve_options(CLI::App& cmd, OrbitSolveArgs& a);
 
-orbits::StrideReset parse_reset(const std::string& name);  ///< throws swc::InvalidArgument
+/// --reset impact | mirror (ideal) | none; throws swc::InvalidArgument.
+ResetKind parse_reset(const std::string& name);
 
 /// Checks --period (1..16), --max-iterations (>= 1), --tol (0, 1) and --rtol [1e-15, 1e-6], the
 /// options every model kind's orbit solve shares; throws swc::InvalidArgument naming the flag.
@@ -81,11 +81,13 @@ void validate_solver_options(const OrbitSolveArgs& a);
 /// A validated set of options (throws swc::InvalidArgument naming the flag).
 struct OrbitSetup {
   CompassParams P;
-  orbits::StrideReset reset = orbits::StrideReset::Impact;
+  ResetKind reset = ResetKind::Impact;
   int period = 1;
-  orbits::ShootingOptions shooting;
+  orbits::FixedPointOptions solve;  ///< k = --period, all four components free
   orbits::FloquetOptions floquet;
-  orbits::SensitivityOptions sensitivity;
+  /// The passive robot with the reset of --reset: its touchdown guard's return map in the
+  /// canonical chart is the stride map S.
+  std::optional<CompassSystem> passive;
   /// --controller swc-exact | swc-pd: the closed loop, whose orbits are fixed points of the
   /// return map on its exchange guard (guard 0, q1 = qbar) with the reset of --reset (impact:
   /// R1, mirror: the ideal R). Empty for the passive stride map.
@@ -96,17 +98,23 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a);
 /// The outcome of a solve from a post-reset guess.
 struct SolvedOrbit {
   bool converged = false;
-  std::string status;  ///< "converged" or why not
-  orbits::ShootingSummary shooting;
+  std::string status;                     ///< "converged" or why not
+  orbits::FixedPointSummary<4> shooting;  ///< passive: in canonical coordinates
   State4<double> z_pre{};   ///< z* (canonical, before the reset), the last iterate if failed
   State4<double> x_post{};  ///< pre(z*) in velocity form (NaN when unknown)
   State4<double> z_post{};  ///< the same in canonical form
 };
 SolvedOrbit solve_orbit(const OrbitSetup& s, const State4<double>& x0_post);
 
-/// The touchdown state z = F(x) (canonical) of a post-reset state x, for an orbit given by its
-/// post-reset state; ok = false with a status when the flow fails.
-orbits::StrideResult<double> touchdown_of(const OrbitSetup& s, const State4<double>& x_post);
+/// The touchdown state z = F(x) (canonical) of a post-reset state x (the closed loop: the state
+/// before its next exchange), for an orbit given by its post-reset state; ok = false with a
+/// status ("guess_flow_<section status>") when the flow fails.
+struct Touchdown {
+  bool ok = false;
+  std::string status, message;
+  State4<double> z{};  ///< canonical (the last state reached on failure)
+};
+Touchdown touchdown_of(const OrbitSetup& s, const State4<double>& x_post);
 
 /// The Floquet analysis by one route (saltation, Jets, central differences or CVODES), with the
 /// options of s.

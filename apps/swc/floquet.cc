@@ -130,15 +130,15 @@ CompassOrbit compass_orbit(const FloquetArgs& a, const OrbitSetup& s,
   CompassOrbit c;
   c.x_post = x_given;
   if (!a.from.empty()) {
-    if (s.reset == orbits::StrideReset::None) {
+    if (s.reset == ResetKind::None) {
       c.z = compass::to_canonical(s.P, x_given);
     } else {
-      const auto f = touchdown_of(s, x_given);
-      if (f.ok())
+      const Touchdown f = touchdown_of(s, x_given);
+      if (f.ok)
         c.z = f.z;
       else {
         c.ok = false;
-        c.status = std::string("stride_") + orbits::to_string(f.status);
+        c.status = f.status;
         c.message = f.message;
       }
     }

@@ -78,7 +78,7 @@ OpsOrbitSetup ops_orbit_setup(const registry::OrbitOps& ops, const OrbitSolveArg
   s.solve.map.atol = a.rtol;
   s.solve.validate(ops.dim());
   s.floquet.method = floquet_method(a.method);
-  s.floquet.stride = s.solve.map;
+  s.floquet.map = s.solve.map;
   s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
   s.floquet.validate();
   return s;

@@ -110,7 +110,7 @@ int main() {
   for (FloquetMethod m : {FloquetMethod::Saltation, FloquetMethod::Jet}) {
     FloquetOptions fo;
     fo.method = m;
-    const HybridFloquetResult<3> f = return_map_floquet(b, s.x, 0, 1, fo);
+    const FloquetResult f = return_map_floquet(b, s.x, 0, 1, fo);
     failures += f.ok ? 0 : 1;
     if (!f.ok) continue;
     std::vector<std::complex<double>> l;

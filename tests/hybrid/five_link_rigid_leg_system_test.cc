@@ -35,7 +35,7 @@ using five_link::State6;
 using orbits::FixedPointOptions;
 using orbits::FloquetMethod;
 using orbits::FloquetOptions;
-using orbits::StrideOptions;
+using orbits::MapOptions;
 
 /// data/models/compass_slope.json: the README's passive gait model (m1 10, m2 5, L 1, b 0.5,
 /// g 9.81, slope 3°).
@@ -138,7 +138,7 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
   // The guess of the README's `swc fixed-point --x0=-0.2,0.3,1.0,0.3` (just after a heel strike),
   // the torso upright and at rest; flowed to the heel strike, where return_map_fixed_point starts.
   const State6<double> guess{-0.2, 0.3, 0.0, 1.0, 0.3, 0.0};
-  const auto pre = orbits::flow_to_event(sys, 0.0, guess, std::optional<int>(0), StrideOptions{});
+  const auto pre = orbits::flow_to_event(sys, 0.0, guess, std::optional<int>(0), MapOptions{});
   ASSERT_TRUE(pre.ok() && pre.guard == 0) << pre.message;
   FixedPointOptions o;
   o.fixed = {2};  // q5: every torso angle gives the same gait (see the multipliers below)
@@ -182,7 +182,7 @@ TEST(FiveLinkRigidLegs, CompassReductionGivesTheGoswamiGaitAndItsMultipliersByEv
   const CompassSystem compass(cc);
   const State4<double> cguess{-0.2, 0.3, 1.0, 0.3};
   const auto cpre =
-      orbits::flow_to_event(compass, 0.0, cguess, std::optional<int>(0), StrideOptions{});
+      orbits::flow_to_event(compass, 0.0, cguess, std::optional<int>(0), MapOptions{});
   ASSERT_TRUE(cpre.ok()) << cpre.message;
   const auto cfp = orbits::return_map_fixed_point(compass, cpre.x, 0, FixedPointOptions{});
   ASSERT_TRUE(cfp.converged()) << cfp.message;

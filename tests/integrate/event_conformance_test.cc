@@ -377,7 +377,7 @@ struct ShearFlow {
 TEST(EventConformanceGrazing, OneThresholdForTheJetMapsAndTheCvodesSensitivities) {
   using J = ceres::Jet<double, 2>;
   const std::array<J, 2> xj{J(0.0, 0), J(0.0, 1)};
-  orbits::StrideOptions so;
+  orbits::MapOptions so;
   so.t_max = 3.0;
   so.rtol = 1e-12;
   so.atol = 1e-14;

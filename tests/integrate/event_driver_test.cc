@@ -21,7 +21,7 @@ namespace swc {
 namespace {
 
 using orbits::SectionStatus;
-using orbits::StrideOptions;
+using orbits::MapOptions;
 
 /// x'' = -x with the guard g = x in either direction and the reset (x, v) -> (-x, v): the mirror
 /// puts the state back on the guard surface with the rounding of x_minus reflected, so the
@@ -159,8 +159,8 @@ IntegratorOptions tight(double t_end) {
   return o;
 }
 
-StrideOptions map_tight(double t_max) {
-  StrideOptions o;
+MapOptions map_tight(double t_max) {
+  MapOptions o;
   o.rtol = 1e-12;
   o.atol = 1e-14;
   o.t_max = t_max;
@@ -213,7 +213,7 @@ TEST(EventDriver, OrbitMapsClipTheLastStepAtTMax) {
 
 TEST(EventDriver, OrbitMapsTakeHMinFromTheOptions) {
   const testing::BouncingBall ball;
-  StrideOptions o = map_tight(5.0);
+  MapOptions o = map_tight(5.0);
   o.h_min = 0.5;  // larger than any step this flow can take
   const auto ev =
       orbits::flow_to_event(ball, 0.0, std::array<double, 2>{1.0, 0.0}, std::nullopt, o);

@@ -25,7 +25,7 @@ namespace {
 
 using J10 = ceres::Jet<double, 10>;
 using State = std::array<double, 10>;
-using orbits::StrideOptions;
+using orbits::MapOptions;
 
 #if XSIMD_WITH_FMA3_AVX2
 static_assert(BatchableSystem<FiveLinkSystem, Batch<4>>);
@@ -38,7 +38,7 @@ static_assert(BatchableSystem<FiveLinkSystem, Batch<8>>);
 /// onto the ground): its first heel strike, x- on the guard, found by the event driver.
 State first_heel_strike(const FiveLinkSystem& sys) {
   const State x0{0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0.0, 0.0, 0.0, 0.0};
-  const auto ev = orbits::flow_to_event(sys, 0.0, x0, std::nullopt, StrideOptions{});
+  const auto ev = orbits::flow_to_event(sys, 0.0, x0, std::nullopt, MapOptions{});
   EXPECT_TRUE(ev.ok() && ev.guard == FiveLinkSystem::kHeelStrike) << ev.message;
   return ev.x;
 }
@@ -77,7 +77,7 @@ TEST(FiveLinkFlow, JetDerivativeOfTheFlowMapEqualsCentralDifferences) {
   // leg (the old stance leg) released from its compression: both springs oscillate.
   const State x0 = sys.reset(0, 0.0, first_heel_strike(sys));
   const double t1 = 0.3;
-  const auto next = orbits::flow_to_event(sys, 0.0, x0, std::optional<int>(0), StrideOptions{});
+  const auto next = orbits::flow_to_event(sys, 0.0, x0, std::optional<int>(0), MapOptions{});
   ASSERT_TRUE(next.ok()) << next.message;
   ASSERT_GT(next.t, t1);  // no event on [0, t1]
   IntegratorOptions o;
@@ -90,10 +90,10 @@ TEST(FiveLinkFlow, JetDerivativeOfTheFlowMapEqualsCentralDifferences) {
 TEST(FiveLinkFlow, JetDerivativeOfTheSectionMapAcrossAnImpactEqualsCentralDifferences) {
   const FiveLinkSystem sys;
   const State xm = first_heel_strike(sys);
-  const auto ref = orbits::section_map(sys, xm, 0, 1, StrideOptions{});
+  const auto ref = orbits::section_map(sys, xm, 0, 1, MapOptions{});
   ASSERT_TRUE(ref.ok()) << ref.message;
   const auto map = [&](const auto& x) {
-    const auto s = orbits::section_map(sys, x, 0, 1, StrideOptions{});
+    const auto s = orbits::section_map(sys, x, 0, 1, MapOptions{});
     EXPECT_TRUE(s.ok()) << s.message;
     return s.x;
   };

@@ -32,7 +32,7 @@ static_assert(DifferentiableSystem<BasicFiveLinkSystem<J>>);
 /// The default robot leaning forward onto its swing foot: its first heel strike (x- on the guard).
 State first_heel_strike(const FiveLinkSystem& sys) {
   const State x0{0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0.0, 0.0, 0.0, 0.0};
-  const auto ev = orbits::flow_to_event(sys, 0.0, x0, std::nullopt, orbits::StrideOptions{});
+  const auto ev = orbits::flow_to_event(sys, 0.0, x0, std::nullopt, orbits::MapOptions{});
   EXPECT_TRUE(ev.ok() && ev.guard == FiveLinkSystem::kHeelStrike) << ev.message;
   return ev.x;
 }
@@ -99,7 +99,7 @@ TEST(FiveLinkParameterDerivative, SectionMapAcrossAHeelStrikeEqualsCentralDiffer
   const FiveLinkSystem sys;
   const State xm = first_heel_strike(sys);
   const auto section = [](const auto& s, const auto& x) {
-    const auto r = orbits::section_map(s, x, 0, 1, orbits::StrideOptions{});
+    const auto r = orbits::section_map(s, x, 0, 1, orbits::MapOptions{});
     EXPECT_TRUE(r.ok()) << r.message;
     return r.x;
   };

@@ -106,7 +106,7 @@ TEST(FiveLinkSpringyGait, DISABLED_SearchFromTheRigidLegGait) {
   const FiveLinkRigidLegSystem rigid(springy_reduction(1e4));
   const std::array<double, 6> guess{-0.2, 0.3, 0.0, 1.0, 0.3, 0.0};
   const auto pre =
-      orbits::flow_to_event(rigid, 0.0, guess, std::optional<int>(0), orbits::StrideOptions{});
+      orbits::flow_to_event(rigid, 0.0, guess, std::optional<int>(0), orbits::MapOptions{});
   ASSERT_TRUE(pre.ok()) << pre.message;
   orbits::FixedPointOptions ro;
   ro.fixed = {2};
@@ -120,7 +120,7 @@ TEST(FiveLinkSpringyGait, DISABLED_SearchFromTheRigidLegGait) {
     const double comp = (P.m_h + P.m_l) * P.g / k, ext = P.m_l * P.g / k;
     const std::array<double, 10> xm{rg.x[0], rg.x[1], P.r0 - comp, P.r0 + ext, 0.0,
                                     rg.x[3], rg.x[4], 0.0,         0.0,        0.0};
-    const auto s1 = orbits::section_map(sys, xm, 0, 1, orbits::StrideOptions{});
+    const auto s1 = orbits::section_map(sys, xm, 0, 1, orbits::MapOptions{});
     std::printf("k_l %g: one stride from the rigid gait: %s, T %.4f %s\n", k,
                 orbits::to_string(s1.status), s1.period, s1.message.c_str());
     if (!s1.ok()) continue;

@@ -34,7 +34,7 @@ Eigen::Matrix<double, Sys::kDim, Sys::kDim> jet_section_jacobian(
   using J = ceres::Jet<double, N>;
   std::array<J, N> xj;
   for (int i = 0; i < N; ++i) xj[i] = J(x[i], i);
-  const auto r = section_map(sys, xj, guard, k, StrideOptions{});
+  const auto r = section_map(sys, xj, guard, k, MapOptions{});
   EXPECT_TRUE(r.ok()) << r.message;
   Eigen::Matrix<double, N, N> M;
   for (int i = 0; i < N; ++i) {

@@ -17,13 +17,22 @@ const char* to_string(ControllerKind k) {
 }
 
 const char* to_string(ResetKind k) {
-  return k == ResetKind::Ideal ? "ideal" : "impact";
+  switch (k) {
+    case ResetKind::Ideal: return "ideal";
+    case ResetKind::Impact: return "impact";
+    case ResetKind::None: return "none";
+  }
+  return "unknown";
 }
 
 template <>
 void BasicCompassSystemConfig<double>::validate() const {
   model.validate();  // b > 0 included: M(q) is singular at b = 0
   if (controller != ControllerKind::None) {
+    if (reset == ResetKind::None)
+      throw InvalidArgument(
+          "reset = none is invalid: expected impact or ideal under SWC (the exchange needs a "
+          "reset)");
     require_finite("qbar", qbar);
     require(qbar > 0.0 && qbar < std::numbers::pi / 2, "qbar", qbar, "0 < qbar < pi/2 [rad]");
     require_finite("kp", gains.kp);

@@ -75,8 +75,8 @@ std::string FloquetOptions::invalid_reason() const {
   if (!(fd_step > 0.0 && fd_step < 0.1)) return bad("fd_step", fd_step, "0 < fd_step < 0.1");
   if (!(closure_tol > 0.0 && std::isfinite(closure_tol)))
     return bad("closure_tol", closure_tol, "closure_tol > 0");
-  const std::string s = stride.invalid_reason();
-  if (!s.empty()) return "stride." + s;
+  const std::string s = map.invalid_reason();
+  if (!s.empty()) return "map." + s;
   return {};
 }
 
@@ -279,18 +279,18 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   for (int i = 0; i < 4; ++i) require_finite("z[" + std::to_string(i) + "]", z[i]);
   if (opt.method == FloquetMethod::Cvodes) {
     // The fourth route: CVODES forward sensitivities of the stride map (stride_sensitivity.h),
-    // with the integrator settings of opt.stride (tolerance at least 1e-12 for CVODES).
+    // with the integrator settings of opt.map (tolerance at least 1e-12 for CVODES).
     SensitivityOptions so;
-    so.rtol = so.atol = std::max(opt.stride.rtol, 1e-12);
-    so.t_max = opt.stride.t_max;
-    so.max_steps = opt.stride.max_steps;
-    so.h_min = opt.stride.h_min;
-    so.event_time_tol = opt.stride.event_time_tol;
+    so.rtol = so.atol = std::max(opt.map.rtol, 1e-12);
+    so.t_max = opt.map.t_max;
+    so.max_steps = opt.map.max_steps;
+    so.h_min = opt.map.h_min;
+    so.event_time_tol = opt.map.event_time_tol;
     FloquetResult c = stride_floquet_cvodes(P, z, pre, k, opt, so);
     c.method = FloquetMethod::Cvodes;
     return c;
   }
-  const StrideResult<double> s = stride_map(P, z, pre, opt.stride, k);
+  const StrideResult<double> s = stride_map(P, z, pre, opt.map, k);
   if (!s.ok())
     return failed(FloquetStatus::StrideFailure, to_string(s.status), s.message, opt.method);
   FloquetResult r;
@@ -315,7 +315,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
   if (opt.method == FloquetMethod::Saltation) {
     const PassiveCompass sys{P, pre};  // orbits/stride_map.h
     const State4<double> x = compass::to_velocity(P, z);
-    const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, k, opt.stride);
+    const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, k, opt.map);
     if (!m.ok)
       return failed(FloquetStatus::MonodromyFailure, m.status_text(), m.message, opt.method);
     // C = d(to_canonical)/dx at x (the orbit starts and ends there).
@@ -331,7 +331,7 @@ FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, St
     fill_full(m, opt.periodic_qr, r);
   } else {
     const auto map = [&](const auto& zz, auto& out, std::string& why) {
-      const auto sz = stride_map(P, zz, pre, opt.stride, k);
+      const auto sz = stride_map(P, zz, pre, opt.map, k);
       why = sz.message;
       out = sz.z;
       return sz.ok();
@@ -360,7 +360,7 @@ void analyse_stride_jacobian(const CompassParams& P, const State4<double>& z, St
 FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, int guard, int k,
                              const FloquetOptions& opt) {
   // The generic computation (floquet.h, return_map_floquet), then the compass's certificates.
-  const detail::FloquetCore<4> c = detail::floquet_core(sys, x, guard, k, opt);
+  const detail::FloquetCore<4> c = detail::floquet_core(sys, x, guard, k, opt, IdentityChart<4>{});
   if (!c.ok) {
     FloquetResult f = failed(c.status, c.cause, c.message, opt.method);
     if (c.status == FloquetStatus::NotClosed) {

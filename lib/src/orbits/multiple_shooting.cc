@@ -209,7 +209,7 @@ void MultipleShootingOptions::validate() const {
 }
 
 std::vector<State4<double>> stride_orbit_points(const CompassParams& P, const State4<double>& z,
-                                                StrideReset pre, const StrideOptions& opt, int k,
+                                                StrideReset pre, const MapOptions& opt, int k,
                                                 StrideStatus* status) {
   opt.validate();
   require(k >= 1 && k <= kMaxMultipleShootingStrides, "k", k, "1 <= k <= 16 strides");

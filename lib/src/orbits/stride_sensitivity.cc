@@ -117,7 +117,7 @@ FloquetResult stride_floquet_cvodes(const CompassParams& P, const State4<double>
   r.ok = false;
   r.det_full = std::numeric_limits<double>::quiet_NaN();
   r.conservative = pre == StrideReset::Mirror && P.slope == 0.0;
-  const StrideResult<double> s = stride_map(P, z, pre, fo.stride, k);  // validates P, k, z
+  const StrideResult<double> s = stride_map(P, z, pre, fo.map, k);  // validates P, k, z
   if (!s.ok()) {
     r.status = FloquetStatus::StrideFailure;
     r.cause = to_string(s.status);

@@ -16,7 +16,13 @@
 //     2 "fall":       as above.
 // Reset at touchdown/exchange: the mirror R (ResetKind::Ideal) or the impact R1
 // (ResetKind::Impact), followed for SwcExact by the exact controller's impulsive projection
-// onto ydot = 0 (control/swc_controller.h).
+// onto ydot = 0 (control/swc_controller.h); ResetKind::None (passive only) keeps the state, so
+// that the return map of the touchdown guard is the stride map F of eq. (10) alone.
+//
+// Conservation (swc::ConservativeSystem): the passive robot with the mirror reset on level ground
+// conserves its energy H0 (compass::energy) through flows and resets, and R is anti-symplectic,
+// so the orbit tools add the energy certificate and the pair lambda_a lambda_b = -1
+// (orbits/floquet.h). The compass's canonical coordinates: hybrid/compass_charts.h.
 #pragma once
 
 #include <array>
@@ -36,10 +42,10 @@
 
 namespace swc {
 
-enum class ResetKind { Ideal, Impact };
+enum class ResetKind { Ideal, Impact, None };
 
 const char* to_string(ControllerKind k);  ///< "none", "swc-exact", "swc-pd"
-const char* to_string(ResetKind k);       ///< "ideal", "impact"
+const char* to_string(ResetKind k);       ///< "ideal", "impact", "none"
 
 /// Everything that defines one closed loop. Constant during a run. S as for BasicCompassParams
 /// (double; a Jet for exact derivatives in a model or controller parameter).
@@ -185,12 +191,28 @@ class BasicCompassSystem {
   /// The reset of guard i (only for guards whose action is Reset).
   template <class T>
   State4<T> reset(int /*i*/, const T& /*t*/, const State4<T>& x) const {
+    if (cfg_.reset == ResetKind::None) return x;
     State4<T> y = cfg_.reset == ResetKind::Ideal ? compass::mirror_reset(cfg_.model, x)
                                                  : compass::impact_reset(cfg_.model, x);
     if (cfg_.controller == ControllerKind::SwcExact)
       y = control::exact_zeroing_projection(cfg_.model, y);
     return y;
   }
+
+  /// Whether the loop conserves H0 (swc::ConservativeSystem): passive, mirror reset, level
+  /// ground.
+  bool conserves_energy() const {
+    return cfg_.controller == ControllerKind::None && cfg_.reset == ResetKind::Ideal &&
+           value_of(cfg_.model.slope) == 0.0;
+  }
+  /// H0 = kinetic + potential energy (compass::energy) [J].
+  template <class T>
+  T energy(const State4<T>& x) const {
+    return compass::energy(cfg_.model, x);
+  }
+  /// lambda_a lambda_b of the multiplier pair besides lambda_E on an energy level: -1, the
+  /// mirror R being anti-symplectic.
+  double energy_pair_product() const { return -1.0; }
 
  private:
   Config cfg_;

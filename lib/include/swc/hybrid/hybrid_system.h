@@ -34,7 +34,13 @@
 //   JetParametrisedSystem<S>  and with_parameter_as(name, v) for a ceres::Jet v: the same system
 //                             with its parameters on that Jet type (a system of another type,
 //                             HybridSystemOn the Jet), so that one Jet run gives the derivatives
-//                             in the state and in the parameter (exact G_mu in continuation).
+//                             in the state and in the parameter (exact G_mu in continuation);
+//   ConservativeSystem<S>     may conserve an energy: conserves_energy() says whether this
+//                             configuration does (flows and resets), energy(x) on double and Jets,
+//                             energy_pair_product() the product lambda_a lambda_b of the two
+//                             multipliers left on an energy level (-1 for an anti-symplectic
+//                             reset, +1 for a symplectic one); the Floquet analysis then adds the
+//                             energy certificate (orbits/floquet.h).
 //
 //   static_assert(swc::DifferentiableSystem<MyRobot>);
 //   template <swc::HybridSystem Sys> void study(const Sys& sys);
@@ -136,6 +142,17 @@ template <class S>
 concept JetParametrisedSystem = ParametrisedSystem<S> &&
     requires(const S& s, const std::string& name, const ParameterJet<S>& v) {
   { s.with_parameter_as(name, v) } -> HybridSystemOn<ParameterJet<S>>;
+};
+
+/// A hybrid system that declares when it conserves an energy (see the top of this header).
+template <class S>
+concept ConservativeSystem = DifferentiableSystem<S> &&
+    requires(const S& s, const std::array<double, S::kDim>& x,
+             const std::array<ceres::Jet<double, S::kDim>, S::kDim>& xj) {
+  { s.conserves_energy() } -> std::convertible_to<bool>;
+  { s.energy(x) } -> std::convertible_to<double>;
+  { s.energy(xj) } -> std::same_as<ceres::Jet<double, S::kDim>>;
+  { s.energy_pair_product() } -> std::convertible_to<double>;
 };
 
 }  // namespace swc

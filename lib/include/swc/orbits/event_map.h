@@ -39,8 +39,8 @@ struct EventMapOptions {
   double h_min = 1e-14;               ///< a step below h_min max(1, |t|) fails, 0 < h_min < 1
   bool apply_reset = true;            ///< apply the guard's reset at the event
   /// The same integrator settings as orbit-map options.
-  StrideOptions map_options() const {
-    StrideOptions o;
+  MapOptions map_options() const {
+    MapOptions o;
     o.rtol = rtol;
     o.atol = atol;
     o.t_max = t_max;

@@ -105,6 +105,7 @@
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/compass.h"
+#include "swc/orbits/chart.h"
 #include "swc/orbits/monodromy.h"
 #include "swc/orbits/periodic_schur.h"
 #include "swc/orbits/section_map.h"
@@ -156,11 +157,14 @@ struct FloquetOptions {
   double fd_step = 1e-4;      ///< CentralDifference: relative step, 0 < fd_step < 0.1
   double closure_tol = 1e-7;  ///< |S(z) - z|_2 above this: status NotClosed, > 0
   bool periodic_qr = true;    ///< Saltation: eigenvalues from the factors (false: formed product)
-  StrideOptions stride;       ///< integrator (rtol, atol, t_max, max_steps, event_time_tol)
+  MapOptions map;             ///< integrator (rtol, atol, t_max, max_steps, event_time_tol)
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument
 };
 
+/// The multipliers of one periodic orbit and how far to trust them: one type for every system
+/// and route (matrices of the map's dimension, in the coordinates of the chart it was computed
+/// in).
 struct FloquetResult {
   bool ok = false;
   FloquetStatus status = FloquetStatus::NotComputed;  ///< Ok or why not
@@ -170,20 +174,19 @@ struct FloquetResult {
   FloquetMethod method = FloquetMethod::Saltation;
   std::vector<std::complex<double>> multipliers;  ///< of the section map, decreasing modulus
   std::vector<std::complex<double>> exponents;    ///< log(lambda) / T, same order
-  Eigen::MatrixXcd eigenvectors;                  ///< right eigenvectors (columns), same order,
-                                                  ///< canonical coords for stride_floquet
+  Eigen::MatrixXcd eigenvectors;                  ///< right eigenvectors (columns), same order
   int trivial_index = -1;                         ///< index of the section's trivial 0
   int energy_index = -1;                          ///< conservative: index of lambda_E (else -1)
-  double period = 0.0;                            ///< T, sum over the k strides [s]
-  double closure = 0.0;                           ///< |S(z) - z|_2
+  double period = 0.0;                            ///< T, sum over the k firings [s]
+  double closure = 0.0;                           ///< |P(x) - x|_2 (in the chart's coordinates)
   double section_trivial = -1.0, full_trivial = -1.0, energy_trivial = -1.0, pair_defect = -1.0;
-  double certificate = -1.0;  ///< see the top of this header
-  double det_full = 0.0;      ///< det of the full-state monodromy (NaN unless Saltation)
+  double certificate = -1.0;                                   ///< see the top of this header
+  double det_full = std::numeric_limits<double>::quiet_NaN();  ///< det M (Saltation only)
   FloquetClass classification = FloquetClass::Undetermined;
   bool conservative = false;
-  Eigen::Matrix4d jacobian = Eigen::Matrix4d::Zero();        ///< J (formed; canonical for strides)
-  Eigen::Matrix4d monodromy_full = Eigen::Matrix4d::Zero();  ///< full-state M, velocity form
-  std::vector<std::complex<double>> full_multipliers;        ///< eig(M) (Saltation), sorted
+  Eigen::MatrixXd jacobian;        ///< J, the section map's (formed)
+  Eigen::MatrixXd monodromy_full;  ///< full-state M (Saltation), in the state's coordinates
+  std::vector<std::complex<double>> full_multipliers;  ///< eig(M) (Saltation), sorted
 };
 
 /// The multipliers of the period-k orbit of (F∘pre)^k through z (see the top of this header).
@@ -220,45 +223,31 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 // For a periodic orbit of a DifferentiableSystem sys through x (N = Sys::kDim, on reset guard
 // `guard` BEFORE its reset, k firings per period: the x that section_map(sys, x, guard, k) and
 // hybrid_monodromy take), the multipliers are the eigenvalues of J = dP/dx, P the k-fold return
-// map, by the three routes above (Saltation: hybrid_monodromy + periodic QR of its section
-// factors, with the full-state monodromy; Jet: section_map on ceres::Jet<double, N>;
-// CentralDifference: the fourth-order stencil on section_map<double>). The section's trivial 0
-// is the eigenvalue whose right eigenvector leans most on grad g (trivial_index); section_trivial
-// = its modulus = the certificate. No conservation law is assumed: the class is Stable, Unstable
-// or Undetermined from the multipliers other than the trivial 0 (a system with a family of orbits
-// shows a multiplier 1, hence Undetermined). The CompassSystem overload system_floquet above runs
-// the same computation and adds the compass's energy certificate. Statuses as above with
-// "section_" for the map: "section_<status>", "not_closed", "monodromy_<status>",
-// "section_failure_in_derivative", "non_finite". The fourth route, Cvodes, takes J from CVODES
-// forward sensitivities of the same return map (section_jacobian_cvodes,
-// orbits/section_sensitivity.h, with rtol = atol = max(stride.rtol, 1e-12) and the stride's t_max,
-// max_steps, h_min and event_time_tol); its failures are "cvodes_<sensitivity status>".
+// map, by four routes: Saltation (hybrid_monodromy + periodic QR of its section factors, with the
+// full-state monodromy), Jet (section_map on ceres::Jet<double, N>), CentralDifference (the
+// fourth-order stencil on section_map<double>) and Cvodes (CVODES forward sensitivities of the
+// same return map, section_jacobian_cvodes of orbits/section_sensitivity.h, with rtol = atol =
+// max(map.rtol, 1e-12) and the map's t_max, max_steps, h_min and event_time_tol). The section's
+// trivial 0 is the eigenvalue whose right eigenvector leans most on grad g (trivial_index).
 //
-//   HybridFloquetResult<3> f = return_map_floquet(ball, x_star, 0, 1, FloquetOptions{});
+// Chart (orbits/chart.h, square charts only): with a chart C the orbit is given by y = C(x) and
+// J is the Jacobian of P_C = C∘P∘C^-1 at y (the same eigenvalues; eigenvectors and the formed J
+// in y). Jet and CentralDifference differentiate P_C itself; Saltation and Cvodes compute dP/dx
+// and return D J_x D^-1, D = dC/dx at x (from Jets). The compass's canonical coordinates:
+// hybrid/compass_charts.h.
+//
+// Conservation: for a ConservativeSystem (hybrid/hybrid_system.h) whose conserves_energy() holds,
+// the result is conservative, lambda_E, energy_trivial and pair_defect are filled with the
+// system's energy and energy_pair_product() (the certificate above), and the class is Elliptic,
+// Parabolic or Hyperbolic. Otherwise the class is Stable, Unstable or Undetermined from the
+// multipliers other than the trivial 0 (a family of orbits shows a multiplier 1, hence
+// Undetermined), and certificate = section_trivial. Statuses: "section_<status>", "not_closed",
+// "monodromy_<status>", "cvodes_<sensitivity status>", "section_failure_in_derivative",
+// "non_finite".
+//
+//   FloquetResult f = return_map_floquet(ball, x_star, 0, 1, FloquetOptions{});
 //   if (f.ok) for (auto l : f.multipliers) ...;
-
-template <int N>
-struct HybridFloquetResult {
-  bool ok = false;
-  FloquetStatus status = FloquetStatus::NotComputed;  ///< Ok or why not
-  std::string cause;    ///< a failing stage's own status name (see FloquetStatus), else empty
-  std::string message;  ///< detail on failure
-  std::string status_text() const { return orbits::status_text(status, cause); }  ///< a CSV cell
-  FloquetMethod method = FloquetMethod::Saltation;
-  std::vector<std::complex<double>> multipliers;  ///< eigenvalues of J, decreasing modulus
-  std::vector<std::complex<double>> exponents;    ///< log(lambda) / T, same order
-  Eigen::MatrixXcd eigenvectors;                  ///< right eigenvectors (columns), same order
-  int trivial_index = -1;                         ///< index of the section's trivial 0
-  double period = 0.0;                            ///< T, sum over the k flows [s]
-  double closure = 0.0;                           ///< |P(x) - x|_2
-  double section_trivial = -1.0;                  ///< |lambda_trivial| (the certificate)
-  double full_trivial = -1.0;  ///< min |lambda(M) - 1| of the full-state monodromy (Saltation)
-  double det_full = std::numeric_limits<double>::quiet_NaN();  ///< det M (Saltation only)
-  FloquetClass classification = FloquetClass::Undetermined;
-  Eigen::Matrix<double, N, N> jacobian = Eigen::Matrix<double, N, N>::Zero();        ///< J
-  Eigen::Matrix<double, N, N> monodromy_full = Eigen::Matrix<double, N, N>::Zero();  ///< M
-  std::vector<std::complex<double>> full_multipliers;  ///< eig(M) (Saltation), sorted
-};
+//   FloquetResult g = return_map_floquet(compass, z_star, 0, 1, fo, CompassCanonicalChart{});
 
 namespace detail {
 
@@ -319,31 +308,49 @@ std::vector<std::complex<double>> product_eigenvalues(const std::vector<MatN<N>>
   return l;
 }
 
-/// What every route gives before the system-specific analysis.
+/// What every route gives before the analysis.
 template <int N>
 struct FloquetCore {
   bool ok = false;
   FloquetStatus status = FloquetStatus::NotComputed;
   std::string cause, message;
   double period = 0.0, closure = 0.0;
-  MatN<N> J = MatN<N>::Zero();                 ///< dP/dx
+  MatN<N> J = MatN<N>::Zero();                 ///< dP_C/dy
   std::vector<std::complex<double>> accurate;  ///< Saltation: eig(J) from the factors
   MatN<N> full = MatN<N>::Zero();              ///< Saltation: full-state monodromy
   std::vector<std::complex<double>> full_multipliers;
   double det_full = std::numeric_limits<double>::quiet_NaN(), full_trivial = -1.0;
-  VecN<N> grad_g = VecN<N>::Zero();  ///< grad of the guard at x
+  VecN<N> grad_g = VecN<N>::Zero();  ///< grad of the guard at y (chart coordinates)
 };
 
-/// The return map at x, its closure, and J by opt.method (see return_map_floquet).
-template <class Sys>
-FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys::kDim>& x,
-                                    int guard, int k, const FloquetOptions& opt) {
+/// D = d to_chart / dx at x (from one Jet run of the chart).
+template <class Sys, class Chart>
+MatN<Sys::kDim> chart_jacobian(const Sys& sys, const Chart& chart,
+                               const std::array<double, Sys::kDim>& x) {
   constexpr int N = Sys::kDim;
+  using Jet = ceres::Jet<double, N>;
+  std::array<Jet, N> xj;
+  for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
+  const std::array<Jet, N> yj = chart.to_chart(sys, xj);
+  MatN<N> D;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) D(i, j) = yj[i].v[j];
+  return D;
+}
+
+/// The return map at y, its closure, and J by opt.method (see return_map_floquet).
+template <class Sys, class Chart>
+FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys::kDim>& y,
+                                    int guard, int k, const FloquetOptions& opt,
+                                    const Chart& chart) {
+  constexpr int N = Sys::kDim;
+  constexpr bool kIdentity = std::is_same_v<Chart, IdentityChart<N>>;
+  using Jet = ceres::Jet<double, N>;
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 events");
   require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
   require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
-  for (int i = 0; i < N; ++i) require_finite("x[" + std::to_string(i) + "]", x[i]);
+  for (int i = 0; i < N; ++i) require_finite("x[" + std::to_string(i) + "]", y[i]);
   FloquetCore<N> c;
   const auto fail = [&](FloquetStatus status, const std::string& message,
                         const std::string& cause = std::string()) {
@@ -353,11 +360,13 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     c.message = message;
     return c;
   };
-  const auto s = section_map(sys, x, guard, k, opt.stride);
+  const std::array<double, N> x = chart.to_state(sys, y);
+  const auto s = section_map(sys, x, guard, k, opt.map);
   if (!s.ok()) return fail(FloquetStatus::SectionFailure, s.message, to_string(s.status));
   c.period = s.period;
+  const std::array<double, N> y_end = chart.to_chart(sys, s.x);
   double c2 = 0.0;
-  for (int i = 0; i < N; ++i) c2 += (s.x[i] - x[i]) * (s.x[i] - x[i]);
+  for (int i = 0; i < N; ++i) c2 += (y_end[i] - y[i]) * (y_end[i] - y[i]);
   c.closure = std::sqrt(c2);
   if (!(c.closure <= opt.closure_tol)) {
     fail(FloquetStatus::NotClosed, "|P(x) - x| = " + format_double(c.closure) +
@@ -365,17 +374,25 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     return c;
   }
   {
-    using Jet = ceres::Jet<double, N>;
-    std::array<Jet, N> xj;
-    for (int i = 0; i < N; ++i) xj[i] = Jet(x[i], i);
-    const Jet g = sys.guards(Jet(0.0), xj)[guard];
+    std::array<Jet, N> yj;
+    for (int i = 0; i < N; ++i) yj[i] = Jet(y[i], i);
+    const Jet g = sys.guards(Jet(0.0), chart.to_state(sys, yj))[guard];
     for (int i = 0; i < N; ++i) c.grad_g[i] = g.v[i];
   }
+  // dP/dx -> dP_C/dy for the routes that compute the former.
+  const auto to_chart_coordinates = [&](const MatN<N>& Jx) -> MatN<N> {
+    if constexpr (kIdentity) {
+      return Jx;
+    } else {
+      const MatN<N> D = chart_jacobian(sys, chart, x);
+      return D * Jx * D.inverse();
+    }
+  };
   switch (opt.method) {
     case FloquetMethod::Saltation: {
-      const MonodromyResult<N> m = hybrid_monodromy(sys, x, guard, k, opt.stride);
+      const MonodromyResult<N> m = hybrid_monodromy(sys, x, guard, k, opt.map);
       if (!m.ok) return fail(FloquetStatus::MonodromyFailure, m.message, m.status_text());
-      c.J = m.section();
+      c.J = to_chart_coordinates(m.section());
       c.accurate = product_eigenvalues<N>(m.section_factors(), opt.periodic_qr);
       c.full = m.full();
       c.full_multipliers = product_eigenvalues<N>(m.full_factors(), opt.periodic_qr);
@@ -389,26 +406,26 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     }
     case FloquetMethod::Cvodes: {
       SensitivityOptions so;
-      so.rtol = so.atol = std::max(opt.stride.rtol, 1e-12);
-      so.t_max = opt.stride.t_max;
-      so.max_steps = opt.stride.max_steps;
-      so.h_min = opt.stride.h_min;
-      so.event_time_tol = opt.stride.event_time_tol;
+      so.rtol = so.atol = std::max(opt.map.rtol, 1e-12);
+      so.t_max = opt.map.t_max;
+      so.max_steps = opt.map.max_steps;
+      so.h_min = opt.map.h_min;
+      so.event_time_tol = opt.map.event_time_tol;
       const auto cj = section_jacobian_cvodes(sys, x, guard, k, so);
       if (!cj.ok()) return fail(FloquetStatus::CvodesFailure, cj.message, to_string(cj.status));
-      c.J = cj.jacobian;
+      c.J = to_chart_coordinates(cj.jacobian);
       break;
     }
     case FloquetMethod::Jet:
     case FloquetMethod::CentralDifference: {
-      const auto map = [&](const auto& xx, auto& out, std::string& why) {
-        const auto sx = section_map(sys, xx, guard, k, opt.stride);
+      const auto map = [&](const auto& yy, auto& out, std::string& why) {
+        const auto sx = chart_map(sys, chart, yy, guard, k, opt.map, &out);
         why = sx.message;
-        out = sx.x;
+        if (!sx.ok()) out = yy;
         return sx.ok();
       };
       std::string why;
-      if (!floquet_jacobian<N>(opt.method, x, opt.fd_step, map, c.J, why))
+      if (!floquet_jacobian<N>(opt.method, y, opt.fd_step, map, c.J, why))
         return fail(FloquetStatus::SectionFailureInDerivative, why);
       break;
     }
@@ -419,34 +436,19 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
   return c;
 }
 
-}  // namespace detail
-
-/// See "Any differentiable hybrid system" above.
-/// @throws swc::InvalidArgument  bad options, guard not a reset guard, k < 1 or non-finite x.
-template <DifferentiableSystem Sys>
-HybridFloquetResult<Sys::kDim> return_map_floquet(const Sys& sys,
-                                                  const std::array<double, Sys::kDim>& x, int guard,
-                                                  int k, const FloquetOptions& opt) {
-  constexpr int N = Sys::kDim;
-  const detail::FloquetCore<N> c = detail::floquet_core(sys, x, guard, k, opt);
-  HybridFloquetResult<N> r;
-  r.method = opt.method;
-  r.status = c.status;
-  r.cause = c.cause;
-  r.message = c.message;
-  r.period = c.period;
-  r.closure = c.closure;
-  if (!c.ok) return r;
-  r.jacobian = c.J;
-  r.monodromy_full = c.full;
-  r.full_multipliers = c.full_multipliers;
-  r.det_full = c.det_full;
-  r.full_trivial = c.full_trivial;
-  const Eigen::EigenSolver<MatN<N>> es(c.J, true);
+/// Fills r's multipliers, eigenvectors, exponents, certificates and class from the section
+/// Jacobian J (in the coordinates of n and w), with the more accurate eigenvalues of the same
+/// matrix when given (periodic QR); w = dH/dy of a conserved energy (nullptr: none), pair the
+/// product of the pair left on an energy level. Reads r.period and r.conservative.
+template <int N>
+void analyse_jacobian(const MatN<N>& J, const std::vector<std::complex<double>>& accurate,
+                      const VecN<N>& n, const VecN<N>* w, double pair, const FloquetOptions& opt,
+                      FloquetResult& r) {
+  const Eigen::EigenSolver<MatN<N>> es(J, true);
   std::vector<std::complex<double>> lam(N);
   Eigen::MatrixXcd V = es.eigenvectors();
   for (int i = 0; i < N; ++i) lam[i] = es.eigenvalues()[i];
-  if (c.accurate.size() == static_cast<std::size_t>(N)) {
+  if (accurate.size() == static_cast<std::size_t>(N)) {
     // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
     std::vector<bool> used(N, false);
     Eigen::MatrixXcd V2(N, N);
@@ -454,36 +456,107 @@ HybridFloquetResult<Sys::kDim> return_map_floquet(const Sys& sys,
       int best = -1;
       for (int b = 0; b < N; ++b)
         if (!used[b] &&
-            (best < 0 || std::abs(lam[b] - c.accurate[a]) < std::abs(lam[best] - c.accurate[a])))
+            (best < 0 || std::abs(lam[b] - accurate[a]) < std::abs(lam[best] - accurate[a])))
           best = b;
       used[best] = true;
       V2.col(a) = V.col(best);
     }
-    lam = c.accurate;
+    lam = accurate;
     V = V2;
   }
   sort_by_modulus(lam, &V);
   for (int i = 0; i < N; ++i) V.col(i).normalize();
   r.multipliers = lam;
   r.eigenvectors = V;
+  r.jacobian = J;
+  r.exponents.clear();
   for (const auto& l : lam)
     r.exponents.push_back(l == 0.0
                               ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
                               : std::log(l) / r.period);
+  // Trivial 0: the eigenvector off the guard's tangent plane.
   double best = -1.0;
-  const Eigen::VectorXcd n = c.grad_g.template cast<std::complex<double>>();
+  const Eigen::VectorXcd nc = n.template cast<std::complex<double>>();
   for (int i = 0; i < N; ++i) {
-    const double a = std::abs(n.dot(V.col(i))) / std::max(c.grad_g.norm(), 1e-300);
+    const double a = std::abs(nc.dot(V.col(i))) / std::max(n.norm(), 1e-300);
     if (a > best) {
       best = a;
       r.trivial_index = i;
     }
   }
   r.section_trivial = std::abs(lam[r.trivial_index]);
-  std::vector<std::complex<double>> nontrivial;
+  std::vector<int> rest;
   for (int i = 0; i < N; ++i)
-    if (i != r.trivial_index) nontrivial.push_back(lam[i]);
-  r.classification = classify(nontrivial, false, opt.unit_tol);
+    if (i != r.trivial_index) rest.push_back(i);
+  std::vector<std::complex<double>> nontrivial;
+  if (w != nullptr && rest.size() >= 2) {
+    // dH^T = sum_i c_i u_i^T in the left eigenvectors u_i (rows of V^-1), c_i = dH . v_i.
+    // H conserved (dH^T J = dH^T) puts dH in the left eigenspace of 1: c_i = 0 for every
+    // lambda_i != 1. lambda_E is the multiplier with the largest contribution |c_i| |u_i|.
+    const Eigen::MatrixXcd U = V.inverse();
+    double ab = -1.0;
+    for (int i : rest) {
+      const double a =
+          std::abs(w->template cast<std::complex<double>>().dot(V.col(i))) * U.row(i).norm();
+      if (a > ab) {
+        ab = a;
+        r.energy_index = i;
+      }
+    }
+    r.energy_trivial = std::abs(lam[r.energy_index] - 1.0);
+    for (int i : rest)
+      if (i != r.energy_index) nontrivial.push_back(lam[i]);
+    std::complex<double> prod = 1.0;
+    for (const auto& l : nontrivial) prod *= l;
+    r.pair_defect = std::abs(prod - pair);
+    r.certificate = std::max({r.section_trivial, r.energy_trivial, r.pair_defect});
+  } else {
+    for (int i : rest) nontrivial.push_back(lam[i]);
+    r.certificate = r.section_trivial;
+  }
+  r.classification = classify(nontrivial, r.conservative, opt.unit_tol);
+}
+
+}  // namespace detail
+
+/// See "Any differentiable hybrid system" above. y is the orbit's point in the chart's
+/// coordinates (the state itself by default).
+/// @throws swc::InvalidArgument  bad options, guard not a reset guard, k < 1 or non-finite y.
+template <DifferentiableSystem Sys, class Chart = IdentityChart<Sys::kDim>>
+requires SquareChartOf<Chart, Sys> FloquetResult
+return_map_floquet(const Sys& sys, const std::array<double, Sys::kDim>& y, int guard, int k,
+                   const FloquetOptions& opt, const Chart& chart = Chart{}) {
+  constexpr int N = Sys::kDim;
+  const detail::FloquetCore<N> c = detail::floquet_core(sys, y, guard, k, opt, chart);
+  FloquetResult r;
+  r.method = opt.method;
+  r.status = c.status;
+  r.cause = c.cause;
+  r.message = c.message;
+  r.period = c.period;
+  r.closure = c.closure;
+  if (!c.ok) return r;
+  if (opt.method == FloquetMethod::Saltation) {
+    r.monodromy_full = c.full;
+    r.full_multipliers = c.full_multipliers;
+    r.full_trivial = c.full_trivial;
+  }
+  r.det_full = c.det_full;
+  double pair = 1.0;
+  VecN<N> w = VecN<N>::Zero();
+  if constexpr (ConservativeSystem<Sys>) {
+    r.conservative = sys.conserves_energy();
+    if (r.conservative) {
+      using Jet = ceres::Jet<double, N>;
+      std::array<Jet, N> yj;
+      for (int i = 0; i < N; ++i) yj[i] = Jet(y[i], i);
+      const Jet H = sys.energy(chart.to_state(sys, yj));
+      for (int i = 0; i < N; ++i) w[i] = H.v[i];
+      pair = sys.energy_pair_product();
+    }
+  }
+  detail::analyse_jacobian<N>(c.J, c.accurate, c.grad_g, r.conservative ? &w : nullptr, pair, opt,
+                              r);
   r.ok = true;
   return r;
 }

@@ -2,10 +2,9 @@
 // (saltation, Jets, central differences, CVODES: orbits/floquet.h), and how far each route's
 // multipliers are from the first route's. What `swc floquet --compare` prints.
 //
-// Section multipliers. A route's result F (FloquetResult, HybridFloquetResult<N>,
-// registry::FloquetX) lists every eigenvalue of the return map's Jacobian, decreasing modulus,
-// with the section's trivial 0 at F::trivial_index; section_multipliers(f) are the others, in
-// that order.
+// Section multipliers. A route's result F (FloquetResult) lists every eigenvalue of the return
+// map's Jacobian, decreasing modulus, with the section's trivial 0 at F::trivial_index;
+// section_multipliers(f) are the others, in that order.
 //
 // Difference. For two lists a, b of the same length, max_multiplier_difference(a, b) =
 //   max_i |a_i - b_m(i)|,
@@ -107,15 +106,16 @@ auto compare_floquet_routes(const Route& route, const FloquetOptions& options,
   return c;
 }
 
-/// The routes of return_map_floquet(sys, x_pre, guard, k, .) (x_pre on the return guard, before
-/// its reset).
-template <DifferentiableSystem Sys>
-FloquetRouteComparison<HybridFloquetResult<Sys::kDim>> compare_floquet_routes(
+/// The routes of return_map_floquet(sys, x_pre, guard, k, ., chart) (x_pre on the return guard,
+/// before its reset, in the chart's coordinates).
+template <DifferentiableSystem Sys, class Chart = IdentityChart<Sys::kDim>>
+requires SquareChartOf<Chart, Sys> FloquetRouteComparison<FloquetResult> compare_floquet_routes(
     const Sys& sys, const std::array<double, Sys::kDim>& x_pre, int guard, int k,
-    const FloquetOptions& options, const std::vector<FloquetMethod>& methods) {
+    const FloquetOptions& options, const std::vector<FloquetMethod>& methods,
+    const Chart& chart = Chart{}) {
   return compare_floquet_routes(
-      [&](const FloquetOptions& o) { return return_map_floquet(sys, x_pre, guard, k, o); }, options,
-      methods);
+      [&](const FloquetOptions& o) { return return_map_floquet(sys, x_pre, guard, k, o, chart); },
+      options, methods);
 }
 
 /// The routes of a kind's orbit tools, ops.floquet(x_pre, k, .) (x_pre: ops.dim() entries on

@@ -31,14 +31,18 @@
 /// empty (definition, in the library's instances_*.cc).
 #define SWC_ORBIT_TOOL_INSTANCES(PREFIX, Sys)                                                   \
   PREFIX template ::swc::orbits::FixedPointSummary<Sys::kDim>                                   \
-  swc::orbits::return_map_fixed_point<Sys>(const Sys&, const std::array<double, Sys::kDim>&,   \
-                                           int, const ::swc::orbits::FixedPointOptions&);        \
-  PREFIX template ::swc::orbits::HybridFloquetResult<Sys::kDim>                                 \
-  swc::orbits::return_map_floquet<Sys>(const Sys&, const std::array<double, Sys::kDim>&, int,  \
-                                       int, const ::swc::orbits::FloquetOptions&);               \
-  PREFIX template ::swc::orbits::ContinuationProblem swc::orbits::return_map_problem<Sys>(      \
+  swc::orbits::return_map_fixed_point<Sys, ::swc::orbits::IdentityChart<Sys::kDim>>(            \
+      const Sys&, const std::array<double, Sys::kDim>&, int,                                    \
+      const ::swc::orbits::FixedPointOptions&, const ::swc::orbits::IdentityChart<Sys::kDim>&); \
+  PREFIX template ::swc::orbits::FloquetResult                                                  \
+  swc::orbits::return_map_floquet<Sys, ::swc::orbits::IdentityChart<Sys::kDim>>(                \
+      const Sys&, const std::array<double, Sys::kDim>&, int, int,                               \
+      const ::swc::orbits::FloquetOptions&, const ::swc::orbits::IdentityChart<Sys::kDim>&);    \
+  PREFIX template ::swc::orbits::ContinuationProblem                                            \
+  swc::orbits::return_map_problem<Sys, ::swc::orbits::IdentityChart<Sys::kDim>>(                \
       const Sys&, const std::string&, int, const std::array<double, Sys::kDim>&,                \
-      const ::swc::orbits::ReturnMapProblemOptions&);
+      const ::swc::orbits::ReturnMapProblemOptions&,                                            \
+      const ::swc::orbits::IdentityChart<Sys::kDim>&);
 
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::CompassSystem)
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::RimlessWheel)

@@ -7,7 +7,7 @@
 
 namespace swc::orbits {
 
-struct StrideOptions {
+struct MapOptions {
   double rtol = 1e-13;            ///< DOP853 relative tolerance, 0 < rtol < 1
   double atol = 1e-13;            ///< absolute tolerance, > 0
   double t_max = 20.0;            ///< longest flow time of one stride [s], > 0

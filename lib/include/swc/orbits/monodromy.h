@@ -32,7 +32,7 @@
 // coincide (M - J = (f- n^T / gdot) at x0, and both act alike on the guard's tangent plane modulo
 // f-). Eigenvalues of the products without forming them: orbits/periodic_schur.h.
 //
-//   auto m = hybrid_monodromy(sys, x0, 0, 1, StrideOptions{});
+//   auto m = hybrid_monodromy(sys, x0, 0, 1, MapOptions{});
 //   if (m.ok) { auto J = m.section(); auto fac = m.full_factors(); m.closure; m.period; }
 #pragma once
 
@@ -229,7 +229,7 @@ bool linearise_event(const Sys& sys, int i, HybridEvent<Sys::kDim>& e) {
 /// is not a reset guard or a non-finite x0; a failing orbit is reported in the status.
 template <class Sys>
 MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<double, Sys::kDim>& x0,
-                                            int guard, int k, const StrideOptions& opt) {
+                                            int guard, int k, const MapOptions& opt) {
   constexpr int N = Sys::kDim;
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 events");

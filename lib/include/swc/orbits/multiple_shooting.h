@@ -93,7 +93,7 @@ struct MultipleShootingOptions {
   int max_iterations = 50;      ///< Ceres iterations, >= 1
   double residual_tol = 1e-10;  ///< converged when max_i |r_i|_2 <= this, > 0
   double rank_tol = 1e-8;       ///< singular values below rank_tol * max(s_max, 1) are zero
-  StrideOptions stride;         ///< the integrator of the stride map
+  MapOptions stride;         ///< the integrator of the stride map
   /// Empty when valid, else what is wrong (names the option, the value and the expectation).
   std::string invalid_reason() const;
   /// Throws swc::InvalidArgument("MultipleShootingOptions: " + invalid_reason()).
@@ -131,7 +131,7 @@ struct MultipleShootingSummary {
 /// `status` (Ok when all k - 1 strides succeed; the points up to the failure are returned).
 /// @throws swc::InvalidArgument for invalid options or k outside 1 .. 16.
 std::vector<State4<double>> stride_orbit_points(const CompassParams& P, const State4<double>& z,
-                                                StrideReset pre, const StrideOptions& opt, int k,
+                                                StrideReset pre, const MapOptions& opt, int k,
                                                 StrideStatus* status = nullptr);
 
 /// Solves r_i = S(z_i) - z_{i+1 mod k} = 0 from the guesses z0[0 .. k-1] (see the top).

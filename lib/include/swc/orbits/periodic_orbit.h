@@ -28,9 +28,16 @@
 //   SolverFailure         Ceres reported a failure.
 // A solve that did not converge still returns its last iterate, its residual and its status.
 //
+// Chart. With a chart C (orbits/chart.h; M = C::kDim <= N coordinates y) everything above is in
+// the chart's coordinates: the unknowns y, `fixed`, the residual P_C(y) - y with
+// P_C(y) = C.to_chart(sys, P(C.to_state(sys, y))), x and jacobian (M x M, DP_C). The identity
+// chart (the default) is the system's own state. The compass's stride map in canonical
+// coordinates is P_C of its touchdown guard with CompassCanonicalChart (hybrid/compass_charts.h).
+//
 //   FixedPointOptions o;  o.fixed = {0};                // hold x[0], solve for the rest
 //   FixedPointSummary<2> s = return_map_fixed_point(wheel, {0.47, 1.2}, 0, o);
 //   if (s.converged()) use(s.x, s.period, s.jacobian);  // s.jacobian = DP(x*), N x N
+//   auto c = return_map_fixed_point(compass, z0, 0, o, CompassCanonicalChart{});  // c.x = z*
 #pragma once
 
 #include <ceres/ceres.h>
@@ -46,6 +53,7 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/orbits/chart.h"
 #include "swc/orbits/detail/ceres_lm.h"
 #include "swc/orbits/fixed_components.h"
 #include "swc/orbits/fixed_point_status.h"
@@ -59,7 +67,7 @@ struct FixedPointOptions {
   int max_iterations = 50;      ///< Ceres iterations, >= 1
   double residual_tol = 1e-10;  ///< converged when |P(x) - x|_2 <= this, > 0
   double rank_tol = 1e-8;       ///< relative singular-value threshold of jacobian_rank, in (0, 1)
-  StrideOptions map;            ///< the integrator of the return map (orbits/stride_map.h)
+  MapOptions map;               ///< the integrator of the return map (orbits/stride_map.h)
 
   /// Empty when valid, else what is wrong (names the option, the value and the expectation).
   /// `dim` is the state dimension N the options are used with (checks `fixed`).
@@ -102,52 +110,60 @@ struct FixedPointSummary {
 
 namespace detail {
 
-/// r(x) = P(x) - x on any scalar type; false when the map fails (Ceres rejects the step).
-template <class Sys>
+/// r(y) = P_C(y) - y on any scalar type; false when the map fails (Ceres rejects the step).
+template <class Sys, class Chart>
 struct ReturnMapResidual {
   const Sys* sys;
+  const Chart* chart;
   int guard, k;
-  const StrideOptions* map;
+  const MapOptions* map;
   const EvaluationGuard* errors;  ///< catches what the map throws (detail/ceres_lm.h)
   template <class T>
-  bool operator()(const T* x, T* r) const {
+  bool operator()(const T* y, T* r) const {
     return (*errors)([&] {
-      std::array<T, Sys::kDim> xx;
-      for (int i = 0; i < Sys::kDim; ++i) xx[i] = x[i];
-      const auto s = section_map(*sys, xx, guard, k, *map);
-      if (!s.ok()) return false;
-      for (int i = 0; i < Sys::kDim; ++i) r[i] = s.x[i] - xx[i];
+      constexpr int M = Chart::kDim;
+      std::array<T, M> yy, out;
+      for (int i = 0; i < M; ++i) yy[i] = y[i];
+      if (!chart_map(*sys, *chart, yy, guard, k, *map, &out).ok()) return false;
+      for (int i = 0; i < M; ++i) r[i] = out[i] - yy[i];
       return true;
     });
   }
 };
 
-/// DP(x) from one ceres::Jet<double, N> run of the return map (status in the result).
-template <class Sys>
-SectionResult<ceres::Jet<double, Sys::kDim>, Sys::kDim> return_map_jet(
-    const Sys& sys, const std::array<double, Sys::kDim>& x, int guard, int k,
-    const StrideOptions& map, Eigen::Matrix<double, Sys::kDim, Sys::kDim>* DP) {
-  constexpr int N = Sys::kDim;
-  using J = ceres::Jet<double, N>;
-  std::array<J, N> xj;
-  for (int i = 0; i < N; ++i) xj[i] = J(x[i], i);
-  auto s = section_map(sys, xj, guard, k, map);
+/// DP_C(y) from one ceres::Jet<double, M> run of the return map (status in the result; `value`,
+/// when given, receives P_C(y)).
+template <class Sys, class Chart = IdentityChart<Sys::kDim>>
+SectionResult<ceres::Jet<double, Chart::kDim>, Sys::kDim> return_map_jet(
+    const Sys& sys, const std::array<double, Chart::kDim>& y, int guard, int k,
+    const MapOptions& map, Eigen::Matrix<double, Chart::kDim, Chart::kDim>* DP,
+    const Chart& chart = Chart{}, std::array<double, Chart::kDim>* value = nullptr) {
+  constexpr int M = Chart::kDim;
+  using J = ceres::Jet<double, M>;
+  std::array<J, M> yj, out;
+  for (int i = 0; i < M; ++i) yj[i] = J(y[i], i);
+  auto s = chart_map(sys, chart, yj, guard, k, map, &out);
   if (s.ok() && DP != nullptr)
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) (*DP)(i, j) = s.x[i].v[j];
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < M; ++j) (*DP)(i, j) = out[i].v[j];
+  if (s.ok() && value != nullptr)
+    for (int i = 0; i < M; ++i) (*value)[i] = out[i].a;
   return s;
 }
 
 }  // namespace detail
 
-/// Solves P(x) = x from x0 over the components not in opt.fixed (see the top of this header).
+/// Solves P_C(y) = y from x0 (in chart coordinates) over the components not in opt.fixed (see the
+/// top of this header; the default chart is the state itself).
 /// @throws swc::InvalidArgument for invalid options, a guard that is not a reset guard of sys,
 ///         or a non-finite component of x0.
-template <DifferentiableSystem Sys>
-FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
-                                                    const std::array<double, Sys::kDim>& x0,
-                                                    int guard, const FixedPointOptions& opt) {
-  constexpr int N = Sys::kDim;
+template <DifferentiableSystem Sys, class Chart = IdentityChart<Sys::kDim>>
+requires ChartOf<Chart, Sys> && HybridSystemOn<Sys, ceres::Jet<double, Chart::kDim>>
+    FixedPointSummary<Chart::kDim> return_map_fixed_point(const Sys& sys,
+                                                          const std::array<double, Chart::kDim>& x0,
+                                                          int guard, const FixedPointOptions& opt,
+                                                          const Chart& chart = Chart{}) {
+  constexpr int N = Chart::kDim;
   opt.validate(N);
   require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
   require(sys.guard(guard).action == GuardAction::Reset, "guard", guard, "a reset guard");
@@ -156,15 +172,17 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
   out.unknowns = N - static_cast<int>(opt.fixed.size());
   std::array<double, N> x = x0;
   out.x = x;
-  const auto residual_at = [&](const std::array<double, N>& at, SectionResult<double, N>* s) {
-    *s = section_map(sys, at, guard, opt.k, opt.map);
+  using Section = SectionResult<double, Sys::kDim>;
+  const auto residual_at = [&](const std::array<double, N>& at, Section* s) {
+    std::array<double, N> out;
+    *s = chart_map(sys, chart, at, guard, opt.k, opt.map, &out);
     if (!s->ok()) return std::numeric_limits<double>::infinity();
     double r2 = 0.0;
-    for (int i = 0; i < N; ++i) r2 += (s->x[i] - at[i]) * (s->x[i] - at[i]);
+    for (int i = 0; i < N; ++i) r2 += (out[i] - at[i]) * (out[i] - at[i]);
     return std::sqrt(r2);
   };
   {
-    SectionResult<double, N> s0;
+    Section s0;
     residual_at(x, &s0);
     if (!s0.ok()) {
       out.status = FixedPointStatus::MapFailureAtStart;
@@ -177,10 +195,10 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  using Residual = detail::ReturnMapResidual<Sys>;
+  using Residual = detail::ReturnMapResidual<Sys, Chart>;
   const detail::EvaluationGuard errors;
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, N, N>(
-                               new Residual{&sys, guard, opt.k, &opt.map, &errors}),
+                               new Residual{&sys, &chart, guard, opt.k, &opt.map, &errors}),
                            nullptr, x.data());
   if (!opt.fixed.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(N, opt.fixed));
   ceres::Solver::Options so;
@@ -190,7 +208,7 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
       detail::solve_to_residual(so, problem, 1e-2 * opt.residual_tol, out, errors);
 
   out.x = x;
-  SectionResult<double, N> s;
+  Section s;
   out.residual = residual_at(x, &s);
   out.map_status = s.status;
   if (!s.ok()) {
@@ -199,7 +217,7 @@ FixedPointSummary<Sys::kDim> return_map_fixed_point(const Sys& sys,
     return out;
   }
   out.period = s.period;
-  if (detail::return_map_jet(sys, x, guard, opt.k, opt.map, &out.jacobian).ok()) {
+  if (detail::return_map_jet(sys, x, guard, opt.k, opt.map, &out.jacobian, chart).ok()) {
     std::vector<int> cols;
     for (int j = 0; j < N; ++j)
       if (std::find(opt.fixed.begin(), opt.fixed.end(), j) == opt.fixed.end()) cols.push_back(j);

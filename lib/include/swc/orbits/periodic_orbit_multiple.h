@@ -21,6 +21,9 @@
 // jacobian_rank is the numerical rank of the assembled kN x unknowns Jacobian at the final
 // iterate (SVD, rank_tol relative to max(s_max, 1)).
 //
+// Chart (orbits/chart.h): with a chart C every point, `fixed`, residual and Jacobian are in its
+// coordinates y (M = C::kDim), r_i = P_C(y_i) - y_{i+1 mod k}, as in periodic_orbit.h.
+//
 //   FixedPointOptions o;  o.k = 2;
 //   MultipleShootingResult<2> s = return_map_orbit(wheel, {x0, x1}, 0, o);
 //   if (s.converged()) use(s.x, s.periods, s.jacobians);
@@ -70,14 +73,15 @@ struct MultipleShootingResult {
 
 namespace detail {
 
-/// r = P(x_i) - x_j (two blocks) or P(x_0) - x_0 (one block, k = 1); Jacobians from one Jet run.
-template <class Sys>
+/// r = P_C(y_i) - y_j (two blocks) or P_C(y_0) - y_0 (one block, k = 1); Jacobians from one Jet
+/// run.
+template <class Sys, class Chart>
 class SegmentCost : public ceres::CostFunction {
  public:
-  static constexpr int N = Sys::kDim;
-  SegmentCost(const Sys* sys, int guard, const StrideOptions* map, bool closed,
+  static constexpr int N = Chart::kDim;
+  SegmentCost(const Sys* sys, const Chart* chart, int guard, const MapOptions* map, bool closed,
               const EvaluationGuard* errors)
-      : sys_(sys), guard_(guard), map_(map), closed_(closed), errors_(errors) {
+      : sys_(sys), chart_(chart), guard_(guard), map_(map), closed_(closed), errors_(errors) {
     set_num_residuals(N);
     mutable_parameter_block_sizes()->push_back(N);
     if (!closed_) mutable_parameter_block_sizes()->push_back(N);
@@ -93,15 +97,15 @@ class SegmentCost : public ceres::CostFunction {
     for (int n = 0; n < N; ++n) xi[n] = p[0][n];
     const double* xj = closed_ ? p[0] : p[1];
     if (jac == nullptr) {
-      const auto s = section_map(*sys_, xi, guard_, 1, *map_);
-      if (!s.ok()) return false;
-      for (int n = 0; n < N; ++n) r[n] = s.x[n] - xj[n];
+      std::array<double, N> out;
+      if (!chart_map(*sys_, *chart_, xi, guard_, 1, *map_, &out).ok()) return false;
+      for (int n = 0; n < N; ++n) r[n] = out[n] - xj[n];
       return true;
     }
     Eigen::Matrix<double, N, N> DP;
-    const auto s = return_map_jet(*sys_, xi, guard_, 1, *map_, &DP);
-    if (!s.ok()) return false;
-    for (int n = 0; n < N; ++n) r[n] = s.x[n].a - xj[n];
+    std::array<double, N> value;
+    if (!return_map_jet(*sys_, xi, guard_, 1, *map_, &DP, *chart_, &value).ok()) return false;
+    for (int n = 0; n < N; ++n) r[n] = value[n] - xj[n];
     // Ceres wants row-major residual x parameter blocks.
     if (jac[0] != nullptr)
       for (int a = 0; a < N; ++a)
@@ -113,8 +117,9 @@ class SegmentCost : public ceres::CostFunction {
   }
 
   const Sys* sys_;
+  const Chart* chart_;
   int guard_;
-  const StrideOptions* map_;
+  const MapOptions* map_;
   bool closed_;
   const EvaluationGuard* errors_;
 };
@@ -124,11 +129,12 @@ class SegmentCost : public ceres::CostFunction {
 /// Solves r_i = P(x_i) - x_{i+1 mod k} = 0 from the guesses x0[0 .. k-1] (see the top).
 /// @throws swc::InvalidArgument for invalid options, x0.size() != opt.k, k > 64, a guard that
 ///         is not a reset guard, or a non-finite guess component.
-template <DifferentiableSystem Sys>
-MultipleShootingResult<Sys::kDim> return_map_orbit(
-    const Sys& sys, const std::vector<std::array<double, Sys::kDim>>& x0, int guard,
-    const FixedPointOptions& opt) {
-  constexpr int N = Sys::kDim;
+template <DifferentiableSystem Sys, class Chart = IdentityChart<Sys::kDim>>
+requires ChartOf<Chart, Sys> && HybridSystemOn<Sys, ceres::Jet<double, Chart::kDim>>
+    MultipleShootingResult<Chart::kDim> return_map_orbit(
+        const Sys& sys, const std::vector<std::array<double, Chart::kDim>>& x0, int guard,
+        const FixedPointOptions& opt, const Chart& chart = Chart{}) {
+  constexpr int N = Chart::kDim;
   opt.validate(N);
   const int k = opt.k;
   require(k <= kMaxReturnMapSegments, "k", k, "k <= 64 segments");
@@ -150,7 +156,8 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
     out.period = 0.0;
     bool ok = true;
     for (int i = 0; i < k; ++i) {
-      const auto s = section_map(sys, out.x[i], guard, 1, opt.map);
+      std::array<double, N> y;
+      const auto s = chart_map(sys, chart, out.x[i], guard, 1, opt.map, &y);
       if (!s.ok()) {
         if (ok) {
           out.map_status = s.status;
@@ -161,7 +168,7 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
         continue;
       }
       double r2 = 0.0;
-      for (int n = 0; n < N; ++n) r2 += std::pow(s.x[n] - out.x[(i + 1) % k][n], 2);
+      for (int n = 0; n < N; ++n) r2 += std::pow(y[n] - out.x[(i + 1) % k][n], 2);
       out.residuals[i] = std::sqrt(r2);
       out.periods[i] = s.period;
       out.period += s.period;
@@ -181,7 +188,8 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
   ceres::Problem problem(po);
   for (int i = 0; i < k; ++i) {
     const bool closed = k == 1;
-    auto* cost = new detail::SegmentCost<Sys>(&sys, guard, &opt.map, closed, &errors);
+    auto* cost =
+        new detail::SegmentCost<Sys, Chart>(&sys, &chart, guard, &opt.map, closed, &errors);
     if (closed)
       problem.AddResidualBlock(cost, nullptr, x[0].data());
     else
@@ -206,7 +214,7 @@ MultipleShootingResult<Sys::kDim> return_map_orbit(
   out.jacobians.resize(k);
   bool jets_ok = true;
   for (int i = 0; i < k && jets_ok; ++i)
-    jets_ok = detail::return_map_jet(sys, x[i], guard, 1, opt.map, &out.jacobians[i]).ok();
+    jets_ok = detail::return_map_jet(sys, x[i], guard, 1, opt.map, &out.jacobians[i], chart).ok();
   if (jets_ok) {
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k * N, k * N);
     for (int i = 0; i < k; ++i) {

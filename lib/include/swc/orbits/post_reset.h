@@ -31,7 +31,7 @@ struct PreState {
 
 template <HybridSystem Sys>
 PreState<Sys::kDim> pre_of_post(const Sys& sys, const std::array<double, Sys::kDim>& x_post,
-                                int guard, const StrideOptions& map) {
+                                int guard, const MapOptions& map) {
   PreState<Sys::kDim> p;
   const auto ev = flow_to_event(sys, 0.0, x_post, std::optional<int>(guard), map);
   p.x = ev.x;

@@ -34,6 +34,12 @@
 // ("map_<section status>") or derivative ("parameter_derivative_failed") make that evaluation
 // fail, which halves the continuation step.
 //
+// Chart (orbits/chart.h): with a chart C of M coordinates everything above is in them: base, the
+// unknowns, `fixed`, G = F (P_C(z) - z) and DS = dP_C/dz (M x M), P_C = C∘P∘C^-1; the chart runs
+// on the system's parameters too (so G_mu includes how the chart moves with mu). A section
+// chart (M = N - 1, e.g. the compass's CompassTouchdownChart, hybrid/compass_charts.h) has no
+// trivial 0; a square one keeps it.
+//
 //   ReturnMapProblemOptions o;                              // k = 1, all components free
 //   ContinuationProblem p = return_map_problem(wheel, "gamma", 0, wheel.fixed_point(), o);
 //   ContinuationResult r = continue_branch(p, x0, wheel.params().gamma, copt);
@@ -53,6 +59,7 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/orbits/chart.h"
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/fixed_components.h"
 #include "swc/orbits/section_map.h"
@@ -64,7 +71,7 @@ struct ReturnMapProblemOptions {
   std::vector<int> fixed;                   ///< components held at base (distinct, < N - 1 of them)
   std::vector<double> trivial_multipliers;  ///< structural multipliers besides the section's 0
   double fd_step = 1e-6;  ///< relative central-difference step of G_mu, in (0, 0.1)
-  StrideOptions map;      ///< the integrator of the return map
+  MapOptions map;         ///< the integrator of the return map
 
   /// Empty when valid, else what is wrong (names the option, the value and the expectation).
   std::string invalid_reason(int dim) const {
@@ -92,11 +99,14 @@ struct ReturnMapProblemOptions {
 /// The problem of the top of this header.
 /// @throws swc::InvalidArgument for invalid options, an unknown parameter name, a guard that is
 ///         not a reset guard, or a non-finite component of base.
-template <class Sys>
-requires ParametrisedSystem<Sys> && DifferentiableSystem<Sys> ContinuationProblem
-return_map_problem(const Sys& sys, const std::string& param, int guard,
-                   const std::array<double, Sys::kDim>& base, const ReturnMapProblemOptions& opt) {
-  constexpr int N = Sys::kDim;
+template <class Sys, class Chart = IdentityChart<Sys::kDim>>
+requires ParametrisedSystem<Sys> && DifferentiableSystem<Sys> && ChartOf<Chart, Sys>
+    ContinuationProblem return_map_problem(const Sys& sys, const std::string& param, int guard,
+                                           const std::array<double, Chart::kDim>& base,
+                                           const ReturnMapProblemOptions& opt,
+                                           const Chart& chart = Chart{}) {
+  constexpr int N = Chart::kDim;  // the unknowns' space: the chart's coordinates
+  constexpr int NS = Sys::kDim;   // the state's (the Jets' directions)
   opt.validate(N);
   const std::vector<std::string> names = sys.parameter_names();
   if (std::find(names.begin(), names.end(), param) == names.end()) {
@@ -123,8 +133,8 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
   pr.fixed_point_form = opt.fixed.empty();
   pr.period = opt.k;
   pr.trivial_multipliers = opt.trivial_multipliers;
-  pr.trivial_multipliers.insert(pr.trivial_multipliers.begin(), 0.0);
-  pr.eval = [sys, param, guard, base, opt, freec, n](const Eigen::VectorXd& x, double mu) {
+  if (N == NS) pr.trivial_multipliers.insert(pr.trivial_multipliers.begin(), 0.0);
+  pr.eval = [sys, param, guard, base, opt, freec, n, chart](const Eigen::VectorXd& x, double mu) {
     ContinuationEval e;
     std::array<double, N> z = base;
     for (int c = 0; c < n; ++c) z[freec[c]] = x[c];
@@ -144,15 +154,18 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
     }
     // One Jet run: the state's N directions, and the parameter's when the system takes Jet
     // parameters (then G_mu is exact).
+    // (The Jets keep the state's NS directions, of which the chart's N are seeded, so the system
+    // runs on the Jet types it is compiled for.)
     constexpr bool kExactMu = JetParametrisedSystem<Sys>;
-    using J = std::conditional_t<kExactMu, ParameterJet<Sys>, ceres::Jet<double, N>>;
-    std::array<J, N> zj;
+    using J = std::conditional_t<kExactMu, ParameterJet<Sys>, ceres::Jet<double, NS>>;
+    std::array<J, N> zj, y;
     for (int i = 0; i < N; ++i) zj[i] = J(z[i], i);
     const auto r = [&] {
       if constexpr (kExactMu)
-        return section_map(s.with_parameter_as(param, J(mu, N)), zj, guard, opt.k, opt.map);
+        return chart_map(s.with_parameter_as(param, J(mu, NS)), chart, zj, guard, opt.k, opt.map,
+                         &y);
       else
-        return section_map(s, zj, guard, opt.k, opt.map);
+        return chart_map(s, chart, zj, guard, opt.k, opt.map, &y);
     }();
     if (!r.ok()) {
       e.failure = std::string("map_") + to_string(r.status);
@@ -161,21 +174,21 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
     e.DS.resize(N, N);
     double full2 = 0.0;
     for (int i = 0; i < N; ++i) {
-      for (int j = 0; j < N; ++j) e.DS(i, j) = r.x[i].v[j];
-      full2 += (r.x[i].a - z[i]) * (r.x[i].a - z[i]);
+      for (int j = 0; j < N; ++j) e.DS(i, j) = y[i].v[j];
+      full2 += (y[i].a - z[i]) * (y[i].a - z[i]);
     }
     e.map_residual = std::sqrt(full2);
     e.G.resize(n);
     e.Gx.resize(n, n);
     for (int a = 0; a < n; ++a) {
-      e.G[a] = r.x[freec[a]].a - z[freec[a]];
+      e.G[a] = y[freec[a]].a - z[freec[a]];
       for (int b = 0; b < n; ++b) e.Gx(a, b) = e.DS(freec[a], freec[b]) - (a == b ? 1.0 : 0.0);
     }
     e.state = Eigen::Map<const Eigen::VectorXd>(z.data(), N);
     e.period = value_of(r.period);
     if constexpr (kExactMu) {
       e.Gmu.resize(n);
-      for (int a = 0; a < n; ++a) e.Gmu[a] = r.x[freec[a]].v[N];
+      for (int a = 0; a < n; ++a) e.Gmu[a] = y[freec[a]].v[NS];
       if (!e.Gmu.allFinite()) e.failure = "parameter_derivative_failed";
       return e;
     }
@@ -184,10 +197,10 @@ return_map_problem(const Sys& sys, const std::string& param, int guard,
     const auto G_at = [&](double m, Eigen::VectorXd* g) {
       Sys q = sys;
       if (!at(m, &q)) return false;
-      const auto rd = section_map(q, z, guard, opt.k, opt.map);
-      if (!rd.ok()) return false;
+      std::array<double, N> yd;
+      if (!chart_map(q, chart, z, guard, opt.k, opt.map, &yd).ok()) return false;
       g->resize(n);
-      for (int a = 0; a < n; ++a) (*g)[a] = rd.x[freec[a]] - z[freec[a]];
+      for (int a = 0; a < n; ++a) (*g)[a] = yd[freec[a]] - z[freec[a]];
       return g->allFinite();
     };
     Eigen::VectorXd gp, gm;

@@ -30,7 +30,13 @@
 // OtherGuard otherwise, Terminal for a terminal guard). Returns the state just before the k-th
 // reset and the total flow time.
 //
-//   SectionResult<double, 4> r = section_map(sys, x, 0, 1, StrideOptions{});
+// chart_map(sys, chart, y, guard, k, opt, &y_out): the same map in the coordinates of a chart
+// (orbits/chart.h), P_C(y) = C.to_chart(sys, P(C.to_state(sys, y))); the status and flow time
+// are section_map's, y_out (written when ok) is in the chart's coordinates. The compass's stride
+// map of canonical z (eq. 10 and its compositions with R and R1) is chart_map with
+// CompassCanonicalChart on CompassSystem's touchdown guard (hybrid/compass_charts.h).
+//
+//   SectionResult<double, 4> r = section_map(sys, x, 0, 1, MapOptions{});
 //   // with T = ceres::Jet<double, 4>, xj[k] = Jet(x[k], k): r.x[i].v[j] = dP_i / dx_j
 #pragma once
 
@@ -98,7 +104,7 @@ struct SectionResult {
 
 /// The options of the one event driver for a flow of at most opt.t_max from t0 (nothing recorded,
 /// no Zeno rules: a first-event flow applies no reset).
-inline IntegratorOptions event_flow_options(const StrideOptions& opt, double t0) {
+inline IntegratorOptions event_flow_options(const MapOptions& opt, double t0) {
   IntegratorOptions io;
   io.t_end = t0 + opt.t_max;
   io.rtol = opt.rtol;
@@ -116,7 +122,7 @@ inline IntegratorOptions event_flow_options(const StrideOptions& opt, double t0)
 template <class T, HybridSystem Sys>
 EventFlowResult<T, Sys::kDim> flow_to_event(const Sys& sys, double t0,
                                             const std::array<T, Sys::kDim>& x0,
-                                            std::optional<int> just_fired, const StrideOptions& opt,
+                                            std::optional<int> just_fired, const MapOptions& opt,
                                             const T& time_shift = T(0.0)) {
   opt.validate();
   require_finite("t0", t0);
@@ -173,7 +179,7 @@ EventFlowResult<T, Sys::kDim> flow_to_event(const Sys& sys, double t0,
 /// See the top of this header. k >= 1; guard must be a reset guard of sys.
 template <class T, HybridSystem Sys>
 SectionResult<T, Sys::kDim> section_map(const Sys& sys, const std::array<T, Sys::kDim>& x,
-                                        int guard, int k, const StrideOptions& opt) {
+                                        int guard, int k, const MapOptions& opt) {
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 events");
   require(guard >= 0 && guard < sys.num_guards(), "guard", guard, "a guard index of the system");
@@ -206,6 +212,16 @@ SectionResult<T, Sys::kDim> section_map(const Sys& sys, const std::array<T, Sys:
   }
   out.x = xc;
   return out;
+}
+
+/// See the top of this header.
+template <class T, HybridSystem Sys, class Chart>
+SectionResult<T, Sys::kDim> chart_map(const Sys& sys, const Chart& chart,
+                                      const std::array<T, Chart::kDim>& y, int guard, int k,
+                                      const MapOptions& opt, std::array<T, Chart::kDim>* y_out) {
+  auto s = section_map(sys, chart.to_state(sys, y), guard, k, opt);
+  if (s.ok()) *y_out = chart.to_chart(sys, s.x);
+  return s;
 }
 
 }  // namespace swc::orbits

@@ -45,7 +45,7 @@ struct ShootingOptions {
   int max_iterations = 30;                              ///< Ceres iterations, >= 1
   double residual_tol = 1e-10;  ///< converged when |S(z) - z|_2 <= this, > 0
   double rank_tol = 1e-8;       ///< singular values below rank_tol * max are zero
-  StrideOptions stride;         ///< the integrator of the stride map
+  MapOptions stride;         ///< the integrator of the stride map
   std::string invalid_reason() const;
   void validate() const;  ///< throws swc::InvalidArgument
 };

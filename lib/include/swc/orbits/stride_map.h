@@ -26,7 +26,7 @@
 // the event time by the implicit function theorem:
 //   dt*/dx0 = -(dg/dx . dx/dx0) / (dg/dt)   and   dx(t*)/dx0 = dx/dx0 + f dt*/dx0).
 //
-//   StrideOptions opt;                                   // rtol = atol = 1e-13
+//   MapOptions opt;                                   // rtol = atol = 1e-13
 //   auto r = swc::orbits::stride_map(P, z, StrideReset::Mirror, opt);   // F(R(z))
 //   if (r.ok()) { r.z; r.period; }
 //   // with T = ceres::Jet<double, 4>, zj[k] = Jet(z[k], k): r.z[i].v[j] = d(F∘R)_i / dz_j
@@ -124,7 +124,7 @@ using PassiveCompass = BasicPassiveCompass<double>;
 /// for invalid options or k < 1; a failing stride is reported in the status, not thrown.
 template <class T, class S = double>
 StrideResult<T> stride_map(const BasicCompassParams<S>& P, const State4<T>& z, StrideReset pre,
-                           const StrideOptions& opt, int k = 1) {
+                           const MapOptions& opt, int k = 1) {
   opt.validate();
   require(k >= 1, "k", k, "k >= 1 strides");
   const BasicPassiveCompass<S> sys{P, pre};
@@ -163,18 +163,18 @@ StrideResult<T> stride_map(const BasicCompassParams<S>& P, const State4<T>& z, S
 
 /// F(z) = stride_map(P, z, StrideReset::None, opt).
 template <class T>
-StrideResult<T> stride_F(const CompassParams& P, const State4<T>& z, const StrideOptions& opt) {
+StrideResult<T> stride_F(const CompassParams& P, const State4<T>& z, const MapOptions& opt) {
   return stride_map(P, z, StrideReset::None, opt);
 }
 /// F(R(z)), eq. (9)-(10).
 template <class T>
-StrideResult<T> stride_FR(const CompassParams& P, const State4<T>& z, const StrideOptions& opt,
+StrideResult<T> stride_FR(const CompassParams& P, const State4<T>& z, const MapOptions& opt,
                           int k = 1) {
   return stride_map(P, z, StrideReset::Mirror, opt, k);
 }
 /// F(R1(z)), eq. (16).
 template <class T>
-StrideResult<T> stride_FR1(const CompassParams& P, const State4<T>& z, const StrideOptions& opt,
+StrideResult<T> stride_FR1(const CompassParams& P, const State4<T>& z, const MapOptions& opt,
                            int k = 1) {
   return stride_map(P, z, StrideReset::Impact, opt, k);
 }

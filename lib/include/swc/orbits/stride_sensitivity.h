@@ -64,7 +64,7 @@ SensitivityResult stride_jacobian_cvodes(const CompassParams& P, const State4<do
                                          StrideReset pre, int k, const SensitivityOptions& opt);
 
 /// The Floquet analysis of the period-k orbit through z (before the reset, as in floquet.h) from
-/// the CVODES Jacobian. Uses fo.unit_tol, fo.closure_tol and fo.stride (closure check with
+/// the CVODES Jacobian. Uses fo.unit_tol, fo.closure_tol and fo.map (closure check with
 /// stride_map); failures give ok = false with status "stride_<status>", "not_closed",
 /// "cvodes_<status>" or "non_finite".
 /// @throws swc::InvalidArgument for invalid options, model, k < 1 or a non-finite z.

@@ -58,7 +58,7 @@ requires ParametrisedSystem<Sys> OrbitOps make_orbit_ops(Sys sys,
   ops.parameter_names = s->parameter_names();
   ops.guard = guard;
   ops.guard_name = s->guard(guard).name;
-  ops.pre_of_post = [s, guard](const std::vector<double>& x_post, const orbits::StrideOptions& m) {
+  ops.pre_of_post = [s, guard](const std::vector<double>& x_post, const orbits::MapOptions& m) {
     const orbits::PreState<N> p =
         orbits::pre_of_post(*s, detail::fixed<N>(x_post, "x_post"), guard, m);
     return PreStateX{p.ok, p.status, p.message, detail::dynamic<N>(p.x)};
@@ -78,11 +78,11 @@ requires ParametrisedSystem<Sys> OrbitOps make_orbit_ops(Sys sys,
   };
   ops.floquet = [s, guard](const std::vector<double>& x_pre, int k,
                            const orbits::FloquetOptions& o) {
-    return to_dynamic(
+    return (
         orbits::return_map_floquet(*s, detail::fixed<N>(x_pre, "x_pre"), guard, k, o));
   };
   ops.section_map = [s, guard](const std::vector<double>& x_pre, int k,
-                               const orbits::StrideOptions& m) {
+                               const orbits::MapOptions& m) {
     const auto r = orbits::section_map(*s, detail::fixed<N>(x_pre, "x_pre"), guard, k, m);
     return SectionStepX{r.ok(), r.message, detail::dynamic<N>(r.x)};
   };

@@ -68,48 +68,8 @@ struct PostResetOrbitX {
   std::vector<double> x_post;  ///< its reset: the user's convention
 };
 
-/// orbits::HybridFloquetResult at run-time size (the same members; jacobian and monodromy_full
-/// dim x dim).
-struct FloquetX {
-  bool ok = false;
-  orbits::FloquetStatus status = orbits::FloquetStatus::NotComputed;
-  std::string cause, message;
-  std::string status_text() const { return orbits::status_text(status, cause); }
-  orbits::FloquetMethod method = orbits::FloquetMethod::Saltation;
-  std::vector<std::complex<double>> multipliers, exponents;
-  Eigen::MatrixXcd eigenvectors;
-  int trivial_index = -1;
-  double period = 0.0, closure = 0.0, section_trivial = -1.0, full_trivial = -1.0;
-  double det_full = std::numeric_limits<double>::quiet_NaN();
-  orbits::FloquetClass classification = orbits::FloquetClass::Undetermined;
-  Eigen::MatrixXd jacobian, monodromy_full;
-  std::vector<std::complex<double>> full_multipliers;
-};
-
-/// f at run-time size.
-template <int N>
-FloquetX to_dynamic(const orbits::HybridFloquetResult<N>& f) {
-  FloquetX r;
-  r.ok = f.ok;
-  r.status = f.status;
-  r.cause = f.cause;
-  r.message = f.message;
-  r.method = f.method;
-  r.multipliers = f.multipliers;
-  r.exponents = f.exponents;
-  r.eigenvectors = f.eigenvectors;
-  r.trivial_index = f.trivial_index;
-  r.period = f.period;
-  r.closure = f.closure;
-  r.section_trivial = f.section_trivial;
-  r.full_trivial = f.full_trivial;
-  r.det_full = f.det_full;
-  r.classification = f.classification;
-  r.jacobian = f.jacobian;
-  r.monodromy_full = f.monodromy_full;
-  r.full_multipliers = f.full_multipliers;
-  return r;
-}
+/// The Floquet result (orbits::FloquetResult is run-time sized already).
+using FloquetX = orbits::FloquetResult;
 
 /// k applications of the return map from x_pre (section_map at run-time size).
 struct SectionStepX {
@@ -125,7 +85,7 @@ struct OrbitOps {
   int guard = 0;                             ///< the return guard
   std::string guard_name;                    ///< its name (e.g. "heel_strike")
 
-  std::function<PreStateX(const std::vector<double>& x_post, const orbits::StrideOptions& map)>
+  std::function<PreStateX(const std::vector<double>& x_post, const orbits::MapOptions& map)>
       pre_of_post;
   std::function<PostResetOrbitX(const std::vector<double>& x_post,
                                 const orbits::FixedPointOptions& options)>
@@ -134,7 +94,7 @@ struct OrbitOps {
                          const orbits::FloquetOptions& options)>
       floquet;
   std::function<SectionStepX(const std::vector<double>& x_pre, int k,
-                             const orbits::StrideOptions& map)>
+                             const orbits::MapOptions& map)>
       section_map;
   std::function<orbits::ContinuationProblem(const std::string& param, double mu,
                                             const std::vector<double>& x_pre,
