@@ -37,7 +37,7 @@ struct Start {
 };
 
 Start starting_point(const CompassParams& P, double q1, std::optional<double> p2,
-                     const orbits::ShootingOptions& so) {
+                     const orbits::FixedPointOptions& so) {
   orbits::SurfaceOptions o;
   o.scan_n1 = 81;
   o.scan_n2 = 161;
@@ -50,7 +50,7 @@ Start starting_point(const CompassParams& P, double q1, std::optional<double> p2
       const State4<double> z = compass::to_canonical(P, State4<double>{0.0, 0.0, qd1, qd2});
       starts.push_back({z[2], z[3]});
     }
-  const auto pts = orbits::fixr_points(P, starts, so.stride, so.residual_tol, 0);
+  const auto pts = orbits::fixr_points(P, starts, so.map, so.residual_tol, 0);
   Start s;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& p : pts)
@@ -85,13 +85,13 @@ int run(const OrbitArgs& a, const Context& ctx) {
     throw InvalidArgument("slope = " + format_double(P.slope) + ": expected 0 (level ground)");
   require_outputs({{"--out", a.out}}, {{"--model", a.model.file}});
 
-  const orbits::ShootingOptions so;
+  const orbits::FixedPointOptions so = orbits::SurfaceOptions::default_shooting();
   const Start st = starting_point(P, a.q1, a.family, so);
-  orbits::ShootingSummary s;
-  std::string status;  // the shooting's status cell, or why there was no shooting
+  orbits::FixedPointSummary<4> s;  // canonical: s.x = z*
+  std::string status;              // the shooting's status cell, or why there was no shooting
   if (st.found) {
     s = orbits::symmetric_fixed_point(P, a.q1, st.p2, st.p1, so);
-    status = s.status_text();
+    status = orbits::shooting_status_text(s.status, s.map_status);
   } else {
     status = "no_fixR_samples_near_q1";
     s.message = "the Fix(R) scan found no symmetric orbit near this q1*";
@@ -103,7 +103,7 @@ int run(const OrbitArgs& a, const Context& ctx) {
       "from R(z*) at t = 0 to z* at t = T"};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(P), notes});
   w.header({"t", "q1", "q2", "p1", "p2", "qd1", "qd2", "H0"});
-  if (!s.converged) {
+  if (!s.converged()) {
     w.commit();
     fmt::print(stderr, "swc orbit: not converged at q1* = {:g}: {} ({}); wrote {}\n", a.q1, status,
                s.message, a.out);
@@ -118,9 +118,9 @@ int run(const OrbitArgs& a, const Context& ctx) {
   cfg.controller = ControllerKind::None;
   const CompassSystem sys(cfg);
   IntegratorOptions io;
-  io.rtol = so.stride.rtol;
-  io.atol = so.stride.atol;
-  State4<double> x = compass::mirror_reset(P, compass::to_velocity(P, s.z));
+  io.rtol = so.map.rtol;
+  io.atol = so.map.atol;
+  State4<double> x = compass::mirror_reset(P, compass::to_velocity(P, s.x));
   double t = 0.0;
   row(t, x);
   require(s.period / a.dt <= kMaxSamples, "dt", a.dt,
@@ -134,12 +134,12 @@ int run(const OrbitArgs& a, const Context& ctx) {
     t = tk;
     row(t, x);
   }
-  row(s.period, compass::to_velocity(P, s.z));
+  row(s.period, compass::to_velocity(P, s.x));
   w.commit();
   fmt::print(stderr,
              "swc orbit: q1* = {:g}, p* = ({:.6f}, {:.6f}), T = {:.6f} s, H0 = {:.6f} J, residual "
              "{:.2e}; wrote {} ({} rows)\n",
-             a.q1, s.z[2], s.z[3], s.period, compass::energy(P, compass::to_velocity(P, s.z)),
+             a.q1, s.x[2], s.x[3], s.period, compass::energy(P, compass::to_velocity(P, s.x)),
              s.residual, a.out, w.rows());
   return kExitOk;
 }

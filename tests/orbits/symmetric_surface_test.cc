@@ -1,6 +1,8 @@
 // The distribution of symmetric_surface (orbits/symmetric_surface.h): the exact encoding of a
 // SurfacePoint, and the same bits from the session maps whatever their block sizes and the order
-// in which the blocks are computed.
+// in which the blocks are computed; the status cells of failed points. (Shooting, the Fix(R)
+// route and a small surface: tests/orbits/shooting_test.cc; the multipliers:
+// tests/orbits/stride_sensitivity_test.cc, SymmetricMultipliers.)
 #include "swc/orbits/symmetric_surface.h"
 
 #include <gtest/gtest.h>
@@ -41,7 +43,7 @@ SurfacePoint distinctive_point() {
   p.method = std::string("fix\0R, \xc3\xa9", 9);
   p.status = SurfaceStatus::FixRNotSymmetric;
   p.shooting_status = FixedPointStatus::MapFailureAtSolution;
-  p.stride_status = StrideStatus::EventTimeFailure;
+  p.map_status = SectionStatus::EventTimeFailure;
   p.converged = true;
   p.iterations = 123456789;
   p.jacobian_rank = -7;
@@ -75,7 +77,7 @@ SurfacePoint distinctive_point() {
   if (a.status != b.status)
     return fail() << "status " << to_string(a.status) << " vs " << to_string(b.status);
   if (a.shooting_status != b.shooting_status) return fail() << "shooting_status";
-  if (a.stride_status != b.stride_status) return fail() << "stride_status";
+  if (a.map_status != b.map_status) return fail() << "map_status";
   if (a.converged != b.converged) return fail() << "converged";
   if (a.iterations != b.iterations)
     return fail() << "iterations " << a.iterations << " vs " << b.iterations;
@@ -177,12 +179,36 @@ TEST(SymmetricSurface, SameBitsWhateverTheBlocksAndTheirOrder) {
     EXPECT_TRUE(same_bits(x, y)) << bits_text(x) << " vs " << bits_text(y);
 }
 
+TEST(SymmetricSurface, StatusCellsSayWhichStageFailedAndHow) {
+  // A shooting start off the surface: q1* = 1.6 > pi/2, the hip is below the ground after R and
+  // the fall guard ends the first map.
+  const FixedPointSummary<4> s =
+      symmetric_fixed_point(kFig3, 1.6, 0.5, 4.0, SurfaceOptions::default_shooting());
+  ASSERT_EQ(s.status, FixedPointStatus::MapFailureAtStart);
+  ASSERT_EQ(s.map_status, SectionStatus::Terminal);
+  EXPECT_EQ(shooting_status_text(s.status, s.map_status), "section_terminal");
+  EXPECT_EQ(shooting_status_text(FixedPointStatus::MapFailureAtSolution, SectionStatus::NoEvent),
+            "section_no_event_at_solution");
+  EXPECT_EQ(shooting_status_text(FixedPointStatus::NoConvergence, SectionStatus::Ok),
+            "no_convergence");
+  EXPECT_EQ(shooting_status_text(FixedPointStatus::Converged, SectionStatus::Ok), "converged");
+  SurfacePoint p;
+  p.status = SurfaceStatus::ShootingFailure;
+  p.shooting_status = s.status;
+  p.map_status = s.map_status;
+  EXPECT_EQ(p.status_text(), "section_terminal");
+  p.status = SurfaceStatus::FixRStrideFailure;
+  p.map_status = SectionStatus::StepFailure;
+  EXPECT_EQ(p.status_text(), "fixR_section_step_failure");
+  p.status = SurfaceStatus::FixRFell;
+  EXPECT_EQ(p.status_text(), "fixR_fell");
+}
+
 TEST(SymmetricSurface, RejectsBadBlockSizes) {
   SurfaceOptions o;
   o.grid_block = 0;
   EXPECT_THROW(symmetric_surface(kFig3, o), std::invalid_argument);
-  EXPECT_THROW(fixr_points(kFig3, {{0.0, -1.0}}, StrideOptions{}, 1e-10, 1, 0),
-               std::invalid_argument);
+  EXPECT_THROW(fixr_points(kFig3, {{0.0, -1.0}}, MapOptions{}, 1e-10, 1, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
+#include "swc/hybrid/compass_charts.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/batch.h"
 #include "swc/run/session.h"
@@ -34,12 +35,21 @@ const char* to_string(SurfaceStatus s) {
   return "unknown";
 }
 
+std::string shooting_status_text(FixedPointStatus status, SectionStatus map_status) {
+  switch (status) {
+    case FixedPointStatus::MapFailureAtStart:
+      return std::string("section_") + to_string(map_status);
+    case FixedPointStatus::MapFailureAtSolution:
+      return std::string("section_") + to_string(map_status) + "_at_solution";
+    default: return to_string(status);
+  }
+}
+
 std::string SurfacePoint::status_text() const {
   switch (status) {
-    case SurfaceStatus::ShootingFailure:
-      return shooting_status_text(shooting_status, stride_status);
+    case SurfaceStatus::ShootingFailure: return shooting_status_text(shooting_status, map_status);
     case SurfaceStatus::FixRStrideFailure:
-      return std::string("fixR_stride_") + to_string(stride_status);
+      return std::string("fixR_section_") + to_string(map_status);
     default: return to_string(status);
   }
 }
@@ -58,7 +68,7 @@ void point_fields(Point& p, F&& f) {
   f(p.method);
   f(p.status);
   f(p.shooting_status);
-  f(p.stride_status);
+  f(p.map_status);
   f(p.converged);
   f(p.iterations);
   f(p.jacobian_rank);
@@ -102,31 +112,49 @@ double energy_of(const CompassParams& P, const State4<double>& z) {
   return compass::energy(P, compass::to_velocity(P, z));
 }
 
+/// The passive compass (controller None) with the reset `reset` at touchdown (guard 0): its
+/// return map of guard 0 is F∘R for ResetKind::Ideal, F for ResetKind::None.
+CompassSystem passive_compass(const CompassParams& P, ResetKind reset) {
+  CompassSystemConfig cfg;
+  cfg.model = P;
+  cfg.controller = ControllerKind::None;
+  cfg.reset = reset;
+  return CompassSystem(cfg);
+}
+
+/// The return map of guard 0 of sys in the canonical chart, z -> to_canonical(P(to_velocity(z)))
+/// (*z_out, written when ok), with the map's status and flow time.
+SectionResult<double, 4> canonical_map(const CompassSystem& sys, const State4<double>& z,
+                                       const MapOptions& map, State4<double>* z_out) {
+  return chart_map(sys, CompassCanonicalChart{}, z, 0, 1, map, z_out);
+}
+
 /// Fills a fixR point from its touchdown state z (canonical) and half time: residual by the
-/// stride map, status.
-void finish_fixr(const CompassParams& P, const StrideOptions& stride, double residual_tol,
+/// return map F∘R (fr: the passive compass with the ideal reset R), status.
+void finish_fixr(const CompassSystem& fr, const MapOptions& map, double residual_tol,
                  SurfacePoint& pt) {
-  const StrideResult<double> r = stride_FR(P, pt.z, stride);
+  State4<double> z_end;
+  const SectionResult<double, 4> r = canonical_map(fr, pt.z, map, &z_end);
   if (!r.ok()) {
     pt.status = SurfaceStatus::FixRStrideFailure;
-    pt.stride_status = r.status;
+    pt.map_status = r.status;
     pt.residual = std::numeric_limits<double>::infinity();
     return;
   }
-  pt.residual = norm2(r.z, pt.z);
+  pt.residual = norm2(z_end, pt.z);
   pt.period = r.period;
-  pt.H0 = energy_of(P, pt.z);
+  pt.H0 = energy_of(fr.model(), pt.z);
   pt.family = pt.z[3];
   pt.converged = pt.residual <= residual_tol;
   pt.status = pt.converged ? SurfaceStatus::Converged : SurfaceStatus::ResidualAboveTol;
 }
 
 SurfacePoint failed_point(const char* method, SurfaceStatus status,
-                          StrideStatus stride_status = StrideStatus::Ok) {
+                          SectionStatus map_status = SectionStatus::Ok) {
   SurfacePoint p;
   p.method = method;
   p.status = status;
-  p.stride_status = stride_status;
+  p.map_status = map_status;
   p.z = {kNaN, kNaN, kNaN, kNaN};
   p.residual = p.period = p.H0 = kNaN;
   return p;
@@ -168,13 +196,13 @@ struct GuessModel {
 };
 
 SurfacePoint shoot(const CompassParams& P, double q1, double p2, double guess,
-                   const ShootingOptions& o) {
-  const ShootingSummary s = symmetric_fixed_point(P, q1, p2, guess, o);
+                   const FixedPointOptions& o) {
+  const FixedPointSummary<4> s = symmetric_fixed_point(P, q1, p2, guess, o);
   SurfacePoint pt;
   pt.method = "shooting";
-  pt.z = s.z;
+  pt.z = s.x;
   pt.period = s.period;
-  pt.H0 = std::isfinite(s.residual) ? energy_of(P, s.z) : kNaN;
+  pt.H0 = std::isfinite(s.residual) ? energy_of(P, s.x) : kNaN;
   pt.family = p2;
   pt.residual = s.residual;
   if (s.status == FixedPointStatus::Converged || s.status == FixedPointStatus::ResidualAboveTol) {
@@ -183,9 +211,9 @@ SurfacePoint shoot(const CompassParams& P, double q1, double p2, double guess,
   } else {
     pt.status = SurfaceStatus::ShootingFailure;
     pt.shooting_status = s.status;
-    pt.stride_status = s.stride_status;
+    pt.map_status = s.map_status;
   }
-  pt.converged = s.converged;
+  pt.converged = s.converged();
   pt.iterations = s.iterations;
   pt.jacobian_rank = s.jacobian_rank;
   return pt;
@@ -248,7 +276,7 @@ std::string SurfaceOptions::invalid_reason() const {
                                 {"cross_block", cross_block}})
     if (v < 1) return bad(name, v, ">= 1");
   if (const std::string t = threads_invalid_reason(threads); !t.empty()) return t;
-  const std::string s = shooting.invalid_reason();
+  const std::string s = shooting.invalid_reason(4);
   if (!s.empty()) return "shooting." + s;
   if (multipliers) {
     const std::string f = floquet.invalid_reason();
@@ -262,18 +290,31 @@ void SurfaceOptions::validate() const {
   if (!why.empty()) throw InvalidArgument("SurfaceOptions: " + why);
 }
 
+FixedPointSummary<4> symmetric_fixed_point(const CompassParams& P, double q1, double p2,
+                                           double p1_guess, const FixedPointOptions& opt) {
+  require_finite("q1", q1);
+  require_finite("p2", p2);
+  require_finite("p1_guess", p1_guess);
+  FixedPointOptions o = opt;
+  o.k = 1;
+  o.fixed = {0, 1, 3};
+  const double s2 = 2.0 * P.slope;
+  return return_map_fixed_point(passive_compass(P, ResetKind::Ideal), {q1, s2 - q1, p1_guess, p2},
+                                0, o, CompassCanonicalChart{});
+}
+
 SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
-                        const StrideOptions& stride, double residual_tol) {
+                        const MapOptions& map, double residual_tol) {
   const State4<double> w{0.0, 0.0, p[0], p[1]};
   const State4<double> xw = compass::to_velocity(P, w);
   if (!(xw[2] + xw[3] < 0.0)) return failed_point("fixR", SurfaceStatus::FixRStartRising);
-  const StrideResult<double> a = stride_F(P, w, stride);
-  if (!a.ok()) return failed_point("fixR", SurfaceStatus::FixRStrideFailure, a.status);
   SurfacePoint pt;
+  const SectionResult<double, 4> a =
+      canonical_map(passive_compass(P, ResetKind::None), w, map, &pt.z);
+  if (!a.ok()) return failed_point("fixR", SurfaceStatus::FixRStrideFailure, a.status);
   pt.method = "fixR";
   pt.w_p = p;
-  pt.z = a.z;
-  finish_fixr(P, stride, residual_tol, pt);
+  finish_fixr(passive_compass(P, ResetKind::Ideal), map, residual_tol, pt);
   if (std::isfinite(pt.period) && std::abs(pt.period - 2.0 * a.period) > 1e-8) {
     pt.converged = false;
     pt.status = SurfaceStatus::FixRNotSymmetric;
@@ -283,21 +324,17 @@ SurfacePoint fixr_point(const CompassParams& P, const std::array<double, 2>& p,
 
 std::vector<SurfacePoint> fixr_points(const CompassParams& P,
                                       const std::vector<std::array<double, 2>>& p,
-                                      const StrideOptions& stride, double residual_tol, int threads,
+                                      const MapOptions& map, double residual_tol, int threads,
                                       int block) {
   require(block >= 1, "block", block, ">= 1");
-  CompassSystemConfig cfg;
-  cfg.model = P;
-  cfg.controller = ControllerKind::None;
-  cfg.reset = ResetKind::Ideal;
-  const CompassSystem sys(cfg);
+  const CompassSystem sys = passive_compass(P, ResetKind::Ideal);
   BatchOptions bo;
   bo.threads = threads;
   bo.keep_messages = false;
   IntegratorOptions& io = bo.integrator;
-  io.t_end = std::min(3.0 * stride.t_max, 8.0);
-  io.rtol = stride.rtol;
-  io.atol = stride.atol;
+  io.t_end = std::min(3.0 * map.t_max, 8.0);
+  io.rtol = map.rtol;
+  io.atol = map.atol;
   io.max_events = 1;  // the touchdown, R, and one more stride: ends at the second touchdown
   io.record_trajectory = false;
   io.record_events = true;
@@ -332,7 +369,7 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
     l.t = e.t;
     return l;
   };
-  // Starts [b, e): the batched flows, then the stride map from each landing (all threads).
+  // Starts [b, e): the batched flows, then the return map F∘R from each landing (all threads).
   const auto compute = [&](std::size_t b, std::size_t e) {
     const std::span<const std::array<double, 2>> ps(p.data() + b, e - b);
     std::vector<SurfacePoint> out(ps.size());
@@ -363,7 +400,7 @@ std::vector<SurfacePoint> fixr_points(const CompassParams& P,
       pt.method = "fixR";
       pt.w_p = ps[i];
       pt.z = compass::to_canonical(P, l.x);
-      finish_fixr(P, stride, residual_tol, pt);
+      finish_fixr(sys, map, residual_tol, pt);
       if (pt.converged && std::abs(pt.period - 2.0 * l.t) > 1e-8) {
         pt.converged = false;
         pt.status = SurfaceStatus::FixRNotSymmetric;
@@ -385,7 +422,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   SurfaceResult out;
   out.threads = resolve_threads(opt.threads);
   const double tol = opt.shooting.residual_tol;
-  const StrideOptions& stride = opt.shooting.stride;
+  const MapOptions& map = opt.shooting.map;
 
   // 1. The Fix(R) scan.
   auto t0 = std::chrono::steady_clock::now();
@@ -401,7 +438,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
       starts.push_back({z[2], z[3]});
     }
   const std::vector<SurfacePoint> scan =
-      fixr_points(P, starts, stride, tol, opt.threads, opt.scan_block);
+      fixr_points(P, starts, map, tol, opt.threads, opt.scan_block);
   out.scan_points = static_cast<int>(scan.size());
   GuessModel gm;
   double q_lo = std::numeric_limits<double>::infinity(), q_hi = -q_lo;
@@ -512,8 +549,9 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
   // 2b. Multipliers of the converged grid points.
   if (opt.multipliers) {
     const auto t1 = std::chrono::steady_clock::now();
+    const CompassSystem fr = passive_compass(P, ResetKind::Ideal);
     FloquetOptions fo = opt.floquet;
-    fo.stride = opt.shooting.stride;
+    fo.map = map;
     fo.closure_tol = std::max(fo.closure_tol, 10.0 * opt.shooting.residual_tol);
     std::vector<std::size_t> todo;  // the converged grid points
     for (std::size_t j = 0; j < out.grid.size(); ++j)
@@ -524,7 +562,7 @@ SurfaceResult symmetric_surface(const CompassParams& P, const SurfaceOptions& op
           std::vector<SurfacePoint> v(e - b);
           parallel_for(e - b, opt.threads, [&](std::size_t k, int) {
             SurfacePoint s = out.grid[todo[b + k]];
-            const FloquetResult f = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
+            const FloquetResult f = return_map_floquet(fr, s.z, 0, 1, fo, CompassCanonicalChart{});
             s.floquet_status = f.status;
             s.floquet_cause = f.cause;
             if (f.ok) {

@@ -9,9 +9,12 @@
 // The fixed points form families (for the passive compass on level ground Fix(F∘R) is a 2-D
 // surface: orbits/symmetric_surface.h); FixedPointOptions::fixed holds the family coordinates.
 //
-// symmetric_orbit(sys, x0, guard, opt) solves P(x) = x by return_map_fixed_point
-// (orbits/periodic_orbit.h; opt.k must be 1) and, at a converged x*, integrates R(x*) for T/2
-// (flow_to_event with a terminal time guard) and reports
+// symmetric_orbit(sys, y0, guard, opt, chart) solves P_C(y) = y by return_map_fixed_point
+// (orbits/periodic_orbit.h; opt.k must be 1) in the coordinates of the chart C (orbits/chart.h;
+// the identity by default: y = x), so that y0, opt.fixed and the summary `orbit` are in chart
+// coordinates. At a converged y*, with x* = C.to_state(y*) the orbit's state on the guard, it
+// integrates R(x*) for T/2 (flow_to_event with a terminal time guard) and reports, in the
+// system's state coordinates (R acts there),
 //   reversibility_residual = |R(x_mid) - x_mid|_2   (independent of the solve: it measures the
 //                            reversibility of the computed flow at the orbit),
 //   reset_defect           = |reset(x*) - R(x*)|_2   (0 when the reset is the reversor there;
@@ -21,6 +24,9 @@
 //   FixedPointOptions o;  o.fixed = {0, 3};             // family coordinates held
 //   SymmetricOrbitSummary<4> s = symmetric_orbit(passive_level_compass, x0, 0, o);
 //   if (s.symmetric(1e-10)) use(s.orbit.x, s.midpoint);
+//   // the compass in canonical coordinates z = (q, p): the family coordinates q1, q2, p2 held
+//   o.fixed = {0, 1, 3};
+//   auto c = symmetric_orbit(passive_level_compass, z0, 0, o, CompassCanonicalChart{});
 #pragma once
 
 #include <array>
@@ -31,16 +37,18 @@
 
 #include "swc/core/validate.h"
 #include "swc/hybrid/hybrid_system.h"
+#include "swc/orbits/chart.h"
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
 
 namespace swc::orbits {
 
-template <int N>
+/// M: the chart's dimension (the solve's coordinates), N: the system's (the state's).
+template <int M, int N = M>
 struct SymmetricOrbitSummary {
-  FixedPointSummary<N> orbit;  ///< the solve of P(x) = x (status, x*, period, rank, DP)
-  SectionStatus midpoint_status = SectionStatus::NoEvent;  ///< of the flow to T/2 (Terminal: ok)
-  std::array<double, N> midpoint{};                        ///< x_mid = phi_{T/2}(R x*)
+  FixedPointSummary<M> orbit;  ///< the solve of P_C(y) = y (status, y*, period, rank, DP_C)
+  SectionStatus midpoint_status = SectionStatus::NoEvent;  ///< of the flow to T/2 (Ok: reached)
+  std::array<double, N> midpoint{};                        ///< x_mid = phi_{T/2}(R x*), state
   double reversibility_residual = std::numeric_limits<double>::infinity();  ///< |R x_mid - x_mid|
   double reset_defect = std::numeric_limits<double>::infinity();            ///< |reset x* - R x*|
   bool symmetric(double tol) const {
@@ -92,16 +100,16 @@ struct StopAt {
 
 /// See the top of this header.
 /// @throws swc::InvalidArgument as return_map_fixed_point, and for opt.k != 1.
-template <ReversibleSystem Sys>
-SymmetricOrbitSummary<Sys::kDim> symmetric_orbit(const Sys& sys,
-                                                 const std::array<double, Sys::kDim>& x0, int guard,
-                                                 const FixedPointOptions& opt) {
+template <ReversibleSystem Sys, class Chart = IdentityChart<Sys::kDim>>
+requires ChartOf<Chart, Sys> SymmetricOrbitSummary<Chart::kDim, Sys::kDim> symmetric_orbit(
+    const Sys& sys, const std::array<double, Chart::kDim>& y0, int guard,
+    const FixedPointOptions& opt, const Chart& chart = Chart{}) {
   constexpr int N = Sys::kDim;
   require(opt.k == 1, "k", opt.k, "k = 1 (one firing of the reversing reset per period)");
-  SymmetricOrbitSummary<N> out;
-  out.orbit = return_map_fixed_point(sys, x0, guard, opt);
+  SymmetricOrbitSummary<Chart::kDim, N> out;
+  out.orbit = return_map_fixed_point(sys, y0, guard, opt, chart);
   if (!out.orbit.converged()) return out;
-  const std::array<double, N>& x = out.orbit.x;
+  const std::array<double, N> x = chart.to_state(sys, out.orbit.x);
   const auto norm_diff = [](const std::array<double, N>& a, const std::array<double, N>& b) {
     double s = 0.0;
     for (int i = 0; i < N; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
