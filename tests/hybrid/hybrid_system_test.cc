@@ -1,9 +1,11 @@
 // tests/hybrid/hybrid_system_test.cc — the hybrid-system concepts (hybrid/hybrid_system.h): every
-// system swc ships satisfies them on the scalar types its tools use, a system with a missing or
-// mistyped member does not, and systems far larger than the compass (24 states and more, with
-// controller states appended) are admitted and run through the event driver.
+// system swc ships satisfies them on the scalar types its tools use (and the compass's charts,
+// orbits/chart.h, are charts of it), a system with a missing or mistyped member does not, and
+// systems far larger than the compass (24 states and more, with controller states appended) are
+// admitted and run through the event driver.
 #include "swc/hybrid/hybrid_system.h"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,12 +13,13 @@
 
 #include "common/canonical_systems.h"
 #include "swc/core/simd.h"
+#include "swc/hybrid/compass_charts.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/reduced_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/models/rimless_wheel.h"
+#include "swc/orbits/chart.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/stride_map.h"
 
 namespace swc {
 namespace {
@@ -24,7 +27,12 @@ namespace {
 static_assert(DifferentiableSystem<CompassSystem>);
 static_assert(DifferentiableSystem<ReducedSystem>);
 static_assert(DifferentiableSystem<RimlessWheel>);
-static_assert(DifferentiableSystem<orbits::PassiveCompass>);
+static_assert(DifferentiableSystem<BasicCompassSystem<ceres::Jet<double, 5>>>);  // Jet parameters
+static_assert(ConservativeSystem<CompassSystem>);
+static_assert(!ConservativeSystem<RimlessWheel>);
+static_assert(orbits::SquareChartOf<CompassCanonicalChart, CompassSystem>);
+static_assert(orbits::ChartOf<CompassTouchdownChart, CompassSystem>);
+static_assert(!orbits::SquareChartOf<CompassTouchdownChart, CompassSystem>);
 static_assert(DifferentiableSystem<testing::BouncingBall>);
 static_assert(DifferentiableSystem<testing::WallOscillator>);
 static_assert(DifferentiableSystem<testing::VibratingTableBall>);
@@ -136,7 +144,7 @@ TEST(HybridSystem, A25StateSystemWithAControllerStateRunsThroughTheEventDriver) 
   using J = ceres::Jet<double, Sys::kDim>;
   std::array<J, Sys::kDim> xj;
   for (int n = 0; n < Sys::kDim; ++n) xj[n] = J(x0[n], n);
-  orbits::StrideOptions so;
+  orbits::MapOptions so;
   so.rtol = 1e-12;
   so.atol = 1e-14;
   so.t_max = 2.0;

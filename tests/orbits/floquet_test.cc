@@ -1,6 +1,8 @@
-// Floquet multipliers of compass orbits by three independent routes (saltation + periodic QR, Jet
-// derivative of the stride map, central differences), the structure of the conservative
-// (symmetric) orbits, the passive gait on a slope, a closed-loop SWC orbit, and failures.
+// Floquet multipliers of compass orbits on the generic tools (return_map_floquet: the stride maps
+// in the canonical chart, tests/common/compass_orbits.h; closed-loop orbits in velocity form) by
+// three independent routes (saltation + periodic QR, Jet derivative of the return map, central
+// differences), the structure of the conservative (symmetric) orbits, the passive gait on a slope,
+// a closed-loop SWC orbit, and failures.
 #include "swc/orbits/floquet.h"
 
 #include <gtest/gtest.h>
@@ -13,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "swc/orbits/shooting.h"
+#include "common/compass_orbits.h"
 #include "swc/orbits/symmetric_surface.h"
 
 namespace swc::orbits {
@@ -22,6 +24,14 @@ namespace {
 using C = std::complex<double>;
 const CompassParams kFig3{};  // m1 2, m2 1.2, L 0.4, b 0.2, g 9.81, level ground
 const CompassParams kSlope{10.0, 5.0, 1.0, 0.5, 9.81, 0.05236};
+const CompassSystem kFig3Mirror = testing::passive_compass(kFig3, ResetKind::Ideal);     // F∘R
+const CompassSystem kSlopeImpact = testing::passive_compass(kSlope, ResetKind::Impact);  // F∘R1
+
+/// The multipliers of the period-k orbit of the stride map of sys through z (canonical).
+FloquetResult canonical_floquet(const CompassSystem& sys, const State4<double>& z, int k,
+                                const FloquetOptions& o) {
+  return return_map_floquet(sys, z, 0, k, o, CompassCanonicalChart{});
+}
 
 /// min over permutations of max_i |a_i - b_pi(i)| (the lists are short).
 double set_distance(const std::vector<C>& a, const std::vector<C>& b) {
@@ -58,11 +68,11 @@ struct Routes {
   FloquetResult salt, jet, cd;
   double salt_jet = 0.0, salt_cd = 0.0, jet_cd = 0.0;
 };
-Routes stride_routes(const CompassParams& P, const State4<double>& z, StrideReset pre, int k) {
+Routes stride_routes(const CompassSystem& sys, const State4<double>& z, int k) {
   Routes r;
-  r.salt = stride_floquet(P, z, pre, k, with(FloquetMethod::Saltation));
-  r.jet = stride_floquet(P, z, pre, k, with(FloquetMethod::Jet));
-  r.cd = stride_floquet(P, z, pre, k, with(FloquetMethod::CentralDifference));
+  r.salt = canonical_floquet(sys, z, k, with(FloquetMethod::Saltation));
+  r.jet = canonical_floquet(sys, z, k, with(FloquetMethod::Jet));
+  r.cd = canonical_floquet(sys, z, k, with(FloquetMethod::CentralDifference));
   EXPECT_TRUE(r.salt.ok) << r.salt.status_text() << ": " << r.salt.message;
   EXPECT_TRUE(r.jet.ok) << r.jet.status_text() << ": " << r.jet.message;
   EXPECT_TRUE(r.cd.ok) << r.cd.status_text() << ": " << r.cd.message;
@@ -75,9 +85,9 @@ Routes stride_routes(const CompassParams& P, const State4<double>& z, StrideRese
 }
 
 TEST(Floquet, SymmetricOrbitThreeRoutesAgree) {
-  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged) << s.status_text();
-  const Routes r = stride_routes(kFig3, s.z, StrideReset::Mirror, 1);
+  const FixedPointSummary<4> s = testing::symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70);
+  ASSERT_TRUE(s.converged()) << to_string(s.status);
+  const Routes r = stride_routes(kFig3Mirror, s.x, 1);
   std::printf(
       "[Fig. 3 symmetric orbit q1* = 0.5, T = %.12g] saltation%s\n  |salt-jet| %.3g "
       "|salt-cd| %.3g |jet-cd| %.3g\n",
@@ -95,15 +105,15 @@ TEST(Floquet, SymmetricOrbitThreeRoutesAgree) {
 TEST(Floquet, SymmetricOrbitsAreParabolicWithAntiSymplecticPair) {
   // Fix(F∘R) points from the Fix(R) route at several q1*, and the shooting point q1* = 0.5.
   std::vector<State4<double>> orbits;
-  orbits.push_back(symmetric_fixed_point(kFig3, 0.5, 0.1, 1.62, ShootingOptions{}).z);
+  orbits.push_back(testing::symmetric_fixed_point(kFig3, 0.5, 0.1, 1.62).x);
   for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {-1.0, -12.0}, {2.0, -3.0}}) {
     const State4<double> w = compass::to_canonical(kFig3, State4<double>{0.0, 0.0, qd[0], qd[1]});
-    const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, StrideOptions{}, 1e-10);
+    const SurfacePoint f = fixr_point(kFig3, {w[2], w[3]}, MapOptions{}, 1e-10);
     ASSERT_TRUE(f.converged) << f.status_text();
     orbits.push_back(f.z);
   }
   for (const auto& z : orbits) {
-    const FloquetResult r = stride_floquet(kFig3, z, StrideReset::Mirror, 1, FloquetOptions{});
+    const FloquetResult r = canonical_floquet(kFig3Mirror, z, 1, FloquetOptions{});
     ASSERT_TRUE(r.ok) << r.status_text() << ": " << r.message;
     std::printf(
         "[symmetric q1* = %.4f] multipliers%s\n  section |l0| %.2g, |lE - 1| %.2g, "
@@ -125,11 +135,30 @@ TEST(Floquet, SymmetricOrbitsAreParabolicWithAntiSymplecticPair) {
   }
 }
 
+TEST(Floquet, SymmetricOrbitIsConservativeInVelocityCoordinatesToo) {
+  // The same orbit in the system's own coordinates (the identity chart, x = (q, qd)): the energy
+  // certificate is taken there (H0 is a function of x), the multipliers do not depend on the
+  // coordinates.
+  const FixedPointSummary<4> s = testing::symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70);
+  ASSERT_TRUE(s.converged());
+  const FloquetResult c = canonical_floquet(kFig3Mirror, s.x, 1, FloquetOptions{});
+  const FloquetResult v =
+      return_map_floquet(kFig3Mirror, compass::to_velocity(kFig3, s.x), 0, 1, FloquetOptions{});
+  ASSERT_TRUE(c.ok && v.ok) << v.status_text() << ": " << v.message;
+  EXPECT_TRUE(v.conservative);
+  EXPECT_LE(set_distance(c.multipliers, v.multipliers), 1e-10) << show(v.multipliers);
+  EXPECT_LE(v.energy_trivial, 1e-9);
+  EXPECT_LE(v.pair_defect, 1e-9);
+  EXPECT_LE(v.certificate, 1e-9);
+  EXPECT_EQ(v.classification, FloquetClass::Parabolic);
+  EXPECT_EQ(v.period, c.period);
+}
+
 TEST(Floquet, TwoStridesGiveSquaredMultipliers) {
-  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged);
-  const FloquetResult r1 = stride_floquet(kFig3, s.z, StrideReset::Mirror, 1, FloquetOptions{});
-  const FloquetResult r2 = stride_floquet(kFig3, s.z, StrideReset::Mirror, 2, FloquetOptions{});
+  const FixedPointSummary<4> s = testing::symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70);
+  ASSERT_TRUE(s.converged());
+  const FloquetResult r1 = canonical_floquet(kFig3Mirror, s.x, 1, FloquetOptions{});
+  const FloquetResult r2 = canonical_floquet(kFig3Mirror, s.x, 2, FloquetOptions{});
   ASSERT_TRUE(r1.ok && r2.ok) << r2.status_text();
   std::vector<C> sq;
   for (const auto& l : r1.multipliers) sq.push_back(l * l);
@@ -140,28 +169,24 @@ TEST(Floquet, TwoStridesGiveSquaredMultipliers) {
 /// The passive compass gaits on a 3 degree slope (Goswami et al.'s model) from rounded guesses
 /// of the pre-impact state (q, qd): the long step (Goswami's stable gait, q = (0.3234, -0.2187))
 /// and the short one.
-ShootingSummary slope_gait(bool long_step) {
-  ShootingOptions o;
-  o.reset = StrideReset::Impact;
-  o.free = {true, true, true, true};
-  o.max_iterations = 50;
+FixedPointSummary<4> slope_gait(bool long_step) {
   const State4<double> x0 = long_step ? State4<double>{0.3234, -0.2187, 1.494, 1.806}
                                       : State4<double>{0.3094, -0.2047, 1.396, 0.0873};
-  return solve_fixed_point(kSlope, compass::to_canonical(kSlope, x0), o);
+  return testing::canonical_fixed_point(kSlopeImpact, compass::to_canonical(kSlope, x0), {}, 1, 50);
 }
 
 TEST(Floquet, PassiveGaitsOnASlopeThreeRoutesAgree) {
   for (const bool long_step : {true, false}) {
-    const ShootingSummary s = slope_gait(long_step);
-    ASSERT_TRUE(s.converged) << s.status_text() << ": " << s.message;
-    const State4<double> x = compass::to_velocity(kSlope, s.z);
-    const Routes r = stride_routes(kSlope, s.z, StrideReset::Impact, 1);
+    const FixedPointSummary<4> s = slope_gait(long_step);
+    ASSERT_TRUE(s.converged()) << to_string(s.status) << ": " << s.message;
+    const State4<double> x = compass::to_velocity(kSlope, s.x);
+    const Routes r = stride_routes(kSlopeImpact, s.x, 1);
     std::printf(
         "[passive gait, slope 0.05236, %s step] pre-impact x* = (%.10f, %.10f, %.10f, "
         "%.10f), z* = (%.10f, %.10f, %.10f, %.10f), T = %.10f, residual %.2g\n  "
         "saltation%s\n  jet%s\n  cd%s\n  |salt-jet| %.3g |salt-cd| %.3g |jet-cd| %.3g, "
         "|l0| %.2g, full |l - 1| %.2g, class %s\n",
-        long_step ? "long" : "short", x[0], x[1], x[2], x[3], s.z[0], s.z[1], s.z[2], s.z[3],
+        long_step ? "long" : "short", x[0], x[1], x[2], x[3], s.x[0], s.x[1], s.x[2], s.x[3],
         s.period, s.residual, show(r.salt.multipliers).c_str(), show(r.jet.multipliers).c_str(),
         show(r.cd.multipliers).c_str(), r.salt_jet, r.salt_cd, r.jet_cd, r.salt.section_trivial,
         r.salt.full_trivial, to_string(r.salt.classification));
@@ -189,9 +214,9 @@ TEST(Floquet, ClosedLoopSwcOrbitThreeRoutesAgree) {
   cfg.qbar = 0.3;
   const CompassSystem sys(cfg);
   const State4<double> x{0.3, -0.3, 2.5, -2.5};
-  const FloquetResult a = system_floquet(sys, x, 0, 1, with(FloquetMethod::Saltation));
-  const FloquetResult b = system_floquet(sys, x, 0, 1, with(FloquetMethod::Jet));
-  const FloquetResult c = system_floquet(sys, x, 0, 1, with(FloquetMethod::CentralDifference));
+  const FloquetResult a = return_map_floquet(sys, x, 0, 1, with(FloquetMethod::Saltation));
+  const FloquetResult b = return_map_floquet(sys, x, 0, 1, with(FloquetMethod::Jet));
+  const FloquetResult c = return_map_floquet(sys, x, 0, 1, with(FloquetMethod::CentralDifference));
   ASSERT_TRUE(a.ok) << a.status_text() << ": " << a.message;
   ASSERT_TRUE(b.ok) << b.status_text() << ": " << b.message;
   ASSERT_TRUE(c.ok) << c.status_text() << ": " << c.message;
@@ -223,12 +248,12 @@ TEST(Floquet, ClosedLoopSwcOrbitThreeRoutesAgree) {
 }
 
 TEST(Floquet, PeriodicQrAndFormedProductAgreeOnWellConditionedOrbits) {
-  const ShootingSummary s = slope_gait(true);
-  ASSERT_TRUE(s.converged);
+  const FixedPointSummary<4> s = slope_gait(true);
+  ASSERT_TRUE(s.converged());
   FloquetOptions o;
-  const FloquetResult a = stride_floquet(kSlope, s.z, StrideReset::Impact, 1, o);
+  const FloquetResult a = canonical_floquet(kSlopeImpact, s.x, 1, o);
   o.periodic_qr = false;
-  const FloquetResult b = stride_floquet(kSlope, s.z, StrideReset::Impact, 1, o);
+  const FloquetResult b = canonical_floquet(kSlopeImpact, s.x, 1, o);
   ASSERT_TRUE(a.ok && b.ok);
   EXPECT_LE(set_distance(a.multipliers, b.multipliers), 1e-12);
 }
@@ -249,48 +274,46 @@ TEST(Floquet, ClassifyCoversEveryClass) {
 
 TEST(Floquet, FailuresAreReportedNotDropped) {
   // Not a fixed point: a symmetric one with p1 moved by 0.01.
-  const ShootingSummary s = symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged);
-  State4<double> z = s.z;
+  const FixedPointSummary<4> s = testing::symmetric_fixed_point(kFig3, 0.5, -0.047015, 1.70);
+  ASSERT_TRUE(s.converged());
+  State4<double> z = s.x;
   z[2] += 0.01;
-  const FloquetResult r = stride_floquet(kFig3, z, StrideReset::Mirror, 1, FloquetOptions{});
+  const FloquetResult r = canonical_floquet(kFig3Mirror, z, 1, FloquetOptions{});
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status, FloquetStatus::NotClosed);
   EXPECT_TRUE(r.multipliers.empty());
   EXPECT_GT(r.closure, 1e-7);
-  // A stride that falls: q1 = 1.6 > pi/2 after R.
+  // A stride that falls: q1 = 1.6 > pi/2 after R (the fall guard ends the return map).
   const FloquetResult f =
-      stride_floquet(kFig3, {1.6, -1.6, 4.0, 0.5}, StrideReset::Mirror, 1, FloquetOptions{});
+      canonical_floquet(kFig3Mirror, {1.6, -1.6, 4.0, 0.5}, 1, FloquetOptions{});
   EXPECT_FALSE(f.ok);
-  EXPECT_EQ(f.status, FloquetStatus::StrideFailure);
-  EXPECT_EQ(f.status_text(), "stride_fell");
+  EXPECT_EQ(f.status, FloquetStatus::SectionFailure);
+  EXPECT_EQ(f.status_text(), "section_terminal");
 }
 
 TEST(Floquet, RejectsBadInput) {
   const State4<double> z{0.5, -0.5, 1.7, 0.0};
   FloquetOptions o;
   o.unit_tol = 0.0;
-  EXPECT_THROW(stride_floquet(kFig3, z, StrideReset::Mirror, 1, o), std::invalid_argument);
+  EXPECT_THROW(canonical_floquet(kFig3Mirror, z, 1, o), std::invalid_argument);
   o = FloquetOptions{};
   o.fd_step = -1.0;
-  EXPECT_THROW(stride_floquet(kFig3, z, StrideReset::Mirror, 1, o), std::invalid_argument);
+  EXPECT_THROW(canonical_floquet(kFig3Mirror, z, 1, o), std::invalid_argument);
   o = FloquetOptions{};
-  o.stride.rtol = 0.0;
-  EXPECT_THROW(stride_floquet(kFig3, z, StrideReset::Mirror, 1, o), std::invalid_argument);
-  EXPECT_THROW(stride_floquet(kFig3, z, StrideReset::Mirror, 0, FloquetOptions{}),
-               std::invalid_argument);
-  EXPECT_THROW(stride_floquet(kFig3, {0.5, std::nan(""), 1.7, 0.0}, StrideReset::Mirror, 1,
-                              FloquetOptions{}),
+  o.map.rtol = 0.0;
+  EXPECT_THROW(canonical_floquet(kFig3Mirror, z, 1, o), std::invalid_argument);
+  EXPECT_THROW(canonical_floquet(kFig3Mirror, z, 0, FloquetOptions{}), std::invalid_argument);
+  EXPECT_THROW(canonical_floquet(kFig3Mirror, {0.5, std::nan(""), 1.7, 0.0}, 1, FloquetOptions{}),
                std::invalid_argument);
   CompassParams bad = kFig3;
   bad.m1 = -1.0;
-  EXPECT_THROW(stride_floquet(bad, z, StrideReset::Mirror, 1, FloquetOptions{}),
-               std::invalid_argument);
+  EXPECT_THROW(testing::passive_compass(bad, ResetKind::Ideal), std::invalid_argument);
   CompassSystemConfig cfg;
   cfg.model = kFig3;
   const CompassSystem sys(cfg);
-  EXPECT_THROW(system_floquet(sys, z, 1, 1, FloquetOptions{}), std::invalid_argument);  // terminal
-  EXPECT_THROW(system_floquet(sys, z, 7, 1, FloquetOptions{}), std::invalid_argument);
+  EXPECT_THROW(return_map_floquet(sys, z, 1, 1, FloquetOptions{}),
+               std::invalid_argument);  // terminal
+  EXPECT_THROW(return_map_floquet(sys, z, 7, 1, FloquetOptions{}), std::invalid_argument);
 }
 
 }  // namespace

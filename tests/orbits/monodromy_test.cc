@@ -10,12 +10,12 @@
 #include <stdexcept>
 
 #include "../common/canonical_systems.h"
+#include "../common/compass_orbits.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/models/rimless_wheel.h"
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/periodic_schur.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/shooting.h"
 
 namespace swc::orbits {
 namespace {
@@ -48,7 +48,7 @@ TEST(Monodromy, RimlessWheelMatchesTheClosedForm) {
   const RimlessWheel w(wheel_params());
   ASSERT_TRUE(w.gait_exists());
   const auto x0 = w.fixed_point();
-  const MonodromyResult<2> m = hybrid_monodromy(w, x0, 0, 1, StrideOptions{});
+  const MonodromyResult<2> m = hybrid_monodromy(w, x0, 0, 1, MapOptions{});
   ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   const double c2 = w.multiplier();
   const auto full = sorted_eigenvalues(m.full());
@@ -78,7 +78,7 @@ TEST(Monodromy, RimlessWheelMatchesTheClosedForm) {
   // The Jet derivative of the generic section map gives the same 2x2 Jacobian.
   using J2 = ceres::Jet<double, 2>;
   const std::array<J2, 2> xj{J2(x0[0], 0), J2(x0[1], 1)};
-  const auto sj = section_map(w, xj, 0, 1, StrideOptions{});
+  const auto sj = section_map(w, xj, 0, 1, MapOptions{});
   ASSERT_TRUE(sj.ok()) << sj.message;
   const Eigen::Matrix2d S = m.section();
   for (int i = 0; i < 2; ++i)
@@ -89,11 +89,11 @@ TEST(Monodromy, RimlessWheelMatchesTheClosedForm) {
 TEST(Monodromy, RimlessWheelSectionMapFixedPointAndPeriodTwo) {
   const RimlessWheel w(wheel_params());
   const auto x0 = w.fixed_point();
-  const auto s = section_map(w, x0, 0, 3, StrideOptions{});
+  const auto s = section_map(w, x0, 0, 3, MapOptions{});
   ASSERT_TRUE(s.ok());
   EXPECT_NEAR(s.x[0], x0[0], 1e-12);
   EXPECT_NEAR(s.x[1], x0[1], 1e-11);
-  const MonodromyResult<2> m3 = hybrid_monodromy(w, x0, 0, 3, StrideOptions{});
+  const MonodromyResult<2> m3 = hybrid_monodromy(w, x0, 0, 3, MapOptions{});
   ASSERT_TRUE(m3.ok);
   const auto l = sorted_eigenvalues(m3.full());
   EXPECT_NEAR(l[0].real(), 1.0, 1e-10);
@@ -105,17 +105,16 @@ TEST(Monodromy, RimlessWheelSectionMapFixedPointAndPeriodTwo) {
 TEST(Monodromy, RimlessWheelRollingBackIsReported) {
   const RimlessWheel w(wheel_params());
   // Far too slow to pass the vertical after impact: the trailing spoke touches down again.
-  const MonodromyResult<2> m =
-      hybrid_monodromy(w, {w.fixed_point()[0], 0.5}, 0, 1, StrideOptions{});
+  const MonodromyResult<2> m = hybrid_monodromy(w, {w.fixed_point()[0], 0.5}, 0, 1, MapOptions{});
   EXPECT_FALSE(m.ok);
   EXPECT_EQ(m.status, MonodromyStatus::SectionFailure);
   EXPECT_EQ(m.section_status, SectionStatus::Terminal);
   EXPECT_EQ(m.status_text(), "terminal");
-  const MonodromyResult<2> off = hybrid_monodromy(w, {0.0, 2.0}, 0, 1, StrideOptions{});
+  const MonodromyResult<2> off = hybrid_monodromy(w, {0.0, 2.0}, 0, 1, MapOptions{});
   EXPECT_FALSE(off.ok);
   EXPECT_EQ(off.status, MonodromyStatus::NotOnGuard);
-  EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 1, 1, StrideOptions{}), std::invalid_argument);
-  EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 0, 0, StrideOptions{}), std::invalid_argument);
+  EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 1, 1, MapOptions{}), std::invalid_argument);
+  EXPECT_THROW(hybrid_monodromy(w, w.fixed_point(), 0, 0, MapOptions{}), std::invalid_argument);
   RimlessWheelParams bad = wheel_params();
   bad.alpha = -0.1;
   EXPECT_THROW(RimlessWheel{bad}, std::invalid_argument);
@@ -125,7 +124,7 @@ TEST(Monodromy, ReflectingOscillatorIsTheIdentity) {
   // x'' = -x with v -> -v at x = 0 (falling): from (0, -1) before the reset, x = sin t returns at
   // t = pi. Phi(pi) = -I and S = -I, so M = I; the section map is diag(0, 1).
   const testing::WallOscillator osc;
-  const MonodromyResult<2> m = hybrid_monodromy(osc, {0.0, -1.0}, 0, 1, StrideOptions{});
+  const MonodromyResult<2> m = hybrid_monodromy(osc, {0.0, -1.0}, 0, 1, MapOptions{});
   ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   EXPECT_NEAR(m.period, std::numbers::pi, 1e-12);
   EXPECT_LE((m.full() - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 1e-10) << m.full();
@@ -139,19 +138,19 @@ TEST(Monodromy, ReflectingOscillatorIsTheIdentity) {
 TEST(Monodromy, CompassSectionMatrixMatchesJetOfTheSectionMap) {
   // The passive compass with the mirror reset (a symmetric orbit of Fig. 3), as a CompassSystem.
   const CompassParams P{};
-  const ShootingSummary s = symmetric_fixed_point(P, 0.5, -0.047015, 1.70, ShootingOptions{});
-  ASSERT_TRUE(s.converged);
+  const FixedPointSummary<4> s = testing::symmetric_fixed_point(P, 0.5, -0.047015, 1.70);
+  ASSERT_TRUE(s.converged());
   CompassSystemConfig cfg;
   cfg.model = P;
   cfg.reset = ResetKind::Ideal;
   const CompassSystem sys(cfg);
-  const State4<double> x = compass::to_velocity(P, s.z);
-  const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, 1, StrideOptions{});
+  const State4<double> x = compass::to_velocity(P, s.x);
+  const MonodromyResult<4> m = hybrid_monodromy(sys, x, 0, 1, MapOptions{});
   ASSERT_TRUE(m.ok) << m.status_text() << ": " << m.message;
   using J4 = ceres::Jet<double, 4>;
   std::array<J4, 4> xj;
   for (int i = 0; i < 4; ++i) xj[i] = J4(x[i], i);
-  const auto sj = section_map(sys, xj, 0, 1, StrideOptions{});
+  const auto sj = section_map(sys, xj, 0, 1, MapOptions{});
   ASSERT_TRUE(sj.ok()) << sj.message;
   const Eigen::Matrix4d S = m.section();
   double d = 0.0;

@@ -11,9 +11,9 @@
 #include "swc/orbits/fixed_point_status.h"
 #include "swc/orbits/floquet.h"
 #include "swc/orbits/monodromy.h"
-#include "swc/orbits/multiple_shooting.h"
 #include "swc/orbits/periodic_schur.h"
-#include "swc/orbits/shooting.h"
+#include "swc/orbits/section_map.h"
+#include "swc/orbits/section_sensitivity.h"
 
 namespace swc::orbits {
 namespace {
@@ -152,25 +152,29 @@ TEST(StatusNames, PeriodicQrStatus) {
       {{PeriodicQrStatus::Converged, "converged"}, {PeriodicQrStatus::MaxSweeps, "max_sweeps"}});
 }
 
-TEST(StatusNames, ShootingStatusCells) {
-  // Single shooting: "stride_<status>" at the start, "..._at_solution" after the solve.
-  ShootingSummary s;
-  s.status = FixedPointStatus::MapFailureAtStart;
-  s.stride_status = StrideStatus::Fell;
-  EXPECT_EQ(s.status_text(), "stride_fell");
-  s.status = FixedPointStatus::MapFailureAtSolution;
-  EXPECT_EQ(s.status_text(), "stride_fell_at_solution");
-  s.status = FixedPointStatus::ResidualAboveTol;
-  EXPECT_EQ(s.status_text(), "residual_above_tol");
-  // Multiple shooting says "_at_start" too.
-  MultipleShootingSummary m;
-  m.status = FixedPointStatus::MapFailureAtStart;
-  m.stride_status = StrideStatus::Fell;
-  EXPECT_EQ(m.status_text(), "stride_fell_at_start");
-  m.status = FixedPointStatus::MapFailureAtSolution;
-  EXPECT_EQ(m.status_text(), "stride_fell_at_solution");
-  m.status = FixedPointStatus::Converged;
-  EXPECT_EQ(m.status_text(), "converged");
+TEST(StatusNames, SectionStatus) {
+  // The return map's statuses: the failure cells of every orbit tool on any system (the compass's
+  // stride maps included: a fall is "terminal", a missing touchdown "no_event").
+  expect_names<SectionStatus>({{SectionStatus::Ok, "ok"},
+                               {SectionStatus::Terminal, "terminal"},
+                               {SectionStatus::OtherGuard, "other_guard"},
+                               {SectionStatus::EventAtStart, "event_at_start"},
+                               {SectionStatus::NoEvent, "no_event"},
+                               {SectionStatus::StepFailure, "step_failure"},
+                               {SectionStatus::EventTimeFailure, "event_time_failure"}});
+}
+
+TEST(StatusNames, SensitivityStatus) {
+  expect_names<SensitivityStatus>({{SensitivityStatus::Ok, "ok"},
+                                   {SensitivityStatus::Terminal, "terminal"},
+                                   {SensitivityStatus::OtherGuard, "other_guard"},
+                                   {SensitivityStatus::EventAtStart, "event_at_start"},
+                                   {SensitivityStatus::NoEvent, "no_event"},
+                                   {SensitivityStatus::MaxSteps, "max_steps"},
+                                   {SensitivityStatus::StepSizeUnderflow, "step_size_underflow"},
+                                   {SensitivityStatus::NonFinite, "non_finite"},
+                                   {SensitivityStatus::Grazing, "grazing"},
+                                   {SensitivityStatus::SolverFailure, "solver_failure"}});
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
-// Stride map F (eq. 10) and F∘R: derivatives from Jets against central differences, including
-// the event time's dependence on the initial state; involution structure; failure statuses.
-#include "swc/orbits/stride_map.h"
-
+// The compass's stride maps F (eq. 10), F∘R and F∘R1 as the return map of the touchdown guard in
+// the canonical chart (tests/common/compass_orbits.h: section_map of the passive CompassSystem with
+// reset None, Ideal or Impact, through CompassCanonicalChart): derivatives from Jets against
+// central differences, including the event time's dependence on the initial state; involution
+// structure; failure statuses.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
@@ -9,10 +10,15 @@
 #include <sstream>
 #include <string>
 
+#include "common/compass_orbits.h"
+#include "swc/orbits/section_map.h"
+
 namespace swc::orbits {
 namespace {
 
 using J = ceres::Jet<double, 4>;
+using testing::canonical_stride;
+using testing::passive_compass;
 
 CompassParams fig3() {
   return CompassParams{};
@@ -20,9 +26,8 @@ CompassParams fig3() {
 
 // A point of Fix(F∘R) near q1* = 0.5 (from the Fix(R) route; used only as a base point).
 State4<double> symmetric_guess(const CompassParams& P) {
-  const StrideOptions o;
   const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 0.75, -5.5});
-  return stride_F(P, w, o).z;
+  return canonical_stride(passive_compass(P, ResetKind::None), w).x;
 }
 
 std::string matrix_diff(const double a[4][4], const double b[4][4]) {
@@ -41,29 +46,29 @@ std::string matrix_diff(const double a[4][4], const double b[4][4]) {
 }
 
 // Jacobian of (z, T) -> (S(z), T(z)) by Jets and by central differences with step h.
-void check_derivatives(const CompassParams& P, const State4<double>& z0, StrideReset pre,
+void check_derivatives(const CompassParams& P, const State4<double>& z0, ResetKind pre,
                        double tol) {
-  const StrideOptions o;
+  const CompassSystem sys = passive_compass(P, pre);
   State4<J> zj;
   for (int k = 0; k < 4; ++k) zj[k] = J(z0[k], k);
-  const StrideResult<J> rj = stride_map(P, zj, pre, o);
+  const SectionResult<J, 4> rj = canonical_stride(sys, zj);
   ASSERT_TRUE(rj.ok()) << rj.message;
-  const StrideResult<double> rd = stride_map(P, z0, pre, o);
+  const SectionResult<double, 4> rd = canonical_stride(sys, z0);
   ASSERT_TRUE(rd.ok()) << rd.message;
   double jet[4][4], fd[4][4];
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(rj.z[k].a, rd.z[k], 1e-13) << "value part differs from the double run";
+    EXPECT_NEAR(rj.x[k].a, rd.x[k], 1e-13) << "value part differs from the double run";
   }
   const double h = 1e-6;
   for (int j = 0; j < 4; ++j) {
     State4<double> zp = z0, zm = z0;
     zp[j] += h;
     zm[j] -= h;
-    const auto a = stride_map(P, zp, pre, o), b = stride_map(P, zm, pre, o);
+    const auto a = canonical_stride(sys, zp), b = canonical_stride(sys, zm);
     ASSERT_TRUE(a.ok() && b.ok());
     for (int i = 0; i < 4; ++i) {
-      jet[i][j] = rj.z[i].v[j];
-      fd[i][j] = (a.z[i] - b.z[i]) / (2 * h);
+      jet[i][j] = rj.x[i].v[j];
+      fd[i][j] = (a.x[i] - b.x[i]) / (2 * h);
     }
     const double dT_fd = (a.period - b.period) / (2 * h);
     EXPECT_NEAR(rj.period.v[j], dT_fd, tol * std::max(1.0, std::abs(dT_fd)))
@@ -84,7 +89,7 @@ TEST(StrideMap, JetDerivativesOfFRMatchCentralDifferences) {
   const CompassParams P = fig3();
   State4<double> z = symmetric_guess(P);
   z[2] += 0.01;  // off the fixed point: a generic state on the touchdown surface
-  check_derivatives(P, z, StrideReset::Mirror, 2e-6);
+  check_derivatives(P, z, ResetKind::Ideal, 2e-6);
 }
 
 TEST(StrideMap, JetDerivativesOfFMatchCentralDifferencesOffTheSurface) {
@@ -92,18 +97,20 @@ TEST(StrideMap, JetDerivativesOfFMatchCentralDifferencesOffTheSurface) {
   // A generic state off the touchdown surface: R(z*) of a symmetric orbit with q shifted.
   const State4<double> zs = symmetric_guess(P);
   const State4<double> z{-zs[0] + 0.02, -zs[1] + 0.01, zs[2] + 0.01, zs[3] - 0.01};
-  check_derivatives(P, z, StrideReset::None, 2e-6);
+  check_derivatives(P, z, ResetKind::None, 2e-6);
 }
 
 TEST(StrideMap, JetDerivativesOfFR1MatchCentralDifferences) {
   const CompassParams P = fig3();
+  const CompassSystem F = passive_compass(P, ResetKind::None);
+  const CompassSystem FR1 = passive_compass(P, ResetKind::Impact);
   // R1 removes energy: start from fast symmetric gaits until one still touches down after it.
   for (const auto& qd :
        {std::array<double, 2>{0.4, -1.1}, {0.85, -1.2}, {2.6, -2.7}, {3.85, -3.9}, {4.0, -4.8}}) {
     const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, qd[0], qd[1]});
-    const State4<double> z = stride_F(P, w, StrideOptions{}).z;
-    if (!stride_FR1(P, z, StrideOptions{}).ok()) continue;
-    check_derivatives(P, z, StrideReset::Impact, 2e-6);
+    const State4<double> z = canonical_stride(F, w).x;
+    if (!canonical_stride(FR1, z).ok()) continue;
+    check_derivatives(P, z, ResetKind::Impact, 2e-6);
     return;
   }
   FAIL() << "no test state touches down after R1";
@@ -112,10 +119,10 @@ TEST(StrideMap, JetDerivativesOfFR1MatchCentralDifferences) {
 TEST(StrideMap, EndsOnTheTouchdownSurfaceWithSwingFootAhead) {
   const CompassParams P = fig3();
   const State4<double> z = symmetric_guess(P);
-  const StrideResult<double> r = stride_FR(P, z, StrideOptions{});
+  const SectionResult<double, 4> r = canonical_stride(passive_compass(P, ResetKind::Ideal), z);
   ASSERT_TRUE(r.ok());
-  EXPECT_NEAR(r.z[0] + r.z[1], 0.0, 1e-14);
-  EXPECT_GT(r.z[0] - r.z[1], 0.0);
+  EXPECT_NEAR(r.x[0] + r.x[1], 0.0, 1e-14);
+  EXPECT_GT(r.x[0] - r.x[1], 0.0);
   // The start after R lies on the touchdown surface (the guard just reset): it never fires, so
   // the stride is a whole step, not an event at t = 0.
   EXPECT_GT(r.period, 1e-3);
@@ -124,45 +131,47 @@ TEST(StrideMap, EndsOnTheTouchdownSurfaceWithSwingFootAhead) {
 TEST(StrideMap, FixRRouteLandsInFixFR) {
   // Flowing from q = 0 (Fix(R)) to touchdown gives z with F(R(z)) = z (Sec. II).
   const CompassParams P = fig3();
-  const StrideOptions o;
+  const CompassSystem F = passive_compass(P, ResetKind::None);
+  const CompassSystem FR = passive_compass(P, ResetKind::Ideal);
   for (const auto& qd : {std::array<double, 2>{0.75, -5.5}, {1.75, -4.5}, {-1.0, -12.0}}) {
     const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, qd[0], qd[1]});
-    const StrideResult<double> a = stride_F(P, w, o);
+    const SectionResult<double, 4> a = canonical_stride(F, w);
     ASSERT_TRUE(a.ok()) << a.message;
-    const StrideResult<double> b = stride_FR(P, a.z, o);
+    const SectionResult<double, 4> b = canonical_stride(FR, a.x);
     ASSERT_TRUE(b.ok()) << b.message;
-    for (int k = 0; k < 4; ++k) EXPECT_NEAR(b.z[k], a.z[k], 1e-10) << "component " << k;
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(b.x[k], a.x[k], 1e-10) << "component " << k;
     EXPECT_NEAR(b.period, 2.0 * a.period, 1e-10);
     // Energy is conserved by the flow and by R.
-    EXPECT_NEAR(compass::energy(P, compass::to_velocity(P, b.z)),
+    EXPECT_NEAR(compass::energy(P, compass::to_velocity(P, b.x)),
                 compass::energy(P, compass::to_velocity(P, w)), 1e-10);
   }
 }
 
 TEST(StrideMap, KFoldCompositionAddsPeriods) {
   const CompassParams P = fig3();
-  const StrideOptions o;
+  const CompassSystem FR = passive_compass(P, ResetKind::Ideal);
   const State4<double> z = symmetric_guess(P);
-  const auto one = stride_FR(P, z, o);
-  const auto two = stride_FR(P, z, o, 2);
+  const auto one = canonical_stride(FR, z);
+  const auto two = canonical_stride(FR, z, 2);
   ASSERT_TRUE(one.ok() && two.ok());
-  const auto again = stride_FR(P, one.z, o);
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(two.z[k], again.z[k], 1e-12);
+  const auto again = canonical_stride(FR, one.x);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(two.x[k], again.x[k], 1e-12);
   EXPECT_NEAR(two.period, one.period + again.period, 1e-12);
 }
 
 TEST(StrideMap, ReportsFallingAndBadOptions) {
   const CompassParams P = fig3();
+  const CompassSystem FR = passive_compass(P, ResetKind::Ideal);
   // Far too little momentum to swing over: the robot falls back.
-  const StrideResult<double> r = stride_FR(P, State4<double>{0.5, -0.5, 0.3, 0.0}, StrideOptions{});
+  const SectionResult<double, 4> r = canonical_stride(FR, State4<double>{0.5, -0.5, 0.3, 0.0});
   EXPECT_FALSE(r.ok());
-  EXPECT_NE(r.status, StrideStatus::Ok);
+  EXPECT_NE(r.status, SectionStatus::Ok);
   EXPECT_FALSE(r.message.empty());
-  StrideOptions bad;
+  MapOptions bad;
   bad.rtol = 0.0;
-  EXPECT_THROW(stride_FR(P, State4<double>{0.5, -0.5, 1.7, 0.0}, bad), std::invalid_argument);
-  EXPECT_THROW(stride_FR(P, State4<double>{0.5, -0.5, 1.7, 0.0}, StrideOptions{}, 0),
+  EXPECT_THROW(canonical_stride(FR, State4<double>{0.5, -0.5, 1.7, 0.0}, 1, bad),
                std::invalid_argument);
+  EXPECT_THROW(canonical_stride(FR, State4<double>{0.5, -0.5, 1.7, 0.0}, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
-// CVODES forward sensitivities of the stride map (orbits/stride_sensitivity.h) against the Jet
-// derivative of stride_map (an independent integrator and derivative route), on a symmetric orbit
-// of F∘R and on the passive compass gait on a 3 degree slope (F∘R1); their multipliers against
-// the saltation route of orbits/floquet.h; failure statuses and option checks.
-#include "swc/orbits/stride_sensitivity.h"
-
+// CVODES forward sensitivities of the compass's stride maps on the generic route
+// (section_jacobian_cvodes of orbits/section_sensitivity.h on the passive CompassSystem, taken to
+// the canonical chart) against the Jet derivative of the same stride map through DOP853 (an
+// independent integrator and derivative route), on a symmetric orbit of F∘R and on the passive
+// compass gait on a 3 degree slope (F∘R1); their multipliers (return_map_floquet, method Cvodes,
+// in the canonical chart) against the saltation route; failure statuses and option checks.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
@@ -13,15 +13,19 @@
 #include <string>
 #include <vector>
 
+#include "common/compass_orbits.h"
 #include "swc/core/error.h"
 #include "swc/orbits/floquet.h"
-#include "swc/orbits/shooting.h"
+#include "swc/orbits/section_sensitivity.h"
 #include "swc/orbits/symmetric_surface.h"
 
 namespace swc::orbits {
 namespace {
 
 using J4 = ceres::Jet<double, 4>;
+using testing::canonical_stride;
+using testing::canonical_stride_jacobian;
+using testing::passive_compass;
 
 // data/models/compass_slope.json: m1 10, m2 5, L 1, b 0.5, g 9.81, slope 3 degrees.
 CompassParams slope_model() {
@@ -31,32 +35,60 @@ CompassParams slope_model() {
 // The passive gait's touchdown state z* (before R1), solved from a post-impact guess.
 State4<double> slope_gait(const CompassParams& P) {
   const State4<double> post{P.slope - 0.25, P.slope + 0.25, 1.0, 0.0};
-  const StrideResult<double> f = stride_F(P, compass::to_canonical(P, post), StrideOptions{});
+  const SectionResult<double, 4> f =
+      canonical_stride(passive_compass(P, ResetKind::None), compass::to_canonical(P, post));
   EXPECT_TRUE(f.ok()) << f.message;
-  ShootingOptions o;
-  o.reset = StrideReset::Impact;
-  o.free = {true, true, true, true};
-  const ShootingSummary s = solve_fixed_point(P, f.z, o);
-  EXPECT_TRUE(s.converged) << s.status_text() << " " << s.message;
-  return s.z;
+  const FixedPointSummary<4> s =
+      testing::canonical_fixed_point(passive_compass(P, ResetKind::Impact), f.x, {});
+  EXPECT_TRUE(s.converged()) << to_string(s.status) << " " << s.message;
+  return s.x;
 }
 
 // A point of Fix(F∘R) of the Fig. 3 model (level ground): the touchdown after a Fix(R) start.
 State4<double> symmetric_point(const CompassParams& P) {
   const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 0.75, -5.5});
-  return stride_F(P, w, StrideOptions{}).z;
+  return canonical_stride(passive_compass(P, ResetKind::None), w).x;
 }
 
-Eigen::Matrix4d jet_jacobian(const CompassParams& P, const State4<double>& z, StrideReset pre,
-                             int k) {
-  State4<J4> zj;
-  for (int i = 0; i < 4; ++i) zj[i] = J4(z[i], i);
-  const StrideResult<J4> r = stride_map(P, zj, pre, StrideOptions{}, k);
-  EXPECT_TRUE(r.ok()) << r.message;
+/// D f(x) of a map State4 -> State4 from one Jet run.
+template <class Fn>
+Eigen::Matrix4d jacobian4(const Fn& fn, const State4<double>& x) {
+  State4<J4> xj;
+  for (int k = 0; k < 4; ++k) xj[k] = J4(x[k], k);
+  const State4<J4> y = fn(xj);
   Eigen::Matrix4d J;
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) J(i, j) = r.z[i].v[j];
+    for (int j = 0; j < 4; ++j) J(i, j) = y[i].v[j];
   return J;
+}
+
+/// The CVODES route in the canonical chart: the return map of the touchdown guard and its
+/// Jacobian dP/dx by section_jacobian_cvodes at x = to_velocity(z), taken to canonical
+/// coordinates by the chain rule, dS/dz = D to_canonical(P(x)) dP/dx D to_velocity(z).
+struct CanonicalSensitivity {
+  EventJacobianResult<4> r;  ///< the velocity-form result
+  State4<double> z{};        ///< S(z), canonical
+  Eigen::Matrix4d jacobian = Eigen::Matrix4d::Zero();
+  bool ok() const { return r.ok(); }
+  std::string message;
+};
+CanonicalSensitivity canonical_jacobian_cvodes(const CompassSystem& sys, const State4<double>& z,
+                                               int k, const SensitivityOptions& o) {
+  const CompassCanonicalChart chart;
+  CanonicalSensitivity c;
+  c.r = section_jacobian_cvodes(sys, chart.to_state(sys, z), 0, k, o);
+  c.message = c.r.message;
+  c.z = chart.to_chart(sys, c.r.x);
+  if (c.r.ok())
+    c.jacobian = jacobian4([&](const auto& x) { return chart.to_chart(sys, x); }, c.r.x) *
+                 c.r.jacobian * jacobian4([&](const auto& y) { return chart.to_state(sys, y); }, z);
+  return c;
+}
+
+FloquetOptions with(FloquetMethod m) {
+  FloquetOptions o;
+  o.method = m;
+  return o;
 }
 
 std::string diff(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b) {
@@ -74,30 +106,31 @@ struct Case {
   const char* name;
   CompassParams P;
   State4<double> z;
-  StrideReset pre;
+  ResetKind pre;
 };
 
 std::vector<Case> cases() {
   const CompassParams fig3{};  // m1 2, m2 1.2, L 0.4, b 0.2, level
   const CompassParams sl = slope_model();
-  return {{"symmetric F∘R (Fig. 3 model)", fig3, symmetric_point(fig3), StrideReset::Mirror},
-          {"passive gait F∘R1, 3 degree slope", sl, slope_gait(sl), StrideReset::Impact}};
+  return {{"symmetric F∘R (Fig. 3 model)", fig3, symmetric_point(fig3), ResetKind::Ideal},
+          {"passive gait F∘R1, 3 degree slope", sl, slope_gait(sl), ResetKind::Impact}};
 }
 
 TEST(StrideSensitivity, JacobianAgreesWithJetStrideMap) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
-    const SensitivityResult r = stride_jacobian_cvodes(c.P, c.z, c.pre, 1, SensitivityOptions{});
+    const CompassSystem sys = passive_compass(c.P, c.pre);
+    const CanonicalSensitivity r = canonical_jacobian_cvodes(sys, c.z, 1, SensitivityOptions{});
     ASSERT_TRUE(r.ok()) << r.message;
-    const Eigen::Matrix4d J = jet_jacobian(c.P, c.z, c.pre, 1);
+    const Eigen::Matrix4d J = canonical_stride_jacobian(sys, c.z);
     const double e = max_abs(r.jacobian - J) / std::max(1.0, max_abs(J));
     std::printf("  %s: max |J_cvodes - J_jet| / max(1, |J|) = %.3e (|J| = %.3g), %ld steps\n",
-                c.name, e, max_abs(J), r.steps);
+                c.name, e, max_abs(J), r.r.steps);
     EXPECT_LT(e, 1e-7) << diff(r.jacobian, J);
-    // The end state and flow time agree with stride_map (DOP853 at 1e-13).
-    const StrideResult<double> s = stride_map(c.P, c.z, c.pre, StrideOptions{}, 1);
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.z[i], s.z[i], 1e-8) << i;
-    EXPECT_NEAR(r.period, s.period, 1e-9);
+    // The end state and flow time agree with the stride map (DOP853 at 1e-13).
+    const SectionResult<double, 4> s = canonical_stride(sys, c.z);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.z[i], s.x[i], 1e-8) << i;
+    EXPECT_NEAR(r.r.period, s.period, 1e-9);
     // The trivial structure: S maps into the guard, so (1, 1, 0, 0) J = 0 for every route.
     EXPECT_LT((Eigen::RowVector4d(1, 1, 0, 0) * r.jacobian).cwiseAbs().maxCoeff(), 1e-8);
   }
@@ -105,12 +138,13 @@ TEST(StrideSensitivity, JacobianAgreesWithJetStrideMap) {
 
 TEST(StrideSensitivity, TwoStridesAgreeWithJet) {
   const CompassParams P = slope_model();
+  const CompassSystem sys = passive_compass(P, ResetKind::Impact);
   const State4<double> z = slope_gait(P);
-  const SensitivityResult r = stride_jacobian_cvodes(P, z, StrideReset::Impact, 2, {});
+  const CanonicalSensitivity r = canonical_jacobian_cvodes(sys, z, 2, {});
   ASSERT_TRUE(r.ok()) << r.message;
-  const Eigen::Matrix4d J = jet_jacobian(P, z, StrideReset::Impact, 2);
+  const Eigen::Matrix4d J = canonical_stride_jacobian(sys, z, 2);
   EXPECT_LT(max_abs(r.jacobian - J) / std::max(1.0, max_abs(J)), 1e-7) << diff(r.jacobian, J);
-  const SensitivityResult r1 = stride_jacobian_cvodes(P, z, StrideReset::Impact, 1, {});
+  const CanonicalSensitivity r1 = canonical_jacobian_cvodes(sys, z, 1, {});
   // At the fixed point the two-stride Jacobian is the square of the one-stride one.
   EXPECT_LT(max_abs(r.jacobian - r1.jacobian * r1.jacobian), 1e-7);
 }
@@ -118,11 +152,14 @@ TEST(StrideSensitivity, TwoStridesAgreeWithJet) {
 TEST(StrideSensitivity, MultipliersAgreeWithSaltation) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
-    FloquetOptions fo;  // saltation
-    const FloquetResult s = stride_floquet(c.P, c.z, c.pre, 1, fo);
+    const CompassSystem sys = passive_compass(c.P, c.pre);
+    const FloquetResult s =
+        return_map_floquet(sys, c.z, 0, 1, with(FloquetMethod::Saltation), CompassCanonicalChart{});
     ASSERT_TRUE(s.ok) << s.status_text() << " " << s.message;
-    const FloquetResult v = stride_floquet_cvodes(c.P, c.z, c.pre, 1, fo, SensitivityOptions{});
+    const FloquetResult v =
+        return_map_floquet(sys, c.z, 0, 1, with(FloquetMethod::Cvodes), CompassCanonicalChart{});
     ASSERT_TRUE(v.ok) << v.status_text() << " " << v.message;
+    EXPECT_EQ(v.method, FloquetMethod::Cvodes);
     ASSERT_EQ(v.multipliers.size(), s.multipliers.size());
     // Nearest-neighbour matching (equal moduli may be ordered differently).
     std::vector<bool> used(4, false);
@@ -157,7 +194,8 @@ TEST(StrideSensitivity, SlopeGaitIsStableWithComplexPair) {
   EXPECT_NEAR(x[1], 0.3234, 1e-4);
   EXPECT_NEAR(x[2], 1.0924, 1e-3);
   EXPECT_NEAR(x[3], 0.3772, 1e-3);
-  const FloquetResult v = stride_floquet_cvodes(P, z, StrideReset::Impact, 1, FloquetOptions{}, {});
+  const FloquetResult v = return_map_floquet(passive_compass(P, ResetKind::Impact), z, 0, 1,
+                                             with(FloquetMethod::Cvodes), CompassCanonicalChart{});
   ASSERT_TRUE(v.ok) << v.status_text();
   EXPECT_EQ(v.classification, FloquetClass::Stable);
   EXPECT_LT(std::abs(v.multipliers[0]), 1.0);
@@ -165,38 +203,41 @@ TEST(StrideSensitivity, SlopeGaitIsStableWithComplexPair) {
 
 TEST(StrideSensitivity, FailuresAreStatuses) {
   const CompassParams P = slope_model();
+  const CompassSystem sys = passive_compass(P, ResetKind::Impact);
   const State4<double> z = slope_gait(P);
   SensitivityOptions o;
   o.t_max = 0.01;
-  const SensitivityResult r = stride_jacobian_cvodes(P, z, StrideReset::Impact, 1, o);
-  EXPECT_EQ(r.status, StrideStatus::NoTouchdown) << r.message;
+  const CanonicalSensitivity r = canonical_jacobian_cvodes(sys, z, 1, o);
+  EXPECT_EQ(r.r.status, SensitivityStatus::NoEvent) << r.message;
   EXPECT_FALSE(r.message.empty());
   // Falling: standing still with both legs together, leaning far back.
   const State4<double> lean = compass::to_canonical(P, State4<double>{-1.2, -1.2, 0.0, 0.0});
-  const SensitivityResult f = stride_jacobian_cvodes(P, lean, StrideReset::None, 1, {});
-  EXPECT_EQ(f.status, StrideStatus::Fell) << to_string(f.status) << " " << f.message;
+  const CanonicalSensitivity f =
+      canonical_jacobian_cvodes(passive_compass(P, ResetKind::None), lean, 1, {});
+  EXPECT_EQ(f.r.status, SensitivityStatus::Terminal) << to_string(f.r.status) << " " << f.message;
   // A point that is not a fixed point: the Floquet route reports not_closed.
   State4<double> zz = z;
   zz[2] += 1e-3;
   const FloquetResult nc =
-      stride_floquet_cvodes(P, zz, StrideReset::Impact, 1, FloquetOptions{}, {});
+      return_map_floquet(sys, zz, 0, 1, with(FloquetMethod::Cvodes), CompassCanonicalChart{});
   EXPECT_FALSE(nc.ok);
   EXPECT_EQ(nc.status, FloquetStatus::NotClosed);
 }
 
 TEST(StrideSensitivity, BadInputThrows) {
   const CompassParams P = slope_model();
+  const CompassSystem sys = passive_compass(P, ResetKind::Impact);
   const State4<double> z = slope_gait(P);
   SensitivityOptions o;
   o.rtol = 0.0;
-  EXPECT_THROW(stride_jacobian_cvodes(P, z, StrideReset::Impact, 1, o), InvalidArgument);
-  EXPECT_THROW(stride_jacobian_cvodes(P, z, StrideReset::Impact, 0, {}), InvalidArgument);
+  EXPECT_THROW(canonical_jacobian_cvodes(sys, z, 1, o), InvalidArgument);
+  EXPECT_THROW(canonical_jacobian_cvodes(sys, z, 0, {}), InvalidArgument);
   State4<double> bad = z;
   bad[1] = NAN;
-  EXPECT_THROW(stride_jacobian_cvodes(P, bad, StrideReset::Impact, 1, {}), InvalidArgument);
+  EXPECT_THROW(canonical_jacobian_cvodes(sys, bad, 1, {}), InvalidArgument);
   CompassParams Q = P;
   Q.m1 = -1.0;
-  EXPECT_THROW(stride_jacobian_cvodes(Q, z, StrideReset::Impact, 1, {}), InvalidArgument);
+  EXPECT_THROW(passive_compass(Q, ResetKind::Impact), InvalidArgument);
 }
 
 // F∘R is an involution near a symmetric fixed point (R∘F = F^-1∘R, symmetric_surface.h): on the
@@ -207,8 +248,9 @@ TEST(SymmetricMultipliers, FRIsAnInvolution) {
   const State4<double> z = symmetric_point(P);
   Eigen::Matrix<double, 4, 3> E;  // a basis of the guard's tangent space (dq1 + dq2 = 0)
   E << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 1;
-  const Eigen::Matrix4d Jj = jet_jacobian(P, z, StrideReset::Mirror, 1);
-  const SensitivityResult c = stride_jacobian_cvodes(P, z, StrideReset::Mirror, 1, {});
+  const CompassSystem sys = passive_compass(P, ResetKind::Ideal);
+  const Eigen::Matrix4d Jj = canonical_stride_jacobian(sys, z);
+  const CanonicalSensitivity c = canonical_jacobian_cvodes(sys, z, 1, {});
   ASSERT_TRUE(c.ok()) << c.message;
   const double dj = (Jj * Jj * E - E).cwiseAbs().maxCoeff();
   const double dc = (c.jacobian * c.jacobian * E - E).cwiseAbs().maxCoeff();
