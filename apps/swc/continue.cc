@@ -18,19 +18,21 @@
 #include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
+#include "swc/hybrid/compass_charts.h"
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/orbits/branch_switching.h"
 #include "swc/orbits/continuation.h"
-#include "swc/orbits/parametrised_map.h"
 #include "swc/orbits/return_map_problem.h"
+#include "swc/orbits/symmetric_family.h"
 #include "system_orbit.h"
 
 namespace swc::cli {
 namespace {
 
 using orbits::BranchPoint;
+using orbits::ContinuationEval;
 using orbits::ContinuationOptions;
 using orbits::ContinuationProblem;
 using orbits::ContinuationResult;
@@ -384,7 +386,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
                   {{"--model", a.model.file}, {"--start", a.start}});
   const RimlessWheel wheel(m.params());
 
-  orbits::StrideOptions map;
+  orbits::MapOptions map;
   std::array<double, 2> x_pre{};
   std::string start_failure;
   if (!a.x0.empty()) {
@@ -471,7 +473,7 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--start", a.start}});
 
-  orbits::StrideOptions map;
+  orbits::MapOptions map;
   std::vector<double> x_pre = x_given;
   std::string start_failure;
   if (!a.before_reset) {
@@ -647,7 +649,7 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}});
 
-  orbits::StrideOptions map;
+  orbits::MapOptions map;
   std::string start_failure;
   std::array<double, 16> x_pre = given;
   if (a.x0.empty()) {
@@ -731,7 +733,7 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--start", a.start}});
 
-  orbits::StrideOptions map;
+  orbits::MapOptions map;
   const State4<double> x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
   std::array<double, 4> x_pre = x;
   std::string start_failure;
@@ -779,9 +781,11 @@ struct CompassStart {
 };
 
 /// The start from --x0 or --start (checked against the guards), flowed to its touchdown when it
-/// is the state just after the reset, then relaxed.
-CompassStart compass_start(const ContinueArgs& a, const CompassParams& P,
-                           const orbits::CompassMapOptions& mo) {
+/// is the state just after the reset, then relaxed by the stride map of the passive walker: the
+/// return map of its touchdown guard in canonical coordinates (CompassCanonicalChart).
+CompassStart compass_start(const ContinueArgs& a, const CompassSystem& walker,
+                           const orbits::MapOptions& map) {
+  const CompassParams& P = walker.model();
   CompassStart s;
   bool post_reset = !a.before_reset;
   if (!a.x0.empty()) {
@@ -797,22 +801,45 @@ CompassStart compass_start(const ContinueArgs& a, const CompassParams& P,
   if (post_reset) {
     // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
     // touchdown first.
-    const auto r = orbits::stride_map(P, s.z0, orbits::StrideReset::None, mo.stride, 1);
-    if (r.ok())
-      s.z0 = r.z;
+    const PreState<4> p = pre_of_post(walker, compass::to_velocity(P, s.z0), 0, map);
+    if (p.ok)
+      s.z0 = compass::to_canonical(P, p.x);
     else
-      s.failure = std::string("guess_flow_") + orbits::to_string(r.status);
+      s.failure = p.status;
   }
   for (; s.failure.empty() && s.relaxed < a.relax; ++s.relaxed) {
-    const auto r = orbits::stride_map(P, s.z0, mo.reset, mo.stride, a.period);
-    if (!r.ok()) break;
-    s.z0 = r.z;
+    State4<double> z;
+    if (!orbits::chart_map(walker, CompassCanonicalChart{}, s.z0, 0, a.period, map, &z).ok()) break;
+    s.z0 = z;
   }
   return s;
 }
 
+/// A passive compass problem in the touchdown chart y = (q1, p1, p2) (CompassTouchdownChart) with
+/// its points reported as the canonical touchdown state (q1, q2, p1, p2), q2 = 2 slope - q1, for
+/// the columns q1,q2,p1,p2 (a failed evaluation reports none); slope_is_param: the slope is the
+/// continuation parameter mu, else `slope`.
+ContinuationProblem with_canonical_states(ContinuationProblem p, bool slope_is_param,
+                                          double slope) {
+  p.state_names = {"q1", "q2", "p1", "p2"};
+  p.eval = [eval = std::move(p.eval), slope_is_param, slope](const Eigen::VectorXd& x, double mu) {
+    ContinuationEval e = eval(x, mu);
+    if (!e.ok() || e.state.size() != 3) {
+      e.state.resize(0);
+      return e;
+    }
+    const double s = slope_is_param ? mu : slope;
+    e.state = Eigen::Vector4d(e.state[0], 2.0 * s - e.state[0], e.state[1], e.state[2]);
+    return e;
+  };
+  return p;
+}
+
 /// The passive compass (fixed points of (F∘pre)^k in a model parameter, or the symmetric families
-/// of F∘R in q1 or H0) and, with --controller, its SWC closed loop (run_closed_loop).
+/// of F∘R in q1 or H0) and, with --controller, its SWC closed loop (run_closed_loop). Both are
+/// problems of the passive CompassSystem's touchdown guard in CompassTouchdownChart: a model
+/// parameter by return_map_problem (orbits/return_map_problem.h), a family by
+/// symmetric_family_problem (orbits/symmetric_family.h).
 int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const ContinuationOptions& o,
                 const CLI::App& cmd, const Context& ctx) {
   CompassParams P = spec.compass("swc continue");
@@ -825,8 +852,10 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
   if (a.x0.empty() && a.start.empty())
     throw InvalidArgument("missing start: give --x0 q1,q2,qd1,qd2 or --start FILE");
   const bool family = a.param == "q1" || a.param == "H0";
-  const auto mp = orbits::parse_compass_param(a.param);
-  if (!family && !mp)
+  const std::vector<std::string> model_params = {"m1", "m2", "L", "b", "g", "slope"};
+  const bool model_param =
+      std::find(model_params.begin(), model_params.end(), a.param) != model_params.end();
+  if (!family && !model_param)
     throw InvalidArgument("param = " + a.param +
                           " is invalid: expected one of m1, m2, L, b, g, slope, q1, H0");
   if (family && a.reset != "mirror")
@@ -839,40 +868,59 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
   if (family && P.slope != 0.0)
     throw InvalidArgument("slope = " + format_double(P.slope) + " is invalid with --param " +
                           a.param + ": expected 0 (level ground)");
-  if (mp) set_param(P, *mp, *a.from);
-  P.validate();
+  // The passive walker (controller none) with the reset before each stride: R1 (impact) or R
+  // (mirror, ResetKind::Ideal), at the model parameter's start value.
+  CompassSystemConfig c;
+  c.model = P;
+  c.controller = ControllerKind::None;
+  c.reset = a.reset == "impact" ? ResetKind::Impact : ResetKind::Ideal;
+  CompassSystem walker(c);
+  if (model_param) walker = walker.with_parameter(a.param, *a.from);  // validated
+  P = walker.model();
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--start", a.start}});
 
-  orbits::CompassMapOptions mo;
-  mo.reset = a.reset == "impact" ? orbits::StrideReset::Impact : orbits::StrideReset::Mirror;
-  mo.strides = a.period;
-  mo.validate();
-  const CompassStart start = compass_start(a, P, mo);
+  const orbits::MapOptions map;
+  const CompassStart start = compass_start(a, walker, map);
   const State4<double>& z0 = start.z0;
+  const std::array<double, 3> y0{z0[0], z0[2], z0[3]};  // CompassTouchdownChart
 
   ContinuationProblem problem;
   Eigen::VectorXd x0;
   double mu0 = *a.from;
   std::string fixed_note;
+  orbits::ReturnMapProblemOptions po;
+  po.k = a.period;
+  po.map = map;
   if (family) {
-    const auto fam =
-        a.param == "q1" ? orbits::SymmetricFamily::AlongQ1 : orbits::SymmetricFamily::AlongEnergy;
-    const double fixed = a.fixed ? *a.fixed : (a.param == "q1" ? orbits::energy_of(P, z0) : z0[0]);
-    fixed_note = fmt::format("{} = {:.17g} fixed", a.param == "q1" ? "H0" : "q1", fixed);
-    problem = orbits::symmetric_family_problem(P, fam, fixed, mo.stride);
+    orbits::SymmetricFamilyOptions so;
+    so.component = 0;  // q1*
+    so.parameter =
+        a.param == "q1" ? orbits::FamilyParameter::Component : orbits::FamilyParameter::Energy;
+    so.fixed = a.fixed
+                   ? *a.fixed
+                   : (a.param == "q1" ? walker.energy(CompassCanonicalChart{}.to_state(walker, z0))
+                                      : z0[0]);
+    so.map = map;
+    fixed_note = fmt::format("{} = {:.17g} fixed", a.param == "q1" ? "H0" : "q1", so.fixed);
+    problem = orbits::symmetric_family_problem(walker, 0, so, CompassTouchdownChart{});
+    problem.param_name = a.param;
     x0 = Eigen::Vector2d(z0[2], z0[3]);
   } else {
-    problem = orbits::compass_fixed_point_problem(P, *mp, mo);
-    x0 = orbits::section_of(z0);
+    problem = orbits::return_map_problem(walker, a.param, 0, y0, po, CompassTouchdownChart{});
+    x0 = Eigen::Vector3d(y0[0], y0[1], y0[2]);
   }
+  const bool slope_is_param = a.param == "slope";
+  problem = with_canonical_states(std::move(problem), slope_is_param, P.slope);
   // The doubled-period problem (for the stride map's period doublings; a family has none).
   orbits::ProblemOfPeriod with_period;
   if (!family)
     with_period = [&](int k) {
-      orbits::CompassMapOptions m2 = mo;
-      m2.strides = k;
-      return orbits::compass_fixed_point_problem(P, *mp, m2);
+      orbits::ReturnMapProblemOptions p2 = po;
+      p2.k = k;
+      return with_canonical_states(
+          orbits::return_map_problem(walker, a.param, 0, y0, p2, CompassTouchdownChart{}),
+          slope_is_param, P.slope);
     };
   const orbits::BranchSwitchingResult r =
       follow(a, o, problem, x0, mu0, start.failure, with_period);
@@ -886,7 +934,8 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
   if (family)
     notes.push_back(
         "symmetric family: trivial multipliers {1, 1, -1} ((F∘R)^2 = id) excluded "
-        "from stability and PD/NS tests; residual = |G|, map_residual = |S(z) - z|");
+        "from stability and PD/NS tests; residual = |G|, map_residual = |S(z) - z| in (q1, p1, "
+        "p2)");
   if (start.relaxed > 0) notes.push_back(fmt::format("start relaxed by {} strides", start.relaxed));
   return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "p1", "p2"}, 3}, r);
 }

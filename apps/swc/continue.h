@@ -1,8 +1,8 @@
-// apps/swc/continue.h — `swc continue`: pseudo-arclength continuation of periodic gaits of the
-// passive compass in one parameter (orbits/continuation.h, orbits/parametrised_map.h), with the
-// special points (fold, branch point, period doubling, Neimark–Sacker) located and optionally
-// branch switching onto the period-2 branch at period doublings and along the second branch at
-// branch points.
+// apps/swc/continue.h — `swc continue`: pseudo-arclength continuation of periodic gaits in one
+// parameter (orbits/continuation.h; the problems of orbits/return_map_problem.h and, for the
+// compass's symmetric families, orbits/symmetric_family.h), with the special points (fold, branch
+// point, period doubling, Neimark–Sacker) located and optionally branch switching onto the
+// period-2 branch at period doublings and along the second branch at branch points.
 //
 //   --param m1|m2|L|b|g|slope   fixed points of (F∘pre)^k, pre = R1 (--reset impact) or R
 //                               (--reset mirror), section (q1, p1, p2) at touchdown;

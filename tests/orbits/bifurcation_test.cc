@@ -20,14 +20,22 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include "common/canonical_systems.h"
+#include "common/compass_orbits.h"
+#include "swc/hybrid/compass_charts.h"
+#include "swc/hybrid/compass_system.h"
 #include "swc/orbits/continuation.h"
 #include "swc/orbits/event_map.h"
 #include "swc/orbits/floquet.h"
-#include "swc/orbits/parametrised_map.h"
+#include "swc/orbits/return_map_problem.h"
+#include "swc/orbits/symmetric_family.h"
 
 namespace swc::orbits {
 namespace {
@@ -179,10 +187,12 @@ TEST(Bifurcation, BouncingBallPeriodTwoOrbitFromTheSwitch) {
 }
 
 // The passive compass gait (m1 = 10, m2 = 5, L = 1, b = 0.5, g = 9.81, impact R1) continued in the
-// slope from 3 deg: its first period doubling (about 4.39 deg), cross-checked by an independent
-// route (stride_floquet, variational equations with saltation matrices: the multiplier there is
-// -1 to 1e-6), by a second integration tolerance (the location moves by < 1e-7), and the
-// switch onto the period-2 branch (residual <= 1e-10 on S^2, two distinct touchdown states).
+// slope from 3 deg on the generic tools (return_map_problem of the passive CompassSystem's
+// touchdown guard in CompassTouchdownChart, y = (q1, p1, p2)): its first period doubling (about
+// 4.39 deg), cross-checked by an independent route (return_map_floquet, variational equations with
+// saltation matrices: the multiplier there is -1 to 1e-6), by a second integration tolerance (the
+// location moves by < 1e-7), and the switch onto the period-2 branch (residual <= 1e-10 on S^2,
+// two distinct touchdown states).
 TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   CompassParams P;
   P.m1 = 10.0;
@@ -191,19 +201,30 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   P.b = 0.5;
   P.g = 9.81;
   P.slope = 3.0 * std::numbers::pi / 180.0;
-  const StrideOptions so;
+  const CompassSystem walker = testing::passive_compass(P, ResetKind::Impact);
+  const MapOptions so;
+  // The 3 deg gait: a guess after the impact flowed to touchdown (F alone), then 40 strides.
   State4<double> z = compass::to_canonical(P, State4<double>{-0.2, 0.3, 1.1, 0.3});
-  z = stride_map(P, z, StrideReset::None, so).z;
-  for (int i = 0; i < 40; ++i) z = stride_map(P, z, StrideReset::Impact, so).z;
-  CompassMapOptions mo;
-  mo.reset = StrideReset::Impact;
+  z = testing::canonical_stride(testing::passive_compass(P, ResetKind::None), z).x;
+  for (int i = 0; i < 40; ++i) z = testing::canonical_stride(walker, z).x;
+  const std::array<double, 3> y{z[0], z[2], z[3]};
+  const Eigen::Vector3d y0(y[0], y[1], y[2]);
   ContinuationOptions o;
   o.mu_min = P.slope;
   o.mu_max = 4.6 * std::numbers::pi / 180.0;
   o.ds_initial = 0.02;
   o.ds_max = 0.2;
-  const auto pr = compass_fixed_point_problem(P, CompassParam::Slope, mo);
-  const ContinuationResult r = continue_branch(pr, section_of(z), P.slope, o);
+  ReturnMapProblemOptions po;
+  po.map = so;
+  const auto problem = [&](const ReturnMapProblemOptions& opt) {
+    return return_map_problem(walker, "slope", 0, y, opt, CompassTouchdownChart{});
+  };
+  const auto pr = problem(po);
+  // The section chart: three unknowns, no trivial multiplier (no section 0).
+  ASSERT_EQ(pr.n, 3);
+  EXPECT_TRUE(pr.trivial_multipliers.empty());
+  EXPECT_TRUE(pr.fixed_point_form);
+  const ContinuationResult r = continue_branch(pr, y0, P.slope, o);
   EXPECT_EQ(r.status, BranchStatus::ReachedBound);
   ASSERT_EQ(r.special.size(), 1u);
   const SpecialPoint& pd = r.special[0];
@@ -211,28 +232,31 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
   EXPECT_LE(pd.accuracy, 1e-8);
   EXPECT_GT(pd.point.mu * 180.0 / std::numbers::pi, 4.0);  // Goswami et al.: between 4 and 5 deg
   EXPECT_LT(pd.point.mu * 180.0 / std::numbers::pi, 5.0);
-  // Independent multipliers at the located point.
+  // Independent multipliers at the located point: saltation matrices along the orbit, in the
+  // canonical chart at z = (q1, 2 slope - q1, p1, p2).
   CompassParams Q = P;
   Q.slope = pd.point.mu;
-  const State4<double> zpd = state_of(Q, pd.point.x);
+  const CompassSystem at_pd = testing::passive_compass(Q, ResetKind::Impact);
+  const std::array<double, 4> zpd{pd.point.x[0], 2.0 * Q.slope - pd.point.x[0], pd.point.x[1],
+                                  pd.point.x[2]};
   FloquetOptions fo;
-  const FloquetResult f = stride_floquet(Q, zpd, StrideReset::Impact, 1, fo);
+  fo.method = FloquetMethod::Saltation;
+  const FloquetResult f = return_map_floquet(at_pd, zpd, 0, 1, fo, CompassCanonicalChart{});
   ASSERT_TRUE(f.ok) << f.status_text();
   double nearest = 1e9;
   for (const auto& l : f.multipliers) nearest = std::min(nearest, std::abs(l + 1.0));
   EXPECT_LE(nearest, 1e-6);
   // A second tolerance (1e-12 instead of 1e-13): the located slope is that of the computed map;
   // the shift between the two tolerances estimates its integration error.
-  CompassMapOptions mo12 = mo;
-  mo12.stride.rtol = mo12.stride.atol = 1e-12;
-  const ContinuationResult r12 = continue_branch(
-      compass_fixed_point_problem(P, CompassParam::Slope, mo12), section_of(z), P.slope, o);
+  ReturnMapProblemOptions po12 = po;
+  po12.map.rtol = po12.map.atol = 1e-12;
+  const ContinuationResult r12 = continue_branch(problem(po12), y0, P.slope, o);
   ASSERT_EQ(r12.special.size(), 1u);
   EXPECT_LE(std::abs(r12.special[0].point.mu - pd.point.mu), 1e-7);
   // The period-2 branch.
-  CompassMapOptions m2 = mo;
-  m2.strides = 2;
-  const auto p2 = compass_fixed_point_problem(P, CompassParam::Slope, m2);
+  ReturnMapProblemOptions po2 = po;
+  po2.k = 2;
+  const auto p2 = problem(po2);
   const SwitchResult sw = switch_at_period_doubling(p2, pd, o);
   ASSERT_TRUE(sw.ok) << sw.status_text();
   EXPECT_LE(p2.eval(sw.start.x, sw.start.mu).G.norm(), 1e-10);
@@ -242,31 +266,42 @@ TEST(Bifurcation, PassiveCompassFirstPeriodDoubling) {
 
 // Symmetric orbits of F∘R on level ground: F∘R is an involution of the section (R∘F∘R = F^-1),
 // so (F∘R)^2 = id even away from its fixed points, and at a fixed point the multipliers are
-// {1, 1, -1}; along the family of fixed q1* the energy has a minimum (a fold in H0).
+// {1, 1, -1}; along the family of fixed q1* the energy has a minimum (a fold in H0). The family
+// is symmetric_family_problem of the passive CompassSystem (reset R = ResetKind::Ideal) in
+// CompassTouchdownChart.
 TEST(Bifurcation, SymmetricOrbitsOfTheMirrorMapAreInvolutionFixedPoints) {
   CompassParams P;  // Fig. 3: m1 2, m2 1.2, L 0.4, b 0.2, level ground
-  const StrideOptions so;
+  const CompassSystem level = testing::passive_compass(P, ResetKind::Ideal);
+  const MapOptions so;
   // A section point from Fix(R): w = (0, 0, p) flowed to touchdown is a fixed point of F∘R.
   const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 1.2, -5.0});
-  const State4<double> z = stride_map(P, w, StrideReset::None, so).z;
-  const auto S = [&](const State4<double>& a) { return stride_map(P, a, StrideReset::Mirror, so); };
+  const State4<double> z =
+      testing::canonical_stride(testing::passive_compass(P, ResetKind::None), w).x;
+  const auto S = [&](const State4<double>& a) { return testing::canonical_stride(level, a); };
   // Off the fixed set: F∘R moves the point, (F∘R)^2 brings it back.
   State4<double> y = z;
   y[2] += 0.05;
   const auto s1 = S(y);
   ASSERT_TRUE(s1.ok());
-  const auto s2 = S(s1.z);
+  const auto s2 = S(s1.x);
   ASSERT_TRUE(s2.ok());
   double d1 = 0.0, d2 = 0.0;
   for (int i = 0; i < 4; ++i) {
-    d1 += std::pow(s1.z[i] - y[i], 2);
-    d2 += std::pow(s2.z[i] - y[i], 2);
+    d1 += std::pow(s1.x[i] - y[i], 2);
+    d2 += std::pow(s2.x[i] - y[i], 2);
   }
   EXPECT_GT(std::sqrt(d1), 1e-3);
   EXPECT_LE(std::sqrt(d2), 1e-10);
   // The family along H0 at this q1*: multipliers {1, 1, -1} and one fold (the minimum of H0).
-  const double H = energy_of(P, z);
-  const auto pe = symmetric_family_problem(P, SymmetricFamily::AlongEnergy, z[0], so);
+  const double H = level.energy(compass::to_velocity(P, z));
+  SymmetricFamilyOptions fo;
+  fo.component = 0;
+  fo.parameter = FamilyParameter::Energy;
+  fo.fixed = z[0];
+  fo.map = so;
+  const auto pe = symmetric_family_problem(level, 0, fo, CompassTouchdownChart{});
+  EXPECT_EQ(pe.n, 2);
+  EXPECT_EQ(pe.trivial_multipliers, (std::vector<double>{1.0, 1.0, -1.0}));
   ContinuationOptions o;
   o.mu_min = H - 2.0;
   o.mu_max = H + 1.0;
@@ -292,7 +327,75 @@ TEST(Bifurcation, SymmetricOrbitsOfTheMirrorMapAreInvolutionFixedPoints) {
     std::complex<double> prod = q.multipliers[0] * q.multipliers[1] * q.multipliers[2];
     EXPECT_NEAR(prod.real(), -1.0, 1e-7);
     EXPECT_LE(q.map_residual, 1e-9);
+    // The point is on its family: q1* held, the energy at the continued H0.
+    ASSERT_EQ(q.state.size(), 3);
+    EXPECT_EQ(q.state[0], z[0]);
+    const std::array<double, 3> yq{q.state[0], q.state[1], q.state[2]};
+    EXPECT_NEAR(level.energy(CompassTouchdownChart{}.to_state(level, yq)), q.mu, 1e-9);
   }
+}
+
+// The family continued in q1* at a fixed energy (FamilyParameter::Component): every point is a
+// symmetric orbit (|S(z) - z| <= 1e-9) at q1* = mu with the energy held, its multipliers the
+// trivial {1, 1, -1}.
+TEST(Bifurcation, SymmetricFamilyAlongQ1HoldsTheEnergy) {
+  CompassParams P;  // Fig. 3
+  const CompassSystem level = testing::passive_compass(P, ResetKind::Ideal);
+  const State4<double> w = compass::to_canonical(P, State4<double>{0.0, 0.0, 1.2, -5.0});
+  const State4<double> z =
+      testing::canonical_stride(testing::passive_compass(P, ResetKind::None), w).x;
+  const double H = level.energy(compass::to_velocity(P, z));
+  SymmetricFamilyOptions fo;
+  fo.component = 0;
+  fo.parameter = FamilyParameter::Component;
+  fo.fixed = H;
+  const auto pq = symmetric_family_problem(level, 0, fo, CompassTouchdownChart{});
+  ContinuationOptions o;
+  o.mu_min = z[0] - 0.1;
+  o.mu_max = z[0] + 0.1;
+  o.ds_initial = 0.01;
+  o.ds_max = 0.02;
+  o.max_points = 12;
+  const ContinuationResult r = continue_branch(pq, Eigen::Vector2d(z[2], z[3]), z[0], o);
+  int converged = 0;
+  for (const auto& q : r.points) {
+    if (!q.converged()) continue;
+    ++converged;
+    ASSERT_EQ(q.state.size(), 3);
+    EXPECT_EQ(q.state[0], q.mu);
+    const std::array<double, 3> yq{q.state[0], q.state[1], q.state[2]};
+    EXPECT_NEAR(level.energy(CompassTouchdownChart{}.to_state(level, yq)), H, 1e-9);
+    EXPECT_LE(q.map_residual, 1e-9);
+    EXPECT_TRUE(nontrivial_multipliers(q.multipliers, pq.trivial_multipliers).empty());
+  }
+  EXPECT_GE(converged, 5);
+}
+
+// The family problem's premises: a system that does not conserve its energy (the impact reset, a
+// slope) is refused, and so are invalid options.
+TEST(Bifurcation, SymmetricFamilyProblemRefusesANonConservativeSystem) {
+  CompassParams P;
+  const CompassTouchdownChart chart;
+  SymmetricFamilyOptions fo;
+  fo.fixed = 0.5;
+  EXPECT_THROW(
+      symmetric_family_problem(testing::passive_compass(P, ResetKind::Impact), 0, fo, chart),
+      InvalidArgument);
+  CompassParams sloped = P;
+  sloped.slope = 0.05;
+  EXPECT_THROW(
+      symmetric_family_problem(testing::passive_compass(sloped, ResetKind::Ideal), 0, fo, chart),
+      InvalidArgument);
+  SymmetricFamilyOptions bad = fo;
+  bad.component = 3;
+  EXPECT_THROW(
+      symmetric_family_problem(testing::passive_compass(P, ResetKind::Ideal), 0, bad, chart),
+      InvalidArgument);
+  bad = fo;
+  bad.fixed = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(
+      symmetric_family_problem(testing::passive_compass(P, ResetKind::Ideal), 0, bad, chart),
+      InvalidArgument);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "swc/hybrid/compass_charts.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/hybrid_system.h"
 #include "swc/models/rimless_wheel.h"
@@ -49,7 +50,7 @@ TEST(ParameterDerivative, RimlessWheelGmuIsTheClosedFormAndMatchesCentralDiffere
   // Central differences of the double map at the same point (4th order).
   const auto P_at = [&](double m) {
     const RimlessWheel q = w.with_parameter("gamma", m);
-    const auto r = section_map(q, std::array<double, 2>{x[0], x[1]}, 0, 1, StrideOptions{});
+    const auto r = section_map(q, std::array<double, 2>{x[0], x[1]}, 0, 1, MapOptions{});
     EXPECT_TRUE(r.ok()) << r.message;
     return r.x;
   };
@@ -72,7 +73,7 @@ double gmu_vs_central_differences(const Sys& sys, const std::string& param, int 
   EXPECT_TRUE(e.ok()) << e.failure;
   if (!e.ok()) return 1.0;
   const auto P_at = [&](double m) {
-    const auto r = section_map(sys.with_parameter(param, m), x, guard, 1, StrideOptions{});
+    const auto r = section_map(sys.with_parameter(param, m), x, guard, 1, MapOptions{});
     EXPECT_TRUE(r.ok()) << r.message;
     return r.x;
   };
@@ -92,7 +93,7 @@ TEST(ParameterDerivative, CompassModelAndControllerParametersAreExact) {
   passive.model = CompassParams{10.0, 5.0, 1.0, 0.5, 9.81, 0.05235987755982988};
   const CompassSystem walker(passive);
   const std::array<double, 4> post{-0.2186688029, 0.3233885581, 1.0923835899, 0.3773739489};
-  const auto pre = flow_to_event(walker, 0.0, post, std::optional<int>(0), StrideOptions{});
+  const auto pre = flow_to_event(walker, 0.0, post, std::optional<int>(0), MapOptions{});
   ASSERT_EQ(pre.status, SectionStatus::Ok) << pre.message;
   for (const char* p : {"m1", "m2", "L", "b", "g", "slope"}) {
     const double d = gmu_vs_central_differences(walker, p, 0, pre.x, 1e-4);
@@ -108,6 +109,41 @@ TEST(ParameterDerivative, CompassModelAndControllerParametersAreExact) {
   for (const char* p : {"qbar", "kp", "kd", "m1"}) {
     const double d = gmu_vs_central_differences(loop, p, 0, x, p[0] == 'k' ? 1e-2 : 1e-4);
     EXPECT_LE(d, 1e-7) << p;
+  }
+}
+
+// The compass in its touchdown chart (CompassTouchdownChart, y = (q1, p1, p2) with
+// q2 = 2 slope - q1, hybrid/compass_charts.h), the coordinates of its continuation: G_mu of
+// return_map_problem includes how the chart moves with the parameter (for the slope the section
+// itself moves), against 4th-order central differences of the double chart map P_C at the same y.
+TEST(ParameterDerivative, CompassTouchdownChartGmuIncludesTheMovingSection) {
+  CompassSystemConfig passive;
+  passive.model = CompassParams{10.0, 5.0, 1.0, 0.5, 9.81, 0.05235987755982988};
+  const CompassSystem walker(passive);
+  const CompassTouchdownChart chart;
+  const std::array<double, 4> post{-0.2186688029, 0.3233885581, 1.0923835899, 0.3773739489};
+  const auto pre = flow_to_event(walker, 0.0, post, std::optional<int>(0), MapOptions{});
+  ASSERT_EQ(pre.status, SectionStatus::Ok) << pre.message;
+  const std::array<double, 3> y = chart.to_chart(walker, pre.x);
+  for (const char* p : {"m1", "m2", "L", "b", "g", "slope"}) {
+    const ContinuationProblem pr = return_map_problem(walker, p, 0, y, {}, chart);
+    ASSERT_EQ(pr.n, 3);
+    const double mu = walker.parameter(p);
+    const ContinuationEval e = pr.eval(Eigen::Vector3d(y[0], y[1], y[2]), mu);
+    ASSERT_TRUE(e.ok()) << e.failure;
+    const auto P_at = [&](double m) {
+      std::array<double, 3> out{};
+      const auto r = chart_map(walker.with_parameter(p, m), chart, y, 0, 1, MapOptions{}, &out);
+      EXPECT_TRUE(r.ok()) << r.message;
+      return out;
+    };
+    const double h = 1e-4;
+    const auto a = P_at(mu + h), b = P_at(mu - h), a2 = P_at(mu + 2 * h), b2 = P_at(mu - 2 * h);
+    for (int i = 0; i < 3; ++i) {
+      const double cd = (8.0 * (a[i] - b[i]) - (a2[i] - b2[i])) / (12.0 * h);
+      EXPECT_LE(std::abs(e.Gmu[i] - cd) / std::max(1.0, std::abs(cd)), 1e-7)
+          << p << ", component " << i << ": " << e.Gmu[i] << " vs " << cd;
+    }
   }
 }
 
