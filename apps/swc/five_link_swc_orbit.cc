@@ -88,15 +88,16 @@ void add_five_link_swc_orbit_options(CLI::App& cmd, FiveLinkSwcOrbitArgs& a) {
   cmd.add_option("--settle", a.settle,
                  "Five-link SWC orbits without --x0: the run [s] whose last exchange is the guess")
       ->capture_default_str();
-  cmd.add_option("--samples", a.samples,
-                 "Five-link SWC orbits: dense-output samples per step of the ground reaction")
+  cmd.add_option("--reaction-samples,--samples", a.samples,
+                 "Five-link SWC orbits: dense-output samples per step of the ground reaction "
+                 "(also spelled --samples)")
       ->capture_default_str();
 }
 
 const std::vector<std::string>& five_link_swc_orbit_flags() {
   static const std::vector<std::string> f = [] {
     std::vector<std::string> v = five_link_swc_flags();
-    for (const char* s : {"--ground", "--settle", "--samples"}) v.emplace_back(s);
+    for (const char* s : {"--ground", "--settle", "--reaction-samples"}) v.emplace_back(s);
     return v;
   }();
   return f;
@@ -125,7 +126,7 @@ FiveLinkSwcConfig five_link_swc_orbit_config(const std::string& controller, doub
   c.ground_guards = a.ground == "check";
   require(std::isfinite(a.settle) && a.settle > 0.0 && a.settle <= 1000.0, "--settle", a.settle,
           "0 < settle <= 1000 [s]");
-  require(a.samples >= 10 && a.samples <= 100000, "--samples", a.samples,
+  require(a.samples >= 10 && a.samples <= 100000, "--reaction-samples", a.samples,
           "10 <= samples <= 100000 per step");
   c.validate();
   return c;

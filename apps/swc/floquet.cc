@@ -49,7 +49,7 @@ std::vector<double> read_state(const std::string& path, int row,
                           std::to_string(t.rows.size()) + " (the data rows of " + path + ")");
   const std::size_t r = static_cast<std::size_t>(row);
   const int st = t.column("status");
-  if (st >= 0 && t.rows[r].cells[st] != "converged")
+  if (st >= 0 && t.rows[r].cells[st] != orbits::to_string(orbits::FixedPointStatus::Converged))
     throw InvalidArgument("--from '" + path + "' line " + std::to_string(t.rows[r].line) +
                           " (row " + std::to_string(row) + ") has status " + t.rows[r].cells[st] +
                           ": expected a converged point");

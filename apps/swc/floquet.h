@@ -2,8 +2,8 @@
 // one passive periodic orbit, read from a `swc fixed-point` CSV row (--from FILE --row i) or
 // solved on the spot from a guess (--x0, the options of `swc fixed-point`).
 //
-// Routes (--method): saltation, jet, fd (orbits/floquet.h) and cvodes
-// (orbits/stride_sensitivity.h).
+// Routes (--method): saltation, jet, fd and cvodes (orbits/floquet.h, return_map_floquet; the
+// compass in its canonical chart, hybrid/compass_charts.h).
 // --compare runs all four and prints each route's multipliers and its largest difference from the
 // saltation route (multipliers matched to the nearest, so a reordering of equal moduli does not
 // count as a difference): orbits::compare_floquet_routes (orbits/floquet_routes.h).

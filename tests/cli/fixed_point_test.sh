@@ -57,11 +57,11 @@ rc=$?
 [ "$(rows_of nc.csv | wc -l)" -eq 1 ] || fail "non-converging: expected one row"
 rows_of nc.csv | awk -F, '$9 == "converged" || $13 != "nan" { exit 1 }' ||
   fail "non-converging row: $(rows_of nc.csv)"
-# A guess whose first stride falls: status guess_stride_fell, exit 1.
+# A guess whose first stride falls (the terminal fall guard): status guess_flow_terminal, exit 1.
 "$SWC" fixed-point --model "$MODEL" --x0=-1.2,-1.2,0,0 --out fell.csv 2>/dev/null
 [ "$?" -eq 1 ] || fail "falling guess: expected exit 1"
 [ "$(rows_of fell.csv | wc -l)" -eq 1 ] || fail "falling guess: expected one row"
-rows_of fell.csv | awk -F, '$9 != "guess_stride_fell" { exit 1 }' ||
+rows_of fell.csv | awk -F, '$9 != "guess_flow_terminal" { exit 1 }' ||
   fail "falling guess row: $(rows_of fell.csv)"
 
 # Bad input: exit 2, one error line, no file.

@@ -96,20 +96,18 @@ TEST(StatusNames, FloquetStatus) {
   expect_names<FloquetStatus>(
       {{FloquetStatus::Ok, "ok"},
        {FloquetStatus::NotComputed, "not_computed"},
-       {FloquetStatus::StrideFailure, "stride_failure"},
        {FloquetStatus::SectionFailure, "section_failure"},
        {FloquetStatus::NotClosed, "not_closed"},
        {FloquetStatus::MonodromyFailure, "monodromy_failure"},
        {FloquetStatus::CvodesFailure, "cvodes_failure"},
-       {FloquetStatus::StrideFailureInDerivative, "stride_failure_in_derivative"},
        {FloquetStatus::SectionFailureInDerivative, "section_failure_in_derivative"},
        {FloquetStatus::NonFinite, "non_finite"}});
-  EXPECT_EQ(status_text(FloquetStatus::StrideFailure, "fell"), "stride_fell");
+  EXPECT_EQ(status_text(FloquetStatus::SectionFailure, "terminal"), "section_terminal");
   EXPECT_EQ(status_text(FloquetStatus::SectionFailure, "no_event"), "section_no_event");
   EXPECT_EQ(status_text(FloquetStatus::MonodromyFailure, "grazing"), "monodromy_grazing");
   EXPECT_EQ(status_text(FloquetStatus::CvodesFailure, "step_failure"), "cvodes_step_failure");
   EXPECT_EQ(status_text(FloquetStatus::NotClosed, "ignored"), "not_closed");
-  EXPECT_EQ(status_text(FloquetStatus::StrideFailure, ""), "stride_failure");
+  EXPECT_EQ(status_text(FloquetStatus::SectionFailure, ""), "section_failure");
   const FloquetResult r;
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status_text(), "not_computed");

@@ -1,6 +1,6 @@
 // lib/src/integrate/cvodes_event_loop.h (private) — the one CVODES event loop of swc: hybrid runs
-// (integrate/cvodes.h) and forward sensitivities (orbits/section_sensitivity.h,
-// orbits/stride_sensitivity.h) are options of it.
+// (integrate/cvodes.h) and forward sensitivities (orbits/section_sensitivity.h) are options of
+// it.
 //
 // The loop integrates dx/dt = f(t, x) step by step with CVode (CV_ONE_STEP), samples the guards
 // on each accepted step's interpolant and takes the first admissible crossing in its direction

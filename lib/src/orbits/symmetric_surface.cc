@@ -15,6 +15,7 @@
 #include "swc/hybrid/compass_charts.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/batch.h"
+#include "swc/orbits/instances.h"
 #include "swc/run/session.h"
 
 namespace swc::orbits {

@@ -5,7 +5,7 @@
 //   HybridRunResult<4> r = swc::integrate_cvodes(sys, 0.0, x0, opt);
 //
 // One loop. integrate_cvodes, integrate_cvodes_sensitivity and the CVODES sensitivity routes of
-// orbits/section_sensitivity.h and orbits/stride_sensitivity.h all run the one CVODES event loop
+// orbits/section_sensitivity.h all run the one CVODES event loop
 // of lib/src/integrate/cvodes_event_loop.h; sensitivities are an option of it.
 //
 // Flow. Between events dx/dt = f(t, x) is integrated by CVODES with BDF of orders 1..5

@@ -6,8 +6,8 @@
 // (n x n) and G_mu (n), and, for fixed points of a return map S, the map's Jacobian DS (m x m) on
 // its section, whose eigenvalues are the Floquet multipliers. For a fixed-point problem in
 // "fixed point form" x is the section state and G = S(x; mu) - x, so G_x = DS - I; other problems
-// (families of a conservative map with a constraint, orbits/parametrised_map.h) carry DS for the
-// multipliers only. The corrector does not care how G is computed: single shooting of (F∘pre)^k
+// (families of a conservative map with a constraint, orbits/symmetric_family.h) carry DS for the
+// multipliers only. The corrector does not care how G is computed: single shooting of P^k
 // or multiple shooting plug in as different eval functions.
 //
 // Predictor-corrector. y = (x, mu). At a converged point y_a with unit tangent t_a (the null
@@ -172,11 +172,11 @@ struct BranchPoint {
   Stability stability = Stability::NotAvailable;
   PointType type = PointType::Regular;  ///< Start, Regular, End, or a special point's type
   CorrectorStatus status = CorrectorStatus::Converged;  ///< Converged or why the attempt failed
-  std::string failure;  ///< EvalFailure: the evaluation's failure; StartFailure: why (else empty)
-  double residual = 0.0;             ///< |G|_2
-  double map_residual = 0.0;         ///< |S(z) - z|_2 (= residual for fixed-point form)
-  int iterations = 0;                ///< Newton iterations of its corrector
-  double arclength = 0.0;            ///< accumulated arclength from the start
+  std::string failure;    ///< EvalFailure: the evaluation's failure; StartFailure: why (else empty)
+  double residual = 0.0;  ///< |G|_2
+  double map_residual = 0.0;  ///< |S(z) - z|_2 (= residual for fixed-point form)
+  int iterations = 0;         ///< Newton iterations of its corrector
+  double arclength = 0.0;     ///< accumulated arclength from the start
   double psi_lp = 0.0, psi_bp = 0.0, psi_pd = 0.0, psi_ns = 0.0;  ///< test functions
   bool converged() const { return status == CorrectorStatus::Converged; }
   /// The status cell: status_text(status, failure), e.g. "converged", "eval_failure: stride_fell".
@@ -186,7 +186,7 @@ struct BranchPoint {
 /// A located special point.
 struct SpecialPoint {
   PointType type = PointType::Fold;  ///< Fold, BranchPoint, PeriodDoubling or NeimarkSacker
-  BranchPoint point;  ///< the located point (converged)
+  BranchPoint point;                 ///< the located point (converged)
   std::vector<std::complex<double>> crossing;  ///< the multiplier(s) that crossed
   Symmetry symmetry = Symmetry::NotAvailable;  ///< of null_vector (BP, PD)
   double accuracy = 0.0;                       ///< final parameter bracket [units of mu]

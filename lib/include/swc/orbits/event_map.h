@@ -1,7 +1,7 @@
 // swc/orbits/event_map.h — the first-event map of any system of the hybrid-system concept
-// (hybrid/compass_system.h) on any scalar type, with the derivative through the event time: the
-// generic counterpart of orbits/stride_map.h, used for return maps of test systems (e.g. the
-// bouncing ball on a vibrating table of tests/common/canonical_systems.h).
+// (hybrid/hybrid_system.h) on any scalar type, with the derivative through the event time, used
+// for return maps of test systems (e.g. the bouncing ball on a vibrating table of
+// tests/common/canonical_systems.h).
 //
 // P(x0) = reset_i(phi_t*(x0)): the flow of sys.rhs from x0 (t = 0) to the first admissible
 // crossing of guard `guard` in its direction, then that guard's reset (when apply_reset). Other

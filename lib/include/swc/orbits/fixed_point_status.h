@@ -1,6 +1,6 @@
 // swc/orbits/fixed_point_status.h — how a shooting solve ended: one enum for every fixed-point
-// solver (orbits/periodic_orbit.h; the compass solves of orbits/shooting.h and
-// orbits/multiple_shooting.h print the same names).
+// solver (single shooting, orbits/periodic_orbit.h, and multiple shooting,
+// orbits/periodic_orbit_multiple.h, in any chart).
 #pragma once
 
 namespace swc::orbits {

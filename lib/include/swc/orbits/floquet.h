@@ -1,29 +1,33 @@
 // swc/orbits/floquet.h — Floquet multipliers, exponents, eigenvectors, an accuracy certificate and
-// a stability class for periodic orbits of the compass biped (passive stride maps and closed-loop
-// CompassSystem orbits).
+// a stability class for periodic orbits of any differentiable hybrid system, by four routes.
 //
-// What is computed. For a period-k orbit through z (canonical (q1, q2, p1, p2), on the touchdown
-// guard, BEFORE the reset `pre` is applied: the same z that stride_map(P, z, pre, opt, k) takes),
-// the multipliers are the eigenvalues of the Jacobian J of the stride map S = (F∘pre)^k on its
-// section (orbits/stride_map.h), sorted by decreasing modulus (ties: larger real part, then larger
-// imaginary part first). S maps into the guard surface q1 + q2 = 2 slope, so J always has the
-// trivial multiplier 0, whose left eigenvector is grad g = (1, 1, 0, 0); it is kept in the list
-// (the last one, normally) and marked by FloquetResult::trivial_index. The remaining three are the
-// multipliers of the Poincaré map on the 3-D section.
+// What is computed. For a period-k orbit through x (on reset guard `guard`, BEFORE its reset: the
+// x that section_map(sys, x, guard, k) takes, orbits/section_map.h), the multipliers are the
+// eigenvalues of the Jacobian J of the k-fold return map P on its section, sorted by decreasing
+// modulus (ties: larger real part, then larger imaginary part first). P maps into the guard
+// surface, so J always has the trivial multiplier 0, whose left eigenvector is grad g; it is kept
+// in the list (the last one, normally) and marked by FloquetResult::trivial_index. The others are
+// the multipliers of the Poincaré map on the (N-1)-dimensional section. With a chart
+// (orbits/chart.h) x is given in the chart's coordinates and J is that of the map in them; the
+// compass's stride map S = (F∘pre)^k of canonical z = (q1, q2, p1, p2) (eqs. 9, 10, 16) is the
+// return map of CompassSystem's touchdown guard in CompassCanonicalChart
+// (hybrid/compass_charts.h), whose trivial 0 has the left eigenvector (1, 1, 0, 0).
 //
-// Three routes (FloquetOptions::method), for cross-checking:
+// Four routes (FloquetOptions::method), for cross-checking:
 //   Saltation          (default) variational equations + saltation matrices along the orbit
-//                      (orbits/monodromy.h), on the velocity form, converted to canonical
-//                      coordinates with the Jacobian C = d(to_canonical)/dx at z; the eigenvalues
-//                      of the product of the per-segment factors by periodic QR
-//                      (orbits/periodic_schur.h), without forming the product. Also gives the
-//                      full-state monodromy and its trivial multiplier 1 (flow direction).
-//   Jet                J = d S / dz from stride_map<ceres::Jet<double, 4>> (the derivative of the
+//                      (orbits/monodromy.h), in the state's coordinates, converted to the
+//                      chart's with D = d(to_chart)/dx at x (D J D^-1); the eigenvalues of the
+//                      product of the per-segment factors by periodic QR (orbits/periodic_schur.h),
+//                      without forming the product. Also gives the full-state monodromy and its
+//                      trivial multiplier 1 (flow direction).
+//   Jet                J = dP/dx from section_map on ceres::Jet<double, N> (the derivative of the
 //                      computed map through the integrator and the event time); eigenvalues by
-//                      Eigen on the formed 4x4 matrix.
-//   CentralDifference  J from fourth-order central differences of stride_map<double>,
-//                      (8 (S(z+h) - S(z-h)) - (S(z+2h) - S(z-2h))) / 12h, step
-//                      h_j = fd_step max(1, |z_j|); eigenvalues by Eigen.
+//                      Eigen on the formed N x N matrix.
+//   CentralDifference  J from fourth-order central differences of section_map<double>,
+//                      (8 (P(x+h) - P(x-h)) - (P(x+2h) - P(x-2h))) / 12h, step
+//                      h_j = fd_step max(1, |x_j|); eigenvalues by Eigen.
+//   Cvodes             J from CVODES forward sensitivities of the same return map
+//                      (orbits/section_sensitivity.h), converted as for Saltation.
 //
 // Exponents: log(lambda) / T with the principal complex log (T = the sum of the k flow times);
 // -inf real part for lambda = 0.
@@ -32,20 +36,19 @@
 //   section_trivial  |lambda_0|, the trivial multiplier of J (every route);
 //   full_trivial     min_i |lambda_i(M) - 1| over the full-state monodromy's multipliers (its
 //                    flow multiplier; Saltation only, else -1). On a family of periodic orbits
-//                    whose period varies along the family (every conservative case here) the
+//                    whose period varies along the family (every conservative case) the
 //                    eigenvalue 1 of the full-state monodromy is defective (a Jordan block: M v = v
 //                    + c f), so it is computed only to about sqrt(eps |M|) ~ 1e-8; the section map
 //                    has no such block.
-//   energy_trivial   conservative orbits: |lambda_E - 1|, lambda_E the multiplier carrying the
-//                    largest part of dH0 in the left eigenbasis (|dH0 . v_i| |u_i|; H0 is conserved
-//                    by the flow and by the mirror on level ground, so dH0 lies in the left
-//                    eigenspace of 1), else -1;
-//   pair_defect      conservative orbits: the nontrivial multipliers other than lambda_E come
-//                    in a pair (lambda_a, lambda_b). For the mirror reset R (anti-symplectic:
-//                    R^T J R = -J) the return map restricted to an energy level and the section is
-//                    anti-area-preserving, so lambda_a lambda_b = -1; pair_defect is
-//                    |lambda_a lambda_b + 1|. (A symplectic reset would give +1.) -1 when not
-//                    conservative.
+//   energy_trivial   conservative orbits (a ConservativeSystem whose conserves_energy() holds,
+//                    hybrid/hybrid_system.h): |lambda_E - 1|, lambda_E the multiplier carrying the
+//                    largest part of dH in the left eigenbasis (|dH . v_i| |u_i|; H is conserved
+//                    by the flow and the reset, so dH lies in the left eigenspace of 1), else -1;
+//   pair_defect      conservative orbits: the nontrivial multipliers other than lambda_E have the
+//                    product energy_pair_product() (for the compass's mirror R, anti-symplectic:
+//                    R^T J R = -J, the return map restricted to an energy level and the section
+//                    is anti-area-preserving, so lambda_a lambda_b = -1); pair_defect is
+//                    |prod - energy_pair_product()|. -1 when not conservative.
 //   certificate      max(section_trivial, energy_trivial, pair_defect) over those that apply.
 //   det_full         det of the full-state monodromy (Saltation only; NaN otherwise).
 //
@@ -58,9 +61,8 @@
 //   dissipative:   Stable      max |lambda| < 1 - unit_tol;
 //                  Unstable    max |lambda| > 1 + unit_tol;
 //                  Undetermined  otherwise (within the tolerance of the unit circle).
-// stride_floquet and system_floquet classify the nontrivial multipliers: for dissipative orbits
-// the three besides the section's trivial 0; for conservative ones the pair (lambda_a, lambda_b)
-// left after removing the trivial 0 and lambda_E.
+// Dissipative orbits classify the multipliers besides the section's trivial 0; conservative ones
+// the pair left after removing the trivial 0 and lambda_E.
 //
 // Measured (tests/orbits/floquet_test.cc): every symmetric orbit of the passive compass tested
 // (Fig. 3 parameters, mirror reset, level ground) has section multipliers {-1, 1, 1, 0}: lambda_E
@@ -70,22 +72,12 @@
 // 1 (the period varies along the family), so full_trivial for these orbits is the distance of
 // the nearest computed eigenvalue to 1.
 //
-// Conservative: pre == Mirror with slope == 0 (stride_floquet), or a CompassSystem with controller
-// None and reset Ideal on level ground (system_floquet).
-//
-// Closed-loop orbits (system_floquet): x in velocity form on guard `guard` of sys, BEFORE its
-// reset; the orbit applies the reset, flows to the next firing of the same guard, k times (any
-// other guard firing first, or a terminal guard, ends with a status). The multipliers are those of
-// the section map of that guard (velocity coordinates; the eigenvalues do not depend on the
-// coordinates). Routes: Saltation (monodromy.h), Jet and CentralDifference of the generic section
-// map (orbits/section_map.h).
-//
-// Failure: a stride that fails, or an orbit that does not close (|S(z) - z|_2 > closure_tol), or a
-// non-finite Jacobian gives ok = false with status "stride_<status>" / "not_closed" /
-// "non_finite"; the multipliers are then empty. Bad options throw swc::InvalidArgument.
+// Failure: a return map that fails, an orbit that does not close (|P(x) - x|_2 > closure_tol),
+// or a non-finite Jacobian gives ok = false with a status (see return_map_floquet below); the
+// multipliers are then empty. Bad options throw swc::InvalidArgument.
 //
 //   FloquetOptions fo;                                   // saltation route
-//   FloquetResult r = stride_floquet(P, s.z, StrideReset::Mirror, 1, fo);
+//   FloquetResult r = return_map_floquet(compass, z, 0, 1, fo, CompassCanonicalChart{});
 //   if (r.ok) for (auto l : r.multipliers) ...;  r.certificate; to_string(r.classification);
 #pragma once
 
@@ -102,15 +94,13 @@
 
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
-#include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/hybrid_system.h"
-#include "swc/models/compass.h"
 #include "swc/orbits/chart.h"
+#include "swc/orbits/map_options.h"
 #include "swc/orbits/monodromy.h"
 #include "swc/orbits/periodic_schur.h"
 #include "swc/orbits/section_map.h"
 #include "swc/orbits/section_sensitivity.h"
-#include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
 
@@ -122,33 +112,29 @@ enum class FloquetMethod {
   Saltation,
   Jet,
   CentralDifference,
-  Cvodes,  ///< CVODES forward sensitivities of the return map (orbits/section_sensitivity.h);
-           ///< return_map_floquet and system_floquet (stride_floquet: orbits/stride_sensitivity.h)
+  Cvodes,  ///< CVODES forward sensitivities of the return map (orbits/section_sensitivity.h)
 };
 /// "saltation", "jet", "central_difference", "cvodes".
 const char* to_string(FloquetMethod m);
 
-/// How a Floquet computation ended. A failing stage (stride map, return map, monodromy, CVODES)
-/// keeps its own status name in FloquetResult::cause; the status cell is then
-/// "<stage>_<cause>", e.g. "stride_fell", "section_no_event", "monodromy_grazing" (status_text).
+/// How a Floquet computation ended. A failing stage (return map, monodromy, CVODES) keeps its own
+/// status name in FloquetResult::cause; the status cell is then "<stage>_<cause>", e.g.
+/// "section_terminal", "section_no_event", "monodromy_grazing" (status_text).
 enum class FloquetStatus {
   Ok,
   NotComputed,                 ///< no computation was run (set by callers; the default)
-  StrideFailure,               ///< the stride map failed at z: "stride_<StrideStatus>"
   SectionFailure,              ///< the return map failed at x: "section_<SectionStatus>"
   NotClosed,                   ///< |S(z) - z|_2 > closure_tol
   MonodromyFailure,            ///< hybrid_monodromy failed: "monodromy_<MonodromyStatus>"
   CvodesFailure,               ///< CVODES sensitivities failed: "cvodes_<SensitivityStatus>"
-  StrideFailureInDerivative,   ///< a stride map of the Jet/difference Jacobian failed
   SectionFailureInDerivative,  ///< a return map of the Jet/difference Jacobian failed
   NonFinite,                   ///< the Jacobian is not finite
 };
-/// "ok", "not_computed", "stride_failure", "section_failure", "not_closed", "monodromy_failure",
-/// "cvodes_failure", "stride_failure_in_derivative", "section_failure_in_derivative",
-/// "non_finite".
+/// "ok", "not_computed", "section_failure", "not_closed", "monodromy_failure", "cvodes_failure",
+/// "section_failure_in_derivative", "non_finite".
 const char* to_string(FloquetStatus s);
-/// The status cell: "<stage>_<cause>" for a stage failure with a cause (stride, section,
-/// monodromy, cvodes), else to_string(s).
+/// The status cell: "<stage>_<cause>" for a stage failure with a cause (section, monodromy,
+/// cvodes), else to_string(s).
 std::string status_text(FloquetStatus s, const std::string& cause);
 
 struct FloquetOptions {
@@ -189,24 +175,6 @@ struct FloquetResult {
   std::vector<std::complex<double>> full_multipliers;  ///< eig(M) (Saltation), sorted
 };
 
-/// The multipliers of the period-k orbit of (F∘pre)^k through z (see the top of this header).
-/// @throws swc::InvalidArgument  bad options, model, k < 1 or non-finite z.
-FloquetResult stride_floquet(const CompassParams& P, const State4<double>& z, StrideReset pre,
-                             int k, const FloquetOptions& opt);
-
-/// The analysis stride_floquet applies to its section Jacobian, for J = d(F∘pre)^k/dz at the
-/// fixed point z obtained by another route (e.g. CVODES sensitivities, stride_sensitivity.h):
-/// fills r's multipliers (sorted), eigenvectors, exponents, the trivial-multiplier certificates
-/// and the class. Reads r.period and r.conservative, which the caller sets.
-void analyse_stride_jacobian(const CompassParams& P, const State4<double>& z, StrideReset pre,
-                             const Eigen::Matrix4d& J, const FloquetOptions& opt, FloquetResult& r);
-
-/// The same for a CompassSystem orbit through x (velocity form, on guard `guard`, before its
-/// reset), over k firings of that guard.
-/// @throws swc::InvalidArgument  bad options, guard not a reset guard, k < 1 or non-finite x.
-FloquetResult system_floquet(const CompassSystem& sys, const State4<double>& x, int guard, int k,
-                             const FloquetOptions& opt);
-
 /// Eigenvalues of a square matrix by Eigen, sorted as above (decreasing modulus).
 std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A);
 
@@ -233,8 +201,9 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 // Chart (orbits/chart.h, square charts only): with a chart C the orbit is given by y = C(x) and
 // J is the Jacobian of P_C = C∘P∘C^-1 at y (the same eigenvalues; eigenvectors and the formed J
 // in y). Jet and CentralDifference differentiate P_C itself; Saltation and Cvodes compute dP/dx
-// and return D J_x D^-1, D = dC/dx at x (from Jets). The compass's canonical coordinates:
-// hybrid/compass_charts.h.
+// and return D J_x D^-1, D = dC/dx at x (from Jets): the Jacobian of P_C at a closed orbit, the
+// same eigenvalues (the Saltation route's come from its factors in x). The compass's canonical
+// coordinates: hybrid/compass_charts.h.
 //
 // Conservation: for a ConservativeSystem (hybrid/hybrid_system.h) whose conserves_energy() holds,
 // the result is conservative, lambda_E, energy_trivial and pair_defect are filled with the
@@ -379,7 +348,8 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     const Jet g = sys.guards(Jet(0.0), chart.to_state(sys, yj))[guard];
     for (int i = 0; i < N; ++i) c.grad_g[i] = g.v[i];
   }
-  // dP/dx -> dP_C/dy for the routes that compute the former.
+  // dP/dx -> dP_C/dy for the routes that compute the former: D J_x D^-1 with D = dC/dx at x, the
+  // Jacobian of P_C at a closed orbit (P(x) = x; off it by the closure).
   const auto to_chart_coordinates = [&](const MatN<N>& Jx) -> MatN<N> {
     if constexpr (kIdentity) {
       return Jx;

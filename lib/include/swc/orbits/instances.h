@@ -9,7 +9,10 @@
 // templates for these systems again. Results are the same as from the templates (the same code).
 //
 // Systems: CompassSystem, RimlessWheel, FiveLinkSystem, FiveLinkRigidLegSystem,
-// FiveLinkSwcSystem. Any other system still instantiates the templates where it uses them.
+// FiveLinkSwcSystem, in their own coordinates; and CompassSystem in its canonical chart (the
+// fixed point and the multipliers) and its touchdown chart (the continuation problem),
+// hybrid/compass_charts.h. Any other system or chart still instantiates the templates where it
+// uses them.
 //
 //   #include "swc/orbits/instances.h"
 //   const auto f = orbits::return_map_floquet(FiveLinkSystem(P), x, 0, 1, opt);  // no recompile
@@ -18,6 +21,7 @@
 #include <array>
 #include <string>
 
+#include "swc/hybrid/compass_charts.h"
 #include "swc/hybrid/compass_system.h"
 #include "swc/hybrid/five_link_rigid_leg_system.h"
 #include "swc/hybrid/five_link_swc_system.h"
@@ -44,7 +48,24 @@
       const ::swc::orbits::ReturnMapProblemOptions&,                                            \
       const ::swc::orbits::IdentityChart<Sys::kDim>&);
 
+/// The tools for Sys in a chart: fixed point and multipliers in SquareChart, the continuation
+/// problem in ProblemChart.
+#define SWC_ORBIT_TOOL_CHART_INSTANCES(PREFIX, Sys, SquareChart, ProblemChart)                    \
+  PREFIX template ::swc::orbits::FixedPointSummary<SquareChart::kDim>                             \
+  swc::orbits::return_map_fixed_point<Sys, SquareChart>(                                          \
+      const Sys&, const std::array<double, SquareChart::kDim>&, int,                              \
+      const ::swc::orbits::FixedPointOptions&, const SquareChart&);                               \
+  PREFIX template ::swc::orbits::FloquetResult swc::orbits::return_map_floquet<Sys, SquareChart>( \
+      const Sys&, const std::array<double, Sys::kDim>&, int, int,                                 \
+      const ::swc::orbits::FloquetOptions&, const SquareChart&);                                  \
+  PREFIX template ::swc::orbits::ContinuationProblem                                              \
+  swc::orbits::return_map_problem<Sys, ProblemChart>(                                             \
+      const Sys&, const std::string&, int, const std::array<double, ProblemChart::kDim>&,         \
+      const ::swc::orbits::ReturnMapProblemOptions&, const ProblemChart&);
+
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::CompassSystem)
+SWC_ORBIT_TOOL_CHART_INSTANCES(extern, ::swc::CompassSystem, ::swc::CompassCanonicalChart,
+                               ::swc::CompassTouchdownChart)
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::RimlessWheel)
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::FiveLinkSystem)
 SWC_ORBIT_TOOL_INSTANCES(extern, ::swc::FiveLinkRigidLegSystem)

@@ -47,7 +47,6 @@
 #include "swc/integrate/event_rules.h"
 #include "swc/orbits/map_options.h"
 #include "swc/orbits/section_map.h"
-#include "swc/orbits/stride_map.h"
 
 namespace swc::orbits {
 

@@ -67,7 +67,7 @@ struct FixedPointOptions {
   int max_iterations = 50;      ///< Ceres iterations, >= 1
   double residual_tol = 1e-10;  ///< converged when |P(x) - x|_2 <= this, > 0
   double rank_tol = 1e-8;       ///< relative singular-value threshold of jacobian_rank, in (0, 1)
-  MapOptions map;               ///< the integrator of the return map (orbits/stride_map.h)
+  MapOptions map;               ///< the integrator of the return map (orbits/map_options.h)
 
   /// Empty when valid, else what is wrong (names the option, the value and the expectation).
   /// `dim` is the state dimension N the options are used with (checks `fixed`).

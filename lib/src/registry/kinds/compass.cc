@@ -1,7 +1,8 @@
 // The compass biped's registration (registry/registry.h): the paper's two-link walker under
 // symmetric walking control (models/compass.h, hybrid/compass_system.h). Its subcommands keep
-// their hand-written path (Route::Compass): canonical coordinates (q, p), the stride convention,
-// the Fix(F∘R) surface and the compass-only region, sweep and design commands.
+// their own front ends (Route::Compass: the columns of canonical coordinates (q, p), the stride
+// convention, the closed loop's flags); the orbit commands among them are thin uses of the
+// generic orbit tools in the compass's charts (hybrid/compass_charts.h).
 #include "swc/registry/registry.h"
 
 namespace {
