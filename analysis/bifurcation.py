@@ -209,7 +209,7 @@ def report(outdir):
           "orbits are neutrally stable, which is claim (1). The special points that remain are "
           "folds of the family in its parameter (turning points: extrema of H0 at fixed q1*, or "
           "of q1* at fixed H0), listed above; the families end where the orbit ceases to exist "
-          "(the hip reaches the ground: `stride_fell`) or where the period grows without bound "
+          "(the hip reaches the ground: `map_terminal`) or where the period grows without bound "
           "(`no_convergence`/`tangent_turned` near H0 = (m1 + 2 m2) g L = 17.2656 J, the energy "
           "of the equilibrium with the swing leg upright). Claim (2) (\"at most three "
           "bifurcations\") therefore holds only in the sense of turning points of the "

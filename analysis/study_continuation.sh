@@ -16,12 +16,12 @@ study_continuation() {
     --param slope --from "$s3" --to "$s05" --ds 0.02 --ds-max 0.5 \
     --out "$OUT/cont_slope_down.csv"
   # the converged point at 0.5 deg (the last converged row) as the start of the upward run: a
-  # touchdown state of a branch, so the file keeps a branch column (--start then reads it as the
+  # touchdown state of a branch, so the file keeps a branch column (--orbit then reads it as the
   # state before the reset, as a continue branch CSV)
   awk -F, '!/^#/ { if (n++ == 0) next; if ($15 == "converged") last = $4 "," $5 "," $6 "," $7 }
     END { print "branch,q1,q2,p1,p2"; print "0," last }' "$OUT/cont_slope_down.csv" \
     >"$OUT/cont_slope_start.csv"
-  run cont_slope "$SWC" continue --model "$m" --start "$OUT/cont_slope_start.csv" \
+  run cont_slope "$SWC" continue --model "$m" --orbit "$OUT/cont_slope_start.csv" \
     --param slope --from "$s05" --to "$s65" --ds 0.02 --ds-max 0.2 --switch \
     --out "$OUT/cont_slope.csv" --bifurcations-out "$OUT/cont_slope_bif.csv"
   # (b)

@@ -20,9 +20,9 @@ study_floquet() {
     "$OUT"/floquet_symmetric_compare.{csv,txt}
   run floquet_slope_gait "$SWC" fixed-point --model data/models/compass_slope.json \
     --reset impact --x0=-0.2,0.3,1.0,0.3 --out "$OUT/floquet_slope_gait.csv"
-  log "floquet_slope_compare: swc floquet --from floquet_slope_gait.csv --compare"
+  log "floquet_slope_compare: swc floquet --orbit floquet_slope_gait.csv --compare"
   "$SWC" floquet --model data/models/compass_slope.json --reset impact \
-    --from "$OUT/floquet_slope_gait.csv" --compare --out "$OUT/floquet_slope_compare.csv" \
+    --orbit "$OUT/floquet_slope_gait.csv" --compare --out "$OUT/floquet_slope_compare.csv" \
     >"$OUT/floquet_slope_compare.txt" || die "floquet --compare (slope gait): exit code $?"
   cat "$OUT/floquet_slope_compare.txt"
   log "floquet_symmetric_compare: swc floquet --reset mirror --x0=-0.5,0.5,3.3,1.8 --compare"

@@ -64,7 +64,7 @@ struct ContinueArgs {
 /// true) or of a continue branch CSV (column "branch": the touchdown state), as a canonical state,
 /// through the one CSV reader (io/csv_reader.h).
 State4<double> read_start(const std::string& path, const CompassParams& P, bool* post_reset) {
-  const io::CsvTable t = io::read_csv(path, "--start '" + path + "'");
+  const io::CsvTable t = io::read_csv(path, "--orbit '" + path + "'");
   const int iq1 =
       t.require_column("q1", "a fixed-point CSV with columns q1,q2 and p1,p2 or qd1,qd2");
   const int iq2 =
@@ -73,7 +73,7 @@ State4<double> read_start(const std::string& path, const CompassParams& P, bool*
   const int iv1 = t.column("qd1"), iv2 = t.column("qd2");
   const bool canonical = ip1 >= 0 && ip2 >= 0;
   if (!canonical && !(iv1 >= 0 && iv2 >= 0))
-    throw InvalidArgument("--start '" + path + "' line " + std::to_string(t.header_line) +
+    throw InvalidArgument("--orbit '" + path + "' line " + std::to_string(t.header_line) +
                           ": no columns p1,p2 or qd1,qd2: expected them beside q1,q2");
   *post_reset = t.column("branch") < 0;
   const int st = t.column("status");
@@ -83,7 +83,7 @@ State4<double> read_start(const std::string& path, const CompassParams& P, bool*
     return compass::to_canonical(
         P, State4<double>{t.number(r, iq1), t.number(r, iq2), t.number(r, iv1), t.number(r, iv2)});
   }
-  throw InvalidArgument("--start '" + path + "' has no converged data row: expected a row with " +
+  throw InvalidArgument("--orbit '" + path + "' has no converged data row: expected a row with " +
                         "status converged or ok");
 }
 
@@ -180,7 +180,7 @@ ContinuationOptions continuation_options(const ContinueArgs& a) {
   if (a.before_reset && a.x0.empty())
     throw InvalidArgument("--before-reset is about --x0: expected --x0 with it");
   if (!a.x0.empty() && !a.start.empty())
-    throw InvalidArgument("--x0 and --start given: expected exactly one");
+    throw InvalidArgument("--x0 and --orbit given: expected exactly one");
   if (a.fixed) require_finite("fixed", *a.fixed);
   ContinuationOptions o = a.opt;
   o.direction = *a.to > *a.from ? 1 : -1;
@@ -383,7 +383,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
   *field = *a.from;
   m.validate();
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
-                  {{"--model", a.model.file}, {"--start", a.start}});
+                  {{"--model", a.model.file}, {"--orbit", a.start}});
   const RimlessWheel wheel(m.params());
 
   orbits::MapOptions map;
@@ -471,7 +471,7 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
                           " (just after the heel strike) for kind " + k.kind);
   const std::vector<double> x_given = parse_state(a.x0, "--x0", names);
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
-                  {{"--model", a.model.file}, {"--start", a.start}});
+                  {{"--model", a.model.file}, {"--orbit", a.start}});
 
   orbits::MapOptions map;
   std::vector<double> x_pre = x_given;
@@ -705,7 +705,7 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
 /// any of the loop's parameters (m1, m2, L, b, g, slope, qbar, kp, kd).
 int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const ContinuationOptions& o,
                     const CLI::App& cmd, const Context& ctx) {
-  for (const char* f : {"--start", "--fixed"})
+  for (const char* f : {"--orbit", "--fixed"})
     if (cmd.count(f) > 0)
       throw InvalidArgument(std::string(f) + " is not supported with --controller " + a.controller +
                             ": give --x0 q1,q2,qd1,qd2 (just after the reset)");
@@ -731,7 +731,7 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
                           ": expected one of m1, m2, L, b, g, slope, qbar, kp, kd");
   const CompassSystem loop = base.with_parameter(a.param, *a.from);
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
-                  {{"--model", a.model.file}, {"--start", a.start}});
+                  {{"--model", a.model.file}, {"--orbit", a.start}});
 
   orbits::MapOptions map;
   const State4<double> x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
@@ -780,7 +780,7 @@ struct CompassStart {
   int relaxed = 0;
 };
 
-/// The start from --x0 or --start (checked against the guards), flowed to its touchdown when it
+/// The start from --x0 or --orbit (checked against the guards), flowed to its touchdown when it
 /// is the state just after the reset, then relaxed by the stride map of the passive walker: the
 /// return map of its touchdown guard in canonical coordinates (CompassCanonicalChart).
 CompassStart compass_start(const ContinueArgs& a, const CompassSystem& walker,
@@ -796,7 +796,7 @@ CompassStart compass_start(const ContinueArgs& a, const CompassSystem& walker,
   }
   // A touchdown state lies on the touchdown guard by construction: only the terminal guard
   // (the hip below the ground) is checked unless the state is the one just after the reset.
-  require_passive_state(P, compass::to_velocity(P, s.z0), a.x0.empty() ? "--start state" : "--x0",
+  require_passive_state(P, compass::to_velocity(P, s.z0), a.x0.empty() ? "--orbit state" : "--x0",
                         post_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
   if (post_reset) {
     // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
@@ -850,7 +850,7 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
                           ": expected none, swc-exact or swc-pd");
   if (a.controller != "none") return run_closed_loop(a, P, o, cmd, ctx);
   if (a.x0.empty() && a.start.empty())
-    throw InvalidArgument("missing start: give --x0 q1,q2,qd1,qd2 or --start FILE");
+    throw InvalidArgument("missing start: give --x0 q1,q2,qd1,qd2 or --orbit FILE");
   const bool family = a.param == "q1" || a.param == "H0";
   const std::vector<std::string> model_params = {"m1", "m2", "L", "b", "g", "slope"};
   const bool model_param =
@@ -878,7 +878,7 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
   if (model_param) walker = walker.with_parameter(a.param, *a.from);  // validated
   P = walker.model();
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
-                  {{"--model", a.model.file}, {"--start", a.start}});
+                  {{"--model", a.model.file}, {"--orbit", a.start}});
 
   const orbits::MapOptions map;
   const CompassStart start = compass_start(a, walker, map);
@@ -1006,9 +1006,10 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "Start guess q1,q2,qd1,qd2 [rad, rad/s]: the state just after the reset, as in "
                   "fixed-point and floquet (flowed to its touchdown first); see --before-reset")
       ->type_name("Q1,Q2,QD1,QD2");
-  cmd->add_option("--start", a->start,
-                  "First converged row of a fixed-point CSV (the state just after the reset) or "
-                  "of a continue branch CSV (the touchdown state) as the start")
+  cmd->add_option("--orbit,--start", a->start,
+                  "The start: the first converged row of a fixed-point CSV (the state just after "
+                  "the reset) or of a continue branch CSV (the touchdown state), as floquet "
+                  "--orbit takes it; also spelled --start")
       ->type_name("FILE");
   cmd->add_option("--reset", a->reset,
                   "Reset before each stride: impact (R1) or mirror (R; also spelled ideal, as in "

@@ -15,7 +15,7 @@
 //   kind rimless_wheel          the wheel's gait on its heel strike, in slope, l or g.
 // The start is --x0 (a guess just AFTER the reset, as in fixed-point and floquet: it is flowed to
 // the reset guard first; --before-reset: --x0 is the state on the guard, before the reset;
-// --after-reset is accepted and changes nothing), corrected at mu = --from, or --start FILE (the
+// --after-reset is accepted and changes nothing), corrected at mu = --from, or --orbit FILE (the
 // first converged row of a fixed-point CSV, after the reset, or of a continue branch CSV, at
 // touchdown). The rimless wheel needs no start: the default guess is its closed form.
 //

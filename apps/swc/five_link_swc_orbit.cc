@@ -47,16 +47,8 @@ SwcOrbitSetup swc_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& spec
   if (a.method != "saltation" && a.method != "jet" && a.method != "fd" && a.method != "cvodes")
     throw InvalidArgument("--method = " + a.method + ": expected saltation, jet, fd or cvodes");
   s.period = a.period;
-  s.solve.k = a.period;
-  s.solve.max_iterations = a.max_iterations;
-  s.solve.residual_tol = a.tol;
-  s.solve.map.rtol = a.rtol;
-  s.solve.map.atol = a.rtol;
-  s.solve.validate(Sys::kDim);
-  s.floquet.method = floquet_method(a.method);
-  s.floquet.map = s.solve.map;
-  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
-  s.floquet.validate();
+  s.solve = solve_options(a, Sys::kDim);
+  s.floquet = floquet_options(a, s.solve.map);
   return s;
 }
 
@@ -408,7 +400,7 @@ int run_five_link_swc_floquet(
   constexpr int N = Sys::kDim;
   const auto& names = five_link_swc_state_names();
   if (!from.empty() && !a.x0.empty())
-    throw InvalidArgument("--from / --x0: expected at most one of them for the SWC closed loop");
+    throw InvalidArgument("--orbit / --x0: expected at most one of them for the SWC closed loop");
   std::array<double, N> x_post{};
   if (!from.empty()) {
     const auto v = read_from(names);
@@ -416,7 +408,7 @@ int run_five_link_swc_floquet(
   } else if (!a.x0.empty()) {
     x_post = five_link_swc_guess(sys, a.x0);
   }
-  require_outputs({{"--out", out}}, {{"--model", a.model.file}, {"--from", from}});
+  require_outputs({{"--out", out}}, {{"--model", a.model.file}, {"--orbit", from}});
 
   FoundOrbit<N> o;
   o.x_post = x_post;
@@ -499,9 +491,8 @@ bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x
 }
 
 orbits::FloquetResult five_link_swc_floquet(const FiveLinkSwcSystem& sys,
-                                                      const std::array<double, 16>& x_pre,
-                                                      int guard, int k,
-                                                      const orbits::FloquetOptions& opt) {
+                                            const std::array<double, 16>& x_pre, int guard, int k,
+                                            const orbits::FloquetOptions& opt) {
   return orbits::return_map_floquet(sys, x_pre, guard, k, opt);
 }
 

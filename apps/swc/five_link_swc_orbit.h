@@ -105,9 +105,8 @@ bool five_link_swc_relax(const FiveLinkSwcSystem& sys, std::array<double, 16>& x
                          int k, int times, const orbits::MapOptions& map);
 /// return_map_floquet.
 orbits::FloquetResult five_link_swc_floquet(const FiveLinkSwcSystem& sys,
-                                                      const std::array<double, 16>& x_pre,
-                                                      int guard, int k,
-                                                      const orbits::FloquetOptions& opt);
+                                            const std::array<double, 16>& x_pre, int guard, int k,
+                                            const orbits::FloquetOptions& opt);
 /// return_map_problem (G_mu by central differences).
 orbits::ContinuationProblem five_link_swc_problem(const FiveLinkSwcSystem& sys,
                                                   const std::string& param, int guard,
@@ -119,7 +118,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
                                   const io::ModelSpec& spec, const CLI::App& cmd,
                                   const Context& ctx);
 
-/// `swc floquet` on the closed loop: the orbit from --from (read_from(names) gives the state
+/// `swc floquet` on the closed loop: the orbit from --orbit (read_from(names) gives the state
 /// columns of its row) or solved from --x0 / the settled guess; every route with compare.
 int run_five_link_swc_floquet(
     const OrbitSolveArgs& a, const std::string& from,

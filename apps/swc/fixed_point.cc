@@ -128,16 +128,30 @@ OrbitSetup orbit_setup(const OrbitSolveArgs& a) {
     s.loop.emplace(c);
   }
   s.period = a.period;
-  s.solve.k = a.period;
-  s.solve.max_iterations = a.max_iterations;
-  s.solve.residual_tol = a.tol;
-  s.solve.map.rtol = a.rtol;
-  s.solve.map.atol = a.rtol;
-  s.solve.validate(4);
-  s.floquet.map = s.solve.map;
-  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
-  s.floquet.validate();
+  s.solve = solve_options(a, 4);
+  s.floquet = floquet_options(a, s.solve.map);
   return s;
+}
+
+orbits::FixedPointOptions solve_options(const OrbitSolveArgs& a, int dim, std::vector<int> fixed) {
+  orbits::FixedPointOptions o;
+  o.k = a.period;
+  o.fixed = std::move(fixed);
+  o.max_iterations = a.max_iterations;
+  o.residual_tol = a.tol;
+  o.map.rtol = a.rtol;
+  o.map.atol = a.rtol;
+  o.validate(dim);
+  return o;
+}
+
+orbits::FloquetOptions floquet_options(const OrbitSolveArgs& a, const orbits::MapOptions& map) {
+  orbits::FloquetOptions f;
+  f.method = floquet_method(a.method);
+  f.map = map;
+  f.closure_tol = std::max(1e-7, 10.0 * a.tol);
+  f.validate();
+  return f;
 }
 
 Touchdown touchdown_of(const OrbitSetup& s, const State4<double>& x_post) {
@@ -251,16 +265,8 @@ WheelOrbitSetup wheel_orbit_setup(const OrbitSolveArgs& a, const io::ModelSpec& 
     throw InvalidArgument("--method = " + a.method + ": expected saltation, jet or fd");
   s.wheel = RimlessWheel(s.model.params());
   s.period = a.period;
-  s.solve.k = a.period;
-  s.solve.max_iterations = a.max_iterations;
-  s.solve.residual_tol = a.tol;
-  s.solve.map.rtol = a.rtol;
-  s.solve.map.atol = a.rtol;
-  s.solve.validate(2);
-  s.floquet.method = floquet_method(a.method);
-  s.floquet.map = s.solve.map;
-  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
-  s.floquet.validate();
+  s.solve = solve_options(a, 2);
+  s.floquet = floquet_options(a, s.solve.map);
   if (!a.x0.empty()) {
     const auto v = parse_state(a.x0, "--x0", {"phi", "omega"});
     s.guess = {v[0], v[1]};

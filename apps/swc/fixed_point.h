@@ -78,6 +78,13 @@ ResetKind parse_reset(const std::string& name);
 /// options every model kind's orbit solve shares; throws swc::InvalidArgument naming the flag.
 void validate_solver_options(const OrbitSolveArgs& a);
 
+/// The solve options every kind's orbit commands take from --period, --max-iterations, --tol and
+/// --rtol (validated for a state of `dim` components with `fixed` held), and the Floquet options
+/// on the same integrator (--method; closure tolerance max(1e-7, 10 tol)).
+orbits::FixedPointOptions solve_options(const OrbitSolveArgs& a, int dim,
+                                        std::vector<int> fixed = {});
+orbits::FloquetOptions floquet_options(const OrbitSolveArgs& a, const orbits::MapOptions& map);
+
 /// A validated set of options (throws swc::InvalidArgument naming the flag).
 struct OrbitSetup {
   CompassParams P;

@@ -38,7 +38,7 @@ struct FloquetArgs {
 /// a fixed-point CSV, through the one CSV reader (io/csv_reader.h).
 std::vector<double> read_state(const std::string& path, int row,
                                const std::vector<std::string>& names) {
-  const io::CsvTable t = io::read_csv(path, "--from '" + path + "'");
+  const io::CsvTable t = io::read_csv(path, "--orbit '" + path + "'");
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
   std::vector<int> col(names.size());
@@ -50,7 +50,7 @@ std::vector<double> read_state(const std::string& path, int row,
   const std::size_t r = static_cast<std::size_t>(row);
   const int st = t.column("status");
   if (st >= 0 && t.rows[r].cells[st] != orbits::to_string(orbits::FixedPointStatus::Converged))
-    throw InvalidArgument("--from '" + path + "' line " + std::to_string(t.rows[r].line) +
+    throw InvalidArgument("--orbit '" + path + "' line " + std::to_string(t.rows[r].line) +
                           " (row " + std::to_string(row) + ") has status " + t.rows[r].cells[st] +
                           ": expected a converged point");
   std::vector<double> x(names.size());
@@ -58,10 +58,10 @@ std::vector<double> read_state(const std::string& path, int row,
   return x;
 }
 
-/// The rimless wheel: the orbit from --from (phi, omega), --x0 or the closed-form guess.
+/// The rimless wheel: the orbit from --orbit (phi, omega), --x0 or the closed-form guess.
 int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   if (!a.from.empty() && !a.orbit.x0.empty())
-    throw InvalidArgument("--from / --x0: expected at most one of them for kind rimless_wheel");
+    throw InvalidArgument("--orbit / --x0: expected at most one of them for kind rimless_wheel");
   if (!a.from.empty() && a.row < 0)
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
   WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec);
@@ -69,7 +69,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const Con
     const auto v = read_state(a.from, a.row, {"phi", "omega"});
     s.guess = {v[0], v[1]};
   }
-  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--orbit", a.from}});
   SystemFloquetRun r;
   r.description = "rimless wheel";
   r.event = "impact";
@@ -87,7 +87,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const Con
 }
 
 /// A kind with its own orbit tools (the five-link robot with --legs springy | locked, a tree):
-/// the orbit from --from (a fixed-point CSV of this model: its state columns just after the
+/// the orbit from --orbit (a fixed-point CSV of this model: its state columns just after the
 /// heel strike) or solved from --x0.
 int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
             const Context& ctx) {
@@ -95,7 +95,7 @@ int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
   std::vector<double> guess = k.orbit.guess;
   if (!a.from.empty()) guess = read_state(a.from, a.row, k.ops.state_names);
-  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--orbit", a.from}});
 
   SystemFloquetRun r;
   r.description = k.orbit.description;
@@ -123,7 +123,7 @@ struct CompassOrbit {
   State4<double> x_post{};
 };
 
-/// The orbit through the --from row's post-reset state (flowed to its touchdown), or solved from
+/// The orbit through the --orbit row's post-reset state (flowed to its touchdown), or solved from
 /// the --x0 guess.
 CompassOrbit compass_orbit(const FloquetArgs& a, const OrbitSetup& s,
                            const State4<double>& x_given) {
@@ -243,13 +243,13 @@ int print_compass_routes(const FloquetArgs& a, const OrbitSetup& s, const Compas
   return code;
 }
 
-/// The passive compass or its SWC closed loop: the orbit from --from or --x0, its multipliers by
+/// The passive compass or its SWC closed loop: the orbit from --orbit or --x0, its multipliers by
 /// --method or (--compare) by every route.
 int run_compass(const FloquetArgs& a, const Context& ctx) {
   const OrbitSetup s = orbit_setup(a.orbit);
   if (a.from.empty() == a.orbit.x0.empty())
     throw InvalidArgument(
-        "--from / --x0: expected exactly one of them (an orbit from a file, or "
+        "--orbit / --x0: expected exactly one of them (an orbit from a file, or "
         "a guess to solve from)");
   if (!a.from.empty() && a.row < 0)
     throw InvalidArgument("--row = " + std::to_string(a.row) + ": expected >= 0");
@@ -259,8 +259,8 @@ int run_compass(const FloquetArgs& a, const Context& ctx) {
     x_given = {v[0], v[1], v[2], v[3]};
   } else
     x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--from row state");
-  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--from", a.from}});
+  require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--orbit row state");
+  require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--orbit", a.from}});
 
   const CompassOrbit c = compass_orbit(a, s, x_given);
   const std::vector<std::string> methods =
@@ -299,7 +299,7 @@ int run(const FloquetArgs& a, const CLI::App& cmd, const Context& ctx) {
     case registry::Route::RimlessWheel: return run_rimless_wheel(a, spec, ctx);
     case registry::Route::Generic:
       if (a.from.empty() == a.orbit.x0.empty())
-        throw InvalidArgument("--from / --x0: expected exactly one of them for kind " +
+        throw InvalidArgument("--orbit / --x0: expected exactly one of them for kind " +
                               d.kind->name + " (an orbit from a file, or a guess to solve from)");
       return run_ops(a, kind_orbit(a.orbit, spec, *d.kind, false), spec, ctx);
     case registry::Route::Compass: return run_compass(a, ctx);
@@ -320,15 +320,15 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "--compare runs every route.");
   cmd->footer(
       "Examples:\n"
-      "  swc floquet --model data/models/compass_slope.json --from gait.csv --compare\n"
+      "  swc floquet --model data/models/compass_slope.json --orbit gait.csv --compare\n"
       "  swc floquet --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --method cvodes\n"
       "  swc floquet --model rw.json --compare   (rimless wheel: from the closed-form guess; "
-      "--x0 phi,omega or --from fp.csv also work; routes saltation, jet, fd)\n"
-      "  swc floquet --model springy.json --from fp.csv --compare   (five_link: --legs springy "
+      "--x0 phi,omega or --orbit fp.csv also work; routes saltation, jet, fd)\n"
+      "  swc floquet --model springy.json --orbit fp.csv --compare   (five_link: --legs springy "
       "or locked; routes saltation, jet, fd, cvodes; v_<state name>_re/im columns)\n"
       "  swc floquet --model data/models/skipper.json --controller swc-exact --speed-control "
-      "torso --speed 0.5 --qbar 0.25 --from gait.csv --compare   (the five-link SWC closed loop, "
-      "docs/speed-limit-cycles.md: 16 states; without --from/--x0 solved from a --settle run)\n"
+      "torso --speed 0.5 --qbar 0.25 --orbit gait.csv --compare   (the five-link SWC closed loop, "
+      "docs/speed-limit-cycles.md: 16 states; without --orbit/--x0 solved from a --settle run)\n"
       "The model, --reset and --period must be those the file was made with.\n"
       "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
       "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
@@ -337,11 +337,11 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "CSV is still written); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);
   cmd->add_option(
-         "--from", a->from,
-         "A swc fixed-point CSV (post-reset state q1,q2,qd1,qd2; rimless wheel: phi,omega; "
-         "five_link: its state names)")
+         "--orbit,--from", a->from,
+         "The orbit: a swc fixed-point CSV (post-reset state q1,q2,qd1,qd2; rimless wheel: "
+         "phi,omega; five_link: its state names); also spelled --from")
       ->type_name("FILE");
-  cmd->add_option("--row", a->row, "Data row of --from (0-based)")->capture_default_str();
+  cmd->add_option("--row", a->row, "Data row of --orbit (0-based)")->capture_default_str();
   cmd->add_flag("--compare", a->compare,
                 "Run all routes (saltation, jet, fd, cvodes) and print their differences");
   cmd->add_option("--out", a->out, "Output CSV (optional)")->type_name("FILE");

@@ -1,5 +1,5 @@
 // apps/swc/floquet.h — `swc floquet`: the Floquet multipliers, exponents, certificate and class of
-// one passive periodic orbit, read from a `swc fixed-point` CSV row (--from FILE --row i) or
+// one passive periodic orbit, read from a `swc fixed-point` CSV row (--orbit FILE --row i) or
 // solved on the spot from a guess (--x0, the options of `swc fixed-point`).
 //
 // Routes (--method): saltation, jet, fd and cvodes (orbits/floquet.h, return_map_floquet; the

@@ -70,17 +70,8 @@ OpsOrbitSetup ops_orbit_setup(const registry::OrbitOps& ops, const OrbitSolveArg
     throw InvalidArgument("--x0 is required for kind " + s.kind + ": expected the guess " +
                           joined_names(ops.state_names) + " just after the " + s.event);
   s.period = a.period;
-  s.solve.k = a.period;
-  s.solve.fixed = s.hold;
-  s.solve.max_iterations = a.max_iterations;
-  s.solve.residual_tol = a.tol;
-  s.solve.map.rtol = a.rtol;
-  s.solve.map.atol = a.rtol;
-  s.solve.validate(ops.dim());
-  s.floquet.method = floquet_method(a.method);
-  s.floquet.map = s.solve.map;
-  s.floquet.closure_tol = std::max(1e-7, 10.0 * a.tol);
-  s.floquet.validate();
+  s.solve = solve_options(a, ops.dim(), s.hold);
+  s.floquet = floquet_options(a, s.solve.map);
   return s;
 }
 

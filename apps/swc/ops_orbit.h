@@ -1,7 +1,7 @@
 // apps/swc/ops_orbit.h — `swc fixed-point`, `swc floquet` and `swc continue` on any model kind that
 // hands out its orbit tools (registry::OrbitTools of its registration, swc/registry/registry.h;
 // Route::Generic): today the passive five-link robot and robots described as trees. The state is
-// named by ops.state_names in every input (--x0, --from columns) and output column, and is the
+// named by ops.state_names in every input (--x0, --orbit columns) and output column, and is the
 // one just AFTER the reset of the return guard (swc/orbits/post_reset.h).
 //
 // fixed-point columns: the state names (just after the reset), T, residual, status,

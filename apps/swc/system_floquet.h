@@ -1,6 +1,6 @@
 // apps/swc/system_floquet.h — `swc floquet` on any differentiable hybrid system (the rimless
 // wheel, the five-link robot, the speed-controlled five-link robot), in the post-reset
-// convention of system_orbit.h: the orbit from a fixed-point CSV row (--from: flowed from its
+// convention of system_orbit.h: the orbit from a fixed-point CSV row (--orbit: flowed from its
 // post-reset state to the guard) or solved from a guess (--x0), then the return map's Floquet
 // multipliers by each route asked for (orbits::compare_floquet_routes, orbits/floquet_routes.h),
 // written as one CSV row per non-trivial multiplier and route and printed with the routes'
@@ -55,8 +55,8 @@ struct SystemFloquetRun {
   std::string description;         ///< e.g. "rimless wheel", "five-link robot, legs springy"
   std::string event;               ///< the return guard's event, e.g. "impact", "heel strike"
   std::vector<std::string> names;  ///< the state's names (the CSV's v_* columns)
-  std::vector<double> guess;       ///< the post-reset state: the --from row's or --x0
-  std::string from;                ///< --from path; empty: solve from the guess
+  std::vector<double> guess;       ///< the post-reset state: the --orbit row's or --x0
+  std::string from;                ///< --orbit path; empty: solve from the guess
   int guard = 0;                   ///< the return guard
   int period = 1;
   orbits::FixedPointOptions solve;
@@ -77,7 +77,7 @@ struct FoundOrbit {
   std::array<double, N> x_pre{}, x_post{};
 };
 
-/// r's orbit: flowed from its post-reset state (--from) or solved from the guess (--x0).
+/// r's orbit: flowed from its post-reset state (--orbit) or solved from the guess (--x0).
 template <DifferentiableSystem Sys>
 FoundOrbit<Sys::kDim> find_floquet_orbit(const Sys& sys, const SystemFloquetRun& r) {
   constexpr int N = Sys::kDim;
@@ -128,7 +128,7 @@ int report_floquet(const SystemFloquetRun& r, const FoundOrbitX& o, const Floque
                    const std::string& out, const io::ModelSpec& spec, const Context& ctx);
 
 /// The orbit of r through a kind's orbit tools (registry/orbit_ops.h): flowed from its
-/// post-reset state (--from) or solved from the guess (--x0); r.guard is ops.guard.
+/// post-reset state (--orbit) or solved from the guess (--x0); r.guard is ops.guard.
 FoundOrbitX find_floquet_orbit(const registry::OrbitOps& ops, const SystemFloquetRun& r);
 
 /// find_floquet_orbit through ops, the routes compared on it (orbits::compare_floquet_routes over
@@ -146,8 +146,7 @@ int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::str
   if (o.ok)
     routes = orbits::compare_floquet_routes(
         [&](const orbits::FloquetOptions& fo) {
-          return (
-              orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
+          return (orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
         },
         r.floquet, r.route_methods());
   return report_floquet(r, found_x(o), routes, out, spec, ctx);

@@ -13,6 +13,7 @@
 //   tau = 1 - e + ((1 + e) a + e g) T / D;
 //   it loses stability by period doubling (tau = -(1 + e^2)) at
 //   A_pd = sqrt(A_fold^2 + (2 g (1 + e^2) / (omega^2 (1 + e)^2))^2).
+#include <swc/core/math.h>
 #include <swc/hybrid/hybrid_system.h>
 #include <swc/orbits/continuation.h>
 #include <swc/orbits/floquet.h>

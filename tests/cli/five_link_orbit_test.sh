@@ -49,7 +49,7 @@ near "$(col out/lfp.csv lambda5_re)" 0.1315726241 1e-9 || fail "locked lambda5 $
 grep -q "held at the guess: q5,qd5" out/lfp.csv || fail "locked: the note does not say q5,qd5 are held"
 
 # floquet from that file, every route: the compass's pair by each.
-"$SWC" floquet --model locked.json --legs locked --from out/lfp.csv --compare --out out/lfq.csv \
+"$SWC" floquet --model locked.json --legs locked --orbit out/lfp.csv --compare --out out/lfq.csv \
   >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "floquet --legs locked: exit $rc: $(cat stderr.txt)"
@@ -113,7 +113,7 @@ expect_bad "--legs is not supported for kind five_link: they are the passive rob
 expect_bad "--method = x: expected saltation, jet, fd or cvodes" "${FP[@]}" --method x --x0="$X0S"
 expect_bad "--legs is not supported for kind compass" fixed-point --model "$SRC/data/models/compass_slope.json" \
   --legs locked --x0=-0.2,0.3,1.1,0.3 --out out/p.csv
-expect_bad "--from / --x0: expected exactly one of them for kind five_link" floquet --model locked.json \
+expect_bad "--orbit / --x0: expected exactly one of them for kind five_link" floquet --model locked.json \
   --legs locked --x0=-0.2,0.3,0,1,0.3,0 --from out/none.csv
 expect_bad "param = m1 is invalid for kind five_link: expected one of r0, m_h" continue --model springy.json \
   --param m1 --from 1 --to 2 --x0="$X0S" --out out/c.csv

@@ -96,7 +96,7 @@ rc=$?
 [ "$(col out/bad2.csv classification)" = none ] || fail "--max-iterations 1: multipliers of a failed solve"
 
 # --- every Floquet route on the orbit from the file ---
-"$SWC" floquet "${LOOP[@]}" --from out/fp.csv --compare --out out/fq.csv >stdout.txt 2>stderr.txt
+"$SWC" floquet "${LOOP[@]}" --orbit out/fp.csv --compare --out out/fq.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "floquet --compare: exit $rc: $(cat stderr.txt)"
 for m in jet fd cvodes; do

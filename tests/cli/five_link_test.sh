@@ -212,7 +212,7 @@ expect_bad "swc orbit $NEEDS" orbit --model "$MODEL" --out out/o.csv
 # they say what they need.
 expect_bad "--x0 is required for kind five_link: expected the guess $STATE just after the heel strike" \
   fixed-point --model "$MODEL" --out out/p.csv
-expect_bad "--from / --x0: expected exactly one of them for kind five_link" floquet --model "$MODEL" --out out/q.csv
+expect_bad "--orbit / --x0: expected exactly one of them for kind five_link" floquet --model "$MODEL" --out out/q.csv
 expect_bad "missing start: give --x0 $STATE (just after the heel strike) for kind five_link" \
   continue --model "$MODEL" --param slope --from 0 --to 0.1 --out out/c.csv
 # batch: CSV states only, all ten columns, each state on the near side of every guard.

@@ -8,7 +8,7 @@ MODEL="$SRC/data/models/compass_slope.json"
 "$SWC" fixed-point --model "$MODEL" --x0=-0.2,0.3,1.0,0.3 --out gait.csv 2>/dev/null ||
   fail "fixed-point: exit code $?"
 
-"$SWC" floquet --model "$MODEL" --from gait.csv --compare --out cmp.csv >stdout.txt 2>stderr.txt
+"$SWC" floquet --model "$MODEL" --orbit gait.csv --compare --out cmp.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "floquet --compare: exit code $rc: $(cat stderr.txt)"
 [ "$(header_of cmp.csv)" = "index,re,im,modulus,exponent_re,exponent_im,method,classification,certificate,period,status,v_q1_re,v_q1_im,v_q2_re,v_q2_im,v_p1_re,v_p1_im,v_p2_re,v_p2_im" ] ||
@@ -43,7 +43,7 @@ rc=$?
 
 # A file point that is not a fixed point: not_closed, exit 1, the CSV written with the status.
 { echo "q1,q2,qd1,qd2,status"; echo "-0.2,0.30471975511965977,1.0,0.3,converged"; } >notfix.csv
-"$SWC" floquet --model "$MODEL" --from notfix.csv --out nc.csv >/dev/null 2>&1
+"$SWC" floquet --model "$MODEL" --orbit notfix.csv --out nc.csv >/dev/null 2>&1
 rc=$?
 [ "$rc" -eq 1 ] || fail "not a fixed point: exit code $rc, expected 1"
 [ "$(rows_of nc.csv | wc -l)" -eq 1 ] || fail "not a fixed point: expected one row"

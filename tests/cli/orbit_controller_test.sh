@@ -41,7 +41,7 @@ for k in q1 q2 p1 p2; do
 done
 
 # floquet --compare on it: four routes that agree, one multiplier 1 (the family).
-"$SWC" floquet "${LOOP[@]}" --from loop.csv --compare --out fl.csv >stdout.txt 2>stderr.txt
+"$SWC" floquet "${LOOP[@]}" --orbit loop.csv --compare --out fl.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "closed-loop floquet: exit $rc: $(cat stderr.txt) $(cat stdout.txt)"
 [ "$(rows_of fl.csv | wc -l)" -eq 12 ] || fail "closed-loop floquet: expected 4 routes x 3 rows"
@@ -73,7 +73,7 @@ bad "--reset = none is invalid with --controller swc-pd" fixed-point --model "$F
 bad "--controller hip is not supported for kind compass in swc fixed-point: expected none, swc-exact or swc-pd" fixed-point --model "$FIG3" --controller hip $X
 bad "qbar = 2 is invalid" fixed-point --model "$FIG3" --controller swc-pd --qbar 2 $X
 bad "param = H0 is invalid with --controller swc-exact" continue "${LOOP[@]}" $X --param H0 --from 1 --to 2
-bad "--start is not supported" continue "${LOOP[@]}" --start loop.csv --param kp --from 400 --to 500
+bad "--orbit is not supported" continue "${LOOP[@]}" --orbit loop.csv --param kp --from 400 --to 500
 bad "missing start: give --x0" continue "${LOOP[@]}" --param kp --from 400 --to 500
 
 finish

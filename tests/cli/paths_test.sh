@@ -63,9 +63,9 @@ refused "input --model" floquet --model d/slope.json --x0=-0.2,0.3,1.1,0.3 --out
 refused "input --model" continue --model d/slope.json --param slope --from 0.05 --to 0.06 --x0=-0.2,0.3,1.1,0.3 --out d/slope.json
 # The other inputs.
 refused "input --x0-csv" batch "${M[@]}" --x0-csv d/x0.csv --out ./d/x0.csv
-refused "input --from" floquet --model d/slope.json --from d/fp.csv --out d/../d/fp.csv
-refused "input --start" continue --model d/slope.json --param slope --from 0.05 --to 0.06 --start d/fp.csv --out d/fp.csv
-refused "input --start" continue --model d/slope.json --param slope --from 0.05 --to 0.06 --start d/fp.csv --out d/c.csv --bifurcations-out "$PWD/d/fp.csv"
+refused "input --orbit" floquet --model d/slope.json --orbit d/fp.csv --out d/../d/fp.csv
+refused "input --orbit" continue --model d/slope.json --param slope --from 0.05 --to 0.06 --orbit d/fp.csv --out d/fp.csv
+refused "input --orbit" continue --model d/slope.json --param slope --from 0.05 --to 0.06 --orbit d/fp.csv --out d/c.csv --bifurcations-out "$PWD/d/fp.csv"
 
 # Control: distinct files are accepted and written (the refusals above are about the names only).
 "$SWC" simulate "${M[@]}" "${X0[@]}" --tmax 0.1 --out d/t.csv --summary-out d/s.json 2>stderr.txt ||

@@ -42,7 +42,7 @@ done
 contains stderr.txt "just after the impact" || fail "fixed-point report: $(cat stderr.txt)"
 
 # floquet --compare from the fixed-point file: one row per route, each the closed form.
-"$SWC" floquet --model rw.json --from fp.csv --compare --out fl.csv >stdout.txt 2>stderr.txt
+"$SWC" floquet --model rw.json --orbit fp.csv --compare --out fl.csv >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "floquet: exit $rc: $(cat stderr.txt)"
 [ "$(rows_of fl.csv | wc -l)" -eq 3 ] || fail "floquet: expected 3 rows, got $(rows_of fl.csv | wc -l)"
@@ -89,6 +89,6 @@ bad "param = spokes is invalid" continue --model rw.json --param spokes --from 8
 bad "param = alpha is invalid for kind rimless_wheel: expected slope, l or g" continue --model rw.json --param alpha --from 0.3 --to 0.4
 bad "slope = 2 is invalid" continue --model rw.json --param slope --from 2 --to 1
 bad "--fixed is not supported" continue --model rw.json --param slope --from 0.08 --to 0.1 --fixed 1
-bad "--from 'nope.csv' cannot be read" floquet --model rw.json --from nope.csv
+bad "--orbit 'nope.csv' cannot be read" floquet --model rw.json --orbit nope.csv
 
 finish

@@ -34,7 +34,7 @@ for k in 1 2 3; do
 done
 
 # --- floquet --compare: all four routes on the tree, from the fixed-point CSV ---
-"$SWC" floquet --model "$TREE" --from out/t.csv --compare --out out/f.csv >stdout.txt 2>stderr.txt ||
+"$SWC" floquet --model "$TREE" --orbit out/t.csv --compare --out out/f.csv >stdout.txt 2>stderr.txt ||
   fail "tree floquet: $(cat stderr.txt) $(cat stdout.txt)"
 cat stdout.txt
 for m in saltation jet fd cvodes; do
