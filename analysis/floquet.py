@@ -171,7 +171,7 @@ def main():
               + ", ".join(f"{fmt_l(z)} (|λ| = {abs(z):.10f})" for z in glam) + ".", "",
               "The same fixed point as Goswami, Thuilot & Espiau (1998) for a = b = 0.5, "
               "M/m = 2 at 3° (their (θ_ns, θ_s) = (0.3234, −0.2187)).", "",
-              "Routes (`swc floquet --from floquet_slope_gait.csv --compare`), max |λ − λ_saltation| "
+              "Routes (`swc floquet --orbit floquet_slope_gait.csv --compare`), max |λ − λ_saltation| "
               "over the three section multipliers:", "",
               "| route | class | certificate | max diff vs saltation |", "|---|---|---|---|"]
     ref = slope_cmp[0][1]
