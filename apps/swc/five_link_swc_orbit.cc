@@ -460,7 +460,7 @@ int run_five_link_swc_floquet(
   if (o.ok)
     routes = orbits::compare_floquet_routes(
         [&](const orbits::FloquetOptions& fo) {
-          return (five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo));
+          return five_link_swc_floquet(sys, o.x_pre, guard, s.period, fo);
         },
         r.floquet, r.route_methods());
   return report_floquet(r, found_x(o), routes, out, spec, ctx);

@@ -146,7 +146,7 @@ int run_system_floquet(const Sys& sys, const SystemFloquetRun& r, const std::str
   if (o.ok)
     routes = orbits::compare_floquet_routes(
         [&](const orbits::FloquetOptions& fo) {
-          return (orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo));
+          return orbits::return_map_floquet(sys, o.x_pre, r.guard, r.period, fo);
         },
         r.floquet, r.route_methods());
   return report_floquet(r, found_x(o), routes, out, spec, ctx);

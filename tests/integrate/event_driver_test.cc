@@ -20,8 +20,8 @@
 namespace swc {
 namespace {
 
-using orbits::SectionStatus;
 using orbits::MapOptions;
+using orbits::SectionStatus;
 
 /// x'' = -x with the guard g = x in either direction and the reset (x, v) -> (-x, v): the mirror
 /// puts the state back on the guard surface with the rounding of x_minus reflected, so the

@@ -78,8 +78,7 @@ requires ParametrisedSystem<Sys> OrbitOps make_orbit_ops(Sys sys,
   };
   ops.floquet = [s, guard](const std::vector<double>& x_pre, int k,
                            const orbits::FloquetOptions& o) {
-    return (
-        orbits::return_map_floquet(*s, detail::fixed<N>(x_pre, "x_pre"), guard, k, o));
+    return orbits::return_map_floquet(*s, detail::fixed<N>(x_pre, "x_pre"), guard, k, o);
   };
   ops.section_map = [s, guard](const std::vector<double>& x_pre, int k,
                                const orbits::MapOptions& m) {
