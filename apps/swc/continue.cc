@@ -828,8 +828,9 @@ ContinuationProblem with_canonical_states(ContinuationProblem p, bool slope_is_p
       e.state.resize(0);
       return e;
     }
-    const double s = slope_is_param ? mu : slope;
-    e.state = Eigen::Vector4d(e.state[0], 2.0 * s - e.state[0], e.state[1], e.state[2]);
+    const std::array<double, 4> z = CompassTouchdownChart::canonical(
+        slope_is_param ? mu : slope, std::array<double, 3>{e.state[0], e.state[1], e.state[2]});
+    e.state = Eigen::Map<const Eigen::Vector4d>(z.data());
     return e;
   };
   return p;

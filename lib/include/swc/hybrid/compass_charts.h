@@ -46,10 +46,15 @@ struct CompassCanonicalChart {
 /// y = (q1, p1, p2) on the touchdown guard q1 + q2 = 2 slope (see the top of this header).
 struct CompassTouchdownChart {
   static constexpr int kDim = 3;
+  /// The canonical touchdown state z = (q1, 2 slope - q1, p1, p2) of y on a slope (S: the
+  /// model's scalar).
+  template <class T, class S>
+  static std::array<T, 4> canonical(const S& slope, const std::array<T, 3>& y) {
+    return {y[0], param_cast<T>(2.0 * slope) - y[0], y[1], y[2]};
+  }
   template <class Sys, class T>
   std::array<T, 4> to_state(const Sys& sys, const std::array<T, 3>& y) const {
-    const std::array<T, 4> z{y[0], param_cast<T>(2.0 * sys.model().slope) - y[0], y[1], y[2]};
-    return compass::to_velocity(sys.model(), z);
+    return compass::to_velocity(sys.model(), canonical(sys.model().slope, y));
   }
   template <class Sys, class T>
   std::array<T, 3> to_chart(const Sys& sys, const std::array<T, 4>& x) const {
