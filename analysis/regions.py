@@ -134,7 +134,9 @@ def main():
              f"`swc region`, `swc sweep` and `swc optimize` on Fig. 3's robot "
              f"(m1 = {m1:g}, m2 = {m2:g}, L = {L:g}, b = {b:g}), mu = 0.7; classes and criteria in "
              "`lib/include/swc/analysis/region.h`. Exact output zeroing (the reduced model made "
-             "exact) and the model-free PD of eq. (22) at the paper's gains Kp = 400, Kd = 40.", ""]
+             "exact) and the model-free PD of eq. (22) at swc's default gains Kp = 400, Kd = 40 "
+             "(the paper gives no values: \"K_p > 0 and K_d > 0 are relatively high gains\", "
+             "Sec. V-A).", ""]
     for name, label in (("exact", "Exact zeroing"), ("pd", "PD (22), Kp = 400, Kd = 40")):
         t, man, off, _, qb_ = maps[name]
         cls = t["class"]

@@ -2,8 +2,8 @@
 #
 # The SWC closed loop on Fig. 3's robot with the impact R1: the class of every initial state of a
 # grid on the manifold (q, p_c) and off it (y, ydot) at (q, p_c) = (-0.1, 0.9) (`swc region`),
-# under exact output zeroing and under the PD of eq. (22) at the paper's gains (Kp = 400,
-# Kd = 40); a sweep of qbar (`swc sweep`: contraction and energy under the PD and exact zeroing,
+# under exact output zeroing and under the PD of eq. (22) at swc's default gains (Kp = 400,
+# Kd = 40; the paper gives no values, only "relatively high gains", Sec. V-A); a sweep of qbar (`swc sweep`: contraction and energy under the PD and exact zeroing,
 # classes and disturbances under exact zeroing); and a short NLopt design of (qbar, Kp, Kd) for the
 # PD under a torque bound (`swc optimize`). analysis/regions.py draws the maps and writes
 # report_regions.md.
