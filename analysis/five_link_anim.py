@@ -29,7 +29,9 @@ or before t0 + k playback / fps (after an exchange: the post-exchange sample). T
 the centre of mass at the centre of the view. Drawn: the ground (slope from the model, ticks every
 0.1 m), both legs (the thigh thick from the hip down to the split, the shank thin from the split to
 the foot: the prismatic leg as two segments), the torso from the hip through its CoM, the hip, the
-centre of mass and the thin line from the stance foot to it (the paper's virtual pendulum), the
+centre of mass and the thin line from the stance foot to it (not the paper's virtual pendulum:
+Fig. 7 draws "the virtual pendulum between ZMP and CoG", and "ZMP is shifted from the supporting
+point"; the point-foot model has no ZMP apart from the stance foot, so the line starts there), the
 wall while it stands, a time stamp with the commanded and actual speed (xdot_d, xdot).
 """
 
