@@ -211,7 +211,7 @@ def report(outdir):
           "of q1* at fixed H0), listed above; the families end where the orbit ceases to exist "
           "(the hip reaches the ground: `map_terminal`) or where the period grows without bound "
           "(`no_convergence`/`tangent_turned` near H0 = (m1 + 2 m2) g L = 17.2656 J, the energy "
-          "of the equilibrium with the swing leg upright). Claim (2) (\"at most three "
+          "of the equilibrium with the swing leg upright). Claim (2) (\"at most three-times "
           "bifurcations\") therefore holds only in the sense of turning points of the "
           "one-parameter families, where we find one per family here; in the sense of "
           "multiplier crossings symmetric orbits of the passive compass with the ideal reset R "
