@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The library's per-ISA step kernels (lib/src/integrate/batch_kernel_*_<isa>.cc) are compiled with
+# The library's per-ISA step kernels (the generated batch_kernel_*_<isa>.cc) are compiled with
 # -mavx2 -mfma or -mavx512f, while the rest of a portable build targets the baseline. If such an
 # object defined an externally visible symbol that baseline code also defines (an inline function
 # or template instantiation on double, say), the linker could keep the AVX copy for every caller,

@@ -16,6 +16,7 @@
 #include "swc/hybrid/compass_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 #include "swc/integrate/hybrid_lane.h"
+#include "swc/kind_kernels.h"  // the library's kernel declarations (dop853::library_batch_step)
 
 namespace swc {
 namespace {

@@ -15,6 +15,9 @@
 #include "common/simd_widths.h"
 #include "common/standard_compass.h"
 #include "swc/hybrid/compass_system.h"
+#include "swc/hybrid/five_link_rigid_leg_system.h"
+#include "swc/hybrid/five_link_swc_system.h"
+#include "swc/hybrid/five_link_system.h"
 #include "swc/integrate/dop853_hybrid.h"
 
 namespace swc {
@@ -252,6 +255,37 @@ TEST(Batch, ResolvesTheWidthOfTheCpuForALibrarySystem) {
   static_assert(batch_detail::LibraryKernel<8, CompassSystem>);
   ExpectWidthResolution(StandardSystem(), ManifoldStates(3, 1.0, 2.0), cpu_batch_width());
   EXPECT_EQ(resolve_batch_width(0), cpu_batch_width() >= 4 ? cpu_batch_width() : 1);
+}
+
+// The library's systems with compiled kernels (the BATCH_KERNELS lines of their kinds'
+// registrations, registry/kind_system.h): integrate/batch.h alone makes their declarations
+// visible (the generated swc/kind_kernels.h; this file names no other header that could), so a
+// batched call on any of them runs the library's kernels at widths 4 and 8 whatever its flags.
+// Without the declarations a call would compile its own kernel here, and in a baseline
+// translation unit run width 1 (tests/portable/probe.cc and the package consumer check that at run
+// time). A kind that drops BATCH_KERNELS fails here.
+template <class Sys>
+concept CompiledKernels =
+    batch_detail::LibraryKernel<4, Sys> && batch_detail::LibraryKernel<8, Sys>;
+static_assert(CompiledKernels<CompassSystem>);
+static_assert(CompiledKernels<FiveLinkSystem>);
+static_assert(CompiledKernels<FiveLinkSwcSystem>);
+static_assert(!CompiledKernels<FiveLinkRigidLegSystem>);  // ORBIT_TOOLS only
+
+TEST(Batch, FiveLinkRunsTheLibraryKernelsAtWidths4And8BitwiseAsWidth1) {
+  const FiveLinkSystem sys{FiveLinkParams{}};
+  std::vector<std::array<double, 10>> x0;
+  for (int i = 0; i < 6; ++i)
+    x0.push_back(
+        {0.12 + 0.002 * i, -0.08 - 0.002 * i, 0.4, 0.38, 0.05, 0.3 + 0.01 * i, 0, 0, 0, 0});
+  const auto ref = integrate_batch(sys, 0.0, std::span(x0), Tight(1.0, 1, 1));
+  for (int w : {4, 8}) {
+    if (w > cpu_batch_width()) continue;
+    const auto r = integrate_batch(sys, 0.0, std::span(x0), Tight(1.0, w, 1));
+    ASSERT_EQ(r.width, w);
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      EXPECT_TRUE(testing::BitwiseEqual(r.runs[i], ref.runs[i])) << "width " << w << ", run " << i;
+  }
 }
 
 TEST(Batch, ResolvesTheWidthOfThisTranslationUnitForAnyOtherSystem) {

@@ -3,7 +3,10 @@
 // set with only the library sources it needs (tests/portable/CMakeLists.txt, as -DSWC_NATIVE=OFF
 // builds everything). Each copy checks that width 0 takes the widest width the CPU runs (the
 // library's compiled kernels, chosen at run time) and that its runs equal width 1's bit for bit;
-// CTest then compares the two copies' output byte for byte.
+// CTest then compares the two copies' output byte for byte. Each copy also runs widths 4 and 8
+// where the CPU runs them, which the baseline copy (kMaxBatchWidth = 0) can only do on the
+// library's compiled kernels: a library system whose kernel declarations (swc/kind_kernels.h,
+// through integrate/batch.h) were not visible would be refused width 4 here, not run slower.
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -40,6 +43,17 @@ int run(const char* name, const Sys& sys, const std::vector<std::array<double, S
     return 1;
   }
   std::printf("%s: width %d\n", name, r.width);
+  for (const int w : {4, 8}) {
+    if (w > cpu) continue;
+    bo.width = w;
+    const auto rw = swc::integrate_batch(sys, 0.0, span, bo);
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      if (rw.width != w || !same(rw.runs[i], s.runs[i])) {
+        std::fprintf(stderr, "%s: run %zu at width %d (ran %d) differs from width 1\n", name, i, w,
+                     rw.width);
+        return 1;
+      }
+  }
   for (std::size_t i = 0; i < x0.size(); ++i) {
     if (!same(r.runs[i], s.runs[i])) {
       std::fprintf(stderr, "%s: run %zu at width %d differs from width 1\n", name, i, r.width);

@@ -36,7 +36,6 @@
 #include "swc/core/scalar.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
-#include "swc/integrate/step_block.h"
 #include "swc/models/compass.h"
 #include "swc/models/compass_impact.h"
 
@@ -219,8 +218,5 @@ class BasicCompassSystem {
   const std::vector<GuardSpec>* specs_;  ///< static, per controller (compass_detail::guard_specs)
 };
 using CompassSystem = BasicCompassSystem<double>;
-
-// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
-SWC_DECLARE_BATCH_KERNELS(CompassSystem)
 
 }  // namespace swc

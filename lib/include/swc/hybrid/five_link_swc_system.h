@@ -61,7 +61,6 @@
 #include "swc/control/five_link_swc.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
-#include "swc/integrate/step_block.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
 
@@ -343,9 +342,6 @@ FiveLinkExchange<T> FiveLinkSwcSystem::exchange(int i, const T& t, const State<T
 
 static_assert(HybridSystem<FiveLinkSwcSystem>);
 static_assert(DifferentiableSystem<FiveLinkSwcSystem>);
-
-// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
-SWC_DECLARE_BATCH_KERNELS(FiveLinkSwcSystem)
 static_assert(ParametrisedSystem<FiveLinkSwcSystem>);
 
 }  // namespace swc

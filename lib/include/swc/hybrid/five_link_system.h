@@ -34,7 +34,6 @@
 #include "swc/core/error.h"
 #include "swc/hybrid/guard.h"
 #include "swc/hybrid/hybrid_system.h"
-#include "swc/integrate/step_block.h"
 #include "swc/models/five_link.h"
 #include "swc/models/five_link_impact.h"
 
@@ -135,9 +134,6 @@ using FiveLinkSystem = BasicFiveLinkSystem<double>;
 
 static_assert(HybridSystem<FiveLinkSystem>);
 static_assert(DifferentiableSystem<FiveLinkSystem>);
-
-// The batched integrator's compiled step kernels for AVX2 and AVX-512 (integrate/batch.h).
-SWC_DECLARE_BATCH_KERNELS(FiveLinkSystem)
 static_assert(ParametrisedSystem<FiveLinkSystem>);
 static_assert(JetParametrisedSystem<FiveLinkSystem>);
 

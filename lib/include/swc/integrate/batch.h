@@ -29,8 +29,10 @@
 // including width 1 (exactly integrate_dop853), and every thread count.
 //
 // Widths and instruction sets. The library ships compiled step kernels for AVX2 + FMA (W = 4) and
-// AVX-512 (W = 8) for its own systems (compass, rimless wheel, five-link robots; declared beside
-// each system), built in their own translation units with those flags whatever the build's
+// AVX-512 (W = 8) for its own systems (those a kind registers with BATCH_KERNELS,
+// registry/kind_system.h: the compass, the five-link robot and its SWC closed loop; declared in
+// the generated swc/kind_kernels.h, which this header includes, so that no batched call on them
+// can miss them), built in their own translation units with those flags whatever the build's
 // -march, and picks one at run time from what the CPU runs (cpu_batch_width()). So a portable
 // build (-DSWC_NATIVE=OFF) runs the same kernels as a native one. For any other system the kernel
 // is instantiated here, in the caller's translation unit, for the widths its flags compile
@@ -71,6 +73,7 @@
 #include "swc/integrate/hybrid_lane.h"
 #include "swc/integrate/hybrid_run.h"
 #include "swc/integrate/step_block.h"
+#include "swc/kind_kernels.h"
 
 namespace swc {
 
@@ -115,8 +118,10 @@ using IsaOf = std::conditional_t<W == 8, dop853::IsaAvx512, dop853::IsaAvx2>;
 template <int W, class Sys>
 using Block = dop853::StepBlock<W, Sys::kDim, Sys::kMaxGuards>;
 
-/// Whether the library ships a compiled W-lane step kernel for Sys (declared next to the system,
-/// e.g. hybrid/compass_system.h; defined in lib/src/integrate/batch_kernel_<system>_<isa>.cc).
+/// Whether the library ships a compiled W-lane step kernel for Sys: declared in swc/kind_kernels.h
+/// (included above) for the kinds' systems, defined in the generated
+/// batch_kernel_<system>_<isa>.cc; or declared by a project for its own system
+/// (SWC_DECLARE_BATCH_KERNELS, step_block.h).
 template <int W, class Sys>
 concept LibraryKernel = requires(const Sys& s, Block<W, Sys>& b) {
   library_batch_step(IsaOf<W>{}, s, 0.0, 0.0, b);
@@ -290,8 +295,8 @@ int resolve_batch_width(int requested) {
   return batch_detail::resolve_width(requested, std::min(compiled, cpu_batch_width()), compiled);
 }
 
-/// The same for the library's systems (compass, rimless wheel, five-link robots), which ship
-/// kernels for every width: the widths the CPU runs.
+/// The same for the library's systems with compiled kernels (compass, five-link robot and its SWC
+/// closed loop), which ship kernels for every width: the widths the CPU runs.
 inline int resolve_batch_width(int requested) {
   return batch_detail::resolve_width(requested, cpu_batch_width(), 8);
 }

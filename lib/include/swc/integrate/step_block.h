@@ -55,11 +55,22 @@ struct alignas(64) StepBlock {
 
 }  // namespace swc::dop853
 
-/// Declares, inside namespace swc, the library's compiled step kernels of system type SYS for both
+/// Declares, inside namespace swc, the compiled step kernels of system type SYS for both
 /// instruction sets (integrate/batch.h finds them by argument-dependent lookup and calls them when
-/// the CPU runs the width). A project can do the same for its own system: this macro next to the
-/// system, and SWC_DEFINE_BATCH_KERNEL in one translation unit per instruction set compiled with
-/// its flags (-mavx2 -mfma for IsaAvx2 / width 4, -mavx512f for IsaAvx512 / width 8).
+/// the CPU runs the width). The library's own systems do not use these two macros by hand: a
+/// kind's registration says BATCH_KERNELS for a system (registry/kind_system.h) and the build
+/// generates the declarations (swc/kind_kernels.h, which batch.h includes) and the definitions.
+/// A project of its own (find_package(swc)) does the same for its system with them, both inside
+/// namespace swc:
+///
+///   // my_walker.h, after the system: visible wherever integrate_batch is called on it (where it
+///   // is not, that call compiles the kernel for the caller's own flags instead):
+///   namespace swc { SWC_DECLARE_BATCH_KERNELS(::mine::MyWalker) }
+///   // my_walker_avx2.cc, compiled with -mavx2 -mfma (and my_walker_avx512.cc with -mavx512f:
+///   // IsaAvx512, 8):
+///   #include "my_walker.h"
+///   #include "swc/integrate/batch_kernel.h"
+///   namespace swc { SWC_DEFINE_BATCH_KERNEL(::mine::MyWalker, IsaAvx2, 4) }
 #define SWC_DECLARE_BATCH_KERNELS(SYS)                                         \
   namespace dop853 {                                                           \
   void library_batch_step(IsaAvx2, const SYS& sys, double rtol, double atol,   \

@@ -16,7 +16,9 @@
 //     robot's legs springy or locked), the components held by default, its continuation
 //     parameters and how a parameter is set;
 //   - its simulate: one run from an initial state as an io::RunRecord (io/run_record.h), with the
-//     kind's own trajectory and event columns, summary fields and report clauses.
+//     kind's own trajectory and event columns, summary fields and report clauses;
+//   - after SWC_REGISTER_KIND, one line per system of the kind saying what the build compiles
+//     for it: its batch step kernels, its orbit tools' instances (registry/kind_system.h).
 //
 // Routes. A route names the code that serves a subcommand for a kind. Route::Generic is the one
 // every new kind takes: the subcommand runs on the registration's type-erased tools alone
@@ -46,6 +48,7 @@
 #include "swc/integrate/hybrid_run.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_record.h"
+#include "swc/registry/kind_system.h"
 #include "swc/registry/orbit_ops.h"
 #include "swc/registry/run_row.h"
 

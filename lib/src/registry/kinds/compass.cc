@@ -34,3 +34,8 @@ Kind make() {
 }  // namespace
 
 SWC_REGISTER_KIND(compass, make)
+
+// What the build compiles for the compass's system (registry/kind_system.h).
+SWC_KIND_SYSTEM(CompassSystem, "swc/hybrid/compass_system.h", BATCH_KERNELS | ORBIT_TOOLS)
+SWC_KIND_SYSTEM_CHARTS(CompassSystem, "swc/hybrid/compass_charts.h", CompassCanonicalChart,
+                       CompassTouchdownChart)

@@ -257,3 +257,9 @@ Kind make() {
 }  // namespace
 
 SWC_REGISTER_KIND(five_link, make)
+
+// What the build compiles for the five-link systems (registry/kind_system.h): the passive robot
+// with springy and with locked legs, and the SWC closed loop.
+SWC_KIND_SYSTEM(FiveLinkSystem, "swc/hybrid/five_link_system.h", BATCH_KERNELS | ORBIT_TOOLS)
+SWC_KIND_SYSTEM(FiveLinkRigidLegSystem, "swc/hybrid/five_link_rigid_leg_system.h", ORBIT_TOOLS)
+SWC_KIND_SYSTEM(FiveLinkSwcSystem, "swc/hybrid/five_link_swc_system.h", BATCH_KERNELS | ORBIT_TOOLS)

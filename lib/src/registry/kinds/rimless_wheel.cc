@@ -77,3 +77,6 @@ Kind make() {
 }  // namespace
 
 SWC_REGISTER_KIND(rimless_wheel, make)
+
+// What the build compiles for the wheel's system (registry/kind_system.h).
+SWC_KIND_SYSTEM(RimlessWheel, "swc/models/rimless_wheel.h", ORBIT_TOOLS)

@@ -1,8 +1,0 @@
-// The 8-lane batched step kernel of FiveLinkSystem (integrate/batch_kernel.h), compiled with
-// -mavx512f whatever the build's -march (lib/CMakeLists.txt) and called only when the CPU runs it.
-#include "swc/hybrid/five_link_system.h"
-#include "swc/integrate/batch_kernel.h"
-
-namespace swc {
-SWC_DEFINE_BATCH_KERNEL(FiveLinkSystem, IsaAvx512, 8)
-}  // namespace swc
