@@ -144,7 +144,7 @@ def thigh_length(p):
 
 
 # Events columns by their contract name, with the names swc's speed-controlled five-link runs
-# write (io/five_link_swc_run_io.h) as aliases.
+# write (registry/five_link_swc_run.h) as aliases.
 EVENT_ALIASES = {"mean_speed": ("mean_speed", "mean_step_speed"),
                  "E_before": ("E_before", "E_minus"), "E_after": ("E_after", "E_plus")}
 

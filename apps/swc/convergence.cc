@@ -18,9 +18,9 @@
 #include "swc/integrate/batch.h"
 #include "swc/io/atomic_file.h"
 #include "swc/io/csv_writer.h"
-#include "swc/io/five_link_swc_run_io.h"
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
+#include "swc/registry/five_link_swc_run.h"
 #include "swc/registry/registry.h"
 
 namespace swc::cli {
@@ -149,8 +149,10 @@ LawResult run_law(const std::string& name, const Sys& sys,
 
 /// The provenance of the table: the first law's loop, the start distribution, the criterion.
 io::Provenance provenance(const ConvergenceArgs& a, const Plan& p, const Context& ctx) {
-  io::Provenance prov = io::five_link_swc_provenance(
-      p.systems.front(), analysis::convergence_integrator_options(a.o), ctx.command_line);
+  const Sys& sys = p.systems.front();
+  io::Provenance prov{
+      ctx.command_line, io::to_json(sys.config().model),
+      registry::five_link_swc_provenance(sys, analysis::convergence_integrator_options(a.o))};
   prov.extra.push_back(fmt::format(
       "starts: n {}, seed {} (std::mt19937_64), kinds standstill:forward:backward = {}, "
       "standstill lean |q5| <= {} rad, walking |q1| <= {} qbar, |qd1| in [{}, {}] rad/s, "

@@ -10,6 +10,7 @@
 #include "swc/core/validate.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/io/model_file.h"
+#include "swc/registry/five_link_swc_run.h"
 
 namespace swc::cli {
 namespace {
@@ -77,16 +78,8 @@ int run(const ScenarioArgs& args, const CLI::App& cmd, const Context& ctx) {
     p.tmax = a.tmax;
   }
   const FiveLinkSwcWallSystem sys(p.c, p.w);
-  FiveLinkSwcSystem::State<double> x16{};
-  if (p.standstill) {
-    x16 = sys.base().standstill(0.0);
-  } else {
-    for (int i = 0; i < 10; ++i) x16[i] = p.x0[i];
-    const auto q = FiveLinkSwcSystem::q_of(x16), qd = FiveLinkSwcSystem::qd_of(x16);
-    x16[FiveLinkSwcSystem::kV] = five_link::com_velocity(sys.robot(), q, qd)[0];
-    x16[FiveLinkSwcSystem::kQ5d] = x16[4];
-  }
-  const auto x0 = sys.extend(x16);
+  const auto x0 = sys.extend(p.standstill ? sys.base().standstill(0.0)
+                                          : registry::five_link_swc_state(sys.base(), p.x0));
   require_initial_state(sys, 0.0, x0, "the scenario's start");
   if (p.w.wall.present())
     SWC_CHECK(p.w.wall.x > sys.front_x(x0), "the preset's wall is behind the robot");

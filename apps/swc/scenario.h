@@ -6,7 +6,7 @@
 //   fig7b  the command 0.5 -> -0.5 -> 0.5 m/s
 //   fig9   a wall during steady walking at 0.5 m/s, removed later
 // Writes into DIR (created if missing): traj.csv, events.csv, summary.json
-// (io/five_link_swc_wall_run_io.h; the summary as `swc simulate --wall`, plus scenario and
+// (registry/five_link_swc_run.h; the summary as `swc simulate --wall`, plus scenario and
 // description). Exit codes as simulate: 0 physical outcome, 1 numerical failure, 2 bad input
 // (nothing written, DIR not created), 3 internal error.
 #pragma once

@@ -10,12 +10,11 @@
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/initial_state.h"
-#include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
-#include "swc/io/five_link_swc_run_io.h"
-#include "swc/io/five_link_swc_wall_run_io.h"
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
+#include "swc/io/run_record.h"
+#include "swc/registry/five_link_swc_run.h"
 
 namespace swc::cli {
 
@@ -177,69 +176,26 @@ FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::stri
 
 namespace {
 
-/// What a run's step table says for its summary and report line.
-struct StepTally {
-  long exchanges = 0;
-  long push_outside = 0;             ///< pushes (rho_hat > 0) whose ground impulse leaves the cone
-  long impact_outside = 0;           ///< heel strikes whose foot impulse leaves the cone
-  double last_speed = std::nan("");  ///< mean step speed of the last (up to) 5 exchanges
-};
-
-StepTally tally_steps(const std::vector<io::FiveLinkSwcStep>& steps) {
-  StepTally t;
-  for (const auto& s : steps) {
-    if (!s.exchange) continue;
-    ++t.exchanges;
-    if (s.push_in_cone == 0.0 && s.rho_hat > 0.0) ++t.push_outside;  // a zero push is no push
-    if (s.impact_in_cone == 0.0) ++t.impact_outside;
+/// Writes the run's files whose paths are non-empty (io/run_record.h's writers) and prints its
+/// one-line report as `tool`. Returns the exit code (0 physical outcome, 1 numerical failure).
+int write_and_report(const registry::FiveLinkSwcRun& run, const std::string& out,
+                     const std::string& events_out, const std::string& summary_out,
+                     const Context& ctx, const std::string& tool) {
+  std::vector<std::string> written;
+  if (!out.empty()) {
+    io::write_run_trajectory_csv(out, run.record, ctx.command_line);
+    written.push_back(out);
   }
-  double sum = 0.0;
-  int n = 0;
-  for (auto it = steps.rbegin(); it != steps.rend() && n < 5; ++it)
-    if (it->exchange) {
-      sum += it->mean_step_speed;
-      ++n;
-    }
-  if (n > 0) t.last_speed = sum / n;
-  return t;
-}
-
-/// The summary fields every five-link SWC run writes.
-template <int N>
-nlohmann::json run_summary(const HybridRunResult<N>& r, const StepTally& st, const Context& ctx) {
-  nlohmann::json j;
-  j["kind"] = "five_link_swc";
-  j["command"] = ctx.command_line;
-  j["termination"] = to_string(r.termination);
-  j["message"] = r.message;
-  j["t_final"] = r.t_final;
-  j["exchanges"] = st.exchanges;
-  j["pushes_outside_friction_cone"] = st.push_outside;
-  j["impacts_outside_friction_cone"] = st.impact_outside;
-  j["mean_step_speed_last5"] =
-      std::isfinite(st.last_speed) ? nlohmann::json(st.last_speed) : nullptr;
-  j["x_final"] = r.x_final;
-  if (r.termination == Termination::StoppedAtLimitSet) {
-    j["accumulation_time"] = r.accumulation_time;
-    j["accumulation_state"] = r.accumulation_state;
+  if (!events_out.empty()) {
+    io::write_run_events_csv(events_out, run.record, ctx.command_line);
+    written.push_back(events_out);
   }
-  return j;
-}
-
-/// Ends the one-line report (speed, cone counts, failure, files), prints it; the exit code.
-template <int N>
-int finish_report(std::string line, const HybridRunResult<N>& r, const StepTally& st,
-                  const std::vector<std::string>& written) {
-  if (std::isfinite(st.last_speed))
-    line += fmt::format("; mean step speed {:.4g} m/s", st.last_speed);
-  if (st.push_outside > 0)
-    line += fmt::format("; {} pushes outside the friction cone", st.push_outside);
-  if (st.impact_outside > 0)
-    line += fmt::format("; {} heel strikes outside the friction cone", st.impact_outside);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
-  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
-  fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
+  if (!summary_out.empty()) {
+    io::write_text_atomic(summary_out, io::run_summary_json(run.record, ctx.command_line, {}));
+    written.push_back(summary_out);
+  }
+  fmt::print(stderr, "{}\n", registry::five_link_swc_report(run, tool, written));
+  return run.record.view.physical ? kExitOk : kExitNumerical;
 }
 
 }  // namespace
@@ -269,11 +225,9 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
     require(x0[3] > 0.0, "--x0 q4", x0[3], "q4 > 0 [m] (the swing-leg length)");
     require(std::abs(x0[0]) <= c.shape.qbar, "--x0 q1", x0[0],
             "|q1| <= qbar = " + format_double(c.shape.qbar) + " [rad] (inside the exchanges)");
-    const auto q = FiveLinkSwcSystem::q_of(x0), qd = FiveLinkSwcSystem::qd_of(x0);
-    if (!full) {
-      x0[FiveLinkSwcSystem::kV] = five_link::com_velocity(sys.robot(), q, qd)[0];
-      x0[FiveLinkSwcSystem::kQ5d] = c.torso_control ? x0[4] : c.q5d_fixed;
-    }
+    if (!full)
+      x0 = registry::five_link_swc_state(
+          sys, {x0[0], x0[1], x0[2], x0[3], x0[4], x0[5], x0[6], x0[7], x0[8], x0[9]});
   }
   IntegratorOptions o = integration_options(ra.run);
   require(std::isfinite(ra.dt) && ra.dt >= 0.0, "dt", ra.dt, "dt >= 0 [s] (0 = every step)");
@@ -303,95 +257,19 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
                                   "swc simulate", nlohmann::json::object());
   }
 
-  const HybridRunResult<16> r = swc::integrate(sys, 0.0, x0, o);
-  const io::Provenance prov = io::five_link_swc_provenance(sys, o, ctx.command_line);
-  const auto steps = io::five_link_swc_steps(sys, r);
-  std::vector<std::string> written;
-  if (!ra.out.empty()) {
-    io::write_five_link_swc_trajectory_csv(ra.out, sys, r, prov);
-    written.push_back(ra.out);
-  }
-  if (!ra.events_out.empty()) {
-    io::write_five_link_swc_events_csv(ra.events_out, sys, r, prov);
-    written.push_back(ra.events_out);
-  }
-  const StepTally st = tally_steps(steps);
-  if (!ra.summary_out.empty()) {
-    nlohmann::json j = run_summary(r, st, ctx);
-    j["x_foot_final"] = steps.empty() ? 0.0 : steps.back().x_foot;
-    io::write_text_atomic(ra.summary_out, j.dump(2) + "\n");
-    written.push_back(ra.summary_out);
-  }
-  std::string line = fmt::format("swc simulate: {} at t={:g} after {} exchanges ({} steps)",
-                                 to_string(r.termination), r.t_final, st.exchanges, r.steps);
-  if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward)
-    line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
-  return finish_report(line, r, st, written);
+  return write_and_report(registry::simulate_five_link_swc(sys, x0, o), ra.out, ra.events_out,
+                          ra.summary_out, ctx, "swc simulate");
 }
-
-}  // namespace swc::cli
-
-namespace swc::cli {
 
 int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
                            const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
                            const std::string& out, const std::string& events_out,
                            const std::string& summary_out, const Context& ctx,
                            const std::string& tool, const nlohmann::json& extra) {
-  using W = FiveLinkSwcWallSystem;
   o.record_trajectory = !out.empty();
-  o.record_events = true;
-  o.validate();
-  const HybridRunResult<18> r = swc::integrate(sys, 0.0, x0, o);
-  const io::Provenance prov = io::five_link_swc_wall_provenance(sys, o, ctx.command_line);
-  const auto steps = io::five_link_swc_wall_steps(sys, r);
-  std::vector<std::string> written;
-  if (!out.empty()) {
-    io::write_five_link_swc_wall_trajectory_csv(out, sys, r, prov);
-    written.push_back(out);
-  }
-  if (!events_out.empty()) {
-    io::write_five_link_swc_wall_events_csv(events_out, sys, r, prov);
-    written.push_back(events_out);
-  }
-  const StepTally st = tally_steps(steps);
-  long contacts = 0;
-  double impact_t = std::nan(""), remove_t = std::nan("");
-  for (const auto& s : steps) {
-    if (s.guard == W::kWallContact) {
-      ++contacts;
-      if (!std::isfinite(impact_t)) impact_t = s.t;
-    }
-    if (s.guard == W::kWallRemoved) remove_t = s.t;
-  }
-  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
-  if (!summary_out.empty()) {
-    const auto& wc = sys.wall_config();
-    nlohmann::json j = run_summary(r, st, ctx);
-    j["x_foot_final"] = r.x_final[W::kXFoot];
-    j["mu"] = sys.robot().params.mu;
-    j["wall_x"] = num(wc.wall.x);
-    j["t_remove"] = num(wc.t_remove);
-    j["wall_impact_t"] = num(impact_t);
-    j["wall_remove_t"] = num(remove_t);
-    j["wall_contacts"] = contacts;
-    j["wall"] = {{"x", num(wc.wall.x)},
-                 {"t_remove", num(wc.t_remove)},
-                 {"stiffness", wc.wall.stiffness},
-                 {"damping", wc.wall.damping},
-                 {"hold_force", wc.hold_force}};
-    for (const auto& [k, v] : extra.items()) j[k] = v;
-    io::write_text_atomic(summary_out, j.dump(2) + "\n");
-    written.push_back(summary_out);
-  }
-  std::string line = fmt::format("{}: {} at t={:g} after {} exchanges ({} steps)", tool,
-                                 to_string(r.termination), r.t_final, st.exchanges, r.steps);
-  if (!r.events.empty() && r.events.back().guard > FiveLinkSwcSystem::kExchangeBackward &&
-      r.events.back().guard < W::kWallContact)
-    line += " (guard '" + sys.guard(r.events.back().guard).name + "')";
-  if (std::isfinite(impact_t)) line += fmt::format("; wall met at t={:.4g}", impact_t);
-  if (std::isfinite(remove_t)) line += fmt::format(", removed at t={:.4g}", remove_t);
-  return finish_report(line, r, st, written);
+  registry::FiveLinkSwcRun run = registry::simulate_five_link_swc_wall(sys, x0, o);
+  for (const auto& [k, v] : extra.items()) run.record.summary_json.emplace_back(k, v.dump());
+  return write_and_report(run, out, events_out, summary_out, ctx, tool);
 }
 
 }  // namespace swc::cli

@@ -72,11 +72,12 @@ FiveLinkSwcConfig five_link_swc_config(const FiveLinkSwcArgs& a, const std::stri
 /// Parses --wall "X[,T_REMOVE]" (X finite [m], T_REMOVE finite [s]; without it the wall stays).
 FiveLinkSwcWallConfig parse_wall(const std::string& text);
 
-/// Runs the wall system from x0 and writes the files whose paths are non-empty: the trajectory
-/// and events CSV (io/five_link_swc_wall_run_io.h) and the summary JSON (simulate's fields, and
-/// wall_x, t_remove, wall_impact_t, wall_remove_t, "wall": {x, t_remove, stiffness, damping,
-/// hold_force}, null where there is none; `extra` merged in). Prints the one-line report as
-/// `tool`. Returns the exit code (0 physical outcome, 1 numerical failure).
+/// Runs the wall system from x0 (registry/five_link_swc_run.h) and writes the files whose paths
+/// are non-empty with io/run_record.h's writers: the trajectory and events CSV and the summary
+/// JSON (simulate's fields, and wall_x, t_remove, wall_impact_t, wall_remove_t, "wall": {x,
+/// t_remove, stiffness, damping, hold_force}, null where there is none; `extra` merged in).
+/// Prints the one-line report as `tool`. Returns the exit code (0 physical outcome, 1 numerical
+/// failure).
 int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
                            const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
                            const std::string& out, const std::string& events_out,

@@ -22,7 +22,8 @@
 #include "swc/hybrid/five_link_swc_system.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/io/csv_writer.h"
-#include "swc/io/five_link_swc_run_io.h"
+#include "swc/io/model_file.h"
+#include "swc/registry/five_link_swc_run.h"
 
 namespace swc::cli {
 namespace {
@@ -151,7 +152,8 @@ int run_five_link_swc_bench(const FiveLinkBenchArgs& a, const CLI::App& cmd, con
   std::printf("\nload average at end %s\n", bench_util::load_average().c_str());
 
   if (!a.out.empty()) {
-    io::Provenance prov = io::five_link_swc_provenance(sys, base, ctx.command_line);
+    io::Provenance prov{ctx.command_line, io::to_json(sys.config().model),
+                        registry::five_link_swc_provenance(sys, base)};
     prov.extra.push_back(fmt::format(
         "bench: five_link_swc, torso law, xdot_d={}, forward starts |qd1| in [{}, {}], seed {}, "
         "t_end={}",

@@ -2,10 +2,14 @@
 // Fig. 6 (models/five_link.h). The passive robot's simulate and batch (below) and orbit commands
 // (registry/five_link_ops.h) run generically (Route::Generic); under SWC with speed control
 // (--controller swc-exact | swc-pd) the closed loop keeps its hand-written path
-// (Route::FiveLinkSwc, hybrid/five_link_swc_system.h).
+// (Route::FiveLinkSwc, hybrid/five_link_swc_system.h; its simulate's run and records:
+// registry/five_link_swc_run.h, written by the one writer set of io/run_record.h).
 #include <fmt/format.h>
 
 #include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <variant>
 
@@ -15,7 +19,9 @@
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
 #include "swc/integrate/integrate.h"
-#include "swc/io/five_link_run_io.h"
+#include "swc/io/csv_writer.h"
+#include "swc/io/model_file.h"
+#include "swc/io/system_run_io.h"
 #include "swc/registry/five_link_ops.h"
 #include "swc/registry/registry.h"
 
@@ -28,9 +34,80 @@ bool locked(const std::map<std::string, std::string>& v) {
   return v.at("legs") == "locked";
 }
 
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+/// Shortest text that reads back as v (for comment lines; data rows use 17 digits).
+std::string shortest(double v) {
+  if (!std::isfinite(v)) return swc::format_double(v);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  SWC_CHECK(r.ec == std::errc(), "to_chars failed");
+  return std::string(buf, r.ptr);
+}
+
+const swc::GuardSpec& checked_guard(const swc::FiveLinkSystem& sys, int guard) {
+  SWC_CHECK(guard >= 0 && guard < sys.num_guards(),
+            "event with guard index " + std::to_string(guard) + " out of range");
+  return sys.guard(guard);
+}
+
+/// The impact columns of one event (all nan unless it is a heel strike): the ground impulse on
+/// the striking foot along the normal and the tangent [N s]; the generalised impulses that lock
+/// the leg lengths q3, q4 [N s]; in_friction_cone = 1 if impulse_n > 0 and |impulse_t| <=
+/// mu impulse_n, else 0; trailing_foot_vn = the old stance foot's normal velocity after the
+/// impact [m/s]; liftoff = 1 if trailing_foot_vn > 0, else 0; kinetic_energy_loss = T- - T+ [J]
+/// (five_link::impact at x_minus, models/five_link_impact.h).
+struct ImpactColumns {
+  double impulse_n, impulse_t;
+  double lock_impulse_q3, lock_impulse_q4;
+  double in_friction_cone;
+  double trailing_foot_vn;
+  double liftoff;
+  double kinetic_energy_loss;
+};
+ImpactColumns impact_columns(const swc::FiveLinkSystem& sys, const swc::EventRecord<10>& ev) {
+  if (checked_guard(sys, ev.guard).action != swc::GuardAction::Reset)
+    return {kNan, kNan, kNan, kNan, kNan, kNan, kNan, kNan};
+  const auto imp = swc::five_link::impact(sys.robot(), ev.x_minus);
+  return {imp.foot_impulse.normal,
+          imp.foot_impulse.tangent,
+          imp.lock_impulse[0],
+          imp.lock_impulse[1],
+          swc::five_link::in_friction_cone(imp.foot_impulse) ? 1.0 : 0.0,
+          imp.trailing_foot_vn,
+          imp.trailing_foot_vn > 0.0 ? 1.0 : 0.0,
+          imp.kinetic_energy_loss};
+}
+
+/// Counts over a run's events.
+struct EventCounts {
+  long heel_strikes = 0;
+  long outside_friction_cone = 0;  ///< heel strikes whose foot impulse is outside the cone
+  long without_liftoff = 0;        ///< heel strikes after which the trailing foot does not lift
+};
+EventCounts count_events(const swc::FiveLinkSystem& sys, const swc::HybridRunResult<10>& r) {
+  EventCounts c;
+  for (const auto& ev : r.events) {
+    if (checked_guard(sys, ev.guard).action != swc::GuardAction::Reset) continue;
+    ++c.heel_strikes;
+    const ImpactColumns k = impact_columns(sys, ev);
+    if (k.in_friction_cone != 1.0) ++c.outside_friction_cone;
+    if (k.liftoff != 1.0) ++c.without_liftoff;
+  }
+  return c;
+}
+
+/// The provenance lines after the model: the controller and the integrator options.
+std::vector<std::string> provenance(const swc::IntegratorOptions& opt) {
+  return {"controller: none (passive; leg springs k_l, r0, dampers c_l)",
+          std::string("integrator: ") + swc::to_string(opt.backend) + ", rtol " +
+              shortest(opt.rtol) + ", atol " + shortest(opt.atol) + ", t_end " +
+              shortest(opt.t_end) + " s, output_dt " + shortest(opt.output_dt) + " s"};
+}
+
 /// One passive run from x0 = (q1..q5, qd1..qd5): the state, then E = T + V_g + V_s and the
 /// stance foot's ground reaction fn, ft (u = 0); in the events E before and after and the
-/// heel strike's impact (io/five_link_run_io.h: five_link_impact_columns).
+/// heel strike's impact (impact_columns above).
 swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<double>& v,
                             const swc::IntegratorOptions& o, const std::string& what) {
   const swc::FiveLinkSystem sys(spec.five_link("swc simulate"));
@@ -42,12 +119,11 @@ swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<do
   const swc::HybridRunResult<10> r = swc::integrate(sys, 0.0, x0, o);
 
   swc::io::RunRecord rec;
-  const swc::io::Provenance prov = swc::io::five_link_provenance(sys, o, "");
-  rec.info =
-      swc::io::system_run_info(sys, swc::io::five_link_state_names(), prov.model_json, "five_link");
+  rec.info = swc::io::system_run_info(sys, five_link_state_names(false),
+                                      swc::io::to_json(sys.params()), "five_link");
   rec.view = swc::io::run_view(r, 0.0, x0, o);
   rec.options = o;
-  rec.provenance = prov.extra;
+  rec.provenance = provenance(o);
   const auto energy = [&](const std::array<double, 10>& x) {
     return swc::five_link::energy(sys.robot(), x);
   };
@@ -64,13 +140,13 @@ swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<do
                        "in_friction_cone", "trailing_foot_vn",
                        "liftoff",          "kinetic_energy_loss"};
   for (const auto& ev : r.events) {
-    const swc::io::FiveLinkImpactColumns k = swc::io::five_link_impact_columns(sys, ev);
+    const ImpactColumns k = impact_columns(sys, ev);
     rec.event_values.insert(rec.event_values.end(),
                             {energy(ev.x_minus), energy(ev.x_plus), k.impulse_n, k.impulse_t,
                              k.lock_impulse_q3, k.lock_impulse_q4, k.in_friction_cone,
                              k.trailing_foot_vn, k.liftoff, k.kinetic_energy_loss});
   }
-  const swc::io::FiveLinkEventCounts n = swc::io::count_five_link_events(sys, r);
+  const EventCounts n = count_events(sys, r);
   rec.summary_fields = {{"E0", energy(x0)}, {"E_final", energy(r.x_final)}};
   rec.summary_counts = {{"heel_strikes", n.heel_strikes},
                         {"impacts_outside_friction_cone", n.outside_friction_cone},
@@ -117,8 +193,7 @@ BatchTools batch_tools() {
                                     row.t_final = run.t_final;
                                     row.x_final.assign(run.x_final.begin(), run.x_final.end());
                                     row.events = static_cast<long>(run.events.size());
-                                    row.heel_strikes =
-                                        swc::io::count_five_link_events(sys, run).heel_strikes;
+                                    row.heel_strikes = count_events(sys, run).heel_strikes;
                                     row.steps = run.steps;
                                     row.E0 = swc::five_link::energy(sys.robot(), x0[i]);
                                     row.E = swc::five_link::energy(sys.robot(), run.x_final);
@@ -130,9 +205,8 @@ BatchTools batch_tools() {
     return swc::resolve_batch_width<swc::FiveLinkSystem>(requested);
   };
   b.provenance = [](const swc::io::ModelSpec& spec, const swc::BatchOptions& bo) {
-    return swc::io::five_link_provenance(swc::FiveLinkSystem(spec.five_link("swc batch")),
-                                         bo.integrator, "")
-        .extra;
+    (void)swc::FiveLinkSystem(spec.five_link("swc batch"));  // validates, as before
+    return provenance(bo.integrator);
   };
   return b;
 }
