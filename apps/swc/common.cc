@@ -14,6 +14,7 @@
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
+#include "swc/registry/load_model.h"
 
 namespace swc::cli {
 
@@ -65,7 +66,7 @@ void add_model_options(CLI::App& cmd, ModelArgs& args) {
 }
 
 io::ModelSpec load_model_spec(const ModelArgs& args) {
-  return io::load_model_spec(args.file, args.sets);
+  return registry::load_model_spec(args.file, args.sets);
 }
 
 CompassParams load_model(const ModelArgs& args) {

@@ -11,6 +11,7 @@
 #include "swc/hybrid/initial_state.h"
 #include "swc/io/model_file.h"
 #include "swc/registry/five_link_swc_run.h"
+#include "swc/registry/load_model.h"
 
 namespace swc::cli {
 namespace {
@@ -71,7 +72,7 @@ Preset preset(const std::string& name, const FiveLinkParams& model) {
 int run(const ScenarioArgs& args, const CLI::App& cmd, const Context& ctx) {
   ScenarioArgs a = args;
   if (a.model.empty()) a.model = shipped_data_file("models/skipper.json");
-  const io::ModelSpec spec = io::load_model_spec(a.model, {});
+  const io::ModelSpec spec = registry::load_model_spec(a.model, {});
   Preset p = preset(a.name, spec.five_link("swc scenario"));
   if (cmd.count("--tmax") > 0) {
     require(std::isfinite(a.tmax) && a.tmax > 0.0, "--tmax", a.tmax, "tmax > 0 [s]");

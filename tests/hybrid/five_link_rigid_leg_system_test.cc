@@ -26,6 +26,7 @@
 #include "swc/orbits/instances.h"  // the orbit tools on the library systems, compiled once
 #include "swc/orbits/periodic_orbit.h"
 #include "swc/orbits/section_map.h"
+#include "swc/registry/load_model.h"
 
 namespace swc {
 namespace {
@@ -40,7 +41,7 @@ using orbits::MapOptions;
 /// data/models/compass_slope.json: the README's passive gait model (m1 10, m2 5, L 1, b 0.5,
 /// g 9.81, slope 3°).
 CompassParams compass_slope() {
-  return io::read_model_file(std::string(SWC_SOURCE_DIR) + "/data/models/compass_slope.json");
+  return registry::read_model_file(std::string(SWC_SOURCE_DIR) + "/data/models/compass_slope.json");
 }
 
 FiveLinkParams reduction(const CompassParams& C) {

@@ -9,10 +9,13 @@
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
 #include "swc/io/model_file.h"
+#include "swc/registry/load_model.h"
 
 namespace swc::io {
 namespace {
 
+using registry::load_model_spec;
+using registry::parse_model_spec;
 using swc::testing::TempDir;
 using swc::testing::write_all;
 

@@ -8,10 +8,18 @@
 #include "io/expect_invalid.h"
 #include "io/temp_dir.h"
 #include "swc/core/error.h"
+#include "swc/registry/load_model.h"
 
 namespace swc::io {
 namespace {
 
+using registry::apply_override;  // the compass form; ModelSpec's is io's (ADL)
+using registry::load_model;
+using registry::load_model_spec;
+using registry::parse_model_json;
+using registry::parse_model_spec;
+using registry::read_model_file;
+using registry::read_model_spec;
 using swc::testing::TempDir;
 using swc::testing::write_all;
 
@@ -273,8 +281,9 @@ TEST(ModelFile, RimlessWheelToJsonRoundTrips) {
   w.spokes = 7;
   w.g = 9.81;
   w.slope = 0.08;
-  const std::string j = to_json(w);
-  EXPECT_EQ(j.rfind(R"({"kind":"rimless_wheel",)", 0), 0u) << j;
+  const std::string j = to_json(registry::model_spec(w));
+  EXPECT_EQ(j, R"({"kind":"rimless_wheel","m":0.30000000000000004,"l":0.3333333333333333,)"
+               R"("spokes":7,"g":9.81,"slope":0.08})");
   ModelSpec m = parse_model_spec(j, "to_json");
   const auto& q = m.rimless_wheel("test");
   EXPECT_EQ(q.m, w.m);
@@ -284,8 +293,9 @@ TEST(ModelFile, RimlessWheelToJsonRoundTrips) {
   EXPECT_EQ(q.slope, w.slope);
   EXPECT_EQ(to_json(m), j);
   // The compass form stays without "kind", as every file written before kinds.
-  m.params = CompassParams{};
-  EXPECT_EQ(to_json(m), to_json(CompassParams{}));
+  EXPECT_EQ(to_json(registry::model_spec(CompassParams{})), to_json(CompassParams{}));
+  EXPECT_EQ(to_json(CompassParams{}),
+            R"({"m1":2.0,"m2":1.2,"L":0.4,"b":0.2,"g":9.81,"slope":0.0})");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,11 +15,15 @@
 #include "swc/core/error.h"
 #include "swc/io/model_file.h"
 #include "swc/multibody/crba.h"
+#include "swc/registry/load_model.h"
 
 namespace swc::io {
 namespace {
 
 using nlohmann::json;
+using registry::load_model_spec;
+using registry::parse_model_spec;
+using registry::read_model_spec;
 using swc::testing::TempDir;
 using swc::testing::write_all;
 
@@ -80,6 +85,35 @@ TEST(TreeModelFile, SetTakesGravitySlopeAndFrictionOnly) {
   EXPECT_INVALID(load_model_spec(kSkipper, {"m_t=4"}), "unknown key 'm_t' for kind tree",
                  "g, slope, mu");
   EXPECT_INVALID(load_model_spec(kSkipper, {"slope=1"}), "slope = 1 is invalid", "|slope| < pi/4");
+}
+
+// The tree's reader (kinds/tree.cc) gives the key list and the messages the binary before it
+// did, byte for byte.
+TEST(TreeModelFile, TheReadersMessagesAreUnchanged) {
+  const std::string file = SWC_SOURCE_DIR "/data/models/compass_slope_tree.json";
+  const ModelSpec t = load_model_spec(file, {});
+  EXPECT_EQ(t.key_list(),
+            "g, slope, mu, L, b, m1, m2 (the file's parameters; the rest of a tree is set in its "
+            "file)");
+  EXPECT_EQ(load_model_spec(kSkipper, {}).key_list(),
+            "g, slope, mu (the rest of a tree is set in its file)");
+  const auto message = [](const std::function<void()>& f) {
+    return swc::testing::invalid_message(f);
+  };
+  EXPECT_EQ(message([&] { load_model_spec(file, {"m2=-1"}); }),
+            "bodies[1] 'swing_leg': mass = -1 is invalid: expected mass >= 0 [kg]");
+  EXPECT_EQ(message([&] { load_model_spec(file, {"c=1"}); }),
+            "--set: unknown key 'c' for kind tree (expected one of g, slope, mu, L, b, m1, m2 (the "
+            "file's parameters; the rest of a tree is set in its file))");
+  EXPECT_EQ(message([&] { load_model_spec(kSkipper, {"kind=tree"}); }),
+            "--set kind=tree: the kind is set by the model file, not by --set (expected KEY one of "
+            "g, slope, mu (the rest of a tree is set in its file))");
+  EXPECT_EQ(message([&] { load_model_spec(kSkipper, {"slope=1"}); }),
+            "slope = 1 is invalid: expected |slope| < pi/4 [rad]");
+  ModelSpec m = load_model_spec(file, {});
+  EXPECT_EQ(message([&] { apply_override(m, "m2=x"); }),
+            "--set m2=x: m2 = 'x' is invalid: expected a finite number");
+  EXPECT_EQ(m.tree("t").bodies[1].mass, 5.0) << "a rejected override leaves the model as it was";
 }
 
 TEST(TreeModelFile, CompassTreeReads) {

@@ -20,6 +20,7 @@
 #include "swc/orbits/instances.h"
 #include "swc/orbits/post_reset.h"
 #include "swc/registry/five_link_ops.h"
+#include "swc/registry/load_model.h"
 #include "swc/registry/tree_ops.h"
 
 namespace swc::registry {
@@ -30,7 +31,7 @@ const std::string kTree = SWC_SOURCE_DIR "/data/models/compass_slope_tree.json";
 /// The locked five-link robot that is the compass of compass_slope.json.
 FiveLinkParams compass_reduction() {
   return testing::five_link_reduction(
-      io::read_model_file(SWC_SOURCE_DIR "/data/models/compass_slope.json"));
+      read_model_file(SWC_SOURCE_DIR "/data/models/compass_slope.json"));
 }
 
 orbits::FixedPointOptions solve_options(std::vector<int> fixed = {}) {

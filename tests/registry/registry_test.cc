@@ -18,6 +18,7 @@
 #include "io/expect_invalid.h"
 #include "swc/io/model_file.h"
 #include "swc/registry/five_link_ops.h"
+#include "swc/registry/load_model.h"
 #include "swc/registry/tree_ops.h"
 
 namespace swc::registry {
@@ -26,11 +27,11 @@ namespace {
 const std::string kModels = SWC_SOURCE_DIR "/data/models/";
 
 io::ModelSpec model(const std::string& file) {
-  return io::load_model_spec(kModels + file, {});
+  return load_model_spec(kModels + file, {});
 }
 
 io::ModelSpec rimless_wheel() {
-  return io::parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8})", "rw");
+  return parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8})", "rw");
 }
 
 TEST(Registry, EveryModelKindIsRegisteredOnceInNameOrder) {
@@ -184,7 +185,7 @@ TEST(Registry, ParametersAreSetThroughTheKind) {
     EXPECT_NE(std::find(tn.begin(), tn.end(), n), tn.end()) << n;
   const io::ModelSpec steeper = tree.orbits->with_parameter(compass_tree, "slope", 0.05);
   EXPECT_EQ(io::to_json(steeper),
-            io::to_json(io::load_model_spec(kModels + "compass_slope_tree.json", {"slope=0.05"})));
+            io::to_json(load_model_spec(kModels + "compass_slope_tree.json", {"slope=0.05"})));
   EXPECT_TRUE(tree.orbits->auto_hold(compass_tree, {}).empty());
   EXPECT_EQ(tree.state_names(compass_tree), tree_state_names(compass_tree.tree("test")));
 }
@@ -193,7 +194,7 @@ TEST(Registry, GenericSimulateRecordsTheKindsColumns) {
   // The rimless wheel through its registration: every heel strike maps omega- to
   // cos(2 alpha) omega- (models/rimless_wheel.h), phi- = slope + alpha to phi+ = slope - alpha.
   const Kind& wheel = *find_kind("rimless_wheel");
-  const io::ModelSpec rw = io::parse_model_spec(
+  const io::ModelSpec rw = parse_model_spec(
       R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8, "slope": 0.08})", "rw");
   IntegratorOptions o;
   o.t_end = 5.0;

@@ -51,21 +51,49 @@ bool contains(const std::vector<std::string>& v, std::string_view s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-std::vector<std::unique_ptr<const Kind>> make_all() {
-  std::vector<std::unique_ptr<const Kind>> all;
-#define SWC_KIND(id) all.push_back(std::make_unique<const Kind>(swc_registry_kind_##id()));
-#include "swc_registry_kinds.inc"
-#undef SWC_KIND
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
-  for (std::size_t i = 1; i < all.size(); ++i)
-    if (all[i]->name == all[i - 1]->name)
-      throw InternalError("model kind '" + all[i]->name + "' is registered twice");
-  return all;
+/// The reader checks of every registration: one, reading this kind.
+void check_reader(const Kind& k) {
+  if (!k.reader) throw InvalidArgument("model kind '" + k.name + "' has no model file reader");
+  if (k.reader->kind != k.name)
+    throw InvalidArgument("model kind '" + k.name + "' has the reader of kind '" + k.reader->kind +
+                          "'");
 }
 
-const std::vector<std::unique_ptr<const Kind>>& storage() {
-  static const std::vector<std::unique_ptr<const Kind>> all = make_all();
-  return all;
+/// The registered kinds: those of lib/src/registry/kinds/ (built in), then register_kind's.
+struct Store {
+  std::vector<std::unique_ptr<const Kind>> all;
+  std::vector<const Kind*> view;   ///< `all` in name order
+  std::vector<std::string> added;  ///< the names register_kind added
+
+  void sort_view() {
+    view.clear();
+    for (const auto& k : all) view.push_back(k.get());
+    std::sort(view.begin(), view.end(),
+              [](const Kind* a, const Kind* b) { return a->name < b->name; });
+  }
+};
+
+Store make_all() {
+  Store s;
+#define SWC_KIND(id) s.all.push_back(std::make_unique<const Kind>(swc_registry_kind_##id()));
+#include "swc_registry_kinds.inc"
+#undef SWC_KIND
+  s.sort_view();
+  try {
+    for (std::size_t i = 0; i < s.view.size(); ++i) {
+      check_reader(*s.view[i]);
+      if (i > 0 && s.view[i]->name == s.view[i - 1]->name)
+        throw InvalidArgument("model kind '" + s.view[i]->name + "' is registered twice");
+    }
+  } catch (const InvalidArgument& e) {
+    throw InternalError(e.what());  // a registration of lib/src/registry/kinds/ is broken
+  }
+  return s;
+}
+
+Store& store() {
+  static Store s = make_all();
+  return s;
 }
 
 }  // namespace
@@ -89,12 +117,7 @@ std::string Kind::default_controller(Command command) const {
 }
 
 const std::vector<const Kind*>& kinds() {
-  static const std::vector<const Kind*> view = [] {
-    std::vector<const Kind*> v;
-    for (const auto& k : storage()) v.push_back(k.get());
-    return v;
-  }();
-  return view;
+  return store().view;
 }
 
 const Kind* find_kind(std::string_view name) {
@@ -104,10 +127,30 @@ const Kind* find_kind(std::string_view name) {
 }
 
 const Kind& kind_of(const io::ModelSpec& spec) {
-  const char* name = io::to_string(spec.kind());
-  const Kind* k = find_kind(name);
-  if (!k) throw InternalError(std::string("model kind '") + name + "' is not registered");
+  const Kind* k = find_kind(spec.kind_name());
+  if (!k) throw InternalError("model kind '" + spec.kind_name() + "' is not registered");
   return *k;
+}
+
+void register_kind(Kind kind) {
+  check_reader(kind);
+  if (find_kind(kind.name))
+    throw InvalidArgument("model kind '" + kind.name + "' is registered twice");
+  Store& s = store();
+  s.added.push_back(kind.name);
+  s.all.push_back(std::make_unique<const Kind>(std::move(kind)));
+  s.sort_view();
+}
+
+void unregister_kind(std::string_view name) {
+  Store& s = store();
+  const auto added = std::find(s.added.begin(), s.added.end(), name);
+  if (added == s.added.end())
+    throw InvalidArgument("model kind '" + std::string(name) +
+                          "' was not added by register_kind: it cannot be removed");
+  s.added.erase(added);
+  std::erase_if(s.all, [&](const auto& k) { return k->name == name; });
+  s.sort_view();
 }
 
 const CommandEntry& require_entry(const Kind& kind, Command command, std::string_view controller) {

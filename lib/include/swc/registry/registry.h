@@ -7,6 +7,7 @@
 // every file of that folder (lib/CMakeLists.txt), so a new kind adds a file and edits nothing
 // shared. A registration says
 //   - its name (the model file's "kind") and a one-line summary;
+//   - its model file's reader (io/model_reader.h): the keys, --set, the ranges, the JSON form;
 //   - its state names for a model value (the names of --x0 and of every state column);
 //   - per subcommand, whether the kind goes through it, the --controller values it accepts there
 //     (the first is the default) and the route that serves it (Route below);
@@ -39,6 +40,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -138,6 +140,9 @@ struct BatchTools {
 struct Kind {
   std::string name;     ///< the model file's "kind"
   std::string summary;  ///< e.g. "the rimless wheel (a point mass on spokes)"
+  /// How a model of this kind is read from its model file, set by --set, validated and written
+  /// as JSON (io/model_reader.h; reader->kind == name). Required.
+  std::shared_ptr<const io::ModelReader> reader;
   std::vector<CommandEntry> commands;
   std::vector<Refusal> refusals;
   /// Said after "expected none" when a command takes only the passive robot and another
@@ -177,6 +182,16 @@ const std::vector<const Kind*>& kinds();
 const Kind* find_kind(std::string_view name);
 /// The kind of a model read from a file (io/model_file.h).
 const Kind& kind_of(const io::ModelSpec& spec);
+
+/// Registers `kind` at run time, beside the kinds of lib/src/registry/kinds/: a kind defined by
+/// a program or a test (tests/registry/model_reader_test.cc registers a toy kind). Throws
+/// swc::InvalidArgument when the name is taken or the reader is missing or reads another kind.
+/// Not thread-safe: register before other threads use the registry; pointers from kinds() and
+/// find_kind stay valid.
+void register_kind(Kind kind);
+/// Removes a kind that register_kind added (a test's, when it is done); pointers to it dangle.
+/// Throws swc::InvalidArgument for a kind of lib/src/registry/kinds/ or an unknown name.
+void unregister_kind(std::string_view name);
 
 /// The entry that serves `command` for `kind` under `controller`. Throws swc::InvalidArgument,
 /// naming the command, the kind and what is expected, when the kind does not go through the

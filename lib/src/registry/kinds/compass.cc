@@ -3,16 +3,31 @@
 // their own front ends (Route::Compass: the columns of canonical coordinates (q, p), the stride
 // convention, the closed loop's flags); the orbit commands among them are thin uses of the
 // generic orbit tools in the compass's charts (hybrid/compass_charts.h).
+#include "swc/io/model_reader.h"
 #include "swc/registry/registry.h"
 
 namespace {
 
 using namespace swc::registry;
 
+/// The model file's reader (io/model_reader.h): {"m1": 5, "m2": 1.2, "L": 0.4, "b": 0.2,
+/// "g": 9.81, "slope": 0}, m1, m2, L, b required; the default kind, so "kind" may be left out.
+std::shared_ptr<const swc::io::ModelReader> reader() {
+  using P = swc::CompassParams;
+  swc::io::NumberModel<P> m;
+  m.listed = 0;
+  m.keys = {{"m1", &P::m1}, {"m2", &P::m2}, {"L", &P::L},
+            {"b", &P::b},   {"g", &P::g},   {"slope", &P::slope}};
+  m.required = {"m1", "m2", "L", "b"};
+  m.to_json = [](const P& p) { return swc::io::to_json(p); };  // also printed from P alone
+  return swc::io::number_model_reader(std::move(m));
+}
+
 Kind make() {
   Kind k;
   k.name = "compass";
   k.summary = "the compass biped: two legs and a hip mass, under symmetric walking control";
+  k.reader = reader();
   k.state_names = [](const swc::io::ModelSpec&) {
     return std::vector<std::string>{"q1", "q2", "qd1", "qd2"};
   };

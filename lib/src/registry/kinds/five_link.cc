@@ -21,6 +21,7 @@
 #include "swc/integrate/integrate.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
+#include "swc/io/model_reader.h"
 #include "swc/io/system_run_io.h"
 #include "swc/registry/five_link_ops.h"
 #include "swc/registry/registry.h"
@@ -230,8 +231,7 @@ OrbitTools orbit_tools() {
     return std::vector<std::string>(FiveLinkParams::kNames.begin(), FiveLinkParams::kNames.end());
   };
   t.with_parameter = [](const swc::io::ModelSpec& spec, const std::string& name, double value) {
-    swc::io::ModelSpec at = spec;
-    FiveLinkParams& P = std::get<FiveLinkParams>(at.params);
+    FiveLinkParams P = spec.five_link("the five-link orbit tools");
     double* field = P.find(name);
     if (!field)
       throw swc::InvalidArgument("param = " + name +
@@ -239,15 +239,29 @@ OrbitTools orbit_tools() {
                                  swc::five_link_parameter_list());
     *field = value;
     P.validate();
-    return at;
+    return spec.with(P);
   };
   return t;
+}
+
+/// The model file's reader (io/model_reader.h): {"kind": "five_link", "r0": 0.4, ...}, every
+/// FiveLinkParams member a key (kNames order), all optional with FiveLinkParams{}'s values.
+std::shared_ptr<const swc::io::ModelReader> reader() {
+  swc::io::NumberModel<FiveLinkParams> m;
+  m.listed = 2;
+  for (const char* name : FiveLinkParams::kNames)
+    m.keys.push_back(
+        {name, [name](const FiveLinkParams& p) { return *p.find(name); },
+         [name](FiveLinkParams& p, double v, const std::string&) { *p.find(name) = v; }});
+  m.to_json = [](const FiveLinkParams& p) { return swc::io::to_json(p); };  // also from P alone
+  return swc::io::number_model_reader(std::move(m));
 }
 
 Kind make() {
   Kind k;
   k.name = "five_link";
   k.summary = "the five-link robot of the paper's Fig. 6: telescopic spring legs and a torso";
+  k.reader = reader();
   k.controller_note = "the robot runs passive, its leg springs k_l, r0 and dampers c_l acting";
   k.state_names = [](const swc::io::ModelSpec&) { return five_link_state_names(false); };
   k.state_help = "(leg angles [rad], leg lengths [m], torso angle [rad], their rates)";

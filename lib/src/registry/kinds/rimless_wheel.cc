@@ -5,12 +5,15 @@
 #include "swc/models/rimless_wheel.h"
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "swc/core/error.h"
 #include "swc/core/validate.h"
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/integrate.h"
+#include "swc/io/model_reader.h"
 #include "swc/registry/registry.h"
 
 namespace {
@@ -39,10 +42,32 @@ swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<do
   return rec;
 }
 
+/// The model file's reader (io/model_reader.h): {"kind": "rimless_wheel", "m": 1, "l": 1,
+/// "spokes": 8, "g": 9.81, "slope": 0.08}, m, l and spokes required, spokes an integer.
+std::shared_ptr<const swc::io::ModelReader> reader() {
+  using W = swc::io::RimlessWheelModel;
+  swc::io::NumberModel<W> m;
+  m.listed = 1;
+  const auto spokes = [](W& w, double v, const std::string& where) {
+    if (!(std::isfinite(v) && v == std::floor(v) && v >= W::kMinSpokes && v <= W::kMaxSpokes))
+      throw swc::InvalidArgument(where + "spokes = " + format_double(v) + " is invalid: expected " +
+                                 W::spokes_range());
+    w.spokes = static_cast<int>(v);
+  };
+  m.keys = {{"m", &W::m},
+            {"l", &W::l},
+            {"spokes", [](const W& w) { return double(w.spokes); }, spokes, /*integer=*/true},
+            {"g", &W::g},
+            {"slope", &W::slope}};
+  m.required = {"m", "l", "spokes"};
+  return swc::io::number_model_reader(std::move(m));
+}
+
 Kind make() {
   Kind k;
   k.name = "rimless_wheel";
   k.summary = "the rimless wheel: a point mass on massless spokes, rolling down a slope";
+  k.reader = reader();
   k.state_names = [](const swc::io::ModelSpec&) {
     return std::vector<std::string>{"phi", "omega"};
   };

@@ -4,10 +4,13 @@
 // (registry/tree_ops.h, registry/tree_batch.h; Route::Generic).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <memory>
 #include <string>
 
 #include "swc/core/validate.h"
 #include "swc/integrate/batch.h"
+#include "swc/io/model_reader.h"
 #include "swc/io/tree_model_file.h"
 #include "swc/registry/registry.h"
 #include "swc/registry/tree_batch.h"
@@ -66,10 +69,46 @@ BatchTools batch_tools() {
   return b;
 }
 
+/// The model file's reader (io/model_reader.h): the nested file of io/tree_model_file.h; --set
+/// takes g, slope, mu and the file's named parameters (the file is then read again).
+std::shared_ptr<const swc::io::ModelReader> reader() {
+  using swc::io::TreeModelRef;
+  swc::io::TypedModelReader<TreeModelRef> r;
+  r.listed = 3;
+  r.parse = [](std::string_view text, std::string_view source) {
+    return TreeModelRef{
+        std::make_shared<const swc::TreeRobotSpec>(swc::io::parse_tree_model(text, source))};
+  };
+  r.key_list = [](const TreeModelRef& t) {
+    if (t.spec->parameters.empty())
+      return std::string("g, slope, mu (the rest of a tree is set in its file)");
+    std::string l = "g, slope, mu";
+    for (const auto& p : t.spec->parameters) l += ", " + p.first;
+    return l + " (the file's parameters; the rest of a tree is set in its file)";
+  };
+  r.has_key = [](const TreeModelRef& t, std::string_view key) {
+    const auto names = swc::io::tree_parameter_names(*t.spec);
+    return std::find(names.begin(), names.end(), key) != names.end();
+  };
+  r.set = [](TreeModelRef& t, std::string_view key, double v, const std::string& where) {
+    try {
+      t.spec = std::make_shared<const swc::TreeRobotSpec>(
+          swc::io::with_tree_parameter(*t.spec, std::string(key), v));
+    } catch (const swc::InvalidArgument& e) {
+      throw swc::InvalidArgument(where + std::string(key) + " = " + swc::format_double(v) + ": " +
+                                 e.what());
+    }
+  };
+  r.validate = [](const TreeModelRef& t) { t.validate(); };
+  r.to_json = [](const TreeModelRef& t) { return swc::io::to_json(*t.spec); };
+  return swc::io::make_model_reader(std::move(r));
+}
+
 Kind make() {
   Kind k;
   k.name = "tree";
   k.summary = "a walking robot described as a kinematic tree in its model file";
+  k.reader = reader();
   k.controller_note = "the robot runs passive, its joint springs and dampers acting";
   k.state_names = [](const swc::io::ModelSpec& spec) {
     return tree_state_names(spec.tree("the tree's state names"));
