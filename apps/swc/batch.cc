@@ -2,35 +2,33 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "dispatch.h"
+#include "loop_request.h"
 #include "run_control.h"
 #include "swc/core/bytes.h"
 #include "swc/core/error.h"
 #include "swc/core/parallel.h"
 #include "swc/core/validate.h"
-#include "swc/hybrid/compass_system.h"
-#include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
 #include "swc/io/csv_reader.h"
 #include "swc/io/csv_writer.h"
 #include "swc/io/number.h"
-#include "swc/io/trajectory_io.h"
 #include "swc/registry/run_row.h"
 #include "swc/run/session.h"
 
 namespace swc::cli {
 namespace {
-
-constexpr std::array<const char*, 4> kNames = {"q1", "q2", "qd1", "qd2"};
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -56,10 +54,12 @@ bool parse_double(std::string_view s, double& x) {
   return v.has_value();
 }
 
-int coordinate(std::string_view name) {
-  for (int k = 0; k < 4; ++k)
-    if (name == kNames[k]) return k;
-  return -1;
+/// names joined by ", ", the last two by " and ".
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return s;
 }
 
 struct BatchArgs {
@@ -71,49 +71,6 @@ struct BatchArgs {
   int width = 0;
   std::string out;
 };
-
-/// Everything the run needs, validated.
-struct Plan {
-  CompassSystemConfig config;
-  BatchOptions options;
-  std::vector<std::array<double, 4>> x0;
-};
-
-Plan plan(const BatchArgs& a) {
-  Plan p;
-  p.config = loop_config(a.loop);
-  if (a.x0_csv.empty() == a.grid.empty())
-    throw InvalidArgument(a.grid.empty()
-                              ? "missing initial states: give --x0-csv FILE or --grid "
-                                "q1=A:B:N,..."
-                              : "--x0-csv and --grid given: expected exactly one of them");
-  if (!a.x0_csv.empty()) {
-    if (!a.x0.empty() || a.manifold)
-      throw InvalidArgument(std::string(a.manifold ? "--manifold" : "--x0") +
-                            " applies to --grid only, not to --x0-csv");
-    p.x0 = read_states_csv(a.x0_csv);
-  } else {
-    std::array<double, 4> base{};
-    if (!a.x0.empty()) base = parse_state4(a.x0, "--x0", kNames);
-    p.x0 = grid_states(a.grid, base, a.manifold);
-  }
-  const CompassSystem sys(p.config);
-  for (std::size_t i = 0; i < p.x0.size(); ++i)
-    require_initial_state(sys, 0.0, p.x0[i],
-                          (a.x0_csv.empty() ? "--grid state " : "--x0-csv state ") +
-                              std::to_string(i) + " (q1,q2,qd1,qd2)");
-
-  BatchOptions& bo = p.options;
-  bo.integrator = integration_options(a.run);
-  bo.integrator.record_trajectory = false;
-  bo.integrator.record_events = true;  // the events column counts them
-  bo.threads = a.threads;
-  bo.width = a.width;
-  bo.keep_messages = false;
-  bo.validate();  // threads, width, integrator options
-  require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
-  return p;
-}
 
 /// The states of a CSV file with the columns `names` (by header name, any order).
 std::vector<std::vector<double>> read_named_states(const std::string& path,
@@ -130,19 +87,7 @@ std::vector<std::vector<double>> read_named_states(const std::string& path,
     for (std::size_t k = 0; k < names.size(); ++k) states[r][k] = t.number(r, col[k]);
   return states;
 }
-template <int N>
-std::vector<std::array<double, N>> read_named_states_csv(const std::string& path,
-                                                         const std::vector<std::string>& names) {
-  std::vector<std::array<double, N>> states;
-  for (const auto& v : read_named_states(path, names)) {
-    states.emplace_back();
-    std::copy(v.begin(), v.end(), states.back().begin());
-  }
-  return states;
-}
 
-/// What a row of the table needs from one run (the run itself, with its events, stays in the
-/// block that computed it).
 /// The runs of all states as a map of the current session (run/session.h): blocks of
 /// kBatchBlock trajectories, each integrated batched on all threads by `block`, spread over the
 /// processes of a distributed run and journaled for --resume.
@@ -162,9 +107,9 @@ std::vector<registry::RunRowX> map_rows(std::size_t n, const Block& block) {
       run::Results::RootOnly);  // rank 0 writes the table; the other ranks need no copy
 }
 
-/// The batch options of a robot's passive runs (the generic route): the integrator of the
-/// flags, events recorded (the events column counts them), no trajectories; validated.
-BatchOptions robot_batch_options(const BatchArgs& a) {
+/// The batch options of the runs: the integrator of the flags, events recorded (the events column
+/// counts them), no trajectories; validated.
+BatchOptions batch_options(const BatchArgs& a) {
   BatchOptions bo;
   bo.integrator = integration_options(a.run);
   bo.integrator.record_trajectory = false;
@@ -176,17 +121,22 @@ BatchOptions robot_batch_options(const BatchArgs& a) {
   return bo;
 }
 
-/// The table of a robot's passive runs (the generic route): one row per start, the state
-/// at t_final named by `names`, the events and heel strikes, the energy at the start and the end;
-/// then the report line. The exit code.
-int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
-                      const std::vector<std::string>& names,
-                      const std::vector<registry::RunRowX>& rows, int width, int threads,
-                      double seconds) {
+/// The table: one row per start, index and termination, then the kind's columns (BatchTools::
+/// table) or t_final, the state at t_final named by `names`, the events and heel strikes, the
+/// steps, the energy at the start and the end; then the report line. The exit code.
+int write_table(const BatchArgs& a, const io::Provenance& provenance,
+                const std::vector<std::string>& names, const registry::BatchTable* table,
+                const std::vector<registry::RunRowX>& rows, int width, int threads,
+                double seconds) {
   io::CsvWriter w(a.out, provenance);
-  std::vector<std::string> head{"index", "termination", "t_final"};
-  head.insert(head.end(), names.begin(), names.end());
-  for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
+  std::vector<std::string> head{"index", "termination"};
+  if (table) {
+    head.insert(head.end(), table->columns.begin(), table->columns.end());
+  } else {
+    head.emplace_back("t_final");
+    head.insert(head.end(), names.begin(), names.end());
+    for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
+  }
   w.header(head);
   std::map<std::string, long> counts;
   bool all_physical = true;
@@ -197,13 +147,17 @@ int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
     cells.clear();
     cells.emplace_back(static_cast<long>(i));
     cells.emplace_back(termination);
-    cells.emplace_back(run.t_final);
-    for (double v : run.x_final) cells.emplace_back(v);
-    cells.emplace_back(run.events);
-    cells.emplace_back(run.heel_strikes);
-    cells.emplace_back(run.steps);
-    cells.emplace_back(run.E0);
-    cells.emplace_back(run.E);
+    if (table) {
+      table->cells(run, cells);
+    } else {
+      cells.emplace_back(run.t_final);
+      for (double v : run.x_final) cells.emplace_back(v);
+      cells.emplace_back(run.events);
+      cells.emplace_back(run.heel_strikes);
+      cells.emplace_back(run.steps);
+      cells.emplace_back(run.E0);
+      cells.emplace_back(run.E);
+    }
     w.row(cells);
     ++counts[termination];
     all_physical = all_physical && run.physical;
@@ -217,136 +171,127 @@ int write_robot_table(const BatchArgs& a, const io::Provenance& provenance,
   return all_physical ? kExitOk : kExitNumerical;
 }
 
-/// Any kind on the generic route (its registration's batch, registry/registry.h): starts from
-/// --x0-csv with the kind's state names as columns, run passive on the batched integrator.
-int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
-                const Context& ctx) {
+/// The starts of --x0-csv (columns named by the kind's state names) or, for a kind with a grid
+/// (BatchTools::grid), of --grid around --x0 (onto --manifold), in input order, each checked by
+/// the kind for the loop.
+std::vector<std::vector<double>> starts(const BatchArgs& a, const io::ModelSpec& spec,
+                                        const registry::Kind& kind,
+                                        const registry::LoopRequest& loop) {
   const registry::BatchTools& tools = *kind.batch;
   const std::vector<std::string> names = kind.state_names(spec);
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
-  if (a.x0_csv.empty())
-    throw InvalidArgument("missing initial states: give --x0-csv FILE with columns " + list +
-                          " (kind " + kind.name + ")");
-  const std::vector<std::vector<double>> x0 = read_named_states(a.x0_csv, names);
+  if (!tools.grid) {
+    if (!a.grid.empty() || !a.x0.empty() || a.manifold)
+      throw InvalidArgument(std::string(!a.grid.empty() ? "--grid"
+                                        : a.manifold    ? "--manifold"
+                                                        : "--x0") +
+                            " is not supported for kind " + kind.name +
+                            ": give the initial states as --x0-csv FILE with columns " + list);
+    if (a.x0_csv.empty())
+      throw InvalidArgument("missing initial states: give --x0-csv FILE with columns " + list +
+                            " (kind " + kind.name + ")");
+  } else if (a.x0_csv.empty() == a.grid.empty()) {
+    throw InvalidArgument(a.grid.empty()
+                              ? "missing initial states: give --x0-csv FILE or --grid " +
+                                    names.front() + "=A:B:N,..."
+                              : "--x0-csv and --grid given: expected exactly one of them");
+  }
+  std::vector<std::vector<double>> x0;
+  if (!a.x0_csv.empty()) {
+    if (!a.x0.empty() || a.manifold)
+      throw InvalidArgument(std::string(a.manifold ? "--manifold" : "--x0") +
+                            " applies to --grid only, not to --x0-csv");
+    x0 = read_named_states(a.x0_csv, names);
+  } else {
+    std::vector<double> base(names.size(), 0.0);
+    if (!a.x0.empty()) base = parse_state(a.x0, "--x0", names);
+    if (a.manifold && tools.grid->manifold_sets.empty())
+      throw InvalidArgument("--manifold is not supported for kind " + kind.name);
+    x0 = grid_states(a.grid, names, base, a.manifold ? &*tools.grid : nullptr);
+  }
+  const std::string what = a.x0_csv.empty() ? "--grid state " : "--x0-csv state ";
   for (std::size_t i = 0; i < x0.size(); ++i)
-    tools.check_state(spec, x0[i], "--x0-csv state " + std::to_string(i));
-  const BatchOptions bo = robot_batch_options(a);
+    tools.check_state(spec, loop, x0[i], what + std::to_string(i));
+  return x0;
+}
+
+/// Any kind on the generic route (its registration's batch, registry/registry.h): the closed
+/// loop of the flags from the starts of --x0-csv or --grid, on the batched integrator.
+int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
+                const std::string& controller, const Context& ctx) {
+  const registry::BatchTools& tools = *kind.batch;
+  const registry::LoopRequest loop = loop_request(a.loop, controller);
+  if (kind.check_loop) kind.check_loop(spec, loop);
+  const std::vector<std::vector<double>> x0 = starts(a, spec, kind, loop);
+  const BatchOptions bo = batch_options(a);
   const int width = tools.width(spec, bo.width);
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::span<const std::vector<double>> all(x0);
   const auto rows = map_rows(x0.size(), [&](std::size_t b, std::size_t e) {
-    return tools.run(spec, all.subspan(b, e - b), bo);
+    return tools.run(spec, loop, all.subspan(b, e - b), bo);
   });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return write_robot_table(a, {ctx.command_line, io::to_json(spec), tools.provenance(spec, bo)},
-                           names, rows, width, resolve_threads(bo.threads), seconds);
+  const std::optional<registry::BatchTable> table =
+      tools.table ? std::optional(tools.table(spec)) : std::nullopt;
+  return write_table(a, {ctx.command_line, io::to_json(spec), tools.provenance(spec, loop, bo)},
+                     kind.state_names(spec), table ? &*table : nullptr, rows, width,
+                     resolve_threads(bo.threads), seconds);
 }
 
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   const Dispatch d = dispatch(spec, registry::Command::Batch, cmd, a.loop.controller);
-  switch (d.route) {
-    case registry::Route::Generic: return run_generic(a, spec, *d.kind, ctx);
-    case registry::Route::Compass: break;
-    default:
-      throw InternalError(std::string("swc batch has no route ") + registry::to_string(d.route));
-  }
-  const Plan p = plan(a);  // throws on bad input before anything is computed or written
-  const CompassSystem sys(p.config);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::span<const std::array<double, 4>> x0(p.x0);
-  const auto rows = map_rows(x0.size(), [&](std::size_t b, std::size_t e) {
-    auto r = integrate_batch(sys, 0.0, x0.subspan(b, e - b), p.options,
-                             [](std::size_t, const HybridRunResult<4>& run) {
-                               registry::RunRowX row;
-                               row.termination = run.termination;
-                               row.physical = run.physical();
-                               row.t_final = run.t_final;
-                               row.x_final.assign(run.x_final.begin(), run.x_final.end());
-                               row.events = static_cast<long>(run.events.size());
-                               row.steps = run.steps;
-                               return row;
-                             });
-    return std::move(r.classes);
-  });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  const CompassParams& P = sys.model();
-  io::CsvWriter w(a.out, io::run_provenance(sys, p.options.integrator, ctx.command_line));
-  w.header(
-      {"index", "termination", "t_final", "q1", "q2", "qd1", "qd2", "events", "steps", "H0", "Hc"});
-  std::map<std::string, long> counts;
-  bool all_physical = true;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const registry::RunRowX& run = rows[i];
-    const State4<double> x{run.x_final[0], run.x_final[1], run.x_final[2], run.x_final[3]};
-    w.row({static_cast<long>(i), to_string(run.termination), run.t_final, x[0], x[1], x[2], x[3],
-           run.events, run.steps, compass::energy(P, x), compass::controlled_energy(P, x)});
-    ++counts[to_string(run.termination)];
-    all_physical = all_physical && run.physical;
-  }
-  w.commit();
-
-  std::vector<std::string> parts;
-  for (const auto& [name, n] : counts) parts.push_back(fmt::format("{} {}", n, name));
-  fmt::print(stderr, "swc batch: {} trajectories ({} lanes, {} threads, {:.3g} s): {}; wrote {}\n",
-             rows.size(), resolve_batch_width<CompassSystem>(p.options.width),
-             resolve_threads(p.options.threads), seconds, fmt::join(parts, ", "), a.out);
-  return all_physical ? kExitOk : kExitNumerical;
+  if (d.route != registry::Route::Generic || !d.kind->batch)
+    throw InternalError(std::string("swc batch has no route ") + registry::to_string(d.route));
+  return run_generic(a, spec, *d.kind, d.controller, ctx);
 }
 
 }  // namespace
 
-std::vector<std::array<double, 4>> read_states_csv(const std::string& path) {
-  const io::CsvTable t = io::read_csv(path, "--x0-csv '" + path + "'");
-  std::array<int, 4> col{};
-  for (int k = 0; k < 4; ++k)
-    col[k] = t.require_column(kNames[k], "columns q1,q2,qd1,qd2 (any order)");
-  t.require_rows();
-  std::vector<std::array<double, 4>> states;
-  states.reserve(t.rows.size());
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    std::array<double, 4> x{};
-    for (int k = 0; k < 4; ++k) x[k] = t.number(r, col[k]);
-    states.push_back(x);
-  }
-  return states;
-}
-
-std::vector<std::array<double, 4>> grid_states(const std::string& spec,
-                                               const std::array<double, 4>& base,
-                                               bool on_manifold) {
+std::vector<std::vector<double>> grid_states(const std::string& spec,
+                                             const std::vector<std::string>& names,
+                                             const std::vector<double>& base,
+                                             const registry::BatchGrid* manifold) {
   struct Axis {
-    int k;
+    std::size_t k;
     double a, b;
     long n;
   };
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
+  std::vector<std::string> free;  // what --manifold leaves to the grid
+  if (manifold)
+    for (const auto& n : names)
+      if (std::find(manifold->manifold_sets.begin(), manifold->manifold_sets.end(), n) ==
+          manifold->manifold_sets.end())
+        free.push_back(n);
   std::vector<Axis> axes;
   double total = 1.0;
   for (const auto item : split(spec, ',')) {
     const std::string it(item);
     const auto eq = item.find('=');
-    const int k = eq == std::string_view::npos ? -1 : coordinate(trim(item.substr(0, eq)));
-    if (k < 0)
+    const std::string name(eq == std::string_view::npos ? std::string_view{}
+                                                        : trim(item.substr(0, eq)));
+    const auto at = std::find(names.begin(), names.end(), name);
+    if (eq == std::string_view::npos || at == names.end())
       throw InvalidArgument("--grid '" + it +
-                            "' is invalid: expected NAME=A:B:N with NAME one of q1,q2,qd1,qd2");
+                            "' is invalid: expected NAME=A:B:N with NAME one of " + list);
+    const auto k = static_cast<std::size_t>(at - names.begin());
     for (const auto& ax : axes)
-      if (ax.k == k) throw InvalidArgument(std::string("--grid lists ") + kNames[k] + " twice");
-    if (on_manifold && (k == 1 || k == 3))
-      throw InvalidArgument(std::string("--grid lists ") + kNames[k] +
-                            " with --manifold, which sets q2 = -q1 and qd2 = -qd1: list q1 and "
-                            "qd1 only");
+      if (ax.k == k) throw InvalidArgument("--grid lists " + name + " twice");
+    if (manifold && std::find(free.begin(), free.end(), name) == free.end())
+      throw InvalidArgument("--grid lists " + name + " with --manifold, which sets " +
+                            manifold->manifold_rule + ": list " + joined(free) + " only");
     const auto r = split(item.substr(eq + 1), ':');
     Axis ax{k, 0, 0, 0};
     double n = 0;
     if (r.size() != 3 || !parse_double(r[0], ax.a) || !parse_double(r[1], ax.b) ||
         !parse_double(r[2], n) || n < 1 || n != std::floor(n) || n > kMaxGridPoints)
-      throw InvalidArgument("--grid '" + it + "' is invalid: expected " + kNames[k] +
+      throw InvalidArgument("--grid '" + it + "' is invalid: expected " + name +
                             "=A:B:N with finite A, B and an integer 1 <= N <= 1e7");
     ax.n = static_cast<long>(n);
     total *= n;
@@ -354,22 +299,19 @@ std::vector<std::array<double, 4>> grid_states(const std::string& spec,
   }
   require(total <= kMaxGridPoints, "grid size", total,
           "the product of the N of every axis <= 1e7 states");
-  std::vector<std::array<double, 4>> states;
+  std::vector<std::vector<double>> states;
   states.reserve(static_cast<std::size_t>(total));
   std::vector<long> i(axes.size(), 0);
   for (;;) {
-    std::array<double, 4> x = base;
+    std::vector<double> x = base;
     for (std::size_t d = 0; d < axes.size(); ++d) {
       const Axis& ax = axes[d];
       x[ax.k] = ax.n == 1 ? ax.a
                           : ax.a + (ax.b - ax.a) * static_cast<double>(i[d]) /
                                        static_cast<double>(ax.n - 1);
     }
-    if (on_manifold) {
-      x[1] = -x[0];
-      x[3] = -x[2];
-    }
-    states.push_back(x);
+    if (manifold) manifold->to_manifold(x);
+    states.push_back(std::move(x));
     // Odometer: the last listed axis varies fastest.
     std::size_t d = axes.size();
     while (d > 0) {

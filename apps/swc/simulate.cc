@@ -11,17 +11,14 @@
 #include <vector>
 
 #include "dispatch.h"
+#include "loop_request.h"
 #include "simulate_five_link_swc.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
-#include "swc/hybrid/compass_system.h"
-#include "swc/hybrid/initial_state.h"
-#include "swc/integrate/integrate.h"
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_record.h"
-#include "swc/io/run_summary.h"
-#include "swc/io/trajectory_io.h"
+#include "swc/registry/run_request.h"
 
 namespace swc::cli {
 namespace {
@@ -35,58 +32,41 @@ struct SimulateArgs {
   FiveLinkSwcArgs swc;  ///< kind five_link under SWC (simulate_five_link_swc.h)
 };
 
-/// Everything the run needs, validated.
-struct Plan {
-  CompassSystemConfig config;
-  IntegratorOptions options;
-  State4<double> x0{};
-  std::vector<std::pair<std::string, std::string>> outputs;  // (option, path)
-};
-
-Plan plan(const SimulateArgs& a) {
-  Plan p;
-  p.config = loop_config(a.loop);
-
-  if (a.x0.empty() == a.z0.empty())
-    throw InvalidArgument(a.x0.empty() ? "missing initial state: give --x0 q1,q2,qd1,qd2 or "
-                                         "--z0 q1,q2,p1,p2"
-                                       : "--x0 and --z0 given: expected exactly one of them");
-  if (!a.x0.empty()) {
-    p.x0 = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
-  } else {
-    const auto z = parse_state4(a.z0, "--z0", {"q1", "q2", "p1", "p2"});
-    p.x0 = compass::to_velocity(p.config.model, z);
-  }
-  require_initial_state(CompassSystem(p.config), 0.0, p.x0,
-                        a.x0.empty() ? "--z0 (as q1,q2,qd1,qd2)" : "--x0");
-
-  p.options = integration_options(a.run);
-  IntegratorOptions& o = p.options;
-  require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
-  require_sample_interval("dt", a.dt, a.run.tmax);
-  o.output_dt = a.dt;
-  o.record_trajectory = !a.out.empty();
-  o.record_events = true;  // the summary counts them
-  o.validate();
-
-  p.outputs = {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}};
-  require_outputs(p.outputs, {{"--model", a.loop.model.file}});
-  return p;
+/// The initial state of --x0 (the kind's state names) or --z0 (its canonical names), as given.
+registry::InitialState initial_state(const SimulateArgs& a, const io::ModelSpec& spec,
+                                     const registry::Kind& kind) {
+  const std::vector<std::string> names = kind.state_names(spec);
+  const std::vector<std::string> canonical =
+      kind.canonical_names ? kind.canonical_names(spec) : std::vector<std::string>{};
+  const auto list = [](const std::vector<std::string>& v) {
+    return fmt::format("{}", fmt::join(v, ","));
+  };
+  if (a.x0.empty() && a.z0.empty())
+    throw InvalidArgument("missing initial state: give --x0 " + list(names) +
+                          (canonical.empty() ? "" : " or --z0 " + list(canonical)) +
+                          (kind.state_help.empty() ? "" : " " + kind.state_help));
+  if (!a.x0.empty() && !a.z0.empty())
+    throw InvalidArgument("--x0 and --z0 given: expected exactly one of them");
+  if (!a.x0.empty()) return {parse_state(a.x0, "--x0", names), registry::StateChart::State, "--x0"};
+  if (canonical.empty())
+    throw InvalidArgument("--z0 is not supported for kind " + kind.name + ": give --x0 " +
+                          list(names));
+  return {parse_state(a.z0, "--z0", canonical), registry::StateChart::Canonical, "--z0"};
 }
 
-/// Any kind on the generic route (its registration's simulate, registry/registry.h): --x0 in its
-/// state names, the files from the one writer set of io/run_record.h.
+/// Any kind on the generic route (its registration's simulate, registry/registry.h): the closed
+/// loop of the flags, --x0 in its state names or --z0 in its canonical names, the files from the
+/// one writer set of io/run_record.h. Everything is checked before the run: the loop, the start,
+/// the integrator options, the outputs.
 int run_generic(const SimulateArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
-                const Context& ctx) {
-  const std::vector<std::string> names = kind.state_names(spec);
-  if (a.x0.empty()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
-    throw InvalidArgument("missing initial state: give --x0 " + list +
-                          (kind.state_help.empty() ? "" : " " + kind.state_help));
-  }
-  const std::vector<double> x0 = parse_state(a.x0, "--x0", names);
-  IntegratorOptions o = integration_options(a.run);
+                const std::string& controller, const Context& ctx) {
+  registry::RunRequest req;
+  req.loop = loop_request(a.loop, controller);
+  if (kind.check_loop) kind.check_loop(spec, req.loop);
+  req.start = initial_state(a, spec, kind);
+  if (kind.check_start) kind.check_start(spec, req.loop, req.start);
+  IntegratorOptions& o = req.options;
+  o = integration_options(a.run);
   require(std::isfinite(a.dt) && a.dt >= 0.0, "dt", a.dt, "dt >= 0 [s] (0 = every step)");
   require_sample_interval("dt", a.dt, a.run.tmax);
   o.output_dt = a.dt;
@@ -97,7 +77,7 @@ int run_generic(const SimulateArgs& a, const io::ModelSpec& spec, const registry
       {{"--out", a.out}, {"--events-out", a.events_out}, {"--summary-out", a.summary_out}},
       {{"--model", a.loop.model.file}});
 
-  const io::RunRecord rec = kind.simulate(spec, x0, o, "--x0");
+  const io::RunRecord rec = kind.simulate(spec, req);
   std::vector<std::string> written;
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!a.out.empty()) {
@@ -145,51 +125,9 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
   }
   refuse_flags(cmd, five_link_swc_flags(), d.kind->name,
                "speed control is for kind five_link with --controller swc-exact or swc-pd");
-  switch (d.route) {
-    case registry::Route::Generic: return run_generic(a, spec, *d.kind, ctx);
-    case registry::Route::Compass: break;
-    default:
-      throw InternalError(std::string("swc simulate has no route ") + registry::to_string(d.route));
-  }
-  const Plan p = plan(a);  // throws on bad input before anything is computed or written
-  const CompassSystem sys(p.config);
-  const HybridRunResult<4> r = swc::integrate(sys, 0.0, p.x0, p.options);
-
-  const io::Provenance prov = io::run_provenance(sys, p.options, ctx.command_line);
-  std::vector<std::string> written;
-  if (!a.out.empty()) {
-    io::write_trajectory_csv(a.out, sys, r, prov);
-    written.push_back(a.out);
-  }
-  if (!a.events_out.empty()) {
-    io::write_events_csv(a.events_out, sys, r, prov);
-    written.push_back(a.events_out);
-  }
-  if (!a.summary_out.empty()) {
-    io::RunContext rc{ctx.command_line, 0.0, p.x0, {}};
-    if (!a.out.empty()) rc.outputs.emplace_back("trajectory", a.out);
-    if (!a.events_out.empty()) rc.outputs.emplace_back("events", a.events_out);
-    rc.outputs.emplace_back("summary", a.summary_out);
-    io::write_text_atomic(a.summary_out, io::run_summary_json(sys, p.options, r, rc));
-    written.push_back(a.summary_out);
-  }
-
-  const io::EventCounts n = io::count_events(sys, r);
-  std::string line = fmt::format("swc simulate: {} at t={:g} after {} events ({} steps)",
-                                 to_string(r.termination), r.t_final, n.events, r.steps);
-  if (n.impacts_without_liftoff > 0)
-    line +=
-        fmt::format("; {} of {} impacts without lift-off", n.impacts_without_liftoff, n.impacts);
-  if (r.termination == Termination::StoppedAtLimitSet)
-    line += fmt::format(
-        "; accumulation at t_inf={:.12g} (interval ratio {:.9g}), x_inf=({:.9g}, "
-        "{:.9g}, {:.3g}, {:.3g})",
-        r.accumulation_time, r.accumulation_ratio, r.accumulation_state[0], r.accumulation_state[1],
-        r.accumulation_state[2], r.accumulation_state[3]);
-  if (!r.physical()) line += ": " + (r.message.empty() ? "numerical failure" : r.message);
-  if (!written.empty()) line += "; wrote " + fmt::format("{}", fmt::join(written, ", "));
-  fmt::print(stderr, "{}\n", line);
-  return r.physical() ? kExitOk : kExitNumerical;
+  if (d.route != registry::Route::Generic || !d.kind->simulate)
+    throw InternalError(std::string("swc simulate has no route ") + registry::to_string(d.route));
+  return run_generic(a, spec, *d.kind, d.controller, ctx);
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
-// apps/swc/simulate.h — `swc simulate`: one closed-loop run of the compass biped.
+// apps/swc/simulate.h — `swc simulate`: one run of a robot from one initial state (the compass
+// under SWC or passive, the rimless wheel, the five-link robot, a tree).
 //
-// Flags fill CompassSystemConfig and IntegratorOptions; everything is validated (model, gains,
-// initial state, options, output directories) before the one swc::integrate call; then the
-// trajectory CSV, the events CSV and the JSON summary are written (each only if asked for) and a
-// one-line report goes to stderr. Exit codes: see common.h.
+// Flags fill a registry::RunRequest (the closed loop, the initial state in --x0's or --z0's
+// chart, the integrator options); everything is validated (model, loop, initial state, options,
+// output directories) before the kind's simulate runs (registry/registry.h; the five-link robot
+// under SWC with speed control: simulate_five_link_swc.h); then the trajectory CSV, the events
+// CSV and the JSON summary are written by io/run_record.h (each only if asked for) and a one-line
+// report goes to stderr. Exit codes: see common.h.
 #pragma once
 
 #include <CLI/CLI.hpp>

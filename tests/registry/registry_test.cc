@@ -30,6 +30,14 @@ io::ModelSpec model(const std::string& file) {
   return load_model_spec(kModels + file, {});
 }
 
+/// The passive run from x0 (state coordinates) under o.
+RunRequest request(std::vector<double> x0, const IntegratorOptions& o) {
+  RunRequest r;
+  r.start.values = std::move(x0);
+  r.options = o;
+  return r;
+}
+
 io::ModelSpec rimless_wheel() {
   return parse_model_spec(R"({"kind": "rimless_wheel", "m": 1, "l": 1, "spokes": 8})", "rw");
 }
@@ -73,6 +81,10 @@ TEST(Registry, RegistrationsAreConsistent) {
         ASSERT_TRUE(k->batch.has_value()) << "the generic batch needs the batch tools";
         EXPECT_TRUE(k->batch->check_state && k->batch->run && k->batch->width &&
                     k->batch->provenance);
+        if (k->batch->grid && !k->batch->grid->manifold_sets.empty()) {
+          EXPECT_TRUE(static_cast<bool>(k->batch->grid->to_manifold));
+          EXPECT_FALSE(k->batch->grid->manifold_rule.empty());
+        }
       }
     }
     for (const Refusal& r : k->refusals) {
@@ -94,6 +106,9 @@ TEST(Registry, DefaultControllersPerKindAndCommand) {
   EXPECT_EQ(compass.default_controller(Command::Simulate), "swc-pd");
   EXPECT_EQ(compass.default_controller(Command::Batch), "swc-pd");
   EXPECT_EQ(compass.default_controller(Command::FixedPoint), "none");
+  for (Command c : {Command::Simulate, Command::Batch})
+    for (const char* controller : {"swc-pd", "swc-exact", "none"})
+      EXPECT_EQ(compass.entry(c, controller)->route, Route::Generic) << controller;
   const Kind& five = *find_kind("five_link");
   EXPECT_EQ(five.default_controller(Command::Simulate), "none");
   EXPECT_EQ(five.entry(Command::Simulate, "swc-exact")->route, Route::FiveLinkSwc);
@@ -200,7 +215,7 @@ TEST(Registry, GenericSimulateRecordsTheKindsColumns) {
   o.t_end = 5.0;
   o.record_trajectory = true;
   o.record_events = true;
-  const io::RunRecord rec = wheel.simulate(rw, {-0.3, 1.2}, o, "--x0");
+  const io::RunRecord rec = wheel.simulate(rw, request({-0.3, 1.2}, o));
   EXPECT_NO_THROW(io::check_record(rec));
   EXPECT_EQ(rec.info.state_names, (std::vector<std::string>{"phi", "omega"}));
   ASSERT_GE(rec.view.events.size(), 3u);
@@ -211,19 +226,19 @@ TEST(Registry, GenericSimulateRecordsTheKindsColumns) {
     EXPECT_NEAR(e.x_plus[0], 0.08 - alpha, 1e-9);
     EXPECT_NEAR(e.x_plus[1], std::cos(2 * alpha) * e.x_minus[1], 1e-12);
   }
-  EXPECT_INVALID(wheel.simulate(rw, {-0.5, 1.2}, o, "--x0"), "--x0 phi = -0.5",
+  EXPECT_INVALID(wheel.simulate(rw, request({-0.5, 1.2}, o)), "--x0 phi = -0.5",
                  "slope - pi/spokes <= phi < slope + pi/spokes");
 
   // The five-link robot's hook columns: E, fn, ft per sample; the impact per event.
   const Kind& five = *find_kind("five_link");
   o.t_end = 1.0;
   const io::RunRecord r5 = five.simulate(
-      model("skipper.json"), {0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0, 0, 0, 0}, o, "--x0");
+      model("skipper.json"), request({0.12, -0.08, 0.4, 0.38, 0.05, 0.3, 0, 0, 0, 0}, o));
   EXPECT_NO_THROW(io::check_record(r5));
   EXPECT_EQ(r5.trajectory_columns, (std::vector<std::string>{"E", "fn", "ft"}));
   EXPECT_EQ(r5.event_values.size(), r5.view.events.size() * r5.event_columns.size());
-  EXPECT_INVALID(five.simulate(model("skipper.json"), {0.12, -0.08, 0, 0.38, 0.05, 0.3, 0, 0, 0, 0},
-                               o, "--x0"),
+  EXPECT_INVALID(five.simulate(model("skipper.json"),
+                               request({0.12, -0.08, 0, 0.38, 0.05, 0.3, 0, 0, 0, 0}, o)),
                  "--x0 q3 = 0", "q3 > 0");
   io::RunRecord broken = r5;
   broken.trajectory_values.pop_back();

@@ -115,6 +115,16 @@ std::string run_summary_json(const RunRecord& r, const std::string& command_line
                              const std::vector<std::pair<std::string, std::string>>& outputs) {
   using Json = nlohmann::ordered_json;
   if (r.summary_layout == SummaryLayout::Flat) return flat_summary_json(r, command_line);
+  if (r.summary_layout == SummaryLayout::Entries) {
+    Json j;
+    j["swc_version"] = SWC_VERSION;
+    j["command"] = command_line;
+    for (const auto& [name, text] : r.summary_json) j[name] = Json::parse(text);
+    Json out = Json::object();
+    for (const auto& [kind, path] : outputs) out[kind] = path;
+    j["outputs"] = out;
+    return j.dump(2) + "\n";
+  }
   RunView view = r.view;
   view.options = &r.options;
   if (r.summary_fields.empty() && r.summary_counts.empty() && r.summary_json.empty())

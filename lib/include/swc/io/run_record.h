@@ -14,6 +14,8 @@
 //                  SummaryLayout::Flat: one object of "command", "kind", "termination",
 //                  "message", "t_final", "x_final" and every summary_fields, summary_counts and
 //                  summary_json entry, keys in name order (the five-link SWC runs' form).
+//                  SummaryLayout::Entries: "swc_version", "command", the summary_json entries
+//                  in their order, "outputs" (the compass's form).
 // Every file carries the provenance comments (the command line, "# model: {...}", then
 // `provenance`) and is written atomically.
 //
@@ -40,6 +42,9 @@ enum class EventStates {
 enum class SummaryLayout {
   System,  ///< io::system_run_summary_json and the kind's fields (the default)
   Flat,    ///< the run's outcome and the kind's fields in one object, keys in name order
+  /// "swc_version", "command", then the summary_json entries in their order, then "outputs":
+  /// the kind gives the whole summary (the compass's, registry/compass_run.h)
+  Entries,
 };
 
 struct RunRecord {

@@ -1,6 +1,6 @@
 // swc/io/system_run_io.h — the output files of one run of any hybrid system: trajectory CSV,
-// events CSV and JSON summary, in the system's own state coordinates (io/trajectory_io.h and
-// io/run_summary.h are the compass forms, with its energies, impulses and canonical momenta).
+// events CSV and JSON summary, in the system's own state coordinates (io/run_record.h adds a
+// kind's own columns and summary entries to them, e.g. the compass's canonical momenta).
 //
 // Trajectory CSV (io/csv_writer.h layout):  t,<state names>            one row per sample
 // Events CSV:  t,guard,<name>_minus...,<name>_plus...                  one row per event; guard is

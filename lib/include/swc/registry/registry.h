@@ -16,8 +16,10 @@
 //   - its passive orbit tools (registry/orbit_ops.h): the variants it offers (the five-link
 //     robot's legs springy or locked), the components held by default, its continuation
 //     parameters and how a parameter is set;
-//   - its simulate: one run from an initial state as an io::RunRecord (io/run_record.h), with the
-//     kind's own trajectory and event columns, summary fields and report clauses;
+//   - its simulate: one run of a registry::RunRequest (registry/run_request.h: the closed loop,
+//     the initial state and its chart, the integrator options) as an io::RunRecord
+//     (io/run_record.h), with the kind's own trajectory and event columns, summary fields and
+//     report clauses; its batch: many runs of a loop, one table row each;
 //   - after SWC_REGISTER_KIND, one line per system of the kind saying what the build compiles
 //     for it: its batch step kernels, its orbit tools' instances (registry/kind_system.h).
 //
@@ -25,9 +27,9 @@
 // every new kind takes: the subcommand runs on the registration's type-erased tools alone
 // (simulate for simulate, batch for batch, the orbit tools for fixed-point, floquet and continue)
 // and no code outside the registration knows the kind. The other routes are the hand-written paths
-// of the kinds that predate the registry (the compass's symmetric orbits in canonical coordinates,
-// the rimless wheel's closed forms, the five-link robot under SWC with speed control, the per-kind
-// writers and batch kernels); they are kept while their outputs are the reference the generic path
+// of the kinds that predate the registry (the compass's orbit commands and swc region: the stride
+// convention and the Fix(F∘R) surface; the rimless wheel's closed forms; the five-link robot under
+// SWC with speed control); they are kept while their outputs are the reference the generic path
 // is checked against.
 //
 //   const registry::Kind& k = registry::kind_of(spec);
@@ -48,10 +50,12 @@
 #include <vector>
 
 #include "swc/integrate/hybrid_run.h"
+#include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_record.h"
 #include "swc/registry/kind_system.h"
 #include "swc/registry/orbit_ops.h"
+#include "swc/registry/run_request.h"
 #include "swc/registry/run_row.h"
 
 namespace swc {
@@ -120,20 +124,44 @@ struct OrbitTools {
       with_parameter;
 };
 
-/// `swc batch` on Route::Generic: many passive runs on the batched integrator, one table row
-/// each (registry/run_row.h).
+/// `swc batch --grid NAME=A:B:N,...` for a kind that takes its starts on a grid of its state
+/// names (the other components from --x0, default 0), and `--manifold`.
+struct BatchGrid {
+  /// --manifold: the components it sets from the others (the compass: q2, qd2), the rule in words
+  /// ("q2 = -q1 and qd2 = -qd1") and the rule itself; `manifold_sets` empty: no --manifold.
+  std::vector<std::string> manifold_sets;
+  std::string manifold_rule;
+  std::function<void(std::vector<double>& x)> to_manifold;
+};
+
+/// The columns of `swc batch`'s table after index and termination, and one row's cells in them.
+struct BatchTable {
+  std::vector<std::string> columns;
+  std::function<void(const RunRowX&, std::vector<io::CsvCell>& cells)> cells;  ///< appends
+};
+
+/// `swc batch` on Route::Generic: many runs of the closed loop `loop` (the passive robot:
+/// controller "none") on the batched integrator, one table row each (registry/run_row.h).
 struct BatchTools {
   /// Checks one start (throws swc::InvalidArgument naming `what`).
-  std::function<void(const io::ModelSpec&, const std::vector<double>& x0, const std::string& what)>
+  std::function<void(const io::ModelSpec&, const LoopRequest& loop, const std::vector<double>& x0,
+                     const std::string& what)>
       check_state;
   /// The runs of one block of starts, in input order; bitwise the scalar runs.
-  std::function<std::vector<RunRowX>(const io::ModelSpec&, std::span<const std::vector<double>>,
-                                     const BatchOptions&)>
+  std::function<std::vector<RunRowX>(const io::ModelSpec&, const LoopRequest& loop,
+                                     std::span<const std::vector<double>>, const BatchOptions&)>
       run;
   /// The lane width `requested` resolves to (0: the widest the CPU runs).
   std::function<int(const io::ModelSpec&, int requested)> width;
   /// The table's provenance lines after the model (the integrator, the controller, the columns).
-  std::function<std::vector<std::string>(const io::ModelSpec&, const BatchOptions&)> provenance;
+  std::function<std::vector<std::string>(const io::ModelSpec&, const LoopRequest& loop,
+                                         const BatchOptions&)>
+      provenance;
+  /// --grid and --manifold, when the kind takes them (else --x0-csv only).
+  std::optional<BatchGrid> grid;
+  /// The table's columns, when the kind gives its own (the compass: t_final, q1, q2, qd1, qd2,
+  /// events, steps, H0, Hc); empty: t_final, the state names, events, heel_strikes, steps, E0, E.
+  std::function<BatchTable(const io::ModelSpec&)> table;
 };
 
 /// One registered model kind.
@@ -154,15 +182,24 @@ struct Kind {
   /// What the state means, completing "missing initial state: give --x0 <names> <state_help>",
   /// e.g. "(the stance spoke's angle from the vertical [rad], its rate [rad/s])".
   std::string state_help;
+  /// The names of a second chart of the initial state (StateChart::Canonical, `--z0`), when the
+  /// kind has one (the compass's canonical coordinates q1,q2,p1,p2); empty otherwise.
+  std::function<std::vector<std::string>(const io::ModelSpec&)> canonical_names;
+  /// Checks a closed loop's parameters, first of all the checks of `swc simulate` and `swc batch`
+  /// (throws swc::InvalidArgument naming the parameter); empty when the kind reads none.
+  std::function<void(const io::ModelSpec&, const LoopRequest&)> check_loop;
+  /// Checks simulate's initial state (its chart, the physics' ranges, the guards) before the
+  /// integrator options are read, so that a bad start is the first error named; simulate checks
+  /// it again. Empty: simulate alone checks it.
+  std::function<void(const io::ModelSpec&, const LoopRequest&, const InitialState&)> check_start;
   /// The passive orbit tools, when the kind has them.
   std::optional<OrbitTools> orbits;
-  /// `swc simulate` on Route::Generic: the run from x0 (state_names order) with the kind's
-  /// columns, summary fields and report clauses (io/run_record.h). Validates x0 first (throws
-  /// swc::InvalidArgument naming `what`, e.g. "--x0", before integrating); `options` are
+  /// `swc simulate` on Route::Generic: the run of the request's loop from its initial state
+  /// (registry/run_request.h), with the kind's columns, summary fields and report clauses
+  /// (io/run_record.h). Validates the loop and the start first (throws swc::InvalidArgument naming
+  /// the parameter or start.what, e.g. "--x0", before integrating); the request's options are
   /// validated by the caller. Empty when the kind's simulate has another route.
-  std::function<io::RunRecord(const io::ModelSpec&, const std::vector<double>& x0,
-                              const IntegratorOptions& options, const std::string& what)>
-      simulate;
+  std::function<io::RunRecord(const io::ModelSpec&, const RunRequest&)> simulate;
   /// `swc batch` on Route::Generic, when the kind has it.
   std::optional<BatchTools> batch;
 

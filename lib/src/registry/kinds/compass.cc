@@ -1,9 +1,14 @@
 // The compass biped's registration (registry/registry.h): the paper's two-link walker under
-// symmetric walking control (models/compass.h, hybrid/compass_system.h). Its subcommands keep
-// their own front ends (Route::Compass: the columns of canonical coordinates (q, p), the stride
-// convention, the closed loop's flags); the orbit commands among them are thin uses of the
-// generic orbit tools in the compass's charts (hybrid/compass_charts.h).
+// symmetric walking control (models/compass.h, hybrid/compass_system.h). `swc simulate` and
+// `swc batch` run generically (Route::Generic) on the closed loop of the request
+// (--controller swc-pd | swc-exact | none, --reset, --qbar, --kp, --kd), from a state in velocity
+// form (--x0 q1,q2,qd1,qd2) or canonical form (--z0 q1,q2,p1,p2); their columns (the canonical
+// state first, the energies, the output and the torque, the impact of every heel strike), the
+// summary and the batch table are in registry/compass_run.h. The orbit commands and swc region
+// keep their own front ends (Route::Compass: the stride convention, the Fix(F∘R) surface), thin
+// uses of the generic orbit tools in the compass's charts (hybrid/compass_charts.h).
 #include "swc/io/model_reader.h"
+#include "swc/registry/compass_run.h"
 #include "swc/registry/registry.h"
 
 namespace {
@@ -31,9 +36,21 @@ Kind make() {
   k.state_names = [](const swc::io::ModelSpec&) {
     return std::vector<std::string>{"q1", "q2", "qd1", "qd2"};
   };
+  k.canonical_names = [](const swc::io::ModelSpec&) {
+    return std::vector<std::string>{"q1", "q2", "p1", "p2"};
+  };
+  k.check_loop = [](const swc::io::ModelSpec& spec, const LoopRequest& loop) {
+    compass_loop(spec.compass("swc"), loop);
+  };
+  k.check_start = [](const swc::io::ModelSpec& spec, const LoopRequest& loop,
+                     const InitialState& start) {
+    compass_start(swc::CompassSystem(compass_loop(spec.compass("swc"), loop)), start);
+  };
+  k.simulate = compass_simulate;
+  k.batch = compass_batch_tools();
   // simulate and batch default to the paper's PD law (22); the orbit commands to the passive robot.
   for (Command c : {Command::Simulate, Command::Batch})
-    k.commands.push_back({c, {"swc-pd", "swc-exact", "none"}, Route::Compass});
+    k.commands.push_back({c, {"swc-pd", "swc-exact", "none"}, Route::Generic});
   for (Command c : {Command::FixedPoint, Command::Floquet, Command::Continue})
     k.commands.push_back({c, {"none", "swc-exact", "swc-pd"}, Route::Compass});
   k.commands.push_back({Command::Region, {"swc-pd", "swc-exact"}, Route::Compass});

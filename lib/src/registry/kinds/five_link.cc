@@ -177,12 +177,12 @@ std::array<double, 10> state10(const std::vector<double>& v) {
 
 BatchTools batch_tools() {
   BatchTools b;
-  b.check_state = [](const swc::io::ModelSpec& spec, const std::vector<double>& x,
-                     const std::string& what) {
+  b.check_state = [](const swc::io::ModelSpec& spec, const LoopRequest&,
+                     const std::vector<double>& x, const std::string& what) {
     check_state(swc::FiveLinkSystem(spec.five_link("swc batch")), state10(x), what);
   };
-  b.run = [](const swc::io::ModelSpec& spec, std::span<const std::vector<double>> starts,
-             const swc::BatchOptions& bo) {
+  b.run = [](const swc::io::ModelSpec& spec, const LoopRequest&,
+             std::span<const std::vector<double>> starts, const swc::BatchOptions& bo) {
     const swc::FiveLinkSystem sys(spec.five_link("swc batch"));
     std::vector<std::array<double, 10>> x0;
     for (const auto& v : starts) x0.push_back(state10(v));
@@ -205,7 +205,8 @@ BatchTools batch_tools() {
   b.width = [](const swc::io::ModelSpec&, int requested) {
     return swc::resolve_batch_width<swc::FiveLinkSystem>(requested);
   };
-  b.provenance = [](const swc::io::ModelSpec& spec, const swc::BatchOptions& bo) {
+  b.provenance = [](const swc::io::ModelSpec& spec, const LoopRequest&,
+                    const swc::BatchOptions& bo) {
     (void)swc::FiveLinkSystem(spec.five_link("swc batch"));  // validates, as before
     return provenance(bo.integrator);
   };
@@ -265,7 +266,9 @@ Kind make() {
   k.controller_note = "the robot runs passive, its leg springs k_l, r0 and dampers c_l acting";
   k.state_names = [](const swc::io::ModelSpec&) { return five_link_state_names(false); };
   k.state_help = "(leg angles [rad], leg lengths [m], torso angle [rad], their rates)";
-  k.simulate = simulate;
+  k.simulate = [](const swc::io::ModelSpec& spec, const RunRequest& req) {
+    return simulate(spec, req.start.values, req.options, req.start.what);
+  };
   const std::vector<std::string> swc = {"swc-exact", "swc-pd"};
   k.commands = {
       {Command::Simulate, {"none"}, Route::Generic},

@@ -22,8 +22,10 @@ using namespace swc::registry;
 using swc::format_double;
 
 /// One run of the wheel from x0 = (phi, omega): the state columns only.
-swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const std::vector<double>& v,
-                            const swc::IntegratorOptions& o, const std::string& what) {
+swc::io::RunRecord simulate(const swc::io::ModelSpec& spec, const RunRequest& req) {
+  const std::vector<double>& v = req.start.values;
+  const swc::IntegratorOptions& o = req.options;
+  const std::string& what = req.start.what;
   const swc::RimlessWheel wheel(spec.rimless_wheel("swc simulate").params());
   const std::array<double, 2> x0{v.at(0), v.at(1)};
   const double alpha = wheel.params().alpha, gamma = wheel.params().gamma;

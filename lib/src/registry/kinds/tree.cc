@@ -46,18 +46,18 @@ OrbitTools orbit_tools() {
 
 BatchTools batch_tools() {
   BatchTools b;
-  b.check_state = [](const swc::io::ModelSpec& spec, const std::vector<double>& x,
-                     const std::string& what) {
+  b.check_state = [](const swc::io::ModelSpec& spec, const LoopRequest&,
+                     const std::vector<double>& x, const std::string& what) {
     require_tree_initial_state(spec.tree("swc batch"), x, what);
   };
-  b.run = [](const swc::io::ModelSpec& spec, std::span<const std::vector<double>> x0,
-             const swc::BatchOptions& bo) {
+  b.run = [](const swc::io::ModelSpec& spec, const LoopRequest&,
+             std::span<const std::vector<double>> x0, const swc::BatchOptions& bo) {
     return tree_batch(spec.tree("swc batch"), x0, bo).rows;
   };
   b.width = [](const swc::io::ModelSpec& spec, int requested) {
     return tree_batch_width(spec.tree("swc batch"), requested);
   };
-  b.provenance = [](const swc::io::ModelSpec&, const swc::BatchOptions& bo) {
+  b.provenance = [](const swc::io::ModelSpec&, const LoopRequest&, const swc::BatchOptions& bo) {
     return std::vector<std::string>{
         std::string("integrator: ") + swc::to_string(bo.integrator.backend) + " (batched), rtol " +
             swc::format_double(bo.integrator.rtol) + ", atol " +
@@ -114,9 +114,9 @@ Kind make() {
     return tree_state_names(spec.tree("the tree's state names"));
   };
   k.state_help = "(the joint coordinates [rad or m] and their rates, in the file's body order)";
-  k.simulate = [](const swc::io::ModelSpec& spec, const std::vector<double>& x0,
-                  const swc::IntegratorOptions& o, const std::string& what) {
-    return tree_simulate(spec.tree("swc simulate"), swc::io::to_json(spec), x0, o, what);
+  k.simulate = [](const swc::io::ModelSpec& spec, const RunRequest& req) {
+    return tree_simulate(spec.tree("swc simulate"), swc::io::to_json(spec), req.start.values,
+                         req.options, req.start.what);
   };
   k.commands = {
       {Command::Simulate, {"none"}, Route::Generic},   {Command::Batch, {"none"}, Route::Generic},
