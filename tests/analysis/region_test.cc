@@ -165,11 +165,11 @@ TEST(Region, SwingFootBehindAtForwardExchangeFalls) {
   EXPECT_NE(r.detail.find("legs crossed"), std::string::npos) << r.detail;
 }
 
-// Measured, not derived: under the PD at the paper's gains the first exchange makes ydot jump, the
-// derivative term answers with |tau| = Kd |ydot+| (65 N m here, against 2 N m before), and the
-// reaction needs the new stance foot to pull on the ground: contact is lost at the first exchange
-// (not before).
-TEST(Region, PdAtPaperGainsLosesContactAtFirstExchange) {
+// Measured, not derived: under the PD at swc's default gains (Kp = 400, Kd = 40; the paper gives
+// none for (22)) the first exchange makes ydot jump, the derivative term answers with
+// |tau| = Kd |ydot+| (65 N m here, against 2 N m before), and the reaction needs the new stance
+// foot to pull on the ground: contact is lost at the first exchange (not before).
+TEST(Region, PdAtDefaultGainsLosesContactAtFirstExchange) {
   const CompassParams P;
   const CompassSystemConfig cfg = pd_config();
   const State4<double> x0 = state_from(P, -0.25, 0.3);

@@ -3,8 +3,9 @@
 //
 // Rigid, plastic impact on the extended coordinates q_e = (x_f, y_f, q1..q5) (the stance foot free
 // at (x_f, y_f), FiveLinkModel::extended): the striking swing foot stops, the leg joints are locked
-// by the impulse (the paper's walking mode, qd3+ = qd4+ = 0), the hips are free, the old stance
-// foot carries no impulse. Before the impact the stance foot is at rest, qde- = (0, 0, qd-). With
+// by the impulse (swc's assumption, qd3+ = qd4+ = 0; the paper keeps the leg length constant
+// during the supporting phase, Sec. IV), the hips are free, the old stance foot carries no
+// impulse. Before the impact the stance foot is at rest, qde- = (0, 0, qd-). With
 // the 7 x 7 mass matrix M_e and the 4 x 7 constraint Jacobian J_c (rows: the swing foot's world
 // velocity x, y; qd3; qd4):
 //   M_e (qde+ - qde-) = J_c^T Lambda,   J_c qde+ = 0,
