@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "swc/core/error.h"
+#include "swc/io/integrator_json.h"
 
 namespace swc::io {
 namespace {
@@ -26,7 +27,21 @@ std::string guard_name(const SystemRunInfo& info, int i) {
                                                                  : "guard" + std::to_string(i);
 }
 
+Json integrator_object(const IntegratorOptions& opt) {
+  return {{"backend", to_string(opt.backend)},  {"t_end", number(opt.t_end)},
+          {"rtol", number(opt.rtol)},           {"atol", number(opt.atol)},
+          {"h_initial", number(opt.h_initial)}, {"h_max", number(opt.h_max)},
+          {"h_min", number(opt.h_min)},         {"max_steps", opt.max_steps},
+          {"max_events", opt.max_events},       {"event_time_tol", number(opt.event_time_tol)},
+          {"zeno_events", opt.zeno_events},     {"zeno_window", number(opt.zeno_window)},
+          {"output_dt", number(opt.output_dt)}};
+}
+
 }  // namespace
+
+std::string integrator_json(const IntegratorOptions& options) {
+  return integrator_object(options).dump();
+}
 
 void write_system_trajectory_csv(const std::string& path, const SystemRunInfo& info,
                                  const RunView& run, const Provenance& provenance) {
@@ -104,14 +119,7 @@ std::string system_run_summary_json(
   j["model"] = info.model_json.empty() ? Json::object() : Json::parse(info.model_json);
   if (run.options != nullptr) {
     const IntegratorOptions& opt = *run.options;
-    j["integrator"] = {
-        {"backend", to_string(opt.backend)},  {"t_end", number(opt.t_end)},
-        {"rtol", number(opt.rtol)},           {"atol", number(opt.atol)},
-        {"h_initial", number(opt.h_initial)}, {"h_max", number(opt.h_max)},
-        {"h_min", number(opt.h_min)},         {"max_steps", opt.max_steps},
-        {"max_events", opt.max_events},       {"event_time_tol", number(opt.event_time_tol)},
-        {"zeno_events", opt.zeno_events},     {"zeno_window", number(opt.zeno_window)},
-        {"output_dt", number(opt.output_dt)}};
+    j["integrator"] = integrator_object(opt);
   }
   Json out = Json::object();
   for (const auto& [kind, path] : outputs) out[kind] = path;

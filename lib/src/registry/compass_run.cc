@@ -13,8 +13,10 @@
 #include "swc/hybrid/initial_state.h"
 #include "swc/integrate/batch.h"
 #include "swc/integrate/integrate.h"
+#include "swc/io/integrator_json.h"
 #include "swc/io/model_file.h"
 #include "swc/models/compass_impact.h"
+#include "swc/registry/run_row_of.h"
 
 namespace swc::registry {
 namespace {
@@ -93,14 +95,7 @@ std::vector<std::pair<std::string, std::string>> summary_entries(const CompassSy
   j["qbar"] = number(c.qbar);
   j["kp"] = number(c.gains.kp);
   j["kd"] = number(c.gains.kd);
-  j["integrator"] = {
-      {"backend", to_string(opt.backend)},  {"t_end", number(opt.t_end)},
-      {"rtol", number(opt.rtol)},           {"atol", number(opt.atol)},
-      {"h_initial", number(opt.h_initial)}, {"h_max", number(opt.h_max)},
-      {"h_min", number(opt.h_min)},         {"max_steps", opt.max_steps},
-      {"max_events", opt.max_events},       {"event_time_tol", number(opt.event_time_tol)},
-      {"zeno_events", opt.zeno_events},     {"zeno_window", number(opt.zeno_window)},
-      {"output_dt", number(opt.output_dt)}};
+  j["integrator"] = Json::parse(io::integrator_json(opt));
   std::vector<std::pair<std::string, std::string>> entries;
   for (const auto& [key, value] : j.items()) entries.emplace_back(key, value.dump());
   return entries;
@@ -260,17 +255,9 @@ BatchTools compass_batch_tools() {
     std::vector<State4<double>> x0;
     x0.reserve(starts.size());
     for (const auto& v : starts) x0.push_back(state4(v, "a start of swc batch"));
-    auto r = integrate_batch(sys, 0.0, std::span<const State4<double>>(x0), bo,
-                             [](std::size_t, const HybridRunResult<4>& run) {
-                               RunRowX row;
-                               row.termination = run.termination;
-                               row.physical = run.physical();
-                               row.t_final = run.t_final;
-                               row.x_final.assign(run.x_final.begin(), run.x_final.end());
-                               row.events = static_cast<long>(run.events.size());
-                               row.steps = run.steps;
-                               return row;
-                             });
+    auto r =
+        integrate_batch(sys, 0.0, std::span<const State4<double>>(x0), bo,
+                        [](std::size_t, const HybridRunResult<4>& run) { return run_row_of(run); });
     return std::move(r.classes);
   };
   b.width = [](const io::ModelSpec&, int requested) {

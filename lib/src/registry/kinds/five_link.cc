@@ -25,6 +25,7 @@
 #include "swc/io/system_run_io.h"
 #include "swc/registry/five_link_ops.h"
 #include "swc/registry/registry.h"
+#include "swc/registry/run_row_of.h"
 
 namespace {
 
@@ -188,14 +189,8 @@ BatchTools batch_tools() {
     for (const auto& v : starts) x0.push_back(state10(v));
     auto r = swc::integrate_batch(sys, 0.0, std::span<const std::array<double, 10>>(x0), bo,
                                   [&](std::size_t i, const swc::HybridRunResult<10>& run) {
-                                    RunRowX row;
-                                    row.termination = run.termination;
-                                    row.physical = run.physical();
-                                    row.t_final = run.t_final;
-                                    row.x_final.assign(run.x_final.begin(), run.x_final.end());
-                                    row.events = static_cast<long>(run.events.size());
+                                    RunRowX row = run_row_of(run);
                                     row.heel_strikes = count_events(sys, run).heel_strikes;
-                                    row.steps = run.steps;
                                     row.E0 = swc::five_link::energy(sys.robot(), x0[i]);
                                     row.E = swc::five_link::energy(sys.robot(), run.x_final);
                                     return row;
