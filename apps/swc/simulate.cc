@@ -18,6 +18,7 @@
 #include "swc/io/atomic_file.h"
 #include "swc/io/model_file.h"
 #include "swc/io/run_record.h"
+#include "swc/io/run_record_columns.h"
 #include "swc/registry/run_request.h"
 
 namespace swc::cli {
@@ -29,7 +30,8 @@ struct SimulateArgs {
   IntegrationArgs run;
   double dt = 0.0;
   std::string out, events_out, summary_out;
-  FiveLinkSwcArgs swc;  ///< kind five_link under SWC (simulate_five_link_swc.h)
+  bool columns = false;  ///< --columns: print the files' columns, write nothing
+  FiveLinkSwcArgs swc;   ///< kind five_link under SWC (simulate_five_link_swc.h)
 };
 
 /// The initial state of --x0 (the kind's state names) or --z0 (its canonical names), as given.
@@ -78,6 +80,10 @@ int run_generic(const SimulateArgs& a, const io::ModelSpec& spec, const registry
       {{"--model", a.loop.model.file}});
 
   const io::RunRecord rec = kind.simulate(spec, req);
+  if (a.columns) {
+    fmt::print("{}", io::csv_columns_text(rec));
+    return kExitOk;
+  }
   std::vector<std::string> written;
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!a.out.empty()) {
@@ -120,7 +126,8 @@ int run(const SimulateArgs& a, const CLI::App& cmd, const Context& ctx) {
                          a.dt,
                          a.out,
                          a.events_out,
-                         a.summary_out};
+                         a.summary_out,
+                         a.columns};
     return run_five_link_swc(a.swc, r, spec, cmd, ctx);
   }
   refuse_flags(cmd, five_link_swc_flags(), d.kind->name,
@@ -144,15 +151,15 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "forward; qd = dq/dt [rad/s]; p = M(q) qd [kg m^2/s].\n"
       "Rimless wheel (kind rimless_wheel): --x0 phi,omega, phi the stance spoke's angle from the "
       "upward vertical [rad], positive downhill, slope - pi/spokes <= phi < slope + pi/spokes; "
-      "omega = dphi/dt [rad/s]. No controller options and no --z0; trajectory columns t,phi,omega; "
-      "events t,guard,phi_minus,omega_minus,phi_plus,omega_plus (heelstrike resets, rollback "
-      "ends the run as fell).\n"
+      "omega = dphi/dt [rad/s]. No controller options and no --z0 (rollback ends the run as "
+      "fell).\n"
       "Five-link robot (kind five_link, docs/models.md): --x0 q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5, "
       "q1, q2 the stance and swing leg angles and q5 the torso angle [rad] from the upward "
-      "vertical, positive forward, q3, q4 the leg lengths [m] (> 0), then the rates; passive "
-      "(--controller none or omitted), no --z0; trajectory columns t,q1..q5,qd1..qd5,E,fn,ft; "
-      "events t,guard,x_minus,x_plus,E_minus,E_plus,impulse_n,impulse_t,lock_impulse_q3,"
-      "lock_impulse_q4,in_friction_cone,trailing_foot_vn,liftoff,kinetic_energy_loss.\n"
+      "vertical, positive forward, q3, q4 the leg lengths [m] (> 0), then the rates; no --z0.\n"
+      "Columns: each model kind, controller and option set writes its own (a tree its joint "
+      "names); --columns prints those of the run as given, e.g. swc simulate --model "
+      "data/models/skipper.json --controller swc-exact --x0 0.12,-0.08,0.4,0.38,0.05,0.3,0,0,0,0 "
+      "--tmax 0.01 --columns.\n"
       "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
       "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
       "Example (rimless wheel): swc simulate --model rw.json --x0=-0.3,1.2 --tmax 10 "
@@ -181,17 +188,25 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
                     "always recorded)")
         ->capture_default_str();
   });
-  cmd->add_option("--out", a->out,
-                  "Trajectory CSV: t,q1,q2,p1,p2,qd1,qd2,H0,Hc,y,tau [s, rad, kg m^2/s, rad/s, J, "
-                  "J, rad, N m]")
-      ->type_name("FILE");
-  cmd->add_option("--events-out", a->events_out,
-                  "Events CSV: t,guard,x_minus and x_plus in canonical form, Hc before/after, "
-                  "impulse_n,impulse_t [N s],trailing_foot_vn [m/s],liftoff")
-      ->type_name("FILE");
-  cmd->add_option("--summary-out", a->summary_out,
-                  "JSON summary: termination, final state, counts, model, controller, options")
-      ->type_name("FILE");
+  auto* out = cmd->add_option("--out", a->out,
+                              "Trajectory CSV: t, then the state and the kind's columns (compass: "
+                              "t,q1,q2,p1,p2,qd1,qd2,H0,Hc,y,tau [s, rad, kg m^2/s, rad/s, J, J, "
+                              "rad, N m]; every kind: --columns)")
+                  ->type_name("FILE");
+  auto* events_out = cmd->add_option("--events-out", a->events_out,
+                                     "Events CSV: t,guard, then the kind's columns (--columns "
+                                     "prints them)")
+                         ->type_name("FILE");
+  auto* summary_out =
+      cmd->add_option("--summary-out", a->summary_out,
+                      "JSON summary: termination, final state, counts, model, controller, options")
+          ->type_name("FILE");
+  cmd->add_flag("--columns", a->columns,
+                "Run as given, write nothing, and print the columns of the trajectory and events "
+                "CSVs of this run (model kind, controller, options) on stdout")
+      ->excludes(out)
+      ->excludes(events_out)
+      ->excludes(summary_out);
 
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }

@@ -14,6 +14,7 @@
 #include "swc/io/model_file.h"
 #include "swc/io/number.h"
 #include "swc/io/run_record.h"
+#include "swc/io/run_record_columns.h"
 #include "swc/registry/five_link_swc_run.h"
 
 namespace swc::cli {
@@ -180,7 +181,11 @@ namespace {
 /// one-line report as `tool`. Returns the exit code (0 physical outcome, 1 numerical failure).
 int write_and_report(const registry::FiveLinkSwcRun& run, const std::string& out,
                      const std::string& events_out, const std::string& summary_out,
-                     const Context& ctx, const std::string& tool) {
+                     const Context& ctx, const std::string& tool, bool columns) {
+  if (columns) {
+    fmt::print("{}", io::csv_columns_text(run.record));
+    return kExitOk;
+  }
   std::vector<std::string> written;
   if (!out.empty()) {
     io::write_run_trajectory_csv(out, run.record, ctx.command_line);
@@ -254,22 +259,22 @@ int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& ra,
                             "start, X > " +
                             format_double(front) + " [m] (world x, the stance foot at 0)");
     return run_five_link_swc_wall(ws, xw, o, ra.out, ra.events_out, ra.summary_out, ctx,
-                                  "swc simulate", nlohmann::json::object());
+                                  "swc simulate", nlohmann::json::object(), ra.columns);
   }
 
   return write_and_report(registry::simulate_five_link_swc(sys, x0, o), ra.out, ra.events_out,
-                          ra.summary_out, ctx, "swc simulate");
+                          ra.summary_out, ctx, "swc simulate", ra.columns);
 }
 
 int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
                            const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
                            const std::string& out, const std::string& events_out,
                            const std::string& summary_out, const Context& ctx,
-                           const std::string& tool, const nlohmann::json& extra) {
+                           const std::string& tool, const nlohmann::json& extra, bool columns) {
   o.record_trajectory = !out.empty();
   registry::FiveLinkSwcRun run = registry::simulate_five_link_swc_wall(sys, x0, o);
   for (const auto& [k, v] : extra.items()) run.record.summary_json.emplace_back(k, v.dump());
-  return write_and_report(run, out, events_out, summary_out, ctx, tool);
+  return write_and_report(run, out, events_out, summary_out, ctx, tool, columns);
 }
 
 }  // namespace swc::cli

@@ -46,6 +46,7 @@ struct FiveLinkSwcRunArgs {
   IntegrationArgs run;
   double dt = 0.0;
   std::string out, events_out, summary_out;
+  bool columns = false;  ///< --columns: print the files' columns, write nothing
 };
 
 /// The options this run adds to `swc simulate` (all refused for other kinds and controllers).
@@ -82,7 +83,8 @@ int run_five_link_swc_wall(const FiveLinkSwcWallSystem& sys,
                            const FiveLinkSwcWallSystem::State<double>& x0, IntegratorOptions o,
                            const std::string& out, const std::string& events_out,
                            const std::string& summary_out, const Context& ctx,
-                           const std::string& tool, const nlohmann::json& extra);
+                           const std::string& tool, const nlohmann::json& extra,
+                           bool columns = false);
 
 int run_five_link_swc(const FiveLinkSwcArgs& a, const FiveLinkSwcRunArgs& r,
                       const io::ModelSpec& spec, const CLI::App& cmd, const Context& ctx);

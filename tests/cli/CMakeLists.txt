@@ -10,6 +10,7 @@ function(swc_cli_test name script)
 endfunction()
 
 swc_cli_test(help help_test.sh)
+swc_cli_test(columns columns_test.sh)
 swc_cli_test(simulate_fig5_dop853 simulate_test.sh dop853)
 swc_cli_test(simulate_fig5_cvodes simulate_test.sh cvodes)
 swc_cli_test(numerical_failure numerical_failure_test.sh)

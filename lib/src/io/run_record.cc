@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "swc/io/csv_writer.h"
+#include "swc/io/run_record_columns.h"
 
 namespace swc::io {
 namespace {
@@ -50,21 +51,55 @@ void check_record(const RunRecord& r) {
                              " out of range");
 }
 
+namespace {
+
+/// The state components the trajectory CSV writes, in order.
+std::vector<std::size_t> written_states(const RunRecord& r) {
+  std::vector<std::size_t> states;
+  for (int i : r.trajectory_states) states.push_back(static_cast<std::size_t>(i));
+  if (r.trajectory_states.empty())
+    for (std::size_t i = 0; i < r.info.state_names.size(); ++i) states.push_back(i);
+  return states;
+}
+
+}  // namespace
+
+std::vector<std::string> trajectory_csv_columns(const RunRecord& r) {
+  std::vector<std::string> head{"t"};
+  head.insert(head.end(), r.trajectory_leading_columns.begin(), r.trajectory_leading_columns.end());
+  for (std::size_t i : written_states(r)) head.push_back(r.info.state_names[i]);
+  head.insert(head.end(), r.trajectory_columns.begin(), r.trajectory_columns.end());
+  return head;
+}
+
+std::vector<std::string> events_csv_columns(const RunRecord& r) {
+  std::vector<std::string> head{"t", "guard"};
+  if (r.event_states == EventStates::MinusPlus) {
+    for (const auto& s : r.info.state_names) head.push_back(s + "_minus");
+    for (const auto& s : r.info.state_names) head.push_back(s + "_plus");
+  }
+  head.insert(head.end(), r.event_columns.begin(), r.event_columns.end());
+  return head;
+}
+
+std::string csv_columns_text(const RunRecord& r) {
+  const auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& c : v) s += (s.empty() ? "" : ",") + c;
+    return s;
+  };
+  return "trajectory: " + join(trajectory_csv_columns(r)) +
+         "\nevents: " + join(events_csv_columns(r)) + "\n";
+}
+
 void write_run_trajectory_csv(const std::string& path, const RunRecord& r,
                               const std::string& command_line) {
   check_record(r);
   const std::size_t n = r.info.state_names.size(), m = r.trajectory_columns.size();
   const std::size_t l = r.trajectory_leading_columns.size();
-  std::vector<std::size_t> states;  // the state components written
-  for (int i : r.trajectory_states) states.push_back(static_cast<std::size_t>(i));
-  if (r.trajectory_states.empty())
-    for (std::size_t i = 0; i < n; ++i) states.push_back(i);
+  const std::vector<std::size_t> states = written_states(r);
   CsvWriter w(path, provenance_of(r, command_line));
-  std::vector<std::string> head{"t"};
-  head.insert(head.end(), r.trajectory_leading_columns.begin(), r.trajectory_leading_columns.end());
-  for (std::size_t i : states) head.push_back(r.info.state_names[i]);
-  head.insert(head.end(), r.trajectory_columns.begin(), r.trajectory_columns.end());
-  w.header(head);
+  w.header(trajectory_csv_columns(r));
   std::vector<CsvCell> cells;
   for (std::size_t k = 0; k < r.view.t.size(); ++k) {
     cells.clear();
@@ -83,13 +118,7 @@ void write_run_events_csv(const std::string& path, const RunRecord& r,
   const std::size_t m = r.event_columns.size();
   CsvWriter w(path, provenance_of(r, command_line));
   const bool with_states = r.event_states == EventStates::MinusPlus;
-  std::vector<std::string> head{"t", "guard"};
-  if (with_states) {
-    for (const auto& s : r.info.state_names) head.push_back(s + "_minus");
-    for (const auto& s : r.info.state_names) head.push_back(s + "_plus");
-  }
-  head.insert(head.end(), r.event_columns.begin(), r.event_columns.end());
-  w.header(head);
+  w.header(events_csv_columns(r));
   std::vector<std::string> names;
   for (const auto& e : r.view.events)
     names.push_back(e.guard >= 0 && e.guard < static_cast<int>(r.info.guard_names.size())
