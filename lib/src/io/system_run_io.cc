@@ -27,7 +27,9 @@ std::string guard_name(const SystemRunInfo& info, int i) {
                                                                  : "guard" + std::to_string(i);
 }
 
-Json integrator_object(const IntegratorOptions& opt) {
+}  // namespace
+
+nlohmann::ordered_json integrator_json(const IntegratorOptions& opt) {
   return {{"backend", to_string(opt.backend)},  {"t_end", number(opt.t_end)},
           {"rtol", number(opt.rtol)},           {"atol", number(opt.atol)},
           {"h_initial", number(opt.h_initial)}, {"h_max", number(opt.h_max)},
@@ -35,12 +37,6 @@ Json integrator_object(const IntegratorOptions& opt) {
           {"max_events", opt.max_events},       {"event_time_tol", number(opt.event_time_tol)},
           {"zeno_events", opt.zeno_events},     {"zeno_window", number(opt.zeno_window)},
           {"output_dt", number(opt.output_dt)}};
-}
-
-}  // namespace
-
-std::string integrator_json(const IntegratorOptions& options) {
-  return integrator_object(options).dump();
 }
 
 void write_system_trajectory_csv(const std::string& path, const SystemRunInfo& info,
@@ -119,7 +115,7 @@ std::string system_run_summary_json(
   j["model"] = info.model_json.empty() ? Json::object() : Json::parse(info.model_json);
   if (run.options != nullptr) {
     const IntegratorOptions& opt = *run.options;
-    j["integrator"] = integrator_object(opt);
+    j["integrator"] = integrator_json(opt);
   }
   Json out = Json::object();
   for (const auto& [kind, path] : outputs) out[kind] = path;

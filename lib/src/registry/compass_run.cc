@@ -95,7 +95,7 @@ std::vector<std::pair<std::string, std::string>> summary_entries(const CompassSy
   j["qbar"] = number(c.qbar);
   j["kp"] = number(c.gains.kp);
   j["kd"] = number(c.gains.kd);
-  j["integrator"] = Json::parse(io::integrator_json(opt));
+  j["integrator"] = io::integrator_json(opt);
   std::vector<std::pair<std::string, std::string>> entries;
   for (const auto& [key, value] : j.items()) entries.emplace_back(key, value.dump());
   return entries;

@@ -3,13 +3,13 @@
 // settings, output_dt; non-finite numbers as null), written once for every kind's summary.
 #pragma once
 
-#include <string>
+#include <nlohmann/json.hpp>
 
 #include "swc/integrate/hybrid_run.h"
 
 namespace swc::io {
 
-/// The JSON text of the object, keys in the order above.
-std::string integrator_json(const IntegratorOptions& options);
+/// The object, keys in the order above.
+nlohmann::ordered_json integrator_json(const IntegratorOptions& options);
 
 }  // namespace swc::io

@@ -5,25 +5,13 @@
 // loop keeps its hand-written path (Route::FiveLinkSwc, hybrid/five_link_swc_system.h; its
 // simulate's run and records: registry/five_link_swc_run.h, written by the one writer set of
 // io/run_record.h).
-#include <fmt/format.h>
-
-#include <array>
-#include <charconv>
-#include <cmath>
-#include <limits>
+#include <map>
 #include <string>
-#include <variant>
+#include <vector>
 
 #include "swc/core/error.h"
-#include "swc/core/validate.h"
-#include "swc/hybrid/five_link_system.h"
-#include "swc/hybrid/initial_state.h"
-#include "swc/integrate/batch.h"
-#include "swc/integrate/integrate.h"
-#include "swc/io/csv_writer.h"
 #include "swc/io/model_file.h"
 #include "swc/io/model_reader.h"
-#include "swc/io/system_run_io.h"
 #include "swc/registry/five_link_ops.h"
 #include "swc/registry/five_link_passive.h"
 #include "swc/registry/registry.h"
