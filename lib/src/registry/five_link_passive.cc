@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -24,15 +23,6 @@ namespace swc::registry::five_link_passive {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-/// Shortest text that reads back as v (for comment lines; data rows use 17 digits).
-std::string shortest(double v) {
-  if (!std::isfinite(v)) return swc::format_double(v);
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  SWC_CHECK(r.ec == std::errc(), "to_chars failed");
-  return std::string(buf, r.ptr);
-}
 
 const swc::GuardSpec& checked_guard(const swc::FiveLinkSystem& sys, int guard) {
   SWC_CHECK(guard >= 0 && guard < sys.num_guards(),
@@ -90,8 +80,9 @@ EventCounts count_events(const swc::FiveLinkSystem& sys, const swc::HybridRunRes
 std::vector<std::string> provenance(const swc::IntegratorOptions& opt) {
   return {"controller: none (passive; leg springs k_l, r0, dampers c_l)",
           std::string("integrator: ") + swc::to_string(opt.backend) + ", rtol " +
-              shortest(opt.rtol) + ", atol " + shortest(opt.atol) + ", t_end " +
-              shortest(opt.t_end) + " s, output_dt " + shortest(opt.output_dt) + " s"};
+              swc::format_double(opt.rtol) + ", atol " + swc::format_double(opt.atol) + ", t_end " +
+              swc::format_double(opt.t_end) + " s, output_dt " + swc::format_double(opt.output_dt) +
+              " s"};
 }
 
 }  // namespace
