@@ -136,4 +136,79 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
   return FloquetClass::Undetermined;
 }
 
+namespace detail {
+
+void analyse_spectrum(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
+                      const std::vector<std::complex<double>>& accurate, const Eigen::VectorXcd& nc,
+                      double n_norm, const Eigen::VectorXcd& wc, double pair,
+                      const FloquetOptions& opt, FloquetResult& r) {
+  const int N = static_cast<int>(lam.size());
+  if (accurate.size() == static_cast<std::size_t>(N)) {
+    // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
+    std::vector<bool> used(N, false);
+    Eigen::MatrixXcd V2(N, N);
+    for (int a = 0; a < N; ++a) {
+      int best = -1;
+      for (int b = 0; b < N; ++b)
+        if (!used[b] &&
+            (best < 0 || std::abs(lam[b] - accurate[a]) < std::abs(lam[best] - accurate[a])))
+          best = b;
+      used[best] = true;
+      V2.col(a) = V.col(best);
+    }
+    lam = accurate;
+    V = V2;
+  }
+  sort_by_modulus(lam, &V);
+  for (int i = 0; i < N; ++i) V.col(i).normalize();
+  r.multipliers = lam;
+  r.eigenvectors = V;
+  r.exponents.clear();
+  for (const auto& l : lam)
+    r.exponents.push_back(l == 0.0
+                              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
+                              : std::log(l) / r.period);
+  // Trivial 0: the eigenvector off the guard's tangent plane.
+  double best = -1.0;
+  for (int i = 0; i < N; ++i) {
+    const double a = std::abs(nc.dot(V.col(i))) / std::max(n_norm, 1e-300);
+    if (a > best) {
+      best = a;
+      r.trivial_index = i;
+    }
+  }
+  r.section_trivial = std::abs(lam[r.trivial_index]);
+  std::vector<int> rest;
+  for (int i = 0; i < N; ++i)
+    if (i != r.trivial_index) rest.push_back(i);
+  std::vector<std::complex<double>> nontrivial;
+  if (wc.size() > 0 && rest.size() >= 2) {
+    // dH^T = sum_i c_i u_i^T in the left eigenvectors u_i (rows of V^-1), c_i = dH . v_i.
+    // H conserved (dH^T J = dH^T) puts dH in the left eigenspace of 1: c_i = 0 for every
+    // lambda_i != 1. lambda_E is the multiplier with the largest contribution |c_i| |u_i|.
+    const Eigen::MatrixXcd U = V.inverse();
+    double ab = -1.0;
+    for (int i : rest) {
+      const double a = std::abs(wc.dot(V.col(i))) * U.row(i).norm();
+      if (a > ab) {
+        ab = a;
+        r.energy_index = i;
+      }
+    }
+    r.energy_trivial = std::abs(lam[r.energy_index] - 1.0);
+    for (int i : rest)
+      if (i != r.energy_index) nontrivial.push_back(lam[i]);
+    std::complex<double> prod = 1.0;
+    for (const auto& l : nontrivial) prod *= l;
+    r.pair_defect = std::abs(prod - pair);
+    r.certificate = std::max({r.section_trivial, r.energy_trivial, r.pair_defect});
+  } else {
+    for (int i : rest) nontrivial.push_back(lam[i]);
+    r.certificate = r.section_trivial;
+  }
+  r.classification = classify(nontrivial, r.conservative, opt.unit_tol);
+}
+
+}  // namespace detail
+
 }  // namespace swc::orbits

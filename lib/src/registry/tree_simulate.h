@@ -18,6 +18,7 @@
 #include "swc/integrate/integrate.h"
 #include "swc/io/run_record.h"
 #include "swc/registry/tree_ops.h"
+#include "tree_family.h"
 
 namespace swc::registry {
 
@@ -25,12 +26,15 @@ template <int N>
 io::RunRecord simulate_tree(const TreeRobotSpec& ts, const std::string& model_json,
                             const std::vector<double>& v, const IntegratorOptions& o,
                             const std::string& what) {
-  const TreeSystem<N> sys(ts);
+  // Integrated as the orbit tools' TreeFamily<N> (the same flow, guards and reset), so that the
+  // integrator is compiled once per joint count for both.
+  const TreeFamily<N> family(ts);
+  const TreeSystem<N>& sys = family.system();
   const TreeRobot<N>& R = sys.robot();
   std::array<double, 2 * N> x0{};
   std::copy(v.begin(), v.end(), x0.begin());
   require_initial_state(sys, 0.0, x0, what);
-  const HybridRunResult<2 * N> r = swc::integrate(sys, 0.0, x0, o);
+  const HybridRunResult<2 * N> r = swc::integrate(family, 0.0, x0, o);
 
   io::RunRecord rec;
   rec.info = io::system_run_info(sys, tree_state_names(ts), model_json, "tree");

@@ -99,9 +99,20 @@ std::array<double, Sys::kMaxGuards> guard_rates(const Sys& sys, double t,
   return r;
 }
 
+/// A system whose guards read only the first Sys::kGuardHead components of the state (the
+/// variational system of orbits/monodromy.h: x of (x, Phi)) and offers them on that head as
+/// head_guards(t, head). crossing_rate differentiates them in kGuardHead directions instead of
+/// kDim: the same numbers (the other components of grad_x g are exactly zero), and a Jet of n
+/// directions instead of n + n^2 to compile.
+template <class Sys>
+concept GuardsReadHead = requires {
+  Sys::kGuardHead;
+}
+&&(Sys::kGuardHead < Sys::kDim);
+
 /// The rate of guard i at (t, x) and the scale of the grazing test (kGrazingTol): rate is
 /// guard_rates(sys, t, x)[i] (bit for bit), scale = |grad_x g_i| |f(t, x)| + |dg_i/dt|_x|, by a
-/// kDim-direction Jet (x) and a one-direction Jet (t).
+/// kDim-direction Jet (x; kGuardHead directions for GuardsReadHead) and a one-direction Jet (t).
 struct CrossingRate {
   double rate = 0.0, scale = 0.0;
   bool transversal() const { return is_transversal(rate, scale); }
@@ -110,24 +121,31 @@ template <class Sys>
 CrossingRate crossing_rate(const Sys& sys, int i, double t,
                            const std::array<double, Sys::kDim>& x) {
   constexpr int n = Sys::kDim;
-  using Jn = ceres::Jet<double, n>;
+  constexpr int m = [] {
+    if constexpr (GuardsReadHead<Sys>)
+      return Sys::kGuardHead;
+    else
+      return n;
+  }();
+  using Jm = ceres::Jet<double, m>;
   using J1 = ceres::Jet<double, 1>;
   CrossingRate c;
   c.rate = guard_rates(sys, t, x)[i];
-  std::array<Jn, n> xn;
+  std::array<Jm, m> xm;
   std::array<J1, n> x1;
-  for (int k = 0; k < n; ++k) {
-    xn[k] = Jn(x[k], k);
-    x1[k] = J1(x[k]);
-  }
-  const Jn gx = sys.guards(Jn(t), xn)[i];
+  for (int k = 0; k < m; ++k) xm[k] = Jm(x[k], k);
+  for (int k = 0; k < n; ++k) x1[k] = J1(x[k]);
+  const Jm gx = [&] {
+    if constexpr (GuardsReadHead<Sys>)
+      return sys.head_guards(Jm(t), xm)[i];
+    else
+      return sys.guards(Jm(t), xm)[i];
+  }();
   const J1 gt = sys.guards(J1(t, 0), x1)[i];
   const auto f = sys.rhs(t, x);
   double g2 = 0.0, f2 = 0.0;
-  for (int k = 0; k < n; ++k) {
-    g2 += gx.v[k] * gx.v[k];
-    f2 += f[k] * f[k];
-  }
+  for (int k = 0; k < m; ++k) g2 += gx.v[k] * gx.v[k];
+  for (int k = 0; k < n; ++k) f2 += f[k] * f[k];
   c.scale = std::sqrt(g2) * std::sqrt(f2) + std::abs(gt.v[0]);
   return c;
 }

@@ -406,85 +406,31 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
   return c;
 }
 
+/// The part of analyse_jacobian past the eigen-decomposition, compiled once (floquet.cc): lam and V
+/// Eigen's eigenvalues and right eigenvectors of J (r.jacobian), n the guard's normal (n_norm =
+/// |n|), w = dH/dy of a conserved energy (empty: none).
+void analyse_spectrum(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
+                      const std::vector<std::complex<double>>& accurate, const Eigen::VectorXcd& n,
+                      double n_norm, const Eigen::VectorXcd& w, double pair,
+                      const FloquetOptions& opt, FloquetResult& r);
+
 /// Fills r's multipliers, eigenvectors, exponents, certificates and class from the section
 /// Jacobian J (in the coordinates of n and w), with the more accurate eigenvalues of the same
 /// matrix when given (periodic QR); w = dH/dy of a conserved energy (nullptr: none), pair the
-/// product of the pair left on an energy level. Reads r.period and r.conservative.
+/// product of the pair left on an energy level. Reads r.period and r.conservative. The N x N
+/// eigen-decomposition is instantiated here; what follows it is analyse_spectrum's.
 template <int N>
 void analyse_jacobian(const MatN<N>& J, const std::vector<std::complex<double>>& accurate,
                       const VecN<N>& n, const VecN<N>* w, double pair, const FloquetOptions& opt,
                       FloquetResult& r) {
   const Eigen::EigenSolver<MatN<N>> es(J, true);
   std::vector<std::complex<double>> lam(N);
-  Eigen::MatrixXcd V = es.eigenvectors();
   for (int i = 0; i < N; ++i) lam[i] = es.eigenvalues()[i];
-  if (accurate.size() == static_cast<std::size_t>(N)) {
-    // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
-    std::vector<bool> used(N, false);
-    Eigen::MatrixXcd V2(N, N);
-    for (int a = 0; a < N; ++a) {
-      int best = -1;
-      for (int b = 0; b < N; ++b)
-        if (!used[b] &&
-            (best < 0 || std::abs(lam[b] - accurate[a]) < std::abs(lam[best] - accurate[a])))
-          best = b;
-      used[best] = true;
-      V2.col(a) = V.col(best);
-    }
-    lam = accurate;
-    V = V2;
-  }
-  sort_by_modulus(lam, &V);
-  for (int i = 0; i < N; ++i) V.col(i).normalize();
-  r.multipliers = lam;
-  r.eigenvectors = V;
   r.jacobian = J;
-  r.exponents.clear();
-  for (const auto& l : lam)
-    r.exponents.push_back(l == 0.0
-                              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0.0)
-                              : std::log(l) / r.period);
-  // Trivial 0: the eigenvector off the guard's tangent plane.
-  double best = -1.0;
   const Eigen::VectorXcd nc = n.template cast<std::complex<double>>();
-  for (int i = 0; i < N; ++i) {
-    const double a = std::abs(nc.dot(V.col(i))) / std::max(n.norm(), 1e-300);
-    if (a > best) {
-      best = a;
-      r.trivial_index = i;
-    }
-  }
-  r.section_trivial = std::abs(lam[r.trivial_index]);
-  std::vector<int> rest;
-  for (int i = 0; i < N; ++i)
-    if (i != r.trivial_index) rest.push_back(i);
-  std::vector<std::complex<double>> nontrivial;
-  if (w != nullptr && rest.size() >= 2) {
-    // dH^T = sum_i c_i u_i^T in the left eigenvectors u_i (rows of V^-1), c_i = dH . v_i.
-    // H conserved (dH^T J = dH^T) puts dH in the left eigenspace of 1: c_i = 0 for every
-    // lambda_i != 1. lambda_E is the multiplier with the largest contribution |c_i| |u_i|.
-    const Eigen::MatrixXcd U = V.inverse();
-    double ab = -1.0;
-    for (int i : rest) {
-      const double a =
-          std::abs(w->template cast<std::complex<double>>().dot(V.col(i))) * U.row(i).norm();
-      if (a > ab) {
-        ab = a;
-        r.energy_index = i;
-      }
-    }
-    r.energy_trivial = std::abs(lam[r.energy_index] - 1.0);
-    for (int i : rest)
-      if (i != r.energy_index) nontrivial.push_back(lam[i]);
-    std::complex<double> prod = 1.0;
-    for (const auto& l : nontrivial) prod *= l;
-    r.pair_defect = std::abs(prod - pair);
-    r.certificate = std::max({r.section_trivial, r.energy_trivial, r.pair_defect});
-  } else {
-    for (int i : rest) nontrivial.push_back(lam[i]);
-    r.certificate = r.section_trivial;
-  }
-  r.classification = classify(nontrivial, r.conservative, opt.unit_tol);
+  Eigen::VectorXcd wc;
+  if (w != nullptr) wc = w->template cast<std::complex<double>>();
+  analyse_spectrum(std::move(lam), es.eigenvectors(), accurate, nc, n.norm(), wc, pair, opt, r);
 }
 
 }  // namespace detail

@@ -170,6 +170,12 @@ struct Variational {
   std::array<T, kMaxGuards> guards(const T& t, const std::array<T, kDim>& y) const {
     return sys->guards(t, head(y));
   }
+  /// The guards read x only (events::GuardsReadHead).
+  static constexpr int kGuardHead = kN;
+  template <class T>
+  std::array<T, kMaxGuards> head_guards(const T& t, const std::array<T, kN>& x) const {
+    return sys->guards(t, x);
+  }
   bool admissible(int i, double t, const std::array<double, kDim>& y) const {
     return sys->admissible(i, t, head(y));
   }

@@ -225,11 +225,7 @@ requires ChartOf<Chart, Sys> && HybridSystemOn<Sys, ceres::Jet<double, Chart::kD
     for (int i = 0; i < N; ++i)
       for (std::size_t c = 0; c < cols.size(); ++c)
         A(i, static_cast<int>(c)) = out.jacobian(i, cols[c]) - (i == cols[c] ? 1.0 : 0.0);
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-    const auto& sv = svd.singularValues();
-    out.jacobian_rank = 0;
-    for (int i = 0; i < sv.size(); ++i)
-      if (sv[i] > opt.rank_tol * std::max(sv[0], 1.0)) ++out.jacobian_rank;
+    out.jacobian_rank = detail::numerical_rank(A, opt.rank_tol);
   }
   out.status = detail::solve_status(cs.termination_type, out.residual, opt.residual_tol);
   return out;

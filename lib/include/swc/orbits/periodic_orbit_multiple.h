@@ -227,11 +227,7 @@ requires ChartOf<Chart, Sys> && HybridSystemOn<Sys, ceres::Jet<double, Chart::kD
         cols.push_back(c);
     Eigen::MatrixXd Af(k * N, static_cast<int>(cols.size()));
     for (std::size_t c = 0; c < cols.size(); ++c) Af.col(static_cast<int>(c)) = A.col(cols[c]);
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Af);
-    const auto& sv = svd.singularValues();
-    out.jacobian_rank = 0;
-    for (int i = 0; i < sv.size(); ++i)
-      if (sv[i] > opt.rank_tol * std::max(sv[0], 1.0)) ++out.jacobian_rank;
+    out.jacobian_rank = detail::numerical_rank(Af, opt.rank_tol);
   } else {
     out.jacobians.clear();
   }

@@ -10,6 +10,7 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Core>
 #include <exception>
 
 #include "swc/orbits/fixed_point_status.h"
@@ -101,5 +102,10 @@ inline FixedPointStatus solve_status(ceres::TerminationType t, double residual, 
   if (t == ceres::CONVERGENCE || t == ceres::USER_SUCCESS) return FixedPointStatus::Converged;
   return FixedPointStatus::SolverFailure;
 }
+
+/// The number of singular values of A above rank_tol max(sigma_1, 1) (JacobiSVD; compiled once,
+/// in numerical_rank.cc): the rank the shooting solves report of d(P(x) - x)/dx over their free
+/// components.
+int numerical_rank(const Eigen::MatrixXd& A, double rank_tol);
 
 }  // namespace swc::orbits::detail
