@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "csv_columns.h"
 #include "dispatch.h"
 #include "loop_request.h"
 #include "run_control.h"
@@ -70,6 +71,7 @@ struct BatchArgs {
   int threads = 0;
   int width = 0;
   std::string out;
+  bool columns = false;  ///< --columns: print the table's columns, write nothing
 };
 
 /// The states of a CSV file with the columns `names` (by header name, any order).
@@ -121,14 +123,11 @@ BatchOptions batch_options(const BatchArgs& a) {
   return bo;
 }
 
-/// The table: one row per start, index and termination, then the kind's columns (BatchTools::
-/// table) or t_final, the state at t_final named by `names`, the events and heel strikes, the
-/// steps, the energy at the start and the end; then the report line. The exit code.
-int write_table(const BatchArgs& a, const io::Provenance& provenance,
-                const std::vector<std::string>& names, const registry::BatchTable* table,
-                const std::vector<registry::RunRowX>& rows, int width, int threads,
-                double seconds) {
-  io::CsvWriter w(a.out, provenance);
+/// The table's header: index and termination, then the kind's columns (BatchTools::table) or
+/// t_final, the state at t_final named by `names`, the events and heel strikes, the steps, the
+/// energy at the start and the end. write_table and --columns take it from here.
+std::vector<std::string> batch_table_columns(const std::vector<std::string>& names,
+                                             const registry::BatchTable* table) {
   std::vector<std::string> head{"index", "termination"};
   if (table) {
     head.insert(head.end(), table->columns.begin(), table->columns.end());
@@ -137,7 +136,17 @@ int write_table(const BatchArgs& a, const io::Provenance& provenance,
     head.insert(head.end(), names.begin(), names.end());
     for (const char* c : {"events", "heel_strikes", "steps", "E0", "E"}) head.emplace_back(c);
   }
-  w.header(head);
+  return head;
+}
+
+/// The table: one row per start in the columns of batch_table_columns; then the report line. The
+/// exit code.
+int write_table(const BatchArgs& a, const io::Provenance& provenance,
+                const std::vector<std::string>& names, const registry::BatchTable* table,
+                const std::vector<registry::RunRowX>& rows, int width, int threads,
+                double seconds) {
+  io::CsvWriter w(a.out, provenance);
+  w.header(batch_table_columns(names, table));
   std::map<std::string, long> counts;
   bool all_physical = true;
   std::vector<io::CsvCell> cells;
@@ -227,6 +236,12 @@ int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::K
   const BatchOptions bo = batch_options(a);
   const int width = tools.width(spec, bo.width);
   require_outputs({{"--out", a.out}}, {{"--model", a.loop.model.file}, {"--x0-csv", a.x0_csv}});
+  if (a.columns) {
+    const std::optional<registry::BatchTable> table =
+        tools.table ? std::optional(tools.table(spec)) : std::nullopt;
+    return print_csv_columns(
+        {{"table", batch_table_columns(kind.state_names(spec), table ? &*table : nullptr)}});
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::span<const std::vector<double>> all(x0);
@@ -243,6 +258,7 @@ int run_generic(const BatchArgs& a, const io::ModelSpec& spec, const registry::K
 }
 
 int run(const BatchArgs& a, const CLI::App& cmd, const Context& ctx) {
+  if (a.out.empty() && !a.columns) throw CLI::RequiredError("--out");
   const io::ModelSpec spec = load_model_spec(a.loop.model);
   const Dispatch d = dispatch(spec, registry::Command::Batch, cmd, a.loop.controller);
   if (d.route != registry::Route::Generic || !d.kind->batch)
@@ -335,9 +351,13 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "State: q1 stance-leg and q2 swing-leg angle [rad] from the upward vertical, positive "
       "forward; qd = dq/dt [rad/s].\n"
       "Five-link robot (kind five_link, docs/models.md): --x0-csv only, columns "
-      "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5; passive (--controller none or omitted); result "
-      "columns index,termination,t_final,q1..q5,qd1..qd5,events,heel_strikes,steps,E0,E (E0 at "
-      "the initial state, E at the final one [J]).\n"
+      "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5; passive (--controller none or omitted).\n"
+      "Table columns: index (the start's, in input order), termination, t_final [s], the final "
+      "state in the kind's state names [rad, m; their rates per s], the counts (events, steps; "
+      "heel_strikes but for the compass) and energies [J] (the compass: H0 and the controlled "
+      "Hc of the final state; the other kinds: E0 at the start, E at the end). --columns prints "
+      "the exact list for a model and options, e.g. swc batch --model data/models/skipper.json "
+      "--x0-csv states.csv --columns.\n"
       "Example: swc batch --model data/models/fig5.json --qbar 0.2 --grid "
       "q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold --out final.csv\n"
       "Integrator: DOP853 (the batched integrator; every width, 1 = swc simulate's dop853 path, "
@@ -368,11 +388,14 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
                   "SIMD lanes: 0 widest available, 1 scalar (= swc simulate), 4 AVX2, 8 AVX-512")
       ->check(CLI::IsMember({0, 1, 4, 8}))
       ->capture_default_str();
-  cmd->add_option("--out", a->out,
-                  "Result CSV: index,termination,t_final,q1,q2,qd1,qd2,events,steps,H0,Hc (final "
-                  "state) [-, -, s, rad, rad, rad/s, rad/s, -, -, J, J]")
-      ->required()
-      ->type_name("FILE");
+  auto* out = cmd->add_option("--out", a->out,
+                              "Result CSV: one row per start, its termination and final state "
+                              "(required but with --columns; the columns: see below)")
+                  ->type_name("FILE");
+  cmd->add_flag("--columns", a->columns,
+                "Check the arguments as a run would, write nothing, and print the columns of "
+                "the table this run would write (model kind, controller) on stdout")
+      ->excludes(out);
   auto rc = std::make_shared<RunControl>();
   add_run_control_options(*cmd, *rc);
   cmd->callback([a, rc, cmd, &ctx, exit_code] {

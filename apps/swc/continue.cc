@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_columns.h"
 #include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "ops_orbit.h"
@@ -58,6 +59,7 @@ struct ContinueArgs {
   std::string legs = "springy";    ///< five_link: springy or locked
   std::string hold = "auto";       ///< five_link: auto, none or state names
   FiveLinkSwcOrbitArgs swc_orbit;  ///< five_link with --controller swc-*: the SWC closed loop
+  bool columns = false;  ///< --columns: print the outputs' columns, no continuation, no file
 };
 
 /// The first converged row of a fixed-point CSV (the state just after the reset: *post_reset =
@@ -281,17 +283,29 @@ std::vector<std::string> branch_header(const Layout& layout) {
   return head;
 }
 
-/// The --bifurcations-out rows: every special point of every branch, with the stability before
-/// and after it.
-void write_bifurcations(io::CsvWriter& w, const Layout& layout,
-                        const orbits::BranchSwitchingResult& r) {
+/// The header of --bifurcations-out: param, type, branch, the state, the point's numbers, the
+/// crossing multipliers, the symmetry, the location and the stability on both sides.
+std::vector<std::string> bifurcations_header(const Layout& layout) {
   std::vector<std::string> bh = {"param", "type", "branch"};
   bh.insert(bh.end(), layout.state.begin(), layout.state.end());
   for (const char* c : {"period", "T", "mult1_re", "mult1_im", "mult2_re", "mult2_im", "symmetry",
                         "symmetry_breaking", "accuracy", "located", "residual", "map_residual",
                         "stability_before", "stability_after"})
     bh.emplace_back(c);
-  w.header(bh);
+  return bh;
+}
+
+/// --columns: the headers of --out and --bifurcations-out for the layout; kExitOk.
+int print_columns(const Layout& layout) {
+  return print_csv_columns(
+      {{"branch", branch_header(layout)}, {"bifurcations", bifurcations_header(layout)}});
+}
+
+/// The --bifurcations-out rows: every special point of every branch, with the stability before
+/// and after it.
+void write_bifurcations(io::CsvWriter& w, const Layout& layout,
+                        const orbits::BranchSwitchingResult& r) {
+  w.header(bifurcations_header(layout));
   for (const auto& b : r.branches)
     for (const auto& s : b.result.special) {
       const auto& pts = b.result.points;
@@ -386,6 +400,8 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
                   {{"--model", a.model.file}, {"--orbit", a.start}});
   const RimlessWheel wheel(m.params());
 
+  const Layout layout{{"phi_minus", "omega_minus"}, 2};
+
   orbits::MapOptions map;
   std::array<double, 2> x_pre{};
   std::string start_failure;
@@ -395,6 +411,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
   } else {
     x_pre = wheel.fixed_point();  // the closed form (gamma + alpha, omega*) before the impact
   }
+  if (a.columns) return print_columns(layout);
   if (!a.x0.empty() && !a.before_reset) {
     const PreState<2> p = pre_of_post(wheel, x_pre, 0, map);
     x_pre = p.x;
@@ -425,8 +442,7 @@ int run_rimless_wheel(const ContinueArgs& a, const io::ModelSpec& spec,
       "phi_minus,omega_minus: the state just before the impact; multipliers: both eigenvalues of "
       "the 2x2 return-map Jacobian, decreasing modulus (lambda2 is the section's trivial 0)"};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-  return write_and_report(a, ctx, io::to_json(spec), notes, Layout{{"phi_minus", "omega_minus"}, 2},
-                          r);
+  return write_and_report(a, ctx, io::to_json(spec), notes, layout, r);
 }
 
 /// A kind with its own orbit tools (registry/orbit_ops.h) at the start's parameter value.
@@ -460,6 +476,15 @@ OpsAt ops_at(const ContinueArgs& a, const io::ModelSpec& spec, const registry::K
   return r;
 }
 
+/// The columns of a kind with its own orbit tools: every state component just before the
+/// strike (*_minus; a held one at its start value), all the multipliers.
+Layout ops_layout(const std::vector<std::string>& names) {
+  Layout layout;
+  layout.multipliers = static_cast<int>(names.size());
+  for (const auto& n : names) layout.state.push_back(n + "_minus");
+  return layout;
+}
+
 /// The gait of a kind with its own orbit tools on its return guard, continued in the parameter.
 int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
             const Context& ctx) {
@@ -472,6 +497,8 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
   const std::vector<double> x_given = parse_state(a.x0, "--x0", names);
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--orbit", a.start}});
+  const Layout layout = ops_layout(names);
+  if (a.columns) return print_columns(layout);
 
   orbits::MapOptions map;
   std::vector<double> x_pre = x_given;
@@ -497,12 +524,9 @@ int run_ops(const ContinueArgs& a, const OpsAt& k, const ContinuationOptions& o,
     p2.k = k;
     return ops.problem(a.param, *a.from, x_pre, p2);
   };
-  Layout layout;
-  layout.multipliers = N;
   std::vector<double> free;
   std::string held;
   for (int i = 0; i < N; ++i) {
-    layout.state.push_back(names[static_cast<std::size_t>(i)] + "_minus");
     if (std::find(k.hold.begin(), k.hold.end(), i) != k.hold.end()) {
       held += (held.empty() ? "" : ",") + names[static_cast<std::size_t>(i)];
       continue;
@@ -551,16 +575,22 @@ std::vector<std::vector<FiveLinkSwcStepStats>> step_stats_of(
 }
 
 /// The columns of the five-link SWC branches: the 16 states before the exchange, 16 multipliers,
-/// then the command, the step's statistics and the largest multiplier (extra_cells reads r and
-/// stats, which must outlive the layout).
-Layout five_link_swc_layout(const ContinueArgs& a, const FiveLinkSwcConfig& c,
-                            const orbits::BranchSwitchingResult& r,
-                            const std::vector<std::vector<FiveLinkSwcStepStats>>& stats) {
+/// then the command, the step's statistics and the largest multiplier (no cells).
+Layout five_link_swc_columns() {
   Layout layout;
   layout.multipliers = 16;
   for (const auto& n : five_link_swc_state_names()) layout.state.push_back(n + "_minus");
   layout.extra = {"xdot_d", "step_length",        "mean_speed", "froude",        "q5_mean",
                   "q5d",    "max_abs_multiplier", "min_fn",     "max_ft_over_fn"};
+  return layout;
+}
+
+/// five_link_swc_columns with the cells of the extra columns (extra_cells reads r and stats,
+/// which must outlive the layout).
+Layout five_link_swc_layout(const ContinueArgs& a, const FiveLinkSwcConfig& c,
+                            const orbits::BranchSwitchingResult& r,
+                            const std::vector<std::vector<FiveLinkSwcStepStats>>& stats) {
+  Layout layout = five_link_swc_columns();
   const double xdot_d = c.speed_profile.front().speed;
   const bool speed = a.param == "speed";
   layout.extra_cells = [&r, &stats, xdot_d, speed](int b, int i) {
@@ -648,6 +678,7 @@ int run_five_link_swc(const ContinueArgs& a, const io::ModelSpec& spec,
   if (!a.x0.empty()) given = five_link_swc_guess(sys, a.x0);
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}});
+  if (a.columns) return print_columns(five_link_swc_columns());
 
   orbits::MapOptions map;
   std::string start_failure;
@@ -733,8 +764,10 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--orbit", a.start}});
 
+  const Layout layout{{"q1", "q2", "qd1", "qd2"}, 4};
   orbits::MapOptions map;
   const State4<double> x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
+  if (a.columns) return print_columns(layout);
   std::array<double, 4> x_pre = x;
   std::string start_failure;
   if (!a.before_reset) {
@@ -768,7 +801,7 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
       "q1,q2,qd1,qd2: the state just before the exchange (velocity form); multipliers: the four "
       "eigenvalues of the return map's Jacobian, decreasing modulus (one is the section's 0)"};
   if (relaxed > 0) notes.push_back(fmt::format("start relaxed by {} steps", relaxed));
-  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "qd1", "qd2"}, 4}, r);
+  return write_and_report(a, ctx, io::to_json(P), notes, layout, r);
 }
 
 /// The passive compass's start: canonical, on its touchdown (the state before the reset), relaxed
@@ -776,29 +809,36 @@ int run_closed_loop(const ContinueArgs& a, const CompassParams& P, const Continu
 /// the touchdown.
 struct CompassStart {
   State4<double> z0{};
+  bool post_reset = true;  ///< z0 is the state just after the reset (not yet at its touchdown)
   std::string failure;
   int relaxed = 0;
 };
 
-/// The start from --x0 or --orbit (checked against the guards), flowed to its touchdown when it
-/// is the state just after the reset, then relaxed by the stride map of the passive walker: the
-/// return map of its touchdown guard in canonical coordinates (CompassCanonicalChart).
-CompassStart compass_start(const ContinueArgs& a, const CompassSystem& walker,
-                           const orbits::MapOptions& map) {
-  const CompassParams& P = walker.model();
+/// The start from --x0 or --orbit as given, canonical, checked against the guards (swc::
+/// InvalidArgument naming it); not yet flowed (compass_to_touchdown).
+CompassStart compass_given_start(const ContinueArgs& a, const CompassParams& P) {
   CompassStart s;
-  bool post_reset = !a.before_reset;
+  s.post_reset = !a.before_reset;
   if (!a.x0.empty()) {
     const auto x = parse_state4(a.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
     s.z0 = compass::to_canonical(P, x);
   } else {
-    s.z0 = read_start(a.start, P, &post_reset);
+    s.z0 = read_start(a.start, P, &s.post_reset);
   }
   // A touchdown state lies on the touchdown guard by construction: only the terminal guard
   // (the hip below the ground) is checked unless the state is the one just after the reset.
   require_passive_state(P, compass::to_velocity(P, s.z0), a.x0.empty() ? "--orbit state" : "--x0",
-                        post_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
-  if (post_reset) {
+                        s.post_reset ? GuardsChecked::All : GuardsChecked::TerminalOnly);
+  return s;
+}
+
+/// The given start flowed to its touchdown when it is the state just after the reset, then
+/// relaxed by the stride map of the passive walker: the return map of its touchdown guard in
+/// canonical coordinates (CompassCanonicalChart).
+void compass_to_touchdown(CompassStart& s, const ContinueArgs& a, const CompassSystem& walker,
+                          const orbits::MapOptions& map) {
+  const CompassParams& P = walker.model();
+  if (s.post_reset) {
     // --x0 (and a fixed-point CSV's row) is the state just after the reset: flow it to its
     // touchdown first.
     const PreState<4> p = pre_of_post(walker, compass::to_velocity(P, s.z0), 0, map);
@@ -812,7 +852,6 @@ CompassStart compass_start(const ContinueArgs& a, const CompassSystem& walker,
     if (!orbits::chart_map(walker, CompassCanonicalChart{}, s.z0, 0, a.period, map, &z).ok()) break;
     s.z0 = z;
   }
-  return s;
 }
 
 /// A passive compass problem in the touchdown chart y = (q1, p1, p2) (CompassTouchdownChart) with
@@ -881,8 +920,11 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
   require_outputs({{"--out", a.out}, {"--bifurcations-out", a.bif_out}},
                   {{"--model", a.model.file}, {"--orbit", a.start}});
 
+  const Layout layout{{"q1", "q2", "p1", "p2"}, 3};
   const orbits::MapOptions map;
-  const CompassStart start = compass_start(a, walker, map);
+  CompassStart start = compass_given_start(a, P);
+  if (a.columns) return print_columns(layout);
+  compass_to_touchdown(start, a, walker, map);
   const State4<double>& z0 = start.z0;
   const std::array<double, 3> y0{z0[0], z0[2], z0[3]};  // CompassTouchdownChart
 
@@ -938,10 +980,11 @@ int run_compass(const ContinueArgs& a, const io::ModelSpec& spec, const Continua
         "from stability and PD/NS tests; residual = |G|, map_residual = |S(z) - z| in (q1, p1, "
         "p2)");
   if (start.relaxed > 0) notes.push_back(fmt::format("start relaxed by {} strides", start.relaxed));
-  return write_and_report(a, ctx, io::to_json(P), notes, Layout{{"q1", "q2", "p1", "p2"}, 3}, r);
+  return write_and_report(a, ctx, io::to_json(P), notes, layout, r);
 }
 
 int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
+  if (a.out.empty() && !a.columns) throw CLI::RequiredError("--out");
   const io::ModelSpec spec = load_model_spec(a.model);
   const ContinuationOptions o = continuation_options(a);
   const Dispatch d = dispatch(spec, registry::Command::Continue, cmd, a.controller);
@@ -958,6 +1001,46 @@ int run(const ContinueArgs& a, const CLI::App& cmd, const Context& ctx) {
   }
 }
 
+/// The help's footer: examples, the start, the parameters, the columns of both CSVs, exit codes.
+const char* continue_footer() {
+  return "Examples (the first period doubling of the passive compass gait, from the 3 deg gait):\n"
+         "  swc continue --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --relax 40 "
+         "--param slope --from 0.05235987755982988 --to 0.09 --ds 0.02 --ds-max 0.2 --switch --out "
+         "branch.csv --bifurcations-out bif.csv\n"
+         "  swc continue --model data/models/fig3.json --reset mirror --param H0 "
+         "--x0=Q1,Q2,QD1,QD2 --from H --to H2 --out fam.csv   (the start: q1,q2,qd1,qd2 of the "
+         "first row, t = 0, of a swc orbit CSV, the state just after the reset)\n"
+         "  swc continue --model rw.json --param slope --from 0.08 --to 0.15 --out wheel.csv   "
+         "(rimless wheel; --x0 phi,omega optional)\n"
+         "  swc continue --model springy.json --param slope --from 0.05 --to 0.06 --x0=Q1,..,QD5 "
+         "--out fl.csv   (five_link: --legs springy|locked, --hold)\n"
+         "  swc continue --model data/models/skipper.json --controller swc-exact --speed-control "
+         "torso --speed 0.5 --qbar 0.25 --param speed --from 0.5 --to 2 --ground ignore --out "
+         "fam.csv   (the five-link SWC closed loop, docs/speed-limit-cycles.md: --param speed, "
+         "qbar, gamma1, ...)\n"
+         "--x0 is the state just after the reset (--after-reset is accepted and changes nothing; "
+         "--before-reset: --x0 is the touchdown state).\n"
+         "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of (F∘pre)^k "
+         "on the touchdown section; q1 [rad], H0 [J]: symmetric families of F∘R (level ground, "
+         "--reset mirror), the other family parameter fixed by --fixed.\n"
+         "Branch CSV (--out), one row per point: branch, index, param, the state on the section "
+         "before the reset (the passive compass: q1,q2,p1,p2 at touchdown [rad, kg m^2/s]; its SWC "
+         "closed loop: q1,q2,qd1,qd2; the other kinds: <state name>_minus for every component of "
+         "the kind's state, held ones at their start values), period (strides k), T [s], residual, "
+         "map_residual, iterations, stability, type, status, lambda{1..m}_re, lambda{1..m}_im: the "
+         "eigenvalues of the section map's Jacobian (the passive compass: 3, in (q1, p1, p2); the "
+         "others: all n of an n-state map), decreasing modulus, nan where missing; then the "
+         "five-link SWC closed loop's command and step: xdot_d, step_length [m], mean_speed [m/s], "
+         "froude, q5_mean, q5d [rad], max_abs_multiplier, min_fn [N], max_ft_over_fn. Special "
+         "points CSV (--bifurcations-out), one row per special point: param, type, branch, the "
+         "same state, period, T, the crossing multipliers mult{1,2}_re/_im, symmetry, "
+         "symmetry_breaking, accuracy, located, residual, map_residual, stability_before, "
+         "stability_after. --columns prints the exact lists for a model and options, e.g. swc "
+         "continue --model rw.json --param slope --from 0.08 --to 0.15 --columns.\n"
+         "Exit codes: 0 points converged; 1 no point converged (the CSV holds the failed start); 2 "
+         "bad input; 3 internal error.";
+}
+
 }  // namespace
 
 void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
@@ -969,31 +1052,7 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "one parameter (pseudo-arclength), "
       "locate folds, branch points, period doublings and Neimark-Sacker points, and switch "
       "branches.");
-  cmd->footer(
-      "Examples (the first period doubling of the passive compass gait, from the 3 deg gait):\n"
-      "  swc continue --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 "
-      "--relax 40 --param slope --from 0.05235987755982988 --to 0.09 --ds 0.02 "
-      "--ds-max 0.2 --switch --out branch.csv --bifurcations-out bif.csv\n"
-      "  swc continue --model data/models/fig3.json --reset mirror --param H0 --x0=Q1,Q2,QD1,QD2 "
-      "--from H --to H2 --out fam.csv   (the start: q1,q2,qd1,qd2 of the first row, t = 0, of "
-      "a swc orbit CSV, the state just after the reset)\n"
-      "  swc continue --model rw.json --param slope --from 0.08 --to 0.15 --out wheel.csv   "
-      "(rimless wheel; --x0 phi,omega optional; columns phi_minus,omega_minus before the impact)\n"
-      "  swc continue --model springy.json --param slope --from 0.05 --to 0.06 "
-      "--x0=Q1,..,QD5 --out fl.csv   (five_link: --legs springy|locked, --hold; columns "
-      "<state>_minus of the free components before the heel strike)\n"
-      "  swc continue --model data/models/skipper.json --controller swc-exact --speed-control "
-      "torso --speed 0.5 --qbar 0.25 --param speed --from 0.5 --to 2 --ground ignore --out "
-      "fam.csv   (the five-link SWC closed loop, docs/speed-limit-cycles.md: --param speed, qbar, "
-      "gamma1, ...; columns <state>_minus, then xdot_d,step_length,mean_speed,froude,q5_mean,q5d,"
-      "max_abs_multiplier,min_fn,max_ft_over_fn)\n"
-      "--x0 is the state just after the reset (--after-reset is accepted and changes nothing; "
-      "--before-reset: --x0 is the touchdown state).\n"
-      "Parameters m1, m2, L, b, g, slope [model units, slope in rad]: fixed points of "
-      "(F∘pre)^k on the touchdown section; q1 [rad], H0 [J]: symmetric families of F∘R (level "
-      "ground, --reset mirror), the other family parameter fixed by --fixed.\n"
-      "Exit codes: 0 points converged; 1 no point converged (the CSV holds the failed start); 2 "
-      "bad input; 3 internal error.");
+  cmd->footer(continue_footer());
   add_model_options(*cmd, a->model);
   cmd->add_option(
          "--param", a->param,
@@ -1058,8 +1117,16 @@ void add_continue_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_flag("--switch", a->do_switch,
                 "Switch at period doublings (onto the period-2k branch) and branch points");
   add_five_link_swc_orbit_options(*cmd, a->swc_orbit);
-  cmd->add_option("--out", a->out, "Branch CSV")->required()->type_name("FILE");
-  cmd->add_option("--bifurcations-out", a->bif_out, "Special points CSV")->type_name("FILE");
+  auto* out = cmd->add_option("--out", a->out, "Branch CSV (required but with --columns)")
+                  ->type_name("FILE");
+  auto* bif_out =
+      cmd->add_option("--bifurcations-out", a->bif_out, "Special points CSV")->type_name("FILE");
+  cmd->add_flag("--columns", a->columns,
+                "Check the arguments as a run would, write nothing, and print the columns of "
+                "the branch CSV and of the special points CSV of this run (model kind, "
+                "controller, --param, --legs) on stdout; no continuation")
+      ->excludes(out)
+      ->excludes(bif_out);
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 

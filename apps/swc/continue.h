@@ -19,10 +19,12 @@
 // first converged row of a fixed-point CSV, after the reset, or of a continue branch CSV, at
 // touchdown). The rimless wheel needs no start: the default guess is its closed form.
 //
-// Output --out: one row per branch point (branch, index, param, q1, q2, p1, p2, strides, T,
-// residual, map_residual, iterations, stability, type, status, lambda<i>_re/_im for the section
-// multipliers); --bifurcations-out: one row per special point (branch, param, type, state,
-// strides, T, the crossing multiplier(s), symmetry, symmetry_breaking, accuracy, located).
+// Output --out: one row per branch point (branch, index, param, the state before the reset, e.g.
+// q1, q2, p1, p2, then period (strides), T, residual, map_residual, iterations, stability, type,
+// status, lambda<i>_re/_im for the section multipliers, and a route's extra columns);
+// --bifurcations-out: one row per special point (param, type, branch, the state, period, T, the
+// crossing multiplier(s), symmetry, symmetry_breaking, accuracy, located, residual, map_residual,
+// the stability before and after). `--columns` prints both headers for a model and options.
 // Exit codes: 0 at least one point converged on every branch started (a branch that ends in a
 // corrector failure keeps its failure row); 1 no point converged; 2 bad input; 3 internal.
 #pragma once

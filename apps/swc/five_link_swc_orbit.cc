@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_columns.h"
 #include "ops_orbit.h"
 #include "swc/core/error.h"
 #include "swc/core/validate.h"
@@ -268,6 +269,23 @@ FiveLinkSwcStepStats five_link_swc_step_stats(const FiveLinkSwcSystem& sys,
   return st;
 }
 
+std::vector<std::string> five_link_swc_fixed_point_columns() {
+  constexpr int N = Sys::kDim;
+  std::vector<std::string> header = five_link_swc_state_names();
+  for (const char* c : {"T", "residual", "status", "xdot_d", "step_length", "mean_speed", "froude",
+                        "q5_mean", "min_fn", "max_ft_over_fn"})
+    header.emplace_back(c);
+  for (int i = 1; i < N; ++i) {
+    header.push_back(fmt::format("lambda{}_re", i));
+    header.push_back(fmt::format("lambda{}_im", i));
+  }
+  for (int i = 1; i < N; ++i) header.push_back(fmt::format("modulus{}", i));
+  for (const char* c : {"max_abs_multiplier", "classification", "certificate", "floquet_status",
+                        "iterations", "rank", "method", "section"})
+    header.emplace_back(c);
+  return header;
+}
+
 int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& out,
                                   const io::ModelSpec& spec, const CLI::App& cmd,
                                   const Context& ctx) {
@@ -277,7 +295,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
   std::array<double, 16> given{};
   if (!a.x0.empty()) given = five_link_swc_guess(sys, a.x0);  // validates before any output
   require_outputs({{"--out", out}}, {{"--model", a.model.file}});
-  const auto& names = five_link_swc_state_names();
+  if (a.columns) return print_csv_columns({{"orbit", five_link_swc_fixed_point_columns()}});
   constexpr int N = Sys::kDim;
 
   const SettledGuess g = guess_of(sys, a.x0, guard, a.swc_orbit.settle);
@@ -320,19 +338,7 @@ int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& ou
                   "of the step",
                   a.method, a.swc_orbit.samples)};
   io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-  std::vector<std::string> header = names;
-  for (const char* c : {"T", "residual", "status", "xdot_d", "step_length", "mean_speed", "froude",
-                        "q5_mean", "min_fn", "max_ft_over_fn"})
-    header.emplace_back(c);
-  for (int i = 1; i < N; ++i) {
-    header.push_back(fmt::format("lambda{}_re", i));
-    header.push_back(fmt::format("lambda{}_im", i));
-  }
-  for (int i = 1; i < N; ++i) header.push_back(fmt::format("modulus{}", i));
-  for (const char* c : {"max_abs_multiplier", "classification", "certificate", "floquet_status",
-                        "iterations", "rank", "method", "section"})
-    header.emplace_back(c);
-  w.header(header);
+  w.header(five_link_swc_fixed_point_columns());
   std::vector<io::CsvCell> row;
   for (int i = 0; i < N; ++i) row.push_back(o.x_post[i]);
   row.push_back(o.converged ? o.solve.period : kNaN);
@@ -409,6 +415,7 @@ int run_five_link_swc_floquet(
     x_post = five_link_swc_guess(sys, a.x0);
   }
   require_outputs({{"--out", out}}, {{"--model", a.model.file}, {"--orbit", from}});
+  if (a.columns) return print_csv_columns({{"multipliers", floquet_csv_columns(names)}});
 
   FoundOrbit<N> o;
   o.x_post = x_post;

@@ -113,13 +113,22 @@ orbits::ContinuationProblem five_link_swc_problem(const FiveLinkSwcSystem& sys,
                                                   const std::array<double, 16>& x_pre,
                                                   const orbits::ReturnMapProblemOptions& opt);
 
-/// `swc fixed-point` on the closed loop (columns: see fixed_point.cc's footer).
+/// The header of `swc fixed-point`'s CSV on the closed loop: the 16 states just after the
+/// exchange, T, residual, status, the command and the step's statistics (xdot_d, step_length,
+/// mean_speed, froude, q5_mean, min_fn, max_ft_over_fn), lambda{1..15}_re/_im, modulus{1..15},
+/// max_abs_multiplier, classification, certificate, floquet_status, iterations, rank, method,
+/// section. run_five_link_swc_fixed_point and --columns take it from here.
+std::vector<std::string> five_link_swc_fixed_point_columns();
+
+/// `swc fixed-point` on the closed loop (the columns of five_link_swc_fixed_point_columns); with
+/// a.columns it validates the flags and prints them instead (no solve, nothing written).
 int run_five_link_swc_fixed_point(const OrbitSolveArgs& a, const std::string& out,
                                   const io::ModelSpec& spec, const CLI::App& cmd,
                                   const Context& ctx);
 
 /// `swc floquet` on the closed loop: the orbit from --orbit (read_from(names) gives the state
-/// columns of its row) or solved from --x0 / the settled guess; every route with compare.
+/// columns of its row) or solved from --x0 / the settled guess; every route with compare. With
+/// a.columns it validates the flags and prints the columns of --out instead.
 int run_five_link_swc_floquet(
     const OrbitSolveArgs& a, const std::string& from,
     const std::function<std::vector<double>(const std::vector<std::string>&)>& read_from,

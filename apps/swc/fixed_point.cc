@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_columns.h"
 #include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "ops_orbit.h"
@@ -287,9 +288,61 @@ struct FixedPointArgs {
   std::string out;
 };
 
+/// The rimless wheel's --out header: the state just after and just before the impact, the solve
+/// and its one section multiplier.
+std::vector<std::string> wheel_fixed_point_columns() {
+  return {"phi",
+          "omega",
+          "phi_minus",
+          "omega_minus",
+          "T",
+          "residual",
+          "status",
+          "lambda1_re",
+          "lambda1_im",
+          "modulus1",
+          "classification",
+          "certificate",
+          "floquet_status",
+          "iterations",
+          "rank",
+          "method"};
+}
+
+/// The compass's --out header: the orbit after the reset, its touchdown momenta, the solve and
+/// the three section multipliers.
+std::vector<std::string> compass_fixed_point_columns() {
+  return {"q1",
+          "q2",
+          "qd1",
+          "qd2",
+          "p1",
+          "p2",
+          "T",
+          "residual",
+          "status",
+          "lambda1_re",
+          "lambda1_im",
+          "lambda2_re",
+          "lambda2_im",
+          "lambda3_re",
+          "lambda3_im",
+          "modulus1",
+          "modulus2",
+          "modulus3",
+          "classification",
+          "certificate",
+          "section_trivial",
+          "floquet_status",
+          "iterations",
+          "rank",
+          "method"};
+}
+
 int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const Context& ctx) {
   const WheelOrbitSetup s = wheel_orbit_setup(a.orbit, spec);
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+  if (a.orbit.columns) return print_csv_columns({{"orbit", wheel_fixed_point_columns()}});
   const PostResetOrbit<2> o = solve_from_post(s.wheel, s.guess, 0, s.solve);
   orbits::FloquetResult f;
   if (o.converged) f = orbits::return_map_floquet(s.wheel, o.x_pre, 0, s.period, s.floquet);
@@ -309,9 +362,7 @@ int run_rimless_wheel(const FixedPointArgs& a, const io::ModelSpec& spec, const 
                   "lambda1: the multiplier of the section map by {} (its trivial 0 left out)",
                   a.orbit.method)};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(spec), notes});
-  w.header({"phi", "omega", "phi_minus", "omega_minus", "T", "residual", "status", "lambda1_re",
-            "lambda1_im", "modulus1", "classification", "certificate", "floquet_status",
-            "iterations", "rank", "method"});
+  w.header(wheel_fixed_point_columns());
   w.row({o.x_post[0], o.x_post[1], o.x_pre[0], o.x_pre[1], o.solve.period, o.solve.residual,
          o.status, lam.real(), lam.imag(), std::abs(lam), cls, f.ok ? f.section_trivial : kNaN,
          f_status, o.solve.iterations, o.solve.jacobian_rank, a.orbit.method});
@@ -353,31 +404,7 @@ void write_compass_row(const FixedPointArgs& a, const Context& ctx, const OrbitS
                   "out), decreasing modulus; certificate: see orbits/floquet.h",
                   a.orbit.method)};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
-  w.header({"q1",
-            "q2",
-            "qd1",
-            "qd2",
-            "p1",
-            "p2",
-            "T",
-            "residual",
-            "status",
-            "lambda1_re",
-            "lambda1_im",
-            "lambda2_re",
-            "lambda2_im",
-            "lambda3_re",
-            "lambda3_im",
-            "modulus1",
-            "modulus2",
-            "modulus3",
-            "classification",
-            "certificate",
-            "section_trivial",
-            "floquet_status",
-            "iterations",
-            "rank",
-            "method"});
+  w.header(compass_fixed_point_columns());
   std::array<std::complex<double>, 3> l3;
   for (int i = 0; i < 3; ++i)
     l3[i] = i < static_cast<int>(lam.size()) ? lam[i] : std::complex<double>(kNaN, kNaN);
@@ -422,6 +449,7 @@ int run_compass(const FixedPointArgs& a, const Context& ctx) {
   const State4<double> x0 = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
   require_passive_state(s.P, x0, "--x0");
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+  if (a.orbit.columns) return print_csv_columns({{"orbit", compass_fixed_point_columns()}});
 
   const SolvedOrbit o = solve_orbit(s, x0);
   orbits::FloquetResult f;
@@ -454,6 +482,7 @@ int run_compass(const FixedPointArgs& a, const Context& ctx) {
 }
 
 int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
+  if (a.out.empty() && !a.orbit.columns) throw CLI::RequiredError("--out");
   const io::ModelSpec spec = load_model_spec(a.orbit.model);
   const Dispatch d = dispatch(spec, registry::Command::FixedPoint, cmd, a.orbit.controller);
   if (d.route == registry::Route::FiveLinkSwc)
@@ -466,6 +495,8 @@ int run(const FixedPointArgs& a, const CLI::App& cmd, const Context& ctx) {
     case registry::Route::Generic: {
       const KindOrbit k = kind_orbit(a.orbit, spec, *d.kind, true);
       require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}});
+      if (a.orbit.columns)
+        return print_csv_columns({{"orbit", ops_fixed_point_columns(k.ops.state_names)}});
       return run_ops_fixed_point(k.ops, k.orbit, a.orbit.method, a.out, spec, ctx);
     }
     case registry::Route::Compass: return run_compass(a, ctx);
@@ -490,35 +521,38 @@ void add_fixed_point_command(CLI::App& app, const Context& ctx, int* exit_code) 
       "--x0=-0.2,0.3,1.1,0.3 --out gait.csv\n"
       "Example (rimless wheel, docs/models.md; --x0 phi,omega optional):\n"
       "  swc fixed-point --model rw.json --out fp.csv\n"
-      "Rimless-wheel columns: phi,omega (just after the impact),phi_minus,omega_minus (just "
-      "before it) [rad, rad/s],T [s],residual,status,lambda1_re,lambda1_im,modulus1,"
-      "classification,certificate (|trivial 0|),floquet_status,iterations,rank (of DP - I, 2 = "
-      "isolated),method.\n"
-      "Compass columns: q1,q2,qd1,qd2 (just after the reset) [rad, rad/s],p1,p2 [kg m^2/s],T [s],"
-      "residual (|S(z*) - z*| on the touchdown state),status,lambda{1,2,3}_{re,im} (section "
-      "multipliers, decreasing modulus),modulus{1,2,3},classification,certificate,"
-      "section_trivial,floquet_status,iterations,rank (of d(S(z) - z)/dz, 4 = isolated),method.\n"
-      "Five-link (kind five_link; --legs springy|locked, --hold; --x0 required) columns: the "
-      "state names just after the heel strike (q1..q5,qd1..qd5; locked q1,q2,q5,qd1,qd2,qd5),T,"
-      "residual,status,lambda{1..N-1}_{re,im},modulus{1..N-1},classification,certificate,"
-      "floquet_status,iterations,rank (over the free components),method.\n"
-      "Tree (kind tree, a heel strike with impact.relabel; --x0 required) columns: the joints "
-      "and <joint>_dot just after the heel strike, then as for the five-link robot, e.g.\n"
+      "Example (kind tree, a heel strike with impact.relabel; --x0 required; five_link alike, "
+      "--legs springy|locked, --hold):\n"
       "  swc fixed-point --model data/models/compass_slope_tree.json --x0=-0.2,0.5,1.0,-0.7 "
       "--out gait.csv\n"
-      "Five-link SWC closed loop (kind five_link with --controller swc-exact|swc-pd, "
-      "docs/speed-limit-cycles.md), e.g.\n"
+      "Example (the five-link SWC closed loop: kind five_link with --controller "
+      "swc-exact|swc-pd, docs/speed-limit-cycles.md; --x0 its 16 states or the 10 mechanical "
+      "ones, default: a --settle run):\n"
       "  swc fixed-point --model data/models/skipper.json --controller swc-exact --speed-control "
       "torso --speed 0.5 --qbar 0.25 --out gait.csv\n"
-      "  columns: q1..q5,qd1..qd5,v,q5d,w5d,I,s,X (just after the exchange; --x0 takes these 16 "
-      "or the 10 mechanical ones, default: a --settle run),T,residual,status,xdot_d,step_length,"
-      "mean_speed,froude,q5_mean,min_fn,max_ft_over_fn,lambda{1..15}_{re,im},modulus{1..15},"
-      "max_abs_multiplier,classification,certificate,floquet_status,iterations,rank,method,"
-      "section.\n"
+      "Columns (one row): the orbit's state just after the reset in the kind's state names "
+      "[rad, m, rad/s, m/s] (the compass adds its momenta p1,p2 [kg m^2/s], the rimless wheel "
+      "the state just before the impact, *_minus); T [s]; residual (|P(x) - x|; the compass: "
+      "|S(z) - z| on the touchdown state), status; for the five-link SWC closed loop its step: "
+      "xdot_d, step_length [m], mean_speed [m/s], froude, q5_mean [rad], min_fn [N], "
+      "max_ft_over_fn; the multipliers of an n-state section map but its trivial 0, "
+      "lambda{1..n-1}_re, lambda{1..n-1}_im, modulus{1..n-1} (decreasing modulus, nan when "
+      "there are none); classification, certificate, floquet_status (the Floquet analysis); "
+      "iterations, rank (of the residual's Jacobian over the free components: all of them = "
+      "isolated), method. --columns prints the exact list for a model and options, e.g. swc "
+      "fixed-point --model data/models/compass_slope.json --x0=-0.2,0.3,1.1,0.3 --columns.\n"
       "Exit codes: 0 converged; 1 not converged or multipliers failed (the row is written with "
       "its status); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);
-  cmd->add_option("--out", a->out, "Output CSV (one row)")->required()->type_name("FILE");
+  auto* out = cmd->add_option("--out", a->out,
+                              "Output CSV: one row, the orbit and its multipliers (required but "
+                              "with --columns)")
+                  ->type_name("FILE");
+  cmd->add_flag("--columns", a->orbit.columns,
+                "Check the arguments as a run would, write nothing, and print the columns of "
+                "the CSV this run would write (model kind, controller, --legs) on stdout; no "
+                "solve")
+      ->excludes(out);
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 

@@ -64,6 +64,7 @@ struct OrbitSolveArgs {
   std::string legs = "springy";     ///< --legs (five_link): springy or locked
   std::string hold = "auto";        ///< --hold (five_link): auto, none or state names
   FiveLinkSwcOrbitArgs swc_orbit;   ///< five_link with --controller swc-*: the SWC closed loop
+  bool columns = false;  ///< --columns: print the output's columns, no solve, nothing written
 };
 
 /// Adds --model, --set, --x0, --reset, --period, --max-iterations, --tol, --rtol, --method,

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_columns.h"
 #include "dispatch.h"
 #include "five_link_swc_orbit.h"
 #include "fixed_point.h"
@@ -83,6 +84,7 @@ int run_rimless_wheel(const FloquetArgs& a, const io::ModelSpec& spec, const Con
                         : std::vector<std::string>{a.orbit.method};
   r.method_of = floquet_method;
   r.compare = a.compare;
+  if (a.orbit.columns) return print_csv_columns({{"multipliers", floquet_csv_columns(r.names)}});
   return run_system_floquet(s.wheel, r, a.out, spec, ctx);
 }
 
@@ -111,6 +113,7 @@ int run_ops(const FloquetArgs& a, const KindOrbit& k, const io::ModelSpec& spec,
                         : std::vector<std::string>{a.orbit.method};
   r.method_of = floquet_method;
   r.compare = a.compare;
+  if (a.orbit.columns) return print_csv_columns({{"multipliers", floquet_csv_columns(r.names)}});
   return run_ops_floquet(k.ops, r, a.out, spec, ctx);
 }
 
@@ -159,6 +162,16 @@ CompassOrbit compass_orbit(const FloquetArgs& a, const OrbitSetup& s,
 
 using CompassRoutes = orbits::FloquetRouteComparison<orbits::FloquetResult>;
 
+/// The compass's --out header: a multiplier of a route, then its unit eigenvector in canonical
+/// coordinates (q1, q2, p1, p2).
+std::vector<std::string> compass_floquet_columns() {
+  return {"index",       "re",          "im",      "modulus",
+          "exponent_re", "exponent_im", "method",  "classification",
+          "certificate", "period",      "status",  "v_q1_re",
+          "v_q1_im",     "v_q2_re",     "v_q2_im", "v_p1_re",
+          "v_p1_im",     "v_p2_re",     "v_p2_im"};
+}
+
 /// The compass's --out CSV: one row per section multiplier and route (eigenvectors in canonical
 /// coordinates), one failed row per failed route or for the orbit that was not found.
 void write_compass_csv(const FloquetArgs& a, const Context& ctx, const OrbitSetup& s,
@@ -173,9 +186,7 @@ void write_compass_csv(const FloquetArgs& a, const Context& ctx, const OrbitSetu
       "section multipliers (the trivial 0 left out), decreasing modulus; exponents "
       "log(lambda)/T; v_*: the unit right eigenvector in canonical coordinates (q1, q2, p1, p2)"};
   io::CsvWriter w(a.out, {ctx.command_line, io::to_json(s.P), notes});
-  w.header({"index", "re", "im", "modulus", "exponent_re", "exponent_im", "method",
-            "classification", "certificate", "period", "status", "v_q1_re", "v_q1_im", "v_q2_re",
-            "v_q2_im", "v_p1_re", "v_p1_im", "v_p2_re", "v_p2_im"});
+  w.header(compass_floquet_columns());
   const auto no_vector = [](std::vector<io::CsvCell> cells) {
     for (int k = 0; k < 8; ++k) cells.emplace_back(kNaN);
     return cells;
@@ -261,6 +272,7 @@ int run_compass(const FloquetArgs& a, const Context& ctx) {
     x_given = parse_state4(a.orbit.x0, "--x0", {"q1", "q2", "qd1", "qd2"});
   require_passive_state(s.P, x_given, a.from.empty() ? "--x0" : "--orbit row state");
   require_outputs({{"--out", a.out}}, {{"--model", a.orbit.model.file}, {"--orbit", a.from}});
+  if (a.orbit.columns) return print_csv_columns({{"multipliers", compass_floquet_columns()}});
 
   const CompassOrbit c = compass_orbit(a, s, x_given);
   const std::vector<std::string> methods =
@@ -325,14 +337,18 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "  swc floquet --model rw.json --compare   (rimless wheel: from the closed-form guess; "
       "--x0 phi,omega or --orbit fp.csv also work; routes saltation, jet, fd)\n"
       "  swc floquet --model springy.json --orbit fp.csv --compare   (five_link: --legs springy "
-      "or locked; routes saltation, jet, fd, cvodes; v_<state name>_re/im columns)\n"
+      "or locked; routes saltation, jet, fd, cvodes)\n"
       "  swc floquet --model data/models/skipper.json --controller swc-exact --speed-control "
       "torso --speed 0.5 --qbar 0.25 --orbit gait.csv --compare   (the five-link SWC closed loop, "
       "docs/speed-limit-cycles.md: 16 states; without --orbit/--x0 solved from a --settle run)\n"
       "The model, --reset and --period must be those the file was made with.\n"
-      "CSV (--out): index,re,im,modulus,exponent_re,exponent_im,method,classification,"
-      "certificate,period,status,v_q1_re,v_q1_im,...,v_p2_im (the unit eigenvector in (q1, q2, "
-      "p1, p2)); one row per section multiplier and route.\n"
+      "CSV (--out): one row per non-trivial multiplier and route: index, re, im, modulus, "
+      "exponent_re, exponent_im (log(lambda)/T [1/s]), method, classification, certificate, "
+      "period [s], status, then the unit right eigenvector, v_<name>_re and v_<name>_im for each "
+      "of the kind's state names (the compass: its canonical coordinates q1,q2,p1,p2); a route "
+      "that failed, or an orbit not found, is one row with nan numbers and its status. "
+      "--columns prints the exact list for a model and options, e.g. swc floquet --model "
+      "data/models/compass_slope_tree.json --x0=-0.2,0.5,1.0,-0.7 --columns.\n"
       "Exit codes: 0 success; 1 no orbit (not converged / not closed) or a route failed (the "
       "CSV is still written); 2 bad input (nothing written); 3 internal error.");
   add_orbit_solve_options(*cmd, a->orbit);
@@ -344,7 +360,11 @@ void add_floquet_command(CLI::App& app, const Context& ctx, int* exit_code) {
   cmd->add_option("--row", a->row, "Data row of --orbit (0-based)")->capture_default_str();
   cmd->add_flag("--compare", a->compare,
                 "Run all routes (saltation, jet, fd, cvodes) and print their differences");
-  cmd->add_option("--out", a->out, "Output CSV (optional)")->type_name("FILE");
+  auto* out = cmd->add_option("--out", a->out, "Output CSV (optional)")->type_name("FILE");
+  cmd->add_flag("--columns", a->orbit.columns,
+                "Check the arguments as a run would, write nothing, and print the columns of "
+                "the --out CSV of this run (model kind, controller, --legs) on stdout; no solve")
+      ->excludes(out);
   cmd->callback([a, cmd, &ctx, exit_code] { *exit_code = run(*a, *cmd, ctx); });
 }
 

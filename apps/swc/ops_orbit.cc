@@ -114,6 +114,21 @@ KindOrbit kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec, const r
   return k;
 }
 
+std::vector<std::string> ops_fixed_point_columns(const std::vector<std::string>& names) {
+  const int N = static_cast<int>(names.size());
+  std::vector<std::string> header = names;
+  for (const char* c : {"T", "residual", "status"}) header.emplace_back(c);
+  for (int i = 1; i < N; ++i) {
+    header.push_back(fmt::format("lambda{}_re", i));
+    header.push_back(fmt::format("lambda{}_im", i));
+  }
+  for (int i = 1; i < N; ++i) header.push_back(fmt::format("modulus{}", i));
+  for (const char* c :
+       {"classification", "certificate", "floquet_status", "iterations", "rank", "method"})
+    header.emplace_back(c);
+  return header;
+}
+
 int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,
                         const std::string& method, const std::string& out,
                         const io::ModelSpec& spec, const Context& ctx) {
@@ -141,17 +156,7 @@ int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,
                   "d(P(x) - x)/dx over the free components",
                   method)};
   io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-  std::vector<std::string> header = names;
-  for (const char* c : {"T", "residual", "status"}) header.emplace_back(c);
-  for (int i = 1; i < N; ++i) {
-    header.push_back(fmt::format("lambda{}_re", i));
-    header.push_back(fmt::format("lambda{}_im", i));
-  }
-  for (int i = 1; i < N; ++i) header.push_back(fmt::format("modulus{}", i));
-  for (const char* c :
-       {"classification", "certificate", "floquet_status", "iterations", "rank", "method"})
-    header.emplace_back(c);
-  w.header(header);
+  w.header(ops_fixed_point_columns(names));
   std::vector<io::CsvCell> row;
   for (int i = 0; i < N; ++i) row.push_back(o.x_post[static_cast<std::size_t>(i)]);
   row.push_back(o.solve.period);

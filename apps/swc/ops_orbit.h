@@ -72,6 +72,10 @@ std::vector<int> resolve_orbit_hold(const std::string& hold, const registry::Kin
 KindOrbit kind_orbit(const OrbitSolveArgs& a, const io::ModelSpec& spec, const registry::Kind& kind,
                      bool require_x0);
 
+/// The header of `swc fixed-point`'s CSV on orbit tools with these state names (the columns
+/// above); run_ops_fixed_point and --columns take it from here.
+std::vector<std::string> ops_fixed_point_columns(const std::vector<std::string>& names);
+
 /// `swc fixed-point` on ops (the columns above); the exit code.
 int run_ops_fixed_point(const registry::OrbitOps& ops, const OpsOrbitSetup& s,
                         const std::string& method, const std::string& out,

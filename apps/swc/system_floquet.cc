@@ -13,6 +13,17 @@ std::vector<orbits::FloquetMethod> SystemFloquetRun::route_methods() const {
   return m;
 }
 
+std::vector<std::string> floquet_csv_columns(const std::vector<std::string>& names) {
+  std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
+                                     "exponent_re", "exponent_im", "method", "classification",
+                                     "certificate", "period",      "status"};
+  for (const auto& n : names) {
+    header.push_back("v_" + n + "_re");
+    header.push_back("v_" + n + "_im");
+  }
+  return header;
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -36,14 +47,7 @@ void write_floquet_csv(const SystemFloquetRun& r, const FoundOrbitX& o, const Fl
       "eigenvector in the state before the " +
           r.event};
   io::CsvWriter w(out, {ctx.command_line, io::to_json(spec), notes});
-  std::vector<std::string> header = {"index",       "re",          "im",     "modulus",
-                                     "exponent_re", "exponent_im", "method", "classification",
-                                     "certificate", "period",      "status"};
-  for (const auto& n : r.names) {
-    header.push_back("v_" + n + "_re");
-    header.push_back("v_" + n + "_im");
-  }
-  w.header(header);
+  w.header(floquet_csv_columns(r.names));
   const auto failed_row = [&](const std::string& method, double period, const std::string& status) {
     std::vector<io::CsvCell> row = {0,      kNaN,   kNaN, kNaN,   kNaN,  kNaN,
                                     method, "none", kNaN, period, status};

@@ -108,6 +108,10 @@ FoundOrbit<Sys::kDim> find_floquet_orbit(const Sys& sys, const SystemFloquetRun&
   return o;
 }
 
+/// The header of the --out CSV for a state with these names (the columns above);
+/// report_floquet and --columns take it from here.
+std::vector<std::string> floquet_csv_columns(const std::vector<std::string>& names);
+
 /// FoundOrbit at run-time size (what report_floquet takes).
 struct FoundOrbitX {
   bool ok = true;
