@@ -358,13 +358,15 @@ void add_batch_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Hc of the final state; the other kinds: E0 at the start, E at the end). --columns prints "
       "the exact list for a model and options, e.g. swc batch --model data/models/skipper.json "
       "--x0-csv states.csv --columns.\n"
-      "Example: swc batch --model data/models/fig5.json --qbar 0.2 --grid "
+      "Example: swc batch --model data/models/fig5.json --controller swc-pd --qbar 0.2 --grid "
       "q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold --out final.csv\n"
       "Integrator: DOP853 (the batched integrator; every width, 1 = swc simulate's dop853 path, "
       "4 and 8, gives the same results bit for bit).\n"
       "Exit codes: 0 every run physical (reached_t_end, fell, zeno); 1 some run failed "
       "numerically (the table is still written, its rows carry the termination); 2 bad input "
       "(nothing written); 3 internal error.");
+  // --help shows it; the default in effect is the kind's (dispatch.h): none for every kind.
+  a->loop.controller = "none";
   add_loop_options(*cmd, a->loop);
   auto* csv = cmd->add_option("--x0-csv", a->x0_csv,
                               "Initial states: CSV with columns q1,q2,qd1,qd2 (by header name, "

@@ -215,6 +215,11 @@ void add_region_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Exit codes: 0 every run classified; 1 some runs failed numerically (rows kept, class "
       "numerical_failure); 2 bad input; 3 internal error.");
   add_loop_options(*cmd, a->loop);
+  cmd->get_option("--controller")
+      ->description(
+          "Hip controller: swc-pd (PD of eq. 22, tau = -kp y - kd ydot; the default) or "
+          "swc-exact (model-based output zeroing of y = q1 + q2). The passive robot (none, the "
+          "default of simulate and batch) is refused: a region of attraction is the closed loop's");
   cmd->add_option("--q", a->q,
                   "Manifold grid in q, A:B:N [rad], |q| < qbar (default -0.9 qbar:0.9 qbar:11)");
   cmd->add_option("--pc", a->pc, "Manifold grid in p_c, A:B:N [kg m^2/s]")->capture_default_str();

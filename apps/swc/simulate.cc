@@ -160,8 +160,9 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "names); --columns prints those of the run as given, e.g. swc simulate --model "
       "data/models/skipper.json --controller swc-exact --x0 0.12,-0.08,0.4,0.38,0.05,0.3,0,0,0,0 "
       "--tmax 0.01 --columns.\n"
-      "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --qbar 0.2 "
-      "--z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out run.json\n"
+      "Example (paper Fig. 5): swc simulate --model data/models/fig5.json --controller swc-pd "
+      "--qbar 0.2 --z0 0.2,-0.2,1.2,-0.2 --out traj.csv --events-out events.csv --summary-out "
+      "run.json\n"
       "Example (rimless wheel): swc simulate --model rw.json --x0=-0.3,1.2 --tmax 10 "
       "--events-out events.csv\n"
       "Example (five-link): swc simulate --model data/models/skipper.json --controller none "
@@ -169,6 +170,8 @@ void add_simulate_command(CLI::App& app, const Context& ctx, int* exit_code) {
       "Exit codes: 0 physical outcome (reached_t_end, fell, zeno, stopped_at_L+); 1 numerical "
       "failure (files still written); 2 bad input (nothing written); 3 internal error.");
 
+  // --help shows it; the default in effect is the kind's (dispatch.h): none for every kind.
+  a->loop.controller = "none";
   add_loop_options(*cmd, a->loop);
   add_five_link_swc_options(*cmd, a->swc);
   auto* x0 =

@@ -65,13 +65,13 @@ refused "b = 0 is invalid" continue $B0 --param slope --from 0.05 --to 0.06 $SLO
 refused "b = 0 is invalid" continue --model "$MODEL" --param b --from 0 --to 0.1 $SLOPE_X0
 OUTS="$DEFAULT_OUTS"
 # Controller.
-refused "qbar = 0" simulate --model "$MODEL" --qbar 0 $X0
-refused "qbar = 1.6" simulate --model "$MODEL" --qbar 1.6 $X0
-refused "qbar = -0.2" simulate --model "$MODEL" --qbar=-0.2 $X0
-refused "qbar = nan" simulate --model "$MODEL" --qbar nan $X0
-refused "kp" simulate --model "$MODEL" --kp inf $X0
-refused "kd" simulate --model "$MODEL" --kd nan $X0
-refused "kp" simulate --model "$MODEL" --kp=-1 $X0
+refused "qbar = 0" simulate --model "$MODEL" --controller swc-pd --qbar 0 $X0
+refused "qbar = 1.6" simulate --model "$MODEL" --controller swc-pd --qbar 1.6 $X0
+refused "qbar = -0.2" simulate --model "$MODEL" --controller swc-pd --qbar=-0.2 $X0
+refused "qbar = nan" simulate --model "$MODEL" --controller swc-pd --qbar nan $X0
+refused "kp" simulate --model "$MODEL" --controller swc-pd --kp inf $X0
+refused "kd" simulate --model "$MODEL" --controller swc-pd --kd nan $X0
+refused "kp" simulate --model "$MODEL" --controller swc-pd --kp=-1 $X0
 refused "--controller" simulate --model "$MODEL" --controller pid $X0
 refused "--reset" simulate --model "$MODEL" --reset elastic $X0
 # Initial state.
@@ -90,19 +90,20 @@ refused "--x0" simulate --model "$MODEL"
 SLOPE="$SRC/data/models/compass_slope.json"
 refused "--x0 = (2, -2, 0, 0) is invalid: it lies beyond the terminal guard 'fall'" simulate --model "$MODEL" --controller none --x0 2.0,-2.0,0,0
 refused "--z0 (as q1,q2,qd1,qd2) = (2, -2, " simulate --model "$MODEL" --controller none --z0 2.0,-2.0,0,0
-refused "beyond the reset guard 'exchange+'" simulate --model "$MODEL" --x0 0.35,-0.35,1,-1
-refused "beyond the reset guard 'exchange-'" simulate --model "$MODEL" --x0=-0.35,0.35,1,-1
+refused "beyond the reset guard 'exchange+'" simulate --model "$MODEL" --controller swc-pd --x0 0.35,-0.35,1,-1
+refused "beyond the reset guard 'exchange-'" simulate --model "$MODEL" --controller swc-pd --x0=-0.35,0.35,1,-1
 OUTS="--out out/o.csv"
-refused "--grid state 2 (q1,q2,qd1,qd2) = (0.4, -0.4, 0, " batch --model "$MODEL" --grid q1=0.2:0.4:3 --manifold
+refused "--grid state 2 (q1,q2,qd1,qd2) = (0.4, -0.4, 0, " batch --model "$MODEL" --controller swc-pd --grid q1=0.2:0.4:3 --manifold
 printf 'q1,q2,qd1,qd2\n-0.2,0.2,1,-1\n2,-2,0,0\n' >models/beyond.csv
-refused "--x0-csv state 1 (q1,q2,qd1,qd2) = (2, -2, 0, 0) is invalid: it lies beyond the reset guard 'exchange+'" batch --model "$MODEL" --x0-csv models/beyond.csv
+refused "--x0-csv state 1 (q1,q2,qd1,qd2) = (2, -2, 0, 0) is invalid: it lies beyond the reset guard 'exchange+'" batch --model "$MODEL" --controller swc-pd --x0-csv models/beyond.csv
 refused "guard 'fall'" batch --model "$MODEL" --controller none --x0-csv models/beyond.csv
 refused "--x0 = (2, -2, 0, 0) is invalid: it lies beyond the terminal guard 'fall'" fixed-point --model "$SLOPE" --x0 2.0,-2.0,0,0
 refused "--x0 = (2, -2, 0, 0) is invalid: it lies beyond the terminal guard 'fall'" floquet --model "$SLOPE" --x0 2.0,-2.0,0,0
 refused "--x0 = (2, -2, 0, 0) is invalid: it lies beyond the terminal guard 'fall'" continue --model "$SLOPE" --param slope --from 0.05 --to 0.06 --x0 2.0,-2.0,0,0
 OUTS="$DEFAULT_OUTS"
 # Control: a state on the exchange surface (q1 = qbar) is where a reset puts it: accepted.
-"$SWC" simulate --model "$MODEL" --x0 0.3,-0.3,1,-1 --tmax 0.01 >stdout.txt 2>stderr.txt ||
+"$SWC" simulate --model "$MODEL" --controller swc-pd --x0 0.3,-0.3,1,-1 --tmax 0.01 \
+  >stdout.txt 2>stderr.txt ||
   fail "simulate on the surface q1 = qbar: exit $?: $(cat stderr.txt)"
 
 # Sizes that cannot finish or fit in memory, refused before anything runs, with the bound.

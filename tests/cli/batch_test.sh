@@ -3,7 +3,7 @@
 # file), and bitwise agreement of the rows across widths and with swc simulate's final states.
 source "$(dirname "$0")/lib.sh" "$@"
 MODEL="$SRC/data/models/fig3.json"
-COMMON=(--model "$MODEL" --qbar 0.3 --tmax 1.5)
+COMMON=(--model "$MODEL" --controller swc-pd --qbar 0.3 --tmax 1.5)
 HEADER="index,termination,t_final,q1,q2,qd1,qd2,events,steps,H0,Hc"
 
 # --- Grid: 2 x 3 states on the manifold (exact binary values); q1 varies slowest. ---

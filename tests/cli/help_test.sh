@@ -16,9 +16,16 @@ for opt in --model --set --controller --kp --kd --reset --qbar --x0 --z0 --tmax 
   grep -qE -- "^ +$opt[ ,=]" sim.txt || fail "swc simulate --help does not list $opt"
 done
 # Units and defaults are part of the explanation.
-for text in "N m/rad" "N m s/rad" "[rad]" "[s]" "=swc-pd" "=impact" "=400" "=40" "=0.3" "=5" \
+for text in "N m/rad" "N m s/rad" "[rad]" "[s]" "=impact" "=400" "=40" "=0.3" "=5" \
   "none,swc-exact,swc-pd" "ideal,impact" "dop853,cvodes"; do
   contains sim.txt "$text" || fail "swc simulate --help does not mention '$text'"
+done
+
+# The default --controller: none (passive) in simulate and batch; swc-pd in region (SWC only).
+for sub in simulate:none batch:none region:swc-pd; do
+  "$SWC" "${sub%:*}" --help >sub.txt 2>&1 || fail "swc ${sub%:*} --help exited $?"
+  contains sub.txt "--controller TEXT:{none,swc-exact,swc-pd}=${sub#*:}" ||
+    fail "swc ${sub%:*} --help: $(grep -- '--controller TEXT' sub.txt)"
 done
 
 "$SWC" --help-all >all.txt 2>&1 || fail "swc --help-all exited $?"

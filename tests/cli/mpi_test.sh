@@ -38,7 +38,7 @@ same_rows fix-surface fix-surface --model "$MODEL" --n-q1 4 --n-family 5 --scan-
   --scan-n2 81 --cross-checks 5
 same_rows sweep sweep --model "$MODEL" --qbar-range 0.15:0.35:3 --q-frac -0.5:0.5:3 --pc -1:1:3 \
   --search-points 3 --search-rounds 1 --tmax 2
-same_rows batch batch --model "$SRC/data/models/fig5.json" --qbar 0.2 \
+same_rows batch batch --model "$SRC/data/models/fig5.json" --controller swc-pd --qbar 0.2 \
   --grid q1=-0.2:-0.1:11,qd1=0.8:1.6:41 --manifold
 same_rows verify verify --model "$MODEL" --qbar 0.3 --samples 40
 

@@ -3,8 +3,8 @@
 # files, with the termination recorded in the summary.
 source "$(dirname "$0")/lib.sh" "$@"
 
-"$SWC" simulate --model "$SRC/data/models/fig5.json" --qbar 0.2 --z0 0.2,-0.2,1.2,-0.2 \
-  --max-events 1 --out traj.csv --events-out events.csv --summary-out summary.json 2>stderr.txt
+"$SWC" simulate --model "$SRC/data/models/fig5.json" --controller swc-pd --qbar 0.2 \
+  --z0 0.2,-0.2,1.2,-0.2 --max-events 1 --out traj.csv --events-out events.csv --summary-out summary.json 2>stderr.txt
 rc=$?
 [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1: $(cat stderr.txt)"
 [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "expected one line on stderr: $(cat stderr.txt)"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The paper's Fig. 5 run (impact reset, SWC-PD): all three outputs, with the right layout.
-# Third argument: the integrator (dop853 or cvodes).
+# The paper's Fig. 5 run (impact reset, SWC-PD): all three outputs, with the right layout; and
+# the passive robot as the default --controller of simulate and batch. Third argument: the
+# integrator (dop853 or cvodes).
 source "$(dirname "$0")/lib.sh" "$@"
 INTEGRATOR="$3"
 
-"$SWC" simulate --model "$SRC/data/models/fig5.json" --qbar 0.2 --z0 0.2,-0.2,1.2,-0.2 \
-  --tmax 3 --integrator "$INTEGRATOR" --out traj.csv --events-out events.csv \
+"$SWC" simulate --model "$SRC/data/models/fig5.json" --controller swc-pd --qbar 0.2 \
+  --z0 0.2,-0.2,1.2,-0.2 --tmax 3 --integrator "$INTEGRATOR" --out traj.csv --events-out events.csv \
   --summary-out summary.json >stdout.txt 2>stderr.txt
 rc=$?
 [ "$rc" -eq 0 ] || fail "exit code $rc: $(cat stderr.txt)"
@@ -66,4 +67,38 @@ PY
 # Nothing else was left in the directory (no temporaries).
 left="$(ls -A | grep -vxE 'traj.csv|events.csv|summary.json|stdout.txt|stderr.txt')"
 [ -z "$left" ] || fail "unexpected files: $left"
+
+# Without --controller, simulate and batch run the passive robot (controller none) for every kind
+# that takes one (the rimless wheel takes none): each table records "# controller: none", and the
+# compass's default run is its --controller none run, row for row.
+D="$SRC/data/models"
+mkdir defaults
+printf 'q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5\n0.12,-0.08,0.4,0.38,0.05,0.3,0,0,0,0\n' >defaults/five.csv
+printf 'stance_angle,hip,stance_angle_dot,hip_dot\n-0.1,0.4,1,-2\n' >defaults/tree.csv
+passive_by_default() { # NAME ARGS...: swc ARGS --out defaults/NAME.csv, which says controller none
+  local name="$1"
+  shift
+  "$SWC" "$@" --out "defaults/$name.csv" 2>defaults/stderr.txt ||
+    fail "$name without --controller: exit $?: $(cat defaults/stderr.txt)"
+  grep -q '^# controller: none' "defaults/$name.csv" ||
+    fail "$name without --controller: $(grep '^# controller' "defaults/$name.csv")"
+}
+C5=(--model "$D/fig5.json" --x0 0.2,-0.2,1,-1 --tmax 0.5)
+passive_by_default compass_simulate simulate "${C5[@]}" --summary-out defaults/compass.json
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["controller"]; sys.exit(c != "none")' \
+  defaults/compass.json || fail "compass simulate without --controller: summary controller not none"
+"$SWC" simulate "${C5[@]}" --controller none --out defaults/none.csv 2>defaults/stderr.txt ||
+  fail "compass simulate --controller none: $(cat defaults/stderr.txt)"
+cmp -s <(rows_of defaults/compass_simulate.csv) <(rows_of defaults/none.csv) ||
+  fail "compass simulate without --controller is not its --controller none run"
+passive_by_default compass_batch batch --model "$D/fig5.json" --grid q1=-0.2:-0.1:2 --manifold \
+  --tmax 0.5
+passive_by_default five_link_simulate simulate --model "$D/skipper.json" \
+  --x0 0.12,-0.08,0.4,0.38,0.05,0.3,0,0,0,0 --tmax 0.05
+passive_by_default five_link_batch batch --model "$D/skipper.json" --x0-csv defaults/five.csv \
+  --tmax 0.05
+passive_by_default tree_simulate simulate --model "$D/compass_tree.json" --x0=-0.1,0.4,1,-2 \
+  --tmax 0.05
+passive_by_default tree_batch batch --model "$D/compass_tree.json" --x0-csv defaults/tree.csv \
+  --tmax 0.05
 finish

@@ -30,8 +30,8 @@ run_both() {  # run_both NAME ARGS...: runs both binaries, compares data rows an
   echo "$name: $(rows "native_$name.csv" | tail -n +2 | wc -l) data rows identical; ${wp:-width not reported}"
 }
 
-run_both compass batch --model "$SRC/data/models/fig3.json" --qbar 0.3 --tmax 2 \
-  --grid q1=-0.3:-0.1:5,qd1=0.6:2.4:13 --manifold
+run_both compass batch --model "$SRC/data/models/fig3.json" --controller swc-pd --qbar 0.3 \
+  --tmax 2 --grid q1=-0.3:-0.1:5,qd1=0.6:2.4:13 --manifold
 {
   echo "q1,q2,q3,q4,q5,qd1,qd2,qd3,qd4,qd5"
   for d in 0 1 2 3 4 5 6 7; do

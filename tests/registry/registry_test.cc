@@ -102,10 +102,23 @@ TEST(Registry, RegistrationsAreConsistent) {
 }
 
 TEST(Registry, DefaultControllersPerKindAndCommand) {
+  // One default: the passive robot, wherever a command offers it (swc simulate and swc batch
+  // --help print "=none" for every kind); swc region takes only the closed loop (swc-pd first)
+  // and the five-link convergence only SWC (swc-exact first).
+  for (const Kind* k : kinds())
+    for (Command c : {Command::Simulate, Command::Batch, Command::FixedPoint, Command::Floquet,
+                      Command::Continue, Command::Region, Command::Convergence}) {
+      const std::vector<std::string> offered = k->controllers(c);
+      if (std::find(offered.begin(), offered.end(), "none") != offered.end()) {
+        EXPECT_EQ(k->default_controller(c), "none") << k->name << " " << to_string(c);
+      }
+    }
   const Kind& compass = *find_kind("compass");
-  EXPECT_EQ(compass.default_controller(Command::Simulate), "swc-pd");
-  EXPECT_EQ(compass.default_controller(Command::Batch), "swc-pd");
+  EXPECT_EQ(compass.default_controller(Command::Simulate), "none");
+  EXPECT_EQ(compass.default_controller(Command::Batch), "none");
   EXPECT_EQ(compass.default_controller(Command::FixedPoint), "none");
+  EXPECT_EQ(compass.default_controller(Command::Region), "swc-pd");
+  EXPECT_EQ(find_kind("five_link")->default_controller(Command::Convergence), "swc-exact");
   for (Command c : {Command::Simulate, Command::Batch})
     for (const char* controller : {"swc-pd", "swc-exact", "none"})
       EXPECT_EQ(compass.entry(c, controller)->route, Route::Generic) << controller;

@@ -1,12 +1,12 @@
 // The compass biped's registration (registry/registry.h): the paper's two-link walker under
 // symmetric walking control (models/compass.h, hybrid/compass_system.h). `swc simulate` and
 // `swc batch` run generically (Route::Generic) on the closed loop of the request
-// (--controller swc-pd | swc-exact | none, --reset, --qbar, --kp, --kd), from a state in velocity
-// form (--x0 q1,q2,qd1,qd2) or canonical form (--z0 q1,q2,p1,p2); their columns (the canonical
-// state first, the energies, the output and the torque, the impact of every heel strike), the
-// summary and the batch table are in registry/compass_run.h. The orbit commands and swc region
-// keep their own front ends (Route::Compass: the stride convention, the Fix(F∘R) surface), thin
-// uses of the generic orbit tools in the compass's charts (hybrid/compass_charts.h).
+// (--controller none | swc-exact | swc-pd, none the default; --reset, --qbar, --kp, --kd), from a
+// state in velocity form (--x0 q1,q2,qd1,qd2) or canonical form (--z0 q1,q2,p1,p2); their columns
+// (the canonical state first, the energies, the output and the torque, the impact of every heel
+// strike), the summary and the batch table are in registry/compass_run.h. The orbit commands and
+// swc region keep their own front ends (Route::Compass: the stride convention, the Fix(F∘R)
+// surface), thin uses of the generic orbit tools in the compass's charts (hybrid/compass_charts.h).
 #include "swc/io/model_reader.h"
 #include "swc/registry/compass_run.h"
 #include "swc/registry/registry.h"
@@ -48,9 +48,11 @@ Kind make() {
   };
   k.simulate = compass_simulate;
   k.batch = compass_batch_tools();
-  // simulate and batch default to the paper's PD law (22); the orbit commands to the passive robot.
+  // Every command that offers the passive robot defaults to it, as every other kind does
+  // (--controller swc-pd gives the paper's PD law (22)); swc region takes only the closed loop,
+  // whose region of attraction it classifies, and defaults to the PD law.
   for (Command c : {Command::Simulate, Command::Batch})
-    k.commands.push_back({c, {"swc-pd", "swc-exact", "none"}, Route::Generic});
+    k.commands.push_back({c, {"none", "swc-exact", "swc-pd"}, Route::Generic});
   for (Command c : {Command::FixedPoint, Command::Floquet, Command::Continue})
     k.commands.push_back({c, {"none", "swc-exact", "swc-pd"}, Route::Compass});
   k.commands.push_back({Command::Region, {"swc-pd", "swc-exact"}, Route::Compass});
