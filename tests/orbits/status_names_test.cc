@@ -101,7 +101,8 @@ TEST(StatusNames, FloquetStatus) {
        {FloquetStatus::MonodromyFailure, "monodromy_failure"},
        {FloquetStatus::CvodesFailure, "cvodes_failure"},
        {FloquetStatus::SectionFailureInDerivative, "section_failure_in_derivative"},
-       {FloquetStatus::NonFinite, "non_finite"}});
+       {FloquetStatus::NonFinite, "non_finite"},
+       {FloquetStatus::EventMismatch, "event_mismatch"}});
   EXPECT_EQ(status_text(FloquetStatus::SectionFailure, "terminal"), "section_terminal");
   EXPECT_EQ(status_text(FloquetStatus::SectionFailure, "no_event"), "section_no_event");
   EXPECT_EQ(status_text(FloquetStatus::MonodromyFailure, "grazing"), "monodromy_grazing");
@@ -117,7 +118,8 @@ TEST(StatusNames, MonodromyStatus) {
   expect_names<MonodromyStatus>({{MonodromyStatus::Ok, "ok"},
                                  {MonodromyStatus::NotOnGuard, "not_on_guard"},
                                  {MonodromyStatus::Grazing, "grazing"},
-                                 {MonodromyStatus::SectionFailure, "section_failure"}});
+                                 {MonodromyStatus::SectionFailure, "section_failure"},
+                                 {MonodromyStatus::LaneMismatch, "lane_mismatch"}});
   MonodromyResult<2> m;
   m.status = MonodromyStatus::SectionFailure;
   m.section_status = SectionStatus::OtherGuard;

@@ -37,6 +37,7 @@ const char* to_string(FloquetStatus s) {
     case FloquetStatus::CvodesFailure: return "cvodes_failure";
     case FloquetStatus::SectionFailureInDerivative: return "section_failure_in_derivative";
     case FloquetStatus::NonFinite: return "non_finite";
+    case FloquetStatus::EventMismatch: return "event_mismatch";
   }
   return "unknown";
 }

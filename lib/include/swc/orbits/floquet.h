@@ -74,7 +74,12 @@
 //
 // Failure: a return map that fails, an orbit that does not close (|P(x) - x|_2 > closure_tol),
 // or a non-finite Jacobian gives ok = false with a status (see return_map_floquet below); the
-// multipliers are then empty. Bad options throw swc::InvalidArgument.
+// multipliers are then empty. Saltation and Cvodes integrate the orbit again with their own steps;
+// where an event decision turns on rounding (a crossing at the boundary of admissibility) their
+// lane can take other events than the return map's. The monodromy then takes the state flow's
+// events (orbits/monodromy.h); a route whose flow time still differs from P's by more than
+// detail::lane_time_window (1e4 max(rtol, atol) max(1, T), at least 1e-9 max(1, T)) is not of
+// this orbit: status EventMismatch, never multipliers. Bad options throw swc::InvalidArgument.
 //
 //   FloquetOptions fo;                                   // saltation route
 //   FloquetResult r = return_map_floquet(compass, z, 0, 1, fo, CompassCanonicalChart{});
@@ -129,9 +134,10 @@ enum class FloquetStatus {
   CvodesFailure,               ///< CVODES sensitivities failed: "cvodes_<SensitivityStatus>"
   SectionFailureInDerivative,  ///< a return map of the Jet/difference Jacobian failed
   NonFinite,                   ///< the Jacobian is not finite
+  EventMismatch,  ///< Saltation, Cvodes: the route's own flow took other events than P (period)
 };
 /// "ok", "not_computed", "section_failure", "not_closed", "monodromy_failure", "cvodes_failure",
-/// "section_failure_in_derivative", "non_finite".
+/// "section_failure_in_derivative", "non_finite", "event_mismatch".
 const char* to_string(FloquetStatus s);
 /// The status cell: "<stage>_<cause>" for a stage failure with a cause (section, monodromy,
 /// cvodes), else to_string(s).
@@ -212,7 +218,7 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 // multipliers other than the trivial 0 (a family of orbits shows a multiplier 1, hence
 // Undetermined), and certificate = section_trivial. Statuses: "section_<status>", "not_closed",
 // "monodromy_<status>", "cvodes_<sensitivity status>", "section_failure_in_derivative",
-// "non_finite".
+// "non_finite", "event_mismatch".
 //
 //   FloquetResult f = return_map_floquet(ball, x_star, 0, 1, FloquetOptions{});
 //   if (f.ok) for (auto l : f.multipliers) ...;
@@ -348,6 +354,14 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     const Jet g = sys.guards(Jet(0.0), chart.to_state(sys, yj))[guard];
     for (int i = 0; i < N; ++i) c.grad_g[i] = g.v[i];
   }
+  // Saltation and Cvodes flow the orbit again: their flow time must be P's (see Failure above).
+  const auto same_orbit = [&](double period, double tol) {
+    return std::abs(period - s.period) <= lane_time_window(tol, s.period);
+  };
+  const auto mismatch = [&](const char* route, double period) {
+    return std::string(route) + " took other events than the return map: flow time " +
+           format_double(period) + " s, the return map's " + format_double(s.period) + " s";
+  };
   // dP/dx -> dP_C/dy for the routes that compute the former: D J_x D^-1 with D = dC/dx at x, the
   // Jacobian of P_C at a closed orbit (P(x) = x; off it by the closure).
   const auto to_chart_coordinates = [&](const MatN<N>& Jx) -> MatN<N> {
@@ -362,6 +376,8 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
     case FloquetMethod::Saltation: {
       const MonodromyResult<N> m = hybrid_monodromy(sys, x, guard, k, opt.map);
       if (!m.ok) return fail(FloquetStatus::MonodromyFailure, m.message, m.status_text());
+      if (!same_orbit(m.period, std::max(opt.map.rtol, opt.map.atol)))
+        return fail(FloquetStatus::EventMismatch, mismatch("the monodromy", m.period));
       c.J = to_chart_coordinates(m.section());
       c.accurate = product_eigenvalues<N>(m.section_factors(), opt.periodic_qr);
       c.full = m.full();
@@ -383,6 +399,8 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
       so.event_time_tol = opt.map.event_time_tol;
       const auto cj = section_jacobian_cvodes(sys, x, guard, k, so);
       if (!cj.ok()) return fail(FloquetStatus::CvodesFailure, cj.message, to_string(cj.status));
+      if (!same_orbit(cj.period, std::max(so.rtol, so.atol)))
+        return fail(FloquetStatus::EventMismatch, mismatch("CVODES", cj.period));
       c.J = to_chart_coordinates(cj.jacobian);
       break;
     }

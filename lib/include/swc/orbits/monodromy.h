@@ -13,6 +13,18 @@
 // is as accurate as x). Df(x) comes from one ceres::Jet<double, N> evaluation of the templated
 // rhs. The event is located on the dense output of x; Phi_j is the augmented dense output there.
 //
+// Events are the state flow's. The augmented lane takes other steps than the flow of x alone (its
+// error control includes Phi), so where an event decision turns on rounding (a crossing at the
+// boundary of admissibility, such as the compass's swing foot passing the stance foot with both
+// legs vertical) the two can take different events. Each segment is therefore also flowed on x
+// alone from the same start (flow_to_event on double, the section map's own lane). When the two
+// differ (status, guard, or event time by more than detail::lane_time_window), the augmented
+// lane is run again with only the state flow's event admissible (that guard, within the window),
+// and the segment counts in MonodromyResult::retried_segments; if it still cannot take that event
+// the status is LaneMismatch. A state flow that fails is reported as SectionFailure with its
+// status (the section map's). Where the two lanes agree (every orbit but such ones) the result is
+// the augmented lane's alone, as before.
+//
 // Saltation at an event with pre-event state x-, guard g (grad n = dg/dx), reset R (Jacobian DR),
 // f- = f(x-), f+ = f(R(x-)), gdot = n . f- (the crossing must be transversal, gdot != 0):
 //   a perturbation dx- of the pre-event state reaches the guard after dt = -(n . dx-) / gdot, is
@@ -39,7 +51,9 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,14 +87,16 @@ enum class MonodromyStatus {
   NotOnGuard,      ///< x0 is not on the guard (|g| > 1e-8)
   Grazing,         ///< the orbit grazes the guard at an event (n . f- = 0)
   SectionFailure,  ///< a segment did not end at the guard: MonodromyResult::section_status says how
+  LaneMismatch,    ///< the variational lane could not take the event of the state flow
 };
-/// "ok", "not_on_guard", "grazing", "section_failure".
+/// "ok", "not_on_guard", "grazing", "section_failure", "lane_mismatch".
 inline const char* to_string(MonodromyStatus s) {
   switch (s) {
     case MonodromyStatus::Ok: return "ok";
     case MonodromyStatus::NotOnGuard: return "not_on_guard";
     case MonodromyStatus::Grazing: return "grazing";
     case MonodromyStatus::SectionFailure: return "section_failure";
+    case MonodromyStatus::LaneMismatch: return "lane_mismatch";
   }
   return "unknown";
 }
@@ -92,7 +108,8 @@ struct MonodromyResult {
   SectionStatus section_status = SectionStatus::Ok;  ///< SectionFailure: how the segment ended
                                                      ///< (OtherGuard: another guard fired first)
   std::string message;
-  /// "ok", "not_on_guard", "grazing", or the section status name (e.g. "terminal", "no_event").
+  /// "ok", "not_on_guard", "grazing", "lane_mismatch", or the section status name (e.g.
+  /// "terminal", "no_event").
   std::string status_text() const {
     return status == MonodromyStatus::SectionFailure ? to_string(section_status)
                                                      : to_string(status);
@@ -102,6 +119,7 @@ struct MonodromyResult {
   double period = 0.0;                 ///< t of event k [s]
   double closure = 0.0;                ///< |x_minus(event k) - x0|_2
   long steps = 0;
+  int retried_segments = 0;  ///< segments whose variational lane was re-run on the state's event
 
   /// S_0, Phi_1, S_1, Phi_2, ..., S_{k-1}, Phi_k.
   std::vector<MatN<N>> full_factors() const {
@@ -142,6 +160,10 @@ struct Variational {
   static constexpr int kDim = kN + kN * kN;
   static constexpr int kMaxGuards = Sys::kMaxGuards;
   const Sys* sys;
+  /// When only_guard >= 0 (hybrid_monodromy's re-run of a segment), a crossing is admissible only
+  /// if it is of guard only_guard, within only_window of only_t, and admissible for sys.
+  int only_guard = -1;
+  double only_t = 0.0, only_window = 0.0;
 
   int num_guards() const { return sys->num_guards(); }
   const GuardSpec& guard(int i) const { return sys->guard(i); }
@@ -177,6 +199,8 @@ struct Variational {
     return sys->guards(t, x);
   }
   bool admissible(int i, double t, const std::array<double, kDim>& y) const {
+    if (only_guard >= 0 && (i != only_guard || !(std::abs(t - only_t) <= only_window)))
+      return false;
     return sys->admissible(i, t, head(y));
   }
   /// The reset of (x, Phi): (R(x), DR(x) Phi), the linearisation of the reset alone (without the
@@ -228,6 +252,14 @@ bool linearise_event(const Sys& sys, int i, HybridEvent<Sys::kDim>& e) {
   return true;
 }
 
+/// Two lanes' times of one event agree within this [s]: 1e4 tol (at least 1e-9) times max(1, the
+/// flow's duration), tol the larger of the integrators' rtol and atol. Far above their
+/// integration errors (about 1e-12 s at the default 1e-13), far below the time between two
+/// crossings of one guard.
+inline double lane_time_window(double tol, double duration) {
+  return std::max(1e-9, 1e4 * tol) * std::max(1.0, std::abs(duration));
+}
+
 }  // namespace detail
 
 /// See the top of this header. Throws swc::InvalidArgument for bad options, k < 1, a guard that
@@ -257,7 +289,7 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
     return out;
   }
   out.events.push_back(e0);
-  const detail::Variational<Sys> var{&sys};
+  detail::Variational<Sys> var{&sys};
   constexpr int NA = detail::Variational<Sys>::kDim;
   for (int j = 1; j <= k; ++j) {
     const HybridEvent<N>& prev = out.events.back();
@@ -266,8 +298,40 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
       y[n] = prev.x_plus[n];
       y[N + n + N * n] = 1.0;
     }
-    const auto ev = flow_to_event(var, prev.t, y, std::optional<int>(guard), opt);
+    var.only_guard = -1;
+    auto ev = flow_to_event(var, prev.t, y, std::optional<int>(guard), opt);
     out.steps += ev.steps;
+    // The state flow's event from the same start (see "Events are the state flow's" above).
+    const auto es = flow_to_event(sys, prev.t, prev.x_plus, std::optional<int>(guard), opt);
+    const double window = detail::lane_time_window(std::max(opt.rtol, opt.atol), es.t - prev.t);
+    const auto same = [&](const auto& e) {
+      return e.status == es.status && e.guard == es.guard && std::abs(e.t - es.t) <= window;
+    };
+    if (!same(ev) && es.ok() && es.guard == guard) {
+      var.only_guard = guard;
+      var.only_t = es.t;
+      var.only_window = window;
+      ev = flow_to_event(var, prev.t, y, std::optional<int>(guard), opt);
+      out.steps += ev.steps;
+      ++out.retried_segments;
+      if (!same(ev)) {
+        out.status = MonodromyStatus::LaneMismatch;
+        out.message = "monodromy: the variational lane cannot take the event of guard " +
+                      sys.guard(guard).name + " at t = " + format_double(es.t) +
+                      " of the state flow (segment " + std::to_string(j) + " of " +
+                      std::to_string(k) + ")";
+        return out;
+      }
+    }
+    if (!same(ev)) {  // the state flow itself fails: its status, as the section map reports it
+      out.status = MonodromyStatus::SectionFailure;
+      out.section_status = es.ok() ? SectionStatus::OtherGuard : es.status;
+      out.message = es.ok() ? "monodromy: guard " + sys.guard(es.guard).name +
+                                  " fired instead of " + sys.guard(guard).name
+                            : es.message;
+      out.message += " (segment " + std::to_string(j) + " of " + std::to_string(k) + ")";
+      return out;
+    }
     if (!ev.ok() || ev.guard != guard) {
       out.status = MonodromyStatus::SectionFailure;
       out.section_status = ev.ok() ? SectionStatus::OtherGuard : ev.status;
