@@ -47,6 +47,12 @@ if(SWC_BUILD_APPS)
            COMMAND ${SWC_PLOT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/analysis/five_link_plots_test.py
                    --part=com --swc=$<TARGET_FILE:swc_cli>)
   set_tests_properties(analysis.five_link_plots.com PROPERTIES TIMEOUT 120 LABELS analysis)
+  # The commands of README.md and docs/*.md run, the numbers they show compared with what the
+  # binary prints (scripts/check-docs; the slow ones only by hand, with --all).
+  add_test(NAME docs.check_fast
+           COMMAND ${SWC_PLOT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-docs --fast
+                   --swc $<TARGET_FILE:swc_cli>)
+  set_tests_properties(docs.check_fast PROPERTIES TIMEOUT 300 LABELS docs)
 endif()
 # The per-ISA step kernels define no symbol that baseline code could bind to (the script says why),
 # and the check rejects a baseline object (it can fail).
