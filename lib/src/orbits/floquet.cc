@@ -139,10 +139,9 @@ FloquetClass classify(const std::vector<std::complex<double>>& nontrivial, bool 
 
 namespace detail {
 
-void analyse_spectrum(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
-                      const std::vector<std::complex<double>>& accurate, const Eigen::VectorXcd& nc,
-                      double n_norm, const Eigen::VectorXcd& wc, double pair,
-                      const FloquetOptions& opt, FloquetResult& r) {
+std::vector<int> analyse_vectors(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
+                                 const std::vector<std::complex<double>>& accurate,
+                                 const Eigen::VectorXcd& nc, double n_norm, FloquetResult& r) {
   const int N = static_cast<int>(lam.size());
   if (accurate.size() == static_cast<std::size_t>(N)) {
     // Pair each accurate eigenvalue with the closest of Eigen's (greedy), keep its vector.
@@ -182,15 +181,21 @@ void analyse_spectrum(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
   std::vector<int> rest;
   for (int i = 0; i < N; ++i)
     if (i != r.trivial_index) rest.push_back(i);
+  return rest;
+}
+
+void analyse_classes(const std::vector<int>& rest, const std::vector<double>& w_dot, double pair,
+                     const FloquetOptions& opt, FloquetResult& r) {
+  const std::vector<std::complex<double>>& lam = r.multipliers;
   std::vector<std::complex<double>> nontrivial;
-  if (wc.size() > 0 && rest.size() >= 2) {
+  if (!w_dot.empty() && rest.size() >= 2) {
     // dH^T = sum_i c_i u_i^T in the left eigenvectors u_i (rows of V^-1), c_i = dH . v_i.
     // H conserved (dH^T J = dH^T) puts dH in the left eigenspace of 1: c_i = 0 for every
     // lambda_i != 1. lambda_E is the multiplier with the largest contribution |c_i| |u_i|.
-    const Eigen::MatrixXcd U = V.inverse();
+    const Eigen::MatrixXcd U = r.eigenvectors.inverse();
     double ab = -1.0;
     for (int i : rest) {
-      const double a = std::abs(wc.dot(V.col(i))) * U.row(i).norm();
+      const double a = w_dot[i] * U.row(i).norm();
       if (a > ab) {
         ab = a;
         r.energy_index = i;

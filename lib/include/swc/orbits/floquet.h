@@ -424,19 +424,24 @@ FloquetCore<Sys::kDim> floquet_core(const Sys& sys, const std::array<double, Sys
   return c;
 }
 
-/// The part of analyse_jacobian past the eigen-decomposition, compiled once (floquet.cc): lam and V
-/// Eigen's eigenvalues and right eigenvectors of J (r.jacobian), n the guard's normal (n_norm =
-/// |n|), w = dH/dy of a conserved energy (empty: none).
-void analyse_spectrum(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
-                      const std::vector<std::complex<double>>& accurate, const Eigen::VectorXcd& n,
-                      double n_norm, const Eigen::VectorXcd& w, double pair,
-                      const FloquetOptions& opt, FloquetResult& r);
+/// The parts of analyse_jacobian around its two fixed-size steps, compiled once (floquet.cc).
+/// analyse_vectors: lam and V Eigen's eigenvalues and right eigenvectors of J (r.jacobian), paired
+/// with the accurate eigenvalues when given, sorted, normalised; r's multipliers, eigenvectors,
+/// exponents and the trivial 0 (n the guard's normal, n_norm = |n|); returns the other indices.
+std::vector<int> analyse_vectors(std::vector<std::complex<double>> lam, Eigen::MatrixXcd V,
+                                 const std::vector<std::complex<double>>& accurate,
+                                 const Eigen::VectorXcd& n, double n_norm, FloquetResult& r);
+/// analyse_classes: lambda_E among `rest` by w_dot[i] = |dH . v_i| (empty: no conserved energy),
+/// the certificates and the class.
+void analyse_classes(const std::vector<int>& rest, const std::vector<double>& w_dot, double pair,
+                     const FloquetOptions& opt, FloquetResult& r);
 
 /// Fills r's multipliers, eigenvectors, exponents, certificates and class from the section
 /// Jacobian J (in the coordinates of n and w), with the more accurate eigenvalues of the same
 /// matrix when given (periodic QR); w = dH/dy of a conserved energy (nullptr: none), pair the
 /// product of the pair left on an energy level. Reads r.period and r.conservative. The N x N
-/// eigen-decomposition is instantiated here; what follows it is analyse_spectrum's.
+/// eigen-decomposition and the products with the N-vectors n and w are instantiated here (their
+/// sums in the fixed-size order), the rest is analyse_vectors' and analyse_classes'.
 template <int N>
 void analyse_jacobian(const MatN<N>& J, const std::vector<std::complex<double>>& accurate,
                       const VecN<N>& n, const VecN<N>* w, double pair, const FloquetOptions& opt,
@@ -446,9 +451,15 @@ void analyse_jacobian(const MatN<N>& J, const std::vector<std::complex<double>>&
   for (int i = 0; i < N; ++i) lam[i] = es.eigenvalues()[i];
   r.jacobian = J;
   const Eigen::VectorXcd nc = n.template cast<std::complex<double>>();
-  Eigen::VectorXcd wc;
-  if (w != nullptr) wc = w->template cast<std::complex<double>>();
-  analyse_spectrum(std::move(lam), es.eigenvectors(), accurate, nc, n.norm(), wc, pair, opt, r);
+  const std::vector<int> rest =
+      analyse_vectors(std::move(lam), es.eigenvectors(), accurate, nc, n.norm(), r);
+  std::vector<double> w_dot;
+  if (w != nullptr && rest.size() >= 2) {
+    w_dot.resize(N);
+    for (int i = 0; i < N; ++i)
+      w_dot[i] = std::abs(w->template cast<std::complex<double>>().dot(r.eigenvectors.col(i)));
+  }
+  analyse_classes(rest, w_dot, pair, opt, r);
 }
 
 }  // namespace detail
