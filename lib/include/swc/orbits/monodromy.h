@@ -323,24 +323,18 @@ MonodromyResult<Sys::kDim> hybrid_monodromy(const Sys& sys, const std::array<dou
         return out;
       }
     }
-    if (!same(ev)) {  // the state flow itself fails: its status, as the section map reports it
+    // A segment that does not end on `guard`: the failure as the section map reports it.
+    const auto section_failure = [&](const auto& e) {
       out.status = MonodromyStatus::SectionFailure;
-      out.section_status = es.ok() ? SectionStatus::OtherGuard : es.status;
-      out.message = es.ok() ? "monodromy: guard " + sys.guard(es.guard).name +
-                                  " fired instead of " + sys.guard(guard).name
-                            : es.message;
+      out.section_status = e.ok() ? SectionStatus::OtherGuard : e.status;
+      out.message = e.ok() ? "monodromy: guard " + sys.guard(e.guard).name + " fired instead of " +
+                                 sys.guard(guard).name
+                           : e.message;
       out.message += " (segment " + std::to_string(j) + " of " + std::to_string(k) + ")";
       return out;
-    }
-    if (!ev.ok() || ev.guard != guard) {
-      out.status = MonodromyStatus::SectionFailure;
-      out.section_status = ev.ok() ? SectionStatus::OtherGuard : ev.status;
-      out.message = ev.ok() ? "monodromy: guard " + sys.guard(ev.guard).name +
-                                  " fired instead of " + sys.guard(guard).name
-                            : ev.message;
-      out.message += " (segment " + std::to_string(j) + " of " + std::to_string(k) + ")";
-      return out;
-    }
+    };
+    if (!same(ev)) return section_failure(es);  // the state flow itself fails
+    if (!ev.ok() || ev.guard != guard) return section_failure(ev);
     MatN<N> Phi;
     for (int c = 0; c < N; ++c)
       for (int r = 0; r < N; ++r) Phi(r, c) = ev.x[N + r + N * c];
